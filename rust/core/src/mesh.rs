@@ -1,0 +1,261 @@
+//! Indexed triangle meshes and the subdivided-cube ellipsoid of the original report.
+//!
+//! A mesh is a list of positions and a list of counter-clockwise triangles (seen from outside),
+//! so that `(p1 - p0) × (p2 - p0)` points outward. Every generator here shares vertices
+//! between triangles, which keeps meshes closed and lets morphing and smooth shading find
+//! neighbours by index.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+
+/// Deepest subdivision the product offers: 12·4^7 = 196,608 triangles per belly.
+pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// What is wrong with a mesh that should enclose a volume.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TopologyError {
+    IndexOutOfRange { triangle: usize, index: u32, vertices: usize },
+    DegenerateTriangle { triangle: usize },
+    /// A directed edge used by two triangles: neighbours disagree about winding.
+    InconsistentWinding { from: u32, to: u32 },
+    /// An edge with no triangle on its other side.
+    OpenEdge { from: u32, to: u32 },
+}
+
+impl std::fmt::Display for TopologyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::IndexOutOfRange { triangle, index, vertices } => write!(
+                f,
+                "triangle {triangle} uses vertex {index}, but the mesh has {vertices} vertices"
+            ),
+            Self::DegenerateTriangle { triangle } => {
+                write!(f, "triangle {triangle} repeats a vertex")
+            }
+            Self::InconsistentWinding { from, to } => write!(
+                f,
+                "edge {from}→{to} is used twice in the same direction: neighbouring triangles are wound inconsistently"
+            ),
+            Self::OpenEdge { from, to } => {
+                write!(f, "edge {from}→{to} has no triangle on its other side: the mesh is not closed")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TopologyError {}
+
+impl Mesh {
+    /// The unit cube's 12 triangles, each face split along one diagonal, wound outward.
+    pub fn cube() -> Mesh {
+        let positions = (0..8)
+            .map(|i| {
+                Vec3::new(
+                    if i & 1 == 0 { -1.0 } else { 1.0 },
+                    if i & 2 == 0 { -1.0 } else { 1.0 },
+                    if i & 4 == 0 { -1.0 } else { 1.0 },
+                )
+            })
+            .collect();
+        // Corner i has x from bit 0, y from bit 1, z from bit 2.
+        let quads: [[u32; 4]; 6] = [
+            [0, 4, 6, 2], // -x
+            [1, 3, 7, 5], // +x
+            [0, 1, 5, 4], // -y
+            [2, 6, 7, 3], // +y
+            [0, 2, 3, 1], // -z
+            [4, 5, 7, 6], // +z
+        ];
+        let triangles = quads
+            .iter()
+            .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+            .collect();
+        Mesh { positions, triangles }
+    }
+
+    /// The report's sphere: the cube subdivided `depth` times (each triangle into four, sharing
+    /// edge midpoints), every vertex pushed onto the unit sphere. Has 12·4^depth triangles and
+    /// 6·4^depth + 2 vertices.
+    pub fn unit_sphere(depth: u32) -> Mesh {
+        let mut mesh = Mesh::cube();
+        for _ in 0..depth {
+            mesh = mesh.subdivided();
+        }
+        for p in &mut mesh.positions {
+            *p = p.normalize();
+        }
+        mesh
+    }
+
+    /// An ellipsoid with semi-axes `a` (x), `b` (y) and `c` (z, the muscle's long axis).
+    pub fn ellipsoid(depth: u32, a: f32, b: f32, c: f32) -> Mesh {
+        let mut mesh = Mesh::unit_sphere(depth);
+        let scale = Vec3::new(a, b, c);
+        for p in &mut mesh.positions {
+            *p *= scale;
+        }
+        mesh
+    }
+
+    /// Splits every triangle into four; midpoints are shared between the two triangles of an
+    /// edge so the result stays closed.
+    pub fn subdivided(&self) -> Mesh {
+        let mut positions = self.positions.clone();
+        positions.reserve(self.triangles.len() * 3 / 2);
+        let mut triangles = Vec::with_capacity(self.triangles.len() * 4);
+        let mut midpoints: HashMap<(u32, u32), u32> = HashMap::with_capacity(self.triangles.len() * 2);
+        let mut midpoint = |i: u32, j: u32, positions: &mut Vec<Vec3>| -> u32 {
+            let key = (i.min(j), i.max(j));
+            *midpoints.entry(key).or_insert_with(|| {
+                positions.push((positions[i as usize] + positions[j as usize]) * 0.5);
+                (positions.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &self.triangles {
+            let ab = midpoint(a, b, &mut positions);
+            let bc = midpoint(b, c, &mut positions);
+            let ca = midpoint(c, a, &mut positions);
+            triangles.extend_from_slice(&[[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        Mesh { positions, triangles }
+    }
+
+    pub fn triangle(&self, t: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.triangles[t];
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+    }
+
+    /// Enclosed volume by the divergence theorem, accumulated in f64. Exact for any closed,
+    /// consistently wound mesh, whatever its shape or position.
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|&[a, b, c]| {
+                let p = self.positions[a as usize].as_dvec3();
+                let q = self.positions[b as usize].as_dvec3();
+                let r = self.positions[c as usize].as_dvec3();
+                p.dot(q.cross(r))
+            })
+            .sum::<f64>()
+            / 6.0
+    }
+
+    /// Checks that the mesh is closed and consistently wound: every directed edge occurs exactly
+    /// once and so does its reverse.
+    pub fn check_closed(&self) -> Result<(), TopologyError> {
+        let n = self.positions.len();
+        let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(self.triangles.len() * 3);
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if let Some(&index) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(TopologyError::IndexOutOfRange { triangle: t, index, vertices: n });
+            }
+            if tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] {
+                return Err(TopologyError::DegenerateTriangle { triangle: t });
+            }
+            for k in 0..3 {
+                let edge = (tri[k], tri[(k + 1) % 3]);
+                let count = edges.entry(edge).or_insert(0);
+                *count += 1;
+                if *count > 1 {
+                    return Err(TopologyError::InconsistentWinding { from: edge.0, to: edge.1 });
+                }
+            }
+        }
+        match edges.keys().find(|&&(a, b)| !edges.contains_key(&(b, a))) {
+            Some(&(from, to)) => Err(TopologyError::OpenEdge { from, to }),
+            None => Ok(()),
+        }
+    }
+
+    /// Axis-aligned bounds (min, max); both zero for an empty mesh.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        if self.positions.is_empty() {
+            return (Vec3::ZERO, Vec3::ZERO);
+        }
+        self.positions
+            .iter()
+            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+    }
+
+    /// Appends another mesh's triangles, re-indexed, so several parts can be drawn as one.
+    pub fn append(&mut self, other: &Mesh) {
+        let base = self.positions.len() as u32;
+        self.positions.extend_from_slice(&other.positions);
+        self.triangles
+            .extend(other.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subdivided_cube_has_twelve_times_four_to_the_n_triangles() {
+        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+            let mesh = Mesh::unit_sphere(depth);
+            let expected = 12 * 4usize.pow(depth);
+            assert_eq!(mesh.triangles.len(), expected, "depth {depth}");
+            assert_eq!(mesh.positions.len(), 6 * 4usize.pow(depth) + 2, "depth {depth}: vertices");
+        }
+    }
+
+    #[test]
+    fn ellipsoid_vertices_lie_on_the_surface() {
+        let (a, b, c) = (1.5f32, 1.0f32, 5.0f32);
+        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+            let mesh = Mesh::ellipsoid(depth, a, b, c);
+            let worst = mesh
+                .positions
+                .iter()
+                .map(|p| {
+                    let q = p.as_dvec3();
+                    ((q.x / a as f64).powi(2) + (q.y / b as f64).powi(2) + (q.z / c as f64).powi(2) - 1.0).abs()
+                })
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-6, "depth {depth}: a vertex is {worst:e} off the ellipsoid");
+        }
+    }
+
+    #[test]
+    fn subdivided_meshes_are_closed_and_wound_outward() {
+        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+            let mesh = Mesh::ellipsoid(depth, 1.5, 1.0, 5.0);
+            mesh.check_closed().unwrap_or_else(|e| panic!("depth {depth}: {e}"));
+            let outward = (0..mesh.triangles.len()).all(|t| {
+                let [p, q, r] = mesh.triangle(t);
+                (q - p).cross(r - p).dot(p + q + r) > 0.0
+            });
+            assert!(outward, "depth {depth}: some triangle faces inward");
+            assert!(mesh.volume() > 0.0, "depth {depth}: negative volume");
+        }
+    }
+
+    #[test]
+    fn volume_converges_to_the_ellipsoid_formula() {
+        let exact = 4.0 / 3.0 * std::f64::consts::PI * 1.5 * 1.0 * 5.0;
+        let v7 = Mesh::ellipsoid(7, 1.5, 1.0, 5.0).volume();
+        assert!((v7 - exact).abs() / exact < 1e-3, "depth 7 volume {v7} vs {exact}");
+        assert!((Mesh::cube().volume() - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn closedness_check_finds_open_and_flipped_meshes() {
+        let mut open = Mesh::cube();
+        open.triangles.pop();
+        assert!(matches!(open.check_closed(), Err(TopologyError::OpenEdge { .. })));
+        let mut flipped = Mesh::cube();
+        flipped.triangles[0].swap(1, 2);
+        assert!(matches!(flipped.check_closed(), Err(TopologyError::InconsistentWinding { .. })));
+        let mut bad = Mesh::cube();
+        bad.triangles[3][1] = 99;
+        assert!(matches!(bad.check_closed(), Err(TopologyError::IndexOutOfRange { index: 99, .. })));
+    }
+}

@@ -1,0 +1,1 @@
+//! wasm-bindgen layer over myomorph-core.
