@@ -7,3 +7,4 @@
 
 pub mod contraction;
 pub mod mesh;
+pub mod scene;
