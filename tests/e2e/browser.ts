@@ -1,0 +1,121 @@
+// Drives Debian's Chromium (or MYOMORPH_CHROMIUM) through playwright-core; no test tool ever
+// downloads a browser. Every page refuses requests to any host but the test server, so a test
+// fails if the app reaches for the network.
+
+import { existsSync } from 'node:fs';
+import { chromium, type Browser, type Page } from 'playwright-core';
+
+export const CHROMIUM_FLAGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
+
+export function chromiumPath(): string {
+  const path = process.env.MYOMORPH_CHROMIUM ?? '/usr/bin/chromium';
+  if (!existsSync(path)) {
+    throw new Error(`No Chromium at ${path}: install Debian's chromium or set MYOMORPH_CHROMIUM.`);
+  }
+  return path;
+}
+
+export async function launch(): Promise<Browser> {
+  return chromium.launch({ executablePath: chromiumPath(), args: CHROMIUM_FLAGS, headless: true });
+}
+
+export interface AppPage {
+  page: Page;
+  /** URLs the page tried to fetch from any other host. */
+  foreignRequests: string[];
+  /** Messages the page logged as errors, and uncaught exceptions. */
+  errors: string[];
+}
+
+export async function openApp(
+  browser: Browser,
+  baseUrl: string,
+  query = '',
+  viewport = { width: 1000, height: 700 },
+): Promise<AppPage> {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const origin = new URL(baseUrl).origin;
+  const foreignRequests: string[] = [];
+  const errors: string[] = [];
+  await page.route('**/*', (route) => {
+    const url = route.request().url();
+    if (url.startsWith(origin) || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
+    foreignRequests.push(url);
+    return route.abort();
+  });
+  page.on('console', (message) => {
+    if (message.type() === 'error') errors.push(message.text());
+  });
+  page.on('pageerror', (error) => errors.push(error.message));
+  await page.goto(`${baseUrl}${query}`);
+  await waitForFrames(page, 1);
+  return { page, foreignRequests, errors };
+}
+
+/** Waits until the page has drawn at least `count` frames since it loaded. */
+export async function waitForFrames(page: Page, count: number): Promise<void> {
+  await page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) >= n, count, { timeout: 30_000 });
+}
+
+/** Waits for the next frame after the current one. */
+export async function nextFrame(page: Page): Promise<void> {
+  const now = await page.evaluate(() => Number(document.body.dataset.frames ?? 0));
+  await waitForFrames(page, now + 1);
+}
+
+export interface Pixels {
+  width: number;
+  height: number;
+  data: Uint8Array;
+}
+
+/** Reads back what the canvas shows. */
+export async function canvasPixels(page: Page, selector = '#view'): Promise<Pixels> {
+  const { width, height, base64 } = await page.evaluate((sel) => {
+    const canvas = document.querySelector(sel) as HTMLCanvasElement;
+    const context = canvas.getContext('2d') as CanvasRenderingContext2D;
+    const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
+    let binary = '';
+    for (let i = 0; i < data.length; i += 0x8000) {
+      binary += String.fromCharCode(...data.subarray(i, i + 0x8000));
+    }
+    return { width: canvas.width, height: canvas.height, base64: btoa(binary) };
+  }, selector);
+  return { width, height, data: new Uint8Array(Buffer.from(base64, 'base64')) };
+}
+
+export function pixel(p: Pixels, x: number, y: number): [number, number, number, number] {
+  const i = (Math.round(y) * p.width + Math.round(x)) * 4;
+  return [p.data[i]!, p.data[i + 1]!, p.data[i + 2]!, p.data[i + 3]!];
+}
+
+export function sameColour(a: readonly number[], b: readonly number[], tolerance = 2): boolean {
+  return a.every((v, i) => Math.abs(v - b[i]!) <= tolerance);
+}
+
+/** Bounding box of every pixel that differs from `background`. */
+export function silhouette(p: Pixels, background: readonly number[]) {
+  let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity, count = 0;
+  for (let y = 0; y < p.height; y++) {
+    for (let x = 0; x < p.width; x++) {
+      if (!sameColour(pixel(p, x, y), background, 8)) {
+        count++;
+        minX = Math.min(minX, x);
+        maxX = Math.max(maxX, x);
+        minY = Math.min(minY, y);
+        maxY = Math.max(maxY, y);
+      }
+    }
+  }
+  return { minX, minY, maxX, maxY, width: maxX - minX + 1, height: maxY - minY + 1, count };
+}

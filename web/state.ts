@@ -1,0 +1,137 @@
+// The one state object of the page: every setting a link can carry. The controls, the link and
+// the renderer read and write this object through a Store, never each other.
+
+export type ContractionType = 'isotonic' | 'isometric';
+export type Shading = 'flat' | 'gouraud' | 'phong';
+
+export interface LightState {
+  x: number;
+  y: number;
+  z: number;
+  intensity: number;
+  /** sRGB as six hex digits, without '#'. */
+  colour: string;
+}
+
+export interface ViewState {
+  preset: string;
+  type: ContractionType;
+  /** Isotonic degree or isometric tension, 0..1, reached at the last frame. */
+  degree: number;
+  /** Isometric bulge control. */
+  k: number;
+  frames: number;
+  frame: number;
+  shading: Shading;
+  depth: number;
+  aa: boolean;
+  striation: boolean;
+  wire: boolean;
+  /** yaw°, pitch°, distance (m), target x, y, z (m). */
+  cam: [number, number, number, number, number, number];
+  pos: [number, number, number];
+  /** Degrees about x, y, z. */
+  rot: [number, number, number];
+  ambient: number;
+  lights: LightState[];
+}
+
+export const LIMITS = {
+  degree: { min: 0, max: 1 },
+  k: { min: 0, max: 4 },
+  frames: { min: 2, max: 240 },
+  depth: { min: 0, max: 7 },
+  ambient: { min: 0, max: 1 },
+  intensity: { min: 0, max: 10 },
+  distance: { min: 0.01, max: 100 },
+  maxLights: 8,
+} as const;
+
+export function defaultState(): ViewState {
+  return {
+    preset: 'fusiform',
+    type: 'isotonic',
+    degree: 0,
+    k: 1.5,
+    frames: 30,
+    frame: 29,
+    shading: 'flat',
+    depth: 5,
+    aa: true,
+    striation: false,
+    wire: false,
+    cam: [0, 0, 0.3, 0, 0, 0],
+    pos: [0, 0, 0],
+    rot: [0, 0, 0],
+    ambient: 0.15,
+    lights: [{ x: 0.12, y: 0.18, z: 0.3, intensity: 0.9, colour: 'ffffff' }],
+  };
+}
+
+export type Listener = (state: Readonly<ViewState>, changed: ReadonlySet<keyof ViewState>) => void;
+
+/** Holds the state and tells subscribers which keys changed. */
+export class Store {
+  #state: ViewState;
+  readonly #listeners = new Set<Listener>();
+
+  constructor(initial: ViewState = defaultState()) {
+    this.#state = initial;
+  }
+
+  get state(): Readonly<ViewState> {
+    return this.#state;
+  }
+
+  subscribe(listener: Listener): () => void {
+    this.#listeners.add(listener);
+    return () => this.#listeners.delete(listener);
+  }
+
+  update(patch: Partial<ViewState>): void {
+    const changed = new Set<keyof ViewState>();
+    const next = { ...this.#state };
+    for (const key of Object.keys(patch) as (keyof ViewState)[]) {
+      const value = patch[key];
+      if (value === undefined || sameValue(next[key], value)) continue;
+      (next as Record<keyof ViewState, unknown>)[key] = value;
+      changed.add(key);
+    }
+    if (next.frame > next.frames - 1) {
+      next.frame = next.frames - 1;
+      changed.add('frame');
+    }
+    if (changed.size === 0) return;
+    this.#state = next;
+    for (const listener of this.#listeners) listener(this.#state, changed);
+  }
+}
+
+function sameValue(a: unknown, b: unknown): boolean {
+  return a === b || JSON.stringify(a) === JSON.stringify(b);
+}
+
+/** The parameters the wasm viewer takes, in the JSON shape of `ViewParams` in the core crate. */
+export function toViewParams(state: Readonly<ViewState>): string {
+  return JSON.stringify({
+    type: state.type,
+    degree: state.degree,
+    k: state.k,
+    frames: state.frames,
+    frame: state.frame,
+    shading: state.shading,
+    depth: state.depth,
+    aa: state.aa,
+    striation: state.striation,
+    wire: state.wire,
+    cam: state.cam,
+    pos: state.pos,
+    rot: state.rot,
+    ambient: state.ambient,
+    lights: state.lights.map((l) => ({
+      position: [l.x, l.y, l.z],
+      intensity: l.intensity,
+      colour: parseInt(l.colour, 16),
+    })),
+  });
+}
