@@ -3,6 +3,12 @@
 
 export type ContractionType = 'isotonic' | 'isometric';
 export type Shading = 'flat' | 'gouraud' | 'phong';
+export type LoopMode = 'loop' | 'pingpong' | 'once';
+export type Language = 'en' | 'ru';
+/** Panels of controls that can be shown, by the names `ui` takes in a link. */
+export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'readouts', 'share'] as const;
+export type Panel = (typeof PANELS)[number];
+export const PRESETS = ['fusiform', 'biceps', 'bipennate', 'arm'] as const;
 
 export interface LightState {
   x: number;
@@ -15,6 +21,8 @@ export interface LightState {
 
 export interface ViewState {
   preset: string;
+  /** URL of a model file to fetch instead of the preset, or null. */
+  model: string | null;
   type: ContractionType;
   /** Isotonic degree or isometric tension, 0..1, reached at the last frame. */
   degree: number;
@@ -22,6 +30,10 @@ export interface ViewState {
   k: number;
   frames: number;
   frame: number;
+  play: boolean;
+  loop: LoopMode;
+  /** Playback speed, 1 = 30 frames per second. */
+  speed: number;
   shading: Shading;
   depth: number;
   aa: boolean;
@@ -34,12 +46,20 @@ export interface ViewState {
   rot: [number, number, number];
   ambient: number;
   lights: LightState[];
+  /** null: the browser's language. */
+  lang: Language | null;
+  embed: boolean;
+  /** Panels to show; null: all of them (or, embedded, none beyond the minimal controls). */
+  ui: Panel[] | null;
 }
 
 export const LIMITS = {
   degree: { min: 0, max: 1 },
   k: { min: 0, max: 4 },
   frames: { min: 2, max: 240 },
+  speed: { min: 0.1, max: 4 },
+  pitch: { min: -89, max: 89 },
+  position: { min: -10, max: 10 },
   depth: { min: 0, max: 7 },
   ambient: { min: 0, max: 1 },
   intensity: { min: 0, max: 10 },
@@ -50,11 +70,15 @@ export const LIMITS = {
 export function defaultState(): ViewState {
   return {
     preset: 'fusiform',
+    model: null,
     type: 'isotonic',
     degree: 0,
     k: 1.5,
     frames: 30,
     frame: 29,
+    play: false,
+    loop: 'pingpong',
+    speed: 1,
     shading: 'flat',
     depth: 5,
     aa: true,
@@ -65,6 +89,9 @@ export function defaultState(): ViewState {
     rot: [0, 0, 0],
     ambient: 0.15,
     lights: [{ x: 0.12, y: 0.18, z: 0.3, intensity: 0.9, colour: 'ffffff' }],
+    lang: null,
+    embed: false,
+    ui: null,
   };
 }
 

@@ -1,0 +1,105 @@
+import { describe, expect, it } from 'vitest';
+import { canonical, parseLink, serializeLink } from './link';
+import { defaultState, type ViewState } from './state';
+
+function everyParameterSet(): ViewState {
+  return {
+    ...defaultState(),
+    preset: 'biceps',
+    model: 'https://example.org/models/arm.json',
+    type: 'isometric',
+    degree: 0.75,
+    k: 2.25,
+    frames: 48,
+    frame: 17,
+    play: true,
+    loop: 'once',
+    speed: 1.5,
+    shading: 'phong',
+    depth: 6,
+    aa: false,
+    striation: true,
+    wire: true,
+    cam: [35.5, -20, 0.42, 0.01, -0.02, 0.003],
+    pos: [0.01, 0.02, -0.03],
+    rot: [10, -45, 90],
+    ambient: 0.3,
+    lights: [
+      { x: 0.1, y: 0.2, z: 0.3, intensity: 1.2, colour: 'ff8800' },
+      { x: -0.2, y: 0, z: 0.1, intensity: 0.5, colour: '00aaff' },
+    ],
+    lang: 'ru',
+    embed: true,
+    ui: ['playback', 'lights'],
+  };
+}
+
+describe('links', () => {
+  it('start with v=1 and reopen a state with every parameter set exactly', () => {
+    const state = everyParameterSet();
+    const link = serializeLink(state);
+    expect(link.startsWith('?v=1&')).toBe(true);
+    const { state: reopened, notices } = parseLink(link);
+    expect(notices).toEqual([]);
+    expect(reopened).toEqual(state);
+  });
+
+  it('of the default view are just the version', () => {
+    expect(serializeLink(defaultState())).toBe('?v=1');
+    expect(parseLink('?v=1').state).toEqual(defaultState());
+  });
+
+  it('keep the frame when only the frame count differs from the defaults', () => {
+    const state = { ...defaultState(), frames: 60, frame: 29 };
+    expect(parseLink(serializeLink(state)).state.frame).toBe(29);
+    expect(parseLink('?v=1&frames=60').state.frame).toBe(59);
+  });
+
+  it('clamp out-of-range numbers and say so', () => {
+    const { state, notices } = parseLink('?v=1&degree=7&frames=1000&frame=-4&depth=12&cam=0,120,500,0,0,0');
+    expect(state.degree).toBe(1);
+    expect(state.frames).toBe(240);
+    expect(state.frame).toBe(0);
+    expect(state.depth).toBe(7);
+    expect(state.cam).toEqual([0, 89, 100, 0, 0, 0]);
+    expect(notices.map((n) => `${n.param}:${n.action}`)).toEqual([
+      'degree:clamped', 'frames:clamped', 'depth:clamped', 'cam:clamped', 'cam:clamped', 'frame:clamped',
+    ]);
+  });
+
+  it('ignore malformed values and unknown names, keeping the defaults', () => {
+    const { state, notices } = parseLink('?v=2&shading=glossy&degree=abc&lights=1,2,3&pos=1,2&evil=1&aa=yes&ui=lights,bogus');
+    const defaults = defaultState();
+    expect(state.shading).toBe(defaults.shading);
+    expect(state.degree).toBe(defaults.degree);
+    expect(state.lights).toEqual([]);
+    expect(state.pos).toEqual(defaults.pos);
+    expect(state.aa).toBe(defaults.aa);
+    expect(state.ui).toEqual(['lights']);
+    expect(notices.map((n) => n.param)).toEqual(['v', 'shading', 'degree', 'lights', 'pos', 'evil', 'aa', 'ui']);
+  });
+
+  it('refuse model URLs that are neither https nor same-origin', () => {
+    const page = 'http://127.0.0.1:8000/app/';
+    expect(parseLink('?model=javascript:alert(1)', page).state.model).toBeNull();
+    expect(parseLink('?model=http://elsewhere.example/m.obj', page).state.model).toBeNull();
+    expect(parseLink('?model=models/arm.obj', page).state.model).toBe('http://127.0.0.1:8000/app/models/arm.obj');
+    expect(parseLink('?model=https://cdn.example/m.glb', page).state.model).toBe('https://cdn.example/m.glb');
+  });
+
+  it('keep at most eight lights and wrap angles', () => {
+    const lights = Array.from({ length: 10 }, () => '0,0,1,1,ffffff').join(';');
+    const { state } = parseLink(`?lights=${lights}&rot=370,-190,0&cam=540,0,1,0,0,0`);
+    expect(state.lights).toHaveLength(8);
+    expect(state.rot).toEqual([10, 170, 0]);
+    expect(state.cam[0]).toBe(-180);
+  });
+
+  it('canonical() rounds a state to what its link carries', () => {
+    const state = { ...defaultState(), degree: 0.123456789, cam: [1 / 3, 0, 0.3, 0, 0, 0] as ViewState['cam'] };
+    const c = canonical(state);
+    expect(c.degree).toBe(0.123457);
+    expect(c.cam[0]).toBe(0.333333);
+    expect(canonical(c)).toEqual(c);
+  });
+});

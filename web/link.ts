@@ -1,0 +1,344 @@
+// The link is the state: every setting that is not an uploaded file travels in the query string.
+//
+// Version 1 writes `v=1` first and then only the parameters that differ from the version-1
+// defaults, so links stay short; parsing starts from those defaults. A value the page cannot use
+// is clamped into range or ignored, and reported, so a tampered or truncated link always opens.
+
+import {
+  LIMITS,
+  PANELS,
+  PRESETS,
+  defaultState,
+  type Language,
+  type LightState,
+  type LoopMode,
+  type Panel,
+  type Shading,
+  type ViewState,
+} from './state';
+
+export const LINK_VERSION = '1';
+
+/** The parameters in the order a link writes them. */
+export const PARAM_NAMES = [
+  'preset', 'model', 'type', 'degree', 'k', 'frames', 'frame', 'play', 'loop', 'speed', 'shading',
+  'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'lang', 'embed', 'ui',
+] as const;
+export type ParamName = (typeof PARAM_NAMES)[number];
+
+/** Something in a link the page did not take as it stood. */
+export interface Notice {
+  param: string;
+  /** What was done: the value was clamped into range, or ignored. */
+  action: 'clamped' | 'ignored';
+  detail: string;
+}
+
+/** Rounds to 6 significant digits: the precision a link keeps, and so the state too. */
+export function quantize(value: number): number {
+  if (!Number.isFinite(value) || value === 0) return 0;
+  return Number(value.toPrecision(6));
+}
+
+function formatNumber(value: number): string {
+  return String(quantize(value));
+}
+
+/** Wraps an angle in degrees into [-180, 180). */
+export function wrapDegrees(angle: number): number {
+  return quantize(((((angle + 180) % 360) + 360) % 360) - 180);
+}
+
+const HEX_COLOUR = /^[0-9a-f]{6}$/i;
+
+interface Reader {
+  notices: Notice[];
+}
+
+function parseNumber(r: Reader, name: string, raw: string, min: number, max: number, integer = false): number | null {
+  const trimmed = raw.trim();
+  const value = trimmed === '' ? NaN : Number(trimmed);
+  if (!Number.isFinite(value)) {
+    r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" is not a number` });
+    return null;
+  }
+  let result = integer ? Math.round(value) : value;
+  if (result < min || result > max) {
+    const clamped = Math.min(max, Math.max(min, result));
+    r.notices.push({ param: name, action: 'clamped', detail: `${raw} is outside ${min}..${max}; using ${clamped}` });
+    result = clamped;
+  }
+  return quantize(result);
+}
+
+function parseChoice<T extends string>(r: Reader, name: string, raw: string, choices: readonly T[]): T | null {
+  if ((choices as readonly string[]).includes(raw)) return raw as T;
+  r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" is not one of ${choices.join(', ')}` });
+  return null;
+}
+
+function parseFlag(r: Reader, name: string, raw: string): boolean | null {
+  if (raw === '1') return true;
+  if (raw === '0') return false;
+  r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" must be 0 or 1` });
+  return null;
+}
+
+/** A list of numbers; the whole list is ignored when it has the wrong length or a non-number. */
+function parseList(r: Reader, name: string, raw: string, length: number): number[] | null {
+  const parts = raw.split(',');
+  const values = parts.map((p) => (p.trim() === '' ? NaN : Number(p)));
+  if (parts.length !== length || values.some((v) => !Number.isFinite(v))) {
+    r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" must be ${length} numbers separated by commas` });
+    return null;
+  }
+  return values;
+}
+
+function clampInto(r: Reader, name: string, value: number, min: number, max: number): number {
+  if (value >= min && value <= max) return quantize(value);
+  const clamped = Math.min(max, Math.max(min, value));
+  r.notices.push({ param: name, action: 'clamped', detail: `${value} is outside ${min}..${max}; using ${clamped}` });
+  return quantize(clamped);
+}
+
+function parseLights(r: Reader, raw: string): LightState[] | null {
+  if (raw === '') return [];
+  const entries = raw.split(';');
+  if (entries.length > LIMITS.maxLights) {
+    r.notices.push({ param: 'lights', action: 'clamped', detail: `${entries.length} lights given; keeping the first ${LIMITS.maxLights}` });
+  }
+  const lights: LightState[] = [];
+  entries.slice(0, LIMITS.maxLights).forEach((entry, index) => {
+    const fields = entry.split(',');
+    const numbers = fields.slice(0, 4).map((f) => (f.trim() === '' ? NaN : Number(f)));
+    const colour = fields[4] ?? '';
+    if (fields.length !== 5 || numbers.some((n) => !Number.isFinite(n)) || !HEX_COLOUR.test(colour)) {
+      r.notices.push({ param: 'lights', action: 'ignored', detail: `light ${index + 1} ("${entry}") must be x,y,z,intensity,RRGGBB` });
+      return;
+    }
+    const [x, y, z, intensity] = numbers as [number, number, number, number];
+    const p = LIMITS.position;
+    lights.push({
+      x: clampInto(r, 'lights', x, p.min, p.max),
+      y: clampInto(r, 'lights', y, p.min, p.max),
+      z: clampInto(r, 'lights', z, p.min, p.max),
+      intensity: clampInto(r, 'lights', intensity, LIMITS.intensity.min, LIMITS.intensity.max),
+      colour: colour.toLowerCase(),
+    });
+  });
+  return lights;
+}
+
+/** Accepts https URLs and URLs on the page's own origin; anything else could leak or mislead. */
+export function acceptableModelUrl(raw: string, pageUrl: string): string | null {
+  try {
+    const url = new URL(raw, pageUrl);
+    if (url.protocol === 'https:' || url.origin === new URL(pageUrl).origin) return url.href;
+  } catch {
+    // Not a URL at all: fall through to refusing it.
+  }
+  return null;
+}
+
+/** Reads a query string into a full state, starting from the defaults. */
+export function parseLink(search: string, pageUrl = 'https://localhost/'): { state: ViewState; notices: Notice[] } {
+  const params = new URLSearchParams(search);
+  const state = defaultState();
+  const r: Reader = { notices: [] };
+  const version = params.get('v');
+  if (version !== null && version !== LINK_VERSION) {
+    r.notices.push({ param: 'v', action: 'ignored', detail: `version "${version}" is unknown; reading the link as version ${LINK_VERSION}` });
+  }
+  // `frame` depends on `frames`, so it is read after every other parameter.
+  let frameRaw: string | null = null;
+  for (const [name, raw] of params) {
+    switch (name as ParamName | 'v') {
+      case 'v':
+        break;
+      case 'preset': {
+        const v = parseChoice(r, name, raw, PRESETS);
+        if (v) state.preset = v;
+        break;
+      }
+      case 'model': {
+        const url = acceptableModelUrl(raw, pageUrl);
+        if (url) state.model = url;
+        else r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" is not an https or same-origin URL` });
+        break;
+      }
+      case 'type': {
+        const v = parseChoice(r, name, raw, ['isotonic', 'isometric'] as const);
+        if (v) state.type = v;
+        break;
+      }
+      case 'degree': {
+        const v = parseNumber(r, name, raw, LIMITS.degree.min, LIMITS.degree.max);
+        if (v !== null) state.degree = v;
+        break;
+      }
+      case 'k': {
+        const v = parseNumber(r, name, raw, LIMITS.k.min, LIMITS.k.max);
+        if (v !== null) state.k = v;
+        break;
+      }
+      case 'frames': {
+        const v = parseNumber(r, name, raw, LIMITS.frames.min, LIMITS.frames.max, true);
+        if (v !== null) state.frames = v;
+        break;
+      }
+      case 'frame':
+        frameRaw = raw;
+        break;
+      case 'play': {
+        const v = parseFlag(r, name, raw);
+        if (v !== null) state.play = v;
+        break;
+      }
+      case 'loop': {
+        const v = parseChoice<LoopMode>(r, name, raw, ['loop', 'pingpong', 'once']);
+        if (v) state.loop = v;
+        break;
+      }
+      case 'speed': {
+        const v = parseNumber(r, name, raw, LIMITS.speed.min, LIMITS.speed.max);
+        if (v !== null) state.speed = v;
+        break;
+      }
+      case 'shading': {
+        const v = parseChoice<Shading>(r, name, raw, ['flat', 'gouraud', 'phong']);
+        if (v) state.shading = v;
+        break;
+      }
+      case 'depth': {
+        const v = parseNumber(r, name, raw, LIMITS.depth.min, LIMITS.depth.max, true);
+        if (v !== null) state.depth = v;
+        break;
+      }
+      case 'aa':
+      case 'striation':
+      case 'wire': {
+        const v = parseFlag(r, name, raw);
+        if (v !== null) state[name] = v;
+        break;
+      }
+      case 'cam': {
+        const v = parseList(r, name, raw, 6);
+        if (!v) break;
+        const [yaw, pitch, distance, x, y, z] = v as [number, number, number, number, number, number];
+        const p = LIMITS.position;
+        state.cam = [
+          wrapDegrees(yaw),
+          clampInto(r, name, pitch, LIMITS.pitch.min, LIMITS.pitch.max),
+          clampInto(r, name, distance, LIMITS.distance.min, LIMITS.distance.max),
+          clampInto(r, name, x, p.min, p.max),
+          clampInto(r, name, y, p.min, p.max),
+          clampInto(r, name, z, p.min, p.max),
+        ];
+        break;
+      }
+      case 'pos': {
+        const v = parseList(r, name, raw, 3);
+        if (v) state.pos = v.map((c) => clampInto(r, name, c, LIMITS.position.min, LIMITS.position.max)) as [number, number, number];
+        break;
+      }
+      case 'rot': {
+        const v = parseList(r, name, raw, 3);
+        if (v) state.rot = v.map(wrapDegrees) as [number, number, number];
+        break;
+      }
+      case 'ambient': {
+        const v = parseNumber(r, name, raw, LIMITS.ambient.min, LIMITS.ambient.max);
+        if (v !== null) state.ambient = v;
+        break;
+      }
+      case 'lights': {
+        const v = parseLights(r, raw);
+        if (v) state.lights = v;
+        break;
+      }
+      case 'lang': {
+        const v = parseChoice<Language>(r, name, raw, ['en', 'ru']);
+        if (v) state.lang = v;
+        break;
+      }
+      case 'embed': {
+        const v = parseFlag(r, name, raw);
+        if (v !== null) state.embed = v;
+        break;
+      }
+      case 'ui': {
+        const names = raw.split(',').filter((n) => n !== '');
+        const unknown = names.filter((n) => !(PANELS as readonly string[]).includes(n));
+        if (unknown.length) r.notices.push({ param: name, action: 'ignored', detail: `unknown panels: ${unknown.join(', ')}` });
+        state.ui = names.filter((n): n is Panel => (PANELS as readonly string[]).includes(n));
+        break;
+      }
+      default:
+        r.notices.push({ param: name, action: 'ignored', detail: 'not a Myomorph parameter' });
+    }
+  }
+  state.frame = state.frames - 1;
+  if (frameRaw !== null) {
+    const v = parseNumber(r, 'frame', frameRaw, 0, state.frames - 1, true);
+    if (v !== null) state.frame = v;
+  }
+  return { state, notices: r.notices };
+}
+
+function serializeParam(state: Readonly<ViewState>, name: ParamName): string | null {
+  switch (name) {
+    case 'model':
+      return state.model;
+    case 'play':
+    case 'aa':
+    case 'striation':
+    case 'wire':
+    case 'embed':
+      return state[name] ? '1' : '0';
+    case 'degree':
+    case 'k':
+    case 'frames':
+    case 'frame':
+    case 'speed':
+    case 'depth':
+    case 'ambient':
+      return formatNumber(state[name]);
+    case 'cam':
+    case 'pos':
+    case 'rot':
+      return state[name].map(formatNumber).join(',');
+    case 'lights':
+      return state.lights
+        .map((l) => [l.x, l.y, l.z, l.intensity].map(formatNumber).concat(l.colour).join(','))
+        .join(';');
+    case 'ui':
+      return state.ui === null ? null : state.ui.join(',');
+    case 'lang':
+      return state.lang;
+    case 'preset':
+    case 'type':
+    case 'loop':
+    case 'shading':
+      return state[name];
+  }
+}
+
+/** Writes the state as a query string: `v=1`, then what differs from the defaults. */
+export function serializeLink(state: Readonly<ViewState>): string {
+  const defaults = defaultState();
+  const parts = [`v=${LINK_VERSION}`];
+  for (const name of PARAM_NAMES) {
+    const value = serializeParam(state, name);
+    // A link without `frame` opens on the last frame, whatever the frame count.
+    const implied = name === 'frame' ? formatNumber(state.frames - 1) : serializeParam(defaults, name);
+    if (value === null || value === implied) continue;
+    parts.push(`${name}=${encodeURIComponent(value).replace(/%2C/g, ',').replace(/%3B/g, ';')}`);
+  }
+  return `?${parts.join('&')}`;
+}
+
+/** Puts the state through the link's precision, so the page shows exactly what a link reopens. */
+export function canonical(state: Readonly<ViewState>, pageUrl?: string): ViewState {
+  return parseLink(serializeLink(state), pageUrl).state;
+}
