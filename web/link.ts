@@ -144,18 +144,33 @@ export function acceptableModelUrl(raw: string, pageUrl: string): string | null 
 /** Reads a query string into a full state, starting from the defaults. */
 export function parseLink(search: string, pageUrl = 'https://localhost/'): { state: ViewState; notices: Notice[] } {
   const params = new URLSearchParams(search);
-  const state = defaultState();
-  const r: Reader = { notices: [] };
+  const notices: Notice[] = [];
   const version = params.get('v');
   if (version !== null && version !== LINK_VERSION) {
-    r.notices.push({ param: 'v', action: 'ignored', detail: `version "${version}" is unknown; reading the link as version ${LINK_VERSION}` });
+    notices.push({ param: 'v', action: 'ignored', detail: `version "${version}" is unknown; reading the link as version ${LINK_VERSION}` });
   }
+  const base = defaultState();
+  const read = applyParams(base, [...params].filter(([name]) => name !== 'v'), pageUrl);
+  // A link without `frame` opens on the last frame, whatever the frame count.
+  if (!params.has('frame')) read.state.frame = read.state.frames - 1;
+  return { state: read.state, notices: [...notices, ...read.notices] };
+}
+
+/**
+ * Applies parameters, named and written as in a link, on top of `base`; what it cannot use is
+ * left as in `base` and reported. The link and the embedding API both come through here.
+ */
+export function applyParams(
+  base: Readonly<ViewState>,
+  entries: Iterable<readonly [string, string]>,
+  pageUrl: string,
+): { state: ViewState; notices: Notice[] } {
+  const state: ViewState = structuredClone(base) as ViewState;
+  const r: Reader = { notices: [] };
   // `frame` depends on `frames`, so it is read after every other parameter.
   let frameRaw: string | null = null;
-  for (const [name, raw] of params) {
-    switch (name as ParamName | 'v') {
-      case 'v':
-        break;
+  for (const [name, raw] of entries) {
+    switch (name as ParamName) {
       case 'preset': {
         const v = parseChoice(r, name, raw, PRESETS);
         if (v) state.preset = v;
@@ -219,7 +234,7 @@ export function parseLink(search: string, pageUrl = 'https://localhost/'): { sta
       case 'striation':
       case 'wire': {
         const v = parseFlag(r, name, raw);
-        if (v !== null) state[name] = v;
+        if (v !== null) state[name as 'aa' | 'striation' | 'wire'] = v;
         break;
       }
       case 'cam': {
@@ -278,11 +293,11 @@ export function parseLink(search: string, pageUrl = 'https://localhost/'): { sta
         r.notices.push({ param: name, action: 'ignored', detail: 'not a Myomorph parameter' });
     }
   }
-  state.frame = state.frames - 1;
   if (frameRaw !== null) {
     const v = parseNumber(r, 'frame', frameRaw, 0, state.frames - 1, true);
     if (v !== null) state.frame = v;
   }
+  state.frame = Math.min(state.frame, state.frames - 1);
   return { state, notices: r.notices };
 }
 
@@ -322,6 +337,16 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
     case 'shading':
       return state[name];
   }
+}
+
+/** Every parameter of the state as the string a link would carry (absent ones left out). */
+export function allParams(state: Readonly<ViewState>): Record<string, string> {
+  const out: Record<string, string> = {};
+  for (const name of PARAM_NAMES) {
+    const value = serializeParam(state, name);
+    if (value !== null) out[name] = value;
+  }
+  return out;
 }
 
 /** Writes the state as a query string: `v=1`, then what differs from the defaults. */

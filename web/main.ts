@@ -1,9 +1,24 @@
-// Boots the page: one Store, the wasm Engine drawing it, and the controls writing to it.
+// Boots the page: reads the link into the one Store, starts the wasm Engine that draws it, and
+// wires the controls, the link, the embedding API and the exports to that Store.
 
-import { Engine } from './engine';
-import { Store } from './state';
+import { attachCameraInput } from './camera-input';
+import { EmbedApi, type MuscleState } from './embed-api';
+import { Engine, type ForceCurve, type MuscleReadout } from './engine';
+import { chooseLanguage, translator, type Translate } from './i18n';
+import { canonical, parseLink, serializeLink, type Notice } from './link';
+import { Player } from './player';
+import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
+import { canvasBlob, copyText, currentLink, download, openEmbedDialog, recordVideo, videoType } from './share';
+import { PANELS, Store, defaultState, type ViewState } from './state';
+import { button, h } from './ui/dom';
+import { buildPanels, defaultView } from './ui/panels';
 
 const MAX_DEVICE_PIXEL_RATIO = 2;
+const MAX_FILE_BYTES = 50 * 1024 * 1024;
+const THUMB_WIDTH = 96;
+const THUMB_HEIGHT = 60;
+/** Keys whose change alters the frames' shapes, so the filmstrip must be redrawn. */
+const SHAPE_KEYS: readonly (keyof ViewState)[] = ['preset', 'model', 'type', 'degree', 'k', 'frames', 'depth', 'shading', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights'];
 
 function element<T extends HTMLElement>(id: string, type: new () => T): T {
   const found = document.getElementById(id);
@@ -11,47 +26,344 @@ function element<T extends HTMLElement>(id: string, type: new () => T): T {
   return found;
 }
 
-function showAlert(message: string): void {
-  const alert = element('alert', HTMLDivElement);
-  alert.textContent = message;
-  alert.hidden = false;
+function errorText(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+class Messages {
+  readonly #alert = element('alert', HTMLDivElement);
+  readonly #status = element('status', HTMLDivElement);
+  readonly #t: Translate;
+
+  constructor(t: Translate) {
+    this.#t = t;
+    const dismiss = button('alert-dismiss', '×', () => this.clearAlert(), { 'aria-label': t('dismiss') });
+    this.#alert.append(h('span', { id: 'alert-text' }), dismiss);
+  }
+
+  alert(message: string): void {
+    (this.#alert.querySelector('#alert-text') as HTMLElement).textContent = message;
+    this.#alert.hidden = false;
+  }
+
+  clearAlert(): void {
+    this.#alert.hidden = true;
+  }
+
+  status(message: string): void {
+    this.#status.textContent = message;
+    this.#status.hidden = message === '';
+  }
+
+  notices(notices: readonly Notice[]): void {
+    if (notices.length === 0) return;
+    const list = notices.map((n) => `${n.param} (${n.action}: ${n.detail})`).join('; ');
+    this.status(this.#t('noticeLink', { list }));
+  }
+}
+
+function describe(state: Readonly<ViewState>, modelName: string, t: Translate): string {
+  const degree = Math.round(state.degree * (state.frame / (state.frames - 1)) * 100);
+  const contraction =
+    degree === 0
+      ? t('relaxed')
+      : state.type === 'isotonic'
+        ? t('contractedIsotonic', { degree })
+        : t('contractedIsometric', { degree });
+  return t('describe', { model: modelName, state: contraction, frame: state.frame + 1, frames: state.frames });
+}
+
+async function readFile(file: File, onProgress: (fraction: number) => void): Promise<Uint8Array> {
+  return new Promise((resolve, reject) => {
+    const reader = new FileReader();
+    reader.onprogress = (event) => event.lengthComputable && onProgress(event.loaded / event.total);
+    reader.onerror = () => reject(reader.error ?? new Error('the file could not be read'));
+    reader.onload = () => resolve(new Uint8Array(reader.result as ArrayBuffer));
+    reader.readAsArrayBuffer(file);
+  });
+}
+
+/** Fetches a model URL, refusing bodies over the upload limit before reading them whole. */
+async function fetchModel(url: string): Promise<Uint8Array> {
+  const response = await fetch(url, { credentials: 'omit' });
+  if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  const declared = Number(response.headers.get('content-length') ?? 0);
+  if (declared > MAX_FILE_BYTES) throw new Error(`${(declared / 1e6).toFixed(1)} MB is over the 50 MB limit`);
+  const body = new Uint8Array(await response.arrayBuffer());
+  if (body.byteLength > MAX_FILE_BYTES) throw new Error(`${(body.byteLength / 1e6).toFixed(1)} MB is over the 50 MB limit`);
+  return body;
+}
+
+function fileName(url: string): string {
+  return decodeURIComponent(new URL(url).pathname.split('/').pop() || url);
 }
 
 async function main(): Promise<void> {
+  const { state: linked, notices } = parseLink(window.location.search, window.location.href);
+  const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
+  if (reducedMotion) linked.play = false;
+  const language = chooseLanguage(linked.lang, navigator.languages ?? [navigator.language]);
+  const t = translator(language);
+  document.documentElement.lang = language;
+  document.title = `${t('title')} — ${t('tagline')}`;
+  element('tagline', HTMLParagraphElement).textContent = t('tagline');
+
+  const messages = new Messages(t);
+  messages.notices(notices);
+  const store = new Store(linked);
   const canvas = element('view', HTMLCanvasElement);
+  const stage = element('stage', HTMLElement);
   const stats = element('stats', HTMLParagraphElement);
-  const degree = element('degree', HTMLInputElement);
-  const degreeValue = element('degree-value', HTMLOutputElement);
+  stage.setAttribute('aria-label', t('view'));
 
-  const store = new Store();
   const engine = await Engine.create(canvas);
+  const player = new Player(store);
+  let modelName = t('presetFusiform');
 
+  // The model: a preset, a model URL from the link, or a file the user opens.
+  const usePreset = (id: string): void => {
+    const summary = engine.usePreset(id);
+    modelName = summary.name;
+    panels.setModelLabel(null);
+  };
+  const openBytes = (name: string, bytes: Uint8Array, contracted = false): void => {
+    const summary = contracted ? engine.loadContracted(name, bytes) : engine.loadFile(name, bytes);
+    modelName = summary.name;
+    panels.setModelLabel(t('uploadedModel', { file: name }));
+    messages.clearAlert();
+    messages.status(t('loaded', { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() }));
+    applyToEngine();
+    invalidateFilmstrip();
+    requestDraw();
+  };
+  const openFile = async (file: File, contracted = false): Promise<void> => {
+    if (file.size > MAX_FILE_BYTES) {
+      messages.alert(t('fileTooLarge', { file: file.name, size: (file.size / 1e6).toFixed(1) }));
+      return;
+    }
+    messages.status(t('loading', { file: file.name }));
+    try {
+      const bytes = await readFile(file, (f) => messages.status(`${t('loading', { file: file.name })} ${Math.round(f * 100)}%`));
+      openBytes(file.name, bytes, contracted);
+    } catch (error) {
+      messages.status('');
+      messages.alert(t('fileFailed', { file: file.name, error: errorText(error) }));
+    }
+  };
+
+  const panels = buildPanels(store, t, {
+    onOpenFile: (file) => void openFile(file),
+    onOpenContracted: (file) => void openFile(file, true),
+    onTogglePlay: () => player.toggle(),
+    onStep: (delta) => player.step(delta as 1 | -1),
+    onResetView: () => store.update(defaultView()),
+    onCopyLink: () => {
+      copyText(currentLink(store.state, window.location)).then(
+        () => messages.status(t('linkCopied')),
+        (error: unknown) => messages.alert(errorText(error)),
+      );
+    },
+    onEmbed: () => openEmbedDialog(store.state, t),
+    onExportPng: () => {
+      canvasBlob(canvas).then(
+        (blob) => download(blob, `myomorph-frame-${store.state.frame + 1}.png`),
+        (error: unknown) => messages.alert(errorText(error)),
+      );
+    },
+    onExportVideo: () => void exportVideo(),
+  });
+  const panelHost = element('panel', HTMLElement);
+  panelHost.setAttribute('aria-label', t('controls'));
+  panelHost.append(panels.element);
+
+  // Embedded: fill the frame, show only the minimal bar and the panels `ui` asks for.
+  const miniPlay = button('mini-play', t('play'), () => player.toggle(), { 'aria-pressed': 'false' });
+  const miniScrub = h('input', { id: 'mini-scrub', type: 'range', min: '0', step: '1', 'aria-label': t('frame') });
+  miniScrub.addEventListener('input', () => store.update({ frame: Number(miniScrub.value), play: false }));
+  const miniBar = h('div', { class: 'mini-bar', id: 'mini-bar' }, miniPlay, miniScrub, button('mini-reset', t('resetView'), () => store.update(defaultView())));
+  stage.append(miniBar);
+  const layout = (state: Readonly<ViewState>): void => {
+    document.body.classList.toggle('embedded', state.embed);
+    miniBar.hidden = !state.embed;
+    const shown = state.ui ?? (state.embed ? [] : PANELS);
+    for (const section of panelHost.querySelectorAll<HTMLElement>('[data-panel]')) {
+      section.hidden = !shown.includes(section.dataset.panel as (typeof PANELS)[number]);
+    }
+    panelHost.hidden = shown.length === 0;
+  };
+
+  // Drawing: at most once per animation frame, however many changes arrive.
   let pending = 0;
+  let drawn = 0;
+  let shownFrame = -1;
+  let afterDraw: (() => void)[] = [];
+  let readouts: MuscleReadout[] = [];
+  const curve: ForceCurve = Engine.forceCurve(121);
+  const table = element('readouts', HTMLTableElement);
+  const plot = element('force-plot', HTMLCanvasElement);
   const requestDraw = (): void => {
     if (pending) return;
     pending = requestAnimationFrame(() => {
       pending = 0;
       const frame = engine.draw();
-      stats.textContent = `${frame.triangles.toLocaleString()} triangles · ${frame.ms.toFixed(1)} ms`;
-      document.body.dataset.frames = String(Number(document.body.dataset.frames ?? 0) + 1);
+      drawn++;
+      const state = store.state;
+      stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1) });
+      canvas.setAttribute('aria-label', describe(state, modelName, t));
+      readouts = engine.readouts();
+      renderReadoutTable(table, readouts, t);
+      drawForcePlot(plot, curve, readouts, t);
+      plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(readouts)}`);
+      document.body.dataset.frames = String(drawn);
+      if (state.frame !== shownFrame) {
+        shownFrame = state.frame;
+        api.announceFrame(state.frame);
+      }
+      api.announceReady();
+      const callbacks = afterDraw;
+      afterDraw = [];
+      for (const callback of callbacks) callback();
     });
   };
 
-  const apply = (): void => {
+  const api = new EmbedApi({
+    store,
+    afterDraw: (callback) => {
+      afterDraw.push(callback);
+      requestDraw();
+    },
+    muscles: (): MuscleState[] => readouts.map(({ name, length, volume, force }) => ({ name, length, volume, force })),
+    snapshot: () => canvas.toDataURL('image/png'),
+    pageUrl: () => window.location.href,
+  });
+
+  // The filmstrip: every frame as a thumbnail, drawn a few at a time between frames.
+  const filmstrip = element('filmstrip', HTMLDivElement);
+  let thumbJob = 0;
+  const invalidateFilmstrip = (): void => {
+    cancelIdleCallback(thumbJob);
+    const { frames } = store.state;
+    const items = Array.from({ length: frames }, (_, i) => {
+      const thumb = h('canvas', { width: String(THUMB_WIDTH), height: String(THUMB_HEIGHT) });
+      const item = h('button', { type: 'button', class: 'thumb', role: 'option', 'data-frame': String(i), 'aria-label': t('thumbnail', { frame: i + 1 }) }, thumb);
+      item.addEventListener('click', () => store.update({ frame: i, play: false }));
+      return item;
+    });
+    filmstrip.replaceChildren(...items);
+    markFilmstrip(store.state.frame);
+    let next = 0;
+    const work = (deadline: IdleDeadline): void => {
+      while (next < items.length && (deadline.timeRemaining() > 4 || deadline.didTimeout)) {
+        const image = engine.thumbnail(next, THUMB_WIDTH, THUMB_HEIGHT);
+        (items[next]!.firstChild as HTMLCanvasElement).getContext('2d')?.putImageData(image, 0, 0);
+        next++;
+      }
+      if (next < items.length) thumbJob = requestIdleCallback(work, { timeout: 500 });
+    };
+    if (!filmstrip.closest('[hidden]')) thumbJob = requestIdleCallback(work, { timeout: 500 });
+  };
+  const markFilmstrip = (frame: number): void => {
+    for (const item of filmstrip.children) {
+      item.setAttribute('aria-selected', String(Number((item as HTMLElement).dataset.frame) === frame));
+    }
+  };
+
+  // The link follows the state without adding history entries.
+  let linkTimer = 0;
+  const updateLink = (): void => {
+    clearTimeout(linkTimer);
+    linkTimer = window.setTimeout(() => {
+      const link = serializeLink(store.state);
+      if (link !== window.location.search) history.replaceState(history.state, '', link);
+    }, 150);
+  };
+
+  const applyToEngine = (): void => {
     try {
       engine.setState(store.state);
     } catch (error) {
-      showAlert(error instanceof Error ? error.message : String(error));
+      messages.alert(errorText(error));
     }
-    const d = store.state.degree;
-    degree.value = String(d);
-    degreeValue.textContent = `${Math.round(d * 100)}%`;
-    canvas.setAttribute(
-      'aria-label',
-      d === 0 ? 'A fusiform muscle, relaxed' : `A fusiform muscle, contracted isotonically to ${Math.round(d * 100)}%`,
-    );
-    requestDraw();
   };
+
+  const sync = (state: Readonly<ViewState>): void => {
+    for (const control of panels.controls) control.sync(state);
+    miniScrub.max = String(state.frames - 1);
+    miniScrub.value = String(state.frame);
+    miniPlay.textContent = state.play ? t('pause') : t('play');
+    miniPlay.setAttribute('aria-pressed', String(state.play));
+    markFilmstrip(state.frame);
+  };
+
+  store.subscribe((state, changed) => {
+    if (changed.has('preset') && !state.model) {
+      try {
+        usePreset(state.preset);
+      } catch (error) {
+        messages.alert(errorText(error));
+      }
+    }
+    if (changed.has('embed') || changed.has('ui')) layout(state);
+    applyToEngine();
+    sync(state);
+    if (SHAPE_KEYS.some((key) => changed.has(key))) invalidateFilmstrip();
+    updateLink();
+    requestDraw();
+  });
+
+  // Video export: every frame of the contraction, in order, at the playback speed.
+  const exportVideo = async (): Promise<void> => {
+    if (!videoType()) {
+      messages.alert(t('videoUnsupported'));
+      return;
+    }
+    const before = store.state;
+    store.update({ play: false });
+    try {
+      const blob = await recordVideo(
+        canvas,
+        before.frames,
+        Math.min(60, 30 * before.speed),
+        (frame) => {
+          store.update({ frame });
+          engine.setState(store.state);
+          engine.draw();
+        },
+        (frame) => messages.status(t('exporting', { frame: frame + 1, frames: before.frames })),
+      );
+      download(blob, 'myomorph-contraction.webm');
+      messages.status('');
+    } catch (error) {
+      messages.alert(errorText(error));
+    } finally {
+      store.update({ frame: before.frame });
+    }
+  };
+
+  // Dropping a file anywhere on the page opens it.
+  const dropHint = element('drop-hint', HTMLDivElement);
+  dropHint.textContent = t('dropHere');
+  document.addEventListener('dragover', (event) => {
+    if (!event.dataTransfer?.types.includes('Files')) return;
+    event.preventDefault();
+    dropHint.hidden = false;
+  });
+  document.addEventListener('dragleave', (event) => {
+    if (event.relatedTarget === null) dropHint.hidden = true;
+  });
+  document.addEventListener('drop', (event) => {
+    event.preventDefault();
+    dropHint.hidden = true;
+    const file = event.dataTransfer?.files[0];
+    if (file) void openFile(file);
+  });
+
+  attachCameraInput({
+    store,
+    canvas,
+    projector: engine,
+    onSelectLight: (index) => panels.selectLight(index),
+  });
 
   const fitCanvas = (): void => {
     const ratio = Math.min(window.devicePixelRatio || 1, MAX_DEVICE_PIXEL_RATIO);
@@ -64,14 +376,35 @@ async function main(): Promise<void> {
       requestDraw();
     }
   };
-
-  degree.addEventListener('input', () => store.update({ degree: Number(degree.value) }));
-  store.subscribe(apply);
   new ResizeObserver(fitCanvas).observe(canvas);
   fitCanvas();
-  apply();
+
+  // The first model: the link's URL if it has one (falling back to the preset), else the preset.
+  usePreset(store.state.preset);
+  const modelUrl = store.state.model;
+  if (modelUrl) {
+    try {
+      messages.status(t('loading', { file: fileName(modelUrl) }));
+      openBytes(fileName(modelUrl), await fetchModel(modelUrl));
+    } catch (error) {
+      messages.status('');
+      messages.alert(t('modelUrlFailed', { url: modelUrl, error: errorText(error) }));
+      store.update({ model: null, preset: defaultState().preset });
+      usePreset(defaultState().preset);
+    }
+  }
+  layout(store.state);
+  store.update(canonical(store.state, window.location.href));
+  applyToEngine();
+  sync(store.state);
+  invalidateFilmstrip();
+  requestDraw();
 }
 
 main().catch((error: unknown) => {
-  showAlert(`Myomorph could not start: ${error instanceof Error ? error.message : String(error)}`);
+  const alert = document.getElementById('alert');
+  if (alert) {
+    alert.textContent = translator(chooseLanguage(null, navigator.languages ?? [])).call(null, 'startFailed', { error: errorText(error) });
+    alert.hidden = false;
+  }
 });

@@ -1,0 +1,177 @@
+// Turns pointer, wheel, touch and key input on the canvas into camera and light changes in the
+// store. Orbit: drag; zoom: wheel, pinch, + and −; pan: right-drag, two fingers, shift + arrows.
+// A drag that starts on a light's marker moves that light in the plane facing the camera.
+
+import { LIMITS, type Store, type ViewState } from './state';
+import { quantize, wrapDegrees } from './link';
+
+export const FOV_Y_DEGREES = 40;
+const ORBIT_DEGREES_PER_PIXEL = 0.4;
+const KEY_ORBIT_DEGREES = 5;
+const KEY_ZOOM = 1.1;
+const MARKER_HIT_RADIUS = 14;
+
+type Cam = ViewState['cam'];
+
+/** The camera's right and up directions in world space (orientation = Ry(yaw)·Rx(pitch)). */
+export function viewAxes(cam: Readonly<Cam>): { right: [number, number, number]; up: [number, number, number] } {
+  const yaw = (cam[0] * Math.PI) / 180;
+  const pitch = (cam[1] * Math.PI) / 180;
+  return {
+    right: [Math.cos(yaw), 0, -Math.sin(yaw)],
+    up: [Math.sin(pitch) * Math.sin(yaw), Math.cos(pitch), Math.sin(pitch) * Math.cos(yaw)],
+  };
+}
+
+export function orbit(cam: Readonly<Cam>, dYaw: number, dPitch: number): Cam {
+  const pitch = Math.min(LIMITS.pitch.max, Math.max(LIMITS.pitch.min, cam[1] + dPitch));
+  return [wrapDegrees(cam[0] + dYaw), quantize(pitch), cam[2], cam[3], cam[4], cam[5]];
+}
+
+export function zoom(cam: Readonly<Cam>, factor: number): Cam {
+  const distance = Math.min(LIMITS.distance.max, Math.max(LIMITS.distance.min, cam[2] * factor));
+  return [cam[0], cam[1], quantize(distance), cam[3], cam[4], cam[5]];
+}
+
+/** Moves the target so the scene follows a drag of (dx, dy) pixels on a view `height` pixels tall. */
+export function pan(cam: Readonly<Cam>, dx: number, dy: number, height: number): Cam {
+  const metresPerPixel = (2 * cam[2] * Math.tan(((FOV_Y_DEGREES / 2) * Math.PI) / 180)) / height;
+  const { right, up } = viewAxes(cam);
+  const mx = -dx * metresPerPixel;
+  const my = dy * metresPerPixel;
+  const p = LIMITS.position;
+  const move = (i: number) => quantize(Math.min(p.max, Math.max(p.min, cam[3 + i]! + right[i]! * mx + up[i]! * my)));
+  return [cam[0], cam[1], cam[2], move(0), move(1), move(2)];
+}
+
+export interface Projector {
+  project(x: number, y: number, z: number): { x: number; y: number; depth: number } | null;
+  unproject(x: number, y: number, depth: number): [number, number, number];
+}
+
+export interface CameraInputOptions {
+  store: Store;
+  canvas: HTMLCanvasElement;
+  projector: Projector;
+  onSelectLight(index: number): void;
+}
+
+export function attachCameraInput({ store, canvas, projector, onSelectLight }: CameraInputOptions): void {
+  const pointers = new Map<number, { x: number; y: number }>();
+  let mode: 'orbit' | 'pan' | { light: number; depth: number } | null = null;
+  let pinchDistance = 0;
+
+  const toCanvas = (event: PointerEvent | WheelEvent): { x: number; y: number } => {
+    const rect = canvas.getBoundingClientRect();
+    return {
+      x: ((event.clientX - rect.left) * canvas.width) / rect.width,
+      y: ((event.clientY - rect.top) * canvas.height) / rect.height,
+    };
+  };
+
+  const lightUnder = (at: { x: number; y: number }): { light: number; depth: number } | null => {
+    const scale = canvas.width / canvas.getBoundingClientRect().width || 1;
+    let best: { light: number; depth: number; distance: number } | null = null;
+    store.state.lights.forEach((l, light) => {
+      const p = projector.project(l.x, l.y, l.z);
+      if (!p) return;
+      const distance = Math.hypot(p.x - at.x, p.y - at.y);
+      if (distance <= MARKER_HIT_RADIUS * scale && (!best || distance < best.distance)) best = { light, depth: p.depth, distance };
+    });
+    return best;
+  };
+
+  canvas.addEventListener('contextmenu', (event) => event.preventDefault());
+
+  canvas.addEventListener('pointerdown', (event) => {
+    canvas.focus();
+    canvas.setPointerCapture(event.pointerId);
+    const at = toCanvas(event);
+    pointers.set(event.pointerId, at);
+    if (pointers.size === 2) {
+      const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
+      pinchDistance = Math.hypot(a.x - b.x, a.y - b.y);
+      mode = 'pan';
+      return;
+    }
+    const hit = event.button === 0 && store.state.lights.length > 0 ? lightUnder(at) : null;
+    if (hit) {
+      onSelectLight(hit.light);
+      mode = hit;
+    } else {
+      mode = event.button === 2 || event.shiftKey ? 'pan' : 'orbit';
+    }
+  });
+
+  canvas.addEventListener('pointermove', (event) => {
+    const previous = pointers.get(event.pointerId);
+    if (!previous || mode === null) return;
+    const at = toCanvas(event);
+    pointers.set(event.pointerId, at);
+    const cam = store.state.cam;
+    if (pointers.size === 2) {
+      const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
+      const distance = Math.hypot(a.x - b.x, a.y - b.y);
+      let next = pan(cam, (at.x - previous.x) / 2, (at.y - previous.y) / 2, canvas.height);
+      if (pinchDistance > 0 && distance > 0) next = zoom(next, pinchDistance / distance);
+      pinchDistance = distance;
+      store.update({ cam: next });
+    } else if (mode === 'orbit') {
+      store.update({ cam: orbit(cam, -(at.x - previous.x) * ORBIT_DEGREES_PER_PIXEL, -(at.y - previous.y) * ORBIT_DEGREES_PER_PIXEL) });
+    } else if (mode === 'pan') {
+      store.update({ cam: pan(cam, at.x - previous.x, at.y - previous.y, canvas.height) });
+    } else {
+      const { light, depth } = mode;
+      const [x, y, z] = projector.unproject(at.x, at.y, depth).map(quantize) as [number, number, number];
+      store.update({ lights: store.state.lights.map((l, i) => (i === light ? { ...l, x, y, z } : l)) });
+    }
+  });
+
+  const release = (event: PointerEvent): void => {
+    pointers.delete(event.pointerId);
+    if (pointers.size === 0) mode = null;
+  };
+  canvas.addEventListener('pointerup', release);
+  canvas.addEventListener('pointercancel', release);
+
+  canvas.addEventListener(
+    'wheel',
+    (event) => {
+      event.preventDefault();
+      store.update({ cam: zoom(store.state.cam, Math.exp(event.deltaY * 0.0015)) });
+    },
+    { passive: false },
+  );
+
+  canvas.addEventListener('keydown', (event) => {
+    const cam = store.state.cam;
+    const step = canvas.height / 20;
+    let next: Cam | null = null;
+    switch (event.key) {
+      case 'ArrowLeft':
+        next = event.shiftKey ? pan(cam, -step, 0, canvas.height) : orbit(cam, -KEY_ORBIT_DEGREES, 0);
+        break;
+      case 'ArrowRight':
+        next = event.shiftKey ? pan(cam, step, 0, canvas.height) : orbit(cam, KEY_ORBIT_DEGREES, 0);
+        break;
+      case 'ArrowUp':
+        next = event.shiftKey ? pan(cam, 0, -step, canvas.height) : orbit(cam, 0, -KEY_ORBIT_DEGREES);
+        break;
+      case 'ArrowDown':
+        next = event.shiftKey ? pan(cam, 0, step, canvas.height) : orbit(cam, 0, KEY_ORBIT_DEGREES);
+        break;
+      case '+':
+      case '=':
+        next = zoom(cam, 1 / KEY_ZOOM);
+        break;
+      case '-':
+      case '_':
+        next = zoom(cam, KEY_ZOOM);
+        break;
+      default:
+        return;
+    }
+    event.preventDefault();
+    store.update({ cam: next });
+  });
+}

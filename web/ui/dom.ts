@@ -1,0 +1,127 @@
+// Small builders for labelled controls. Each control reads its value from the state in `sync`
+// and writes through the store in its event handler; controls never talk to each other.
+
+import type { Store, ViewState } from '../state';
+import type { MessageKey, Translate } from '../i18n';
+
+export interface Control {
+  element: HTMLElement;
+  sync(state: Readonly<ViewState>): void;
+}
+
+export function h<K extends keyof HTMLElementTagNameMap>(
+  tag: K,
+  attributes: Record<string, string> = {},
+  ...children: (Node | string)[]
+): HTMLElementTagNameMap[K] {
+  const element = document.createElement(tag);
+  for (const [name, value] of Object.entries(attributes)) element.setAttribute(name, value);
+  element.append(...children);
+  return element;
+}
+
+export interface RangeOptions {
+  id: string;
+  label: MessageKey;
+  min: number;
+  max: number;
+  step: number;
+  get(state: Readonly<ViewState>): number;
+  set(value: number): Partial<ViewState>;
+  format(value: number): string;
+}
+
+/** A slider with its value shown beside the label and a matching number field. */
+export function range(store: Store, t: Translate, o: RangeOptions): Control {
+  const output = h('output', { for: o.id });
+  const slider = h('input', { id: o.id, type: 'range', min: String(o.min), max: String(o.max), step: String(o.step) });
+  const label = h('label', { for: o.id }, h('span', {}, t(o.label)), output);
+  slider.addEventListener('input', () => store.update(o.set(Number(slider.value))));
+  return {
+    element: h('div', { class: 'field' }, label, slider),
+    sync(state) {
+      const value = o.get(state);
+      if (Number(slider.value) !== value) slider.value = String(value);
+      output.textContent = o.format(value);
+    },
+  };
+}
+
+export interface NumberOptions {
+  id: string;
+  label: string;
+  step: number;
+  min?: number;
+  max?: number;
+  get(state: Readonly<ViewState>): number;
+  set(value: number): Partial<ViewState>;
+}
+
+/** A number field that ignores input it cannot read (an empty or half-typed value). */
+export function numberField(store: Store, o: NumberOptions): Control {
+  const input = h('input', { id: o.id, type: 'number', step: String(o.step), inputmode: 'decimal' });
+  if (o.min !== undefined) input.min = String(o.min);
+  if (o.max !== undefined) input.max = String(o.max);
+  input.addEventListener('input', () => {
+    const value = input.valueAsNumber;
+    if (!Number.isFinite(value)) return;
+    const clamped = Math.min(o.max ?? Infinity, Math.max(o.min ?? -Infinity, value));
+    store.update(o.set(clamped));
+  });
+  return {
+    element: h('div', { class: 'number' }, h('label', { for: o.id }, o.label), input),
+    sync(state) {
+      const value = o.get(state);
+      if (document.activeElement !== input && input.valueAsNumber !== value) input.value = String(value);
+    },
+  };
+}
+
+export interface SelectOptions<T extends string> {
+  id: string;
+  label: MessageKey;
+  options: readonly (readonly [T, MessageKey])[];
+  get(state: Readonly<ViewState>): T;
+  set(value: T): Partial<ViewState>;
+}
+
+export function select<T extends string>(store: Store, t: Translate, o: SelectOptions<T>): Control {
+  const element = h('select', { id: o.id });
+  for (const [value, key] of o.options) element.append(h('option', { value }, t(key)));
+  element.addEventListener('change', () => store.update(o.set(element.value as T)));
+  return {
+    element: h('div', { class: 'field' }, h('label', { for: o.id }, t(o.label)), element),
+    sync(state) {
+      element.value = o.get(state);
+    },
+  };
+}
+
+export interface CheckOptions {
+  id: string;
+  label: MessageKey;
+  get(state: Readonly<ViewState>): boolean;
+  set(value: boolean): Partial<ViewState>;
+}
+
+export function checkbox(store: Store, t: Translate, o: CheckOptions): Control {
+  const input = h('input', { id: o.id, type: 'checkbox' });
+  input.addEventListener('change', () => store.update(o.set(input.checked)));
+  return {
+    element: h('div', { class: 'check' }, input, h('label', { for: o.id }, t(o.label))),
+    sync(state) {
+      input.checked = o.get(state);
+    },
+  };
+}
+
+export function button(id: string, text: string, onClick: () => void, attributes: Record<string, string> = {}): HTMLButtonElement {
+  const element = h('button', { id, type: 'button', ...attributes }, text);
+  element.addEventListener('click', onClick);
+  return element;
+}
+
+/** A collapsible panel; `name` is the one the link's `ui` parameter uses. */
+export function panel(name: string, title: string, ...children: HTMLElement[]): HTMLDetailsElement {
+  return h('details', { class: 'section', 'data-panel': name, open: '' }, h('summary', {}, title), ...children);
+}
