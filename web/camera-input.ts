@@ -137,6 +137,8 @@ export function attachCameraInput({ store, canvas, projector, onSelectLight }: C
   canvas.addEventListener(
     'wheel',
     (event) => {
+      // Embedded in a course page, a plain wheel scrolls the page; ctrl (or a pinch) zooms.
+      if (store.state.embed && !event.ctrlKey) return;
       event.preventDefault();
       store.update({ cam: zoom(store.state.cam, Math.exp(event.deltaY * 0.0015)) });
     },

@@ -1,0 +1,99 @@
+// The link is the state: a link reopens exactly what was shown, and a tampered one still opens.
+
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { canvasPixels, launch, nextFrame, openApp } from './browser';
+
+let browser: Browser;
+beforeAll(async () => {
+  browser = await launch();
+});
+afterAll(async () => {
+  await browser?.close();
+});
+
+async function settledLink(page: Page): Promise<string> {
+  // The page writes the link 150 ms after the last change.
+  await page.waitForTimeout(400);
+  return page.evaluate(() => window.location.search);
+}
+
+function differingPixels(a: Uint8Array, b: Uint8Array): number {
+  let count = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) count++;
+  }
+  return count;
+}
+
+describe('links', () => {
+  it('reopen the same image and state after a user changes every kind of setting', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await page.selectOption('#type', 'isometric');
+    await page.locator('#degree').fill('0.8');
+    await page.locator('#k').fill('2.5');
+    await page.locator('#frames').fill('12');
+    await page.locator('#scrub').fill('7');
+    await page.selectOption('#loop', 'loop');
+    await page.locator('#speed').fill('2');
+    await page.selectOption('#shading', 'phong');
+    await page.locator('#depth').fill('4');
+    await page.locator('#aa').uncheck();
+    await page.locator('#striation').check();
+    await page.locator('#wire').check();
+    await page.locator('#ambient').fill('0.3');
+    await page.click('#add-light');
+    await page.locator('#light-x-number').fill('-0.2');
+    await page.locator('#light-colour').fill('#3366ff');
+    await page.locator('#pos-y').fill('0.01');
+    await page.locator('#rot-z').fill('15');
+    await page.locator('#view').hover();
+    await page.mouse.down();
+    await page.mouse.move(560, 330, { steps: 4 });
+    await page.mouse.up();
+    await nextFrame(page);
+
+    const link = await settledLink(page);
+    expect(link.startsWith('?v=1&')).toBe(true);
+    for (const name of ['type', 'degree', 'k', 'frames', 'frame', 'loop', 'speed', 'shading', 'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights']) {
+      expect(new URLSearchParams(link).has(name), `link ${link} lacks ${name}`).toBe(true);
+    }
+    const before = await canvasPixels(page);
+    const historyLength = await page.evaluate(() => history.length);
+    expect(historyLength, 'every change added a history entry').toBe(1);
+
+    const reopened = await openApp(browser, `${inject('baseUrl')}${link}`);
+    expect(await settledLink(reopened.page)).toBe(link);
+    const after = await canvasPixels(reopened.page);
+    expect([after.width, after.height]).toEqual([before.width, before.height]);
+    expect(differingPixels(before.data, after.data), 'pixels that differ after reopening the link').toBe(0);
+    for (const id of ['#type', '#shading', '#loop']) {
+      expect(await reopened.page.inputValue(id)).toBe(await page.inputValue(id));
+    }
+    expect(await reopened.page.locator('#frame-number').textContent()).toBe('8 of 12');
+    await page.context().close();
+    await reopened.page.context().close();
+  });
+
+  it('that are tampered with open anyway, with a notice naming what was adjusted', async () => {
+    const { page, errors } = await openApp(browser, `${inject('baseUrl')}?v=1&degree=9&shading=glossy&cam=a,b&frames=-3&bogus=1`);
+    const status = page.locator('#status');
+    await expect.poll(() => status.isVisible()).toBe(true);
+    const text = (await status.textContent()) ?? '';
+    for (const name of ['degree', 'shading', 'cam', 'frames', 'bogus']) expect(text).toContain(name);
+    expect(await page.inputValue('#shading')).toBe('flat');
+    expect(await page.locator('#degree-value').textContent()).toBe('100%');
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('whose model URL fails fall back to the default preset and say why', async () => {
+    const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&model=missing-model.obj`);
+    const alert = page.locator('#alert');
+    await expect.poll(() => alert.isVisible()).toBe(true);
+    expect(await alert.textContent()).toContain('missing-model.obj');
+    expect(await alert.textContent()).toContain('404');
+    expect(await page.inputValue('#preset')).toBe('fusiform');
+    await page.context().close();
+  });
+});

@@ -1,0 +1,77 @@
+// A course page driving an embedded Myomorph viewer. `window.myomorph` is what this page (and
+// the browser tests) use: send(command) resolves with the viewer's one reply to it.
+
+const viewerUrl =
+  new URLSearchParams(location.search).get('viewer') ??
+  new URL('../../courses/anatomy/myomorph/?v=1&embed=1&preset=arm&ui=readouts', location.href).href;
+const frame = document.getElementById('viewer');
+frame.src = viewerUrl;
+const viewerOrigin = new URL(viewerUrl, location.href).origin;
+
+const pending = new Map();
+const events = [];
+let nextId = 1;
+let readyResolve;
+const ready = new Promise((resolve) => (readyResolve = resolve));
+
+function log(direction, message) {
+  const item = document.createElement('li');
+  item.textContent = `${direction} ${JSON.stringify(message).slice(0, 300)}`;
+  document.getElementById('host-log').prepend(item);
+}
+
+window.addEventListener('message', (event) => {
+  if (event.source !== frame.contentWindow || event.origin !== viewerOrigin) return;
+  const message = event.data;
+  if (!message || message.myomorph !== 1) return;
+  log('←', message);
+  if (message.id !== undefined && pending.has(message.id)) {
+    pending.get(message.id)(message);
+    pending.delete(message.id);
+    return;
+  }
+  events.push(message);
+  if (message.type === 'ready') readyResolve(message);
+  if (message.type === 'frame') document.getElementById('host-frame').value = message.frame;
+});
+
+/** Sends a command and resolves with its reply. */
+function send(command) {
+  const id = nextId++;
+  const message = { myomorph: 1, id, ...command };
+  log('→', message);
+  return new Promise((resolve) => {
+    pending.set(id, resolve);
+    frame.contentWindow.postMessage(message, viewerOrigin);
+  });
+}
+
+/** Sends anything at all, for testing how the viewer answers malformed messages. */
+function sendRaw(message) {
+  frame.contentWindow.postMessage(message, viewerOrigin);
+}
+
+function showState(reply) {
+  if (reply.type !== 'state') return;
+  const muscles = reply.state.muscles
+    .map((m) => `${m.name} ${(m.length * 100).toFixed(1)} cm, ${m.force.toFixed(0)} N`)
+    .join(' · ');
+  document.getElementById('host-readout').textContent = `Frame ${reply.state.frame + 1}/${reply.state.frames}: ${muscles}`;
+}
+
+document.getElementById('host-play').addEventListener('click', () => send({ type: 'play' }).then(showState));
+document.getElementById('host-pause').addEventListener('click', () => send({ type: 'pause' }).then(showState));
+document.getElementById('host-seek').addEventListener('click', () =>
+  send({ type: 'seek', frame: Number(document.getElementById('host-frame').value) }).then(showState),
+);
+document.getElementById('host-contract').addEventListener('click', () =>
+  send({ type: 'set', params: { degree: 1, frame: 29 } }).then(showState),
+);
+document.getElementById('host-snapshot').addEventListener('click', async () => {
+  const reply = await send({ type: 'snapshot' });
+  const image = document.getElementById('host-image');
+  image.src = reply.dataUrl;
+  image.hidden = false;
+});
+
+window.myomorph = { send, sendRaw, ready, events };
