@@ -4,7 +4,7 @@
 import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 import type { TestProject } from 'vitest/node';
-import { serveStatic } from './server';
+import { serveStatic } from '../../scripts/static-server.mjs';
 
 export const SUB_PATH = '/courses/anatomy/myomorph/';
 

@@ -1,0 +1,47 @@
+// Times the release wasm build on the same scenarios as `myomorph bench`: each frame is rendered
+// by the wasm module and timed here, since wasm32 has no clock of its own.
+
+import init, { BenchScene, benchScenarios } from '../../web/pkg/myomorph_wasm.js';
+
+const WARMUP_FRAMES = 3;
+const MIN_FRAMES = 15;
+const MIN_MS = 1500;
+
+function median(values) {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+}
+
+async function run() {
+  await init();
+  const only = new URLSearchParams(location.search).get('scenario');
+  const results = [];
+  for (const name of benchScenarios()) {
+    if (only && name !== only) continue;
+    const scene = new BenchScene(name);
+    for (let i = 0; i < WARMUP_FRAMES; i++) scene.renderFrame(i);
+    const times = [];
+    const started = performance.now();
+    for (let i = 0; times.length < MIN_FRAMES || performance.now() - started < MIN_MS; i++) {
+      const t0 = performance.now();
+      scene.renderFrame(i);
+      times.push(performance.now() - t0);
+    }
+    results.push({
+      scenario: name,
+      engine: 'wasm',
+      triangles: scene.triangles(),
+      width: scene.width(),
+      height: scene.height(),
+      shading: scene.shading(),
+      ms_per_frame: Number(median(times).toFixed(3)),
+      frames_timed: times.length,
+    });
+    scene.free();
+  }
+  return results;
+}
+
+window.benchmark = run().catch((error) => ({ error: String(error) }));
+window.benchmark.then((r) => (document.getElementById('result').textContent = JSON.stringify(r, null, 2)));
