@@ -3,8 +3,15 @@
 //! are thin layers over it.
 //!
 //! The modules follow the pipeline: model → contraction → mesh → morph → camera → clip → raster
-//! → shade → framebuffer.
+//! → shade → framebuffer; `render` runs the rendering stages in order.
 
+pub mod camera;
+pub mod clip;
 pub mod contraction;
+pub mod fixed;
+pub mod framebuffer;
 pub mod mesh;
+pub mod raster;
+pub mod render;
 pub mod scene;
+pub mod shade;

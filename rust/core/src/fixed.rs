@@ -1,0 +1,88 @@
+//! Fixed-point screen coordinates for the rasterizer.
+//!
+//! Vertices are snapped to 1/256 of a sample before any coverage decision, and coverage is then
+//! decided in exact integer arithmetic. That is what makes the top-left fill rule hold: two
+//! triangles sharing an edge see bit-identical edge values of opposite sign, so every sample on
+//! the edge goes to exactly one of them, whatever the floating-point rounding of their vertices.
+//!
+//! Range: the clipper's guard band keeps coordinates within ±[`MAX_COORD_PX`] samples, so
+//! coordinates fit 23 bits and edge-function products (the differences of two coordinates
+//! multiplied together) fit 48 bits of an `i64`.
+
+/// Fractional bits of [`FDot8`].
+pub const SUBPIXEL_BITS: u32 = 8;
+
+/// One sample in [`FDot8`] units.
+pub const SUBPIXEL_ONE: i32 = 1 << SUBPIXEL_BITS;
+
+/// The largest coordinate magnitude, in samples, the rasterizer accepts.
+pub const MAX_COORD_PX: f32 = 16384.0;
+
+/// A screen coordinate in samples with 8 fractional bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FDot8(pub i32);
+
+impl FDot8 {
+    /// Rounds to the nearest 1/256 of a sample (ties upward). Written with `floor` because it is
+    /// a single instruction on both x86 and wasm, so native and browser snap identically.
+    #[inline]
+    pub fn from_f32(v: f32) -> FDot8 {
+        debug_assert!(
+            v.abs() <= MAX_COORD_PX,
+            "screen coordinate {v} is outside the guard band of ±{MAX_COORD_PX} samples"
+        );
+        FDot8((v * SUBPIXEL_ONE as f32 + 0.5).floor() as i32)
+    }
+
+    /// The sample column or row containing this coordinate.
+    #[inline]
+    pub fn floor_px(self) -> i32 {
+        self.0 >> SUBPIXEL_BITS
+    }
+
+    #[inline]
+    pub fn to_f32(self) -> f32 {
+        self.0 as f32 / SUBPIXEL_ONE as f32
+    }
+
+    /// The centre of sample `px`, where coverage is decided.
+    #[inline]
+    pub fn sample_centre(px: i32) -> FDot8 {
+        debug_assert!(
+            (px.unsigned_abs() as f32) < MAX_COORD_PX,
+            "sample {px} out of range"
+        );
+        FDot8((px << SUBPIXEL_BITS) + SUBPIXEL_ONE / 2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapping_rounds_to_the_nearest_256th() {
+        for (v, expected) in [
+            (0.0, 0),
+            (1.0, 256),
+            (0.5, 128),
+            (-0.5, -128),
+            (1.0 / 512.0, 1),
+            (-3.25, -832),
+        ] {
+            assert_eq!(
+                FDot8::from_f32(v).0,
+                expected,
+                "{v} snapped to {:?}",
+                FDot8::from_f32(v)
+            );
+        }
+    }
+
+    #[test]
+    fn sample_centres_sit_half_a_sample_in() {
+        assert_eq!(FDot8::sample_centre(3).to_f32(), 3.5);
+        assert_eq!(FDot8::sample_centre(3).floor_px(), 3);
+        assert_eq!(FDot8::sample_centre(-1).floor_px(), -1);
+    }
+}

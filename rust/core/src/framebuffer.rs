@@ -1,0 +1,260 @@
+//! Colour and depth buffers, sRGB encoding, and the supersample resolve.
+//!
+//! Colour is RGBA8 in sRGB, row-major, top row first: the layout a canvas `ImageData` and a PNG
+//! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
+//! projection's z/w in [0, 1], nearer is smaller.
+//!
+//! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
+//! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
+//! rounding tie, so a platform whose `powf` differs in the last bit still builds the same
+//! tables and native and browser frames agree.
+
+use glam::Vec3;
+
+/// Entries of the linear → sRGB table; steps of 1/4095 change the sRGB code by under one even
+/// at the steep dark end of the curve.
+pub const ENCODE_ENTRIES: usize = 4096;
+
+#[derive(Clone, Debug)]
+pub struct Framebuffer {
+    width: u32,
+    height: u32,
+    color: Vec<u8>,
+    depth: Vec<f32>,
+}
+
+impl Framebuffer {
+    pub fn new(width: u32, height: u32) -> Framebuffer {
+        let n = width as usize * height as usize;
+        Framebuffer {
+            width,
+            height,
+            color: vec![0; n * 4],
+            depth: vec![1.0; n],
+        }
+    }
+
+    /// Reallocates only when the size changes.
+    pub fn resize(&mut self, width: u32, height: u32) {
+        if (width, height) != (self.width, self.height) {
+            *self = Framebuffer::new(width, height);
+        }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// RGBA8 sRGB, row-major, top row first.
+    pub fn color(&self) -> &[u8] {
+        &self.color
+    }
+
+    pub fn depth(&self) -> &[f32] {
+        &self.depth
+    }
+
+    pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32]) {
+        (&mut self.color, &mut self.depth)
+    }
+
+    /// One pixel's RGBA.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = (y as usize * self.width as usize + x as usize) * 4;
+        [
+            self.color[i],
+            self.color[i + 1],
+            self.color[i + 2],
+            self.color[i + 3],
+        ]
+    }
+
+    /// Fills colour with `background` and depth with the far plane. The first row is filled
+    /// pixel by pixel and then copied row by row, which compiles to `memcpy`.
+    pub fn clear(&mut self, background: [u8; 4]) {
+        self.depth.fill(1.0);
+        let row = self.width as usize * 4;
+        if row == 0 {
+            return;
+        }
+        let (first, rest) = self.color.split_at_mut(row);
+        for px in first.chunks_exact_mut(4) {
+            px.copy_from_slice(&background);
+        }
+        for dst in rest.chunks_exact_mut(row) {
+            dst.copy_from_slice(first);
+        }
+    }
+
+    /// Averages each `factor`×`factor` block of `samples` in linear light into this buffer,
+    /// which must be `factor` times smaller in each direction. Depth is not resolved.
+    pub fn resolve_from(&mut self, samples: &Framebuffer, factor: u32, tables: &SrgbTables) {
+        debug_assert_eq!(
+            (samples.width, samples.height),
+            (self.width * factor, self.height * factor)
+        );
+        let (f, sw) = (factor as usize, samples.width as usize);
+        let scale = 1.0 / (f * f) as f32;
+        for y in 0..self.height as usize {
+            for x in 0..self.width as usize {
+                let mut sum = [0.0f32; 3];
+                let mut alpha = 0u32;
+                for sy in 0..f {
+                    let row = (y * f + sy) * sw;
+                    for sx in 0..f {
+                        let i = (row + x * f + sx) * 4;
+                        let s = &samples.color[i..i + 4];
+                        for c in 0..3 {
+                            sum[c] += tables.decode[s[c] as usize];
+                        }
+                        alpha += s[3] as u32;
+                    }
+                }
+                let o = (y * self.width as usize + x) * 4;
+                let linear = Vec3::from_array(sum) * scale;
+                let rgb = tables.encode(linear);
+                self.color[o..o + 3].copy_from_slice(&rgb);
+                self.color[o + 3] = ((alpha + (f * f / 2) as u32) / (f * f) as u32) as u8;
+            }
+        }
+    }
+}
+
+/// Linear ↔ sRGB lookup tables.
+#[derive(Clone, Debug)]
+pub struct SrgbTables {
+    encode: Box<[u8; ENCODE_ENTRIES]>,
+    decode: [f32; 256],
+}
+
+impl Default for SrgbTables {
+    fn default() -> Self {
+        SrgbTables::new()
+    }
+}
+
+/// The exact sRGB transfer function, linear → encoded, both in [0, 1].
+pub fn srgb_from_linear(l: f64) -> f64 {
+    if l <= 0.003_130_8 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The exact sRGB transfer function, encoded → linear, both in [0, 1].
+pub fn linear_from_srgb(s: f64) -> f64 {
+    if s <= 0.040_45 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+impl SrgbTables {
+    pub fn new() -> SrgbTables {
+        let mut encode = Box::new([0u8; ENCODE_ENTRIES]);
+        for (i, e) in encode.iter_mut().enumerate() {
+            let l = i as f64 / (ENCODE_ENTRIES - 1) as f64;
+            *e = (srgb_from_linear(l) * 255.0 + 0.5).floor() as u8;
+        }
+        let mut decode = [0.0f32; 256];
+        for (i, d) in decode.iter_mut().enumerate() {
+            *d = linear_from_srgb(i as f64 / 255.0) as f32;
+        }
+        SrgbTables { encode, decode }
+    }
+
+    /// Encodes one linear channel value, clamped to [0, 1].
+    #[inline]
+    pub fn encode_channel(&self, l: f32) -> u8 {
+        let i = (l.clamp(0.0, 1.0) * (ENCODE_ENTRIES - 1) as f32 + 0.5) as usize;
+        self.encode[i.min(ENCODE_ENTRIES - 1)]
+    }
+
+    #[inline]
+    pub fn encode(&self, linear: Vec3) -> [u8; 3] {
+        [
+            self.encode_channel(linear.x),
+            self.encode_channel(linear.y),
+            self.encode_channel(linear.z),
+        ]
+    }
+
+    /// Opaque RGBA8 of a linear colour.
+    #[inline]
+    pub fn encode_opaque(&self, linear: Vec3) -> [u8; 4] {
+        let [r, g, b] = self.encode(linear);
+        [r, g, b, 255]
+    }
+
+    #[inline]
+    pub fn decode(&self, srgb: u8) -> f32 {
+        self.decode[srgb as usize]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn encode_table_entries_are_far_from_rounding_ties() {
+        // A last-bit difference in powf must not flip any entry between platforms.
+        let worst = (0..ENCODE_ENTRIES)
+            .map(|i| {
+                let v = srgb_from_linear(i as f64 / (ENCODE_ENTRIES - 1) as f64) * 255.0;
+                ((v - v.floor()) - 0.5).abs()
+            })
+            .fold(f64::MAX, f64::min);
+        assert!(worst > 1e-9, "an entry is {worst:e} from a rounding tie");
+    }
+
+    #[test]
+    fn encode_and_decode_round_trip_every_code() {
+        let tables = SrgbTables::new();
+        for code in 0..=255u8 {
+            let back = tables.encode_channel(tables.decode(code));
+            assert!(
+                (back as i32 - code as i32).abs() <= 1,
+                "code {code} came back as {back}"
+            );
+        }
+        assert_eq!(tables.encode_channel(0.5), 188, "linear 0.5 is sRGB 188");
+    }
+
+    #[test]
+    fn clear_fills_every_pixel_and_resets_depth() {
+        let mut fb = Framebuffer::new(5, 3);
+        fb.clear([1, 2, 3, 4]);
+        assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
+        assert!(fb.depth().iter().all(|&d| d == 1.0));
+    }
+
+    #[test]
+    fn resize_to_the_same_size_keeps_the_allocation() {
+        let mut fb = Framebuffer::new(8, 8);
+        let ptr = fb.color().as_ptr();
+        fb.resize(8, 8);
+        assert_eq!(ptr, fb.color().as_ptr());
+        fb.resize(9, 8);
+        assert_eq!(fb.color().len(), 9 * 8 * 4);
+    }
+
+    #[test]
+    fn resolve_averages_in_linear_light() {
+        let tables = SrgbTables::new();
+        let mut samples = Framebuffer::new(2, 2);
+        samples.clear([0, 0, 0, 255]);
+        samples.color[0..4].copy_from_slice(&[255, 255, 255, 255]);
+        samples.color[4..8].copy_from_slice(&[255, 255, 255, 255]);
+        let mut out = Framebuffer::new(1, 1);
+        out.resolve_from(&samples, 2, &tables);
+        // Half white, half black is linear 0.5, which is sRGB 188, not 128.
+        assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
+    }
+}

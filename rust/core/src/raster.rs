@@ -1,0 +1,235 @@
+//! Triangle rasterization by edge functions in fixed point, with early depth test.
+//!
+//! Guarantees:
+//! - Coverage is decided at sample centres in exact [`FDot8`] integer arithmetic with the
+//!   top-left fill rule, so triangles sharing an edge cover each sample along it exactly once,
+//!   and a closed mesh has neither cracks nor double-blended seams.
+//! - Depth (z/w) and the 1/w used for perspective-correct attributes are interpolated from the
+//!   same integer edge values in a fixed order of f32 operations, so the same triangle drawn
+//!   twice writes bit-identical depth. The depth test is `z <= stored`: a later draw of the same
+//!   surface wins.
+//!
+//! Traversal is the bounding box (clamped to the target) walked with incremental edge steps:
+//! one `i64` add per edge per sample, no multiplication in the inner loop.
+
+use crate::fixed::{FDot8, SUBPIXEL_ONE};
+
+/// A vertex after the perspective divide and viewport transform.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ScreenVertex {
+    pub x: FDot8,
+    pub y: FDot8,
+    /// z/w in [0, 1].
+    pub z: f32,
+    /// 1/w, for perspective-correct interpolation.
+    pub inv_w: f32,
+}
+
+/// What the shading callback learns about one covered sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment {
+    /// The sample's column and row.
+    pub x: u32,
+    pub y: u32,
+    /// Perspective-correct barycentric weights of vertices 1 and 2 (vertex 0 has 1 − b1 − b2).
+    pub b1: f32,
+    pub b2: f32,
+    /// Distance in samples to the nearest edge of the triangle; only computed when asked for,
+    /// otherwise infinite.
+    pub edge_distance: f32,
+}
+
+/// The colour and depth planes a triangle is drawn into.
+pub struct Target<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub color: &'a mut [u8],
+    pub depth: &'a mut [f32],
+}
+
+/// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
+/// as seen on the screen, as the front faces of outward-wound meshes do. (The y-down screen
+/// flips the sign of the usual formula, so the edge function below is its negation.)
+#[inline]
+pub fn doubled_area(v: &[ScreenVertex; 3]) -> i64 {
+    edge_value(&v[0], &v[1], v[2].x, v[2].y)
+}
+
+#[inline]
+fn edge_value(a: &ScreenVertex, b: &ScreenVertex, px: FDot8, py: FDot8) -> i64 {
+    let (dx, dy) = ((b.x.0 - a.x.0) as i64, (b.y.0 - a.y.0) as i64);
+    dy * (px.0 - a.x.0) as i64 - dx * (py.0 - a.y.0) as i64
+}
+
+/// Top-left rule for a positively wound triangle on a y-down screen: a left edge runs downward,
+/// a top edge runs exactly horizontally to the left (its triangle lies below it).
+#[inline]
+fn is_top_left(a: &ScreenVertex, b: &ScreenVertex) -> bool {
+    let (dx, dy) = (b.x.0 - a.x.0, b.y.0 - a.y.0);
+    dy > 0 || (dy == 0 && dx < 0)
+}
+
+/// Fills a triangle whose [`doubled_area`] is positive (others are skipped), calling `shade`
+/// for each covered sample that passes the depth test. Returns the number of samples written.
+pub fn fill_triangle<F>(
+    target: &mut Target,
+    v: &[ScreenVertex; 3],
+    want_edge_distance: bool,
+    mut shade: F,
+) -> u32
+where
+    F: FnMut(&Fragment) -> [u8; 4],
+{
+    let area = doubled_area(v);
+    if area <= 0 || target.width == 0 || target.height == 0 {
+        return 0;
+    }
+    let half = SUBPIXEL_ONE / 2;
+    let (min_x, max_x) = (
+        v[0].x.0.min(v[1].x.0).min(v[2].x.0),
+        v[0].x.0.max(v[1].x.0).max(v[2].x.0),
+    );
+    let (min_y, max_y) = (
+        v[0].y.0.min(v[1].y.0).min(v[2].y.0),
+        v[0].y.0.max(v[1].y.0).max(v[2].y.0),
+    );
+    // Samples whose centres lie within the bounds, clamped to the target.
+    let x0 = ((min_x - half + SUBPIXEL_ONE - 1) >> 8).max(0);
+    let x1 = ((max_x - half) >> 8).min(target.width as i32 - 1);
+    let y0 = ((min_y - half + SUBPIXEL_ONE - 1) >> 8).max(0);
+    let y1 = ((max_y - half) >> 8).min(target.height as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return 0;
+    }
+
+    // Edge k is opposite vertex k, so its value is vertex k's barycentric weight times `area`.
+    let edges = [(1, 2), (2, 0), (0, 1)];
+    let (cx, cy) = (FDot8::sample_centre(x0), FDot8::sample_centre(y0));
+    let mut row = [0i64; 3];
+    let mut step_x = [0i64; 3];
+    let mut step_y = [0i64; 3];
+    let mut inv_len = [0f32; 3];
+    for (k, &(a, b)) in edges.iter().enumerate() {
+        let (a, b) = (&v[a], &v[b]);
+        let bias = if is_top_left(a, b) { 0 } else { -1 };
+        row[k] = edge_value(a, b, cx, cy) + bias;
+        step_x[k] = ((b.y.0 - a.y.0) as i64) * SUBPIXEL_ONE as i64;
+        step_y[k] = -((b.x.0 - a.x.0) as i64) * SUBPIXEL_ONE as i64;
+        if want_edge_distance {
+            let (dx, dy) = ((b.x.0 - a.x.0) as f32, (b.y.0 - a.y.0) as f32);
+            inv_len[k] = 1.0 / ((dx * dx + dy * dy).sqrt() * SUBPIXEL_ONE as f32);
+        }
+    }
+
+    let inv_area = 1.0 / area as f32;
+    let (z0, dz1, dz2) = (v[0].z, v[1].z - v[0].z, v[2].z - v[0].z);
+    let (iw0, iw1, iw2) = (v[0].inv_w, v[1].inv_w, v[2].inv_w);
+    let (diw1, diw2) = (iw1 - iw0, iw2 - iw0);
+    let width = target.width as usize;
+    let mut written = 0;
+    for y in y0..=y1 {
+        let mut e = row;
+        let base = y as usize * width;
+        for x in x0..=x1 {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                let i = base + x as usize;
+                let w1 = e[1] as f32 * inv_area;
+                let w2 = e[2] as f32 * inv_area;
+                let z = z0 + w1 * dz1 + w2 * dz2;
+                if z <= target.depth[i] {
+                    let iw = iw0 + w1 * diw1 + w2 * diw2;
+                    let edge_distance = if want_edge_distance {
+                        (e[0] as f32 * inv_len[0])
+                            .min(e[1] as f32 * inv_len[1])
+                            .min(e[2] as f32 * inv_len[2])
+                    } else {
+                        f32::INFINITY
+                    };
+                    let fragment = Fragment {
+                        x: x as u32,
+                        y: y as u32,
+                        b1: w1 * iw1 / iw,
+                        b2: w2 * iw2 / iw,
+                        edge_distance,
+                    };
+                    target.depth[i] = z;
+                    target.color[i * 4..i * 4 + 4].copy_from_slice(&shade(&fragment));
+                    written += 1;
+                }
+            }
+            for k in 0..3 {
+                e[k] += step_x[k];
+            }
+        }
+        for k in 0..3 {
+            row[k] += step_y[k];
+        }
+    }
+    written
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(x: f32, y: f32) -> ScreenVertex {
+        ScreenVertex {
+            x: FDot8::from_f32(x),
+            y: FDot8::from_f32(y),
+            z: 0.5,
+            inv_w: 1.0,
+        }
+    }
+
+    fn coverage(width: u32, height: u32, triangles: &[[ScreenVertex; 3]]) -> Vec<u8> {
+        let mut color = vec![0u8; (width * height * 4) as usize];
+        let mut depth = vec![1.0f32; (width * height) as usize];
+        let mut count = vec![0u8; (width * height) as usize];
+        let mut target = Target {
+            width,
+            height,
+            color: &mut color,
+            depth: &mut depth,
+        };
+        for t in triangles {
+            fill_triangle(&mut target, t, false, |f| {
+                count[(f.y * width + f.x) as usize] += 1;
+                [0; 4]
+            });
+        }
+        count
+    }
+
+    #[test]
+    fn axis_aligned_square_covers_exactly_its_pixels() {
+        // A 4×3 rectangle from (1,1) to (5,4) as two triangles: exactly 12 sample centres inside.
+        let (a, b, c, d) = (
+            vertex(1.0, 1.0),
+            vertex(5.0, 1.0),
+            vertex(5.0, 4.0),
+            vertex(1.0, 4.0),
+        );
+        let cov = coverage(8, 8, &[[a, c, b], [a, d, c]]);
+        let covered: Vec<_> = (0..64)
+            .filter(|&i| cov[i] > 0)
+            .map(|i| (i % 8, i / 8))
+            .collect();
+        let expected: Vec<_> = (1..4).flat_map(|y| (1..5).map(move |x| (x, y))).collect();
+        assert_eq!(covered, expected);
+    }
+
+    #[test]
+    fn back_facing_triangles_are_skipped() {
+        let (a, b, c) = (vertex(1.0, 1.0), vertex(5.0, 1.0), vertex(5.0, 4.0));
+        let mut color = vec![0u8; 64 * 4];
+        let mut depth = vec![1.0f32; 64];
+        let mut target = Target {
+            width: 8,
+            height: 8,
+            color: &mut color,
+            depth: &mut depth,
+        };
+        assert_eq!(fill_triangle(&mut target, &[a, b, c], false, |_| [1; 4]), 0);
+        assert_eq!(fill_triangle(&mut target, &[a, c, b], false, |_| [1; 4]), 6);
+    }
+}

@@ -1,0 +1,682 @@
+//! The frame pipeline: vertex stage → clip → raster → shade → resolve.
+//!
+//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the supersample buffer, the
+//! transformed vertices and normals, per-vertex lighting) and reuses them: once it has drawn a
+//! frame at a given size and mesh size, further frames allocate nothing, which the browser's
+//! frame loop depends on to keep garbage out of wasm memory.
+//!
+//! Per drawable, every vertex is transformed once (world position, clip position, outcode and,
+//! for smooth shading, an area-weighted normal). Triangles wholly inside the clip volume — almost
+//! all of them — go straight to the rasterizer; the rest are clipped in homogeneous space first.
+//! Each shading mode gets its own monomorphised triangle loop, so flat shading pays nothing for
+//! the attributes Phong shading interpolates.
+//!
+//! Antialiasing renders into a buffer twice the size in each direction (2×2 ordered grid
+//! supersampling) and averages it down in linear light.
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+pub use crate::camera::{Camera, Projection};
+use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS};
+use crate::fixed::FDot8;
+use crate::framebuffer::{Framebuffer, SrgbTables};
+use crate::mesh::Mesh;
+use crate::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
+use crate::scene::Part;
+use crate::shade::{Irradiance, PreparedLight, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
+pub use crate::shade::{Light, Material, Shading};
+
+/// Largest output width or height; sizes beyond it are clamped. With 2×2 supersampling the
+/// sample buffer stays within the rasterizer's fixed-point range.
+pub const MAX_DIMENSION: u32 = 4096;
+
+/// Samples per pixel along each axis when antialiasing.
+pub const SUPERSAMPLING: u32 = 2;
+
+/// Wireframe line colour (sRGB) and half-width in output pixels.
+const WIRE_COLOUR: [u8; 4] = [238, 236, 225, 255];
+const WIRE_HALF_WIDTH_PX: f32 = 0.5;
+
+/// Radius of a light's marker disc, output pixels.
+const LIGHT_MARKER_RADIUS_PX: f32 = 4.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub shading: Shading,
+    /// Ambient intensity I_a.
+    pub ambient: f32,
+    /// At most [`MAX_LIGHTS`]; later ones are ignored.
+    pub lights: Vec<Light>,
+    pub antialias: bool,
+    pub wireframe: bool,
+    pub striation: bool,
+    pub show_lights: bool,
+    /// sRGB RGBA.
+    pub background: [u8; 4],
+    /// Applied to every drawable; lights stay in world space.
+    pub model: Mat4,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            shading: Shading::Phong,
+            ambient: 0.12,
+            lights: vec![Light::white(Vec3::new(0.15, 0.25, 0.35), 1.0)],
+            antialias: false,
+            wireframe: false,
+            striation: false,
+            show_lights: false,
+            background: [24, 26, 30, 255],
+            model: Mat4::IDENTITY,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drawable<'a> {
+    pub positions: &'a [Vec3],
+    pub triangles: &'a [[u32; 3]],
+    /// Linear RGB.
+    pub colour: Vec3,
+    pub material: Material,
+    /// Object-space fibre direction for striation; `None` draws no stripes.
+    pub fibre_axis: Option<Vec3>,
+    /// A closed mesh has its back faces culled; an open one is drawn and lit from both sides.
+    pub closed: bool,
+}
+
+impl<'a> Drawable<'a> {
+    pub fn from_mesh(mesh: &'a Mesh, colour: Vec3) -> Drawable<'a> {
+        Drawable {
+            positions: &mesh.positions,
+            triangles: &mesh.triangles,
+            colour,
+            material: Material::default(),
+            fibre_axis: None,
+            closed: true,
+        }
+    }
+
+    /// A scene part, striated along its fibres if it has any.
+    pub fn from_part(part: &'a Part) -> Drawable<'a> {
+        Drawable {
+            fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
+            ..Drawable::from_mesh(&part.mesh, part.colour)
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Triangles submitted in all drawables.
+    pub triangles_in: usize,
+    /// Triangles that survived rejection, clipping and culling and were rasterized.
+    pub triangles_drawn: usize,
+    /// Triangles that needed clipping against the near, far or guard-band planes.
+    pub triangles_clipped: usize,
+}
+
+/// Per-vertex buffers, reused across frames.
+#[derive(Debug, Default)]
+struct Scratch {
+    world: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    clip: Vec<Vec4>,
+    codes: Vec<u8>,
+    vertex_light: Vec<Irradiance>,
+    clipper: Clipper,
+}
+
+impl Scratch {
+    fn bytes(&self) -> usize {
+        self.world.capacity() * 12
+            + self.normals.capacity() * 12
+            + self.clip.capacity() * 16
+            + self.codes.capacity()
+            + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
+    }
+}
+
+pub struct Renderer {
+    framebuffer: Framebuffer,
+    /// The supersampled target; empty until a frame asks for antialiasing.
+    samples: Framebuffer,
+    tables: SrgbTables,
+    scratch: Scratch,
+    stats: RenderStats,
+}
+
+/// What every triangle of a frame shares.
+struct Frame {
+    view_proj: Mat4,
+    model: Mat4,
+    normal_matrix: Mat3,
+    mirrored: bool,
+    width: f32,
+    height: f32,
+    viewer: Viewer,
+    lights: [PreparedLight; MAX_LIGHTS],
+    light_count: usize,
+    ambient: f32,
+    wire_half_width: Option<f32>,
+    striation: bool,
+}
+
+impl Frame {
+    fn lights(&self) -> &[PreparedLight] {
+        &self.lights[..self.light_count]
+    }
+
+    #[inline]
+    fn project(&self, clip: Vec4) -> ScreenVertex {
+        let inv_w = 1.0 / clip.w;
+        ScreenVertex {
+            x: FDot8::from_f32((clip.x * inv_w * 0.5 + 0.5) * self.width),
+            y: FDot8::from_f32((0.5 - clip.y * inv_w * 0.5) * self.height),
+            z: clip.z * inv_w,
+            inv_w,
+        }
+    }
+}
+
+type Varyings = [[f32; MAX_VARYINGS]; 3];
+
+#[inline]
+fn interpolate(v: &Varyings, offset: usize, f: &Fragment) -> Vec3 {
+    let a = Vec3::new(v[0][offset], v[0][offset + 1], v[0][offset + 2]);
+    let b = Vec3::new(v[1][offset], v[1][offset + 1], v[1][offset + 2]);
+    let c = Vec3::new(v[2][offset], v[2][offset + 1], v[2][offset + 2]);
+    a + (b - a) * f.b1 + (c - a) * f.b2
+}
+
+#[inline]
+fn put(out: &mut [f32; MAX_VARYINGS], offset: usize, v: Vec3) {
+    out[offset..offset + 3].copy_from_slice(&v.to_array());
+}
+
+/// Mixes the wireframe colour over `c` by how much of a line of half-width `half` covers a
+/// sample `distance` from the nearest edge.
+#[inline]
+fn wire_over(c: [u8; 4], distance: f32, half: f32) -> [u8; 4] {
+    let coverage = (half + 0.5 - distance).clamp(0.0, 1.0);
+    if coverage == 0.0 {
+        return c;
+    }
+    let mut out = c;
+    for k in 0..3 {
+        out[k] = (c[k] as f32 + (WIRE_COLOUR[k] as f32 - c[k] as f32) * coverage + 0.5) as u8;
+    }
+    out
+}
+
+impl Renderer {
+    pub fn new(width: u32, height: u32) -> Renderer {
+        let (width, height) = clamp_size(width, height);
+        Renderer {
+            framebuffer: Framebuffer::new(width, height),
+            samples: Framebuffer::new(0, 0),
+            tables: SrgbTables::new(),
+            scratch: Scratch::default(),
+            stats: RenderStats::default(),
+        }
+    }
+
+    /// Reallocates only when the size changes; sizes are clamped to 1..=[`MAX_DIMENSION`].
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let (width, height) = clamp_size(width, height);
+        self.framebuffer.resize(width, height);
+    }
+
+    pub fn framebuffer(&self) -> &Framebuffer {
+        &self.framebuffer
+    }
+
+    pub fn stats(&self) -> RenderStats {
+        self.stats
+    }
+
+    /// Bytes held by all buffers (capacity, not length): constant from frame to frame once the
+    /// size and meshes stop changing.
+    pub fn allocated_bytes(&self) -> usize {
+        self.framebuffer.color().len()
+            + self.framebuffer.depth().len() * 4
+            + self.samples.color().len()
+            + self.samples.depth().len() * 4
+            + self.scratch.bytes()
+    }
+
+    pub fn render(&mut self, drawables: &[Drawable], camera: &Camera, settings: &RenderSettings) {
+        let Renderer {
+            framebuffer,
+            samples,
+            tables,
+            scratch,
+            stats,
+        } = self;
+        *stats = RenderStats::default();
+        let factor = if settings.antialias { SUPERSAMPLING } else { 1 };
+        if settings.antialias {
+            samples.resize(framebuffer.width() * factor, framebuffer.height() * factor);
+        }
+        let target_fb = if settings.antialias {
+            &mut *samples
+        } else {
+            &mut *framebuffer
+        };
+        target_fb.clear(settings.background);
+
+        let frame = frame_constants(
+            camera,
+            settings,
+            target_fb.width(),
+            target_fb.height(),
+            factor,
+        );
+        let (width, height) = (target_fb.width(), target_fb.height());
+        let (color, depth) = target_fb.buffers_mut();
+        let mut target = Target {
+            width,
+            height,
+            color,
+            depth,
+        };
+        for d in drawables {
+            draw(
+                scratch,
+                &mut target,
+                &frame,
+                tables,
+                settings.shading,
+                d,
+                stats,
+            );
+        }
+        if settings.show_lights {
+            draw_light_markers(&mut target, &frame, settings, tables, factor);
+        }
+        if settings.antialias {
+            framebuffer.resolve_from(samples, factor, tables);
+        }
+    }
+}
+
+fn clamp_size(width: u32, height: u32) -> (u32, u32) {
+    (
+        width.clamp(1, MAX_DIMENSION),
+        height.clamp(1, MAX_DIMENSION),
+    )
+}
+
+fn frame_constants(
+    camera: &Camera,
+    settings: &RenderSettings,
+    width: u32,
+    height: u32,
+    factor: u32,
+) -> Frame {
+    let view_proj = camera.view_projection(width as f32 / height as f32);
+    let viewer = match camera.projection {
+        Projection::Perspective => Viewer::At(camera.eye()),
+        Projection::Orthographic { .. } => {
+            Viewer::Direction((camera.eye() - camera.target).normalize_or(Vec3::Z))
+        }
+    };
+    let mut lights = [PreparedLight::default(); MAX_LIGHTS];
+    let light_count = settings.lights.len().min(MAX_LIGHTS);
+    for (slot, light) in lights.iter_mut().zip(&settings.lights) {
+        *slot = PreparedLight::new(light);
+    }
+    let linear = Mat3::from_mat4(settings.model);
+    Frame {
+        view_proj,
+        model: settings.model,
+        normal_matrix: linear.inverse().transpose(),
+        mirrored: linear.determinant() < 0.0,
+        width: width as f32,
+        height: height as f32,
+        viewer,
+        lights,
+        light_count,
+        ambient: settings.ambient,
+        wire_half_width: settings
+            .wireframe
+            .then_some(WIRE_HALF_WIDTH_PX * factor as f32),
+        striation: settings.striation,
+    }
+}
+
+/// Area-weighted vertex normals: each triangle adds its unnormalised cross product (twice its
+/// area along its normal) to its three vertices.
+fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], normals: &mut Vec<Vec3>) {
+    normals.clear();
+    normals.resize(positions.len(), Vec3::ZERO);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| i as usize);
+        if a.max(b).max(c) >= positions.len() {
+            continue;
+        }
+        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        normals[a] += n;
+        normals[b] += n;
+        normals[c] += n;
+    }
+}
+
+fn draw(
+    scratch: &mut Scratch,
+    target: &mut Target,
+    frame: &Frame,
+    tables: &SrgbTables,
+    shading: Shading,
+    d: &Drawable,
+    stats: &mut RenderStats,
+) {
+    stats.triangles_in += d.triangles.len();
+    let model = frame.model;
+    scratch.world.clear();
+    scratch
+        .world
+        .extend(d.positions.iter().map(|&p| model.transform_point3(p)));
+    scratch.clip.clear();
+    scratch.clip.extend(
+        scratch
+            .world
+            .iter()
+            .map(|w| frame.view_proj * w.extend(1.0)),
+    );
+    scratch.codes.clear();
+    scratch
+        .codes
+        .extend(scratch.clip.iter().map(|&c| outcodes(c)));
+    if shading != Shading::Flat {
+        vertex_normals(d.positions, d.triangles, &mut scratch.normals);
+        for n in &mut scratch.normals {
+            *n = (frame.normal_matrix * *n).normalize_or_zero();
+        }
+    }
+    let surface = SurfaceModel::new(d.colour, &d.material, frame.ambient);
+    let striation = if frame.striation {
+        d.fibre_axis.and_then(Striation::new)
+    } else {
+        None
+    };
+    // Object-space position goes last among the varyings, only when stripes need it.
+    let stripe_at = |v: &Varyings, offset: usize, f: &Fragment| match &striation {
+        Some(s) => s.factor(interpolate(v, offset, f)),
+        None => 1.0,
+    };
+    let positions = d.positions;
+    match shading {
+        Shading::Flat => {
+            let n = if striation.is_some() { 3 } else { 0 };
+            let world = &scratch.world;
+            let face = |t: [usize; 3], flip: bool| {
+                let [a, b, c] = t.map(|i| world[i]);
+                let mut normal = (b - a).cross(c - a).normalize_or_zero();
+                if flip {
+                    normal = -normal;
+                }
+                let e =
+                    surface.irradiance(frame.lights(), &frame.viewer, (a + b + c) / 3.0, normal);
+                (e, tables.encode_opaque(surface.colour(&e, 1.0)))
+            };
+            let shade = |face: &(Irradiance, [u8; 4]), v: &Varyings, f: &Fragment| match striation {
+                Some(_) => tables.encode_opaque(surface.colour(&face.0, stripe_at(v, 0, f))),
+                None => face.1,
+            };
+            let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
+                if n == 3 {
+                    put(out, 0, positions[i]);
+                }
+            };
+            triangles(
+                Geometry {
+                    clip: &scratch.clip,
+                    codes: &scratch.codes,
+                    clipper: &mut scratch.clipper,
+                },
+                target,
+                frame,
+                d,
+                n,
+                vary,
+                face,
+                shade,
+                stats,
+            );
+        }
+        Shading::Gouraud => {
+            scratch.vertex_light.clear();
+            for (&p, &normal) in scratch.world.iter().zip(&scratch.normals) {
+                let towards = frame.viewer.towards(p);
+                // Open surfaces are lit on whichever side faces the viewer.
+                let normal = if !d.closed && normal.dot(towards) < 0.0 {
+                    -normal
+                } else {
+                    normal
+                };
+                scratch.vertex_light.push(surface.irradiance(
+                    frame.lights(),
+                    &frame.viewer,
+                    p,
+                    normal,
+                ));
+            }
+            let n = if striation.is_some() { 9 } else { 6 };
+            let light = &scratch.vertex_light;
+            let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
+                put(out, 0, light[i].diffuse);
+                put(out, 3, light[i].specular);
+                if n == 9 {
+                    put(out, 6, positions[i]);
+                }
+            };
+            let shade = |_: &(), v: &Varyings, f: &Fragment| {
+                let e = Irradiance {
+                    diffuse: interpolate(v, 0, f),
+                    specular: interpolate(v, 3, f),
+                };
+                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, f)))
+            };
+            triangles(
+                Geometry {
+                    clip: &scratch.clip,
+                    codes: &scratch.codes,
+                    clipper: &mut scratch.clipper,
+                },
+                target,
+                frame,
+                d,
+                n,
+                vary,
+                |_, _| (),
+                shade,
+                stats,
+            );
+        }
+        Shading::Phong => {
+            let n = if striation.is_some() { 9 } else { 6 };
+            let (world, normals) = (&scratch.world, &scratch.normals);
+            let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
+                put(out, 0, normals[i]);
+                put(out, 3, world[i]);
+                if n == 9 {
+                    put(out, 6, positions[i]);
+                }
+            };
+            let shade = |&flip: &bool, v: &Varyings, f: &Fragment| {
+                let mut normal = interpolate(v, 0, f).normalize_or_zero();
+                if flip {
+                    normal = -normal;
+                }
+                let e =
+                    surface.irradiance(frame.lights(), &frame.viewer, interpolate(v, 3, f), normal);
+                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, f)))
+            };
+            triangles(
+                Geometry {
+                    clip: &scratch.clip,
+                    codes: &scratch.codes,
+                    clipper: &mut scratch.clipper,
+                },
+                target,
+                frame,
+                d,
+                n,
+                vary,
+                |_, flip| flip,
+                shade,
+                stats,
+            );
+        }
+    }
+}
+
+/// The per-vertex geometry the triangle loop reads, and the clipper it writes.
+struct Geometry<'s> {
+    clip: &'s [Vec4],
+    codes: &'s [u8],
+    clipper: &'s mut Clipper,
+}
+
+/// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
+/// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
+/// triangle is seen from behind), `shade` colours a sample.
+#[allow(clippy::too_many_arguments)]
+fn triangles<V, F, Face, S>(
+    g: Geometry,
+    target: &mut Target,
+    frame: &Frame,
+    d: &Drawable,
+    n: usize,
+    vary: V,
+    face: F,
+    shade: S,
+    stats: &mut RenderStats,
+) where
+    V: Fn(usize, &mut [f32; MAX_VARYINGS]),
+    F: Fn([usize; 3], bool) -> Face,
+    S: Fn(&Face, &Varyings, &Fragment) -> [u8; 4],
+{
+    let vertex_count = g.clip.len();
+    let wire = frame.wire_half_width;
+    let mut draw = |sv: [ScreenVertex; 3],
+                    vs: Varyings,
+                    t: [usize; 3],
+                    face_data: &mut Option<Face>|
+     -> bool {
+        let area = doubled_area(&sv);
+        if area == 0 {
+            return false;
+        }
+        let swapped = area < 0;
+        let back = swapped != frame.mirrored;
+        if back && d.closed {
+            return false;
+        }
+        let (sv, vs) = if swapped {
+            ([sv[0], sv[2], sv[1]], [vs[0], vs[2], vs[1]])
+        } else {
+            (sv, vs)
+        };
+        let fd = face_data.get_or_insert_with(|| face(t, back));
+        match wire {
+            None => fill_triangle(target, &sv, false, |f| shade(fd, &vs, f)),
+            Some(half) => fill_triangle(target, &sv, true, |f| {
+                wire_over(shade(fd, &vs, f), f.edge_distance, half)
+            }),
+        };
+        true
+    };
+    for tri in d.triangles {
+        let t = tri.map(|i| i as usize);
+        if t[0].max(t[1]).max(t[2]) >= vertex_count {
+            continue;
+        }
+        let c = t.map(|i| g.codes[i]);
+        if c[0] & c[1] & c[2] != 0 {
+            continue;
+        }
+        let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
+        for k in 0..3 {
+            vary(t[k], &mut vs[k]);
+        }
+        let mut face_data = None;
+        if c[0] | c[1] | c[2] == 0 {
+            let sv = t.map(|i| frame.project(g.clip[i]));
+            stats.triangles_drawn += draw(sv, vs, t, &mut face_data) as usize;
+            continue;
+        }
+        stats.triangles_clipped += 1;
+        let input = [0, 1, 2].map(|k| ClipVertex {
+            clip: g.clip[t[k]],
+            varyings: vs[k],
+        });
+        let polygon = g
+            .clipper
+            .clip([&input[0], &input[1], &input[2]], c[0] | c[1] | c[2], n);
+        let vertices = polygon.vertices();
+        let mut any = false;
+        for i in 1..vertices.len().saturating_sub(1) {
+            let fan = [&vertices[0], &vertices[i], &vertices[i + 1]];
+            let sv = fan.map(|v| frame.project(v.clip));
+            any |= draw(sv, fan.map(|v| v.varyings), t, &mut face_data);
+        }
+        stats.triangles_drawn += any as usize;
+    }
+}
+
+/// Discs at the lights' positions in their colours (brightened to full scale so dim lights stay
+/// visible), depth-tested against the scene.
+fn draw_light_markers(
+    target: &mut Target,
+    frame: &Frame,
+    settings: &RenderSettings,
+    tables: &SrgbTables,
+    factor: u32,
+) {
+    let radius = LIGHT_MARKER_RADIUS_PX * factor as f32;
+    for light in settings.lights.iter().take(MAX_LIGHTS) {
+        let clip = frame.view_proj * light.position.extend(1.0);
+        if outcodes(clip) & 0b11 != 0 {
+            continue;
+        }
+        let (inv_w, w, h) = (1.0 / clip.w, target.width as i32, target.height as i32);
+        let cx = (clip.x * inv_w * 0.5 + 0.5) * frame.width;
+        let cy = (0.5 - clip.y * inv_w * 0.5) * frame.height;
+        let z = clip.z * inv_w;
+        let peak = light.colour.max_element();
+        let fill = tables.encode_opaque(if peak > 0.0 {
+            light.colour / peak
+        } else {
+            Vec3::ONE
+        });
+        let rim = [fill[0] / 3, fill[1] / 3, fill[2] / 3, 255];
+        let (x0, x1) = (
+            ((cx - radius).floor() as i32).max(0),
+            ((cx + radius).ceil() as i32).min(w - 1),
+        );
+        let (y0, y1) = (
+            ((cy - radius).floor() as i32).max(0),
+            ((cy + radius).ceil() as i32).min(h - 1),
+        );
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                let (dx, dy) = (x as f32 + 0.5 - cx, y as f32 + 0.5 - cy);
+                let r = (dx * dx + dy * dy).sqrt();
+                let i = (y * w + x) as usize;
+                if r > radius || z > target.depth[i] {
+                    continue;
+                }
+                target.depth[i] = z;
+                let c = if r > radius - factor as f32 {
+                    rim
+                } else {
+                    fill
+                };
+                target.color[i * 4..i * 4 + 4].copy_from_slice(&c);
+            }
+        }
+    }
+}

@@ -1,0 +1,360 @@
+//! Lighting: point lights, materials, the three shading modes and the fibre striation texture.
+//!
+//! The lighting model is the report's, in linear RGB:
+//!
+//! I = I_a·k_a·C + Σ_l I_l·L_l·att_l·(k_d·s·C·max(0, n·l) + k_s·max(0, n·h)^m)
+//!
+//! with C the drawable's colour, L_l the light's colour, s the striation factor (1 without
+//! striation), h the Blinn half-vector, and att_l = 1 / (1 + d²/d0²) with d0 =
+//! [`FALLOFF_DISTANCE`] when the light has falloff, 1 otherwise. The exponent m is rounded to
+//! an integer and raised by repeated squaring: `powf` per light per pixel measured as the
+//! single largest cost of Phong shading, and integer exponents are what the model uses anyway.
+//!
+//! Everything here is plain f32 arithmetic (no `sin`, `cos`, `powf` per pixel), so native and
+//! wasm builds shade the same.
+
+use glam::Vec3;
+
+/// Most lights a scene may have; further lights are ignored.
+pub const MAX_LIGHTS: usize = 8;
+
+/// Distance at which a light with falloff has half its intensity, metres: about the length of
+/// the default muscle, so a light placed beside it lights it evenly end to end.
+pub const FALLOFF_DISTANCE: f32 = 0.2;
+
+/// Distance between the centres of two neighbouring fibre stripes, metres (fascicles are a few
+/// millimetres across).
+pub const STRIATION_PERIOD: f32 = 0.0025;
+
+/// How much of the diffuse term the darkest part of a stripe loses.
+pub const STRIATION_DEPTH: f32 = 0.35;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    pub position: Vec3,
+    /// Linear RGB.
+    pub colour: Vec3,
+    pub intensity: f32,
+    pub falloff: bool,
+}
+
+impl Light {
+    pub fn white(position: Vec3, intensity: f32) -> Light {
+        Light {
+            position,
+            colour: Vec3::ONE,
+            intensity,
+            falloff: false,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shading {
+    /// One colour per triangle, lit with its face normal at its centroid.
+    Flat,
+    /// Lighting evaluated at the vertices and interpolated.
+    Gouraud,
+    /// Normals interpolated and lighting evaluated per sample.
+    Phong,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    pub ka: f32,
+    pub kd: f32,
+    /// 0 turns the Blinn-Phong highlight off.
+    pub ks: f32,
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    /// Moist muscle: mostly diffuse with a soft highlight.
+    fn default() -> Self {
+        Material {
+            ka: 1.0,
+            kd: 0.9,
+            ks: 0.25,
+            shininess: 24.0,
+        }
+    }
+}
+
+/// A light reduced to what the per-sample loop needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PreparedLight {
+    pub position: Vec3,
+    /// colour × intensity.
+    pub radiance: Vec3,
+    /// 1/d0², or 0 for no falloff.
+    pub falloff: f32,
+}
+
+impl PreparedLight {
+    pub fn new(light: &Light) -> PreparedLight {
+        PreparedLight {
+            position: light.position,
+            radiance: light.colour * light.intensity,
+            falloff: if light.falloff {
+                1.0 / (FALLOFF_DISTANCE * FALLOFF_DISTANCE)
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+/// Where the viewer is, for the specular term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viewer {
+    /// A perspective eye at this world position.
+    At(Vec3),
+    /// An orthographic view; the unit vector points from the scene towards the viewer.
+    Direction(Vec3),
+}
+
+impl Viewer {
+    #[inline]
+    pub fn towards(&self, p: Vec3) -> Vec3 {
+        match *self {
+            Viewer::At(eye) => (eye - p).normalize_or_zero(),
+            Viewer::Direction(d) => d,
+        }
+    }
+}
+
+/// Light arriving at a point, before the surface colour is applied.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Irradiance {
+    /// Σ I_l·L_l·att_l·max(0, n·l).
+    pub diffuse: Vec3,
+    /// Σ I_l·L_l·att_l·max(0, n·h)^m.
+    pub specular: Vec3,
+}
+
+/// The per-drawable constants of the lighting model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceModel {
+    pub ambient: Vec3,
+    pub diffuse: Vec3,
+    pub ks: f32,
+    pub exponent: u32,
+}
+
+impl SurfaceModel {
+    pub fn new(colour: Vec3, material: &Material, ambient: f32) -> SurfaceModel {
+        SurfaceModel {
+            ambient: colour * (ambient * material.ka),
+            diffuse: colour * material.kd,
+            ks: material.ks,
+            exponent: material.shininess.round().clamp(1.0, 1024.0) as u32,
+        }
+    }
+
+    /// Light arriving at `p` with unit normal `n`.
+    #[inline]
+    pub fn irradiance(
+        &self,
+        lights: &[PreparedLight],
+        viewer: &Viewer,
+        p: Vec3,
+        n: Vec3,
+    ) -> Irradiance {
+        let mut out = Irradiance::default();
+        let v = if self.ks > 0.0 {
+            viewer.towards(p)
+        } else {
+            Vec3::ZERO
+        };
+        for light in lights {
+            let to_light = light.position - p;
+            let d2 = to_light.length_squared();
+            if d2 == 0.0 {
+                continue;
+            }
+            let l = to_light / d2.sqrt();
+            let cos = n.dot(l);
+            if cos <= 0.0 {
+                continue;
+            }
+            let radiance = light.radiance / (1.0 + d2 * light.falloff);
+            out.diffuse += radiance * cos;
+            if self.ks > 0.0 {
+                let h = (l + v).normalize_or_zero();
+                out.specular += radiance * powi(n.dot(h).max(0.0), self.exponent);
+            }
+        }
+        out
+    }
+
+    /// The linear colour for irradiance `e` and striation factor `s`.
+    #[inline]
+    pub fn colour(&self, e: &Irradiance, s: f32) -> Vec3 {
+        self.ambient + self.diffuse * e.diffuse * s + e.specular * self.ks
+    }
+}
+
+/// x^n by repeated squaring.
+#[inline]
+pub fn powi(mut x: f32, mut n: u32) -> f32 {
+    let mut r = 1.0;
+    while n > 0 {
+        if n & 1 == 1 {
+            r *= x;
+        }
+        x *= x;
+        n >>= 1;
+    }
+    r
+}
+
+/// Stripes that run along the fibres: a smooth band profile of the object-space coordinate
+/// across the fibre axis, so the stripes stay on the muscle as it moves and deforms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Striation {
+    /// Unit vector across the fibres, scaled by 1 / period.
+    across: Vec3,
+}
+
+impl Striation {
+    /// Stripes along `fibre_axis` (object space). The coordinate across them is measured along
+    /// the object's y axis made perpendicular to the fibres (z if the fibres run along y), so a
+    /// muscle lying along x seen side-on shows stripes parallel to its length.
+    pub fn new(fibre_axis: Vec3) -> Option<Striation> {
+        let axis = fibre_axis.try_normalize()?;
+        let reference = if axis.y.abs() > 0.9 { Vec3::Z } else { Vec3::Y };
+        let across = (reference - axis * reference.dot(axis)).normalize();
+        Some(Striation {
+            across: across / STRIATION_PERIOD,
+        })
+    }
+
+    /// The diffuse factor at object-space point `p`, in [1 − STRIATION_DEPTH, 1].
+    #[inline]
+    pub fn factor(&self, p: Vec3) -> f32 {
+        let t = self.across.dot(p);
+        let tri = (2.0 * (t - t.floor()) - 1.0).abs();
+        let band = tri * tri * (3.0 - 2.0 * tri);
+        1.0 - STRIATION_DEPTH * band
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn diffuse_follows_the_cosine_of_the_light_angle() {
+        let surface = SurfaceModel::new(
+            Vec3::ONE,
+            &Material {
+                ka: 0.0,
+                kd: 1.0,
+                ks: 0.0,
+                shininess: 1.0,
+            },
+            0.0,
+        );
+        let lights = [PreparedLight::new(&Light::white(
+            Vec3::new(0.0, 0.0, 10.0),
+            1.0,
+        ))];
+        let viewer = Viewer::Direction(Vec3::Z);
+        let head_on = surface
+            .irradiance(&lights, &viewer, Vec3::ZERO, Vec3::Z)
+            .diffuse
+            .x;
+        let tilted = surface
+            .irradiance(&lights, &viewer, Vec3::ZERO, Vec3::new(0.0, 0.6, 0.8))
+            .diffuse
+            .x;
+        let away = surface
+            .irradiance(&lights, &viewer, Vec3::ZERO, -Vec3::Z)
+            .diffuse
+            .x;
+        assert!(
+            (head_on - 1.0).abs() < 1e-6 && (tilted - 0.8).abs() < 1e-6 && away == 0.0,
+            "{head_on} {tilted} {away}"
+        );
+    }
+
+    #[test]
+    fn falloff_halves_intensity_at_the_reference_distance() {
+        let surface = SurfaceModel::new(Vec3::ONE, &Material::default(), 0.0);
+        let light = Light {
+            falloff: true,
+            ..Light::white(Vec3::new(0.0, 0.0, FALLOFF_DISTANCE), 1.0)
+        };
+        let e = surface.irradiance(
+            &[PreparedLight::new(&light)],
+            &Viewer::Direction(Vec3::Z),
+            Vec3::ZERO,
+            Vec3::Z,
+        );
+        assert!((e.diffuse.x - 0.5).abs() < 1e-6, "diffuse {}", e.diffuse.x);
+    }
+
+    #[test]
+    fn highlight_peaks_at_the_mirror_direction() {
+        let surface = SurfaceModel::new(
+            Vec3::ONE,
+            &Material {
+                ka: 0.0,
+                kd: 0.0,
+                ks: 1.0,
+                shininess: 16.0,
+            },
+            0.0,
+        );
+        let lights = [PreparedLight::new(&Light::white(
+            Vec3::new(1.0, 0.0, 1.0) * 100.0,
+            1.0,
+        ))];
+        let mirror = surface.irradiance(
+            &lights,
+            &Viewer::Direction(Vec3::new(-1.0, 0.0, 1.0).normalize()),
+            Vec3::ZERO,
+            Vec3::Z,
+        );
+        let off = surface.irradiance(&lights, &Viewer::Direction(Vec3::Z), Vec3::ZERO, Vec3::Z);
+        assert!(
+            mirror.specular.x > 0.99 && off.specular.x < 0.5,
+            "mirror {} off {}",
+            mirror.specular.x,
+            off.specular.x
+        );
+    }
+
+    #[test]
+    fn powi_matches_repeated_multiplication() {
+        for n in 0..40 {
+            let expected = (0..n).fold(1.0f64, |r, _| r * 0.93);
+            assert!(
+                (powi(0.93, n) as f64 - expected).abs() < 1e-5,
+                "0.93^{n} = {}",
+                powi(0.93, n)
+            );
+        }
+    }
+
+    #[test]
+    fn stripes_run_along_the_fibres() {
+        let s = Striation::new(Vec3::X).unwrap();
+        let p = Vec3::new(0.0, 0.3 * STRIATION_PERIOD, 0.01);
+        assert_eq!(
+            s.factor(p),
+            s.factor(p + Vec3::X * 0.05),
+            "moving along the fibres changed the stripe"
+        );
+        let values: Vec<f32> = (0..8)
+            .map(|i| s.factor(Vec3::Y * (i as f32 * STRIATION_PERIOD / 8.0)))
+            .collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((1f32, 0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        assert!(
+            hi - lo > 0.8 * STRIATION_DEPTH,
+            "one period across the fibres spans only {lo}..{hi}"
+        );
+    }
+}

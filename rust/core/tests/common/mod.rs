@@ -1,0 +1,117 @@
+//! Shared helpers of the rendering tests: the reference-image comparison and a tiny RNG.
+//! Each test crate uses only some of them.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use myomorph_core::framebuffer::Framebuffer;
+
+/// Deterministic xorshift64, enough for property tests without a dependency.
+pub struct XorShift(pub u64);
+
+impl XorShift {
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+
+    /// Uniform in lo..hi.
+    pub fn range(&mut self, lo: i32, hi: i32) -> i32 {
+        lo + (self.next() % (hi - lo) as u64) as i32
+    }
+}
+
+fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+pub fn write_png(path: &std::path::Path, width: u32, height: u32, rgba: &[u8]) {
+    let file = std::fs::File::create(path)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", path.display()));
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().unwrap();
+    writer.write_image_data(rgba).unwrap();
+}
+
+fn read_png(path: &std::path::Path) -> Option<(u32, u32, Vec<u8>)> {
+    let decoder = png::Decoder::new(std::fs::File::open(path).ok()?);
+    let mut reader = decoder.read_info().ok()?;
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).ok()?;
+    assert_eq!(
+        info.color_type,
+        png::ColorType::Rgba,
+        "{} is not RGBA",
+        path.display()
+    );
+    buf.truncate(info.buffer_size());
+    Some((info.width, info.height, buf))
+}
+
+/// Compares a frame with `tests/reference/<name>.png` exactly. With
+/// `MYOMORPH_UPDATE_REFERENCES=1` it rewrites the reference instead. On a mismatch it writes the
+/// frame and a diff image (differing pixels red, others a faint grey copy) to `tests/output/`
+/// and fails with the count, bounding box and first differing pixels.
+pub fn assert_matches_reference(name: &str, fb: &Framebuffer) {
+    let reference = repo_root()
+        .join("tests/reference")
+        .join(format!("{name}.png"));
+    let (w, h, actual) = (fb.width(), fb.height(), fb.color());
+    if std::env::var("MYOMORPH_UPDATE_REFERENCES").is_ok_and(|v| v == "1") {
+        write_png(&reference, w, h, actual);
+        return;
+    }
+    let Some((rw, rh, expected)) = read_png(&reference) else {
+        panic!(
+            "{} is missing; run with MYOMORPH_UPDATE_REFERENCES=1, then review it",
+            reference.display()
+        );
+    };
+    assert_eq!(
+        (rw, rh),
+        (w, h),
+        "{name}: reference is {rw}×{rh}, frame is {w}×{h}"
+    );
+    let mut differing = Vec::new();
+    let mut diff = vec![0u8; actual.len()];
+    for (i, (a, e)) in actual.chunks(4).zip(expected.chunks(4)).enumerate() {
+        let d = &mut diff[i * 4..i * 4 + 4];
+        if a == e {
+            let g = (a[0] as u32 + a[1] as u32 + a[2] as u32) / 12;
+            d.copy_from_slice(&[g as u8, g as u8, g as u8, 255]);
+        } else {
+            d.copy_from_slice(&[255, 0, 0, 255]);
+            differing.push(((i as u32 % w, i as u32 / w), a.to_vec(), e.to_vec()));
+        }
+    }
+    if differing.is_empty() {
+        return;
+    }
+    let out = repo_root().join("tests/output");
+    std::fs::create_dir_all(&out).unwrap();
+    write_png(&out.join(format!("{name}.png")), w, h, actual);
+    write_png(&out.join(format!("{name}.diff.png")), w, h, &diff);
+    let (min, max) = differing.iter().fold(
+        ((u32::MAX, u32::MAX), (0, 0)),
+        |(lo, hi), ((x, y), _, _)| ((lo.0.min(*x), lo.1.min(*y)), (hi.0.max(*x), hi.1.max(*y))),
+    );
+    let first: Vec<String> = differing
+        .iter()
+        .take(5)
+        .map(|((x, y), a, e)| format!("({x},{y}) got {a:?} expected {e:?}"))
+        .collect();
+    panic!(
+        "{name}: {} of {} pixels differ, within x {}..={} y {}..={}; first: {}; see tests/output/{name}.diff.png",
+        differing.len(),
+        w * h,
+        min.0,
+        max.0,
+        min.1,
+        max.1,
+        first.join(", ")
+    );
+}

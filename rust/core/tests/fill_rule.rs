@@ -1,0 +1,157 @@
+//! The top-left fill rule, proved by counting: triangles that share edges cover every sample of
+//! their union exactly once, whatever their sub-sample positions.
+
+mod common;
+
+use std::collections::HashMap;
+
+use common::XorShift;
+use myomorph_core::fixed::{FDot8, SUBPIXEL_ONE};
+use myomorph_core::raster::{doubled_area, fill_triangle, ScreenVertex, Target};
+
+const SIZE: u32 = 48;
+
+/// An undirected edge by its endpoints' coordinates.
+type EdgeKey = ((i32, i32), (i32, i32));
+
+fn vertex(x: i32, y: i32) -> ScreenVertex {
+    ScreenVertex {
+        x: FDot8(x),
+        y: FDot8(y),
+        z: 0.5,
+        inv_w: 1.0,
+    }
+}
+
+/// A coordinate in FDot8 units, inside the target or a little beyond it; half the time on the
+/// half-sample lattice so edges pass exactly through sample centres.
+fn coordinate(rng: &mut XorShift) -> i32 {
+    let v = rng.range(-4 * SUBPIXEL_ONE, (SIZE as i32 + 4) * SUBPIXEL_ONE);
+    if rng.next() % 2 == 0 {
+        v & !(SUBPIXEL_ONE / 2 - 1)
+    } else {
+        v
+    }
+}
+
+fn edge(a: &ScreenVertex, b: &ScreenVertex, px: i32, py: i32) -> i64 {
+    (b.y.0 - a.y.0) as i64 * (px - a.x.0) as i64 - (b.x.0 - a.x.0) as i64 * (py - a.y.0) as i64
+}
+
+/// Checks a set of positively wound triangles: no sample is covered twice, and every sample in
+/// the closed union that is not on a boundary edge (one used by a single triangle) is covered.
+fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
+    let mut color = vec![0u8; (SIZE * SIZE * 4) as usize];
+    let mut depth = vec![1.0f32; (SIZE * SIZE) as usize];
+    let mut count = vec![0u32; (SIZE * SIZE) as usize];
+    let mut target = Target {
+        width: SIZE,
+        height: SIZE,
+        color: &mut color,
+        depth: &mut depth,
+    };
+    for t in triangles {
+        fill_triangle(&mut target, t, false, |f| {
+            count[(f.y * SIZE + f.x) as usize] += 1;
+            [0; 4]
+        });
+    }
+    let key = |v: &ScreenVertex| (v.x.0, v.y.0);
+    let mut uses: HashMap<EdgeKey, u32> = HashMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (key(&t[k]), key(&t[(k + 1) % 3]));
+            *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    for y in 0..SIZE as i32 {
+        for x in 0..SIZE as i32 {
+            let (px, py) = (FDot8::sample_centre(x).0, FDot8::sample_centre(y).0);
+            let c = count[(y as u32 * SIZE + x as u32) as usize];
+            assert!(c <= 1, "{case}: sample ({x},{y}) covered {c} times");
+            let mut inside = false;
+            let mut on_boundary = false;
+            for t in triangles {
+                let e: Vec<i64> = (0..3)
+                    .map(|k| edge(&t[k], &t[(k + 1) % 3], px, py))
+                    .collect();
+                if e.iter().all(|&v| v >= 0) {
+                    inside = true;
+                    for k in 0..3 {
+                        let (a, b) = (key(&t[k]), key(&t[(k + 1) % 3]));
+                        on_boundary |= e[k] == 0 && uses[&(a.min(b), a.max(b))] == 1;
+                    }
+                }
+            }
+            if inside && !on_boundary {
+                assert_eq!(
+                    c, 1,
+                    "{case}: sample ({x},{y}) inside the union is not covered"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn triangle_pairs_sharing_an_edge_cover_each_sample_once() {
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut checked = 0;
+    while checked < 2000 {
+        let (a, b) = (
+            vertex(coordinate(&mut rng), coordinate(&mut rng)),
+            vertex(coordinate(&mut rng), coordinate(&mut rng)),
+        );
+        let (c, d) = (
+            vertex(coordinate(&mut rng), coordinate(&mut rng)),
+            vertex(coordinate(&mut rng), coordinate(&mut rng)),
+        );
+        let (first, second) = ([a, b, c], [b, a, d]);
+        // Only pairs with c and d on opposite sides of ab form a surface; both then wind alike.
+        let (s1, s2) = (doubled_area(&first), doubled_area(&second));
+        if s1 == 0 || s2 == 0 || (s1 > 0) != (s2 > 0) {
+            continue;
+        }
+        let pair = if s1 > 0 {
+            [first, second]
+        } else {
+            [[a, c, b], [b, d, a]]
+        };
+        check(&pair, &format!("pair {checked}: {pair:?}"));
+        checked += 1;
+    }
+}
+
+#[test]
+fn triangle_fans_cover_each_sample_once() {
+    let mut rng = XorShift(0x2545_f491_4f6c_dd1d);
+    for case in 0..400 {
+        let centre = (
+            rng.range(16, 32) * SUBPIXEL_ONE + rng.range(0, SUBPIXEL_ONE),
+            rng.range(16, 32) * SUBPIXEL_ONE + rng.range(0, SUBPIXEL_ONE),
+        );
+        // Spokes at increasing angles that go round exactly once, so the fan triangles never
+        // overlap; any that would span more than π wind backwards and are left out.
+        let spokes = rng.range(3, 12) as usize;
+        let gaps: Vec<f64> = (0..spokes)
+            .map(|_| 0.6 + 0.8 * (rng.next() % 1000) as f64 / 1000.0)
+            .collect();
+        let total: f64 = gaps.iter().sum();
+        let mut angle = 0.0f64;
+        let mut rim = Vec::new();
+        for gap in &gaps {
+            angle += std::f64::consts::TAU * gap / total;
+            let r = rng.range(3, 30) as f64 * SUBPIXEL_ONE as f64;
+            rim.push(vertex(
+                centre.0 + (r * angle.cos()) as i32,
+                centre.1 + (r * angle.sin()) as i32,
+            ));
+        }
+        let c = vertex(centre.0, centre.1);
+        let fan: Vec<[ScreenVertex; 3]> = (0..rim.len())
+            .map(|i| [c, rim[i], rim[(i + 1) % rim.len()]])
+            .filter(|t| doubled_area(t) > 0)
+            .collect();
+        check(&fan, &format!("fan {case}"));
+    }
+}

@@ -1,0 +1,310 @@
+//! Properties of whole frames: depth determinism, clipping, culling, buffer reuse, and the
+//! belly's silhouette and lighting against their analytic values.
+
+use glam::{Mat4, Vec3};
+use myomorph_core::camera::{Camera, Projection};
+use myomorph_core::mesh::Mesh;
+use myomorph_core::render::{Drawable, RenderSettings, Renderer};
+use myomorph_core::scene::{ContractionState, Fusiform};
+use myomorph_core::shade::{Light, Material, Shading};
+
+const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
+
+fn settings(shading: Shading) -> RenderSettings {
+    RenderSettings {
+        shading,
+        background: BACKGROUND,
+        ..RenderSettings::default()
+    }
+}
+
+fn covered(renderer: &Renderer) -> usize {
+    renderer
+        .framebuffer()
+        .color()
+        .chunks(4)
+        .filter(|p| *p != BACKGROUND)
+        .count()
+}
+
+#[test]
+fn drawing_the_same_mesh_twice_gives_identical_depth_and_the_later_colour() {
+    let mesh = Mesh::ellipsoid(4, 0.03, 0.02, 0.06);
+    let red = Drawable::from_mesh(&mesh, Vec3::new(1.0, 0.0, 0.0));
+    let blue = Drawable::from_mesh(&mesh, Vec3::new(0.0, 0.0, 1.0));
+    let camera = Camera {
+        yaw: 0.4,
+        pitch: -0.3,
+        ..Camera::default()
+    };
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        let mut once = Renderer::new(96, 96);
+        once.render(&[blue], &camera, &settings(shading));
+        let mut twice = Renderer::new(96, 96);
+        twice.render(&[red, blue], &camera, &settings(shading));
+        let (d1, d2) = (once.framebuffer().depth(), twice.framebuffer().depth());
+        let depth_diffs = d1
+            .iter()
+            .zip(d2)
+            .filter(|(a, b)| a.to_bits() != b.to_bits())
+            .count();
+        assert_eq!(
+            depth_diffs, 0,
+            "{shading:?}: {depth_diffs} depth values differ between one and two draws"
+        );
+        let colour_diffs = once
+            .framebuffer()
+            .color()
+            .chunks(4)
+            .zip(twice.framebuffer().color().chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            colour_diffs, 0,
+            "{shading:?}: {colour_diffs} pixels kept the first draw's colour"
+        );
+        assert!(
+            covered(&once) > 500,
+            "{shading:?}: only {} pixels drawn",
+            covered(&once)
+        );
+    }
+}
+
+#[test]
+fn after_the_first_frame_rendering_allocates_nothing() {
+    let muscle = Fusiform::default();
+    let parts = muscle.parts(4, &ContractionState::RELAXED);
+    let drawables: Vec<Drawable> = parts.iter().map(Drawable::from_part).collect();
+    let mut renderer = Renderer::new(120, 90);
+    let all_on = RenderSettings {
+        antialias: true,
+        wireframe: true,
+        striation: true,
+        show_lights: true,
+        ..settings(Shading::Gouraud)
+    };
+    renderer.render(&drawables, &Camera::default(), &all_on);
+    let (bytes, colour_ptr) = (
+        renderer.allocated_bytes(),
+        renderer.framebuffer().color().as_ptr(),
+    );
+    for (i, shading) in [
+        Shading::Phong,
+        Shading::Flat,
+        Shading::Gouraud,
+        Shading::Phong,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let camera = Camera {
+            yaw: i as f32 * 0.7,
+            distance: 0.05 + 0.1 * i as f32,
+            ..Camera::default()
+        };
+        renderer.render(
+            &drawables,
+            &camera,
+            &RenderSettings {
+                shading,
+                ..all_on.clone()
+            },
+        );
+        assert_eq!(
+            renderer.allocated_bytes(),
+            bytes,
+            "frame {i} ({shading:?}) changed the buffers' capacity"
+        );
+        assert_eq!(
+            renderer.framebuffer().color().as_ptr(),
+            colour_ptr,
+            "frame {i} moved the colour buffer"
+        );
+    }
+}
+
+#[test]
+fn nothing_behind_the_camera_is_drawn() {
+    let mesh = Mesh::ellipsoid(3, 0.02, 0.02, 0.02);
+    let mut renderer = Renderer::new(64, 64);
+    // The default eye is at z = 0.3 looking along −z; the mesh sits behind it.
+    let behind = RenderSettings {
+        model: Mat4::from_translation(Vec3::new(0.0, 0.0, 0.5)),
+        ..settings(Shading::Flat)
+    };
+    renderer.render(
+        &[Drawable {
+            closed: false,
+            ..Drawable::from_mesh(&mesh, Vec3::ONE)
+        }],
+        &Camera::default(),
+        &behind,
+    );
+    assert_eq!(
+        covered(&renderer),
+        0,
+        "{} pixels drawn from behind the eye",
+        covered(&renderer)
+    );
+    assert_eq!(renderer.stats().triangles_drawn, 0);
+}
+
+#[test]
+fn a_mesh_through_the_near_plane_is_clipped_not_dropped() {
+    // A sphere of radius 0.05 around an eye 0.02 from its centre: the near plane (0.01) cuts it.
+    let mesh = Mesh::ellipsoid(3, 0.05, 0.05, 0.05);
+    let camera = Camera {
+        distance: 0.02,
+        ..Camera::default()
+    };
+    let mut renderer = Renderer::new(64, 64);
+    renderer.render(
+        &[Drawable {
+            closed: false,
+            ..Drawable::from_mesh(&mesh, Vec3::ONE)
+        }],
+        &camera,
+        &settings(Shading::Flat),
+    );
+    let stats = renderer.stats();
+    assert!(
+        stats.triangles_clipped > 0,
+        "no triangle was clipped: {stats:?}"
+    );
+    // From inside an open sphere the whole view is covered.
+    assert_eq!(
+        covered(&renderer),
+        64 * 64,
+        "the inside of the sphere has holes: {stats:?}"
+    );
+}
+
+#[test]
+fn closed_meshes_lose_their_back_faces_and_open_ones_keep_them() {
+    let mesh = Mesh::ellipsoid(4, 0.03, 0.03, 0.03);
+    let mut renderer = Renderer::new(64, 64);
+    renderer.render(
+        &[Drawable::from_mesh(&mesh, Vec3::ONE)],
+        &Camera::default(),
+        &settings(Shading::Flat),
+    );
+    let closed = renderer.stats();
+    renderer.render(
+        &[Drawable {
+            closed: false,
+            ..Drawable::from_mesh(&mesh, Vec3::ONE)
+        }],
+        &Camera::default(),
+        &settings(Shading::Flat),
+    );
+    let open = renderer.stats();
+    let fraction = closed.triangles_drawn as f64 / closed.triangles_in as f64;
+    assert!(
+        (0.4..0.6).contains(&fraction),
+        "closed sphere drew {fraction:.3} of its triangles"
+    );
+    // Every triangle of an open mesh in view is drawn, but for the few snapped to zero area.
+    assert!(
+        open.triangles_drawn * 100 >= open.triangles_in * 97,
+        "open {open:?} vs closed {closed:?}"
+    );
+}
+
+/// Issue 2: the belly seen side-on covers the area of its outline ellipse, π·c·a, and is
+/// brightest where its normal faces the light.
+#[test]
+fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
+    let muscle = Fusiform::default();
+    let shape = muscle.belly(&ContractionState::RELAXED);
+    let belly = &muscle.parts(6, &ContractionState::RELAXED)[0];
+    let centre = {
+        let (lo, hi) = belly.mesh.bounds();
+        (lo + hi) * 0.5
+    };
+    let (size, height) = (256u32, 0.12f32);
+    let camera = Camera {
+        target: centre,
+        projection: Projection::Orthographic { height },
+        ..Camera::default()
+    };
+    let to_light = Vec3::new(0.3, 0.8, 0.52).normalize();
+    let lit = RenderSettings {
+        ambient: 0.0,
+        lights: vec![Light::white(centre + to_light * 100.0, 1.0)],
+        ..settings(Shading::Phong)
+    };
+    let drawable = Drawable {
+        material: Material {
+            ka: 0.0,
+            kd: 1.0,
+            ks: 0.0,
+            shininess: 1.0,
+        },
+        ..Drawable::from_part(belly)
+    };
+    let mut renderer = Renderer::new(size, size);
+    renderer.render(&[drawable], &camera, &lit);
+    let fb = renderer.framebuffer();
+
+    let px_per_m = size as f64 / height as f64;
+    let expected = std::f64::consts::PI * shape.c * px_per_m * shape.a * px_per_m;
+    let count = fb.depth().iter().filter(|&&d| d < 1.0).count() as f64;
+    let error = (count - expected) / expected;
+    assert!(
+        error.abs() < 0.02,
+        "covered {count} pixels, ellipse area {expected:.1}: {:+.2}%",
+        error * 100.0
+    );
+
+    // World x → column, world y (the belly's width a) → row; the view looks along −z, so the
+    // surface point whose normal is `to_light` sits at k·(c²·lx, a²·ly) from the centre.
+    let l = to_light.as_dvec3();
+    let (c2, a2, b2) = (shape.c * shape.c, shape.a * shape.a, shape.b * shape.b);
+    let k = 1.0 / (c2 * l.x * l.x + a2 * l.y * l.y + b2 * l.z * l.z).sqrt();
+    let (ex, ey) = (
+        size as f64 / 2.0 + k * c2 * l.x * px_per_m,
+        size as f64 / 2.0 - k * a2 * l.y * px_per_m,
+    );
+    let brightness = |x: u32, y: u32| fb.pixel(x, y)[0];
+    // The analytic cosine between the ellipsoid's normal and the light at a pixel's centre.
+    let cosine = |x: u32, y: u32| {
+        let (wx, wy) = (
+            (x as f64 + 0.5 - size as f64 / 2.0) / px_per_m,
+            (size as f64 / 2.0 - y as f64 - 0.5) / px_per_m,
+        );
+        let inside = 1.0 - wx * wx / c2 - wy * wy / a2;
+        let wz = shape.b * inside.max(0.0).sqrt();
+        let n = glam::DVec3::new(wx / c2, wy / a2, wz / b2).normalize();
+        n.dot(l)
+    };
+    let pixels = || (0..size).flat_map(|y| (0..size).map(move |x| (x, y)));
+    let peak = pixels().map(|(x, y)| brightness(x, y)).max().unwrap();
+    let worst = pixels()
+        .filter(|&(x, y)| brightness(x, y) == peak)
+        .map(|(x, y)| cosine(x, y))
+        .fold(1.0, f64::min);
+    assert!(
+        worst > 0.98,
+        "a pixel at the peak brightness {peak} has n·l = {worst:.4}"
+    );
+    let at_normal = brightness(ex as u32, ey as u32);
+    assert!(
+        at_normal + 1 >= peak,
+        "where the normal faces the light ({ex:.1},{ey:.1}) brightness is {at_normal}, peak {peak}"
+    );
+    let (top, bottom) = (
+        brightness(
+            size / 2,
+            (size as f64 / 2.0 - 0.8 * shape.a * px_per_m) as u32,
+        ),
+        brightness(
+            size / 2,
+            (size as f64 / 2.0 + 0.8 * shape.a * px_per_m) as u32,
+        ),
+    );
+    assert!(
+        top > bottom + 50,
+        "lit top {top} should be far brighter than the bottom {bottom}"
+    );
+}
