@@ -48,10 +48,11 @@ export async function waitForFrames(page: Page, count: number): Promise<void> {
   await page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) >= n, count, { timeout: 30_000 });
 }
 
-/** Waits for the next frame after the current one. */
-export async function nextFrame(page: Page): Promise<void> {
-  const now = await page.evaluate(() => Number(document.body.dataset.frames ?? 0));
-  await waitForFrames(page, now + 1);
+/** Does `action` and waits until the page has drawn a frame after it. */
+export async function redrawAfter(page: Page, action: () => Promise<unknown>): Promise<void> {
+  const before = await page.evaluate(() => Number(document.body.dataset.frames ?? 0));
+  await action();
+  await waitForFrames(page, before + 1);
 }
 
 export interface Pixels {

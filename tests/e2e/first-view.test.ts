@@ -2,7 +2,7 @@
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser } from 'playwright-core';
-import { canvasPixels, launch, nextFrame, openApp, pixel, sameColour, silhouette, type Pixels } from './browser';
+import { canvasPixels, launch, openApp, redrawAfter, pixel, sameColour, silhouette, type Pixels } from './browser';
 
 // The default view: camera 0.3 m from the origin, 40° vertical field of view; the muscle lies
 // along x from -0.07 m to 0.07 m with a belly 0.1 m long and 0.015 m in half-width (y).
@@ -62,8 +62,7 @@ describe('the default scene', () => {
 
     const shapes = [relaxed];
     for (const degree of ['0.5', '1']) {
-      await page.locator('#degree').fill(degree);
-      await nextFrame(page);
+      await redrawAfter(page, () => page.locator('#degree').fill(degree));
       shapes.push(silhouette(await canvasPixels(page), background));
     }
     const [, half, full] = shapes;

@@ -2,7 +2,7 @@
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
-import { canvasPixels, launch, nextFrame, openApp } from './browser';
+import { canvasPixels, launch, openApp, redrawAfter } from './browser';
 
 let browser: Browser;
 beforeAll(async () => {
@@ -49,9 +49,8 @@ describe('links', () => {
     await page.locator('#rot-z').fill('15');
     await page.locator('#view').hover();
     await page.mouse.down();
-    await page.mouse.move(560, 330, { steps: 4 });
+    await redrawAfter(page, () => page.mouse.move(560, 330, { steps: 4 }));
     await page.mouse.up();
-    await nextFrame(page);
 
     const link = await settledLink(page);
     expect(link.startsWith('?v=1&')).toBe(true);

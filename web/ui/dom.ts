@@ -33,7 +33,7 @@ export interface RangeOptions {
 
 /** A slider with its value shown beside the label and a matching number field. */
 export function range(store: Store, t: Translate, o: RangeOptions): Control {
-  const output = h('output', { for: o.id });
+  const output = h('output', { id: `${o.id}-value`, for: o.id });
   const slider = h('input', { id: o.id, type: 'range', min: String(o.min), max: String(o.max), step: String(o.step) });
   const label = h('label', { for: o.id }, h('span', {}, t(o.label)), output);
   slider.addEventListener('input', () => store.update(o.set(Number(slider.value))));
@@ -115,7 +115,7 @@ export function checkbox(store: Store, t: Translate, o: CheckOptions): Control {
   };
 }
 
-export function button(id: string, text: string, onClick: () => void, attributes: Record<string, string> = {}): HTMLButtonElement {
+export function button(id: string, text: string | Node, onClick: () => void, attributes: Record<string, string> = {}): HTMLButtonElement {
   const element = h('button', { id, type: 'button', ...attributes }, text);
   element.addEventListener('click', onClick);
   return element;
@@ -124,4 +124,24 @@ export function button(id: string, text: string, onClick: () => void, attributes
 /** A collapsible panel; `name` is the one the link's `ui` parameter uses. */
 export function panel(name: string, title: string, ...children: HTMLElement[]): HTMLDetailsElement {
   return h('details', { class: 'section', 'data-panel': name, open: '' }, h('summary', {}, title), ...children);
+}
+
+const ICONS = {
+  previous: 'M6 5h2v14H6zM20 5v14L9 12z',
+  next: 'M16 5h2v14h-2zM4 5l11 7-11 7z',
+} as const;
+
+/** A small inline SVG icon; the button around it carries the accessible name. */
+export function icon(name: keyof typeof ICONS): SVGSVGElement {
+  const ns = 'http://www.w3.org/2000/svg';
+  const svg = document.createElementNS(ns, 'svg');
+  svg.setAttribute('viewBox', '0 0 24 24');
+  svg.setAttribute('width', '18');
+  svg.setAttribute('height', '18');
+  svg.setAttribute('aria-hidden', 'true');
+  const path = document.createElementNS(ns, 'path');
+  path.setAttribute('d', ICONS[name]);
+  path.setAttribute('fill', 'currentColor');
+  svg.append(path);
+  return svg;
 }

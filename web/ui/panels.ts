@@ -3,7 +3,7 @@
 
 import { LIMITS, PRESETS, defaultState, type LightState, type Store, type ViewState } from '../state';
 import type { MessageKey, Translate } from '../i18n';
-import { button, checkbox, h, numberField, panel, range, select, type Control } from './dom';
+import { button, checkbox, h, icon, numberField, panel, range, select, type Control } from './dom';
 
 export interface PanelHooks {
   onOpenFile(file: File): void;
@@ -140,9 +140,9 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
     h(
       'div',
       { class: 'row' },
-      button('prev-frame', '⏮', () => hooks.onStep(-1), { 'aria-label': t('previousFrame'), title: t('previousFrame') }),
+      button('prev-frame', icon('previous'), () => hooks.onStep(-1), { 'aria-label': t('previousFrame'), title: t('previousFrame') }),
       playButton,
-      button('next-frame', '⏭', () => hooks.onStep(1), { 'aria-label': t('nextFrame'), title: t('nextFrame') }),
+      button('next-frame', icon('next'), () => hooks.onStep(1), { 'aria-label': t('nextFrame'), title: t('nextFrame') }),
     ),
     add({
       element: h('div', { class: 'field' }, h('label', { for: 'scrub' }, h('span', {}, t('frame')), frameOutput), scrub),

@@ -15,3 +15,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod viewer;
+
+/// Re-exported so the wasm and command-line crates use the same vector types.
+pub use glam;

@@ -5,7 +5,8 @@
 //! Every entry point returns `Result<_, String>` (a thrown JS `Error`) instead of panicking: a
 //! panic would poison the module for the rest of the page's life.
 
-use myomorph_core::viewer::{ViewParams, Viewer as CoreViewer};
+use myomorph_core::glam::Vec3;
+use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
 use wasm_bindgen::prelude::*;
 
 /// Largest canvas side the viewer accepts, in pixels.
@@ -13,7 +14,9 @@ const MAX_SIDE: u32 = 8192;
 
 fn check_size(width: u32, height: u32) -> Result<(), String> {
     if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-        return Err(format!("canvas size {width}×{height} must be between 1 and {MAX_SIDE} on each side"));
+        return Err(format!(
+            "canvas size {width}×{height} must be between 1 and {MAX_SIDE} on each side"
+        ));
     }
     Ok(())
 }
@@ -28,7 +31,9 @@ impl Viewer {
     #[wasm_bindgen(constructor)]
     pub fn new(width: u32, height: u32) -> Result<Viewer, String> {
         check_size(width, height)?;
-        Ok(Viewer { inner: CoreViewer::new(width, height) })
+        Ok(Viewer {
+            inner: CoreViewer::new(width, height),
+        })
     }
 
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), String> {
@@ -71,6 +76,75 @@ impl Viewer {
     pub fn triangle_count(&self) -> usize {
         self.inner.triangle_count()
     }
+
+    /// Switches to a built-in preset; returns a JSON summary of the model.
+    #[wasm_bindgen(js_name = usePreset)]
+    pub fn use_preset(&mut self, id: &str) -> Result<String, String> {
+        self.inner
+            .use_preset(id)
+            .map(|s| to_json(&s))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Opens a model file (Myomorph JSON, OBJ, glTF or GLB); the current model stays on error.
+    #[wasm_bindgen(js_name = loadFile)]
+    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<String, String> {
+        self.inner
+            .load_file(name, bytes)
+            .map(|s| to_json(&s))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Gives the current single-mesh model a contracted shape (an OBJ) to morph to.
+    #[wasm_bindgen(js_name = loadContracted)]
+    pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<String, String> {
+        self.inner
+            .load_contracted(name, bytes)
+            .map(|s| to_json(&s))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Per-muscle readouts of the current frame as JSON.
+    pub fn readouts(&self) -> String {
+        to_json(&self.inner.readouts())
+    }
+
+    /// Pixel x, y and depth of a world point; empty when it is behind the camera.
+    pub fn project(&self, x: f32, y: f32, z: f32) -> Vec<f32> {
+        self.inner
+            .project(Vec3::new(x, y, z))
+            .map_or(Vec::new(), |p| p.to_array().to_vec())
+    }
+
+    pub fn unproject(&self, x: f32, y: f32, depth: f32) -> Vec<f32> {
+        self.inner
+            .unproject(x, y, depth)
+            .map_or(Vec::new(), |p| p.to_array().to_vec())
+    }
+
+    #[wasm_bindgen(js_name = renderThumbnail)]
+    pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), String> {
+        check_size(width, height)?;
+        self.inner
+            .render_thumbnail(frame, width, height)
+            .map_err(|e| e.to_string())
+    }
+
+    #[wasm_bindgen(js_name = thumbnailPtr)]
+    pub fn thumbnail_ptr(&self) -> usize {
+        self.inner.thumbnail().framebuffer().color().as_ptr() as usize
+    }
+}
+
+/// Samples of the normalised Hill force-length curves: `samples` triples of fibre length,
+/// active force and passive force.
+#[wasm_bindgen(js_name = forceLengthCurve)]
+pub fn force_length_curve(samples: usize) -> Vec<f64> {
+    viewer::force_length_samples(samples.clamp(2, 10_000))
+}
+
+fn to_json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
 }
 
 /// Installs a panic hook that reports to the console, so a bug shows its message instead of
