@@ -43,11 +43,8 @@ pub struct ContractionState {
 }
 
 impl ContractionState {
-    pub const RELAXED: ContractionState = ContractionState {
-        kind: ContractionKind::Isotonic,
-        degree: 0.0,
-        bulge: 1.5,
-    };
+    pub const RELAXED: ContractionState =
+        ContractionState { kind: ContractionKind::Isotonic, degree: 0.0, bulge: 1.5 };
 }
 
 /// A single-belly muscle with a tendon at each end, fixed at its origin.
@@ -69,11 +66,7 @@ impl Default for Fusiform {
     fn default() -> Self {
         Fusiform {
             origin: Vec3::new(-0.07, 0.0, 0.0),
-            relaxed: BellyShape {
-                a: 0.015,
-                b: 0.010,
-                c: 0.050,
-            },
+            relaxed: BellyShape { a: 0.015, b: 0.010, c: 0.050 },
             tendon_length: 0.02,
             tendon_radius: 0.0025,
             max_shortening: 0.3,
@@ -92,9 +85,9 @@ impl Fusiform {
     pub fn belly(&self, state: &ContractionState) -> BellyShape {
         let degree = state.degree.clamp(0.0, 1.0);
         match state.kind {
-            ContractionKind::Isotonic => self
-                .relaxed
-                .isotonic(self.relaxed.length() * (1.0 - self.max_shortening * degree)),
+            ContractionKind::Isotonic => {
+                self.relaxed.isotonic(self.relaxed.length() * (1.0 - self.max_shortening * degree))
+            }
             ContractionKind::Isometric => self.relaxed.isometric(degree, state.bulge),
         }
     }
@@ -118,14 +111,8 @@ impl Fusiform {
         let overlap = (0.25 * belly.c) as f32;
         let insertion = self.insertion(state);
         let tendons = [
-            (
-                self.origin,
-                self.origin + Vec3::X * (self.tendon_length as f32 + overlap),
-            ),
-            (
-                insertion - Vec3::X * (self.tendon_length as f32 + overlap),
-                insertion,
-            ),
+            (self.origin, self.origin + Vec3::X * (self.tendon_length as f32 + overlap)),
+            (insertion - Vec3::X * (self.tendon_length as f32 + overlap), insertion),
         ];
         let mut parts = vec![Part {
             kind: PartKind::Belly,
@@ -169,16 +156,10 @@ mod tests {
     fn isotonic_contraction_moves_the_insertion_but_keeps_tendon_length() {
         let muscle = Fusiform::default();
         let relaxed = muscle.insertion(&ContractionState::RELAXED);
-        let full = ContractionState {
-            degree: 1.0,
-            ..ContractionState::RELAXED
-        };
+        let full = ContractionState { degree: 1.0, ..ContractionState::RELAXED };
         let contracted = muscle.insertion(&full);
         let shortening = (relaxed.x - contracted.x) as f64;
-        assert!(
-            (shortening - 0.3 * muscle.relaxed.length()).abs() < 1e-6,
-            "shortened by {shortening}"
-        );
+        assert!((shortening - 0.3 * muscle.relaxed.length()).abs() < 1e-6, "shortened by {shortening}");
     }
 
     #[test]
@@ -186,10 +167,7 @@ mod tests {
         let muscle = Fusiform::default();
         let v0 = muscle.relaxed.volume();
         for degree in [0.0, 0.5, 1.0] {
-            let state = ContractionState {
-                degree,
-                ..ContractionState::RELAXED
-            };
+            let state = ContractionState { degree, ..ContractionState::RELAXED };
             let parts = muscle.parts(4, &state);
             assert_eq!(parts.len(), 3);
             for part in &parts {
