@@ -1,10 +1,65 @@
-//! Contraction laws for an ellipsoidal muscle belly (Scheepers et al. 1997).
+//! Contraction laws: what one frame of a contraction asks of a muscle, and the ellipsoidal
+//! belly's answer (Scheepers et al. 1997).
 //!
 //! The relaxed belly fixes two invariants once: its volume v = 4/3·π·a·b·c and its cross-section
 //! ratio r = a/b. Every contracted shape is derived from those invariants, never from the previous
-//! frame, so volume cannot drift however many frames are evaluated.
+//! frame, so volume cannot drift however many frames are evaluated. The other kinds of muscle
+//! (`muscle::*`) apply the same two rules to their own geometry: isotonic shortens at constant
+//! volume, isometric keeps length and changes the cross-section ratio by `(1 − t + k·t)`.
 
 use std::f64::consts::PI;
+
+/// The two ways a muscle contracts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContractionKind {
+    /// Shortens under constant load; `amount` is the degree d in [0, 1].
+    Isotonic,
+    /// Keeps its length and raises tension; `amount` is the tension t in [0, 1].
+    Isometric,
+}
+
+/// One instant of a contraction: its kind, how far it has gone (degree or tension in [0, 1]) and
+/// the isometric bulge control k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contraction {
+    pub kind: ContractionKind,
+    pub amount: f64,
+    pub bulge: f64,
+}
+
+impl Contraction {
+    pub fn relaxed(kind: ContractionKind, bulge: f64) -> Contraction {
+        Contraction { kind, amount: 0.0, bulge }
+    }
+
+    /// The isometric tension; zero for an isotonic contraction.
+    pub fn tension(&self) -> f64 {
+        match self.kind {
+            ContractionKind::Isotonic => 0.0,
+            ContractionKind::Isometric => self.amount,
+        }
+    }
+
+    /// The isotonic degree; zero for an isometric contraction.
+    pub fn degree(&self) -> f64 {
+        match self.kind {
+            ContractionKind::Isotonic => self.amount,
+            ContractionKind::Isometric => 0.0,
+        }
+    }
+
+    /// The factor `(1 − t + k·t)` by which isometric tension multiplies the cross-section ratio.
+    pub fn ratio_factor(&self) -> f64 {
+        let t = self.tension();
+        1.0 - t + self.bulge * t
+    }
+}
+
+/// Wilhelms & Van Gelder's rule for a generalised cylinder: when its axis goes from the relaxed
+/// length `relaxed` to `length`, every section scales by sqrt(l_n / l), which keeps ∫A ds.
+pub fn section_scale(relaxed: f64, length: f64) -> f64 {
+    (relaxed / length).sqrt()
+}
 
 /// Semi-axes of an ellipsoidal belly: `a` across (x), `b` through (y), `c` half the length (z).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +95,12 @@ impl BellyShape {
         let r = (1.0 - tension + bulge * tension) * (self.a / self.b);
         let b = (self.a * self.b / r).sqrt();
         BellyShape { a: b * r, b, c: self.c }
+    }
+
+    /// The belly at a given length and contraction, from the relaxed belly `self`: the isotonic
+    /// law to reach `length`, then the isometric ratio change (an identity at zero tension).
+    pub fn contracted(&self, length: f64, contraction: &Contraction) -> BellyShape {
+        self.isotonic(length).isometric(contraction.tension(), contraction.bulge)
     }
 }
 

@@ -6,5 +6,10 @@
 //! → shade → framebuffer.
 
 pub mod contraction;
+pub mod force;
 pub mod mesh;
+pub mod model;
+pub mod morph;
+pub mod muscle;
+pub mod presets;
 pub mod scene;

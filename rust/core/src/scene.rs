@@ -1,12 +1,30 @@
-//! A posed scene: the meshes of one frame of a contraction, ready for the renderer.
+//! An animated scene: a model's muscles and bones posed frame by frame, ready for the renderer.
 //!
-//! World space is in metres, y up. A fusiform muscle lies along +x from its origin to its
-//! insertion, so the default camera (looking along −z) sees it side-on.
+//! [`Animation`] is built from a [`Model`] and [`Settings`]. Building fixes every part's
+//! triangles (they depend on the model and the subdivision depth only); [`Animation::pose`] then
+//! writes one frame's positions into a reusable [`PosedScene`] without allocating, so a slider
+//! can re-pose 200k-triangle bellies every few milliseconds. Changing the contraction, frame
+//! count or mode with [`Animation::set_settings`] keeps the rigs; changing the depth rebuilds
+//! them.
+//!
+//! Frames run from relaxed (frame 0) to the chosen degree or tension (frame N − 1), in one of
+//! two ways ([`FrameMode`]): `Exact` evaluates the contraction law at each frame's own degree,
+//! so every frame keeps volume; `Morph` poses only the relaxed and final frames and blends
+//! vertices linearly between them, as the original method did (see `morph`).
+//!
+//! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge; of a
+//! model without one, it shortens each muscle by its own maximum shortening.
 
-use glam::{Mat3, Vec3};
+use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::contraction::BellyShape;
-use crate::mesh::Mesh;
+use glam::Vec3;
+
+use crate::contraction::{Contraction, ContractionKind};
+use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
+use crate::model::{Bone, Model};
+use crate::muscle::cylinder::{Section, Tube};
+use crate::muscle::path::Placement;
+use crate::muscle::{profile_at, Frame, MuscleLengths, PartSpec, Rig, Templates};
 
 /// What a part of the scene is; the renderer colours and the page describes parts by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -16,164 +34,646 @@ pub enum PartKind {
     Bone,
 }
 
-/// One closed mesh of the scene, in world space.
+/// How the frames between relaxed and final are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FrameMode {
+    /// Every frame from the contraction law at its own degree or tension.
+    #[default]
+    Exact,
+    /// Every frame a linear blend of the relaxed and final meshes.
+    Morph,
+}
+
+pub const MIN_FRAMES: usize = 2;
+pub const MAX_FRAMES: usize = 240;
+
+/// Everything about an animation that is not the model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    pub contraction: ContractionKind,
+    /// The final frame's degree (isotonic) or tension (isometric), in [0, 1].
+    pub amount: f64,
+    /// Overrides every muscle's isometric k when given.
+    pub bulge: Option<f64>,
+    /// N, from 2 to 240.
+    pub frames: usize,
+    pub mode: FrameMode,
+    /// Subdivision depth, 0 to 7: a belly has 12·4^depth triangles.
+    pub depth: u32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            contraction: ContractionKind::Isotonic,
+            amount: 1.0,
+            bulge: None,
+            frames: 30,
+            mode: FrameMode::Exact,
+            depth: 4,
+        }
+    }
+}
+
+impl Settings {
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let setting = |name, message: String| Err(SceneError::Setting { name, message });
+        if !(0.0..=1.0).contains(&self.amount) {
+            return setting("amount", format!("degree or tension must be in [0, 1], got {}", self.amount));
+        }
+        if let Some(k) = self.bulge {
+            if !(k > 0.0 && k <= 10.0) {
+                return setting("bulge", format!("k must be in (0, 10], got {k}"));
+            }
+        }
+        if !(MIN_FRAMES..=MAX_FRAMES).contains(&self.frames) {
+            return setting("frames", format!("must be from {MIN_FRAMES} to {MAX_FRAMES}, got {}", self.frames));
+        }
+        if self.depth > MAX_SUBDIVISION_DEPTH {
+            return setting("depth", format!("must be from 0 to {MAX_SUBDIVISION_DEPTH}, got {}", self.depth));
+        }
+        Ok(())
+    }
+}
+
+/// Why an animation cannot be built or posed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneError {
+    Setting { name: &'static str, message: String },
+    /// A muscle cannot take the shape a frame asks of it.
+    Muscle { muscle: String, message: String },
+    FrameOutOfRange { frame: usize, frames: usize },
+}
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SceneError::Setting { name, message } => write!(f, "{name}: {message}"),
+            SceneError::Muscle { muscle, message } => write!(f, "muscle {muscle:?}: {message}"),
+            SceneError::FrameOutOfRange { frame, frames } => {
+                write!(f, "frame {frame} does not exist: the animation has frames 0 to {}", frames - 1)
+            }
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// One closed mesh of a posed frame, in world space.
 #[derive(Clone, Debug)]
-pub struct Part {
+pub struct PosedPart {
     pub kind: PartKind,
+    pub name: String,
     /// Linear RGB in [0, 1].
     pub colour: Vec3,
-    pub mesh: Mesh,
+    pub positions: Vec<Vec3>,
+    /// Counter-clockwise seen from outside; fixed for the animation's life.
+    pub triangles: Vec<[u32; 3]>,
     /// Unit direction of the muscle fibres, for striation; zero for bones.
     pub fibre_axis: Vec3,
+    /// Index into the model's muscles, for bellies and tendons.
+    pub muscle: Option<usize>,
+    /// Scratch space for rigs that scale vertices about fixed points.
+    pub(crate) offsets: Vec<Vec3>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ContractionKind {
-    Isotonic,
-    Isometric,
+impl PosedPart {
+    /// Enclosed volume, by the divergence theorem.
+    pub fn volume(&self) -> f64 {
+        crate::muscle::enclosed_volume(&self.positions, &self.triangles)
+    }
+
+    /// A copy as a plain mesh.
+    pub fn to_mesh(&self) -> Mesh {
+        Mesh { positions: self.positions.clone(), triangles: self.triangles.clone() }
+    }
 }
 
-/// How far a contraction has gone: `degree` is the isotonic degree or the isometric tension,
-/// both in [0, 1]; `bulge` is the isometric k.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContractionState {
-    pub kind: ContractionKind,
-    pub degree: f64,
-    pub bulge: f64,
-}
-
-impl ContractionState {
-    pub const RELAXED: ContractionState =
-        ContractionState { kind: ContractionKind::Isotonic, degree: 0.0, bulge: 1.5 };
-}
-
-/// A single-belly muscle with a tendon at each end, fixed at its origin.
+/// What the page shows about one muscle in the current frame.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Fusiform {
-    pub origin: Vec3,
-    pub relaxed: BellyShape,
-    /// Length of each tendon, kept through any contraction.
-    pub tendon_length: f64,
-    pub tendon_radius: f64,
-    /// Largest isotonic shortening, as a fraction of the relaxed belly length.
-    pub max_shortening: f64,
-    pub belly_colour: Vec3,
-    pub tendon_colour: Vec3,
+pub struct MuscleReadout {
+    pub name: String,
+    /// Length of the line of action from origin to insertion, tendons included (m).
+    pub length: f64,
+    pub belly_length: f64,
+    pub relaxed_belly_length: f64,
+    /// Enclosed by the muscle's bellies, measured on the meshes (m³).
+    pub volume: f64,
+    pub relaxed_volume: f64,
+    /// The Hill-type estimate (N).
+    pub force: f64,
+    pub normalised_fibre_length: f64,
+    pub activation: f64,
 }
 
-impl Default for Fusiform {
-    /// The report's belly (a = 1.5, b = 1, c = 5) at a hundredth of the size: a 10 cm belly.
-    fn default() -> Self {
-        Fusiform {
-            origin: Vec3::new(-0.07, 0.0, 0.0),
-            relaxed: BellyShape { a: 0.015, b: 0.010, c: 0.050 },
-            tendon_length: 0.02,
-            tendon_radius: 0.0025,
-            max_shortening: 0.3,
-            belly_colour: Vec3::new(0.58, 0.08, 0.07),
-            tendon_colour: Vec3::new(0.82, 0.78, 0.68),
-        }
+/// The relaxed and final positions that morph mode blends, kept while the settings that made
+/// them stand.
+#[derive(Clone, Debug, Default)]
+struct MorphEnds {
+    key: Option<(u64, ContractionKind, u64, Option<u64>)>,
+    relaxed: Vec<Vec<Vec3>>,
+    contracted: Vec<Vec<Vec3>>,
+    lengths: Vec<(MuscleLengths, MuscleLengths)>,
+}
+
+/// One frame of an animation. Make it once with `PosedScene::default()` and hand it to
+/// [`Animation::pose`] for every frame: the first call allocates, later ones only overwrite.
+#[derive(Clone, Debug, Default)]
+pub struct PosedScene {
+    pub parts: Vec<PosedPart>,
+    pub muscles: Vec<MuscleReadout>,
+    pub frame: usize,
+    /// The hinge's angle in this frame (rad), where the model has a hinge.
+    pub hinge_angle: Option<f64>,
+    built: Option<u64>,
+    morph: MorphEnds,
+}
+
+impl PosedScene {
+    pub fn triangle_count(&self) -> usize {
+        self.parts.iter().map(|p| p.triangles.len()).sum()
     }
 }
 
-/// Local belly axes → world: the belly's long axis (z) along world x, its width a along world y
-/// (seen side-on) and its thickness b along world z. A cyclic permutation, so winding is kept.
-const BELLY_TO_WORLD: Mat3 = Mat3::from_cols(Vec3::Y, Vec3::Z, Vec3::X);
+/// A rigid bone, posed once relaxed and then only turned by the hinge.
+struct BoneRig {
+    relaxed: Mesh,
+    moving: bool,
+}
 
-impl Fusiform {
-    /// The belly's shape in a given contraction state.
-    pub fn belly(&self, state: &ContractionState) -> BellyShape {
-        let degree = state.degree.clamp(0.0, 1.0);
-        match state.kind {
-            ContractionKind::Isotonic => {
-                self.relaxed.isotonic(self.relaxed.length() * (1.0 - self.max_shortening * degree))
+impl BoneRig {
+    /// Bones are capped with domes as round as their ends.
+    const DOME: f64 = 1.0;
+
+    fn new(bone: &Bone, moving: bool, depth: u32) -> BoneRig {
+        let tube = Tube::for_depth(depth);
+        let axis = (bone.to - bone.from).normalize();
+        let frame = crate::muscle::path::belly_frame(axis, axis.any_orthonormal_vector());
+        let last = (tube.sections - 1) as f64;
+        let relaxed = tube.mesh(
+            |j| {
+                let u = j as f64 / last;
+                let r = bone.radius * profile_at(&bone.profile, u);
+                Section { centre: bone.from.lerp(bone.to, u), across: frame.x_axis * r, through: frame.y_axis * r }
+            },
+            Self::DOME,
+        );
+        BoneRig { relaxed, moving }
+    }
+}
+
+/// Identifies a build, so that a [`PosedScene`] knows whether its topology is current.
+static BUILDS: AtomicU64 = AtomicU64::new(1);
+
+/// A model's contraction as a sequence of frames.
+pub struct Animation {
+    model: Model,
+    settings: Settings,
+    build: u64,
+    templates: Templates,
+    rigs: Vec<Rig>,
+    bones: Vec<BoneRig>,
+    /// Every part in scene order (bones, then each muscle's parts) and its muscle.
+    specs: Vec<(PartSpec, Option<usize>)>,
+    /// Where each muscle's parts start in `specs`, and how many bellies lead them.
+    ranges: Vec<std::ops::Range<usize>>,
+    relaxed_volumes: Vec<f64>,
+}
+
+impl Animation {
+    pub fn new(model: &Model, settings: Settings) -> Result<Animation, SceneError> {
+        settings.validate()?;
+        let templates = Templates::new(settings.depth);
+        let rigs = model
+            .muscles
+            .iter()
+            .map(|m| Rig::new(m, &templates).map_err(|message| SceneError::Muscle { muscle: m.name.clone(), message }))
+            .collect::<Result<Vec<_>, _>>()?;
+        let bones: Vec<BoneRig> = model
+            .bones
+            .iter()
+            .map(|b| BoneRig::new(b, model.hinge.as_ref().is_some_and(|h| h.bones.contains(&b.name)), settings.depth))
+            .collect();
+        let mut specs: Vec<(PartSpec, Option<usize>)> = model
+            .bones
+            .iter()
+            .zip(&bones)
+            .map(|(bone, rig)| {
+                let spec = PartSpec {
+                    kind: PartKind::Bone,
+                    name: bone.name.clone(),
+                    colour: bone.colour,
+                    vertices: rig.relaxed.positions.len(),
+                    triangles: rig.relaxed.triangles.clone(),
+                };
+                (spec, None)
+            })
+            .collect();
+        let mut ranges = Vec::with_capacity(rigs.len());
+        for (i, (rig, muscle)) in rigs.iter().zip(&model.muscles).enumerate() {
+            let start = specs.len();
+            specs.extend(rig.parts(muscle, &templates).into_iter().map(|s| (s, Some(i))));
+            ranges.push(start..specs.len());
+        }
+        let mut animation = Animation {
+            model: model.clone(),
+            settings,
+            build: BUILDS.fetch_add(1, Ordering::Relaxed),
+            templates,
+            rigs,
+            bones,
+            specs,
+            ranges,
+            relaxed_volumes: Vec::new(),
+        };
+        let mut relaxed = animation.allocate();
+        animation.pose_at(0.0, &mut relaxed.parts)?;
+        animation.relaxed_volumes = animation.ranges.iter().map(|r| belly_volume(&relaxed.parts[r.clone()])).collect();
+        Ok(animation)
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Takes new settings; rebuilds the rigs only when the depth changes.
+    pub fn set_settings(&mut self, settings: Settings) -> Result<(), SceneError> {
+        settings.validate()?;
+        if settings.depth != self.settings.depth {
+            *self = Animation::new(&self.model, settings)?;
+        } else {
+            self.settings = settings;
+        }
+        Ok(())
+    }
+
+    pub fn frame_count(&self) -> usize {
+        self.settings.frames
+    }
+
+    /// The degree or tension at `frame`: 0 at frame 0, the settings' amount at frame N − 1.
+    pub fn amount_at(&self, frame: usize) -> f64 {
+        self.settings.amount * frame as f64 / (self.settings.frames - 1) as f64
+    }
+
+    /// Total triangles in every frame.
+    pub fn triangle_count(&self) -> usize {
+        self.specs.iter().map(|(s, _)| s.triangles.len()).sum()
+    }
+
+    fn allocate(&self) -> PosedScene {
+        let parts = self
+            .specs
+            .iter()
+            .map(|(spec, muscle)| PosedPart {
+                kind: spec.kind,
+                name: spec.name.clone(),
+                colour: spec.colour,
+                positions: vec![Vec3::ZERO; spec.vertices],
+                triangles: spec.triangles.clone(),
+                fibre_axis: Vec3::ZERO,
+                muscle: *muscle,
+                offsets: vec![Vec3::ZERO; spec.vertices],
+            })
+            .collect();
+        let muscles = self
+            .model
+            .muscles
+            .iter()
+            .map(|m| MuscleReadout {
+                name: m.name.clone(),
+                length: 0.0,
+                belly_length: 0.0,
+                relaxed_belly_length: 0.0,
+                volume: 0.0,
+                relaxed_volume: 0.0,
+                force: 0.0,
+                normalised_fibre_length: 0.0,
+                activation: 0.0,
+            })
+            .collect();
+        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), morph: MorphEnds::default() }
+    }
+
+    /// Poses every part at degree or tension `amount`, returning each muscle's lengths.
+    fn pose_at(&self, amount: f64, parts: &mut [PosedPart]) -> Result<Vec<MuscleLengths>, SceneError> {
+        let kind = self.settings.contraction;
+        let hinge = self.model.hinge.as_ref().map(|h| {
+            let angle = match kind {
+                ContractionKind::Isotonic => amount * h.max_angle,
+                ContractionKind::Isometric => 0.0,
+            };
+            (h, angle)
+        });
+        let placement = Placement { hinge };
+        let rotation = placement.rotation();
+        for (part, rig) in parts.iter_mut().zip(&self.bones) {
+            match rotation {
+                Some((pivot, q)) if rig.moving => {
+                    let (pivot, q) = (pivot.as_vec3(), q.as_quat());
+                    for (p, &r) in part.positions.iter_mut().zip(&rig.relaxed.positions) {
+                        *p = pivot + q * (r - pivot);
+                    }
+                }
+                _ => part.positions.copy_from_slice(&rig.relaxed.positions),
             }
-            ContractionKind::Isometric => self.relaxed.isometric(degree, state.bulge),
         }
+        let mut lengths = Vec::with_capacity(self.rigs.len());
+        for ((rig, muscle), range) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges) {
+            let contraction = Contraction { kind, amount, bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge) };
+            let frame = Frame { placement, contraction };
+            let l = rig
+                .pose(&frame, &self.templates, &mut parts[range.clone()])
+                .map_err(|message| SceneError::Muscle { muscle: muscle.name.clone(), message })?;
+            lengths.push(l);
+        }
+        Ok(lengths)
     }
 
-    /// Where the insertion sits: origin + tendon + belly + tendon along +x.
-    pub fn insertion(&self, state: &ContractionState) -> Vec3 {
-        let length = 2.0 * self.tendon_length + self.belly(state).length();
-        self.origin + Vec3::X * length as f32
+    /// Writes frame `frame` into `scene`, allocating only when `scene` was made for another
+    /// build (or is new).
+    pub fn pose(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
+        if frame >= self.settings.frames {
+            return Err(SceneError::FrameOutOfRange { frame, frames: self.settings.frames });
+        }
+        if scene.built != Some(self.build) {
+            *scene = self.allocate();
+        }
+        let amount = self.amount_at(frame);
+        let lengths = match self.settings.mode {
+            FrameMode::Exact => self.pose_at(amount, &mut scene.parts)?,
+            FrameMode::Morph => self.pose_morphed(frame, scene)?,
+        };
+        let kind = self.settings.contraction;
+        for (i, ((readout, muscle), range)) in scene.muscles.iter_mut().zip(&self.model.muscles).zip(&self.ranges).enumerate() {
+            let relaxed = self.rigs[i].relaxed_lengths();
+            let l = lengths[i];
+            let fibre = muscle.force.normalised_fibre_length(l.belly, relaxed.belly);
+            let activation = match kind {
+                ContractionKind::Isotonic => muscle.force.isotonic_activation,
+                ContractionKind::Isometric => amount,
+            };
+            *readout = MuscleReadout {
+                name: std::mem::take(&mut readout.name),
+                length: l.path,
+                belly_length: l.belly,
+                relaxed_belly_length: relaxed.belly,
+                volume: belly_volume(&scene.parts[range.clone()]),
+                relaxed_volume: self.relaxed_volumes[i],
+                force: muscle.force.force(activation, fibre),
+                normalised_fibre_length: fibre,
+                activation,
+            };
+        }
+        scene.frame = frame;
+        scene.hinge_angle = self.model.hinge.as_ref().map(|h| match kind {
+            ContractionKind::Isotonic => amount * h.max_angle,
+            ContractionKind::Isometric => 0.0,
+        });
+        Ok(())
     }
 
-    /// The posed parts: belly (subdivision `depth`) and its two tendons.
-    pub fn parts(&self, depth: u32, state: &ContractionState) -> Vec<Part> {
-        let belly = self.belly(state);
-        let centre = self.origin + Vec3::X * (self.tendon_length + belly.c) as f32;
-        let mut belly_mesh = Mesh::ellipsoid(depth, belly.a as f32, belly.b as f32, belly.c as f32);
-        for p in &mut belly_mesh.positions {
-            *p = centre + BELLY_TO_WORLD * *p;
+    /// Morph mode: blends the relaxed and final poses, computing them only when the
+    /// contraction settings change.
+    fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<Vec<MuscleLengths>, SceneError> {
+        let s = &self.settings;
+        let key = (self.build, s.contraction, s.amount.to_bits(), s.bulge.map(f64::to_bits));
+        if scene.morph.key != Some(key) {
+            let relaxed = self.pose_at(0.0, &mut scene.parts)?;
+            scene.morph.relaxed = scene.parts.iter().map(|p| p.positions.clone()).collect();
+            let contracted = self.pose_at(s.amount, &mut scene.parts)?;
+            scene.morph.contracted = scene.parts.iter().map(|p| p.positions.clone()).collect();
+            scene.morph.lengths = relaxed.into_iter().zip(contracted).collect();
+            scene.morph.key = Some(key);
         }
-        // Each tendon reaches from its attachment a little into the belly so no gap opens at the
-        // belly's pointed ends; its visible length is the tendon length.
-        let overlap = (0.25 * belly.c) as f32;
-        let insertion = self.insertion(state);
-        let tendons = [
-            (self.origin, self.origin + Vec3::X * (self.tendon_length as f32 + overlap)),
-            (insertion - Vec3::X * (self.tendon_length as f32 + overlap), insertion),
-        ];
-        let mut parts = vec![Part {
-            kind: PartKind::Belly,
-            colour: self.belly_colour,
-            mesh: belly_mesh,
-            fibre_axis: Vec3::X,
-        }];
-        for (from, to) in tendons {
-            parts.push(Part {
-                kind: PartKind::Tendon,
-                colour: self.tendon_colour,
-                mesh: Mesh::capsule_between(from, to, self.tendon_radius as f32, depth.clamp(2, 4)),
-                fibre_axis: Vec3::X,
-            });
+        let t = frame as f64 / (s.frames - 1) as f64;
+        let tf = t as f32;
+        for ((part, from), to) in scene.parts.iter_mut().zip(&scene.morph.relaxed).zip(&scene.morph.contracted) {
+            crate::morph::blend(from, to, tf, &mut part.positions);
         }
-        parts
+        Ok(scene
+            .morph
+            .lengths
+            .iter()
+            .map(|(a, b)| MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t })
+            .collect())
     }
 }
 
-impl Mesh {
-    /// A closed, rounded rod from `from` to `to`: a subdivided sphere stretched along the segment,
-    /// flattened at neither end so it joins whatever it touches without cracks.
-    pub fn capsule_between(from: Vec3, to: Vec3, radius: f32, depth: u32) -> Mesh {
-        let half = (to - from).length() * 0.5;
-        let mut mesh = Mesh::ellipsoid(depth, radius, radius, half.max(radius));
-        let axis = (to - from).normalize_or(Vec3::X);
-        let rotation = glam::Quat::from_rotation_arc(Vec3::Z, axis);
-        let centre = (from + to) * 0.5;
-        for p in &mut mesh.positions {
-            *p = centre + rotation * *p;
-        }
-        mesh
-    }
+fn belly_volume(parts: &[PosedPart]) -> f64 {
+    parts.iter().filter(|p| p.kind == PartKind::Belly).map(PosedPart::volume).sum()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::presets;
 
-    #[test]
-    fn isotonic_contraction_moves_the_insertion_but_keeps_tendon_length() {
-        let muscle = Fusiform::default();
-        let relaxed = muscle.insertion(&ContractionState::RELAXED);
-        let full = ContractionState { degree: 1.0, ..ContractionState::RELAXED };
-        let contracted = muscle.insertion(&full);
-        let shortening = (relaxed.x - contracted.x) as f64;
-        assert!((shortening - 0.3 * muscle.relaxed.length()).abs() < 1e-6, "shortened by {shortening}");
+    fn preset(id: &str) -> Model {
+        Model::from_json(presets::get(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
+    }
+
+    fn settings(contraction: ContractionKind, mode: FrameMode, depth: u32, frames: usize) -> Settings {
+        Settings { contraction, amount: 1.0, bulge: None, frames, mode, depth }
     }
 
     #[test]
-    fn belly_parts_are_closed_and_keep_volume() {
-        let muscle = Fusiform::default();
-        let v0 = muscle.relaxed.volume();
-        for degree in [0.0, 0.5, 1.0] {
-            let state = ContractionState { degree, ..ContractionState::RELAXED };
-            let parts = muscle.parts(4, &state);
-            assert_eq!(parts.len(), 3);
-            for part in &parts {
-                part.mesh.check_closed().unwrap();
+    fn exact_frames_keep_every_muscles_volume_in_every_preset() {
+        for id in presets::IDS {
+            let model = preset(id);
+            for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
+                let animation = Animation::new(&model, settings(kind, FrameMode::Exact, 3, 9)).unwrap();
+                let mut scene = PosedScene::default();
+                for frame in 0..animation.frame_count() {
+                    animation.pose(frame, &mut scene).unwrap();
+                    for m in &scene.muscles {
+                        let drift = (m.volume - m.relaxed_volume).abs() / m.relaxed_volume;
+                        assert!(
+                            drift < 1e-3,
+                            "{id} {kind:?} frame {frame} {}: volume {:e} vs relaxed {:e} (drift {:.4}%)",
+                            m.name,
+                            m.volume,
+                            m.relaxed_volume,
+                            100.0 * drift
+                        );
+                    }
+                }
             }
-            assert!((muscle.belly(&state).volume() - v0).abs() / v0 < 1e-9);
+        }
+    }
+
+    #[test]
+    fn every_preset_poses_closed_meshes_with_sane_bounds() {
+        for id in presets::IDS {
+            let model = preset(id);
+            let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 3)).unwrap();
+            let mut scene = PosedScene::default();
+            for frame in [0, 2] {
+                animation.pose(frame, &mut scene).unwrap();
+                for part in &scene.parts {
+                    let mesh = part.to_mesh();
+                    mesh.check_closed().unwrap_or_else(|e| panic!("{id} frame {frame} {}: {e}", part.name));
+                    let (lo, hi) = mesh.bounds();
+                    let size = hi - lo;
+                    assert!(
+                        lo.is_finite() && hi.is_finite() && lo.abs().max_element() < 1.0 && hi.abs().max_element() < 1.0,
+                        "{id} frame {frame} {}: bounds {lo} .. {hi} leave the metre around the origin",
+                        part.name
+                    );
+                    assert!(size.min_element() > 1e-3, "{id} frame {frame} {}: flat bounds {size}", part.name);
+                    assert!(part.volume() > 0.0, "{id} frame {frame} {}: volume {}", part.name, part.volume());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fusiform_isotonic_shortens_the_belly_by_its_maximum_and_keeps_tendon_length() {
+        let model = preset("fusiform");
+        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 5)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let relaxed = scene.muscles[0].clone();
+        animation.pose(4, &mut scene).unwrap();
+        let full = &scene.muscles[0];
+        let shortening = relaxed.belly_length - full.belly_length;
+        assert!((shortening - 0.3 * 0.1).abs() < 1e-9, "belly shortened by {shortening} m, want 0.03");
+        let tendons = (relaxed.length - relaxed.belly_length, full.length - full.belly_length);
+        assert!((tendons.0 - 0.04).abs() < 1e-9 && (tendons.1 - 0.04).abs() < 1e-9, "tendons {tendons:?}");
+        // The belly's tip reaches the insertion tendon: the insertion moved by the shortening.
+        let belly_max_x = |s: &PosedScene| s.parts[0].positions.iter().map(|p| p.x).fold(f32::MIN, f32::max);
+        animation.pose(0, &mut scene).unwrap();
+        let x0 = belly_max_x(&scene);
+        animation.pose(4, &mut scene).unwrap();
+        let moved = (x0 - belly_max_x(&scene)) as f64;
+        assert!((moved - 0.03).abs() < 1e-5, "the belly's far tip moved {moved} m, want 0.03");
+    }
+
+    #[test]
+    fn isometric_contraction_keeps_length_and_widens_by_k() {
+        let model = preset("fusiform");
+        let animation = Animation::new(&model, settings(ContractionKind::Isometric, FrameMode::Exact, 3, 3)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(2, &mut scene).unwrap();
+        let m = &scene.muscles[0];
+        assert!((m.belly_length - 0.1).abs() < 1e-12, "belly length {}", m.belly_length);
+        let (lo, hi) = scene.parts[0].to_mesh().bounds();
+        let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
+        assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25");
+        assert_eq!(m.activation, 1.0);
+    }
+
+    #[test]
+    fn posing_again_reuses_every_buffer() {
+        let model = preset("arm");
+        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let buffers: Vec<_> = scene.parts.iter().map(|p| (p.positions.as_ptr(), p.triangles.as_ptr())).collect();
+        for frame in 1..10 {
+            animation.pose(frame, &mut scene).unwrap();
+        }
+        let again: Vec<_> = scene.parts.iter().map(|p| (p.positions.as_ptr(), p.triangles.as_ptr())).collect();
+        assert!(buffers == again, "posing moved a part's buffers");
+    }
+
+    /// Arc length of a Bézier by fine sampling, independent of the path's own table.
+    fn bezier_length(p: [glam::DVec3; 4]) -> f64 {
+        let at = |u: f64| {
+            let v = 1.0 - u;
+            p[0] * (v * v * v) + p[1] * (3.0 * v * v * u) + p[2] * (3.0 * v * u * u) + p[3] * (u * u * u)
+        };
+        (1..=4000).map(|i| (at(i as f64 / 4000.0) - at((i - 1) as f64 / 4000.0)).length()).sum()
+    }
+
+    #[test]
+    fn arm_lengths_follow_the_attachments_as_the_elbow_turns() {
+        use crate::muscle::MuscleShape;
+        let model = preset("arm");
+        let hinge = model.hinge.clone().unwrap();
+        let frames = 8;
+        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, frames)).unwrap();
+        let mut scene = PosedScene::default();
+        let mut relaxed = Vec::new();
+        for frame in 0..frames {
+            animation.pose(frame, &mut scene).unwrap();
+            let angle = 140f64.to_radians() * frame as f64 / (frames - 1) as f64;
+            assert!((scene.hinge_angle.unwrap() - angle).abs() < 1e-9, "frame {frame}: angle {:?}", scene.hinge_angle);
+            // Turn the forearm's attachments by hand: about z through the pivot at the origin.
+            let turn = |a: &crate::muscle::path::Attachment| match a.bone.as_deref() {
+                Some("ulna" | "radius") => {
+                    let (s, c) = angle.sin_cos();
+                    glam::DVec3::new(c * a.point.x - s * a.point.y, s * a.point.x + c * a.point.y, a.point.z)
+                }
+                _ => a.point,
+            };
+            for (muscle, readout) in model.muscles.iter().zip(&scene.muscles) {
+                let expected = match &muscle.shape {
+                    MuscleShape::Ellipsoid(e) => turn(&e.path.insertion).distance(turn(&e.path.origin)),
+                    MuscleShape::Bellies(b) => {
+                        let [c1, c2] = b.path.controls.as_ref().unwrap();
+                        bezier_length([turn(&b.path.origin), turn(c1), turn(c2), turn(&b.path.insertion)])
+                    }
+                    MuscleShape::Cylinder(c) => {
+                        let [c1, c2] = c.path.controls.as_ref().unwrap();
+                        bezier_length([turn(&c.path.origin), turn(c1), turn(c2), turn(&c.path.insertion)])
+                    }
+                };
+                let error = (readout.length - expected).abs() / expected;
+                assert!(
+                    error < 2e-4,
+                    "frame {frame} ({:.0}°) {}: length {:.5} m, attachments give {expected:.5} m",
+                    angle.to_degrees(),
+                    readout.name,
+                    readout.length
+                );
+            }
+            if frame == 0 {
+                relaxed = scene.muscles.clone();
+            }
+        }
+        assert_eq!(hinge.bones, ["ulna", "radius"]);
+        for (before, after) in relaxed.iter().zip(&scene.muscles) {
+            let change = after.belly_length / before.belly_length - 1.0;
+            let flexor = !before.name.starts_with("TRI");
+            assert!(
+                if flexor { change < -0.1 } else { change > 0.05 },
+                "{}: belly length changed by {:+.1}% from 0° to 140°",
+                before.name,
+                100.0 * change
+            );
+        }
+    }
+
+    #[test]
+    fn arm_at_depth_five_has_about_two_hundred_thousand_triangles() {
+        let model = preset("arm");
+        let counts: Vec<usize> = (3..=5)
+            .map(|depth| Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, depth, 2)).unwrap().triangle_count())
+            .collect();
+        assert!((180_000..=220_000).contains(&counts[2]), "depth 5: {} triangles", counts[2]);
+        assert!(counts[0] * 12 < counts[2] && counts[2] < counts[0] * 20, "counts by depth 3..5: {counts:?}");
+    }
+
+    #[test]
+    fn frame_out_of_range_and_bad_settings_are_errors() {
+        let model = preset("fusiform");
+        let animation = Animation::new(&model, Settings { frames: 4, ..Settings::default() }).unwrap();
+        let mut scene = PosedScene::default();
+        assert_eq!(animation.pose(4, &mut scene), Err(SceneError::FrameOutOfRange { frame: 4, frames: 4 }));
+        for bad in [
+            Settings { frames: 1, ..Settings::default() },
+            Settings { frames: 241, ..Settings::default() },
+            Settings { amount: 1.5, ..Settings::default() },
+            Settings { amount: f64::NAN, ..Settings::default() },
+            Settings { bulge: Some(0.0), ..Settings::default() },
+            Settings { depth: 8, ..Settings::default() },
+        ] {
+            assert!(matches!(Animation::new(&model, bad), Err(SceneError::Setting { .. })), "{bad:?} was accepted");
         }
     }
 }

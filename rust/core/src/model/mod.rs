@@ -1,0 +1,264 @@
+//! The Myomorph model format: muscles, bones and an optional hinge, in JSON, parsed and validated
+//! into a [`Model`].
+//!
+//! Loading checks everything before anything is built: a wrong or missing field, a number out of
+//! range, a negative size or a degenerate axis is a [`ModelError`] that names its JSON path
+//! (`muscles[2].belly.width: must be > 0, got -3`); JSON syntax errors give line and column. The
+//! format is documented in `docs/model-format.md` and described by
+//! `schema/myomorph-model.schema.json`; every built-in preset (`presets`) is a file in it.
+//!
+//! A validated model is in SI units (metres, radians, newtons), whatever `units` the file used.
+
+mod parse;
+mod reader;
+
+use glam::{DQuat, DVec3, Vec3};
+
+use crate::force::ForceParams;
+use crate::muscle::MuscleShape;
+
+pub use parse::MAX_FILE_BYTES;
+
+/// The only value the `format` field may take.
+pub const FORMAT: &str = "myomorph";
+/// The format version this code reads and writes.
+pub const VERSION: u64 = 1;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub name: String,
+    pub muscles: Vec<Muscle>,
+    pub bones: Vec<Bone>,
+    pub hinge: Option<Hinge>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Muscle {
+    pub name: String,
+    /// Linear RGB in [0, 1].
+    pub colour: Vec3,
+    pub shape: MuscleShape,
+    pub contraction: ContractionParams,
+    pub force: ForceParams,
+}
+
+/// How a muscle contracts, beyond what its kind decides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContractionParams {
+    /// Largest isotonic shortening of the belly, as a fraction of its relaxed length; used where
+    /// no hinge decides the length.
+    pub max_shortening: f64,
+    /// The isometric bulge control k in r = (1 − t + k·t)·r_n.
+    pub bulge: f64,
+}
+
+impl Default for ContractionParams {
+    fn default() -> Self {
+        ContractionParams { max_shortening: 0.3, bulge: 1.5 }
+    }
+}
+
+/// A rigid bone: a round tube from `from` to `to` whose radius follows `profile`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bone {
+    pub name: String,
+    pub colour: Vec3,
+    pub from: DVec3,
+    pub to: DVec3,
+    pub radius: f64,
+    /// Relative radius at evenly spaced stations from `from` to `to`.
+    pub profile: Vec<f64>,
+}
+
+/// A hinge that turns some bones, and every attachment on them, about an axis. An isotonic
+/// contraction of degree d turns it to d·max_angle; an isometric one holds it at 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hinge {
+    pub pivot: DVec3,
+    /// Unit axis; positive angles turn by the right-hand rule.
+    pub axis: DVec3,
+    pub bones: Vec<String>,
+    pub max_angle: f64,
+}
+
+impl Hinge {
+    pub fn rotate(&self, point: DVec3, angle: f64) -> DVec3 {
+        self.pivot + DQuat::from_axis_angle(self.axis, angle) * (point - self.pivot)
+    }
+}
+
+/// Why a model file could not be loaded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    TooLarge { bytes: usize, limit: usize },
+    /// The text is not JSON.
+    Syntax { line: usize, column: usize, message: String },
+    /// The JSON is not a valid model: `path` names the field (`muscles[2].belly.width`).
+    Invalid { path: String, message: String },
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::TooLarge { bytes, limit } => {
+                write!(f, "the file is {bytes} bytes; a model may be at most {limit} bytes")
+            }
+            ModelError::Syntax { line, column, message } => write!(f, "line {line}, column {column}: {message}"),
+            ModelError::Invalid { path, message } => write!(f, "{path}: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl Model {
+    /// Parses and validates a model file.
+    pub fn from_json(text: &str) -> Result<Model, ModelError> {
+        parse::model(text)
+    }
+
+    /// The muscle named `name`.
+    pub fn muscle(&self, name: &str) -> Option<&Muscle> {
+        self.muscles.iter().find(|m| m.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"{
+        "format": "myomorph", "version": 1,
+        "muscles": [
+            { "name": "a", "kind": "ellipsoid", "origin": [0, 0, 0], "insertion": [0.1, 0, 0],
+              "belly": { "width": 0.02, "thickness": 0.01 } },
+            { "name": "b", "kind": "ellipsoid", "origin": [0, 0, 0], "insertion": [0.1, 0, 0],
+              "belly": { "width": 0.02, "thickness": 0.01 } },
+            { "name": "c", "kind": "ellipsoid", "origin": [0, 0, 0], "insertion": [0.1, 0, 0],
+              "belly": { "width": 0.02, "thickness": 0.01 } }
+        ]
+    }"#;
+
+    /// The minimal model with `from` replaced by `to`, which must occur in it.
+    fn edited(from: &str, to: &str) -> String {
+        let i = MINIMAL.rfind(from).unwrap_or_else(|| panic!("{from:?} is not in the model"));
+        format!("{}{to}{}", &MINIMAL[..i], &MINIMAL[i + from.len()..])
+    }
+
+    fn error_of(text: &str) -> String {
+        match Model::from_json(text) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn minimal_model_loads_with_defaults() {
+        let model = Model::from_json(MINIMAL).unwrap();
+        assert_eq!(model.muscles.len(), 3);
+        assert_eq!(model.muscles[0].contraction, ContractionParams { max_shortening: 0.3, bulge: 1.5 });
+        assert!(model.hinge.is_none() && model.bones.is_empty());
+    }
+
+    #[test]
+    fn a_negative_size_is_named_by_its_json_path() {
+        let text = edited(r#""width": 0.02"#, r#""width": -3"#);
+        assert_eq!(error_of(&text), "muscles[2].belly.width: must be > 0, got -3");
+    }
+
+    #[test]
+    fn missing_unknown_and_mistyped_fields_are_named() {
+        assert_eq!(error_of(&edited(r#", "thickness": 0.01"#, "")), "muscles[2].belly.thickness: missing");
+        let unknown = error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "thicknes": 2"#));
+        assert!(unknown.starts_with("muscles[2].belly.thicknes: unknown field"), "{unknown}");
+        assert_eq!(
+            error_of(&edited(r#""kind": "ellipsoid""#, r#""kind": "blob""#)),
+            r#"muscles[2].kind: must be "ellipsoid", "bellies", "cylinder" or "mesh", got "blob""#
+        );
+        assert_eq!(
+            error_of(&edited(r#""insertion": [0.1, 0, 0]"#, r#""insertion": [0.1, 0]"#)),
+            "muscles[2].insertion: expected 3 numbers, got 2"
+        );
+        assert_eq!(
+            error_of(&edited(r#""name": "c""#, r#""name": 7"#)),
+            "muscles[2].name: expected a string, got 7"
+        );
+        assert_eq!(
+            error_of(&edited(r#""name": "c""#, r#""name": "a""#)),
+            r#"muscles[2].name: "a" is already the name of an earlier entry"#
+        );
+        assert_eq!(error_of(&MINIMAL.replace(r#""version": 1"#, r#""version": 2"#)), "version: this reader knows version 1 only, got 2");
+    }
+
+    #[test]
+    fn non_finite_numbers_and_degenerate_axes_are_errors() {
+        for (bad, at) in [("1e999", "number out of range"), ("NaN", "expected value")] {
+            let e = Model::from_json(&edited(r#""width": 0.02"#, &format!(r#""width": {bad}"#))).unwrap_err();
+            assert!(
+                matches!(&e, ModelError::Syntax { line: 9, message, .. } if message == at),
+                "{bad}: {e:?}"
+            );
+        }
+        assert_eq!(
+            error_of(&edited(r#""insertion": [0.1, 0, 0]"#, r#""insertion": [0, 0, 0]"#)),
+            "muscles[2].insertion: coincides with the origin: the muscle has no axis"
+        );
+        let along = error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "width_axis": [2, 0, 0]"#));
+        assert!(along.starts_with("muscles[2].belly.width_axis: runs along the muscle's axis"), "{along}");
+        assert_eq!(
+            error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "width_axis": [0, 0, 0]"#)),
+            "muscles[2].belly.width_axis: a direction must not be the zero vector"
+        );
+        let tendons = error_of(&edited(r#""thickness": 0.01 }"#, r#""thickness": 0.01 }, "tendons": { "origin": 0.06, "insertion": 0.05 }"#));
+        assert!(tendons.starts_with("muscles[2].tendons: the tendons (0.1100 m together) leave no room"), "{tendons}");
+    }
+
+    #[test]
+    fn syntax_errors_give_line_and_column() {
+        let text = "{\n  \"format\": \"myomorph\",\n  \"version\": 1,\n  \"muscles\": [,]\n}";
+        let e = Model::from_json(text).unwrap_err();
+        assert!(matches!(e, ModelError::Syntax { line: 4, column: 15, .. }), "{e:?}");
+        assert!(e.to_string().starts_with("line 4, column 15: "), "{e}");
+    }
+
+    #[test]
+    fn oversized_files_are_refused_before_parsing() {
+        let text = " ".repeat(MAX_FILE_BYTES + 1);
+        assert_eq!(Model::from_json(&text), Err(ModelError::TooLarge { bytes: MAX_FILE_BYTES + 1, limit: MAX_FILE_BYTES }));
+    }
+
+    #[test]
+    fn units_convert_to_si() {
+        let text = MINIMAL
+            .replacen(r#""version": 1,"#, r#""version": 1, "units": { "length": "cm", "angle": "deg" },"#, 1)
+            .replace(r#"[0.1, 0, 0]"#, "[10, 0, 0]")
+            .replace(r#""width": 0.02, "thickness": 0.01"#, r#""width": 2, "thickness": 1"#)
+            .replacen(r#""thickness": 1 }"#, r#""thickness": 1 }, "force": { "pennation": 30, "optimal_fibre_length": 8 }"#, 1);
+        let model = Model::from_json(&text).unwrap();
+        let MuscleShape::Ellipsoid(shape) = &model.muscles[0].shape else { panic!("not an ellipsoid") };
+        assert!((shape.path.insertion.point.x - 0.1).abs() < 1e-12, "insertion {}", shape.path.insertion.point);
+        assert!((shape.belly.width - 0.02).abs() < 1e-12, "width {}", shape.belly.width);
+        let force = &model.muscles[0].force;
+        assert!((force.pennation - std::f64::consts::PI / 6.0).abs() < 1e-12, "pennation {}", force.pennation);
+        assert!((force.optimal_fibre_length - 0.08).abs() < 1e-12 && (force.relaxed_fibre_length - 0.08).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hinge_and_attachments_must_name_existing_bones() {
+        let with_bones = |hinge_bone: &str, attached: &str| {
+            MINIMAL
+                .replacen(
+                    r#""version": 1,"#,
+                    &format!(
+                        r#""version": 1, "bones": [{{ "name": "ulna", "from": [0, 0, 0], "to": [0.2, 0, 0], "radius": 0.01 }}],
+                        "hinge": {{ "pivot": [0, 0, 0], "axis": [0, 0, 1], "bones": ["{hinge_bone}"], "max_angle": 2 }},"#
+                    ),
+                    1,
+                )
+                .replacen(r#""insertion": [0.1, 0, 0]"#, &format!(r#""insertion": {{ "point": [0.1, 0, 0], "bone": "{attached}" }}"#), 1)
+        };
+        assert!(Model::from_json(&with_bones("ulna", "ulna")).is_ok());
+        assert_eq!(error_of(&with_bones("radius", "ulna")), r#"hinge.bones[0]: no bone named "radius" (bones: ulna)"#);
+        assert_eq!(error_of(&with_bones("ulna", "femur")), r#"muscles[0].insertion.bone: no bone named "femur" (bones: ulna)"#);
+    }
+}

@@ -1,0 +1,132 @@
+//! `bellies`: several ellipsoidal bellies placed along a cubic Bézier from origin to insertion,
+//! sized by a thickness profile (Scheepers et al.'s multi-belly muscles).
+//!
+//! The bellies share the span between the tendons equally: `count` bellies, each `overlap` times
+//! its share long, so that neighbours merge into one smooth muscle. Each belly spans the chord
+//! between the curve points at its two ends and keeps its own relaxed volume through
+//! [`BellyShape::contracted`]; the muscle's volume, their sum, is kept because each is.
+
+use glam::DVec3;
+
+use crate::contraction::BellyShape;
+use crate::model::Muscle;
+use crate::scene::{PartKind, PosedPart};
+
+use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
+use super::{pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bellies {
+    pub path: MusclePath,
+    /// Width and thickness where the profile is 1.
+    pub belly: BellySize,
+    pub count: usize,
+    /// Relative size at evenly spaced stations from origin to insertion; each belly takes the
+    /// value at its centre.
+    pub profile: Vec<f64>,
+    /// How much longer each belly is than its equal share of the span, in [1, count].
+    pub overlap: f64,
+}
+
+pub(crate) struct Rig {
+    shape: Bellies,
+    max_shortening: f64,
+    relaxed: Vec<BellyShape>,
+    pub relaxed_lengths: MuscleLengths,
+}
+
+/// One belly's ends on the path, as arc lengths.
+fn belly_ends(shape: &Bellies, tendon: f64, length: f64, i: usize) -> (f64, f64) {
+    let n = shape.count as f64;
+    let half = 0.5 * shape.overlap * length / n;
+    let centre = if shape.count == 1 {
+        0.5 * length
+    } else {
+        half + (length - 2.0 * half) * i as f64 / (n - 1.0)
+    };
+    (tendon + centre - half, tendon + centre + half)
+}
+
+fn chord(path: &PosedPath, ends: (f64, f64)) -> (DVec3, DVec3) {
+    (path.point_at(ends.0), path.point_at(ends.1))
+}
+
+impl Rig {
+    pub fn new(shape: &Bellies, muscle: &Muscle) -> PoseResult<Rig> {
+        let path = shape.path.relaxed();
+        let tendon = shape.path.tendons.origin_length;
+        let belly = path.length() - shape.path.tendon_total();
+        if belly <= 0.0 {
+            return Err(format!(
+                "the tendons ({:.4} m) leave no room for the bellies on a {:.4} m path",
+                shape.path.tendon_total(),
+                path.length()
+            ));
+        }
+        let relaxed = (0..shape.count)
+            .map(|i| {
+                let (a, b) = chord(&path, belly_ends(shape, tendon, belly, i));
+                let size = profile_at(&shape.profile, (i as f64 + 0.5) / shape.count as f64);
+                BellyShape {
+                    a: 0.5 * shape.belly.width * size,
+                    b: 0.5 * shape.belly.thickness * size,
+                    c: 0.5 * (b - a).length(),
+                }
+            })
+            .collect();
+        Ok(Rig {
+            shape: shape.clone(),
+            max_shortening: muscle.contraction.max_shortening,
+            relaxed,
+            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+        })
+    }
+
+    pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
+        let mut parts: Vec<PartSpec> = (0..self.shape.count)
+            .map(|i| PartSpec {
+                kind: PartKind::Belly,
+                name: format!("{} (belly {})", muscle.name, i + 1),
+                colour: muscle.colour,
+                vertices: templates.belly.positions.len(),
+                triangles: templates.belly.triangles.clone(),
+            })
+            .collect();
+        parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
+        parts
+    }
+
+    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        let path = self
+            .shape
+            .path
+            .posed(&frame.placement, &frame.contraction, self.max_shortening)
+            .map_err(|e| e.to_string())?;
+        let tendons = &self.shape.path.tendons;
+        let length = path.length() - self.shape.path.tendon_total();
+        if parts.len() < self.shape.count {
+            return Err(format!("{} parts for {} bellies", parts.len(), self.shape.count));
+        }
+        let (bellies, rest) = parts.split_at_mut(self.shape.count);
+        let mut overlap = 0.0;
+        for (i, (part, relaxed)) in bellies.iter_mut().zip(&self.relaxed).enumerate() {
+            let (a, b) = chord(&path, belly_ends(&self.shape, tendons.origin_length, length, i));
+            let span = (b - a).length();
+            let axis = (b - a).normalize_or(DVec3::X);
+            let belly = relaxed.contracted(span, &frame.contraction);
+            pose_ellipsoid(
+                &templates.belly.positions,
+                0.5 * (a + b),
+                belly_frame(axis, self.shape.belly.width_axis),
+                &belly,
+                &mut part.positions,
+            );
+            part.fibre_axis = axis.as_vec3();
+            if i == 0 {
+                overlap = 0.25 * belly.c;
+            }
+        }
+        pose_tendons(&path, tendons, self.shape.belly.width_axis, overlap, templates, rest);
+        Ok(MuscleLengths { path: path.length(), belly: length })
+    }
+}

@@ -1,0 +1,228 @@
+//! `cylinder`: a generalised cylinder — elliptical cross-sections along a curved axis, joined
+//! into one closed mesh — whose sections scale by sqrt(l_n / l) as it shortens (Wilhelms & Van
+//! Gelder 1997).
+//!
+//! That rule keeps ∫A ds, the volume of a straight cylinder; along a curve, and on a mesh of
+//! straight edges, the enclosed volume differs from it by a fraction of a percent that changes as
+//! the curve does. A last step removes that difference: it scales every section about its centre
+//! by the one factor that gives the mesh its relaxed volume again (the volume is a cubic in that
+//! factor, solved exactly). Isometric tension keeps each section's area and changes its ratio by
+//! `(1 − t + k·t)`, as for an ellipsoidal belly.
+//!
+//! Bones use the same tube, rigid, with round sections and domed ends.
+
+use glam::{DVec3, Vec3};
+
+use crate::contraction::section_scale;
+use crate::mesh::Mesh;
+use crate::model::Muscle;
+use crate::scene::{PartKind, PosedPart};
+
+use super::path::{belly_frame, BellySize, MusclePath};
+use super::{pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cylinder {
+    pub path: MusclePath,
+    /// Width and thickness where the profile is 1.
+    pub belly: BellySize,
+    /// Relative section size at evenly spaced stations from origin to insertion.
+    pub profile: Vec<f64>,
+}
+
+/// The topology of a closed tube: `sections` rings of `around` vertices, then one cap vertex at
+/// each end.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Tube {
+    pub sections: usize,
+    pub around: usize,
+    /// cos and sin of each ring vertex's angle.
+    angles: Vec<(f64, f64)>,
+}
+
+/// One cross-section: its centre and the two semi-axis vectors (across and through).
+pub(crate) struct Section {
+    pub centre: DVec3,
+    pub across: DVec3,
+    pub through: DVec3,
+}
+
+impl Tube {
+    /// A tube with about as many triangles as a subdivided-cube ellipsoid of the same depth:
+    /// 2·around·sections = 12·2^d·(2^d + 1) against 12·4^d.
+    pub fn for_depth(depth: u32) -> Tube {
+        Tube::new((1 << depth) + 1, 6 << depth)
+    }
+
+    pub fn new(sections: usize, around: usize) -> Tube {
+        let angles = (0..around)
+            .map(|k| {
+                let phi = std::f64::consts::TAU * k as f64 / around as f64;
+                (phi.cos(), phi.sin())
+            })
+            .collect();
+        Tube { sections, around, angles }
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        self.sections * self.around + 2
+    }
+
+    /// Rings are joined by quads split into two triangles; each cap is a fan. Wound so that
+    /// normals point out, given sections whose (across, through, axis) frames are right-handed.
+    pub fn triangles(&self) -> Vec<[u32; 3]> {
+        let m = self.around as u32;
+        let ring = |j: usize, k: u32| (j as u32) * m + k % m;
+        let mut triangles = Vec::with_capacity(2 * self.around * self.sections);
+        for j in 0..self.sections - 1 {
+            for k in 0..m {
+                let (a, b, c, d) = (ring(j, k), ring(j, k + 1), ring(j + 1, k + 1), ring(j + 1, k));
+                triangles.push([a, b, d]);
+                triangles.push([b, c, d]);
+            }
+        }
+        let (start, end) = ((self.sections as u32) * m, (self.sections as u32) * m + 1);
+        let last = self.sections - 1;
+        for k in 0..m {
+            triangles.push([start, ring(0, k + 1), ring(0, k)]);
+            triangles.push([end, ring(last, k), ring(last, k + 1)]);
+        }
+        triangles
+    }
+
+    /// Writes each vertex as a fixed point (`positions`: the section centres) and an offset from
+    /// it (`offsets`), so that sections can then be scaled together about their centres.
+    /// Each cap vertex sits `dome` times its end section's mean radius beyond the end.
+    pub fn write(&self, section: impl Fn(usize) -> Section, dome: f64, positions: &mut [Vec3], offsets: &mut [Vec3]) {
+        let mut ends = [(DVec3::ZERO, DVec3::ZERO); 2];
+        for j in 0..self.sections {
+            let s = section(j);
+            for (k, &(cos, sin)) in self.angles.iter().enumerate() {
+                positions[j * self.around + k] = s.centre.as_vec3();
+                offsets[j * self.around + k] = (s.across * cos + s.through * sin).as_vec3();
+            }
+            let radius = 0.5 * (s.across.length() + s.through.length());
+            let axis = s.across.cross(s.through).normalize_or(DVec3::X);
+            if j == 0 {
+                ends[0] = (s.centre, -axis * (dome * radius));
+            }
+            if j == self.sections - 1 {
+                ends[1] = (s.centre, axis * (dome * radius));
+            }
+        }
+        for (slot, (centre, offset)) in ends.into_iter().enumerate() {
+            positions[self.sections * self.around + slot] = centre.as_vec3();
+            offsets[self.sections * self.around + slot] = offset.as_vec3();
+        }
+    }
+
+    /// A tube as a mesh, for parts that are posed once (bones).
+    pub fn mesh(&self, section: impl Fn(usize) -> Section, dome: f64) -> Mesh {
+        let n = self.vertex_count();
+        let mut positions = vec![Vec3::ZERO; n];
+        let mut offsets = vec![Vec3::ZERO; n];
+        self.write(section, dome, &mut positions, &mut offsets);
+        for (p, o) in positions.iter_mut().zip(&offsets) {
+            *p += *o;
+        }
+        Mesh { positions, triangles: self.triangles() }
+    }
+}
+
+/// Domes the cylinder's ends a little so the tendons enter a rounded tip.
+const MUSCLE_DOME: f64 = 0.5;
+
+pub(crate) struct Rig {
+    shape: Cylinder,
+    tube: Tube,
+    max_shortening: f64,
+    /// Relaxed semi-axes (across, through) of each section.
+    relaxed_sections: Vec<(f64, f64)>,
+    relaxed_volume: f64,
+    pub relaxed_lengths: MuscleLengths,
+}
+
+impl Rig {
+    pub fn new(shape: &Cylinder, muscle: &Muscle, depth: u32) -> PoseResult<Rig> {
+        let tube = Tube::for_depth(depth);
+        let path = shape.path.relaxed();
+        let belly = path.length() - shape.path.tendon_total();
+        if belly <= 0.0 {
+            return Err(format!(
+                "the tendons ({:.4} m) leave no room for the belly on a {:.4} m path",
+                shape.path.tendon_total(),
+                path.length()
+            ));
+        }
+        let relaxed_sections = (0..tube.sections)
+            .map(|j| {
+                let size = profile_at(&shape.profile, j as f64 / (tube.sections - 1) as f64);
+                (0.5 * shape.belly.width * size, 0.5 * shape.belly.thickness * size)
+            })
+            .collect();
+        let mut rig = Rig {
+            shape: shape.clone(),
+            tube,
+            max_shortening: muscle.contraction.max_shortening,
+            relaxed_sections,
+            relaxed_volume: 0.0,
+            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+        };
+        let mut positions = vec![Vec3::ZERO; rig.tube.vertex_count()];
+        let mut offsets = positions.clone();
+        rig.write_sections(&path, 1.0, 1.0, &mut positions, &mut offsets);
+        for (p, o) in positions.iter_mut().zip(&offsets) {
+            *p += *o;
+        }
+        rig.relaxed_volume = Mesh { positions, triangles: rig.tube.triangles() }.volume();
+        Ok(rig)
+    }
+
+    fn write_sections(&self, path: &super::path::PosedPath, across: f64, through: f64, positions: &mut [Vec3], offsets: &mut [Vec3]) {
+        let start = self.shape.path.tendons.origin_length;
+        let length = path.length() - self.shape.path.tendon_total();
+        let last = (self.tube.sections - 1) as f64;
+        self.tube.write(
+            |j| {
+                let s = start + length * j as f64 / last;
+                let frame = belly_frame(path.tangent_at(s), self.shape.belly.width_axis);
+                let (a, b) = self.relaxed_sections[j];
+                Section { centre: path.point_at(s), across: frame.x_axis * (a * across), through: frame.y_axis * (b * through) }
+            },
+            MUSCLE_DOME,
+            positions,
+            offsets,
+        );
+    }
+
+    pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
+        let mut parts = vec![PartSpec {
+            kind: PartKind::Belly,
+            name: muscle.name.clone(),
+            colour: muscle.colour,
+            vertices: self.tube.vertex_count(),
+            triangles: self.tube.triangles(),
+        }];
+        parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
+        parts
+    }
+
+    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        let path = self
+            .shape
+            .path
+            .posed(&frame.placement, &frame.contraction, self.max_shortening)
+            .map_err(|e| e.to_string())?;
+        let length = path.length() - self.shape.path.tendon_total();
+        let scale = section_scale(self.relaxed_lengths.belly, length);
+        let ratio = frame.contraction.ratio_factor().sqrt();
+        let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
+        let PosedPart { positions, offsets, triangles, .. } = first;
+        self.write_sections(&path, scale * ratio, scale / ratio, positions, offsets);
+        scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 1.0);
+        let [origin, .., insertion] = *path.points();
+        first.fibre_axis = (insertion - origin).normalize_or(DVec3::X).as_vec3();
+        pose_tendons(&path, &self.shape.path.tendons, self.shape.belly.width_axis, 0.05 * length, templates, rest);
+        Ok(MuscleLengths { path: path.length(), belly: length })
+    }
+}

@@ -1,0 +1,86 @@
+//! `ellipsoid`: one ellipsoidal belly on the straight line from origin to insertion, with a
+//! tendon at each end (Scheepers et al. 1997).
+//!
+//! The belly fills the line between the tendons: its long semi-axis is half that span, and its
+//! two cross-section semi-axes follow from [`BellyShape::contracted`], which keeps the relaxed
+//! volume exactly. The mesh is a linear image of a unit sphere, so the mesh's own volume scales
+//! exactly as a·b·c does: what the law keeps, the mesh keeps.
+
+use glam::DVec3;
+
+use crate::contraction::BellyShape;
+use crate::model::Muscle;
+use crate::scene::{PartKind, PosedPart};
+
+use super::path::{belly_frame, BellySize, MusclePath};
+use super::{pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ellipsoid {
+    pub path: MusclePath,
+    pub belly: BellySize,
+}
+
+pub(crate) struct Rig {
+    shape: Ellipsoid,
+    max_shortening: f64,
+    relaxed: BellyShape,
+    pub relaxed_lengths: MuscleLengths,
+}
+
+impl Rig {
+    pub fn new(shape: &Ellipsoid, muscle: &Muscle) -> PoseResult<Rig> {
+        let path = shape.path.relaxed();
+        let belly = path.length() - shape.path.tendon_total();
+        if belly <= 0.0 {
+            return Err(format!(
+                "the tendons ({:.4} m) leave no room for the belly on a {:.4} m path",
+                shape.path.tendon_total(),
+                path.length()
+            ));
+        }
+        Ok(Rig {
+            shape: shape.clone(),
+            max_shortening: muscle.contraction.max_shortening,
+            relaxed: BellyShape { a: shape.belly.width / 2.0, b: shape.belly.thickness / 2.0, c: belly / 2.0 },
+            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+        })
+    }
+
+    pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
+        let mut parts = vec![PartSpec {
+            kind: PartKind::Belly,
+            name: muscle.name.clone(),
+            colour: muscle.colour,
+            vertices: templates.belly.positions.len(),
+            triangles: templates.belly.triangles.clone(),
+        }];
+        parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
+        parts
+    }
+
+    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        let path = self
+            .shape
+            .path
+            .posed(&frame.placement, &frame.contraction, self.max_shortening)
+            .map_err(|e| e.to_string())?;
+        let tendons = &self.shape.path.tendons;
+        let length = path.length() - self.shape.path.tendon_total();
+        let belly = self.relaxed.contracted(length, &frame.contraction);
+        let [origin, .., insertion] = *path.points();
+        let axis = (insertion - origin).normalize_or(DVec3::X);
+        let centre = path.point_at(tendons.origin_length + 0.5 * length);
+        let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
+        pose_ellipsoid(
+            &templates.belly.positions,
+            centre,
+            belly_frame(axis, self.shape.belly.width_axis),
+            &belly,
+            &mut first.positions,
+        );
+        first.fibre_axis = axis.as_vec3();
+        pose_tendons(&path, tendons, self.shape.belly.width_axis, 0.25 * belly.c, templates, rest);
+        Ok(MuscleLengths { path: path.length(), belly: length })
+    }
+}

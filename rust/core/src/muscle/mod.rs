@@ -1,0 +1,265 @@
+//! The kinds of muscle, each with its own geometry and its own contraction law, and the rigs that
+//! pose them frame by frame.
+//!
+//! - [`ellipsoid`]: one ellipsoidal belly on a straight line (Scheepers et al. 1997).
+//! - [`bellies`]: several ellipsoidal bellies along a Bézier, each keeping its own volume.
+//! - [`cylinder`]: a generalised cylinder whose sections scale by sqrt(l_n / l) (Wilhelms & Van
+//!   Gelder 1997).
+//! - [`mesh`]: any closed mesh, shortened along an axis with a bulge that keeps its volume, or a
+//!   relaxed/contracted pair that is only ever morphed.
+//!
+//! A rig is built once per model and subdivision depth: it fixes every part's triangles, and
+//! posing a frame only overwrites positions, so dragging a slider allocates nothing.
+
+pub mod bellies;
+pub mod cylinder;
+pub mod ellipsoid;
+pub mod path;
+
+use glam::{DMat3, DVec3, Vec3};
+
+use crate::contraction::{BellyShape, Contraction};
+use crate::mesh::Mesh;
+use crate::model::Muscle;
+use crate::scene::{PartKind, PosedPart};
+use path::{belly_frame, Placement, PosedPath, Tendons};
+
+/// The geometry of one muscle, by kind.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MuscleShape {
+    Ellipsoid(ellipsoid::Ellipsoid),
+    Bellies(bellies::Bellies),
+    Cylinder(cylinder::Cylinder),
+}
+
+impl MuscleShape {
+    /// The kind's name as the model format spells it.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            MuscleShape::Ellipsoid(_) => "ellipsoid",
+            MuscleShape::Bellies(_) => "bellies",
+            MuscleShape::Cylinder(_) => "cylinder",
+        }
+    }
+}
+
+/// Unit spheres shared by every ellipsoidal part at one subdivision depth.
+pub(crate) struct Templates {
+    pub depth: u32,
+    pub belly: Mesh,
+    pub tendon: Mesh,
+}
+
+impl Templates {
+    pub fn new(depth: u32) -> Templates {
+        Templates { depth, belly: Mesh::unit_sphere(depth), tendon: Mesh::unit_sphere(tendon_depth(depth)) }
+    }
+}
+
+/// Tendons are thin: two levels coarser than the bellies look the same and cost a sixteenth.
+pub(crate) fn tendon_depth(depth: u32) -> u32 {
+    depth.saturating_sub(2).max(1)
+}
+
+/// What a rig makes: one part's fixed description and topology.
+pub(crate) struct PartSpec {
+    pub kind: PartKind,
+    pub name: String,
+    pub colour: Vec3,
+    pub vertices: usize,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Lengths of one muscle in one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MuscleLengths {
+    /// Along the path from origin to insertion.
+    pub path: f64,
+    pub belly: f64,
+}
+
+/// What one frame asks of every muscle.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Frame<'a> {
+    pub placement: Placement<'a>,
+    pub contraction: Contraction,
+}
+
+/// A posing error, with the muscle still to be named by the caller.
+pub(crate) type PoseResult<T> = Result<T, String>;
+
+pub(crate) enum Rig {
+    Ellipsoid(ellipsoid::Rig),
+    Bellies(bellies::Rig),
+    Cylinder(cylinder::Rig),
+}
+
+impl Rig {
+    pub fn new(muscle: &Muscle, templates: &Templates) -> PoseResult<Rig> {
+        Ok(match &muscle.shape {
+            MuscleShape::Ellipsoid(shape) => Rig::Ellipsoid(ellipsoid::Rig::new(shape, muscle)?),
+            MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
+            MuscleShape::Cylinder(shape) => Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?),
+        })
+    }
+
+    pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
+        match self {
+            Rig::Ellipsoid(rig) => rig.parts(muscle, templates),
+            Rig::Bellies(rig) => rig.parts(muscle, templates),
+            Rig::Cylinder(rig) => rig.parts(muscle, templates),
+        }
+    }
+
+    /// The muscle's lengths in its relaxed pose.
+    pub fn relaxed_lengths(&self) -> MuscleLengths {
+        match self {
+            Rig::Ellipsoid(rig) => rig.relaxed_lengths,
+            Rig::Bellies(rig) => rig.relaxed_lengths,
+            Rig::Cylinder(rig) => rig.relaxed_lengths,
+        }
+    }
+
+    /// Overwrites the positions of this muscle's parts (in the order `parts` gave them).
+    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        match self {
+            Rig::Ellipsoid(rig) => rig.pose(frame, templates, parts),
+            Rig::Bellies(rig) => rig.pose(frame, templates, parts),
+            Rig::Cylinder(rig) => rig.pose(frame, templates, parts),
+        }
+    }
+}
+
+/// Places a unit-sphere template as the ellipsoid `shape` centred at `centre`, its long axis
+/// (c) along the frame's third column.
+pub(crate) fn pose_ellipsoid(template: &[Vec3], centre: DVec3, frame: DMat3, shape: &BellyShape, out: &mut [Vec3]) {
+    let m = (frame * DMat3::from_diagonal(DVec3::new(shape.a, shape.b, shape.c))).as_mat3();
+    let centre = centre.as_vec3();
+    for (p, &q) in out.iter_mut().zip(template) {
+        *p = centre + m * q;
+    }
+}
+
+/// The tendon parts a path-based muscle has: one per end whose tendon has length.
+pub(crate) fn tendon_parts(muscle: &Muscle, tendons: &Tendons, templates: &Templates) -> Vec<PartSpec> {
+    [("origin", tendons.origin_length), ("insertion", tendons.insertion_length)]
+        .into_iter()
+        .filter(|&(_, length)| length > 0.0)
+        .map(|(end, _)| PartSpec {
+            kind: PartKind::Tendon,
+            name: format!("{} ({end} tendon)", muscle.name),
+            colour: tendons.colour,
+            vertices: templates.tendon.positions.len(),
+            triangles: templates.tendon.triangles.clone(),
+        })
+        .collect()
+}
+
+/// Poses the tendons made by [`tendon_parts`]. Each reaches a little into the belly (`overlap`)
+/// so that no gap opens at the belly's narrow end; its visible length is the tendon's length.
+pub(crate) fn pose_tendons(
+    path: &PosedPath,
+    tendons: &Tendons,
+    width_axis: DVec3,
+    overlap: f64,
+    templates: &Templates,
+    parts: &mut [PosedPart],
+) {
+    let length = path.length();
+    let ends = [
+        (tendons.origin_length, 0.0, tendons.origin_length + overlap),
+        (tendons.insertion_length, length - tendons.insertion_length - overlap, length),
+    ];
+    let mut parts = parts.iter_mut();
+    for (tendon_length, from, to) in ends {
+        if tendon_length <= 0.0 {
+            continue;
+        }
+        let Some(part) = parts.next() else { return };
+        let (a, b) = (path.point_at(from), path.point_at(to));
+        let axis = (b - a).normalize_or(DVec3::X);
+        let half = (0.5 * (b - a).length()).max(tendons.radius);
+        let shape = BellyShape { a: tendons.radius, b: tendons.radius, c: half };
+        pose_ellipsoid(&templates.tendon.positions, 0.5 * (a + b), belly_frame(axis, width_axis), &shape, &mut part.positions);
+        part.fibre_axis = axis.as_vec3();
+    }
+}
+
+/// Moves every vertex from `positions[i]` to `positions[i] + κ·offsets[i]`, with κ chosen (from
+/// `start`) so that the mesh encloses `target`. The enclosed volume is a cubic in κ, whose
+/// coefficients one pass over the triangles finds exactly; Newton's method then solves it.
+/// Returns κ.
+pub(crate) fn scale_offsets_to_volume(
+    positions: &mut [Vec3],
+    offsets: &[Vec3],
+    triangles: &[[u32; 3]],
+    target: f64,
+    start: f64,
+) -> f64 {
+    // Volume does not depend on where the origin is; measuring from a vertex keeps the f64
+    // products small.
+    let reference = positions.first().map_or(DVec3::ZERO, |p| p.as_dvec3());
+    let mut c = [0.0f64; 4];
+    for &[i, j, k] in triangles {
+        let (i, j, k) = (i as usize, j as usize, k as usize);
+        let (p, q, r) = (
+            positions[i].as_dvec3() - reference,
+            positions[j].as_dvec3() - reference,
+            positions[k].as_dvec3() - reference,
+        );
+        let (u, v, w) = (offsets[i].as_dvec3(), offsets[j].as_dvec3(), offsets[k].as_dvec3());
+        c[0] += p.dot(q.cross(r));
+        c[1] += u.dot(q.cross(r)) + p.dot(v.cross(r)) + p.dot(q.cross(w));
+        c[2] += u.dot(v.cross(r)) + u.dot(q.cross(w)) + p.dot(v.cross(w));
+        c[3] += u.dot(v.cross(w));
+    }
+    let volume = |x: f64| (c[0] + x * (c[1] + x * (c[2] + x * c[3]))) / 6.0;
+    let slope = |x: f64| (c[1] + x * (2.0 * c[2] + x * 3.0 * c[3])) / 6.0;
+    let mut kappa = start;
+    for _ in 0..32 {
+        let d = slope(kappa);
+        if d.abs() < f64::MIN_POSITIVE {
+            break;
+        }
+        let step = (volume(kappa) - target) / d;
+        kappa -= step;
+        if step.abs() <= 1e-12 * kappa.abs().max(1.0) {
+            break;
+        }
+    }
+    let k = kappa as f32;
+    for (p, &o) in positions.iter_mut().zip(offsets) {
+        *p += k * o;
+    }
+    kappa
+}
+
+/// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64
+/// (as `Mesh::volume`, for positions that are not in a `Mesh`).
+pub fn enclosed_volume(positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
+    let reference = positions.first().map_or(DVec3::ZERO, |p| p.as_dvec3());
+    triangles
+        .iter()
+        .map(|&[a, b, c]| {
+            let p = positions[a as usize].as_dvec3() - reference;
+            let q = positions[b as usize].as_dvec3() - reference;
+            let r = positions[c as usize].as_dvec3() - reference;
+            p.dot(q.cross(r))
+        })
+        .sum::<f64>()
+        / 6.0
+}
+
+/// A profile (relative sizes at evenly spaced stations from origin to insertion) read at `u` in
+/// [0, 1] by linear interpolation.
+pub(crate) fn profile_at(profile: &[f64], u: f64) -> f64 {
+    match profile.len() {
+        0 => 1.0,
+        1 => profile[0],
+        n => {
+            let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
+            let i = (x.floor() as usize).min(n - 2);
+            profile[i] + (profile[i + 1] - profile[i]) * (x - i as f64)
+        }
+    }
+}

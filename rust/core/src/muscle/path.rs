@@ -1,0 +1,242 @@
+//! A muscle's line of action: a cubic Bézier from origin to insertion, with a tendon at each
+//! end and the belly between them.
+//!
+//! Lengths along the path are arc lengths, measured on a fixed table of samples so that the
+//! relaxed and every contracted pose measure the same way. A muscle without control points is
+//! straight: its controls sit at a third and two thirds of the chord, which makes the Bézier's
+//! parameter proportional to arc length.
+
+use glam::{DMat3, DQuat, DVec3, Vec3};
+
+use crate::contraction::{Contraction, ContractionKind};
+use crate::model::Hinge;
+
+/// Where a path point is fixed: a point in the relaxed pose, carried by `bone` when the hinge
+/// moves that bone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attachment {
+    pub point: DVec3,
+    pub bone: Option<String>,
+}
+
+/// Which end stays put when a muscle shortens without a hinge to move its bones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FixedEnd {
+    Origin,
+    Insertion,
+}
+
+/// The tendons at either end; their lengths never change.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tendons {
+    pub origin_length: f64,
+    pub insertion_length: f64,
+    pub radius: f64,
+    /// Linear RGB in [0, 1].
+    pub colour: Vec3,
+}
+
+/// A belly's relaxed cross-section at its widest, and which way is "across".
+#[derive(Clone, Debug, PartialEq)]
+pub struct BellySize {
+    pub width: f64,
+    pub thickness: f64,
+    /// The width is measured along this direction, projected off the muscle's axis.
+    pub width_axis: DVec3,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MusclePath {
+    pub origin: Attachment,
+    pub insertion: Attachment,
+    /// The Bézier's two inner control points; `None` for a straight muscle.
+    pub controls: Option<[Attachment; 2]>,
+    pub fixed_end: FixedEnd,
+    pub tendons: Tendons,
+}
+
+/// Where the hinge stands in one frame; it places attachments on the bones it moves.
+#[derive(Clone, Copy, Debug)]
+pub struct Placement<'a> {
+    pub hinge: Option<(&'a Hinge, f64)>,
+}
+
+impl Placement<'_> {
+    pub const RELAXED: Placement<'static> = Placement { hinge: None };
+
+    pub fn place(&self, attachment: &Attachment) -> DVec3 {
+        match (self.hinge, &attachment.bone) {
+            (Some((hinge, angle)), Some(bone)) if hinge.bones.contains(bone) => hinge.rotate(attachment.point, angle),
+            _ => attachment.point,
+        }
+    }
+
+    /// The hinge's rotation at this frame, for the bones it moves.
+    pub fn rotation(&self) -> Option<(DVec3, DQuat)> {
+        self.hinge.map(|(hinge, angle)| (hinge.pivot, DQuat::from_axis_angle(hinge.axis, angle)))
+    }
+}
+
+const ARC_SAMPLES: usize = 64;
+
+/// The path in one frame: four Bézier points and their arc-length table.
+#[derive(Clone, Debug)]
+pub struct PosedPath {
+    points: [DVec3; 4],
+    /// Arc length from the origin to sample i (Bézier parameter i / ARC_SAMPLES).
+    arc: [f64; ARC_SAMPLES + 1],
+}
+
+impl PosedPath {
+    pub fn new(points: [DVec3; 4]) -> PosedPath {
+        let mut arc = [0.0; ARC_SAMPLES + 1];
+        let mut previous = points[0];
+        for i in 1..=ARC_SAMPLES {
+            let p = bezier(&points, i as f64 / ARC_SAMPLES as f64);
+            arc[i] = arc[i - 1] + (p - previous).length();
+            previous = p;
+        }
+        PosedPath { points, arc }
+    }
+
+    pub fn length(&self) -> f64 {
+        self.arc[ARC_SAMPLES]
+    }
+
+    pub fn points(&self) -> &[DVec3; 4] {
+        &self.points
+    }
+
+    /// The Bézier parameter at arc length `s` from the origin, clamped to the path.
+    fn parameter_at(&self, s: f64) -> f64 {
+        let s = s.clamp(0.0, self.length());
+        let i = self.arc.partition_point(|&a| a < s).clamp(1, ARC_SAMPLES);
+        let span = self.arc[i] - self.arc[i - 1];
+        let within = if span > 0.0 { (s - self.arc[i - 1]) / span } else { 0.0 };
+        (i as f64 - 1.0 + within) / ARC_SAMPLES as f64
+    }
+
+    pub fn point_at(&self, s: f64) -> DVec3 {
+        bezier(&self.points, self.parameter_at(s))
+    }
+
+    /// Unit tangent at arc length `s`; the chord's direction where the curve has none.
+    pub fn tangent_at(&self, s: f64) -> DVec3 {
+        let u = self.parameter_at(s);
+        let [p0, p1, p2, p3] = self.points;
+        let v = 1.0 - u;
+        let d = 3.0 * v * v * (p1 - p0) + 6.0 * v * u * (p2 - p1) + 3.0 * u * u * (p3 - p2);
+        d.try_normalize().unwrap_or_else(|| (p3 - p0).normalize_or(DVec3::X))
+    }
+}
+
+fn bezier(p: &[DVec3; 4], u: f64) -> DVec3 {
+    let v = 1.0 - u;
+    p[0] * (v * v * v) + p[1] * (3.0 * v * v * u) + p[2] * (3.0 * v * u * u) + p[3] * (u * u * u)
+}
+
+/// Why a path cannot take the shape a frame asks of it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PathError {
+    /// The tendons are as long as the whole path, leaving nothing for the belly.
+    NoBelly { path_length: f64, tendons: f64 },
+    /// Squeezing the path flat along its chord still leaves it longer than the target.
+    CannotShorten { target: f64, shortest: f64 },
+}
+
+impl std::fmt::Display for PathError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PathError::NoBelly { path_length, tendons } => write!(
+                f,
+                "the tendons ({tendons:.4} m together) leave no room for the belly on a {path_length:.4} m path"
+            ),
+            PathError::CannotShorten { target, shortest } => write!(
+                f,
+                "cannot shorten the belly to {target:.4} m: the curved path's belly is at least {shortest:.4} m"
+            ),
+        }
+    }
+}
+
+impl MusclePath {
+    pub fn tendon_total(&self) -> f64 {
+        self.tendons.origin_length + self.tendons.insertion_length
+    }
+
+    /// The path's Bézier points as placed in one frame, before any hingeless shortening.
+    fn placed(&self, placement: &Placement) -> [DVec3; 4] {
+        let o = placement.place(&self.origin);
+        let i = placement.place(&self.insertion);
+        match &self.controls {
+            Some([c1, c2]) => [o, placement.place(c1), placement.place(c2), i],
+            None => [o, o + (i - o) / 3.0, o + (i - o) * (2.0 / 3.0), i],
+        }
+    }
+
+    /// The relaxed path: every attachment where the model put it.
+    pub fn relaxed(&self) -> PosedPath {
+        PosedPath::new(self.placed(&Placement::RELAXED))
+    }
+
+    /// The path in one frame. With a hinge, the bones place the attachments and the belly takes
+    /// whatever length results. Without one, an isotonic contraction shortens the belly to
+    /// (1 − max_shortening·d) of its relaxed length by drawing the free end and the controls
+    /// towards the fixed end along the relaxed chord, keeping their offsets from the chord.
+    pub fn posed(
+        &self,
+        placement: &Placement,
+        contraction: &Contraction,
+        max_shortening: f64,
+    ) -> Result<PosedPath, PathError> {
+        let placed = self.placed(placement);
+        let path = PosedPath::new(placed);
+        let belly = path.length() - self.tendon_total();
+        if belly <= 0.0 {
+            return Err(PathError::NoBelly { path_length: path.length(), tendons: self.tendon_total() });
+        }
+        if placement.hinge.is_some() || contraction.kind == ContractionKind::Isometric {
+            return Ok(path);
+        }
+        let target = belly * (1.0 - max_shortening * contraction.amount.clamp(0.0, 1.0));
+        if target >= belly {
+            return Ok(path);
+        }
+        let fixed = match self.fixed_end {
+            FixedEnd::Origin => placed[0],
+            FixedEnd::Insertion => placed[3],
+        };
+        let chord = (placed[3] - placed[0]).normalize_or(DVec3::X);
+        let squeezed = |mu: f64| {
+            PosedPath::new(placed.map(|p| {
+                let along = (p - fixed).dot(chord);
+                p + chord * (along * (mu - 1.0))
+            }))
+        };
+        let belly_at = |mu: f64| squeezed(mu).length() - self.tendon_total();
+        let shortest = belly_at(0.0);
+        if shortest > target {
+            return Err(PathError::CannotShorten { target, shortest });
+        }
+        // Belly length grows monotonically with the squeeze factor, so bisection finds it.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if belly_at(mid) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(squeezed(0.5 * (lo + hi)))
+    }
+}
+
+/// A right-handed frame whose columns are (across, through, along): the belly's width runs
+/// along the first, its thickness along the second, its length along `axis`.
+pub fn belly_frame(axis: DVec3, width_axis: DVec3) -> DMat3 {
+    let across = (width_axis - axis * width_axis.dot(axis))
+        .try_normalize()
+        .unwrap_or_else(|| axis.any_orthonormal_vector());
+    DMat3::from_cols(across, axis.cross(across), axis)
+}
