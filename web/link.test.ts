@@ -12,6 +12,7 @@ function everyParameterSet(): ViewState {
     k: 2.25,
     frames: 48,
     frame: 17,
+    mode: 'morph',
     play: true,
     loop: 'once',
     speed: 1.5,

@@ -11,6 +11,7 @@ import {
   defaultState,
   type Language,
   type LightState,
+  type FrameMode,
   type LoopMode,
   type Panel,
   type Shading,
@@ -21,7 +22,7 @@ export const LINK_VERSION = '1';
 
 /** The parameters in the order a link writes them. */
 export const PARAM_NAMES = [
-  'preset', 'model', 'type', 'degree', 'k', 'frames', 'frame', 'play', 'loop', 'speed', 'shading',
+  'preset', 'model', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'play', 'loop', 'speed', 'shading',
   'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'lang', 'embed', 'ui',
 ] as const;
 export type ParamName = (typeof PARAM_NAMES)[number];
@@ -205,6 +206,11 @@ export function applyParams(
       case 'frame':
         frameRaw = raw;
         break;
+      case 'mode': {
+        const v = parseChoice<FrameMode>(r, name, raw, ['exact', 'morph']);
+        if (v) state.mode = v;
+        break;
+      }
       case 'play': {
         const v = parseFlag(r, name, raw);
         if (v !== null) state.play = v;
@@ -333,6 +339,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
       return state.lang;
     case 'preset':
     case 'type':
+    case 'mode':
     case 'loop':
     case 'shading':
       return state[name];

@@ -18,7 +18,7 @@ const MAX_FILE_BYTES = 50 * 1024 * 1024;
 const THUMB_WIDTH = 96;
 const THUMB_HEIGHT = 60;
 /** Keys whose change alters the frames' shapes, so the filmstrip must be redrawn. */
-const SHAPE_KEYS: readonly (keyof ViewState)[] = ['preset', 'model', 'type', 'degree', 'k', 'frames', 'depth', 'shading', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights'];
+const SHAPE_KEYS: readonly (keyof ViewState)[] = ['preset', 'model', 'type', 'degree', 'k', 'frames', 'mode', 'depth', 'shading', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights'];
 
 function element<T extends HTMLElement>(id: string, type: new () => T): T {
   const found = document.getElementById(id);

@@ -31,7 +31,7 @@ describe('toViewParams', () => {
   it('writes the JSON shape the core viewer parses, with lights as RGB integers', () => {
     const params = JSON.parse(toViewParams(defaultState()));
     expect(Object.keys(params).sort()).toEqual(
-      ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'k', 'lights', 'pos', 'rot', 'shading', 'striation', 'type', 'wire'].sort(),
+      ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'k', 'lights', 'mode', 'pos', 'rot', 'shading', 'striation', 'type', 'wire'].sort(),
     );
     expect(params.lights[0]).toEqual({ position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff });
   });

@@ -4,6 +4,8 @@
 export type ContractionType = 'isotonic' | 'isometric';
 export type Shading = 'flat' | 'gouraud' | 'phong';
 export type LoopMode = 'loop' | 'pingpong' | 'once';
+/** exact: every frame from the contraction law; morph: a linear blend of relaxed and final. */
+export type FrameMode = 'exact' | 'morph';
 export type Language = 'en' | 'ru';
 /** Panels of controls that can be shown, by the names `ui` takes in a link. */
 export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'readouts', 'share'] as const;
@@ -30,6 +32,7 @@ export interface ViewState {
   k: number;
   frames: number;
   frame: number;
+  mode: FrameMode;
   play: boolean;
   loop: LoopMode;
   /** Playback speed, 1 = 30 frames per second. */
@@ -55,7 +58,7 @@ export interface ViewState {
 
 export const LIMITS = {
   degree: { min: 0, max: 1 },
-  k: { min: 0, max: 4 },
+  k: { min: 0.1, max: 4 },
   frames: { min: 2, max: 240 },
   speed: { min: 0.1, max: 4 },
   pitch: { min: -89, max: 89 },
@@ -76,6 +79,7 @@ export function defaultState(): ViewState {
     k: 1.5,
     frames: 30,
     frame: 29,
+    mode: 'exact',
     play: false,
     loop: 'pingpong',
     speed: 1,
@@ -146,6 +150,7 @@ export function toViewParams(state: Readonly<ViewState>): string {
     k: state.k,
     frames: state.frames,
     frame: state.frame,
+    mode: state.mode,
     shading: state.shading,
     depth: state.depth,
     aa: state.aa,

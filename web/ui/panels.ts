@@ -116,6 +116,18 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
       },
     }),
     add(
+      select(store, t, {
+        id: 'mode',
+        label: 'mode',
+        options: [
+          ['exact', 'modeExact'],
+          ['morph', 'modeMorph'],
+        ],
+        get: (s) => s.mode,
+        set: (mode) => ({ mode }),
+      }),
+    ),
+    add(
       range(store, t, {
         id: 'k',
         label: 'bulge',

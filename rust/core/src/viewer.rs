@@ -8,15 +8,23 @@
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::Deserialize;
 
+use crate::contraction::ContractionKind;
+use crate::force;
+use crate::framebuffer::linear_from_srgb;
 use crate::mesh::MAX_SUBDIVISION_DEPTH;
-use crate::render::{
-    Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading,
-};
-use crate::scene::{ContractionKind, ContractionState, Fusiform, Part, PartKind};
+use crate::model::Model;
+use crate::presets;
+use crate::render::{Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading};
+use crate::scene::{Animation, FrameMode, PartKind, PosedPart, PosedScene, SceneError, Settings, MAX_FRAMES, MIN_FRAMES};
 
-pub const MAX_LIGHTS: usize = 8;
-pub const MIN_FRAMES: u32 = 2;
-pub const MAX_FRAMES: u32 = 240;
+pub const MAX_LIGHTS: usize = crate::shade::MAX_LIGHTS;
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ModeParam {
+    Exact,
+    Morph,
+}
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
@@ -45,6 +53,7 @@ pub struct ViewParams {
     pub k: f64,
     pub frames: u32,
     pub frame: u32,
+    pub mode: ModeParam,
     pub shading: ShadingParam,
     pub depth: u32,
     pub aa: bool,
@@ -116,7 +125,7 @@ impl ViewParams {
 
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("degree", self.degree, 0.0, 1.0)?;
-        check_range("k", self.k, 0.0, 4.0)?;
+        check_range("k", self.k, 0.1, 4.0)?;
         check_range(
             "frames",
             self.frames as f64,
@@ -154,17 +163,22 @@ impl ViewParams {
         Ok(())
     }
 
-    /// The contraction state shown at the current frame: frame 0 is relaxed, the last frame
-    /// reaches the chosen degree or tension.
-    pub fn contraction_at_frame(&self) -> ContractionState {
-        let t = self.frame as f64 / (self.frames - 1) as f64;
-        ContractionState {
-            kind: match self.kind {
+    /// The animation these parameters ask for: frame 0 relaxed, the last frame at the chosen
+    /// degree or tension.
+    pub fn animation_settings(&self) -> Settings {
+        Settings {
+            contraction: match self.kind {
                 ContractionKindParam::Isotonic => ContractionKind::Isotonic,
                 ContractionKindParam::Isometric => ContractionKind::Isometric,
             },
-            degree: self.degree * t,
-            bulge: self.k,
+            amount: self.degree,
+            bulge: Some(self.k),
+            frames: self.frames as usize,
+            mode: match self.mode {
+                ModeParam::Exact => FrameMode::Exact,
+                ModeParam::Morph => FrameMode::Morph,
+            },
+            depth: self.depth,
         }
     }
 
@@ -189,22 +203,10 @@ impl ViewParams {
     }
 }
 
-/// Converts an 8-bit sRGB channel to linear light.
-pub fn srgb_to_linear(channel: u8) -> f32 {
-    let c = channel as f32 / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
+/// 0xRRGGBB sRGB to linear RGB.
 pub fn rgb_to_linear(rgb: u32) -> Vec3 {
-    Vec3::new(
-        srgb_to_linear((rgb >> 16) as u8),
-        srgb_to_linear((rgb >> 8) as u8),
-        srgb_to_linear(rgb as u8),
-    )
+    let channel = |shift: u32| linear_from_srgb(((rgb >> shift) & 0xFF) as f64 / 255.0) as f32;
+    Vec3::new(channel(16), channel(8), channel(0))
 }
 
 const MUSCLE_MATERIAL: Material = Material {
@@ -226,16 +228,24 @@ const BONE_MATERIAL: Material = Material {
     shininess: 20.0,
 };
 
-/// One viewing session over the default fusiform muscle.
-pub struct Viewer {
-    renderer: Renderer,
-    /// Draws the filmstrip's thumbnails; its buffers are separate so thumbnails never disturb
-    /// the frame on screen.
-    thumbnails: Renderer,
-    muscle: Fusiform,
-    params: Option<ViewParams>,
-    parts: Vec<Part>,
-    settings: RenderSettings,
+/// Why a model could not be opened or shown; the page shows the message as it stands.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadError(pub String);
+
+impl std::fmt::Display for LoadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// The model a viewer shows, as the page describes it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ModelSummary {
+    pub name: String,
+    pub muscles: usize,
+    pub triangles: usize,
 }
 
 /// What the page shows about each muscle at the current frame (SI units).
@@ -253,14 +263,59 @@ pub struct MuscleReadout {
     pub activation: f64,
 }
 
+/// Hill-type normalised force-length curves (Thelen 2003) from l̃ = 0.4 to 1.6: `n` triples
+/// (l̃, active, passive), flat for the page's plot.
+pub fn force_length_samples(n: usize) -> Vec<f64> {
+    force::force_length_curves(0.4, 1.6, n)
+        .into_iter()
+        .flat_map(|p| [p.normalised_fibre_length, p.active, p.passive])
+        .collect()
+}
+
+
+/// Thumbnails are small: subdivision beyond this depth adds nothing visible to them.
+const THUMBNAIL_MAX_DEPTH: u32 = 4;
+
+/// One viewing session: a model, its animation at the page's parameters, and the renderers.
+pub struct Viewer {
+    renderer: Renderer,
+    /// Draws the filmstrip's thumbnails; separate buffers, so a thumbnail never disturbs the
+    /// frame on screen.
+    thumbnails: Renderer,
+    model: Model,
+    animation: Option<Animation>,
+    posed: PosedScene,
+    thumbnail_animation: Option<Animation>,
+    thumbnail_posed: PosedScene,
+    /// Each muscle's length in frame 0, for the readouts' change from relaxed.
+    relaxed_lengths: Vec<f64>,
+    params: Option<ViewParams>,
+    settings: RenderSettings,
+}
+
+/// Builds an animation and measures its muscles' relaxed lengths (frame 0 is always relaxed).
+fn build(model: &Model, settings: Settings) -> Result<(Animation, Vec<f64>), SceneError> {
+    let animation = Animation::new(model, settings)?;
+    let mut relaxed = PosedScene::default();
+    animation.pose(0, &mut relaxed)?;
+    let lengths = relaxed.muscles.iter().map(|m| m.length).collect();
+    Ok((animation, lengths))
+}
+
 impl Viewer {
+    /// A viewer showing the default preset; nothing is drawn until parameters arrive.
     pub fn new(width: u32, height: u32) -> Viewer {
+        let model = preset_model("fusiform").expect("the fusiform preset is valid");
         Viewer {
             renderer: Renderer::new(width, height),
             thumbnails: Renderer::new(1, 1),
-            muscle: Fusiform::default(),
+            model,
+            animation: None,
+            posed: PosedScene::default(),
+            thumbnail_animation: None,
+            thumbnail_posed: PosedScene::default(),
+            relaxed_lengths: Vec::new(),
             params: None,
-            parts: Vec::new(),
             settings: RenderSettings::default(),
         }
     }
@@ -269,21 +324,67 @@ impl Viewer {
         self.renderer.resize(width, height);
     }
 
-    /// Takes the page's parameters whole; the current ones stay when they are invalid.
+    /// Switches to a built-in preset by id.
+    pub fn use_preset(&mut self, id: &str) -> Result<ModelSummary, LoadError> {
+        let model = preset_model(id)?;
+        self.show_model(model)
+    }
+
+    /// Opens a Myomorph model file (JSON); the current model stays on any error.
+    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
+        let text = std::str::from_utf8(bytes).map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
+        let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
+        self.show_model(model)
+    }
+
+    /// Gives the current model a contracted shape; needs the import module.
+    pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
+        self.load_file(name, bytes)
+    }
+
+    /// Makes `model` current if an animation of it can be built with the current parameters.
+    fn show_model(&mut self, model: Model) -> Result<ModelSummary, LoadError> {
+        if let Some(params) = &self.params {
+            let (animation, lengths) = build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
+            let mut posed = PosedScene::default();
+            animation.pose(params.frame as usize, &mut posed).map_err(|e| LoadError(e.to_string()))?;
+            self.animation = Some(animation);
+            self.relaxed_lengths = lengths;
+            self.posed = posed;
+        } else {
+            self.animation = None;
+        }
+        self.thumbnail_animation = None;
+        self.model = model;
+        Ok(self.summary())
+    }
+
+    pub fn summary(&self) -> ModelSummary {
+        ModelSummary { name: self.model.name.clone(), muscles: self.model.muscles.len(), triangles: self.triangle_count() }
+    }
+
+    /// Takes the page's parameters whole and redoes only what they change; on error the previous
+    /// parameters and pose stay.
     pub fn set_params(&mut self, params: ViewParams) -> Result<(), ParamError> {
         params.validate()?;
-        let geometry_changed = self.params.as_ref().is_none_or(|old| {
-            old.depth != params.depth
-                || old.kind != params.kind
-                || old.degree != params.degree
-                || old.k != params.k
-                || old.frames != params.frames
-                || old.frame != params.frame
-        });
-        if geometry_changed {
-            self.parts = self
-                .muscle
-                .parts(params.depth, &params.contraction_at_frame());
+        let scene_error = |e: SceneError| ParamError { name: "model", message: e.to_string() };
+        let settings = params.animation_settings();
+        let reposition = match (&self.animation, &self.params) {
+            (Some(animation), Some(old)) => *animation.settings() != settings || old.frame != params.frame,
+            _ => true,
+        };
+        if reposition {
+            let mut animation = match self.animation.take() {
+                Some(a) if a.settings().depth == settings.depth => a,
+                _ => {
+                    let (a, lengths) = build(&self.model, settings).map_err(scene_error)?;
+                    self.relaxed_lengths = lengths;
+                    a
+                }
+            };
+            let posed = animation.set_settings(settings).and_then(|()| animation.pose(params.frame as usize, &mut self.posed));
+            self.animation = Some(animation);
+            posed.map_err(scene_error)?;
         }
         self.settings = RenderSettings {
             shading: match params.shading {
@@ -315,41 +416,30 @@ impl Viewer {
 
     pub fn render(&mut self) {
         let Some(params) = &self.params else { return };
-        let camera = params.camera();
-        let drawables = drawables(&self.parts);
-        self.renderer.render(&drawables, &camera, &self.settings);
+        let drawables = drawables(&self.posed.parts);
+        self.renderer.render(&drawables, &params.camera(), &self.settings);
     }
 
     /// Renders frame `frame` of the current contraction into the thumbnail buffer.
-    pub fn render_thumbnail(
-        &mut self,
-        frame: u32,
-        width: u32,
-        height: u32,
-    ) -> Result<(), ParamError> {
+    pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), ParamError> {
         let Some(params) = &self.params else {
-            return Err(ParamError {
-                name: "frame",
-                message: "no parameters set yet".into(),
-            });
+            return Err(ParamError { name: "frame", message: "no parameters set yet".into() });
         };
-        let params = ViewParams {
-            frame,
-            ..params.clone()
+        let settings = Settings { depth: params.depth.min(THUMBNAIL_MAX_DEPTH), ..params.animation_settings() };
+        if frame as usize >= settings.frames {
+            return Err(ParamError { name: "frame", message: format!("frame {frame} is past the last frame {}", settings.frames - 1) });
+        }
+        let scene_error = |e: SceneError| ParamError { name: "model", message: e.to_string() };
+        let mut animation = match self.thumbnail_animation.take() {
+            Some(a) if a.settings().depth == settings.depth => a,
+            _ => Animation::new(&self.model, settings).map_err(scene_error)?,
         };
-        params.validate()?;
-        let parts = self
-            .muscle
-            .parts(params.depth.min(4), &params.contraction_at_frame());
+        let posed = animation.set_settings(settings).and_then(|()| animation.pose(frame as usize, &mut self.thumbnail_posed));
+        self.thumbnail_animation = Some(animation);
+        posed.map_err(scene_error)?;
         self.thumbnails.resize(width, height);
-        let settings = RenderSettings {
-            show_lights: false,
-            antialias: false,
-            wireframe: false,
-            ..self.settings.clone()
-        };
-        self.thumbnails
-            .render(&drawables(&parts), &params.camera(), &settings);
+        let render = RenderSettings { show_lights: false, antialias: false, wireframe: false, ..self.settings.clone() };
+        self.thumbnails.render(&drawables(&self.thumbnail_posed.parts), &params.camera(), &render);
         Ok(())
     }
 
@@ -357,147 +447,52 @@ impl Viewer {
         &self.thumbnails
     }
 
-    /// Where a world point lands on screen: pixel x, y and its depth in [0, 1] for
-    /// [`Viewer::unproject`]; `None` behind the camera.
+    /// Where a world point lands on screen: pixel x, y and a depth for [`Viewer::unproject`];
+    /// `None` behind the camera.
     pub fn project(&self, world: Vec3) -> Option<Vec3> {
         let params = self.params.as_ref()?;
-        let fb = self.renderer.framebuffer();
-        let (w, h) = (fb.width() as f32, fb.height() as f32);
+        let (w, h) = self.size();
         let clip = params.camera().view_projection(w / h) * world.extend(1.0);
         if clip.w <= 0.0 {
             return None;
         }
         let ndc = clip.truncate() / clip.w;
-        Some(Vec3::new(
-            (ndc.x * 0.5 + 0.5) * w,
-            (0.5 - ndc.y * 0.5) * h,
-            ndc.z,
-        ))
+        Some(Vec3::new((ndc.x * 0.5 + 0.5) * w, (0.5 - ndc.y * 0.5) * h, ndc.z))
     }
 
     /// The world point at pixel (x, y) and depth `depth` as [`Viewer::project`] gives it.
     pub fn unproject(&self, x: f32, y: f32, depth: f32) -> Option<Vec3> {
         let params = self.params.as_ref()?;
-        let fb = self.renderer.framebuffer();
-        let (w, h) = (fb.width() as f32, fb.height() as f32);
+        let (w, h) = self.size();
         let inverse = params.camera().view_projection(w / h).inverse();
         let ndc = Vec3::new(x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, depth);
         let p = inverse * ndc.extend(1.0);
         (p.w != 0.0).then(|| p.truncate() / p.w)
     }
 
+    fn size(&self) -> (f32, f32) {
+        let fb = self.renderer.framebuffer();
+        (fb.width() as f32, fb.height() as f32)
+    }
+
     pub fn readouts(&self) -> Vec<MuscleReadout> {
-        let Some(params) = &self.params else {
-            return Vec::new();
-        };
-        let state = params.contraction_at_frame();
-        let relaxed_length = self.muscle.relaxed.length() + 2.0 * self.muscle.tendon_length;
-        let belly = self.parts.iter().find(|p| p.kind == PartKind::Belly);
-        vec![MuscleReadout {
-            name: "fusiform".into(),
-            length: (self.muscle.insertion(&state) - self.muscle.origin).length() as f64,
-            relaxed_length,
-            volume: belly.map_or(0.0, |p| p.mesh.volume()),
-            relaxed_volume: self.muscle.relaxed.volume(),
-            force: 0.0,
-            max_force: 0.0,
-            fibre_length: 1.0,
-            activation: 0.0,
-        }]
-    }
-}
-
-/// The model a viewer shows, as the page describes it.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct ModelSummary {
-    pub name: String,
-    pub muscles: usize,
-    pub triangles: usize,
-}
-
-/// Why a model could not be opened; the page shows it as it stands.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoadError(pub String);
-
-impl std::fmt::Display for LoadError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for LoadError {}
-
-/// Hill-type normalised force-length curves (Thelen 2003): `n` triples (l̃, active, passive).
-pub fn force_length_samples(n: usize) -> Vec<f64> {
-    const GAMMA: f64 = 0.5;
-    const K_PE: f64 = 4.0;
-    const E0: f64 = 0.6;
-    (0..n)
-        .flat_map(|i| {
-            let l = 0.4 + 1.2 * i as f64 / (n - 1) as f64;
-            let active = (-(l - 1.0).powi(2) / GAMMA).exp();
-            let passive = if l > 1.0 {
-                ((K_PE * (l - 1.0) / E0).exp() - 1.0) / (K_PE.exp() - 1.0)
-            } else {
-                0.0
-            };
-            [l, active, passive]
-        })
-        .collect()
-}
-
-fn drawables(parts: &[Part]) -> Vec<Drawable<'_>> {
-    parts
-        .iter()
-        .map(|part| Drawable {
-            positions: &part.mesh.positions,
-            triangles: &part.mesh.triangles,
-            colour: part.colour,
-            material: match part.kind {
-                PartKind::Belly => MUSCLE_MATERIAL,
-                PartKind::Tendon => TENDON_MATERIAL,
-                PartKind::Bone => BONE_MATERIAL,
-            },
-            fibre_axis: (part.kind != PartKind::Bone).then_some(part.fibre_axis),
-            closed: true,
-        })
-        .collect()
-}
-
-impl Viewer {
-    pub fn use_preset(&mut self, id: &str) -> Result<ModelSummary, LoadError> {
-        if id != "fusiform" {
-            return Err(LoadError(format!("unknown preset \"{id}\"")));
-        }
-        self.muscle = Fusiform::default();
-        self.refresh();
-        Ok(self.summary("Fusiform muscle"))
-    }
-
-    pub fn load_file(&mut self, name: &str, _bytes: &[u8]) -> Result<ModelSummary, LoadError> {
-        Err(LoadError(format!(
-            "{name}: opening model files is not available in this build"
-        )))
-    }
-
-    pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
-        self.load_file(name, bytes)
-    }
-
-    fn refresh(&mut self) {
-        if let Some(params) = &self.params {
-            self.parts = self
-                .muscle
-                .parts(params.depth, &params.contraction_at_frame());
-        }
-    }
-
-    fn summary(&self, name: &str) -> ModelSummary {
-        ModelSummary {
-            name: name.into(),
-            muscles: 1,
-            triangles: self.triangle_count(),
-        }
+        self.posed
+            .muscles
+            .iter()
+            .zip(&self.model.muscles)
+            .zip(&self.relaxed_lengths)
+            .map(|((r, muscle), &relaxed_length)| MuscleReadout {
+                name: r.name.clone(),
+                length: r.length,
+                relaxed_length,
+                volume: r.volume,
+                relaxed_volume: r.relaxed_volume,
+                force: r.force,
+                max_force: muscle.force.max_force,
+                fibre_length: r.normalised_fibre_length,
+                activation: r.activation,
+            })
+            .collect()
     }
 
     pub fn renderer(&self) -> &Renderer {
@@ -505,6 +500,26 @@ impl Viewer {
     }
 
     pub fn triangle_count(&self) -> usize {
-        self.parts.iter().map(|p| p.mesh.triangles.len()).sum()
+        self.posed.triangle_count()
     }
+}
+
+fn preset_model(id: &str) -> Result<Model, LoadError> {
+    let text = presets::get(id)
+        .ok_or_else(|| LoadError(format!("unknown preset \"{id}\"; the presets are {}", presets::IDS.join(", "))))?;
+    Model::from_json(text).map_err(|e| LoadError(format!("preset {id}: {e}")))
+}
+
+fn drawables(parts: &[PosedPart]) -> Vec<Drawable<'_>> {
+    parts
+        .iter()
+        .map(|part| Drawable {
+            material: match part.kind {
+                PartKind::Belly => MUSCLE_MATERIAL,
+                PartKind::Tendon => TENDON_MATERIAL,
+                PartKind::Bone => BONE_MATERIAL,
+            },
+            ..Drawable::from_part(part)
+        })
+        .collect()
 }
