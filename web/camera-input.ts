@@ -2,7 +2,7 @@
 // store. Orbit: drag; zoom: wheel, pinch, + and −; pan: right-drag, two fingers, shift + arrows.
 // A drag that starts on a light's marker moves that light in the plane facing the camera.
 
-import { LIMITS, type Store, type ViewState } from './state';
+import { LIMITS, type Camera as Cam, type Store } from './state';
 import { quantize, wrapDegrees } from './link';
 
 export const FOV_Y_DEGREES = 40;
@@ -11,7 +11,6 @@ const KEY_ORBIT_DEGREES = 5;
 const KEY_ZOOM = 1.1;
 const MARKER_HIT_RADIUS = 14;
 
-type Cam = ViewState['cam'];
 
 /** The camera's right and up directions in world space (orientation = Ry(yaw)·Rx(pitch)). */
 export function viewAxes(cam: Readonly<Cam>): { right: [number, number, number]; up: [number, number, number] } {
@@ -51,12 +50,14 @@ export interface Projector {
 
 export interface CameraInputOptions {
   store: Store;
+  /** The camera in use: the state's, or the one framing the model while the state has none. */
+  camera(): Cam;
   canvas: HTMLCanvasElement;
   projector: Projector;
   onSelectLight(index: number): void;
 }
 
-export function attachCameraInput({ store, canvas, projector, onSelectLight }: CameraInputOptions): void {
+export function attachCameraInput({ store, camera, canvas, projector, onSelectLight }: CameraInputOptions): void {
   const pointers = new Map<number, { x: number; y: number }>();
   let mode: 'orbit' | 'pan' | { light: number; depth: number } | null = null;
   let pinchDistance = 0;
@@ -108,7 +109,7 @@ export function attachCameraInput({ store, canvas, projector, onSelectLight }: C
     if (!previous || mode === null) return;
     const at = toCanvas(event);
     pointers.set(event.pointerId, at);
-    const cam = store.state.cam;
+    const cam = camera();
     if (pointers.size === 2) {
       const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
       const distance = Math.hypot(a.x - b.x, a.y - b.y);
@@ -140,13 +141,13 @@ export function attachCameraInput({ store, canvas, projector, onSelectLight }: C
       // Embedded in a course page, a plain wheel scrolls the page; ctrl (or a pinch) zooms.
       if (store.state.embed && !event.ctrlKey) return;
       event.preventDefault();
-      store.update({ cam: zoom(store.state.cam, Math.exp(event.deltaY * 0.0015)) });
+      store.update({ cam: zoom(camera(), Math.exp(event.deltaY * 0.0015)) });
     },
     { passive: false },
   );
 
   canvas.addEventListener('keydown', (event) => {
-    const cam = store.state.cam;
+    const cam = camera();
     const step = canvas.height / 20;
     let next: Cam | null = null;
     switch (event.key) {

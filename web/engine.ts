@@ -3,7 +3,7 @@
 // memory growth detaching the old ArrayBuffer), so drawing a frame copies nothing but putImageData.
 
 import init, { Viewer, forceLengthCurve } from './pkg/myomorph_wasm.js';
-import type { ViewState } from './state';
+import type { Camera, ViewState } from './state';
 import { toViewParams } from './state';
 
 export interface FrameStats {
@@ -28,6 +28,8 @@ export interface ModelSummary {
   name: string;
   muscles: number;
   triangles: number;
+  /** The camera that frames the relaxed model side-on. */
+  view: Camera;
 }
 
 /** Samples of the normalised Hill force-length curves, for the plot. */
@@ -57,6 +59,7 @@ export class Engine {
   readonly #memory: WebAssembly.Memory;
   readonly #context: CanvasRenderingContext2D;
   #image: ImageData | null = null;
+  #fit: Camera = [0, 0, 0.3, 0, 0, 0];
 
   private constructor(viewer: Viewer, memory: WebAssembly.Memory, context: CanvasRenderingContext2D) {
     this.#viewer = viewer;
@@ -75,21 +78,32 @@ export class Engine {
 
   /** Applies the state; throws with the viewer's message when it refuses a value. */
   setState(state: Readonly<ViewState>): void {
-    guard(() => this.#viewer.setParams(toViewParams(state)));
+    guard(() => this.#viewer.setParams(toViewParams(state, this.#fit)));
+  }
+
+  /** The camera in use for `state`: its own, or the one framing the current model. */
+  camera(state: Readonly<ViewState>): Camera {
+    return state.cam ?? [...this.#fit];
   }
 
   usePreset(id: string): ModelSummary {
-    return JSON.parse(guard(() => this.#viewer.usePreset(id))) as ModelSummary;
+    return this.#opened(guard(() => this.#viewer.usePreset(id)));
   }
 
   /** Opens a model file (JSON, OBJ, glTF, GLB); the current model stays when it fails. */
   loadFile(name: string, bytes: Uint8Array): ModelSummary {
-    return JSON.parse(guard(() => this.#viewer.loadFile(name, bytes))) as ModelSummary;
+    return this.#opened(guard(() => this.#viewer.loadFile(name, bytes)));
   }
 
   /** Gives the current single-mesh model a contracted shape to morph to. */
   loadContracted(name: string, bytes: Uint8Array): ModelSummary {
-    return JSON.parse(guard(() => this.#viewer.loadContracted(name, bytes))) as ModelSummary;
+    return this.#opened(guard(() => this.#viewer.loadContracted(name, bytes)));
+  }
+
+  #opened(json: string): ModelSummary {
+    const summary = JSON.parse(json) as ModelSummary;
+    this.#fit = summary.view;
+    return summary;
   }
 
   resize(width: number, height: number): void {

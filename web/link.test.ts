@@ -93,14 +93,14 @@ describe('links', () => {
     const { state } = parseLink(`?lights=${lights}&rot=370,-190,0&cam=540,0,1,0,0,0`);
     expect(state.lights).toHaveLength(8);
     expect(state.rot).toEqual([10, 170, 0]);
-    expect(state.cam[0]).toBe(-180);
+    expect(state.cam?.[0]).toBe(-180);
   });
 
   it('canonical() rounds a state to what its link carries', () => {
     const state = { ...defaultState(), degree: 0.123456789, cam: [1 / 3, 0, 0.3, 0, 0, 0] as ViewState['cam'] };
     const c = canonical(state);
     expect(c.degree).toBe(0.123457);
-    expect(c.cam[0]).toBe(0.333333);
+    expect(c.cam?.[0]).toBe(0.333333);
     expect(canonical(c)).toEqual(c);
   });
 });

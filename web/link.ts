@@ -326,6 +326,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
     case 'ambient':
       return formatNumber(state[name]);
     case 'cam':
+      return state.cam === null ? null : state.cam.map(formatNumber).join(',');
     case 'pos':
     case 'rot':
       return state[name].map(formatNumber).join(',');

@@ -132,6 +132,8 @@ async function main(): Promise<void> {
     panels.setModelLabel(t('uploadedModel', { file: name }));
     messages.clearAlert();
     messages.status(t('loaded', { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() }));
+    // A new model is shown framed; the store update re-applies the state when that moves the view.
+    store.update(defaultView());
     applyToEngine();
     invalidateFilmstrip();
     requestDraw();
@@ -360,6 +362,7 @@ async function main(): Promise<void> {
 
   attachCameraInput({
     store,
+    camera: () => engine.camera(store.state),
     canvas,
     projector: engine,
     onSelectLight: (index) => panels.selectLight(index),

@@ -29,7 +29,7 @@ describe('Store', () => {
 
 describe('toViewParams', () => {
   it('writes the JSON shape the core viewer parses, with lights as RGB integers', () => {
-    const params = JSON.parse(toViewParams(defaultState()));
+    const params = JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0]));
     expect(Object.keys(params).sort()).toEqual(
       ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'k', 'lights', 'mode', 'pos', 'rot', 'shading', 'striation', 'type', 'wire'].sort(),
     );

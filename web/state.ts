@@ -12,6 +12,9 @@ export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', '
 export type Panel = (typeof PANELS)[number];
 export const PRESETS = ['fusiform', 'biceps', 'bipennate', 'arm'] as const;
 
+/** yaw°, pitch°, distance (m), target x, y, z (m). */
+export type Camera = [number, number, number, number, number, number];
+
 export interface LightState {
   x: number;
   y: number;
@@ -42,8 +45,8 @@ export interface ViewState {
   aa: boolean;
   striation: boolean;
   wire: boolean;
-  /** yaw°, pitch°, distance (m), target x, y, z (m). */
-  cam: [number, number, number, number, number, number];
+  /** yaw°, pitch°, distance (m), target x, y, z (m); null frames the model side-on. */
+  cam: Camera | null;
   pos: [number, number, number];
   /** Degrees about x, y, z. */
   rot: [number, number, number];
@@ -88,7 +91,7 @@ export function defaultState(): ViewState {
     aa: true,
     striation: false,
     wire: false,
-    cam: [0, 0, 0.3, 0, 0, 0],
+    cam: null,
     pos: [0, 0, 0],
     rot: [0, 0, 0],
     ambient: 0.15,
@@ -142,8 +145,11 @@ function sameValue(a: unknown, b: unknown): boolean {
   return a === b || JSON.stringify(a) === JSON.stringify(b);
 }
 
-/** The parameters the wasm viewer takes, in the JSON shape of `ViewParams` in the core crate. */
-export function toViewParams(state: Readonly<ViewState>): string {
+/**
+ * The parameters the wasm viewer takes, in the JSON shape of `ViewParams` in the core crate;
+ * `fit` is the camera that frames the model, used while the state names none.
+ */
+export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>): string {
   return JSON.stringify({
     type: state.type,
     degree: state.degree,
@@ -156,7 +162,7 @@ export function toViewParams(state: Readonly<ViewState>): string {
     aa: state.aa,
     striation: state.striation,
     wire: state.wire,
-    cam: state.cam,
+    cam: state.cam ?? fit,
     pos: state.pos,
     rot: state.rot,
     ambient: state.ambient,

@@ -4,9 +4,9 @@ import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser } from 'playwright-core';
 import { canvasPixels, launch, openApp, redrawAfter, pixel, sameColour, silhouette, type Pixels } from './browser';
 
-// The default view: camera 0.3 m from the origin, 40° vertical field of view; the muscle lies
+// The default view: camera 0.22 m from the origin (framing the relaxed muscle), 40° vertical field of view; the muscle lies
 // along x from -0.07 m to 0.07 m with a belly 0.1 m long and 0.015 m in half-width (y).
-const DISTANCE = 0.3;
+const DISTANCE = 0.22;
 const HALF_FOV = (20 * Math.PI) / 180;
 
 function toPixels(p: Pixels, x: number, y: number): [number, number] {

@@ -70,7 +70,7 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
         label: 'preset',
         options: PRESETS.map((id) => [id, PRESET_NAMES[id]] as const),
         get: (s) => s.preset as (typeof PRESETS)[number],
-        set: (preset) => ({ preset, model: null }),
+        set: (preset) => ({ preset, model: null, ...defaultView() }),
       }),
     ),
     modelLabel,
@@ -405,8 +405,8 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
   };
 }
 
-/** The camera and model placement a reset returns to. */
+/** The camera and model placement a reset returns to: the model framed, unmoved. */
 export function defaultView(): Pick<ViewState, 'cam' | 'pos' | 'rot'> {
-  const { cam, pos, rot } = defaultState();
-  return { cam, pos, rot };
+  const { pos, rot } = defaultState();
+  return { cam: null, pos, rot };
 }

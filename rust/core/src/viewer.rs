@@ -189,7 +189,7 @@ impl ViewParams {
             pitch: pitch.to_radians(),
             distance,
             target: Vec3::new(x, y, z),
-            fov_y: 40f32.to_radians(),
+            fov_y: FOV_Y_DEGREES.to_radians(),
             projection: Projection::Perspective,
         }
     }
@@ -246,6 +246,28 @@ pub struct ModelSummary {
     pub name: String,
     pub muscles: usize,
     pub triangles: usize,
+    /// The camera that frames the relaxed model side-on: yaw°, pitch°, distance, target x, y, z.
+    pub view: [f32; 6],
+}
+
+/// Vertical field of view of the page's camera.
+pub const FOV_Y_DEGREES: f32 = 40.0;
+
+/// The camera that frames `(min, max)` side-on with some margin: looking along −z at the box's
+/// centre from 1.1 bounding-sphere radii beyond the field of view's edge. Values are rounded to
+/// two significant digits so the view, and the link that carries it, stay short and stable.
+pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
+    let round = |v: f32| {
+        if v == 0.0 || !v.is_finite() {
+            return 0.0;
+        }
+        let scale = 10f32.powi(1 - v.abs().log10().floor() as i32);
+        (v * scale).round() / scale
+    };
+    let centre = (min + max) * 0.5;
+    let radius = ((max - min) * 0.5).length().max(1e-3);
+    let distance = 1.1 * radius / (FOV_Y_DEGREES.to_radians() * 0.5).tan();
+    [0.0, 0.0, round(distance), round(centre.x), round(centre.y), round(centre.z)]
 }
 
 /// What the page shows about each muscle at the current frame (SI units).
@@ -287,19 +309,32 @@ pub struct Viewer {
     posed: PosedScene,
     thumbnail_animation: Option<Animation>,
     thumbnail_posed: PosedScene,
-    /// Each muscle's length in frame 0, for the readouts' change from relaxed.
-    relaxed_lengths: Vec<f64>,
+    /// Frame 0: each muscle's length, for the readouts' change from relaxed, and the view
+    /// that frames the model.
+    relaxed: Relaxed,
     params: Option<ViewParams>,
     settings: RenderSettings,
 }
 
-/// Builds an animation and measures its muscles' relaxed lengths (frame 0 is always relaxed).
-fn build(model: &Model, settings: Settings) -> Result<(Animation, Vec<f64>), SceneError> {
+/// What frame 0, always relaxed, tells about a model.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Relaxed {
+    lengths: Vec<f64>,
+    view: [f32; 6],
+}
+
+/// Builds an animation and measures its relaxed frame.
+fn build(model: &Model, settings: Settings) -> Result<(Animation, Relaxed), SceneError> {
     let animation = Animation::new(model, settings)?;
-    let mut relaxed = PosedScene::default();
-    animation.pose(0, &mut relaxed)?;
-    let lengths = relaxed.muscles.iter().map(|m| m.length).collect();
-    Ok((animation, lengths))
+    let mut frame = PosedScene::default();
+    animation.pose(0, &mut frame)?;
+    let (min, max) = frame
+        .parts
+        .iter()
+        .flat_map(|p| p.positions.iter())
+        .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let view = if min.x <= max.x { fit_view(min, max) } else { fit_view(Vec3::ZERO, Vec3::ZERO) };
+    Ok((animation, Relaxed { lengths: frame.muscles.iter().map(|m| m.length).collect(), view }))
 }
 
 impl Viewer {
@@ -314,7 +349,7 @@ impl Viewer {
             posed: PosedScene::default(),
             thumbnail_animation: None,
             thumbnail_posed: PosedScene::default(),
-            relaxed_lengths: Vec::new(),
+            relaxed: Relaxed::default(),
             params: None,
             settings: RenderSettings::default(),
         }
@@ -345,13 +380,16 @@ impl Viewer {
     /// Makes `model` current if an animation of it can be built with the current parameters.
     fn show_model(&mut self, model: Model) -> Result<ModelSummary, LoadError> {
         if let Some(params) = &self.params {
-            let (animation, lengths) = build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
+            let (animation, relaxed) = build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
             let mut posed = PosedScene::default();
             animation.pose(params.frame as usize, &mut posed).map_err(|e| LoadError(e.to_string()))?;
             self.animation = Some(animation);
-            self.relaxed_lengths = lengths;
+            self.relaxed = relaxed;
             self.posed = posed;
         } else {
+            let settings = Settings { depth: 0, ..Settings::default() };
+            let (_, relaxed) = build(&model, settings).map_err(|e| LoadError(e.to_string()))?;
+            self.relaxed = relaxed;
             self.animation = None;
         }
         self.thumbnail_animation = None;
@@ -360,7 +398,12 @@ impl Viewer {
     }
 
     pub fn summary(&self) -> ModelSummary {
-        ModelSummary { name: self.model.name.clone(), muscles: self.model.muscles.len(), triangles: self.triangle_count() }
+        ModelSummary {
+            name: self.model.name.clone(),
+            muscles: self.model.muscles.len(),
+            triangles: self.triangle_count(),
+            view: self.relaxed.view,
+        }
     }
 
     /// Takes the page's parameters whole and redoes only what they change; on error the previous
@@ -377,8 +420,8 @@ impl Viewer {
             let mut animation = match self.animation.take() {
                 Some(a) if a.settings().depth == settings.depth => a,
                 _ => {
-                    let (a, lengths) = build(&self.model, settings).map_err(scene_error)?;
-                    self.relaxed_lengths = lengths;
+                    let (a, relaxed) = build(&self.model, settings).map_err(scene_error)?;
+                    self.relaxed = relaxed;
                     a
                 }
             };
@@ -480,7 +523,7 @@ impl Viewer {
             .muscles
             .iter()
             .zip(&self.model.muscles)
-            .zip(&self.relaxed_lengths)
+            .zip(&self.relaxed.lengths)
             .map(|((r, muscle), &relaxed_length)| MuscleReadout {
                 name: r.name.clone(),
                 length: r.length,
