@@ -29,6 +29,7 @@ function differingPixels(a: Uint8Array, b: Uint8Array): number {
 describe('links', () => {
   it('reopen the same image and state after a user changes every kind of setting', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
+    const historyBefore = await page.evaluate(() => history.length);
     await page.selectOption('#type', 'isometric');
     await page.locator('#degree').fill('0.8');
     await page.locator('#k').fill('2.5');
@@ -58,8 +59,8 @@ describe('links', () => {
       expect(new URLSearchParams(link).has(name), `link ${link} lacks ${name}`).toBe(true);
     }
     const before = await canvasPixels(page);
-    const historyLength = await page.evaluate(() => history.length);
-    expect(historyLength, 'every change added a history entry').toBe(1);
+    const historyAfter = await page.evaluate(() => history.length);
+    expect(historyAfter, 'changes added history entries').toBe(historyBefore);
 
     const reopened = await openApp(browser, `${inject('baseUrl')}${link}`);
     expect(await settledLink(reopened.page)).toBe(link);
