@@ -622,6 +622,7 @@ mod tests {
                         let [c1, c2] = c.path.controls.as_ref().unwrap();
                         bezier_length([turn(&c.path.origin), turn(c1), turn(c2), turn(&c.path.insertion)])
                     }
+                    MuscleShape::Mesh(_) => panic!("{}: the arm has no mesh muscles", muscle.name),
                 };
                 let error = (readout.length - expected).abs() / expected;
                 assert!(
@@ -657,6 +658,63 @@ mod tests {
             .collect();
         assert!((180_000..=220_000).contains(&counts[2]), "depth 5: {} triangles", counts[2]);
         assert!(counts[0] * 12 < counts[2] && counts[2] < counts[0] * 20, "counts by depth 3..5: {counts:?}");
+    }
+
+    /// The largest relative volume drift of any muscle over every frame of every preset.
+    fn largest_drift(mode: FrameMode) -> (f64, String) {
+        let mut worst = (0.0, String::new());
+        for id in presets::IDS {
+            let model = preset(id);
+            for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
+                let animation = Animation::new(&model, settings(kind, mode, 3, 11)).unwrap();
+                let mut scene = PosedScene::default();
+                for frame in 0..animation.frame_count() {
+                    animation.pose(frame, &mut scene).unwrap();
+                    for m in &scene.muscles {
+                        let drift = (m.volume - m.relaxed_volume).abs() / m.relaxed_volume;
+                        if drift > worst.0 {
+                            worst = (drift, format!("{id} {kind:?} frame {frame} {}", m.name));
+                        }
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    /// Morph mode's largest drift over the presets is 2.98%, in the arm's brachialis halfway
+    /// through flexion, where blending the rotated ellipsoid's vertices along straight lines
+    /// cuts across its turn. Exact mode stays below 0.0001%.
+    #[test]
+    fn morph_mode_drifts_in_volume_by_up_to_three_percent() {
+        let (morph, at) = largest_drift(FrameMode::Morph);
+        let (exact, _) = largest_drift(FrameMode::Exact);
+        println!("largest volume drift: morph {:.3}% ({at}), exact {:.5}%", 100.0 * morph, 100.0 * exact);
+        assert!((0.025..0.035).contains(&morph), "morph mode's largest drift is {:.3}% ({at})", 100.0 * morph);
+        assert!(exact < 1e-3, "exact mode's largest drift is {:.5}%", 100.0 * exact);
+    }
+
+    #[test]
+    fn morph_mode_blends_the_end_frames_linearly() {
+        let model = preset("biceps");
+        let exact = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 5)).unwrap();
+        let morph = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Morph, 2, 5)).unwrap();
+        let (mut first, mut last, mut middle) = (PosedScene::default(), PosedScene::default(), PosedScene::default());
+        exact.pose(0, &mut first).unwrap();
+        exact.pose(4, &mut last).unwrap();
+        morph.pose(2, &mut middle).unwrap();
+        for (part, (a, b)) in middle.parts.iter().zip(first.parts.iter().zip(&last.parts)) {
+            let worst = part
+                .positions
+                .iter()
+                .zip(a.positions.iter().zip(&b.positions))
+                .map(|(p, (a, b))| p.distance((*a + *b) * 0.5))
+                .fold(0.0, f32::max);
+            assert!(worst < 1e-7, "{}: halfway frame is {worst} m from the midpoint of the end frames", part.name);
+        }
+        morph.pose(4, &mut middle).unwrap();
+        let end = middle.parts[0].positions[10].distance(last.parts[0].positions[10]);
+        assert!(end < 1e-7, "morph's last frame is {end} m from the exact last frame");
     }
 
     #[test]

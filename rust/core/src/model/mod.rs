@@ -15,6 +15,8 @@ mod reader;
 use glam::{DQuat, DVec3, Vec3};
 
 use crate::force::ForceParams;
+use crate::mesh::Mesh;
+use crate::muscle::mesh::{MeshError, MeshMuscle};
 use crate::muscle::MuscleShape;
 
 pub use parse::MAX_FILE_BYTES;
@@ -111,7 +113,35 @@ impl std::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+impl Muscle {
+    /// A muscle of kind `mesh` from an uploaded mesh (OBJ or glTF, parsed elsewhere), contracted
+    /// along `axis` or its principal axis, with default contraction and force parameters.
+    pub fn from_mesh(name: &str, mesh: Mesh, axis: Option<Vec3>) -> Result<Muscle, MeshError> {
+        Ok(Muscle::with_shape(name, MuscleShape::Mesh(MeshMuscle::new(mesh, axis)?)))
+    }
+
+    /// A morph-only muscle from a relaxed and a contracted mesh: every frame is a blend.
+    pub fn from_mesh_pair(name: &str, relaxed: Mesh, contracted: Mesh) -> Result<Muscle, MeshError> {
+        Ok(Muscle::with_shape(name, MuscleShape::Mesh(MeshMuscle::pair(relaxed, contracted)?)))
+    }
+
+    fn with_shape(name: &str, shape: MuscleShape) -> Muscle {
+        Muscle {
+            name: name.to_string(),
+            colour: Vec3::new(0.58, 0.08, 0.07),
+            shape,
+            contraction: ContractionParams::default(),
+            force: ForceParams::default(),
+        }
+    }
+}
+
 impl Model {
+    /// A model of the given muscles alone, without bones or hinge: for uploaded meshes.
+    pub fn from_muscles(name: &str, muscles: Vec<Muscle>) -> Model {
+        Model { name: name.to_string(), muscles, bones: Vec::new(), hinge: None }
+    }
+
     /// Parses and validates a model file.
     pub fn from_json(text: &str) -> Result<Model, ModelError> {
         parse::model(text)

@@ -9,7 +9,9 @@ use super::{Bone, ContractionParams, Hinge, Model, ModelError, Muscle, FORMAT, V
 use crate::force::ForceParams;
 use crate::muscle::bellies::Bellies;
 use crate::muscle::cylinder::Cylinder;
+use crate::mesh::Mesh;
 use crate::muscle::ellipsoid::Ellipsoid;
+use crate::muscle::mesh::{check_muscle_mesh, MeshMuscle};
 use crate::muscle::path::{Attachment, BellySize, FixedEnd, MusclePath, Tendons};
 use crate::muscle::MuscleShape;
 
@@ -20,6 +22,8 @@ const MAX_MUSCLES: u64 = 64;
 const MAX_BONES: u64 = 64;
 const MAX_BELLIES: u64 = 16;
 const MAX_PROFILE: usize = 64;
+/// An inline mesh is for small shapes; large ones come as OBJ or glTF.
+const MAX_INLINE_VERTICES: usize = 200_000;
 /// Two points closer than this (m) do not define a direction.
 const MIN_SPAN: f64 = 1e-6;
 
@@ -242,6 +246,19 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
             check_belly(&belly_node, &path, &belly)?;
             MuscleShape::Cylinder(Cylinder { path, belly, profile })
         }
+        "mesh" => {
+            let mesh_node = o.required("mesh")?;
+            let relaxed = inline_mesh(&mesh_node, units)?;
+            let axis = match o.optional("axis") {
+                Some(n) => Some(direction(&n)?),
+                None => None,
+            };
+            let contracted = match o.optional("contracted") {
+                Some(n) => Some(inline_mesh(&n, units)?),
+                None => None,
+            };
+            MuscleShape::Mesh(MeshMuscle { mesh: relaxed, axis, contracted })
+        }
         other => {
             return Err(kind_node.error(format!(
                 "must be \"ellipsoid\", \"bellies\", \"cylinder\" or \"mesh\", got {other:?}"
@@ -427,4 +444,39 @@ fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError>
     let max_angle = max_node.number_where("must be in (0, 180°]", |x| x > 0.0 && x <= limit * (1.0 + 1e-12))? * units.angle;
     o.finish()?;
     Ok(Hinge { pivot, axis, bones: moving, max_angle })
+}
+
+/// `{"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...]}`, closed and wound outward.
+fn inline_mesh(node: &Node, units: Units) -> Result<Mesh, ModelError> {
+    let mut o = node.object()?;
+    let positions_node = o.required("positions")?;
+    let items = positions_node.array()?;
+    if items.len() > MAX_INLINE_VERTICES {
+        return Err(positions_node.error(format!("at most {MAX_INLINE_VERTICES} vertices inline, got {}", items.len())));
+    }
+    let positions = items
+        .iter()
+        .map(|n| Ok(point(n, units)?.as_vec3()))
+        .collect::<Result<Vec<Vec3>, ModelError>>()?;
+    let triangles_node = o.required("triangles")?;
+    let last = positions.len().saturating_sub(1) as u64;
+    let triangles = triangles_node
+        .array()?
+        .iter()
+        .map(|t| {
+            let corners = t.array()?;
+            if corners.len() != 3 {
+                return Err(t.error(format!("a triangle has 3 vertex indices, got {}", corners.len())));
+            }
+            let mut tri = [0u32; 3];
+            for (slot, c) in tri.iter_mut().zip(&corners) {
+                *slot = c.integer(0..=last)? as u32;
+            }
+            Ok(tri)
+        })
+        .collect::<Result<Vec<_>, ModelError>>()?;
+    o.finish()?;
+    let mesh = Mesh { positions, triangles };
+    check_muscle_mesh(&mesh).map_err(|e| triangles_node.error(e.to_string()))?;
+    Ok(mesh)
 }

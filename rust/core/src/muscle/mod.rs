@@ -14,6 +14,7 @@
 pub mod bellies;
 pub mod cylinder;
 pub mod ellipsoid;
+pub mod mesh;
 pub mod path;
 
 use glam::{DMat3, DVec3, Vec3};
@@ -30,6 +31,7 @@ pub enum MuscleShape {
     Ellipsoid(ellipsoid::Ellipsoid),
     Bellies(bellies::Bellies),
     Cylinder(cylinder::Cylinder),
+    Mesh(mesh::MeshMuscle),
 }
 
 impl MuscleShape {
@@ -39,6 +41,7 @@ impl MuscleShape {
             MuscleShape::Ellipsoid(_) => "ellipsoid",
             MuscleShape::Bellies(_) => "bellies",
             MuscleShape::Cylinder(_) => "cylinder",
+            MuscleShape::Mesh(_) => "mesh",
         }
     }
 }
@@ -92,6 +95,8 @@ pub(crate) enum Rig {
     Ellipsoid(ellipsoid::Rig),
     Bellies(bellies::Rig),
     Cylinder(cylinder::Rig),
+    Mesh(mesh::Rig),
+    MeshPair(mesh::PairRig),
 }
 
 impl Rig {
@@ -100,6 +105,10 @@ impl Rig {
             MuscleShape::Ellipsoid(shape) => Rig::Ellipsoid(ellipsoid::Rig::new(shape, muscle)?),
             MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
             MuscleShape::Cylinder(shape) => Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?),
+            MuscleShape::Mesh(shape) => match &shape.contracted {
+                None => Rig::Mesh(mesh::Rig::new(shape, muscle)),
+                Some(contracted) => Rig::MeshPair(mesh::PairRig::new(&shape.mesh, contracted)?),
+            },
         })
     }
 
@@ -108,6 +117,8 @@ impl Rig {
             Rig::Ellipsoid(rig) => rig.parts(muscle, templates),
             Rig::Bellies(rig) => rig.parts(muscle, templates),
             Rig::Cylinder(rig) => rig.parts(muscle, templates),
+            Rig::Mesh(rig) => rig.parts(muscle),
+            Rig::MeshPair(rig) => rig.parts(muscle),
         }
     }
 
@@ -117,6 +128,8 @@ impl Rig {
             Rig::Ellipsoid(rig) => rig.relaxed_lengths,
             Rig::Bellies(rig) => rig.relaxed_lengths,
             Rig::Cylinder(rig) => rig.relaxed_lengths,
+            Rig::Mesh(rig) => rig.relaxed_lengths(),
+            Rig::MeshPair(rig) => rig.relaxed_lengths(),
         }
     }
 
@@ -126,6 +139,8 @@ impl Rig {
             Rig::Ellipsoid(rig) => rig.pose(frame, templates, parts),
             Rig::Bellies(rig) => rig.pose(frame, templates, parts),
             Rig::Cylinder(rig) => rig.pose(frame, templates, parts),
+            Rig::Mesh(rig) => rig.pose(frame, parts),
+            Rig::MeshPair(rig) => rig.pose(frame, parts),
         }
     }
 }
