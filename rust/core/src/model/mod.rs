@@ -11,6 +11,8 @@
 
 mod parse;
 mod reader;
+#[cfg(test)]
+mod schema_check;
 
 use glam::{DQuat, DVec3, Vec3};
 
