@@ -235,7 +235,7 @@ pub struct Animation {
     bones: Vec<BoneRig>,
     /// Every part in scene order (bones, then each muscle's parts) and its muscle.
     specs: Vec<(PartSpec, Option<usize>)>,
-    /// Where each muscle's parts start in `specs`, and how many bellies lead them.
+    /// Each muscle's parts in `specs`.
     ranges: Vec<std::ops::Range<usize>>,
     relaxed_volumes: Vec<f64>,
 }

@@ -130,3 +130,46 @@ impl Rig {
         Ok(MuscleLengths { path: path.length(), belly: length })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::contraction::ContractionKind;
+    use crate::model::Model;
+    use crate::scene::{Animation, FrameMode, PartKind, PosedScene, Settings};
+
+    #[test]
+    fn each_belly_keeps_its_own_volume() {
+        let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
+        for contraction in [ContractionKind::Isotonic, ContractionKind::Isometric] {
+            let settings = Settings { contraction, frames: 6, depth: 3, mode: FrameMode::Exact, ..Settings::default() };
+            let animation = Animation::new(&model, settings).unwrap();
+            let mut scene = PosedScene::default();
+            animation.pose(0, &mut scene).unwrap();
+            let relaxed: Vec<f64> = scene.parts.iter().map(|p| p.volume()).collect();
+            for frame in 1..6 {
+                animation.pose(frame, &mut scene).unwrap();
+                for (part, v0) in scene.parts.iter().zip(&relaxed).filter(|(p, _)| p.kind == PartKind::Belly) {
+                    let drift = (part.volume() - v0).abs() / v0;
+                    assert!(drift < 1e-5, "{contraction:?} frame {frame} {}: drift {drift:.2e}", part.name);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bellies_follow_the_thickness_profile() {
+        let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
+        let animation = Animation::new(&model, Settings { frames: 2, depth: 3, ..Settings::default() }).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        // Long head, profile [0.4, 0.9, 1.0, 0.8, 0.4] read at the 4 belly centres 1/8, 3/8, 5/8, 7/8.
+        let expected = [0.65, 0.975, 0.9, 0.6];
+        let volumes: Vec<f64> = scene.parts[..4].iter().map(|p| p.volume()).collect();
+        for i in 1..4 {
+            let ratio = (volumes[i] / volumes[0]).sqrt();
+            let want = expected[i] / expected[0];
+            // Volume ∝ a·b·c: the chords (c) differ a little along the curve, so compare roughly.
+            assert!((ratio / want - 1.0).abs() < 0.05, "belly {i}: size ratio {ratio:.3}, profile gives {want:.3}");
+        }
+    }
+}

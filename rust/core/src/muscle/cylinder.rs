@@ -226,3 +226,86 @@ impl Rig {
         Ok(MuscleLengths { path: path.length(), belly: length })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contraction::ContractionKind;
+    use crate::model::Model;
+    use crate::scene::{Animation, FrameMode, PosedScene, Settings};
+
+    #[test]
+    fn tube_triangle_count_follows_depth() {
+        for depth in 0..=5 {
+            let tube = Tube::for_depth(depth);
+            let n = 12 * (1usize << depth) * ((1usize << depth) + 1);
+            assert_eq!(tube.triangles().len(), n, "depth {depth}");
+        }
+    }
+
+    #[test]
+    fn tube_mesh_is_closed_and_wound_outward() {
+        let tube = Tube::new(5, 12);
+        let mesh = tube.mesh(
+            |j| Section {
+                centre: DVec3::new(0.0, 0.0, j as f64),
+                across: DVec3::X * (1.0 + j as f64 * 0.1),
+                through: DVec3::Y * 0.5,
+            },
+            0.5,
+        );
+        mesh.check_closed().unwrap();
+        assert!(mesh.volume() > 0.0, "volume {}", mesh.volume());
+    }
+
+    /// Width of the belly part at the frame, across y (its width axis).
+    fn widths(text: &str, kind: ContractionKind) -> (f64, f64, f64, f64) {
+        let model = Model::from_json(text).unwrap();
+        let settings = Settings { contraction: kind, frames: 2, depth: 4, mode: FrameMode::Exact, ..Settings::default() };
+        let animation = Animation::new(&model, settings).unwrap();
+        let mut scene = PosedScene::default();
+        let width = |s: &PosedScene| {
+            let (lo, hi) = s.parts[0].to_mesh().bounds();
+            ((hi.y - lo.y) as f64, (hi.z - lo.z) as f64)
+        };
+        animation.pose(0, &mut scene).unwrap();
+        let (w0, t0) = width(&scene);
+        animation.pose(1, &mut scene).unwrap();
+        let (w1, t1) = width(&scene);
+        (w1 / w0, t1 / t0, scene.muscles[0].belly_length / scene.muscles[0].relaxed_belly_length, scene.muscles[0].volume / scene.muscles[0].relaxed_volume)
+    }
+
+    const STRAIGHT: &str = r#"{"format": "myomorph", "version": 1, "muscles": [{"name": "c", "kind": "cylinder",
+        "origin": [0, 0, 0], "insertion": [0.2, 0, 0], "belly": {"width": 0.04, "thickness": 0.02, "profile": [0.4, 1, 0.4]},
+        "tendons": {"origin": 0.02, "insertion": 0.02}}]}"#;
+
+    #[test]
+    fn sections_scale_by_the_square_root_of_the_length_ratio() {
+        let (width, thickness, length, volume) = widths(STRAIGHT, ContractionKind::Isotonic);
+        assert!((length - 0.7).abs() < 1e-9, "length ratio {length}");
+        let law = (1.0 / length).sqrt();
+        for (what, ratio) in [("width", width), ("thickness", thickness)] {
+            assert!((ratio / law - 1.0).abs() < 0.01, "{what} grew by {ratio}, sqrt(l_n / l) = {law}");
+        }
+        assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
+    }
+
+    #[test]
+    fn curved_cylinder_keeps_volume_with_a_small_correction() {
+        let text = crate::presets::get("bipennate").unwrap();
+        let (width, _, length, volume) = widths(text, ContractionKind::Isotonic);
+        let law = (1.0 / length).sqrt();
+        assert!((width / law - 1.0).abs() < 0.02, "width grew by {width}, sqrt(l_n / l) = {law}");
+        assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
+    }
+
+    #[test]
+    fn isometric_tension_keeps_section_area_and_multiplies_the_ratio() {
+        let (width, thickness, length, volume) = widths(STRAIGHT, ContractionKind::Isometric);
+        assert_eq!(length, 1.0);
+        let ratio = width / thickness;
+        assert!((ratio - 1.5).abs() < 0.01, "width/thickness changed by {ratio}, k = 1.5 asks 1.5");
+        assert!((width * thickness - 1.0).abs() < 0.01, "section area changed by {}", width * thickness);
+        assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
+    }
+}
