@@ -6,5 +6,6 @@
 //! → shade → framebuffer.
 
 pub mod contraction;
+pub mod import;
 pub mod mesh;
 pub mod scene;

@@ -1,0 +1,197 @@
+//! Turns a user's uploaded mesh file (Wavefront OBJ, glTF 2.0 or binary glTF) into Myomorph
+//! meshes.
+//!
+//! The format is told by content first (the GLB magic, a JSON object with an `asset`), and by the
+//! file name's extension only where content cannot decide, because uploads are often misnamed.
+//! A Myomorph model (JSON with `"format": "myomorph"`) is recognised but not read here: it is
+//! a muscle model rather than a mesh, and the caller routes it to the model loader.
+//!
+//! Every failure is an [`ImportError`] naming the file and where in it (an OBJ line, a glTF JSON
+//! path) things went wrong; nothing here panics on any input, since in the browser a panic would
+//! kill the page. Sizes are capped before anything large is allocated, so a hostile or broken
+//! file costs at most [`MAX_FILE_BYTES`] of input and [`MAX_TRIANGLES`] of output.
+//!
+//! Open meshes are not errors: each object says whether it is `closed`, and the caller decides
+//! whether it can be used as a muscle.
+
+mod error;
+mod gltf;
+mod obj;
+mod triangulate;
+
+use glam::Vec3;
+use serde::de::IgnoredAny;
+use serde::Deserialize;
+
+pub use error::{GltfError, GltfInvalid, ImportError, ImportErrorKind, ObjError};
+
+use crate::mesh::Mesh;
+
+/// Largest upload accepted: bigger than any muscle mesh the renderer can draw at frame rate.
+pub const MAX_FILE_BYTES: usize = 50 * 1024 * 1024;
+
+/// Most triangles in one file, all objects together; counted while parsing so that a file
+/// claiming more is refused before its triangles are stored.
+pub const MAX_TRIANGLES: usize = 2_000_000;
+
+/// Most vertices one glTF accessor may declare; a triangle soup at the triangle limit needs this
+/// many, and an accessor without a buffer view could otherwise claim billions of zeros.
+pub const MAX_VERTICES: usize = 3 * MAX_TRIANGLES;
+
+/// Most corners in one OBJ face: ear clipping is quadratic in the corner count.
+pub const MAX_FACE_CORNERS: usize = 1024;
+
+/// What a file holds, as far as import is concerned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Obj,
+    /// glTF 2.0 JSON (`.gltf`).
+    Gltf,
+    /// Binary glTF 2.0 (`.glb`).
+    Glb,
+    /// A Myomorph muscle model, read by the model loader rather than here.
+    MyomorphJson,
+    Unknown,
+}
+
+/// The meshes found in one file, in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Imported {
+    pub objects: Vec<ImportedObject>,
+}
+
+/// One named mesh: an OBJ `o`/`g` group or a glTF mesh primitive placed by its node.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportedObject {
+    pub name: String,
+    /// Positions in world space, triangles counter-clockwise seen from outside when the file
+    /// follows that convention.
+    pub mesh: Mesh,
+    /// The glTF primitive's first morph target applied at full weight: absolute positions, one
+    /// for each of `mesh.positions`, same triangles. `None` for OBJ and for primitives without
+    /// a positional morph target.
+    pub contracted: Option<Vec<Vec3>>,
+    /// Whether `mesh` passes [`Mesh::check_closed`].
+    pub closed: bool,
+}
+
+impl ImportedObject {
+    fn new(name: String, mesh: Mesh, contracted: Option<Vec<Vec3>>) -> ImportedObject {
+        let closed = mesh.check_closed().is_ok();
+        ImportedObject { name, mesh, contracted, closed }
+    }
+}
+
+/// Tells which reader a file needs. Content decides where it can: GLB magic, then JSON
+/// (a Myomorph model if it says `"format": "myomorph"`, glTF if it has an `asset`), then OBJ
+/// statements. The extension decides only for content that is broken or ambiguous, so a
+/// damaged `model.gltf` still reaches the glTF reader and gets its precise error.
+pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
+    let extension = extension(file_name);
+    if bytes.starts_with(b"glTF") {
+        return Format::Glb;
+    }
+    let text = strip_bom(bytes);
+    let first = text.iter().position(|b| !b.is_ascii_whitespace()).map(|i| text[i]);
+    if first == Some(b'{') {
+        #[derive(Deserialize)]
+        struct Probe {
+            format: Option<serde_json::Value>,
+            asset: Option<IgnoredAny>,
+        }
+        return match serde_json::from_slice::<Probe>(text) {
+            Ok(probe) if probe.format.as_ref().and_then(|f| f.as_str()) == Some("myomorph") => {
+                Format::MyomorphJson
+            }
+            Ok(probe) if probe.asset.is_some() => Format::Gltf,
+            _ => match extension.as_str() {
+                "gltf" => Format::Gltf,
+                _ => Format::Unknown,
+            },
+        };
+    }
+    match extension.as_str() {
+        "obj" => Format::Obj,
+        "gltf" => Format::Gltf,
+        "glb" => Format::Glb,
+        _ if obj::looks_like_obj(text) => Format::Obj,
+        _ => Format::Unknown,
+    }
+}
+
+/// Reads an uploaded mesh file into named objects. `file_name` is used for format hints, for
+/// default object names, and at the front of every error message.
+pub fn load(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportError> {
+    let fail = |kind| ImportError { file_name: file_name.to_string(), kind };
+    if bytes.len() > MAX_FILE_BYTES {
+        return Err(fail(ImportErrorKind::TooLarge { bytes: bytes.len() }));
+    }
+    let stem = stem(file_name);
+    let objects = match detect(file_name, bytes) {
+        Format::Obj => obj::parse(bytes, &stem),
+        Format::Gltf => gltf::parse_json(strip_bom(bytes), &stem),
+        Format::Glb => gltf::parse_glb(bytes, &stem),
+        Format::MyomorphJson => Err(ImportErrorKind::MyomorphModel),
+        Format::Unknown => Err(ImportErrorKind::UnknownFormat),
+    }
+    .map_err(fail)?;
+    if objects.is_empty() {
+        return Err(fail(ImportErrorKind::NoTriangles));
+    }
+    Ok(Imported { objects })
+}
+
+fn strip_bom(bytes: &[u8]) -> &[u8] {
+    bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes)
+}
+
+/// The name without folders, lower-cased extension; empty when there is none.
+fn extension(file_name: &str) -> String {
+    let base = base_name(file_name);
+    match base.rsplit_once('.') {
+        Some((_, ext)) => ext.to_ascii_lowercase(),
+        None => String::new(),
+    }
+}
+
+/// The name without folders or extension: the default name of a file's only object.
+fn stem(file_name: &str) -> String {
+    let base = base_name(file_name);
+    match base.rsplit_once('.') {
+        Some((stem, _)) if !stem.is_empty() => stem.to_string(),
+        _ => base.to_string(),
+    }
+}
+
+fn base_name(file_name: &str) -> &str {
+    file_name.rsplit(['/', '\\']).next().unwrap_or(file_name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn content_outranks_the_extension() {
+        assert_eq!(detect("model.obj", b"glTF\x02\0\0\0"), Format::Glb);
+        assert_eq!(detect("model.obj", br#"{"asset": {"version": "2.0"}}"#), Format::Gltf);
+        assert_eq!(detect("m.gltf", br#"{"format": "myomorph", "asset": {}}"#), Format::MyomorphJson);
+        assert_eq!(detect("upload", b"# exported\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), Format::Obj);
+    }
+
+    #[test]
+    fn the_extension_decides_for_broken_content() {
+        assert_eq!(detect("broken.gltf", b"{\"asset\": "), Format::Gltf);
+        assert_eq!(detect("broken.json", b"{\"asset\": "), Format::Unknown);
+        assert_eq!(detect("empty.obj", b""), Format::Obj);
+        assert_eq!(detect("notes.txt", b"hello world"), Format::Unknown);
+        assert_eq!(detect("C:\\models\\ARM.OBJ", b"hello"), Format::Obj);
+    }
+
+    #[test]
+    fn names_lose_folders_and_extension() {
+        assert_eq!(stem("a/b/biceps.left.obj"), "biceps.left");
+        assert_eq!(stem("C:\\x\\.hidden"), ".hidden");
+        assert_eq!(stem("plain"), "plain");
+    }
+}
