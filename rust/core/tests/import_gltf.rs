@@ -104,7 +104,10 @@ fn broken_gltf_files_name_what_is_wrong_and_where() {
     assert!(message.starts_with("invalid-json.gltf: the JSON is malformed: EOF while parsing"), "{message}");
 
     let (message, kind) = error("invalid-truncated.glb", &fixture("invalid-truncated.glb"));
-    assert!(matches!(kind, ImportErrorKind::Gltf { error: GltfError::GlbTruncated { length: 100, .. }, .. }), "{kind:?}");
+    assert!(
+        matches!(kind, ImportErrorKind::Gltf { error: GltfError::GlbTruncated { length: 100, .. }, .. }),
+        "{kind:?}"
+    );
     assert!(message.starts_with("invalid-truncated.glb: the GLB file is cut short"), "{message}");
 }
 
@@ -132,7 +135,10 @@ fn triangle_limit_is_checked_from_accessor_counts_before_reading() {
     let mut json: serde_json::Value = serde_json::from_slice(&fixture("morph-cube.gltf")).unwrap();
     json["accessors"][1]["count"] = (3 * import::MAX_TRIANGLES + 3).into();
     let (message, kind) = error("claims.gltf", json.to_string().as_bytes());
-    assert_eq!(kind, ImportErrorKind::Gltf { at: "meshes[0].primitives[0]".into(), error: GltfError::TooManyTriangles });
+    assert_eq!(
+        kind,
+        ImportErrorKind::Gltf { at: "meshes[0].primitives[0]".into(), error: GltfError::TooManyTriangles }
+    );
     assert!(message.contains("more than 2000000 triangles"), "{message}");
 }
 
@@ -142,4 +148,40 @@ fn point_and_line_primitives_are_passed_over() {
     json["meshes"][0]["primitives"][0]["mode"] = 1.into();
     let (_, kind) = error("lines.gltf", json.to_string().as_bytes());
     assert_eq!(kind, ImportErrorKind::NoTriangles);
+}
+
+/// A square as a `.gltf` primitive in `mode` over the corners (0,0), (1,0), (0,1), (1,1) in the
+/// order `order`, seen from +z.
+fn square(mode: u32, order: [usize; 4]) -> Vec<u8> {
+    use base64::Engine;
+    let corners = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]];
+    let bytes: Vec<u8> = order.iter().flat_map(|&i| corners[i]).flat_map(f32::to_le_bytes).collect();
+    let uri =
+        format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&bytes));
+    serde_json::json!({
+        "asset": {"version": "2.0"},
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": mode}]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                       "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0]}],
+        "bufferViews": [{"buffer": 0, "byteLength": 48}],
+        "buffers": [{"byteLength": 48, "uri": uri}],
+    })
+    .to_string()
+    .into_bytes()
+}
+
+#[test]
+fn strips_and_fans_become_triangles_wound_like_their_first() {
+    // Strip (0,0) (1,0) (0,1) (1,1) and fan (0,0) (1,0) (1,1) (0,1): both cover the square.
+    for (what, mode, order) in [("strip", 5, [0, 1, 2, 3]), ("fan", 6, [0, 1, 3, 2])] {
+        let objects =
+            import::load("square.gltf", &square(mode, order)).unwrap_or_else(|e| panic!("{what}: {e}")).objects;
+        let mesh = &objects[0].mesh;
+        assert_eq!(mesh.triangles.len(), 2, "{what}");
+        for t in 0..2 {
+            let [p, q, r] = mesh.triangle(t);
+            let n = (q - p).cross(r - p);
+            assert_eq!(n, Vec3::Z, "{what}: triangle {t} {:?} has normal {n}", mesh.triangles[t]);
+        }
+    }
 }

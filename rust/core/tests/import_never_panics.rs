@@ -10,8 +10,20 @@ use myomorph_core::import;
 const CASES_PER_SEED: usize = 300;
 
 /// Numbers that break naive offset, count and index arithmetic.
-const HOSTILE_NUMBERS: [&str; 12] =
-    ["0", "-1", "1", "3", "255", "65536", "4294967295", "4294967296", "18446744073709551615", "1e39", "-0", "99999999999999999999"];
+const HOSTILE_NUMBERS: [&str; 12] = [
+    "0",
+    "-1",
+    "1",
+    "3",
+    "255",
+    "65536",
+    "4294967295",
+    "4294967296",
+    "18446744073709551615",
+    "1e39",
+    "-0",
+    "99999999999999999999",
+];
 
 const HOSTILE_BYTES: [u8; 14] = [0, 0xFF, 0x80, b'-', b'/', b'#', b' ', b'\n', b'0', b'9', b'{', b'"', b'.', b'f'];
 

@@ -252,7 +252,10 @@ fn concave_faces_triangulate_inside_their_outline_with_its_area() {
             let c = (p + q + r) / 3.0;
             assert!(inside(&outline, (c.x, c.y)), "{name}: triangle {t} has its centroid {c} outside the outline");
         }
-        assert!((total - tilted_area).abs() < 1e-4 * tilted_area, "{name}: triangles cover {total}, face {tilted_area}");
+        assert!(
+            (total - tilted_area).abs() < 1e-4 * tilted_area,
+            "{name}: triangles cover {total}, face {tilted_area}"
+        );
     }
 }
 
@@ -312,4 +315,11 @@ fn myomorph_models_and_unknown_files_are_told_apart() {
     let (message, kind) = error("photo.png", b"\x89PNG\r\n\x1a\n");
     assert_eq!(kind, ImportErrorKind::UnknownFormat);
     assert!(message.starts_with("photo.png: not a mesh file"), "{message}");
+}
+
+#[test]
+fn comments_after_whitespace_end_a_statement() {
+    let text = b"v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3 # the only face\n";
+    let objects = import::load("commented.obj", text).unwrap_or_else(|e| panic!("{e}")).objects;
+    assert_eq!((objects[0].mesh.positions.len(), objects[0].mesh.triangles.len()), (3, 1));
 }

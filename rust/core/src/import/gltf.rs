@@ -154,10 +154,12 @@ fn buffers<'a>(document: &Document, bin: Option<&'a [u8]>) -> Result<Vec<Cow<'a,
             let at = format!("buffers[{}]", buffer.index());
             let data: Cow<[u8]> = match buffer.source() {
                 gltf::buffer::Source::Bin => bin.ok_or_else(|| fail(&at, GltfError::MissingBinChunk))?.into(),
-                gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:").and_then(|rest| rest.split_once(";base64,")) {
-                    Some((_, encoded)) => BASE64.decode(encoded).map_err(|_| fail(&at, GltfError::Base64))?.into(),
-                    None => return Err(fail(&at, GltfError::ExternalBuffer { uri: uri.to_string() })),
-                },
+                gltf::buffer::Source::Uri(uri) => {
+                    match uri.strip_prefix("data:").and_then(|rest| rest.split_once(";base64,")) {
+                        Some((_, encoded)) => BASE64.decode(encoded).map_err(|_| fail(&at, GltfError::Base64))?.into(),
+                        None => return Err(fail(&at, GltfError::ExternalBuffer { uri: uri.to_string() })),
+                    }
+                }
             };
             let declared = buffer.length();
             if data.len() < declared {
@@ -310,9 +312,7 @@ impl Reader<'_, '_> {
         if accessor.data_type() != DataType::F32 || accessor.dimensions() != Dimensions::Vec3 {
             return Err(wrong_type("FLOAT VEC3", accessor));
         }
-        read(&self.buffers, accessor, 12, Vec3::ZERO, |b| {
-            Vec3::new(f32_at(b, 0), f32_at(b, 4), f32_at(b, 8))
-        })
+        read(&self.buffers, accessor, 12, Vec3::ZERO, |b| Vec3::new(f32_at(b, 0), f32_at(b, 4), f32_at(b, 8)))
     }
 
     fn indices(&self, accessor: &Accessor) -> Result<Vec<u32>, GltfError> {
@@ -353,7 +353,11 @@ fn corners_to_triangles(mode: Mode, indices: &[u32]) -> Box<dyn Iterator<Item = 
     match mode {
         Mode::TriangleStrip => Box::new(indices.windows(3).enumerate().map(|(i, w)| {
             // Every other strip triangle is listed clockwise; flip it back.
-            if i % 2 == 0 { [w[0], w[1], w[2]] } else { [w[1], w[0], w[2]] }
+            if i % 2 == 0 {
+                [w[0], w[1], w[2]]
+            } else {
+                [w[1], w[0], w[2]]
+            }
         })),
         Mode::TriangleFan => Box::new(indices.windows(2).skip(1).map(move |w| [indices[0], w[0], w[1]])),
         _ => Box::new(indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]])),

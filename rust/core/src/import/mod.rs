@@ -100,9 +100,7 @@ pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
             asset: Option<IgnoredAny>,
         }
         return match serde_json::from_slice::<Probe>(text) {
-            Ok(probe) if probe.format.as_ref().and_then(|f| f.as_str()) == Some("myomorph") => {
-                Format::MyomorphJson
-            }
+            Ok(probe) if probe.format.as_ref().and_then(|f| f.as_str()) == Some("myomorph") => Format::MyomorphJson,
             Ok(probe) if probe.asset.is_some() => Format::Gltf,
             _ => match extension.as_str() {
                 "gltf" => Format::Gltf,

@@ -24,10 +24,8 @@ use crate::mesh::Mesh;
 
 /// Whether the first statement of `text` is one that only OBJ files start with.
 pub(super) fn looks_like_obj(text: &[u8]) -> bool {
-    let statement = text
-        .split(|&b| b == b'\n')
-        .map(|line| strip_comment(line).trim_ascii())
-        .find(|line| !line.is_empty());
+    let statement =
+        text.split(|&b| b == b'\n').map(|line| strip_comment(line).trim_ascii()).find(|line| !line.is_empty());
     let Some(statement) = statement else { return false };
     let keyword = statement.split(|b| b.is_ascii_whitespace()).next().unwrap_or_default();
     matches!(keyword, b"v" | b"vt" | b"vn" | b"vp" | b"f" | b"o" | b"g" | b"s" | b"usemtl" | b"mtllib")

@@ -148,7 +148,11 @@ mod tests {
             let area = turn(outline[a], outline[b], outline[c]) / 2.0;
             assert!(area > 0.0, "{name}: triangle {t} {:?} has area {area}", [a, b, c]);
             let centroid = (outline[a] + outline[b] + outline[c]) / 3.0;
-            assert!(inside(outline, centroid), "{name}: triangle {t} {:?} lies outside, centroid {centroid}", [a, b, c]);
+            assert!(
+                inside(outline, centroid),
+                "{name}: triangle {t} {:?} lies outside, centroid {centroid}",
+                [a, b, c]
+            );
             total += area;
         }
         let expected = shoelace(outline);
@@ -172,7 +176,20 @@ mod tests {
         assert_covers("star", &star);
         assert_covers(
             "comb",
-            &outline(&[(0.0, 0.0), (5.0, 0.0), (5.0, 3.0), (4.0, 3.0), (4.0, 1.0), (3.0, 1.0), (3.0, 3.0), (2.0, 3.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]),
+            &outline(&[
+                (0.0, 0.0),
+                (5.0, 0.0),
+                (5.0, 3.0),
+                (4.0, 3.0),
+                (4.0, 1.0),
+                (3.0, 1.0),
+                (3.0, 3.0),
+                (2.0, 3.0),
+                (2.0, 1.0),
+                (1.0, 1.0),
+                (1.0, 3.0),
+                (0.0, 3.0),
+            ]),
         );
         assert_covers("collinear corner", &outline(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]));
     }
