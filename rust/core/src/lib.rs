@@ -11,6 +11,7 @@ pub mod contraction;
 pub mod fixed;
 pub mod force;
 pub mod framebuffer;
+pub mod import;
 pub mod mesh;
 pub mod model;
 pub mod morph;
