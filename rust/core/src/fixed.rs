@@ -5,7 +5,8 @@
 //! triangles sharing an edge see bit-identical edge values of opposite sign, so every sample on
 //! the edge goes to exactly one of them, whatever the floating-point rounding of their vertices.
 //!
-//! Range: the clipper's guard band keeps coordinates within ±[`MAX_COORD_PX`] samples, so
+//! Range: the clipper's guard band keeps coordinates within ±[`MAX_COORD_PX`] samples (2²² in
+//! FDot8 units, which the rounding in [`FDot8::from_f32`] needs), so
 //! coordinates fit 23 bits and edge-function products (the differences of two coordinates
 //! multiplied together) fit 48 bits of an `i64`.
 
@@ -23,15 +24,18 @@ pub const MAX_COORD_PX: f32 = 16384.0;
 pub struct FDot8(pub i32);
 
 impl FDot8 {
-    /// Rounds to the nearest 1/256 of a sample (ties upward). Written with `floor` because it is
-    /// a single instruction on both x86 and wasm, so native and browser snap identically.
+    /// Rounds to the nearest 1/256 of a sample, ties to even, by the magic-number trick: adding
+    /// 1.5·2²³ leaves no fractional bits in an f32, so the addition itself rounds. That is plain
+    /// IEEE arithmetic, identical on x86 and wasm, where `floor`/`round` would be a libm call on
+    /// x86 without SSE4.1 (measured at 4% of a flat-shaded frame).
     #[inline]
     pub fn from_f32(v: f32) -> FDot8 {
         debug_assert!(
             v.abs() <= MAX_COORD_PX,
             "screen coordinate {v} is outside the guard band of ±{MAX_COORD_PX} samples"
         );
-        FDot8((v * SUBPIXEL_ONE as f32 + 0.5).floor() as i32)
+        const MAGIC: f32 = 12_582_912.0;
+        FDot8(((v * SUBPIXEL_ONE as f32 + MAGIC) - MAGIC) as i32)
     }
 
     /// The sample column or row containing this coordinate.
@@ -61,14 +65,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn snapping_rounds_to_the_nearest_256th() {
+    fn snapping_rounds_to_the_nearest_256th_ties_to_even() {
         for (v, expected) in [
             (0.0, 0),
             (1.0, 256),
             (0.5, 128),
             (-0.5, -128),
-            (1.0 / 512.0, 1),
+            (1.0 / 512.0, 0),
+            (3.0 / 512.0, 2),
             (-3.25, -832),
+            (0.3, 77),
+            (1000.3, 256077),
         ] {
             assert_eq!(
                 FDot8::from_f32(v).0,

@@ -5,6 +5,7 @@
 //! The modules follow the pipeline: model → contraction → mesh → morph → camera → clip → raster
 //! → shade → framebuffer; `render` runs the rendering stages in order.
 
+pub mod bench_scenes;
 pub mod camera;
 pub mod clip;
 pub mod contraction;

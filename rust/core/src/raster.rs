@@ -31,12 +31,24 @@ pub struct Fragment {
     /// The sample's column and row.
     pub x: u32,
     pub y: u32,
-    /// Perspective-correct barycentric weights of vertices 1 and 2 (vertex 0 has 1 − b1 − b2).
-    pub b1: f32,
-    pub b2: f32,
+    /// Screen-space barycentric weights of vertices 1 and 2 (vertex 0 has 1 − w1 − w2).
+    pub w1: f32,
+    pub w2: f32,
+    /// Interpolated 1/w.
+    pub inv_w: f32,
     /// Distance in samples to the nearest edge of the triangle; only computed when asked for,
     /// otherwise infinite.
     pub edge_distance: f32,
+}
+
+impl Fragment {
+    /// Perspective-correct weights of vertices 1 and 2 of triangle `v`. Left to the shader
+    /// because flat shading needs none, and the division is the costliest step per sample.
+    #[inline]
+    pub fn perspective(&self, v: &[ScreenVertex; 3]) -> (f32, f32) {
+        let r = 1.0 / self.inv_w;
+        (self.w1 * v[1].inv_w * r, self.w2 * v[2].inv_w * r)
+    }
 }
 
 /// The colour and depth planes a triangle is drawn into.
@@ -123,8 +135,8 @@ where
 
     let inv_area = 1.0 / area as f32;
     let (z0, dz1, dz2) = (v[0].z, v[1].z - v[0].z, v[2].z - v[0].z);
-    let (iw0, iw1, iw2) = (v[0].inv_w, v[1].inv_w, v[2].inv_w);
-    let (diw1, diw2) = (iw1 - iw0, iw2 - iw0);
+    let iw0 = v[0].inv_w;
+    let (diw1, diw2) = (v[1].inv_w - iw0, v[2].inv_w - iw0);
     let width = target.width as usize;
     let mut written = 0;
     for y in y0..=y1 {
@@ -148,8 +160,9 @@ where
                     let fragment = Fragment {
                         x: x as u32,
                         y: y as u32,
-                        b1: w1 * iw1 / iw,
-                        b2: w2 * iw2 / iw,
+                        w1,
+                        w2,
+                        inv_w: iw,
                         edge_distance,
                     };
                     target.depth[i] = z;

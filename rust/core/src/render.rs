@@ -182,12 +182,15 @@ impl Frame {
 
 type Varyings = [[f32; MAX_VARYINGS]; 3];
 
+/// Perspective-correct weights of a triangle's vertices 1 and 2.
+type Weights = (f32, f32);
+
 #[inline]
-fn interpolate(v: &Varyings, offset: usize, f: &Fragment) -> Vec3 {
+fn interpolate(v: &Varyings, offset: usize, (b1, b2): Weights) -> Vec3 {
     let a = Vec3::new(v[0][offset], v[0][offset + 1], v[0][offset + 2]);
     let b = Vec3::new(v[1][offset], v[1][offset + 1], v[1][offset + 2]);
     let c = Vec3::new(v[2][offset], v[2][offset + 1], v[2][offset + 2]);
-    a + (b - a) * f.b1 + (c - a) * f.b2
+    a + (b - a) * b1 + (c - a) * b2
 }
 
 #[inline]
@@ -402,14 +405,18 @@ fn draw(
         None
     };
     // Object-space position goes last among the varyings, only when stripes need it.
-    let stripe_at = |v: &Varyings, offset: usize, f: &Fragment| match &striation {
-        Some(s) => s.factor(interpolate(v, offset, f)),
+    let stripe_at = |v: &Varyings, offset: usize, b: Weights| match &striation {
+        Some(s) => s.factor(interpolate(v, offset, b)),
         None => 1.0,
     };
     let positions = d.positions;
+    let geometry = Geometry {
+        clip: &scratch.clip,
+        codes: &scratch.codes,
+        clipper: &mut scratch.clipper,
+    };
     match shading {
         Shading::Flat => {
-            let n = if striation.is_some() { 3 } else { 0 };
             let world = &scratch.world;
             let face = |t: [usize; 3], flip: bool| {
                 let [a, b, c] = t.map(|i| world[i]);
@@ -421,33 +428,21 @@ fn draw(
                     surface.irradiance(frame.lights(), &frame.viewer, (a + b + c) / 3.0, normal);
                 (e, tables.encode_opaque(surface.colour(&e, 1.0)))
             };
-            let shade = |face: &(Irradiance, [u8; 4]), v: &Varyings, f: &Fragment| match striation {
-                Some(_) => tables.encode_opaque(surface.colour(&face.0, stripe_at(v, 0, f))),
-                None => face.1,
-            };
-            let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
-                if n == 3 {
-                    put(out, 0, positions[i]);
-                }
-            };
-            triangles(
-                Geometry {
-                    clip: &scratch.clip,
-                    codes: &scratch.codes,
-                    clipper: &mut scratch.clipper,
-                },
-                target,
-                frame,
-                d,
-                n,
-                vary,
-                face,
-                shade,
-                stats,
-            );
+            if striation.is_some() {
+                let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| put(out, 0, positions[i]);
+                let shade = |face: &(Irradiance, [u8; 4]), v: &Varyings, b: Weights| {
+                    tables.encode_opaque(surface.colour(&face.0, stripe_at(v, 0, b)))
+                };
+                triangles(geometry, target, frame, d, 3, vary, face, shade, stats);
+            } else {
+                // One colour per triangle: the sample loop only tests depth and stores it.
+                let shade = |face: &(Irradiance, [u8; 4]), _: &Varyings, _: Weights| face.1;
+                triangles(geometry, target, frame, d, 0, |_, _| {}, face, shade, stats);
+            }
         }
         Shading::Gouraud => {
-            scratch.vertex_light.clear();
+            let light = &mut scratch.vertex_light;
+            light.clear();
             for (&p, &normal) in scratch.world.iter().zip(&scratch.normals) {
                 let towards = frame.viewer.towards(p);
                 // Open surfaces are lit on whichever side faces the viewer.
@@ -456,12 +451,7 @@ fn draw(
                 } else {
                     normal
                 };
-                scratch.vertex_light.push(surface.irradiance(
-                    frame.lights(),
-                    &frame.viewer,
-                    p,
-                    normal,
-                ));
+                light.push(surface.irradiance(frame.lights(), &frame.viewer, p, normal));
             }
             let n = if striation.is_some() { 9 } else { 6 };
             let light = &scratch.vertex_light;
@@ -472,28 +462,14 @@ fn draw(
                     put(out, 6, positions[i]);
                 }
             };
-            let shade = |_: &(), v: &Varyings, f: &Fragment| {
+            let shade = |_: &(), v: &Varyings, b: Weights| {
                 let e = Irradiance {
-                    diffuse: interpolate(v, 0, f),
-                    specular: interpolate(v, 3, f),
+                    diffuse: interpolate(v, 0, b),
+                    specular: interpolate(v, 3, b),
                 };
-                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, f)))
+                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
             };
-            triangles(
-                Geometry {
-                    clip: &scratch.clip,
-                    codes: &scratch.codes,
-                    clipper: &mut scratch.clipper,
-                },
-                target,
-                frame,
-                d,
-                n,
-                vary,
-                |_, _| (),
-                shade,
-                stats,
-            );
+            triangles(geometry, target, frame, d, n, vary, |_, _| (), shade, stats);
         }
         Shading::Phong => {
             let n = if striation.is_some() { 9 } else { 6 };
@@ -505,21 +481,17 @@ fn draw(
                     put(out, 6, positions[i]);
                 }
             };
-            let shade = |&flip: &bool, v: &Varyings, f: &Fragment| {
-                let mut normal = interpolate(v, 0, f).normalize_or_zero();
+            let shade = |&flip: &bool, v: &Varyings, b: Weights| {
+                let mut normal = interpolate(v, 0, b).normalize_or_zero();
                 if flip {
                     normal = -normal;
                 }
                 let e =
-                    surface.irradiance(frame.lights(), &frame.viewer, interpolate(v, 3, f), normal);
-                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, f)))
+                    surface.irradiance(frame.lights(), &frame.viewer, interpolate(v, 3, b), normal);
+                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
             };
             triangles(
-                Geometry {
-                    clip: &scratch.clip,
-                    codes: &scratch.codes,
-                    clipper: &mut scratch.clipper,
-                },
+                geometry,
                 target,
                 frame,
                 d,
@@ -540,9 +512,35 @@ struct Geometry<'s> {
     clipper: &'s mut Clipper,
 }
 
+/// Orients a projected triangle for the rasterizer (which takes positive area only) and decides
+/// whether it is culled. Returns the oriented triangle, whether its vertices 1 and 2 were
+/// swapped, and whether it is seen from behind.
+#[inline]
+fn orient(
+    sv: [ScreenVertex; 3],
+    frame: &Frame,
+    closed: bool,
+) -> Option<([ScreenVertex; 3], bool, bool)> {
+    let area = doubled_area(&sv);
+    if area == 0 {
+        return None;
+    }
+    let swapped = area < 0;
+    let back = swapped != frame.mirrored;
+    if back && closed {
+        return None;
+    }
+    Some((
+        if swapped { [sv[0], sv[2], sv[1]] } else { sv },
+        swapped,
+        back,
+    ))
+}
+
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
 /// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
-/// triangle is seen from behind), `shade` colours a sample.
+/// triangle is seen from behind), `shade` colours a sample from the varyings and the
+/// perspective-correct weights (left at zero when there are no varyings).
 #[allow(clippy::too_many_arguments)]
 fn triangles<V, F, Face, S>(
     g: Geometry,
@@ -557,37 +555,26 @@ fn triangles<V, F, Face, S>(
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
     F: Fn([usize; 3], bool) -> Face,
-    S: Fn(&Face, &Varyings, &Fragment) -> [u8; 4],
+    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
 {
     let vertex_count = g.clip.len();
     let wire = frame.wire_half_width;
-    let mut draw = |sv: [ScreenVertex; 3],
-                    vs: Varyings,
-                    t: [usize; 3],
-                    face_data: &mut Option<Face>|
-     -> bool {
-        let area = doubled_area(&sv);
-        if area == 0 {
-            return false;
-        }
-        let swapped = area < 0;
-        let back = swapped != frame.mirrored;
-        if back && d.closed {
-            return false;
-        }
-        let (sv, vs) = if swapped {
-            ([sv[0], sv[2], sv[1]], [vs[0], vs[2], vs[1]])
-        } else {
-            (sv, vs)
-        };
-        let fd = face_data.get_or_insert_with(|| face(t, back));
+    let mut fill = |sv: &[ScreenVertex; 3], vs: &Varyings, fd: &Face| {
+        let weights = |f: &Fragment| if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
         match wire {
-            None => fill_triangle(target, &sv, false, |f| shade(fd, &vs, f)),
-            Some(half) => fill_triangle(target, &sv, true, |f| {
-                wire_over(shade(fd, &vs, f), f.edge_distance, half)
+            None => fill_triangle(target, sv, false, |f| shade(fd, vs, weights(f))),
+            Some(half) => fill_triangle(target, sv, true, |f| {
+                wire_over(shade(fd, vs, weights(f)), f.edge_distance, half)
             }),
         };
-        true
+    };
+    let varyings_of = |t: [usize; 3], swapped: bool| {
+        let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
+        let order = if swapped { [t[0], t[2], t[1]] } else { t };
+        for k in 0..3 {
+            vary(order[k], &mut vs[k]);
+        }
+        vs
     };
     for tri in d.triangles {
         let t = tri.map(|i| i as usize);
@@ -598,17 +585,18 @@ fn triangles<V, F, Face, S>(
         if c[0] & c[1] & c[2] != 0 {
             continue;
         }
-        let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
-        for k in 0..3 {
-            vary(t[k], &mut vs[k]);
-        }
-        let mut face_data = None;
         if c[0] | c[1] | c[2] == 0 {
-            let sv = t.map(|i| frame.project(g.clip[i]));
-            stats.triangles_drawn += draw(sv, vs, t, &mut face_data) as usize;
+            let Some((sv, swapped, back)) =
+                orient(t.map(|i| frame.project(g.clip[i])), frame, d.closed)
+            else {
+                continue;
+            };
+            fill(&sv, &varyings_of(t, swapped), &face(t, back));
+            stats.triangles_drawn += 1;
             continue;
         }
         stats.triangles_clipped += 1;
+        let vs = varyings_of(t, false);
         let input = [0, 1, 2].map(|k| ClipVertex {
             clip: g.clip[t[k]],
             varyings: vs[k],
@@ -617,13 +605,23 @@ fn triangles<V, F, Face, S>(
             .clipper
             .clip([&input[0], &input[1], &input[2]], c[0] | c[1] | c[2], n);
         let vertices = polygon.vertices();
-        let mut any = false;
+        let mut face_data = None;
         for i in 1..vertices.len().saturating_sub(1) {
             let fan = [&vertices[0], &vertices[i], &vertices[i + 1]];
-            let sv = fan.map(|v| frame.project(v.clip));
-            any |= draw(sv, fan.map(|v| v.varyings), t, &mut face_data);
+            let Some((sv, swapped, back)) =
+                orient(fan.map(|v| frame.project(v.clip)), frame, d.closed)
+            else {
+                continue;
+            };
+            let order = if swapped {
+                [fan[0], fan[2], fan[1]]
+            } else {
+                fan
+            };
+            let fd = face_data.get_or_insert_with(|| face(t, back));
+            fill(&sv, &order.map(|v| v.varyings), fd);
         }
-        stats.triangles_drawn += any as usize;
+        stats.triangles_drawn += face_data.is_some() as usize;
     }
 }
 

@@ -1,0 +1,193 @@
+//! The benchmark scenarios, defined once so the CLI (`myomorph bench`), the criterion benches
+//! and the browser's benchmark page time exactly the same frames.
+//!
+//! - `report-depth-1` … `report-depth-7`: the report's ellipsoid (a = 1.5, b = 1, c = 5) at
+//!   subdivision depth 1–7, seen in three-quarter view at 900×900, flat shaded, one light.
+//! - `arm`: about 200,000 triangles at 1280×720, Phong shaded, three lights. Until the arm
+//!   preset exists this is a stand-in of four ellipsoid bellies at depth 6 (196,608 triangles)
+//!   placed like the muscles of an upper arm.
+
+use glam::{Mat4, Vec3};
+
+use crate::camera::Camera;
+use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
+use crate::render::{Drawable, RenderSettings};
+use crate::shade::{Light, Material, Shading};
+
+/// One benchmark scenario: meshes, camera, settings and frame size.
+#[derive(Clone, Debug)]
+pub struct BenchScene {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    /// Meshes with their linear colours.
+    pub meshes: Vec<(Mesh, Vec3)>,
+    pub camera: Camera,
+    pub settings: RenderSettings,
+}
+
+impl BenchScene {
+    pub fn drawables(&self) -> Vec<Drawable<'_>> {
+        self.meshes
+            .iter()
+            .map(|(mesh, colour)| Drawable {
+                material: Material::default(),
+                ..Drawable::from_mesh(mesh, *colour)
+            })
+            .collect()
+    }
+
+    pub fn triangles(&self) -> usize {
+        self.meshes.iter().map(|(m, _)| m.triangles.len()).sum()
+    }
+
+    /// The shading mode's lower-case name, as the JSON reports it.
+    pub fn shading_name(&self) -> &'static str {
+        match self.settings.shading {
+            Shading::Flat => "flat",
+            Shading::Gouraud => "gouraud",
+            Shading::Phong => "phong",
+        }
+    }
+}
+
+/// Every scenario's name, in report order.
+pub fn scenario_names() -> Vec<String> {
+    (1..=MAX_SUBDIVISION_DEPTH)
+        .map(|d| format!("report-depth-{d}"))
+        .chain(["arm".to_string()])
+        .collect()
+}
+
+/// Builds the named scenario; `None` for an unknown name.
+pub fn scenario(name: &str) -> Option<BenchScene> {
+    if name == "arm" {
+        return Some(arm());
+    }
+    let depth: u32 = name.strip_prefix("report-depth-")?.parse().ok()?;
+    (1..=MAX_SUBDIVISION_DEPTH)
+        .contains(&depth)
+        .then(|| report(depth))
+}
+
+const MUSCLE_RED: Vec3 = Vec3::new(0.58, 0.08, 0.07);
+
+fn report(depth: u32) -> BenchScene {
+    BenchScene {
+        name: format!("report-depth-{depth}"),
+        width: 900,
+        height: 900,
+        meshes: vec![(Mesh::ellipsoid(depth, 1.5, 1.0, 5.0), MUSCLE_RED)],
+        camera: Camera {
+            yaw: 0.3,
+            pitch: -0.25,
+            distance: 18.0,
+            ..Camera::default()
+        },
+        settings: RenderSettings {
+            shading: Shading::Flat,
+            lights: vec![Light::white(Vec3::new(-6.0, 10.0, 14.0), 1.0)],
+            // The long axis (z) turned to lie along x, as the muscle lies in the viewer.
+            model: Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2),
+            ..RenderSettings::default()
+        },
+    }
+}
+
+/// Stand-in for the arm preset: four bellies, each placed by its centre and semi-axes (metres).
+fn arm() -> BenchScene {
+    let bellies = [
+        (
+            Vec3::new(0.0, 0.035, 0.02),
+            Vec3::new(0.16, 0.03, 0.028),
+            Vec3::new(0.62, 0.09, 0.08),
+        ),
+        (
+            Vec3::new(0.0, -0.03, -0.01),
+            Vec3::new(0.17, 0.032, 0.03),
+            Vec3::new(0.55, 0.1, 0.09),
+        ),
+        (
+            Vec3::new(0.02, 0.0, 0.03),
+            Vec3::new(0.12, 0.025, 0.022),
+            Vec3::new(0.5, 0.07, 0.07),
+        ),
+        (
+            Vec3::new(0.3, 0.0, 0.0),
+            Vec3::new(0.15, 0.028, 0.026),
+            Vec3::new(0.6, 0.12, 0.1),
+        ),
+    ];
+    let meshes = bellies
+        .iter()
+        .map(|&(centre, radii, colour)| {
+            // Ellipsoid's long axis is z; lay it along x like the arm.
+            let mut mesh = Mesh::ellipsoid(6, radii.z, radii.y, radii.x);
+            for p in &mut mesh.positions {
+                *p = centre + Vec3::new(p.z, p.y, -p.x);
+            }
+            (mesh, colour)
+        })
+        .collect();
+    BenchScene {
+        name: "arm".to_string(),
+        width: 1280,
+        height: 720,
+        meshes,
+        camera: Camera {
+            yaw: 0.35,
+            pitch: -0.3,
+            distance: 0.75,
+            target: Vec3::new(0.15, 0.0, 0.0),
+            ..Camera::default()
+        },
+        settings: RenderSettings {
+            shading: Shading::Phong,
+            lights: vec![
+                Light::white(Vec3::new(-0.3, 0.5, 0.6), 0.9),
+                Light {
+                    colour: Vec3::new(1.0, 0.85, 0.7),
+                    ..Light::white(Vec3::new(0.7, 0.2, 0.4), 0.6)
+                },
+                Light {
+                    colour: Vec3::new(0.6, 0.7, 1.0),
+                    ..Light::white(Vec3::new(0.1, -0.5, -0.3), 0.4)
+                },
+            ],
+            ..RenderSettings::default()
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_named_scenario_builds_with_its_advertised_size() {
+        for name in scenario_names() {
+            let scene = scenario(&name).unwrap_or_else(|| panic!("{name} does not build"));
+            assert_eq!(scene.name, name);
+            if let Some(depth) = name.strip_prefix("report-depth-") {
+                let depth: u32 = depth.parse().unwrap();
+                assert_eq!(scene.triangles(), 12 * 4usize.pow(depth), "{name}");
+                assert_eq!(
+                    (scene.width, scene.height, scene.shading_name()),
+                    (900, 900, "flat")
+                );
+            } else {
+                assert!(
+                    (190_000..=210_000).contains(&scene.triangles()),
+                    "arm has {} triangles",
+                    scene.triangles()
+                );
+                assert_eq!(
+                    (scene.width, scene.height, scene.shading_name()),
+                    (1280, 720, "phong")
+                );
+                assert_eq!(scene.settings.lights.len(), 3);
+            }
+        }
+        assert!(scenario("report-depth-8").is_none() && scenario("nope").is_none());
+    }
+}
