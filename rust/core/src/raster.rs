@@ -139,36 +139,37 @@ where
     let (diw1, diw2) = (v[1].inv_w - iw0, v[2].inv_w - iw0);
     let width = target.width as usize;
     let mut written = 0;
-    for y in y0..=y1 {
+    // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
+    let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
+    for y in y0..y1 + 1 {
         let mut e = row;
         let base = y as usize * width;
-        for x in x0..=x1 {
+        let depth_row = &mut target.depth[base + x0u..base + x1u];
+        let color_row = &mut target.color[(base + x0u) * 4..(base + x1u) * 4];
+        // The triangle is convex, so a row's covered samples are contiguous: once the walk has
+        // been inside and steps out, the rest of the row is empty.
+        let mut entered = false;
+        for (dx, (depth, color)) in depth_row.iter_mut().zip(color_row.chunks_exact_mut(4)).enumerate() {
             if (e[0] | e[1] | e[2]) >= 0 {
-                let i = base + x as usize;
+                entered = true;
                 let w1 = e[1] as f32 * inv_area;
                 let w2 = e[2] as f32 * inv_area;
                 let z = z0 + w1 * dz1 + w2 * dz2;
-                if z <= target.depth[i] {
+                if z <= *depth {
                     let iw = iw0 + w1 * diw1 + w2 * diw2;
                     let edge_distance = if want_edge_distance {
-                        (e[0] as f32 * inv_len[0])
-                            .min(e[1] as f32 * inv_len[1])
-                            .min(e[2] as f32 * inv_len[2])
+                        (e[0] as f32 * inv_len[0]).min(e[1] as f32 * inv_len[1]).min(e[2] as f32 * inv_len[2])
                     } else {
                         f32::INFINITY
                     };
-                    let fragment = Fragment {
-                        x: x as u32,
-                        y: y as u32,
-                        w1,
-                        w2,
-                        inv_w: iw,
-                        edge_distance,
-                    };
-                    target.depth[i] = z;
-                    target.color[i * 4..i * 4 + 4].copy_from_slice(&shade(&fragment));
+                    let x = (x0u + dx) as u32;
+                    let fragment = Fragment { x, y: y as u32, w1, w2, inv_w: iw, edge_distance };
+                    *depth = z;
+                    color.copy_from_slice(&shade(&fragment));
                     written += 1;
                 }
+            } else if entered {
+                break;
             }
             for k in 0..3 {
                 e[k] += step_x[k];

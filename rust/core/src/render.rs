@@ -124,6 +124,7 @@ struct Scratch {
     normals: Vec<Vec3>,
     clip: Vec<Vec4>,
     codes: Vec<u8>,
+    screen: Vec<ScreenVertex>,
     vertex_light: Vec<Irradiance>,
     clipper: Clipper,
 }
@@ -134,6 +135,7 @@ impl Scratch {
             + self.normals.capacity() * 12
             + self.clip.capacity() * 16
             + self.codes.capacity()
+            + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
             + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
     }
 }
@@ -151,6 +153,7 @@ pub struct Renderer {
 struct Frame {
     view_proj: Mat4,
     model: Mat4,
+    model_is_identity: bool,
     normal_matrix: Mat3,
     mirrored: bool,
     width: f32,
@@ -334,6 +337,7 @@ fn frame_constants(
     Frame {
         view_proj,
         model: settings.model,
+        model_is_identity: settings.model == Mat4::IDENTITY,
         normal_matrix: linear.inverse().transpose(),
         mirrored: linear.determinant() < 0.0,
         width: width as f32,
@@ -376,26 +380,28 @@ fn draw(
     stats: &mut RenderStats,
 ) {
     stats.triangles_in += d.triangles.len();
-    let model = frame.model;
-    scratch.world.clear();
-    scratch
-        .world
-        .extend(d.positions.iter().map(|&p| model.transform_point3(p)));
+    // With the identity model transform (the usual case) object space is world space, and the
+    // positions are used as they are.
+    if !frame.model_is_identity {
+        scratch.world.clear();
+        scratch.world.extend(d.positions.iter().map(|&p| frame.model.transform_point3(p)));
+    }
+    let world: &[Vec3] = if frame.model_is_identity { d.positions } else { &scratch.world };
     scratch.clip.clear();
-    scratch.clip.extend(
-        scratch
-            .world
-            .iter()
-            .map(|w| frame.view_proj * w.extend(1.0)),
-    );
+    scratch.clip.extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
     scratch.codes.clear();
-    scratch
-        .codes
-        .extend(scratch.clip.iter().map(|&c| outcodes(c)));
+    scratch.codes.extend(scratch.clip.iter().map(|&c| outcodes(c)));
+    // Vertices inside every clip plane are projected once here rather than once per triangle;
+    // the others are only ever used through the clipper.
+    scratch.screen.clear();
+    scratch.screen.extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
+        if code == 0 { frame.project(c) } else { ScreenVertex::default() }
+    }));
     if shading != Shading::Flat {
         vertex_normals(d.positions, d.triangles, &mut scratch.normals);
         for n in &mut scratch.normals {
-            *n = (frame.normal_matrix * *n).normalize_or_zero();
+            let world_normal = if frame.model_is_identity { *n } else { frame.normal_matrix * *n };
+            *n = world_normal.normalize_or_zero();
         }
     }
     let surface = SurfaceModel::new(d.colour, &d.material, frame.ambient);
@@ -413,11 +419,11 @@ fn draw(
     let geometry = Geometry {
         clip: &scratch.clip,
         codes: &scratch.codes,
+        screen: &scratch.screen,
         clipper: &mut scratch.clipper,
     };
     match shading {
         Shading::Flat => {
-            let world = &scratch.world;
             let face = |t: [usize; 3], flip: bool| {
                 let [a, b, c] = t.map(|i| world[i]);
                 let mut normal = (b - a).cross(c - a).normalize_or_zero();
@@ -443,7 +449,7 @@ fn draw(
         Shading::Gouraud => {
             let light = &mut scratch.vertex_light;
             light.clear();
-            for (&p, &normal) in scratch.world.iter().zip(&scratch.normals) {
+            for (&p, &normal) in world.iter().zip(&scratch.normals) {
                 let towards = frame.viewer.towards(p);
                 // Open surfaces are lit on whichever side faces the viewer.
                 let normal = if !d.closed && normal.dot(towards) < 0.0 {
@@ -473,7 +479,7 @@ fn draw(
         }
         Shading::Phong => {
             let n = if striation.is_some() { 9 } else { 6 };
-            let (world, normals) = (&scratch.world, &scratch.normals);
+            let normals = &scratch.normals;
             let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
                 put(out, 0, normals[i]);
                 put(out, 3, world[i]);
@@ -509,6 +515,7 @@ fn draw(
 struct Geometry<'s> {
     clip: &'s [Vec4],
     codes: &'s [u8],
+    screen: &'s [ScreenVertex],
     clipper: &'s mut Clipper,
 }
 
@@ -587,7 +594,7 @@ fn triangles<V, F, Face, S>(
         }
         if c[0] | c[1] | c[2] == 0 {
             let Some((sv, swapped, back)) =
-                orient(t.map(|i| frame.project(g.clip[i])), frame, d.closed)
+                orient(t.map(|i| g.screen[i]), frame, d.closed)
             else {
                 continue;
             };

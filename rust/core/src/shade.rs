@@ -160,28 +160,30 @@ impl SurfaceModel {
         p: Vec3,
         n: Vec3,
     ) -> Irradiance {
+        // Written for few divisions and square roots: one of each per light for the light
+        // direction and one more pair for the half-vector; they are most of Phong's cost.
         let mut out = Irradiance::default();
-        let v = if self.ks > 0.0 {
-            viewer.towards(p)
-        } else {
-            Vec3::ZERO
-        };
+        let v = if self.ks > 0.0 { viewer.towards(p) } else { Vec3::ZERO };
         for light in lights {
             let to_light = light.position - p;
+            let cos_times_d = n.dot(to_light);
+            if cos_times_d <= 0.0 {
+                continue;
+            }
             let d2 = to_light.length_squared();
-            if d2 == 0.0 {
-                continue;
+            let inv_d = 1.0 / d2.sqrt();
+            let mut radiance = light.radiance;
+            if light.falloff > 0.0 {
+                radiance *= 1.0 / (1.0 + d2 * light.falloff);
             }
-            let l = to_light / d2.sqrt();
-            let cos = n.dot(l);
-            if cos <= 0.0 {
-                continue;
-            }
-            let radiance = light.radiance / (1.0 + d2 * light.falloff);
-            out.diffuse += radiance * cos;
+            out.diffuse += radiance * (cos_times_d * inv_d);
             if self.ks > 0.0 {
-                let h = (l + v).normalize_or_zero();
-                out.specular += radiance * powi(n.dot(h).max(0.0), self.exponent);
+                let h = to_light * inv_d + v;
+                let h2 = h.length_squared();
+                let cos_h = n.dot(h);
+                if h2 > 0.0 && cos_h > 0.0 {
+                    out.specular += radiance * powi(cos_h / h2.sqrt(), self.exponent);
+                }
             }
         }
         out
