@@ -4,21 +4,24 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use glam::Vec3;
 use myomorph_core::mesh::MAX_SUBDIVISION_DEPTH;
-use myomorph_core::scene::ContractionKind;
-use myomorph_core::shade::{Light, Shading};
+use myomorph_core::presets;
+use myomorph_core::viewer::{ContractionKindParam as ContractionKind, LightParam as Light, ModeParam, ShadingParam as Shading};
 
 pub const USAGE: &str = "usage:
   myomorph render [options]   write PNG frames of a contraction
+      --preset ID              fusiform, biceps, bipennate or arm (default fusiform)
+      --model FILE             a model file (Myomorph JSON, OBJ, glTF, GLB) instead of a preset
       --width N --height N     frame size in pixels (default 640×480)
       --depth N                belly subdivision depth 0..=7 (default 5)
       --kind isotonic|isometric
       --degree X               isotonic degree or isometric tension, 0..=1 (default 1)
       --k X                    isometric bulge control (default 1.5)
-      --frames N               frames in the contraction, ≥ 1 (default 1: the relaxed muscle)
+      --frames N               frames in the contraction, 2..=240 (default 2: relaxed and final)
+      --mode exact|morph       how in-between frames are made (default exact)
       --frame-range A..B       only frames A to B−1 (A..=B includes B)
-      --yaw DEG --pitch DEG --distance M   camera orbit (default 0, -15, 0.3)
+      --yaw DEG --pitch DEG    camera orbit (default 0, 0)
+      --distance M             camera distance (default: frame the model)
       --light X,Y,Z,INTENSITY,RRGGBB       a point light (repeatable; default one white light)
       --shading flat|gouraud|phong         (default phong)
       --aa --wire --striation --show-lights
@@ -59,6 +62,9 @@ impl std::error::Error for ArgError {}
 
 #[derive(Debug, PartialEq)]
 pub struct RenderArgs {
+    pub preset: String,
+    pub model: Option<PathBuf>,
+    pub mode: ModeParam,
     pub width: u32,
     pub height: u32,
     pub depth: u32,
@@ -70,7 +76,8 @@ pub struct RenderArgs {
     pub range: (u32, u32),
     pub yaw_deg: f32,
     pub pitch_deg: f32,
-    pub distance: f32,
+    /// None frames the model.
+    pub distance: Option<f32>,
     pub lights: Vec<Light>,
     pub shading: Shading,
     pub aa: bool,
@@ -123,7 +130,7 @@ fn in_range(
     }
 }
 
-/// `X,Y,Z,INTENSITY,RRGGBB`; the colour is sRGB, converted to linear.
+/// `X,Y,Z,INTENSITY,RRGGBB`, as in the page's link; the colour is sRGB.
 fn light(value: &str) -> Result<Light, ArgError> {
     let bad = || ArgError::BadValue {
         option: "--light",
@@ -145,15 +152,10 @@ fn light(value: &str) -> Result<Light, ArgError> {
         .ok()
         .filter(|_| colour.trim().trim_start_matches('#').len() == 6)
         .ok_or_else(bad)?;
-    let channel = |shift: u32| {
-        let s = ((rgb >> shift) & 0xff) as f64 / 255.0;
-        myomorph_core::framebuffer::linear_from_srgb(s) as f32
-    };
     Ok(Light {
-        position: Vec3::new(f(x)?, f(y)?, f(z)?),
-        colour: Vec3::new(channel(16), channel(8), channel(0)),
+        position: [f(x)?, f(y)?, f(z)?],
+        colour: rgb,
         intensity: f(intensity)?,
-        falloff: false,
     })
 }
 
@@ -189,17 +191,20 @@ pub fn parse(args: &[String]) -> Result<Command, ArgError> {
 
 fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
     let mut r = RenderArgs {
+        preset: "fusiform".into(),
+        model: None,
+        mode: ModeParam::Exact,
         width: 640,
         height: 480,
         depth: 5,
         kind: ContractionKind::Isotonic,
         degree: 1.0,
         k: 1.5,
-        frames: 1,
+        frames: 2,
         range: (0, u32::MAX),
         yaw_deg: 0.0,
-        pitch_deg: -15.0,
-        distance: 0.3,
+        pitch_deg: 0.0,
+        distance: None,
         lights: Vec::new(),
         shading: Shading::Phong,
         aa: false,
@@ -216,6 +221,21 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
                 .ok_or(ArgError::MissingValue(name))
         };
         match option.as_str() {
+            "--preset" => {
+                let id = value("--preset")?;
+                if presets::get(id).is_none() {
+                    return Err(ArgError::BadValue { option: "--preset", value: id.into(), expected: "fusiform, biceps, bipennate or arm" });
+                }
+                r.preset = id.into();
+            }
+            "--model" => r.model = Some(PathBuf::from(value("--model")?)),
+            "--mode" => {
+                r.mode = match value("--mode")? {
+                    "exact" => ModeParam::Exact,
+                    "morph" => ModeParam::Morph,
+                    v => return Err(ArgError::BadValue { option: "--mode", value: v.into(), expected: "exact or morph" }),
+                }
+            }
             "--width" => r.width = number("--width", value("--width")?, "a width in pixels")?,
             "--height" => r.height = number("--height", value("--height")?, "a height in pixels")?,
             "--depth" => {
@@ -253,34 +273,35 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
             "--k" => {
                 r.k = in_range(
                     "--k",
-                    number("--k", value("--k")?, "0..=4")?,
-                    0.0,
+                    number("--k", value("--k")?, "0.1..=4")?,
+                    0.1,
                     4.0,
-                    "0..=4",
+                    "0.1..=4",
                 )?
             }
             "--frames" => {
-                r.frames = number("--frames", value("--frames")?, "a frame count ≥ 1")?;
+                r.frames = number("--frames", value("--frames")?, "a frame count from 2 to 240")?;
                 in_range(
                     "--frames",
                     r.frames as f64,
-                    1.0,
-                    10_000.0,
-                    "a frame count from 1 to 10000",
+                    2.0,
+                    240.0,
+                    "a frame count from 2 to 240",
                 )?;
             }
             "--frame-range" => r.range = frame_range(value("--frame-range")?)?,
             "--yaw" => r.yaw_deg = number("--yaw", value("--yaw")?, "degrees")?,
             "--pitch" => r.pitch_deg = number("--pitch", value("--pitch")?, "degrees")?,
             "--distance" => {
-                r.distance = number("--distance", value("--distance")?, "metres")?;
+                let distance: f32 = number("--distance", value("--distance")?, "metres")?;
                 in_range(
                     "--distance",
-                    r.distance as f64,
-                    1e-3,
+                    distance as f64,
+                    1e-2,
                     100.0,
-                    "0.001..=100 metres",
+                    "0.01..=100 metres",
                 )?;
+                r.distance = Some(distance);
             }
             "--light" => r.lights.push(light(value("--light")?)?),
             "--shading" => {
@@ -362,15 +383,7 @@ mod tests {
             (r.width, r.height, r.frames, r.range, r.shading, r.aa),
             (320, 200, 10, (2, 5), Shading::Flat, true)
         );
-        assert_eq!(r.lights.len(), 1);
-        assert_eq!(r.lights[0].position, Vec3::new(0.1, 0.2, 0.3));
-        assert!(
-            (r.lights[0].colour.x - 1.0).abs() < 1e-6
-                && (r.lights[0].colour.y - 0.2158).abs() < 1e-3
-                && r.lights[0].colour.z == 0.0,
-            "{}",
-            r.lights[0].colour
-        );
+        assert_eq!(r.lights, vec![Light { position: [0.1, 0.2, 0.3], intensity: 1.5, colour: 0xff8000 }]);
         assert_eq!(r.out, PathBuf::from("x"));
     }
 

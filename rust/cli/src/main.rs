@@ -2,7 +2,6 @@
 //! same core the browser runs.
 
 mod args;
-mod scene_source;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -10,13 +9,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use args::{ArgError, BenchArgs, Command, RenderArgs, USAGE};
-use glam::Vec3;
 use myomorph_core::bench_scenes::{scenario, scenario_names};
-use myomorph_core::camera::Camera;
-use myomorph_core::render::{Drawable, RenderSettings, Renderer};
-use myomorph_core::scene::{ContractionState, Fusiform};
-use myomorph_core::shade::Light;
-use scene_source::{DefaultFusiform, SceneSource};
+use myomorph_core::render::Renderer;
+use myomorph_core::viewer::{LightParam, ViewParams, Viewer};
 use serde::Serialize;
 
 #[derive(Debug)]
@@ -31,6 +26,8 @@ enum CliError {
         error: png::EncodingError,
     },
     UnknownScenario(String),
+    /// The model or its parameters were refused; the message says what and where.
+    Model(String),
 }
 
 impl fmt::Display for CliError {
@@ -39,6 +36,7 @@ impl fmt::Display for CliError {
             CliError::Args(e) => write!(f, "{e}\n\n{USAGE}"),
             CliError::Io { path, error } => write!(f, "{}: {error}", path.display()),
             CliError::Png { path, error } => write!(f, "{}: {error}", path.display()),
+            CliError::Model(message) => f.write_str(message),
             CliError::UnknownScenario(name) => {
                 write!(
                     f,
@@ -55,7 +53,7 @@ fn main() -> ExitCode {
     let result = args::parse(&args)
         .map_err(CliError::Args)
         .and_then(|command| match command {
-            Command::Render(r) => render(&r, &DefaultFusiform(Fusiform::default())),
+            Command::Render(r) => render(&r),
             Command::Bench(b) => bench(&b),
             Command::Help => {
                 println!("{USAGE}");
@@ -90,81 +88,60 @@ fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), Cl
         .map_err(png)
 }
 
-/// The contraction state of frame `i` of `frames`: frame 0 is relaxed and the last reaches the
-/// chosen degree; a single frame shows the chosen degree.
-fn state_at(r: &RenderArgs, i: u32) -> ContractionState {
-    let t = if r.frames == 1 {
-        1.0
-    } else {
-        i as f64 / (r.frames - 1) as f64
-    };
-    ContractionState {
+/// The page's parameters for frame `frame` of the contraction `r` describes, with the camera
+/// `view` when no distance was given.
+fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
+    let [_, _, fit_distance, x, y, z] = view;
+    ViewParams {
         kind: r.kind,
-        degree: r.degree * t,
-        bulge: r.k,
-    }
-}
-
-fn render(r: &RenderArgs, source: &dyn SceneSource) -> Result<(), CliError> {
-    std::fs::create_dir_all(&r.out).map_err(|error| CliError::Io {
-        path: r.out.clone(),
-        error,
-    })?;
-    // The camera aims at the relaxed scene's centre and stays there for every frame.
-    let (lo, hi) = source
-        .parts(
-            r.depth,
-            &ContractionState {
-                degree: 0.0,
-                ..state_at(r, 0)
-            },
-        )
-        .iter()
-        .map(|p| p.mesh.bounds())
-        .fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
-        );
-    let camera = Camera {
-        yaw: r.yaw_deg.to_radians(),
-        pitch: r.pitch_deg.to_radians(),
-        distance: r.distance,
-        target: (lo + hi) * 0.5,
-        ..Camera::default()
-    };
-    let settings = RenderSettings {
+        degree: r.degree,
+        k: r.k,
+        frames: r.frames,
+        frame,
+        mode: r.mode,
         shading: r.shading,
+        depth: r.depth,
+        aa: r.aa,
+        striation: r.striation,
+        wire: r.wire,
+        cam: [r.yaw_deg, r.pitch_deg, r.distance.unwrap_or(fit_distance), x, y, z],
+        pos: [0.0; 3],
+        rot: [0.0; 3],
+        ambient: 0.15,
         lights: if r.lights.is_empty() {
-            vec![Light::white(Vec3::new(-0.1, 0.25, 0.3), 1.0)]
+            vec![LightParam { position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff }]
         } else {
             r.lights.clone()
         },
-        antialias: r.aa,
-        wireframe: r.wire,
-        striation: r.striation,
-        show_lights: r.show_lights,
-        ..RenderSettings::default()
-    };
-    let mut renderer = Renderer::new(r.width, r.height);
+    }
+}
+
+/// Renders through the same viewer session the browser uses, so a frame written here is the
+/// frame the page shows for the same parameters.
+fn render(r: &RenderArgs) -> Result<(), CliError> {
+    std::fs::create_dir_all(&r.out).map_err(|error| CliError::Io { path: r.out.clone(), error })?;
+    let mut viewer = Viewer::new(r.width, r.height);
+    viewer.set_light_markers(r.show_lights);
+    let first = params(r, 0, [0.0, 0.0, 0.3, 0.0, 0.0, 0.0]);
+    viewer.set_params(first.clone()).map_err(|e| CliError::Model(e.to_string()))?;
+    let summary = match &r.model {
+        Some(path) => {
+            let bytes = std::fs::read(path).map_err(|error| CliError::Io { path: path.clone(), error })?;
+            let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+            viewer.load_file(&name, &bytes)
+        }
+        None => viewer.use_preset(&r.preset),
+    }
+    .map_err(|e| CliError::Model(e.to_string()))?;
     let frames = r.range.0..r.range.1.min(r.frames);
     let count = frames.len();
     for i in frames {
-        let parts = source.parts(r.depth, &state_at(r, i));
-        let drawables: Vec<Drawable> = parts.iter().map(Drawable::from_part).collect();
-        renderer.render(&drawables, &camera, &settings);
-        let fb = renderer.framebuffer();
-        write_png(
-            &r.out.join(format!("frame_{i:04}.png")),
-            fb.width(),
-            fb.height(),
-            fb.color(),
-        )?;
+        viewer.set_params(params(r, i, summary.view)).map_err(|e| CliError::Model(e.to_string()))?;
+        viewer.render();
+        let fb = viewer.renderer().framebuffer();
+        write_png(&r.out.join(format!("frame_{i:04}.png")), fb.width(), fb.height(), fb.color())?;
     }
-    eprintln!(
-        "wrote {count} frame(s) of the {} to {}",
-        source.name(),
-        r.out.display()
-    );
+    eprintln!("wrote {count} frame(s) of {} to {}", summary.name, r.out.display());
     Ok(())
 }
 

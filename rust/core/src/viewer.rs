@@ -314,6 +314,7 @@ pub struct Viewer {
     relaxed: Relaxed,
     params: Option<ViewParams>,
     settings: RenderSettings,
+    light_markers: bool,
 }
 
 /// What frame 0, always relaxed, tells about a model.
@@ -352,11 +353,18 @@ impl Viewer {
             relaxed: Relaxed::default(),
             params: None,
             settings: RenderSettings::default(),
+            light_markers: true,
         }
     }
 
     pub fn resize(&mut self, width: u32, height: u32) {
         self.renderer.resize(width, height);
+    }
+
+    /// Whether lights are drawn as small markers (the page shows them so they can be dragged).
+    pub fn set_light_markers(&mut self, shown: bool) {
+        self.light_markers = shown;
+        self.settings.show_lights = shown;
     }
 
     /// Switches to a built-in preset by id.
@@ -450,7 +458,7 @@ impl Viewer {
             wireframe: params.wire,
             striation: params.striation,
             model: params.model_transform(),
-            show_lights: true,
+            show_lights: self.light_markers,
             ..RenderSettings::default()
         };
         self.params = Some(params);

@@ -16,13 +16,20 @@ use glam::{Mat4, Vec3};
 use myomorph_core::camera::{Camera, Projection};
 use myomorph_core::mesh::Mesh;
 use myomorph_core::render::{Drawable, RenderSettings, Renderer};
-use myomorph_core::scene::{ContractionState, Fusiform, Part};
+use myomorph_core::model::Model;
+use myomorph_core::presets;
+use myomorph_core::scene::{Animation, PosedPart as Part, PosedScene, Settings};
 use myomorph_core::shade::{Light, Shading};
 
 const SIZE: u32 = 96;
 
+/// The default fusiform preset, relaxed.
 fn fusiform(depth: u32) -> Vec<Part> {
-    Fusiform::default().parts(depth, &ContractionState::RELAXED)
+    let model = Model::from_json(presets::get("fusiform").unwrap()).unwrap();
+    let animation = Animation::new(&model, Settings { depth, ..Settings::default() }).unwrap();
+    let mut posed = PosedScene::default();
+    animation.pose(0, &mut posed).unwrap();
+    posed.parts
 }
 
 /// Three-quarter view from above the muscle's near side.
@@ -136,13 +143,10 @@ fn coloured_lights_match_reference() {
         show_lights: true,
         ..lit(Shading::Phong)
     };
-    let parts: Vec<Part> = fusiform(4)
-        .into_iter()
-        .map(|p| Part {
-            colour: Vec3::splat(0.7),
-            ..p
-        })
-        .collect();
+    let mut parts = fusiform(4);
+    for part in &mut parts {
+        part.colour = Vec3::splat(0.7);
+    }
     let camera = Camera {
         distance: 0.22,
         ..Camera::default()
