@@ -57,12 +57,12 @@ describe('links', () => {
   });
 
   it('clamp out-of-range numbers and say so', () => {
-    const { state, notices } = parseLink('?v=1&degree=7&frames=1000&frame=-4&depth=12&cam=0,120,500,0,0,0');
+    const { state, notices } = parseLink('?v=1&degree=7&frames=1000&frame=-4&depth=12&cam=0,120,50000,0,0,0');
     expect(state.degree).toBe(1);
     expect(state.frames).toBe(240);
     expect(state.frame).toBe(0);
     expect(state.depth).toBe(7);
-    expect(state.cam).toEqual([0, 89, 100, 0, 0, 0]);
+    expect(state.cam).toEqual([0, 89, 10000, 0, 0, 0]);
     expect(notices.map((n) => `${n.param}:${n.action}`)).toEqual([
       'degree:clamped', 'frames:clamped', 'depth:clamped', 'cam:clamped', 'cam:clamped', 'frame:clamped',
     ]);

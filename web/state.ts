@@ -65,11 +65,12 @@ export const LIMITS = {
   frames: { min: 2, max: 240 },
   speed: { min: 0.1, max: 4 },
   pitch: { min: -89, max: 89 },
-  position: { min: -10, max: 10 },
+  // Uploaded meshes carry no units and are read as metres, so a model in millimetres is large.
+  position: { min: -100000, max: 100000 },
   depth: { min: 0, max: 7 },
   ambient: { min: 0, max: 1 },
   intensity: { min: 0, max: 10 },
-  distance: { min: 0.01, max: 100 },
+  distance: { min: 0.01, max: 10000 },
   maxLights: 8,
 } as const;
 

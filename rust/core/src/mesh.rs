@@ -184,6 +184,31 @@ impl Mesh {
             .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
     }
 
+    /// Merges vertices at exactly the same position, so parts that were stored separately (OBJ
+    /// groups, glTF seams) share their edges again; triangles that collapse are dropped.
+    pub fn welded(&self) -> Mesh {
+        let mut index: HashMap<[u32; 3], u32> = HashMap::with_capacity(self.positions.len());
+        let mut positions = Vec::with_capacity(self.positions.len());
+        let remap: Vec<u32> = self
+            .positions
+            .iter()
+            .map(|p| {
+                let key = p.to_array().map(|c| (c + 0.0).to_bits());
+                *index.entry(key).or_insert_with(|| {
+                    positions.push(*p);
+                    (positions.len() - 1) as u32
+                })
+            })
+            .collect();
+        let triangles = self
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| remap[i as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+            .collect();
+        Mesh { positions, triangles }
+    }
+
     /// Appends another mesh's triangles, re-indexed, so several parts can be drawn as one.
     pub fn append(&mut self, other: &Mesh) {
         let base = self.positions.len() as u32;
@@ -244,6 +269,20 @@ mod tests {
         let v7 = Mesh::ellipsoid(7, 1.5, 1.0, 5.0).volume();
         assert!((v7 - exact).abs() / exact < 1e-3, "depth 7 volume {v7} vs {exact}");
         assert!((Mesh::cube().volume() - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn welding_rejoins_faces_stored_apart() {
+        let cube = Mesh::cube();
+        let mut apart = Mesh::default();
+        for t in &cube.triangles {
+            apart.append(&Mesh { positions: t.map(|i| cube.positions[i as usize]).to_vec(), triangles: vec![[0, 1, 2]] });
+        }
+        assert!(apart.check_closed().is_err());
+        let welded = apart.welded();
+        assert_eq!((welded.positions.len(), welded.triangles.len()), (8, 12));
+        welded.check_closed().unwrap();
+        assert!((welded.volume() - 8.0).abs() < 1e-12);
     }
 
     #[test]

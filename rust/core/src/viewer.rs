@@ -12,7 +12,10 @@ use crate::contraction::ContractionKind;
 use crate::force;
 use crate::framebuffer::linear_from_srgb;
 use crate::mesh::MAX_SUBDIVISION_DEPTH;
-use crate::model::Model;
+use crate::import::{self, Format};
+use crate::mesh::Mesh;
+use crate::model::{Model, Muscle};
+use crate::muscle::MuscleShape;
 use crate::presets;
 use crate::render::{Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading};
 use crate::scene::{Animation, FrameMode, PartKind, PosedPart, PosedScene, SceneError, Settings, MAX_FRAMES, MIN_FRAMES};
@@ -141,7 +144,7 @@ impl ViewParams {
         )?;
         check_range("ambient", self.ambient as f64, 0.0, 1.0)?;
         check_finite("cam", &self.cam)?;
-        check_range("cam", self.cam[2] as f64, 1e-3, 100.0)?;
+        check_range("cam", self.cam[2] as f64, 1e-3, 10_000.0)?;
         check_finite("pos", &self.pos)?;
         check_finite("rot", &self.rot)?;
         if self.lights.len() > MAX_LIGHTS {
@@ -245,6 +248,9 @@ impl std::error::Error for LoadError {}
 pub struct ModelSummary {
     pub name: String,
     pub muscles: usize,
+    /// Open meshes of an uploaded file, shown as they are: without a closed surface they have no
+    /// volume to keep, so they do not contract.
+    pub surfaces: usize,
     pub triangles: usize,
     /// The camera that frames the relaxed model side-on: yaw°, pitch°, distance, target x, y, z.
     pub view: [f32; 6],
@@ -254,20 +260,17 @@ pub struct ModelSummary {
 pub const FOV_Y_DEGREES: f32 = 40.0;
 
 /// The camera that frames `(min, max)` side-on with some margin: looking along −z at the box's
-/// centre from 1.1 bounding-sphere radii beyond the field of view's edge. Values are rounded to
-/// two significant digits so the view, and the link that carries it, stay short and stable.
+/// centre from 1.1 bounding-sphere radii beyond the field of view's edge. The distance is rounded
+/// to two significant digits and the target to a hundredth of the radius's order of magnitude,
+/// so the view, and the link that carries it, stay short and stable.
 pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
-    let round = |v: f32| {
-        if v == 0.0 || !v.is_finite() {
-            return 0.0;
-        }
-        let scale = 10f32.powi(1 - v.abs().log10().floor() as i32);
-        (v * scale).round() / scale
-    };
     let centre = (min + max) * 0.5;
     let radius = ((max - min) * 0.5).length().max(1e-3);
     let distance = 1.1 * radius / (FOV_Y_DEGREES.to_radians() * 0.5).tan();
-    [0.0, 0.0, round(distance), round(centre.x), round(centre.y), round(centre.z)]
+    let magnitude = 10f32.powi(distance.log10().floor() as i32);
+    let step = 10f32.powi(radius.log10().floor() as i32 - 2);
+    let on_grid = |v: f32| (v / step).round() * step;
+    [0.0, 0.0, (distance / magnitude * 10.0).round() * magnitude / 10.0, on_grid(centre.x), on_grid(centre.y), on_grid(centre.z)]
 }
 
 /// What the page shows about each muscle at the current frame (SI units).
@@ -305,6 +308,8 @@ pub struct Viewer {
     /// frame on screen.
     thumbnails: Renderer,
     model: Model,
+    /// Open meshes of the uploaded file, drawn double-sided and never contracted.
+    surfaces: Vec<Mesh>,
     animation: Option<Animation>,
     posed: PosedScene,
     thumbnail_animation: Option<Animation>,
@@ -346,6 +351,7 @@ impl Viewer {
             renderer: Renderer::new(width, height),
             thumbnails: Renderer::new(1, 1),
             model,
+            surfaces: Vec::new(),
             animation: None,
             posed: PosedScene::default(),
             thumbnail_animation: None,
@@ -370,23 +376,73 @@ impl Viewer {
     /// Switches to a built-in preset by id.
     pub fn use_preset(&mut self, id: &str) -> Result<ModelSummary, LoadError> {
         let model = preset_model(id)?;
-        self.show_model(model)
+        self.show_model(model, Vec::new())
     }
 
-    /// Opens a Myomorph model file (JSON); the current model stays on any error.
+    /// Opens a model file: a Myomorph model (JSON), or meshes (OBJ, glTF, GLB) where each closed
+    /// object becomes a `mesh` muscle (morphed to its first glTF morph target if it has one) and
+    /// open ones are shown as surfaces. The current model stays on any error.
     pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
-        let text = std::str::from_utf8(bytes).map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
-        let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
-        self.show_model(model)
+        if import::detect(name, bytes) == Format::MyomorphJson {
+            let text = std::str::from_utf8(bytes).map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
+            let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
+            return self.show_model(model, Vec::new());
+        }
+        let imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        let mut muscles = Vec::new();
+        let mut open = Mesh::default();
+        let mut open_objects = Vec::new();
+        for object in imported.objects {
+            if !object.closed {
+                open.append(&object.mesh);
+                open_objects.push(object.mesh);
+                continue;
+            }
+            let muscle = match object.contracted {
+                Some(contracted) => {
+                    let target = Mesh { positions: contracted, triangles: object.mesh.triangles.clone() };
+                    Muscle::from_mesh_pair(&object.name, object.mesh, target)
+                }
+                None => Muscle::from_mesh(&object.name, object.mesh, None),
+            };
+            muscles.push(muscle.map_err(|e| LoadError(format!("{name}, object \"{}\": {e}", object.name)))?);
+        }
+        // Open groups often close up together (a cube written as six faces): then they are one muscle.
+        let mut surfaces = Vec::new();
+        if !open_objects.is_empty() {
+            match Muscle::from_mesh(file_stem(name), open.welded(), None) {
+                Ok(muscle) => muscles.push(muscle),
+                Err(_) => surfaces = open_objects,
+            }
+        }
+        self.show_model(Model::from_muscles(file_stem(name), muscles), surfaces)
     }
 
-    /// Gives the current model a contracted shape; needs the import module.
+    /// Gives the current single-mesh model a contracted shape (OBJ, glTF or GLB; its objects are
+    /// taken together as one mesh), morphed to over the frames.
     pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
-        self.load_file(name, bytes)
+        let relaxed = match self.model.muscles.as_slice() {
+            [Muscle { shape: MuscleShape::Mesh(m), .. }] if self.surfaces.is_empty() => m.mesh.clone(),
+            _ => {
+                return Err(LoadError(format!(
+                    "{name}: a contracted shape can only be given to a model opened from a file with one closed mesh"
+                )))
+            }
+        };
+        let imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        let mut contracted = Mesh::default();
+        for object in &imported.objects {
+            contracted.append(&object.mesh);
+        }
+        let muscle_name = self.model.muscles[0].name.clone();
+        let muscle = Muscle::from_mesh_pair(&muscle_name, relaxed, contracted.welded())
+            .map_err(|e| LoadError(format!("{name}: {e}")))?;
+        let model_name = self.model.name.clone();
+        self.show_model(Model::from_muscles(&model_name, vec![muscle]), Vec::new())
     }
 
     /// Makes `model` current if an animation of it can be built with the current parameters.
-    fn show_model(&mut self, model: Model) -> Result<ModelSummary, LoadError> {
+    fn show_model(&mut self, model: Model, surfaces: Vec<Mesh>) -> Result<ModelSummary, LoadError> {
         if let Some(params) = &self.params {
             let (animation, relaxed) = build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
             let mut posed = PosedScene::default();
@@ -402,6 +458,10 @@ impl Viewer {
         }
         self.thumbnail_animation = None;
         self.model = model;
+        self.surfaces = surfaces;
+        if self.model.muscles.is_empty() {
+            self.relaxed.view = surfaces_view(&self.surfaces);
+        }
         Ok(self.summary())
     }
 
@@ -409,6 +469,7 @@ impl Viewer {
         ModelSummary {
             name: self.model.name.clone(),
             muscles: self.model.muscles.len(),
+            surfaces: self.surfaces.len(),
             triangles: self.triangle_count(),
             view: self.relaxed.view,
         }
@@ -467,7 +528,7 @@ impl Viewer {
 
     pub fn render(&mut self) {
         let Some(params) = &self.params else { return };
-        let drawables = drawables(&self.posed.parts);
+        let drawables = drawables(&self.posed.parts, &self.surfaces);
         self.renderer.render(&drawables, &params.camera(), &self.settings);
     }
 
@@ -490,7 +551,7 @@ impl Viewer {
         posed.map_err(scene_error)?;
         self.thumbnails.resize(width, height);
         let render = RenderSettings { show_lights: false, antialias: false, wireframe: false, ..self.settings.clone() };
-        self.thumbnails.render(&drawables(&self.thumbnail_posed.parts), &params.camera(), &render);
+        self.thumbnails.render(&drawables(&self.thumbnail_posed.parts, &self.surfaces), &params.camera(), &render);
         Ok(())
     }
 
@@ -551,7 +612,7 @@ impl Viewer {
     }
 
     pub fn triangle_count(&self) -> usize {
-        self.posed.triangle_count()
+        self.posed.triangle_count() + self.surfaces.iter().map(|s| s.triangles.len()).sum::<usize>()
     }
 }
 
@@ -561,7 +622,10 @@ fn preset_model(id: &str) -> Result<Model, LoadError> {
     Model::from_json(text).map_err(|e| LoadError(format!("preset {id}: {e}")))
 }
 
-fn drawables(parts: &[PosedPart]) -> Vec<Drawable<'_>> {
+/// Colour of uploaded open surfaces: a neutral tissue grey.
+const SURFACE_COLOUR: Vec3 = Vec3::new(0.55, 0.52, 0.5);
+
+fn drawables<'a>(parts: &'a [PosedPart], surfaces: &'a [Mesh]) -> Vec<Drawable<'a>> {
     parts
         .iter()
         .map(|part| Drawable {
@@ -572,5 +636,30 @@ fn drawables(parts: &[PosedPart]) -> Vec<Drawable<'_>> {
             },
             ..Drawable::from_part(part)
         })
+        .chain(surfaces.iter().map(|mesh| Drawable {
+            material: BONE_MATERIAL,
+            closed: false,
+            ..Drawable::from_mesh(mesh, SURFACE_COLOUR)
+        }))
         .collect()
+}
+
+/// The view framing a model made of surfaces only.
+fn surfaces_view(surfaces: &[Mesh]) -> [f32; 6] {
+    let (min, max) = surfaces
+        .iter()
+        .filter(|s| !s.positions.is_empty())
+        .map(Mesh::bounds)
+        .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
+    if min.x <= max.x {
+        fit_view(min, max)
+    } else {
+        fit_view(Vec3::ZERO, Vec3::ZERO)
+    }
+}
+
+/// A file name without its folder and extension, as a model name.
+fn file_stem(name: &str) -> &str {
+    let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    base.rsplit_once('.').map_or(base, |(stem, _)| if stem.is_empty() { base } else { stem })
 }

@@ -1,0 +1,159 @@
+//! The viewer session as the page drives it: parameters in, frames out, files opened or refused
+//! without losing what was shown.
+
+use myomorph_core::viewer::{ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer};
+
+fn fixture(path: &str) -> Vec<u8> {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/");
+    std::fs::read(format!("{root}{path}")).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn params() -> ViewParams {
+    ViewParams {
+        kind: ContractionKindParam::Isotonic,
+        degree: 1.0,
+        k: 1.5,
+        frames: 10,
+        frame: 9,
+        mode: ModeParam::Exact,
+        shading: ShadingParam::Phong,
+        depth: 3,
+        aa: false,
+        striation: false,
+        wire: false,
+        cam: [0.0, 0.0, 0.3, 0.0, 0.0, 0.0],
+        pos: [0.0; 3],
+        rot: [0.0; 3],
+        ambient: 0.15,
+        lights: vec![LightParam { position: [0.1, 0.2, 0.3], intensity: 1.0, colour: 0xffffff }],
+    }
+}
+
+fn viewer() -> Viewer {
+    let mut viewer = Viewer::new(64, 48);
+    viewer.set_params(params()).unwrap();
+    viewer.use_preset("fusiform").unwrap();
+    viewer
+}
+
+fn drawn_pixels(viewer: &mut Viewer) -> usize {
+    viewer.render();
+    let fb = viewer.renderer().framebuffer();
+    let background = fb.pixel(0, 0);
+    fb.color().chunks(4).filter(|p| *p != background).count()
+}
+
+#[test]
+fn every_preset_opens_and_renders() {
+    let mut viewer = viewer();
+    for id in myomorph_core::presets::IDS {
+        let summary = viewer.use_preset(id).unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert!(summary.triangles > 0, "{id}: no triangles");
+        let [_, _, distance, ..] = summary.view;
+        viewer.set_params(ViewParams { cam: summary.view, ..params() }).unwrap();
+        assert!(distance > 0.0, "{id}: view {:?}", summary.view);
+        assert!(drawn_pixels(&mut viewer) > 100, "{id}: almost nothing drawn");
+        assert!(!viewer.readouts().is_empty(), "{id}: no readouts");
+    }
+}
+
+#[test]
+fn valid_obj_fixtures_open_and_render() {
+    for file in [
+        "cube.obj",
+        "cornell_box.obj",
+        "catmark_torus_creases0.obj",
+        "cube-vertex-w-component.obj",
+        "cube-vertexcol.obj",
+        "smoothing-group-two-squares.obj",
+        "issue-161-inconsistent-f.obj",
+        "issue-235-usemtl-then-o.obj",
+        "issue-295-trianguation-failure.obj",
+        "leading-decimal-dot-issue-201.obj",
+    ] {
+        let mut viewer = viewer();
+        let summary = viewer.load_file(file, &fixture(&format!("obj/{file}"))).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(summary.triangles > 0, "{file}: {summary:?}");
+        viewer.set_params(ViewParams { cam: summary.view, ..params() }).unwrap();
+        assert!(drawn_pixels(&mut viewer) > 20, "{file}: nothing drawn with {summary:?}");
+    }
+}
+
+#[test]
+fn a_cube_written_as_six_groups_becomes_one_closed_muscle() {
+    let mut viewer = viewer();
+    let summary = viewer.load_file("cube.obj", &fixture("obj/cube.obj")).unwrap();
+    assert_eq!((summary.muscles, summary.surfaces), (1, 0), "{summary:?}");
+    let volume = viewer.readouts()[0].relaxed_volume;
+    assert!((volume - 8.0).abs() < 1e-6, "cube volume {volume}");
+}
+
+#[test]
+fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
+    let mut viewer = viewer();
+    let before = viewer.summary();
+    for (file, expected) in [
+        ("obj/issue-140-zero-face-idx.obj", "line"),
+        ("obj/invalid-relative-vertex-index.obj", "line"),
+        ("obj/invalid-relative-texture-index.obj", "line"),
+        ("obj/test-nan.obj", "line"),
+    ] {
+        let error = viewer.load_file(file.rsplit('/').next().unwrap(), &fixture(file)).unwrap_err().to_string();
+        assert!(error.contains(expected) && error.contains(".obj"), "{file}: {error}");
+        assert_eq!(viewer.summary(), before, "{file} changed the model");
+    }
+    let error = viewer.load_file("notes.txt", b"hello there, this is not a model").unwrap_err().to_string();
+    assert!(error.starts_with("notes.txt"), "{error}");
+    let error = viewer.load_file("bad.json", br#"{"format": "myomorph", "version": 1, "muscles": [{"kind": "ellipsoid"}]}"#).unwrap_err().to_string();
+    assert!(error.contains("muscles[0]"), "{error}");
+    assert_eq!(viewer.summary(), before);
+}
+
+#[test]
+fn gltf_morph_targets_become_the_contracted_shape() {
+    let mut viewer = viewer();
+    let summary = viewer.load_file("morph-cube.gltf", &fixture("gltf/morph-cube.gltf")).unwrap();
+    assert_eq!(summary.muscles, 1, "{summary:?}");
+    viewer.set_params(ViewParams { frame: 0, ..params() }).unwrap();
+    let relaxed = viewer.readouts()[0].length;
+    viewer.set_params(params()).unwrap();
+    let contracted = viewer.readouts()[0].length;
+    assert!(contracted != relaxed, "the morph target did not change the muscle: {relaxed} → {contracted}");
+}
+
+#[test]
+fn a_second_obj_gives_the_contracted_shape() {
+    let mut viewer = self::viewer();
+    viewer.load_file("torus.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap();
+    let torus = viewer.readouts()[0].relaxed_volume;
+    viewer.load_contracted("torus-contracted.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap();
+    assert_eq!(viewer.summary().muscles, 1);
+    let volume = viewer.readouts()[0].volume;
+    assert!((volume - torus).abs() < 1e-9 * torus, "morphing a torus to itself changed its volume: {torus} → {volume}");
+    let mut fusiform = self::viewer();
+    let error = fusiform.load_contracted("torus.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap_err();
+    assert!(error.to_string().contains("one closed mesh"), "{error}");
+}
+
+#[test]
+fn bad_parameters_are_refused_and_the_previous_ones_stay() {
+    let mut viewer = viewer();
+    let before = viewer.readouts();
+    for bad in [
+        ViewParams { degree: 1.5, ..params() },
+        ViewParams { frames: 1, frame: 0, ..params() },
+        ViewParams { frame: 10, ..params() },
+        ViewParams { depth: 8, ..params() },
+        ViewParams { cam: [0.0, 0.0, f32::NAN, 0.0, 0.0, 0.0], ..params() },
+    ] {
+        let error = viewer.set_params(bad.clone()).unwrap_err();
+        assert!(!error.to_string().is_empty());
+        assert_eq!(viewer.readouts(), before, "{bad:?} changed the pose");
+    }
+}
+
+#[test]
+fn json_params_name_unknown_fields() {
+    let error = ViewParams::from_json(r#"{"degree": 0.5}"#).unwrap_err().to_string();
+    assert!(error.contains("params"), "{error}");
+}
