@@ -20,12 +20,12 @@ async function run() {
   for (const name of benchScenarios()) {
     if (only && name !== only) continue;
     const scene = new BenchScene(name);
-    for (let i = 0; i < WARMUP_FRAMES; i++) scene.renderFrame(i);
+    for (let i = 0; i < WARMUP_FRAMES; i++) scene.renderFrame();
     const times = [];
     const started = performance.now();
     for (let i = 0; times.length < MIN_FRAMES || performance.now() - started < MIN_MS; i++) {
       const t0 = performance.now();
-      scene.renderFrame(i);
+      scene.renderFrame();
       times.push(performance.now() - t0);
     }
     results.push({

@@ -3,14 +3,16 @@
 //!
 //! - `report-depth-1` … `report-depth-7`: the report's ellipsoid (a = 1.5, b = 1, c = 5) at
 //!   subdivision depth 1–7, seen in three-quarter view at 900×900, flat shaded, one light.
-//! - `arm`: about 200,000 triangles at 1280×720, Phong shaded, three lights. Until the arm
-//!   preset exists this is a stand-in of four ellipsoid bellies at depth 6 (196,608 triangles)
-//!   placed like the muscles of an upper arm.
+//! - `arm`: the `arm` preset at depth 5, about 200,000 triangles, at 1280×720, Phong shaded,
+//!   three lights.
 
 use glam::{Mat4, Vec3};
 
 use crate::camera::Camera;
 use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
+use crate::model::Model;
+use crate::presets;
+use crate::scene::{Animation, PosedScene, Settings};
 use crate::render::{Drawable, RenderSettings};
 use crate::shade::{Light, Material, Shading};
 
@@ -94,41 +96,15 @@ fn report(depth: u32) -> BenchScene {
     }
 }
 
-/// Stand-in for the arm preset: four bellies, each placed by its centre and semi-axes (metres).
+/// The `arm` preset at subdivision depth 5 (about 196,000 triangles), half-way through its
+/// elbow flexion, seen from the front and above.
 fn arm() -> BenchScene {
-    let bellies = [
-        (
-            Vec3::new(0.0, 0.035, 0.02),
-            Vec3::new(0.16, 0.03, 0.028),
-            Vec3::new(0.62, 0.09, 0.08),
-        ),
-        (
-            Vec3::new(0.0, -0.03, -0.01),
-            Vec3::new(0.17, 0.032, 0.03),
-            Vec3::new(0.55, 0.1, 0.09),
-        ),
-        (
-            Vec3::new(0.02, 0.0, 0.03),
-            Vec3::new(0.12, 0.025, 0.022),
-            Vec3::new(0.5, 0.07, 0.07),
-        ),
-        (
-            Vec3::new(0.3, 0.0, 0.0),
-            Vec3::new(0.15, 0.028, 0.026),
-            Vec3::new(0.6, 0.12, 0.1),
-        ),
-    ];
-    let meshes = bellies
-        .iter()
-        .map(|&(centre, radii, colour)| {
-            // Ellipsoid's long axis is z; lay it along x like the arm.
-            let mut mesh = Mesh::ellipsoid(6, radii.z, radii.y, radii.x);
-            for p in &mut mesh.positions {
-                *p = centre + Vec3::new(p.z, p.y, -p.x);
-            }
-            (mesh, colour)
-        })
-        .collect();
+    let model = Model::from_json(presets::get("arm").expect("the arm preset exists")).expect("the arm preset is valid");
+    let settings = Settings { depth: 5, frames: 3, ..Settings::default() };
+    let animation = Animation::new(&model, settings).expect("the arm preset animates");
+    let mut posed = PosedScene::default();
+    animation.pose(1, &mut posed).expect("frame 1 exists");
+    let meshes = posed.parts.iter().map(|p| (p.to_mesh(), p.colour)).collect();
     BenchScene {
         name: "arm".to_string(),
         width: 1280,
@@ -138,7 +114,7 @@ fn arm() -> BenchScene {
             yaw: 0.35,
             pitch: -0.3,
             distance: 0.75,
-            target: Vec3::new(0.15, 0.0, 0.0),
+            target: Vec3::new(0.0, 0.0, 0.0),
             ..Camera::default()
         },
         settings: RenderSettings {

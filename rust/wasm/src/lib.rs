@@ -5,7 +5,9 @@
 //! Every entry point returns `Result<_, String>` (a thrown JS `Error`) instead of panicking: a
 //! panic would poison the module for the rest of the page's life.
 
+use myomorph_core::bench_scenes;
 use myomorph_core::glam::Vec3;
+use myomorph_core::render::Renderer;
 use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
 use wasm_bindgen::prelude::*;
 
@@ -160,4 +162,49 @@ pub fn start() {
 extern "C" {
     #[wasm_bindgen(js_namespace = console, js_name = error)]
     fn web_log(message: &str);
+}
+
+/// One benchmark scenario of `myomorph_core::bench_scenes`, rendered in wasm and timed by the
+/// page (wasm32 has no clock of its own).
+#[wasm_bindgen]
+pub struct BenchScene {
+    scene: bench_scenes::BenchScene,
+    renderer: Renderer,
+}
+
+#[wasm_bindgen]
+impl BenchScene {
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str) -> Result<BenchScene, String> {
+        let scene = bench_scenes::scenario(name).ok_or_else(|| format!("unknown scenario `{name}`"))?;
+        let renderer = Renderer::new(scene.width, scene.height);
+        Ok(BenchScene { scene, renderer })
+    }
+
+    #[wasm_bindgen(js_name = renderFrame)]
+    pub fn render_frame(&mut self) {
+        self.renderer.render(&self.scene.drawables(), &self.scene.camera, &self.scene.settings);
+    }
+
+    pub fn triangles(&self) -> usize {
+        self.scene.triangles()
+    }
+
+    pub fn width(&self) -> u32 {
+        self.scene.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.scene.height
+    }
+
+    pub fn shading(&self) -> String {
+        self.scene.shading_name().to_string()
+    }
+}
+
+/// Every benchmark scenario's name, in report order.
+#[wasm_bindgen(js_name = benchScenarios)]
+pub fn bench_scenarios() -> Vec<String> {
+    bench_scenes::scenario_names()
 }
