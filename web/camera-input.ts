@@ -22,14 +22,17 @@ export function viewAxes(cam: Readonly<Cam>): { right: [number, number, number];
   };
 }
 
+// Every camera these return is rounded as a link rounds it, so the view a user reaches by
+// dragging is exactly the one its link reopens.
+
 export function orbit(cam: Readonly<Cam>, dYaw: number, dPitch: number): Cam {
   const pitch = Math.min(LIMITS.pitch.max, Math.max(LIMITS.pitch.min, cam[1] + dPitch));
-  return [wrapDegrees(cam[0] + dYaw), quantize(pitch), cam[2], cam[3], cam[4], cam[5]];
+  return [wrapDegrees(cam[0] + dYaw), quantize(pitch), ...cam.slice(2).map(quantize)] as Cam;
 }
 
 export function zoom(cam: Readonly<Cam>, factor: number): Cam {
   const distance = Math.min(LIMITS.distance.max, Math.max(LIMITS.distance.min, cam[2] * factor));
-  return [cam[0], cam[1], quantize(distance), cam[3], cam[4], cam[5]];
+  return [quantize(cam[0]), quantize(cam[1]), quantize(distance), ...cam.slice(3).map(quantize)] as Cam;
 }
 
 /** Moves the target so the scene follows a drag of (dx, dy) pixels on a view `height` pixels tall. */
@@ -40,7 +43,7 @@ export function pan(cam: Readonly<Cam>, dx: number, dy: number, height: number):
   const my = dy * metresPerPixel;
   const p = LIMITS.position;
   const move = (i: number) => quantize(Math.min(p.max, Math.max(p.min, cam[3 + i]! + right[i]! * mx + up[i]! * my)));
-  return [cam[0], cam[1], cam[2], move(0), move(1), move(2)];
+  return [quantize(cam[0]), quantize(cam[1]), quantize(cam[2]), move(0), move(1), move(2)];
 }
 
 export interface Projector {

@@ -18,12 +18,17 @@ async function settledLink(page: Page): Promise<string> {
   return page.evaluate(() => window.location.search);
 }
 
-function differingPixels(a: Uint8Array, b: Uint8Array): number {
+/** Where two equally sized images differ: the count and the first few positions. */
+function differingPixels(a: Uint8Array, b: Uint8Array, width: number): { count: number; first: string[] } {
   let count = 0;
+  const first: string[] = [];
   for (let i = 0; i < a.length; i += 4) {
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) count++;
+    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) {
+      count++;
+      if (first.length < 5) first.push(`(${(i / 4) % width},${Math.floor(i / 4 / width)}) ${a.slice(i, i + 3).join('/')} vs ${b.slice(i, i + 3).join('/')}`);
+    }
   }
-  return count;
+  return { count, first };
 }
 
 describe('links', () => {
@@ -66,7 +71,8 @@ describe('links', () => {
     expect(await settledLink(reopened.page)).toBe(link);
     const after = await canvasPixels(reopened.page);
     expect([after.width, after.height]).toEqual([before.width, before.height]);
-    expect(differingPixels(before.data, after.data), 'pixels that differ after reopening the link').toBe(0);
+    const diff = differingPixels(before.data, after.data, before.width);
+    expect(diff.count, `pixels that differ after reopening the link: ${diff.first.join('; ')}`).toBe(0);
     for (const id of ['#type', '#shading', '#loop']) {
       expect(await reopened.page.inputValue(id)).toBe(await page.inputValue(id));
     }

@@ -46,6 +46,13 @@ function fileInput(id: string, label: string, accept: string, onFile: (file: Fil
   return h('div', { class: 'field' }, input, h('label', { for: id, class: 'button' }, label));
 }
 
+/** A dot in the light's colour, set through CSSOM so the strict style policy allows it. */
+function swatch(colour: string): HTMLElement {
+  const dot = h('span', { class: 'swatch' });
+  dot.style.setProperty('--swatch', `#${colour}`);
+  return dot;
+}
+
 function updateLight(store: Store, index: number, patch: Partial<LightState>): Partial<ViewState> {
   const lights = store.state.lights.map((l, i) => (i === index ? { ...l, ...patch } : l));
   return { lights };
@@ -266,7 +273,7 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
           'div',
           { class: 'check' },
           input,
-          h('label', { for: id }, h('span', { class: 'swatch', style: `--swatch:#${light.colour}` }), t('light', { n: i + 1 })),
+          h('label', { for: id }, swatch(light.colour), t('light', { n: i + 1 })),
         );
       }),
     );

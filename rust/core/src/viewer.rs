@@ -264,13 +264,26 @@ pub const FOV_Y_DEGREES: f32 = 40.0;
 /// to two significant digits and the target to a hundredth of the radius's order of magnitude,
 /// so the view, and the link that carries it, stay short and stable.
 pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
+    // In f64, then rounded once to f32, so a value like 0.21 is the f32 nearest 0.21 and
+    // prints as "0.21" rather than carrying f32 arithmetic's last-digit error.
+    let (min, max) = (min.as_dvec3(), max.as_dvec3());
     let centre = (min + max) * 0.5;
     let radius = ((max - min) * 0.5).length().max(1e-3);
-    let distance = 1.1 * radius / (FOV_Y_DEGREES.to_radians() * 0.5).tan();
-    let magnitude = 10f32.powi(distance.log10().floor() as i32);
-    let step = 10f32.powi(radius.log10().floor() as i32 - 2);
-    let on_grid = |v: f32| (v / step).round() * step;
-    [0.0, 0.0, (distance / magnitude * 10.0).round() * magnitude / 10.0, on_grid(centre.x), on_grid(centre.y), on_grid(centre.z)]
+    let distance = 1.1 * radius / (f64::from(FOV_Y_DEGREES).to_radians() * 0.5).tan();
+    let digits = |v: f64, exponent: i32| {
+        let scale = 10f64.powi(-exponent);
+        ((v * scale).round() / scale) as f32
+    };
+    let distance_exponent = distance.log10().floor() as i32 - 1;
+    let target_exponent = radius.log10().floor() as i32 - 2;
+    [
+        0.0,
+        0.0,
+        digits(distance, distance_exponent),
+        digits(centre.x, target_exponent),
+        digits(centre.y, target_exponent),
+        digits(centre.z, target_exponent),
+    ]
 }
 
 /// What the page shows about each muscle at the current frame (SI units).

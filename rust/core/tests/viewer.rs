@@ -157,3 +157,58 @@ fn json_params_name_unknown_fields() {
     let error = ViewParams::from_json(r#"{"degree": 0.5}"#).unwrap_err().to_string();
     assert!(error.contains("params"), "{error}");
 }
+
+#[test]
+fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
+    let target = ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, frames: 12, frame: 7, depth: 4, ..params() };
+    let mut fresh = Viewer::new(96, 64);
+    fresh.set_params(target.clone()).unwrap();
+    fresh.use_preset("fusiform").unwrap();
+    fresh.render();
+    let mut travelled = viewer();
+    for step in [
+        ViewParams { kind: ContractionKindParam::Isometric, ..params() },
+        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, ..params() },
+        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, ..params() },
+        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, frames: 12, frame: 11, ..params() },
+        ViewParams { depth: 4, ..target.clone() },
+    ] {
+        travelled.set_params(step).unwrap();
+    }
+    travelled.resize(96, 64);
+    travelled.render();
+    assert_eq!(fresh.readouts(), travelled.readouts());
+    let differing = fresh
+        .renderer()
+        .framebuffer()
+        .color()
+        .chunks(4)
+        .zip(travelled.renderer().framebuffer().color().chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+}
+
+#[test]
+fn wireframe_frames_do_not_depend_on_earlier_frames() {
+    let target = ViewParams { wire: true, cam: [-94.4, 16.0, 0.21, 0.0, 0.0, 0.0], ..params() };
+    let mut fresh = viewer();
+    fresh.set_params(target.clone()).unwrap();
+    fresh.render();
+    let mut travelled = viewer();
+    for yaw in [0.0, -20.0, -50.0, -80.0] {
+        travelled.set_params(ViewParams { wire: true, cam: [yaw, 5.0, 0.21, 0.0, 0.0, 0.0], ..params() }).unwrap();
+        travelled.render();
+    }
+    travelled.set_params(target).unwrap();
+    travelled.render();
+    let differing = fresh
+        .renderer()
+        .framebuffer()
+        .color()
+        .chunks(4)
+        .zip(travelled.renderer().framebuffer().color().chunks(4))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+}
