@@ -14,6 +14,27 @@
 //!
 //! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge; of a
 //! model without one, it shortens each muscle by its own maximum shortening.
+//!
+//! Each [`PosedPart`] is one closed mesh (a belly, a tendon or a bone) with its kind, name,
+//! linear-RGB colour, fibre axis and muscle index; [`PosedScene::muscles`] holds each muscle's
+//! readouts for the frame (length, volume measured on the mesh, Hill force, normalised fibre
+//! length, activation). `force::force_length_curves` gives the curves to plot them against.
+//!
+//! ```
+//! use myomorph_core::model::Model;
+//! use myomorph_core::presets;
+//! use myomorph_core::scene::{Animation, FrameMode, PosedScene, Settings};
+//!
+//! let model = Model::from_json(presets::get("arm").unwrap())?;
+//! let mut animation = Animation::new(&model, Settings { depth: 3, frames: 30, ..Settings::default() })?;
+//! let mut scene = PosedScene::default();
+//! animation.pose(29, &mut scene)?; // allocates the parts once
+//! animation.set_settings(Settings { mode: FrameMode::Morph, ..*animation.settings() })?;
+//! animation.pose(15, &mut scene)?; // same depth: overwrites positions only
+//! let biceps = &scene.muscles[0];
+//! assert!(biceps.belly_length < biceps.relaxed_belly_length);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -362,13 +383,7 @@ impl Animation {
     /// Poses every part at degree or tension `amount`, returning each muscle's lengths.
     fn pose_at(&self, amount: f64, parts: &mut [PosedPart]) -> Result<Vec<MuscleLengths>, SceneError> {
         let kind = self.settings.contraction;
-        let hinge = self.model.hinge.as_ref().map(|h| {
-            let angle = match kind {
-                ContractionKind::Isotonic => amount * h.max_angle,
-                ContractionKind::Isometric => 0.0,
-            };
-            (h, angle)
-        });
+        let hinge = self.model.hinge.as_ref().map(|h| (h, h.angle(kind, amount)));
         let placement = Placement { hinge };
         let rotation = placement.rotation();
         for (part, rig) in parts.iter_mut().zip(&self.bones) {
@@ -430,10 +445,7 @@ impl Animation {
             };
         }
         scene.frame = frame;
-        scene.hinge_angle = self.model.hinge.as_ref().map(|h| match kind {
-            ContractionKind::Isotonic => amount * h.max_angle,
-            ContractionKind::Isometric => 0.0,
-        });
+        scene.hinge_angle = self.model.hinge.as_ref().map(|h| h.angle(kind, amount));
         Ok(())
     }
 
@@ -647,6 +659,22 @@ mod tests {
                 before.name,
                 100.0 * change
             );
+        }
+    }
+
+    #[test]
+    fn arm_isometric_holds_the_elbow_and_raises_tension() {
+        let model = preset("arm");
+        let animation = Animation::new(&model, settings(ContractionKind::Isometric, FrameMode::Exact, 2, 5)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let first = scene.muscles.clone();
+        animation.pose(4, &mut scene).unwrap();
+        assert!((scene.hinge_angle.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "angle {:?}", scene.hinge_angle);
+        for (a, b) in first.iter().zip(&scene.muscles) {
+            assert_eq!(a.length, b.length, "{}: length changed under isometric contraction", a.name);
+            assert_eq!((a.activation, b.activation), (0.0, 1.0), "{}: activation", a.name);
+            assert!(b.force > a.force, "{}: force {} N → {} N", a.name, a.force, b.force);
         }
     }
 

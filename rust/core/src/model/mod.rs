@@ -75,7 +75,7 @@ pub struct Bone {
 }
 
 /// A hinge that turns some bones, and every attachment on them, about an axis. An isotonic
-/// contraction of degree d turns it to d·max_angle; an isometric one holds it at 0.
+/// contraction of degree d turns it to d·max_angle; an isometric one holds it at `hold_angle`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hinge {
     pub pivot: DVec3,
@@ -83,9 +83,19 @@ pub struct Hinge {
     pub axis: DVec3,
     pub bones: Vec<String>,
     pub max_angle: f64,
+    /// Where an isometric contraction holds the hinge, in [0, max_angle].
+    pub hold_angle: f64,
 }
 
 impl Hinge {
+    /// The hinge's angle at degree or tension `amount` of a contraction of kind `kind`.
+    pub fn angle(&self, kind: crate::contraction::ContractionKind, amount: f64) -> f64 {
+        match kind {
+            crate::contraction::ContractionKind::Isotonic => amount * self.max_angle,
+            crate::contraction::ContractionKind::Isometric => self.hold_angle,
+        }
+    }
+
     pub fn rotate(&self, point: DVec3, angle: f64) -> DVec3 {
         self.pivot + DQuat::from_axis_angle(self.axis, angle) * (point - self.pivot)
     }
@@ -290,6 +300,8 @@ mod tests {
                 .replacen(r#""insertion": [0.1, 0, 0]"#, &format!(r#""insertion": {{ "point": [0.1, 0, 0], "bone": "{attached}" }}"#), 1)
         };
         assert!(Model::from_json(&with_bones("ulna", "ulna")).is_ok());
+        let held = with_bones("ulna", "ulna").replace(r#""max_angle": 2 }"#, r#""max_angle": 2, "hold_angle": 2.5 }"#);
+        assert_eq!(error_of(&held), "hinge.hold_angle: must be in [0, max_angle = 2], got 2.5");
         assert_eq!(error_of(&with_bones("radius", "ulna")), r#"hinge.bones[0]: no bone named "radius" (bones: ulna)"#);
         assert_eq!(error_of(&with_bones("ulna", "femur")), r#"muscles[0].insertion.bone: no bone named "femur" (bones: ulna)"#);
     }

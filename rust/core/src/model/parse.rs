@@ -442,8 +442,15 @@ fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError>
     let max_node = o.required("max_angle")?;
     let limit = std::f64::consts::PI / units.angle;
     let max_angle = max_node.number_where("must be in (0, 180°]", |x| x > 0.0 && x <= limit * (1.0 + 1e-12))? * units.angle;
+    let hold_angle = match o.optional("hold_angle") {
+        Some(n) => {
+            let max = max_angle / units.angle;
+            n.number_where(&format!("must be in [0, max_angle = {}]", max_node.value), |x| (0.0..=max).contains(&x))? * units.angle
+        }
+        None => 0.0,
+    };
     o.finish()?;
-    Ok(Hinge { pivot, axis, bones: moving, max_angle })
+    Ok(Hinge { pivot, axis, bones: moving, max_angle, hold_angle })
 }
 
 /// `{"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...]}`, closed and wound outward.
