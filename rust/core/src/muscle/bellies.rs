@@ -13,7 +13,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
-use super::{pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bellies {
@@ -31,6 +31,7 @@ pub struct Bellies {
 pub(crate) struct Rig {
     shape: Bellies,
     max_shortening: f64,
+    pennation: f64,
     relaxed: Vec<BellyShape>,
     pub relaxed_lengths: MuscleLengths,
 }
@@ -77,6 +78,7 @@ impl Rig {
         Ok(Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
+            pennation: muscle.force.pennation,
             relaxed,
             relaxed_lengths: MuscleLengths { path: path.length(), belly },
         })
@@ -114,14 +116,9 @@ impl Rig {
             let span = (b - a).length();
             let axis = (b - a).normalize_or(DVec3::X);
             let belly = relaxed.contracted(span, &frame.contraction);
-            pose_ellipsoid(
-                &templates.belly.positions,
-                0.5 * (a + b),
-                belly_frame(axis, self.shape.belly.width_axis),
-                &belly,
-                &mut part.positions,
-            );
-            part.fibre_axis = axis.as_vec3();
+            let frame = belly_frame(axis, self.shape.belly.width_axis);
+            pose_ellipsoid(&templates.belly.positions, 0.5 * (a + b), frame, &belly, &mut part.positions);
+            part.fibre_axis = fibre_direction(frame, self.pennation);
             if i == 0 {
                 overlap = 0.25 * belly.c;
             }

@@ -9,7 +9,7 @@
 //! factor, solved exactly). Isometric tension keeps each section's area and changes its ratio by
 //! `(1 − t + k·t)`, as for an ellipsoidal belly.
 //!
-//! Bones use the same tube, rigid, with round sections and domed ends.
+//! Bones use the same tube, rigid, with round sections and rounder ends.
 
 use glam::{DVec3, Vec3};
 
@@ -19,7 +19,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath};
-use super::{pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cylinder {
@@ -30,12 +30,13 @@ pub struct Cylinder {
     pub profile: Vec<f64>,
 }
 
-/// The topology of a closed tube: `sections` rings of `around` vertices, then one cap vertex at
-/// each end.
+/// The topology of a closed tube: `sections` rings of `around` vertices along the axis, each end
+/// rounded off by `cap_rings` shrinking rings and closed by a tip vertex.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Tube {
     pub sections: usize,
     pub around: usize,
+    pub cap_rings: usize,
     /// cos and sin of each ring vertex's angle.
     angles: Vec<(f64, f64)>,
 }
@@ -49,70 +50,82 @@ pub(crate) struct Section {
 
 impl Tube {
     /// A tube with about as many triangles as a subdivided-cube ellipsoid of the same depth:
-    /// 2·around·sections = 12·2^d·(2^d + 1) against 12·4^d.
+    /// 2·around·rings = 12·2^d·(2^d + 1 + 2·cap_rings) against 12·4^d.
     pub fn for_depth(depth: u32) -> Tube {
-        Tube::new((1 << depth) + 1, 6 << depth)
+        Tube::new((1 << depth) + 1, 6 << depth, ((1 << depth) / 8).max(1))
     }
 
-    pub fn new(sections: usize, around: usize) -> Tube {
+    pub fn new(sections: usize, around: usize, cap_rings: usize) -> Tube {
         let angles = (0..around)
             .map(|k| {
                 let phi = std::f64::consts::TAU * k as f64 / around as f64;
                 (phi.cos(), phi.sin())
             })
             .collect();
-        Tube { sections, around, angles }
+        Tube { sections, around, cap_rings, angles }
+    }
+
+    fn rings(&self) -> usize {
+        self.sections + 2 * self.cap_rings
     }
 
     pub fn vertex_count(&self) -> usize {
-        self.sections * self.around + 2
+        self.rings() * self.around + 2
     }
 
-    /// Rings are joined by quads split into two triangles; each cap is a fan. Wound so that
+    /// Rings are joined by quads split into two triangles; each tip is a fan. Wound so that
     /// normals point out, given sections whose (across, through, axis) frames are right-handed.
     pub fn triangles(&self) -> Vec<[u32; 3]> {
         let m = self.around as u32;
+        let rings = self.rings();
         let ring = |j: usize, k: u32| (j as u32) * m + k % m;
-        let mut triangles = Vec::with_capacity(2 * self.around * self.sections);
-        for j in 0..self.sections - 1 {
+        let mut triangles = Vec::with_capacity(2 * self.around * rings);
+        for j in 0..rings - 1 {
             for k in 0..m {
                 let (a, b, c, d) = (ring(j, k), ring(j, k + 1), ring(j + 1, k + 1), ring(j + 1, k));
                 triangles.push([a, b, d]);
                 triangles.push([b, c, d]);
             }
         }
-        let (start, end) = ((self.sections as u32) * m, (self.sections as u32) * m + 1);
-        let last = self.sections - 1;
+        let (start, end) = ((rings as u32) * m, (rings as u32) * m + 1);
         for k in 0..m {
             triangles.push([start, ring(0, k + 1), ring(0, k)]);
-            triangles.push([end, ring(last, k), ring(last, k + 1)]);
+            triangles.push([end, ring(rings - 1, k), ring(rings - 1, k + 1)]);
         }
         triangles
     }
 
-    /// Writes each vertex as a fixed point (`positions`: the section centres) and an offset from
-    /// it (`offsets`), so that sections can then be scaled together about their centres.
-    /// Each cap vertex sits `dome` times its end section's mean radius beyond the end.
+    /// Writes each vertex as a fixed point (`positions`: its section's centre) and an offset from
+    /// it (`offsets`), so that sections can then be scaled together about their centres. Each
+    /// end is rounded into a half-ellipsoid reaching `dome` times its section's mean radius
+    /// beyond the end.
     pub fn write(&self, section: impl Fn(usize) -> Section, dome: f64, positions: &mut [Vec3], offsets: &mut [Vec3]) {
-        let mut ends = [(DVec3::ZERO, DVec3::ZERO); 2];
+        let mut ring = |r: usize, centre: DVec3, across: DVec3, through: DVec3, lift: DVec3| {
+            for (k, &(cos, sin)) in self.angles.iter().enumerate() {
+                positions[r * self.around + k] = centre.as_vec3();
+                offsets[r * self.around + k] = (across * cos + through * sin + lift).as_vec3();
+            }
+        };
+        let cap = self.cap_rings;
         for j in 0..self.sections {
             let s = section(j);
-            for (k, &(cos, sin)) in self.angles.iter().enumerate() {
-                positions[j * self.around + k] = s.centre.as_vec3();
-                offsets[j * self.around + k] = (s.across * cos + s.through * sin).as_vec3();
-            }
-            let radius = 0.5 * (s.across.length() + s.through.length());
-            let axis = s.across.cross(s.through).normalize_or(DVec3::X);
-            if j == 0 {
-                ends[0] = (s.centre, -axis * (dome * radius));
-            }
-            if j == self.sections - 1 {
-                ends[1] = (s.centre, axis * (dome * radius));
-            }
+            ring(cap + j, s.centre, s.across, s.through, DVec3::ZERO);
         }
-        for (slot, (centre, offset)) in ends.into_iter().enumerate() {
-            positions[self.sections * self.around + slot] = centre.as_vec3();
-            offsets[self.sections * self.around + slot] = offset.as_vec3();
+        let mut tips = [(DVec3::ZERO, DVec3::ZERO); 2];
+        for (slot, (end, sign)) in [(section(0), -1.0), (section(self.sections - 1), 1.0)].into_iter().enumerate() {
+            let radius = 0.5 * (end.across.length() + end.through.length());
+            let lift = end.across.cross(end.through).normalize_or(DVec3::X) * (sign * dome * radius);
+            for i in 1..=cap {
+                let (sin, cos) = (std::f64::consts::FRAC_PI_2 * i as f64 / (cap + 1) as f64).sin_cos();
+                let r = if slot == 0 { cap - i } else { cap + self.sections - 1 + i };
+                ring(r, end.centre, end.across * cos, end.through * cos, lift * sin);
+            }
+            tips[slot] = (end.centre, lift);
+        }
+        let first_tip = self.rings() * self.around;
+        for (slot, (centre, lift)) in tips.into_iter().enumerate() {
+            positions[first_tip + slot] = centre.as_vec3();
+            offsets[first_tip + slot] = lift.as_vec3();
         }
     }
 
@@ -136,6 +149,7 @@ pub(crate) struct Rig {
     shape: Cylinder,
     tube: Tube,
     max_shortening: f64,
+    pennation: f64,
     /// Relaxed semi-axes (across, through) of each section.
     relaxed_sections: Vec<(f64, f64)>,
     relaxed_volume: f64,
@@ -164,6 +178,7 @@ impl Rig {
             shape: shape.clone(),
             tube,
             max_shortening: muscle.contraction.max_shortening,
+            pennation: muscle.force.pennation,
             relaxed_sections,
             relaxed_volume: 0.0,
             relaxed_lengths: MuscleLengths { path: path.length(), belly },
@@ -221,7 +236,8 @@ impl Rig {
         self.write_sections(&path, scale * ratio, scale / ratio, positions, offsets);
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 1.0);
         let [origin, .., insertion] = *path.points();
-        first.fibre_axis = (insertion - origin).normalize_or(DVec3::X).as_vec3();
+        let chord = (insertion - origin).normalize_or(DVec3::X);
+        first.fibre_axis = fibre_direction(belly_frame(chord, self.shape.belly.width_axis), self.pennation);
         pose_tendons(&path, &self.shape.path.tendons, self.shape.belly.width_axis, 0.05 * length, templates, rest);
         Ok(MuscleLengths { path: path.length(), belly: length })
     }
@@ -238,14 +254,14 @@ mod tests {
     fn tube_triangle_count_follows_depth() {
         for depth in 0..=5 {
             let tube = Tube::for_depth(depth);
-            let n = 12 * (1usize << depth) * ((1usize << depth) + 1);
+            let n = 12 * (1usize << depth) * ((1usize << depth) + 1 + 2 * tube.cap_rings);
             assert_eq!(tube.triangles().len(), n, "depth {depth}");
         }
     }
 
     #[test]
     fn tube_mesh_is_closed_and_wound_outward() {
-        let tube = Tube::new(5, 12);
+        let tube = Tube::new(5, 12, 3);
         let mesh = tube.mesh(
             |j| Section {
                 centre: DVec3::new(0.0, 0.0, j as f64),

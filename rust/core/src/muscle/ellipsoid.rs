@@ -13,7 +13,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath};
-use super::{pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ellipsoid {
@@ -24,6 +24,7 @@ pub struct Ellipsoid {
 pub(crate) struct Rig {
     shape: Ellipsoid,
     max_shortening: f64,
+    pennation: f64,
     relaxed: BellyShape,
     pub relaxed_lengths: MuscleLengths,
 }
@@ -42,6 +43,7 @@ impl Rig {
         Ok(Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
+            pennation: muscle.force.pennation,
             relaxed: BellyShape { a: shape.belly.width / 2.0, b: shape.belly.thickness / 2.0, c: belly / 2.0 },
             relaxed_lengths: MuscleLengths { path: path.length(), belly },
         })
@@ -72,14 +74,9 @@ impl Rig {
         let axis = (insertion - origin).normalize_or(DVec3::X);
         let centre = path.point_at(tendons.origin_length + 0.5 * length);
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
-        pose_ellipsoid(
-            &templates.belly.positions,
-            centre,
-            belly_frame(axis, self.shape.belly.width_axis),
-            &belly,
-            &mut first.positions,
-        );
-        first.fibre_axis = axis.as_vec3();
+        let frame = belly_frame(axis, self.shape.belly.width_axis);
+        pose_ellipsoid(&templates.belly.positions, centre, frame, &belly, &mut first.positions);
+        first.fibre_axis = fibre_direction(frame, self.pennation);
         pose_tendons(&path, tendons, self.shape.belly.width_axis, 0.25 * belly.c, templates, rest);
         Ok(MuscleLengths { path: path.length(), belly: length })
     }

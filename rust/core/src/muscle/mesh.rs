@@ -150,6 +150,7 @@ pub(crate) struct Rig {
     length: f64,
     relaxed_volume: f64,
     max_shortening: f64,
+    pennation: f64,
 }
 
 impl Rig {
@@ -189,6 +190,7 @@ impl Rig {
             length,
             relaxed_volume: shape.mesh.volume(),
             max_shortening: muscle.contraction.max_shortening,
+            pennation: muscle.force.pennation,
         }
     }
 
@@ -220,7 +222,10 @@ impl Rig {
             *o = (radial * s.weight).as_vec3();
         }
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 0.0);
-        part.fibre_axis = self.axes.x_axis.as_vec3();
+        part.fibre_axis = super::fibre_direction(
+            DMat3::from_cols(self.axes.y_axis, self.axes.z_axis, self.axes.x_axis),
+            self.pennation,
+        );
         let length = self.length * scale;
         Ok(MuscleLengths { path: length, belly: length })
     }

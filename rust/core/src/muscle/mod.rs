@@ -155,6 +155,14 @@ pub(crate) fn pose_ellipsoid(template: &[Vec3], centre: DVec3, frame: DMat3, sha
     }
 }
 
+/// The fibres' direction in a belly whose frame is (across, through, along): the long axis
+/// turned by the pennation angle about the through axis, towards `across`. Mirrored vanes (whose
+/// width axes point apart) so get mirrored fibres, as in a bipennate muscle.
+pub(crate) fn fibre_direction(frame: DMat3, pennation: f64) -> Vec3 {
+    let (sin, cos) = pennation.sin_cos();
+    (frame.z_axis * cos + frame.x_axis * sin).as_vec3()
+}
+
 /// The tendon parts a path-based muscle has: one per end whose tendon has length.
 pub(crate) fn tendon_parts(muscle: &Muscle, tendons: &Tendons, templates: &Templates) -> Vec<PartSpec> {
     [("origin", tendons.origin_length), ("insertion", tendons.insertion_length)]
