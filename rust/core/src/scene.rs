@@ -746,6 +746,21 @@ mod tests {
     }
 
     #[test]
+    fn bipennate_vanes_have_mirrored_fibres_at_the_pennation_angle() {
+        let model = preset("bipennate");
+        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let vanes: Vec<Vec3> = scene.parts.iter().filter(|p| p.kind == PartKind::Belly).map(|p| p.fibre_axis).collect();
+        assert_eq!(vanes.len(), 2);
+        for fibre in &vanes {
+            let angle = fibre.angle_between(Vec3::X).to_degrees();
+            assert!((angle - 14.0).abs() < 1e-3, "fibres at {angle}° to the line of action, want 14°");
+        }
+        assert!(vanes[0].y * vanes[1].y < 0.0, "fibres {} and {} lean the same way", vanes[0], vanes[1]);
+    }
+
+    #[test]
     fn frame_out_of_range_and_bad_settings_are_errors() {
         let model = preset("fusiform");
         let animation = Animation::new(&model, Settings { frames: 4, ..Settings::default() }).unwrap();
