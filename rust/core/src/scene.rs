@@ -10,10 +10,13 @@
 //! Frames run from relaxed (frame 0) to the chosen degree or tension (frame N − 1), in one of
 //! two ways ([`FrameMode`]): `Exact` evaluates the contraction law at each frame's own degree,
 //! so every frame keeps volume; `Morph` poses only the relaxed and final frames and blends
-//! vertices linearly between them, as the original method did (see `morph`).
+//! vertices linearly between them, as the original method did (see `morph`). Both ends come
+//! from the same rig, so they share topology and correspond by index.
 //!
-//! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge; of a
-//! model without one, it shortens each muscle by its own maximum shortening.
+//! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge, and
+//! each attached muscle takes the length its attachments give; an isometric one holds the hinge
+//! at its hold angle. Muscles without a hinge to move them (and `mesh` muscles, which have no
+//! attachments) shorten by their own maximum shortening.
 //!
 //! Each [`PosedPart`] is one closed mesh (a belly, a tendon or a bone) with its kind, name,
 //! linear-RGB colour, fibre axis and muscle index; [`PosedScene::muscles`] holds each muscle's

@@ -154,7 +154,10 @@ pub(crate) struct Rig {
 }
 
 impl Rig {
-    pub fn new(shape: &MeshMuscle, muscle: &Muscle) -> Rig {
+    /// Checks the mesh again: a model's fields are public, so it may not have come through
+    /// [`MeshMuscle::new`], and posing indexes vertices by its triangles.
+    pub fn new(shape: &MeshMuscle, muscle: &Muscle) -> PoseResult<Rig> {
+        check_muscle_mesh(&shape.mesh).map_err(|e| e.to_string())?;
         let (centre, mut axes) = principal_axes(&shape.mesh.positions);
         if let Some(axis) = shape.axis {
             let across = (axes.y_axis - axis * axes.y_axis.dot(axis))
@@ -182,7 +185,7 @@ impl Rig {
                 }
             })
             .collect();
-        Rig {
+        Ok(Rig {
             start: centre + axes.x_axis * lo,
             axes,
             stations,
@@ -191,7 +194,7 @@ impl Rig {
             relaxed_volume: shape.mesh.volume(),
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
-        }
+        })
     }
 
     pub fn relaxed_lengths(&self) -> MuscleLengths {
@@ -357,6 +360,20 @@ mod tests {
         inward.triangles.iter_mut().for_each(|t| t.swap(1, 2));
         assert!(matches!(Muscle::from_mesh("m", inward, None), Err(MeshError::NotPositive { .. })));
         assert_eq!(Muscle::from_mesh("m", Mesh::cube(), Some(Vec3::ZERO)).unwrap_err(), MeshError::ZeroAxis);
+    }
+
+    #[test]
+    fn a_broken_mesh_placed_in_a_model_by_hand_is_an_error_not_a_panic() {
+        let mut bad = Mesh::cube();
+        bad.triangles[0][0] = 99;
+        let mut muscle = Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
+        muscle.shape = crate::muscle::MuscleShape::Mesh(MeshMuscle { mesh: bad, axis: None, contracted: None });
+        let result = Animation::new(&Model::from_muscles("test", vec![muscle]), Settings::default());
+        assert!(
+            matches!(&result, Err(crate::scene::SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
+            "{:?}",
+            result.err()
+        );
     }
 
     #[test]

@@ -106,7 +106,7 @@ impl Rig {
             MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
             MuscleShape::Cylinder(shape) => Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?),
             MuscleShape::Mesh(shape) => match &shape.contracted {
-                None => Rig::Mesh(mesh::Rig::new(shape, muscle)),
+                None => Rig::Mesh(mesh::Rig::new(shape, muscle)?),
                 Some(contracted) => Rig::MeshPair(mesh::PairRig::new(&shape.mesh, contracted)?),
             },
         })
