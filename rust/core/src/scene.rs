@@ -15,8 +15,8 @@
 //!
 //! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge, and
 //! each attached muscle takes the length its attachments give; an isometric one holds the hinge
-//! at its hold angle. Muscles without a hinge to move them (and `mesh` muscles, which have no
-//! attachments) shorten by their own maximum shortening.
+//! at its hold angle. In a model without a hinge each muscle shortens by its own maximum
+//! shortening; so do `mesh` muscles, which have no attachments, in any model.
 //!
 //! Each [`PosedPart`] is one closed mesh (a belly, a tendon or a bone) with its kind, name,
 //! linear-RGB colour, fibre axis and muscle index; [`PosedScene::muscles`] holds each muscle's

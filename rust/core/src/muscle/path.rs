@@ -240,3 +240,56 @@ pub fn belly_frame(axis: DVec3, width_axis: DVec3) -> DMat3 {
         .unwrap_or_else(|| axis.any_orthonormal_vector());
     DMat3::from_cols(across, axis.cross(across), axis)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn path(controls: Option<[DVec3; 2]>, tendons: (f64, f64)) -> MusclePath {
+        let at = |point| Attachment { point, bone: None };
+        MusclePath {
+            origin: at(DVec3::ZERO),
+            insertion: at(DVec3::new(0.2, 0.0, 0.0)),
+            controls: controls.map(|[a, b]| [at(a), at(b)]),
+            fixed_end: FixedEnd::Origin,
+            tendons: Tendons { origin_length: tendons.0, insertion_length: tendons.1, radius: 0.002, colour: Vec3::ONE },
+        }
+    }
+
+    fn isotonic(degree: f64) -> Contraction {
+        Contraction { kind: ContractionKind::Isotonic, amount: degree, bulge: 1.5 }
+    }
+
+    #[test]
+    fn a_straight_path_is_parametrised_by_arc_length() {
+        let p = path(None, (0.0, 0.0)).relaxed();
+        assert!((p.length() - 0.2).abs() < 1e-12, "length {}", p.length());
+        let mid = p.point_at(0.05);
+        assert!(mid.distance(DVec3::new(0.05, 0.0, 0.0)) < 1e-12, "point at 5 cm: {mid}");
+    }
+
+    #[test]
+    fn hingeless_shortening_reaches_the_target_belly_length() {
+        let bowed = Some([DVec3::new(0.06, 0.03, 0.0), DVec3::new(0.14, 0.02, 0.0)]);
+        for controls in [None, bowed] {
+            let muscle = path(controls, (0.02, 0.03));
+            let relaxed = muscle.relaxed().length() - 0.05;
+            for degree in [0.25, 0.5, 1.0] {
+                let posed = muscle.posed(&Placement::RELAXED, &isotonic(degree), 0.3).unwrap();
+                let belly = posed.length() - 0.05;
+                let want = relaxed * (1.0 - 0.3 * degree);
+                assert!((belly - want).abs() < 1e-9, "{controls:?} degree {degree}: belly {belly}, want {want}");
+                assert_eq!(posed.points()[0], DVec3::ZERO, "the fixed origin moved");
+            }
+        }
+    }
+
+    #[test]
+    fn impossible_paths_are_errors() {
+        let short = path(None, (0.12, 0.1));
+        assert!(matches!(short.posed(&Placement::RELAXED, &isotonic(0.0), 0.3), Err(PathError::NoBelly { .. })));
+        // Bowed so far that squeezing it flat along the chord cannot take 90% off its belly.
+        let arched = path(Some([DVec3::new(0.0, 0.2, 0.0), DVec3::new(0.2, 0.2, 0.0)]), (0.0, 0.0));
+        assert!(matches!(arched.posed(&Placement::RELAXED, &isotonic(1.0), 0.9), Err(PathError::CannotShorten { .. })));
+    }
+}
