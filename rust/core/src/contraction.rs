@@ -28,10 +28,6 @@ pub struct Contraction {
 }
 
 impl Contraction {
-    pub fn relaxed(kind: ContractionKind, bulge: f64) -> Contraction {
-        Contraction { kind, amount: 0.0, bulge }
-    }
-
     /// The isometric tension; zero for an isotonic contraction.
     pub fn tension(&self) -> f64 {
         match self.kind {

@@ -177,6 +177,8 @@ impl PosedPart {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MuscleReadout {
     pub name: String,
+    /// The muscle's kind as the model format names it (`ellipsoid`, `bellies`, ...).
+    pub kind: &'static str,
     /// Length of the line of action from origin to insertion, tendons included (m).
     pub length: f64,
     pub belly_length: f64,
@@ -370,6 +372,7 @@ impl Animation {
             .iter()
             .map(|m| MuscleReadout {
                 name: m.name.clone(),
+                kind: m.shape.kind_name(),
                 length: 0.0,
                 belly_length: 0.0,
                 relaxed_belly_length: 0.0,
@@ -437,6 +440,7 @@ impl Animation {
             };
             *readout = MuscleReadout {
                 name: std::mem::take(&mut readout.name),
+                kind: readout.kind,
                 length: l.path,
                 belly_length: l.belly,
                 relaxed_belly_length: relaxed.belly,
@@ -580,6 +584,12 @@ mod tests {
         let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
         assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25");
         assert_eq!(m.activation, 1.0);
+        let overridden = Settings { bulge: Some(2.0), ..*animation.settings() };
+        let animation = Animation::new(&model, overridden).unwrap();
+        animation.pose(1, &mut scene).unwrap();
+        let (lo, hi) = scene.parts[0].to_mesh().bounds();
+        let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
+        assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25");
     }
 
     #[test]

@@ -158,11 +158,6 @@ impl Model {
     pub fn from_json(text: &str) -> Result<Model, ModelError> {
         parse::model(text)
     }
-
-    /// The muscle named `name`.
-    pub fn muscle(&self, name: &str) -> Option<&Muscle> {
-        self.muscles.iter().find(|m| m.name == name)
-    }
 }
 
 #[cfg(test)]
