@@ -199,7 +199,16 @@ struct MorphEnds {
     key: Option<(u64, ContractionKind, u64, Option<u64>)>,
     relaxed: Vec<Vec<Vec3>>,
     contracted: Vec<Vec<Vec3>>,
-    lengths: Vec<(MuscleLengths, MuscleLengths)>,
+    relaxed_lengths: Vec<MuscleLengths>,
+    contracted_lengths: Vec<MuscleLengths>,
+}
+
+/// Copies every part's positions into `into`, reusing its buffers when they fit.
+fn keep_positions(parts: &[PosedPart], into: &mut Vec<Vec<Vec3>>) {
+    into.resize_with(parts.len(), Vec::new);
+    for (kept, part) in into.iter_mut().zip(parts) {
+        kept.clone_from(&part.positions);
+    }
 }
 
 /// One frame of an animation. Make it once with `PosedScene::default()` and hand it to
@@ -212,6 +221,8 @@ pub struct PosedScene {
     /// The hinge's angle in this frame (rad), where the model has a hinge.
     pub hinge_angle: Option<f64>,
     built: Option<u64>,
+    /// Each muscle's lengths in this frame, kept here so posing allocates nothing.
+    lengths: Vec<MuscleLengths>,
     morph: MorphEnds,
 }
 
@@ -313,7 +324,7 @@ impl Animation {
             relaxed_volumes: Vec::new(),
         };
         let mut relaxed = animation.allocate();
-        animation.pose_at(0.0, &mut relaxed.parts)?;
+        animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
         animation.relaxed_volumes = animation.ranges.iter().map(|r| belly_volume(&relaxed.parts[r.clone()])).collect();
         Ok(animation)
     }
@@ -383,11 +394,12 @@ impl Animation {
                 activation: 0.0,
             })
             .collect();
-        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), morph: MorphEnds::default() }
+        let lengths = self.rigs.iter().map(Rig::relaxed_lengths).collect();
+        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), lengths, morph: MorphEnds::default() }
     }
 
-    /// Poses every part at degree or tension `amount`, returning each muscle's lengths.
-    fn pose_at(&self, amount: f64, parts: &mut [PosedPart]) -> Result<Vec<MuscleLengths>, SceneError> {
+    /// Poses every part at degree or tension `amount`, writing each muscle's lengths.
+    fn pose_at(&self, amount: f64, parts: &mut [PosedPart], lengths: &mut [MuscleLengths]) -> Result<(), SceneError> {
         let kind = self.settings.contraction;
         let hinge = self.model.hinge.as_ref().map(|h| (h, h.angle(kind, amount)));
         let placement = Placement { hinge };
@@ -403,16 +415,14 @@ impl Animation {
                 _ => part.positions.copy_from_slice(&rig.relaxed.positions),
             }
         }
-        let mut lengths = Vec::with_capacity(self.rigs.len());
-        for ((rig, muscle), range) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges) {
+        for (((rig, muscle), range), out) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges).zip(lengths) {
             let contraction = Contraction { kind, amount, bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge) };
             let frame = Frame { placement, contraction };
-            let l = rig
+            *out = rig
                 .pose(&frame, &self.templates, &mut parts[range.clone()])
                 .map_err(|message| SceneError::Muscle { muscle: muscle.name.clone(), message })?;
-            lengths.push(l);
         }
-        Ok(lengths)
+        Ok(())
     }
 
     /// Writes frame `frame` into `scene`, allocating only when `scene` was made for another
@@ -425,14 +435,14 @@ impl Animation {
             *scene = self.allocate();
         }
         let amount = self.amount_at(frame);
-        let lengths = match self.settings.mode {
-            FrameMode::Exact => self.pose_at(amount, &mut scene.parts)?,
+        match self.settings.mode {
+            FrameMode::Exact => self.pose_at(amount, &mut scene.parts, &mut scene.lengths)?,
             FrameMode::Morph => self.pose_morphed(frame, scene)?,
-        };
+        }
         let kind = self.settings.contraction;
         for (i, ((readout, muscle), range)) in scene.muscles.iter_mut().zip(&self.model.muscles).zip(&self.ranges).enumerate() {
             let relaxed = self.rigs[i].relaxed_lengths();
-            let l = lengths[i];
+            let l = scene.lengths[i];
             let fibre = muscle.force.normalised_fibre_length(l.belly, relaxed.belly);
             let activation = match kind {
                 ContractionKind::Isotonic => muscle.force.isotonic_activation,
@@ -457,29 +467,29 @@ impl Animation {
     }
 
     /// Morph mode: blends the relaxed and final poses, computing them only when the
-    /// contraction settings change.
-    fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<Vec<MuscleLengths>, SceneError> {
+    /// contraction settings change (into buffers allocated the first time).
+    fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
         let s = &self.settings;
         let key = (self.build, s.contraction, s.amount.to_bits(), s.bulge.map(f64::to_bits));
-        if scene.morph.key != Some(key) {
-            let relaxed = self.pose_at(0.0, &mut scene.parts)?;
-            scene.morph.relaxed = scene.parts.iter().map(|p| p.positions.clone()).collect();
-            let contracted = self.pose_at(s.amount, &mut scene.parts)?;
-            scene.morph.contracted = scene.parts.iter().map(|p| p.positions.clone()).collect();
-            scene.morph.lengths = relaxed.into_iter().zip(contracted).collect();
-            scene.morph.key = Some(key);
+        let ends = &mut scene.morph;
+        if ends.key != Some(key) {
+            ends.key = None;
+            self.pose_at(0.0, &mut scene.parts, &mut scene.lengths)?;
+            keep_positions(&scene.parts, &mut ends.relaxed);
+            ends.relaxed_lengths.clone_from(&scene.lengths);
+            self.pose_at(s.amount, &mut scene.parts, &mut scene.lengths)?;
+            keep_positions(&scene.parts, &mut ends.contracted);
+            ends.contracted_lengths.clone_from(&scene.lengths);
+            ends.key = Some(key);
         }
         let t = frame as f64 / (s.frames - 1) as f64;
-        let tf = t as f32;
-        for ((part, from), to) in scene.parts.iter_mut().zip(&scene.morph.relaxed).zip(&scene.morph.contracted) {
-            crate::morph::blend(from, to, tf, &mut part.positions);
+        for ((part, from), to) in scene.parts.iter_mut().zip(&ends.relaxed).zip(&ends.contracted) {
+            crate::morph::blend(from, to, t as f32, &mut part.positions);
         }
-        Ok(scene
-            .morph
-            .lengths
-            .iter()
-            .map(|(a, b)| MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t })
-            .collect())
+        for ((l, a), b) in scene.lengths.iter_mut().zip(&ends.relaxed_lengths).zip(&ends.contracted_lengths) {
+            *l = MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t };
+        }
+        Ok(())
     }
 }
 
@@ -590,6 +600,62 @@ mod tests {
         let (lo, hi) = scene.parts[0].to_mesh().bounds();
         let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
         assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25");
+    }
+
+    /// Counts this thread's allocations, so a test can show that posing allocates nothing.
+    mod counting {
+        use std::alloc::{GlobalAlloc, Layout, System};
+        use std::cell::Cell;
+
+        thread_local!(static ALLOCATIONS: Cell<usize> = const { Cell::new(0) });
+
+        pub struct Counting;
+
+        // SAFETY: every call is forwarded unchanged to the system allocator.
+        unsafe impl GlobalAlloc for Counting {
+            unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+                unsafe { System.alloc(layout) }
+            }
+            unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+                unsafe { System.dealloc(ptr, layout) }
+            }
+            unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
+                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+                unsafe { System.realloc(ptr, layout, size) }
+            }
+        }
+
+        #[global_allocator]
+        static COUNTING: Counting = Counting;
+
+        pub fn allocations() -> usize {
+            ALLOCATIONS.with(Cell::get)
+        }
+    }
+
+    #[test]
+    fn posing_allocates_nothing_after_the_first_frame() {
+        for id in presets::IDS {
+            let model = preset(id);
+            for mode in [FrameMode::Exact, FrameMode::Morph] {
+                let mut animation = Animation::new(&model, settings(ContractionKind::Isotonic, mode, 2, 10)).unwrap();
+                let mut scene = PosedScene::default();
+                animation.pose(0, &mut scene).unwrap();
+                // Morph mode keeps its end poses on the first change of contraction, too.
+                animation.set_settings(Settings { amount: 0.5, ..*animation.settings() }).unwrap();
+                animation.pose(1, &mut scene).unwrap();
+                let before = counting::allocations();
+                for (kind, amount) in [(ContractionKind::Isotonic, 0.8), (ContractionKind::Isometric, 0.3)] {
+                    animation.set_settings(Settings { contraction: kind, amount, ..*animation.settings() }).unwrap();
+                    for frame in 0..10 {
+                        animation.pose(frame, &mut scene).unwrap();
+                    }
+                }
+                let made = counting::allocations() - before;
+                assert_eq!(made, 0, "{id} {mode:?}: posing 20 frames made {made} allocations");
+            }
+        }
     }
 
     #[test]
