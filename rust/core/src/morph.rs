@@ -4,11 +4,15 @@
 //!
 //! A blend needs a vertex correspondence. Two meshes with the same topology (the same vertex
 //! count and triangle list: two poses of one rig, or a glTF morph target) correspond by index.
-//! Otherwise triangles are matched: every candidate pair of a triangle from each mesh is weighed
-//! by its travel — the summed distance its three vertices move — under the best of the three
-//! rotations of the second triangle's vertices that keep its winding; pairs are taken greedily,
-//! cheapest first, each triangle at most once. The morph's vertices are then the distinct (from,
-//! to) vertex pairs the matched triangles use, so a perfect match rebuilds the shared topology.
+//! Otherwise triangles are matched, with both meshes' bounding boxes scaled to the unit cube
+//! (so that shortening and widening do not count as travel): every candidate pair of a triangle
+//! from each mesh (a triangle and its nearest in the other) is weighed by its travel — the summed
+//! distance its three vertices move — under the best of the three rotations of the second
+//! triangle's vertices that keep its winding; pairs are taken greedily, cheapest first, each
+//! triangle at most once. The morph's vertices are then the distinct (from,
+//! to) vertex pairs the matched triangles use, so a perfect match rebuilds the shared topology;
+//! meshes that do not correspond that well blend with cracks where neighbours were matched
+//! apart, which is the method's known weakness and why exact frames are the default.
 
 use std::collections::HashMap;
 
@@ -137,24 +141,28 @@ fn check(mesh: &Mesh, which: &'static str) -> Result<(), MorphError> {
 /// Candidates weighed per triangle: enough that a triangle's true partner is nearly always
 /// among them, few enough that sorting every candidate pair stays cheap.
 const CANDIDATES: usize = 8;
+const MAX_CANDIDATES: usize = 64;
 
 /// Greedy edge-sorting bipartite matching of `from`'s triangles to `to`'s. Every triangle of
 /// the smaller mesh is matched once; each leftover triangle of the larger one is paired with the
 /// cheapest triangle of the other, so that both surfaces stay covered.
 pub fn match_triangles(from: &Mesh, to: &Mesh) -> Vec<TriangleMatch> {
-    let a: Vec<[Vec3; 3]> = (0..from.triangles.len()).map(|t| from.triangle(t)).collect();
-    let b: Vec<[Vec3; 3]> = (0..to.triangles.len()).map(|t| to.triangle(t)).collect();
+    let (a, b) = (normalised_triangles(from), normalised_triangles(to));
+    let a_keys: Vec<Vec3> = a.iter().map(centroid).collect();
+    let b_keys: Vec<Vec3> = b.iter().map(centroid).collect();
     let mut a_free: Vec<u32> = (0..a.len() as u32).collect();
     let mut b_free: Vec<u32> = (0..b.len() as u32).collect();
     let mut matches = Vec::with_capacity(a.len().max(b.len()));
     let mut a_taken = vec![false; a.len()];
     let mut b_taken = vec![false; b.len()];
-    // Each round matches at least the cheapest candidate pair, so the rounds end.
+    // Each round matches at least the cheapest candidate pair, so the rounds end. Triangles left
+    // over are those whose near partners others took; later rounds look further for them.
+    let mut candidates = CANDIDATES;
     while !a_free.is_empty() && !b_free.is_empty() {
-        let grid = Grid::new(&b, &b_free);
-        let mut edges: Vec<(f32, u32, u32, u8)> = Vec::with_capacity(a_free.len() * CANDIDATES);
+        let tree = NearTree::new(&b_keys, &b_free);
+        let mut edges: Vec<(f32, u32, u32, u8)> = Vec::with_capacity(a_free.len() * candidates);
         for &i in &a_free {
-            for j in grid.nearest(centroid(&a[i as usize]), CANDIDATES) {
+            for j in tree.nearest(a_keys[i as usize], candidates) {
                 let (travel, rotation) = least_travel(&a[i as usize], &b[j as usize]);
                 edges.push((travel, i, j, rotation));
             }
@@ -169,20 +177,21 @@ pub fn match_triangles(from: &Mesh, to: &Mesh) -> Vec<TriangleMatch> {
         }
         a_free.retain(|&i| !a_taken[i as usize]);
         b_free.retain(|&j| !b_taken[j as usize]);
+        candidates = (candidates * 2).min(MAX_CANDIDATES);
     }
     let all_a: Vec<u32> = (0..a.len() as u32).collect();
     let all_b: Vec<u32> = (0..b.len() as u32).collect();
     if !a_free.is_empty() {
-        let grid = Grid::new(&b, &all_b);
+        let tree = NearTree::new(&b_keys, &all_b);
         for &i in &a_free {
-            let (travel_rot, j) = cheapest(&a[i as usize], &b, grid.nearest(centroid(&a[i as usize]), CANDIDATES), false);
+            let (travel_rot, j) = cheapest(&a[i as usize], &b, tree.nearest(a_keys[i as usize], CANDIDATES), false);
             matches.push(TriangleMatch { from: i, to: j, rotation: travel_rot });
         }
     }
     if !b_free.is_empty() {
-        let grid = Grid::new(&a, &all_a);
+        let tree = NearTree::new(&a_keys, &all_a);
         for &j in &b_free {
-            let (rotation, i) = cheapest(&b[j as usize], &a, grid.nearest(centroid(&b[j as usize]), CANDIDATES), true);
+            let (rotation, i) = cheapest(&b[j as usize], &a, tree.nearest(b_keys[j as usize], CANDIDATES), true);
             matches.push(TriangleMatch { from: i, to: j, rotation });
         }
     }
@@ -207,6 +216,15 @@ fn centroid(t: &[Vec3; 3]) -> Vec3 {
     (t[0] + t[1] + t[2]) / 3.0
 }
 
+/// The mesh's triangles with its bounding box scaled to the unit cube. A muscle that shortens
+/// and widens keeps each triangle's place in its box, so matching there pairs true partners
+/// even when contraction has moved them further than their neighbours are apart.
+fn normalised_triangles(mesh: &Mesh) -> Vec<[Vec3; 3]> {
+    let (lo, hi) = mesh.bounds();
+    let size = (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
+    (0..mesh.triangles.len()).map(|t| mesh.triangle(t).map(|p| (p - lo) / size)).collect()
+}
+
 /// The least summed vertex distance from `a` to `b` over b's three winding-preserving rotations.
 fn least_travel(a: &[Vec3; 3], b: &[Vec3; 3]) -> (f32, u8) {
     (0..3u8)
@@ -218,69 +236,58 @@ fn least_travel(a: &[Vec3; 3], b: &[Vec3; 3]) -> (f32, u8) {
         .unwrap_or((0.0, 0))
 }
 
-/// A uniform grid over triangle centroids, for finding a triangle's near neighbours.
-struct Grid {
-    origin: Vec3,
-    cell: f32,
-    dims: [i32; 3],
-    cells: HashMap<[i32; 3], Vec<(u32, Vec3)>>,
+/// A k-d tree over triangles' search keys, for finding a triangle's near neighbours. Implicit: the
+/// slice itself is the tree, each median splitting its range on the axis its depth picks.
+struct NearTree {
+    nodes: Vec<(Vec3, u32)>,
 }
 
-impl Grid {
-    fn new(triangles: &[[Vec3; 3]], members: &[u32]) -> Grid {
-        let centres: Vec<(u32, Vec3)> = members.iter().map(|&i| (i, centroid(&triangles[i as usize]))).collect();
-        let (lo, hi) = centres
-            .iter()
-            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &(_, c)| (lo.min(c), hi.max(c)));
-        let extent = (hi - lo).max(Vec3::splat(1e-9));
-        // About two centroids per cell.
-        let cell = (extent.x * extent.y * extent.z * 2.0 / centres.len().max(1) as f32).cbrt().max(extent.max_element() / 1024.0);
-        let dims = ((extent / cell).ceil().as_ivec3() + 1).to_array();
-        let mut cells: HashMap<[i32; 3], Vec<(u32, Vec3)>> = HashMap::new();
-        let mut grid = Grid { origin: lo, cell, dims, cells: HashMap::new() };
-        for (i, c) in centres {
-            cells.entry(grid.key(c)).or_default().push((i, c));
-        }
-        grid.cells = cells;
-        grid
+impl NearTree {
+    fn new(keys: &[Vec3], members: &[u32]) -> NearTree {
+        let mut nodes: Vec<(Vec3, u32)> = members.iter().map(|&i| (keys[i as usize], i)).collect();
+        split(&mut nodes, 0);
+        NearTree { nodes }
     }
 
-    fn key(&self, p: Vec3) -> [i32; 3] {
-        let k = ((p - self.origin) / self.cell).floor().as_ivec3();
-        [k.x.clamp(0, self.dims[0] - 1), k.y.clamp(0, self.dims[1] - 1), k.z.clamp(0, self.dims[2] - 1)]
-    }
-
-    /// The `k` members nearest `p`, searched in growing shells of cells until the k-th nearest is
-    /// closer than any unsearched cell can be.
+    /// The `k` members nearest `p`.
     fn nearest(&self, p: Vec3, k: usize) -> Vec<u32> {
-        let centre = self.key(p);
-        let mut found: Vec<(f32, u32)> = Vec::new();
-        let max_shell = self.dims.iter().copied().max().unwrap_or(1);
-        for shell in 0..=max_shell {
-            for x in centre[0] - shell..=centre[0] + shell {
-                for y in centre[1] - shell..=centre[1] + shell {
-                    for z in centre[2] - shell..=centre[2] + shell {
-                        let on_shell = [x - centre[0], y - centre[1], z - centre[2]].iter().any(|d| d.abs() == shell);
-                        if !on_shell {
-                            continue;
-                        }
-                        if let Some(members) = self.cells.get(&[x, y, z]) {
-                            found.extend(members.iter().map(|&(i, c)| (c.distance_squared(p), i)));
-                        }
-                    }
-                }
-            }
-            if found.len() >= k {
-                found.sort_by(|x, y| x.0.total_cmp(&y.0));
-                let reach = shell as f32 * self.cell;
-                if found[k - 1].0 <= reach * reach {
-                    break;
-                }
-            }
-        }
-        found.sort_by(|x, y| x.0.total_cmp(&y.0));
-        found.truncate(k);
-        found.into_iter().map(|(_, i)| i).collect()
+        let mut best: Vec<(f32, u32)> = Vec::with_capacity(k + 1);
+        search(&self.nodes, 0, p, k, &mut best);
+        best.into_iter().map(|(_, i)| i).collect()
+    }
+}
+
+fn split(nodes: &mut [(Vec3, u32)], depth: usize) {
+    if nodes.len() <= 1 {
+        return;
+    }
+    let axis = depth % 3;
+    let mid = nodes.len() / 2;
+    nodes.select_nth_unstable_by(mid, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let (below, above) = nodes.split_at_mut(mid);
+    split(below, depth + 1);
+    split(&mut above[1..], depth + 1);
+}
+
+/// Keeps `best` the k nearest seen so far, sorted by squared distance.
+fn search(nodes: &[(Vec3, u32)], depth: usize, p: Vec3, k: usize, best: &mut Vec<(f32, u32)>) {
+    if nodes.is_empty() {
+        return;
+    }
+    let mid = nodes.len() / 2;
+    let (q, id) = nodes[mid];
+    let d2 = q.distance_squared(p);
+    if best.len() < k || d2 < best[best.len() - 1].0 {
+        let at = best.partition_point(|&(d, _)| d <= d2);
+        best.insert(at, (d2, id));
+        best.truncate(k);
+    }
+    let axis = depth % 3;
+    let offset = p[axis] - q[axis];
+    let (near, far) = if offset < 0.0 { (&nodes[..mid], &nodes[mid + 1..]) } else { (&nodes[mid + 1..], &nodes[..mid]) };
+    search(near, depth + 1, p, k, best);
+    if best.len() < k || offset * offset < best[best.len() - 1].0 {
+        search(far, depth + 1, p, k, best);
     }
 }
 
@@ -357,12 +364,27 @@ mod tests {
     }
 
     #[test]
-    fn shuffled_triangles_of_a_slightly_contracted_mesh_are_matched_back_exactly() {
-        // A contracted frame close to the relaxed one: 2% shorter, wider to keep volume.
+    fn shuffled_triangles_of_a_contracted_ellipsoid_are_matched_back_exactly() {
+        // The full isotonic contraction: 30% shorter, wider to keep volume.
         let relaxed = Mesh::ellipsoid(4, 1.5, 1.0, 5.0);
-        let w = (1.0f32 / 0.98).sqrt();
-        let contracted = Mesh::ellipsoid(4, 1.5 * w, w, 4.9);
+        let w = (1.0f32 / 0.7).sqrt();
+        let contracted = Mesh::ellipsoid(4, 1.5 * w, w, 3.5);
         assert_matched_back(&relaxed, &contracted, 3);
+    }
+
+    #[test]
+    fn shuffled_triangles_of_a_partly_contracted_mesh_muscle_are_matched_back_exactly() {
+        use crate::model::{Model, Muscle};
+        use crate::scene::{Animation, PosedScene, Settings};
+        // A mesh muscle's contraction is not affine: it bulges in the middle only. At degree 0.3
+        // (9% shorter) every triangle is matched back; from about 0.5 the bulge carries some
+        // triangles past their neighbours and greedy matching pairs a few wrongly.
+        let relaxed = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
+        let model = Model::from_muscles("m", vec![Muscle::from_mesh("m", relaxed.clone(), None).unwrap()]);
+        let animation = Animation::new(&model, Settings { frames: 2, amount: 0.3, ..Settings::default() }).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(1, &mut scene).unwrap();
+        assert_matched_back(&relaxed, &scene.parts[0].to_mesh(), 11);
     }
 
     #[test]
