@@ -6,7 +6,7 @@
 //! straight edges, the enclosed volume differs from it by a fraction of a percent that changes as
 //! the curve does. A last step removes that difference: it scales every section about its centre
 //! by the one factor that gives the mesh its relaxed volume again (the volume is a cubic in that
-//! factor, solved exactly). Isometric tension keeps each section's area and changes its ratio by
+//! factor, solved to rounding error). Isometric tension keeps each section's area and changes its ratio by
 //! `(1 − t + k·t)`, as for an ellipsoidal belly.
 //!
 //! Bones use the same tube, rigid, with round sections and rounder ends.

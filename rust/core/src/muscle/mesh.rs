@@ -7,7 +7,7 @@
 //! stretches the offsets along the second principal axis by sqrt(f) and shrinks them along the
 //! third by 1/sqrt(f), f = 1 − t + k·t, weighted by the bulge profile w(u) = sin²(πu). Then every
 //! offset grows by (1 + β·w(u)), with β chosen so the mesh encloses its relaxed volume: the
-//! enclosed volume is a quadratic in β, solved exactly. Because w and its slope vanish at u = 0
+//! enclosed volume is a quadratic in β, solved to rounding error. Because w and its slope vanish at u = 0
 //! and u = 1, the ends keep their shape and the muscle bulges only between them.
 //!
 //! A relaxed/contracted pair of meshes is a morph-only muscle: its frames are always blends.
