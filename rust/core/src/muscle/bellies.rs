@@ -13,7 +13,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
-use super::{fibre_direction, pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_path, pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bellies {
@@ -54,16 +54,8 @@ fn chord(path: &PosedPath, ends: (f64, f64)) -> (DVec3, DVec3) {
 
 impl Rig {
     pub fn new(shape: &Bellies, muscle: &Muscle) -> PoseResult<Rig> {
-        let path = shape.path.relaxed();
+        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
         let tendon = shape.path.tendons.origin_length;
-        let belly = path.length() - shape.path.tendon_total();
-        if belly <= 0.0 {
-            return Err(format!(
-                "the tendons ({:.4} m) leave no room for the bellies on a {:.4} m path",
-                shape.path.tendon_total(),
-                path.length()
-            ));
-        }
         let relaxed = (0..shape.count)
             .map(|i| {
                 let (a, b) = chord(&path, belly_ends(shape, tendon, belly, i));
@@ -99,13 +91,8 @@ impl Rig {
     }
 
     pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let path = self
-            .shape
-            .path
-            .posed(&frame.placement, &frame.contraction, self.max_shortening)
-            .map_err(|e| e.to_string())?;
+        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
-        let length = path.length() - self.shape.path.tendon_total();
         if parts.len() < self.shape.count {
             return Err(format!("{} parts for {} bellies", parts.len(), self.shape.count));
         }

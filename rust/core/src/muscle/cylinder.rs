@@ -18,8 +18,8 @@ use crate::mesh::Mesh;
 use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
-use super::path::{belly_frame, BellySize, MusclePath};
-use super::{fibre_direction, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
+use super::{fibre_direction, pose_path, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cylinder {
@@ -159,15 +159,7 @@ pub(crate) struct Rig {
 impl Rig {
     pub fn new(shape: &Cylinder, muscle: &Muscle, depth: u32) -> PoseResult<Rig> {
         let tube = Tube::for_depth(depth);
-        let path = shape.path.relaxed();
-        let belly = path.length() - shape.path.tendon_total();
-        if belly <= 0.0 {
-            return Err(format!(
-                "the tendons ({:.4} m) leave no room for the belly on a {:.4} m path",
-                shape.path.tendon_total(),
-                path.length()
-            ));
-        }
+        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
         let relaxed_sections = (0..tube.sections)
             .map(|j| {
                 let size = profile_at(&shape.profile, j as f64 / (tube.sections - 1) as f64);
@@ -185,7 +177,7 @@ impl Rig {
         };
         let mut positions = vec![Vec3::ZERO; rig.tube.vertex_count()];
         let mut offsets = positions.clone();
-        rig.write_sections(&path, 1.0, 1.0, &mut positions, &mut offsets);
+        rig.write_sections(&path, belly, 1.0, 1.0, &mut positions, &mut offsets);
         for (p, o) in positions.iter_mut().zip(&offsets) {
             *p += *o;
         }
@@ -193,9 +185,18 @@ impl Rig {
         Ok(rig)
     }
 
-    fn write_sections(&self, path: &super::path::PosedPath, across: f64, through: f64, positions: &mut [Vec3], offsets: &mut [Vec3]) {
+    /// Writes the sections along the `length` of belly on `path`, their relaxed semi-axes
+    /// scaled by `across` and `through`.
+    fn write_sections(
+        &self,
+        path: &PosedPath,
+        length: f64,
+        across: f64,
+        through: f64,
+        positions: &mut [Vec3],
+        offsets: &mut [Vec3],
+    ) {
         let start = self.shape.path.tendons.origin_length;
-        let length = path.length() - self.shape.path.tendon_total();
         let last = (self.tube.sections - 1) as f64;
         self.tube.write(
             |j| {
@@ -223,17 +224,12 @@ impl Rig {
     }
 
     pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let path = self
-            .shape
-            .path
-            .posed(&frame.placement, &frame.contraction, self.max_shortening)
-            .map_err(|e| e.to_string())?;
-        let length = path.length() - self.shape.path.tendon_total();
+        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let scale = section_scale(self.relaxed_lengths.belly, length);
         let ratio = frame.contraction.ratio_factor().sqrt();
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
         let PosedPart { positions, offsets, triangles, .. } = first;
-        self.write_sections(&path, scale * ratio, scale / ratio, positions, offsets);
+        self.write_sections(&path, length, scale * ratio, scale / ratio, positions, offsets);
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 1.0);
         let [origin, .., insertion] = *path.points();
         let chord = (insertion - origin).normalize_or(DVec3::X);

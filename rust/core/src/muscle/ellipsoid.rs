@@ -13,7 +13,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath};
-use super::{fibre_direction, pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_path, pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ellipsoid {
@@ -31,15 +31,7 @@ pub(crate) struct Rig {
 
 impl Rig {
     pub fn new(shape: &Ellipsoid, muscle: &Muscle) -> PoseResult<Rig> {
-        let path = shape.path.relaxed();
-        let belly = path.length() - shape.path.tendon_total();
-        if belly <= 0.0 {
-            return Err(format!(
-                "the tendons ({:.4} m) leave no room for the belly on a {:.4} m path",
-                shape.path.tendon_total(),
-                path.length()
-            ));
-        }
+        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
         Ok(Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
@@ -62,13 +54,8 @@ impl Rig {
     }
 
     pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let path = self
-            .shape
-            .path
-            .posed(&frame.placement, &frame.contraction, self.max_shortening)
-            .map_err(|e| e.to_string())?;
+        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
-        let length = path.length() - self.shape.path.tendon_total();
         let belly = self.relaxed.contracted(length, &frame.contraction);
         let [origin, .., insertion] = *path.points();
         let axis = (insertion - origin).normalize_or(DVec3::X);

@@ -23,7 +23,7 @@ use crate::contraction::{BellyShape, Contraction};
 use crate::mesh::Mesh;
 use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
-use path::{belly_frame, Placement, PosedPath, Tendons};
+use path::{belly_frame, MusclePath, Placement, PosedPath, Tendons};
 
 /// The geometry of one muscle, by kind.
 #[derive(Clone, Debug, PartialEq)]
@@ -86,6 +86,20 @@ pub(crate) struct MuscleLengths {
 pub(crate) struct Frame<'a> {
     pub placement: Placement<'a>,
     pub contraction: Contraction,
+}
+
+impl Frame<'_> {
+    pub const RELAXED: Frame<'static> = Frame {
+        placement: Placement::RELAXED,
+        contraction: Contraction { kind: crate::contraction::ContractionKind::Isotonic, amount: 0.0, bulge: 1.0 },
+    };
+}
+
+/// A path-based muscle's path in one frame, and its belly's length there.
+pub(crate) fn pose_path(path: &MusclePath, frame: &Frame, max_shortening: f64) -> PoseResult<(PosedPath, f64)> {
+    let posed = path.posed(&frame.placement, &frame.contraction, max_shortening).map_err(|e| e.to_string())?;
+    let belly = posed.length() - path.tendon_total();
+    Ok((posed, belly))
 }
 
 /// A posing error, with the muscle still to be named by the caller.
