@@ -270,10 +270,9 @@ pub struct Animation {
     templates: Templates,
     rigs: Vec<Rig>,
     bones: Vec<BoneRig>,
-    /// Every part in scene order (bones, then each muscle's parts) and its muscle.
-    specs: Vec<(PartSpec, Option<usize>)>,
-    /// Each muscle's parts in `specs`.
+    /// Each muscle's parts among the scene's (bones first, then each muscle's in turn).
     ranges: Vec<std::ops::Range<usize>>,
+    triangle_count: usize,
     relaxed_volumes: Vec<f64>,
 }
 
@@ -291,27 +290,6 @@ impl Animation {
             .iter()
             .map(|b| BoneRig::new(b, model.hinge.as_ref().is_some_and(|h| h.bones.contains(&b.name)), settings.depth))
             .collect();
-        let mut specs: Vec<(PartSpec, Option<usize>)> = model
-            .bones
-            .iter()
-            .zip(&bones)
-            .map(|(bone, rig)| {
-                let spec = PartSpec {
-                    kind: PartKind::Bone,
-                    name: bone.name.clone(),
-                    colour: bone.colour,
-                    vertices: rig.relaxed.positions.len(),
-                    triangles: rig.relaxed.triangles.clone(),
-                };
-                (spec, None)
-            })
-            .collect();
-        let mut ranges = Vec::with_capacity(rigs.len());
-        for (i, (rig, muscle)) in rigs.iter().zip(&model.muscles).enumerate() {
-            let start = specs.len();
-            specs.extend(rig.parts(muscle, &templates).into_iter().map(|s| (s, Some(i))));
-            ranges.push(start..specs.len());
-        }
         let mut animation = Animation {
             model: model.clone(),
             settings,
@@ -319,14 +297,41 @@ impl Animation {
             templates,
             rigs,
             bones,
-            specs,
-            ranges,
+            ranges: Vec::new(),
+            triangle_count: 0,
             relaxed_volumes: Vec::new(),
         };
-        let mut relaxed = animation.allocate();
+        let specs = animation.part_specs();
+        animation.triangle_count = specs.iter().map(|(s, _)| s.triangles.len()).sum();
+        let mut start = animation.bones.len();
+        for (i, _) in animation.rigs.iter().enumerate() {
+            let end = start + specs[start..].iter().take_while(|(_, m)| *m == Some(i)).count();
+            animation.ranges.push(start..end);
+            start = end;
+        }
+        let mut relaxed = animation.scene_from(specs);
         animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
         animation.relaxed_volumes = animation.ranges.iter().map(|r| belly_volume(&relaxed.parts[r.clone()])).collect();
         Ok(animation)
+    }
+
+    /// Every part in scene order (bones, then each muscle's parts) and its muscle. Made afresh
+    /// for each new [`PosedScene`], so that the triangles live in the scenes only.
+    fn part_specs(&self) -> Vec<(PartSpec, Option<usize>)> {
+        let bones = self.model.bones.iter().zip(&self.bones).map(|(bone, rig)| {
+            let spec = PartSpec {
+                kind: PartKind::Bone,
+                name: bone.name.clone(),
+                colour: bone.colour,
+                vertices: rig.relaxed.positions.len(),
+                triangles: rig.relaxed.triangles.clone(),
+            };
+            (spec, None)
+        });
+        let muscles = self.rigs.iter().zip(&self.model.muscles).enumerate().flat_map(|(i, (rig, muscle))| {
+            rig.parts(muscle, &self.templates).into_iter().map(move |spec| (spec, Some(i)))
+        });
+        bones.chain(muscles).collect()
     }
 
     pub fn model(&self) -> &Model {
@@ -359,21 +364,24 @@ impl Animation {
 
     /// Total triangles in every frame.
     pub fn triangle_count(&self) -> usize {
-        self.specs.iter().map(|(s, _)| s.triangles.len()).sum()
+        self.triangle_count
     }
 
     fn allocate(&self) -> PosedScene {
-        let parts = self
-            .specs
-            .iter()
+        self.scene_from(self.part_specs())
+    }
+
+    fn scene_from(&self, specs: Vec<(PartSpec, Option<usize>)>) -> PosedScene {
+        let parts = specs
+            .into_iter()
             .map(|(spec, muscle)| PosedPart {
                 kind: spec.kind,
-                name: spec.name.clone(),
+                name: spec.name,
                 colour: spec.colour,
                 positions: vec![Vec3::ZERO; spec.vertices],
-                triangles: spec.triangles.clone(),
+                triangles: spec.triangles,
                 fibre_axis: Vec3::ZERO,
-                muscle: *muscle,
+                muscle,
                 offsets: vec![Vec3::ZERO; spec.vertices],
             })
             .collect();
