@@ -245,10 +245,11 @@ pub(crate) fn scale_offsets_to_volume(
             positions[k].as_dvec3() - reference,
         );
         let (u, v, w) = (offsets[i].as_dvec3(), offsets[j].as_dvec3(), offsets[k].as_dvec3());
-        c[0] += p.dot(q.cross(r));
-        c[1] += u.dot(q.cross(r)) + p.dot(v.cross(r)) + p.dot(q.cross(w));
-        c[2] += u.dot(v.cross(r)) + u.dot(q.cross(w)) + p.dot(v.cross(w));
-        c[3] += u.dot(v.cross(w));
+        let (qr, vr, qw, vw) = (q.cross(r), v.cross(r), q.cross(w), v.cross(w));
+        c[0] += p.dot(qr);
+        c[1] += u.dot(qr) + p.dot(vr) + p.dot(qw);
+        c[2] += u.dot(vr) + u.dot(qw) + p.dot(vw);
+        c[3] += u.dot(vw);
     }
     let volume = |x: f64| (c[0] + x * (c[1] + x * (c[2] + x * c[3]))) / 6.0;
     let slope = |x: f64| (c[1] + x * (2.0 * c[2] + x * 3.0 * c[3])) / 6.0;
