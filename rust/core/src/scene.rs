@@ -10,10 +10,34 @@
 //! Frames run from relaxed (frame 0) to the chosen degree or tension (frame N − 1), in one of
 //! two ways ([`FrameMode`]): `Exact` evaluates the contraction law at each frame's own degree,
 //! so every frame keeps volume; `Morph` poses only the relaxed and final frames and blends
-//! vertices linearly between them, as the original method did (see `morph`).
+//! vertices linearly between them, as the original method did (see `morph`). Both ends come
+//! from the same rig, so they share topology and correspond by index.
 //!
-//! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge; of a
-//! model without one, it shortens each muscle by its own maximum shortening.
+//! World space is in metres, y up. Isotonic contraction of a hinged model turns its hinge, and
+//! each attached muscle takes the length its attachments give; an isometric one holds the hinge
+//! at its hold angle. In a model without a hinge each muscle shortens by its own maximum
+//! shortening; so do `mesh` muscles, which have no attachments, in any model.
+//!
+//! Each [`PosedPart`] is one closed mesh (a belly, a tendon or a bone) with its kind, name,
+//! linear-RGB colour, fibre axis and muscle index; [`PosedScene::muscles`] holds each muscle's
+//! readouts for the frame (length, volume measured on the mesh, Hill force, normalised fibre
+//! length, activation). `force::force_length_curves` gives the curves to plot them against.
+//!
+//! ```
+//! use myomorph_core::model::Model;
+//! use myomorph_core::presets;
+//! use myomorph_core::scene::{Animation, FrameMode, PosedScene, Settings};
+//!
+//! let model = Model::from_json(presets::get("arm").unwrap())?;
+//! let mut animation = Animation::new(&model, Settings { depth: 3, frames: 30, ..Settings::default() })?;
+//! let mut scene = PosedScene::default();
+//! animation.pose(29, &mut scene)?; // allocates the parts once
+//! animation.set_settings(Settings { mode: FrameMode::Morph, ..*animation.settings() })?;
+//! animation.pose(15, &mut scene)?; // same depth: overwrites positions only
+//! let biceps = &scene.muscles[0];
+//! assert!(biceps.belly_length < biceps.relaxed_belly_length);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -153,6 +177,8 @@ impl PosedPart {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MuscleReadout {
     pub name: String,
+    /// The muscle's kind as the model format names it (`ellipsoid`, `bellies`, ...).
+    pub kind: &'static str,
     /// Length of the line of action from origin to insertion, tendons included (m).
     pub length: f64,
     pub belly_length: f64,
@@ -173,7 +199,16 @@ struct MorphEnds {
     key: Option<(u64, ContractionKind, u64, Option<u64>)>,
     relaxed: Vec<Vec<Vec3>>,
     contracted: Vec<Vec<Vec3>>,
-    lengths: Vec<(MuscleLengths, MuscleLengths)>,
+    relaxed_lengths: Vec<MuscleLengths>,
+    contracted_lengths: Vec<MuscleLengths>,
+}
+
+/// Copies every part's positions into `into`, reusing its buffers when they fit.
+fn keep_positions(parts: &[PosedPart], into: &mut Vec<Vec<Vec3>>) {
+    into.resize_with(parts.len(), Vec::new);
+    for (kept, part) in into.iter_mut().zip(parts) {
+        kept.clone_from(&part.positions);
+    }
 }
 
 /// One frame of an animation. Make it once with `PosedScene::default()` and hand it to
@@ -186,6 +221,8 @@ pub struct PosedScene {
     /// The hinge's angle in this frame (rad), where the model has a hinge.
     pub hinge_angle: Option<f64>,
     built: Option<u64>,
+    /// Each muscle's lengths in this frame, kept here so posing allocates nothing.
+    lengths: Vec<MuscleLengths>,
     morph: MorphEnds,
 }
 
@@ -233,10 +270,9 @@ pub struct Animation {
     templates: Templates,
     rigs: Vec<Rig>,
     bones: Vec<BoneRig>,
-    /// Every part in scene order (bones, then each muscle's parts) and its muscle.
-    specs: Vec<(PartSpec, Option<usize>)>,
-    /// Each muscle's parts in `specs`.
+    /// Each muscle's parts among the scene's (bones first, then each muscle's in turn).
     ranges: Vec<std::ops::Range<usize>>,
+    triangle_count: usize,
     relaxed_volumes: Vec<f64>,
 }
 
@@ -254,27 +290,6 @@ impl Animation {
             .iter()
             .map(|b| BoneRig::new(b, model.hinge.as_ref().is_some_and(|h| h.bones.contains(&b.name)), settings.depth))
             .collect();
-        let mut specs: Vec<(PartSpec, Option<usize>)> = model
-            .bones
-            .iter()
-            .zip(&bones)
-            .map(|(bone, rig)| {
-                let spec = PartSpec {
-                    kind: PartKind::Bone,
-                    name: bone.name.clone(),
-                    colour: bone.colour,
-                    vertices: rig.relaxed.positions.len(),
-                    triangles: rig.relaxed.triangles.clone(),
-                };
-                (spec, None)
-            })
-            .collect();
-        let mut ranges = Vec::with_capacity(rigs.len());
-        for (i, (rig, muscle)) in rigs.iter().zip(&model.muscles).enumerate() {
-            let start = specs.len();
-            specs.extend(rig.parts(muscle, &templates).into_iter().map(|s| (s, Some(i))));
-            ranges.push(start..specs.len());
-        }
         let mut animation = Animation {
             model: model.clone(),
             settings,
@@ -282,14 +297,41 @@ impl Animation {
             templates,
             rigs,
             bones,
-            specs,
-            ranges,
+            ranges: Vec::new(),
+            triangle_count: 0,
             relaxed_volumes: Vec::new(),
         };
-        let mut relaxed = animation.allocate();
-        animation.pose_at(0.0, &mut relaxed.parts)?;
+        let specs = animation.part_specs();
+        animation.triangle_count = specs.iter().map(|(s, _)| s.triangles.len()).sum();
+        let mut start = animation.bones.len();
+        for (i, _) in animation.rigs.iter().enumerate() {
+            let end = start + specs[start..].iter().take_while(|(_, m)| *m == Some(i)).count();
+            animation.ranges.push(start..end);
+            start = end;
+        }
+        let mut relaxed = animation.scene_from(specs);
+        animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
         animation.relaxed_volumes = animation.ranges.iter().map(|r| belly_volume(&relaxed.parts[r.clone()])).collect();
         Ok(animation)
+    }
+
+    /// Every part in scene order (bones, then each muscle's parts) and its muscle. Made afresh
+    /// for each new [`PosedScene`], so that the triangles live in the scenes only.
+    fn part_specs(&self) -> Vec<(PartSpec, Option<usize>)> {
+        let bones = self.model.bones.iter().zip(&self.bones).map(|(bone, rig)| {
+            let spec = PartSpec {
+                kind: PartKind::Bone,
+                name: bone.name.clone(),
+                colour: bone.colour,
+                vertices: rig.relaxed.positions.len(),
+                triangles: rig.relaxed.triangles.clone(),
+            };
+            (spec, None)
+        });
+        let muscles = self.rigs.iter().zip(&self.model.muscles).enumerate().flat_map(|(i, (rig, muscle))| {
+            rig.parts(muscle, &self.templates).into_iter().map(move |spec| (spec, Some(i)))
+        });
+        bones.chain(muscles).collect()
     }
 
     pub fn model(&self) -> &Model {
@@ -322,21 +364,24 @@ impl Animation {
 
     /// Total triangles in every frame.
     pub fn triangle_count(&self) -> usize {
-        self.specs.iter().map(|(s, _)| s.triangles.len()).sum()
+        self.triangle_count
     }
 
     fn allocate(&self) -> PosedScene {
-        let parts = self
-            .specs
-            .iter()
+        self.scene_from(self.part_specs())
+    }
+
+    fn scene_from(&self, specs: Vec<(PartSpec, Option<usize>)>) -> PosedScene {
+        let parts = specs
+            .into_iter()
             .map(|(spec, muscle)| PosedPart {
                 kind: spec.kind,
-                name: spec.name.clone(),
+                name: spec.name,
                 colour: spec.colour,
                 positions: vec![Vec3::ZERO; spec.vertices],
-                triangles: spec.triangles.clone(),
+                triangles: spec.triangles,
                 fibre_axis: Vec3::ZERO,
-                muscle: *muscle,
+                muscle,
                 offsets: vec![Vec3::ZERO; spec.vertices],
             })
             .collect();
@@ -346,6 +391,7 @@ impl Animation {
             .iter()
             .map(|m| MuscleReadout {
                 name: m.name.clone(),
+                kind: m.shape.kind_name(),
                 length: 0.0,
                 belly_length: 0.0,
                 relaxed_belly_length: 0.0,
@@ -356,19 +402,14 @@ impl Animation {
                 activation: 0.0,
             })
             .collect();
-        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), morph: MorphEnds::default() }
+        let lengths = self.rigs.iter().map(Rig::relaxed_lengths).collect();
+        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), lengths, morph: MorphEnds::default() }
     }
 
-    /// Poses every part at degree or tension `amount`, returning each muscle's lengths.
-    fn pose_at(&self, amount: f64, parts: &mut [PosedPart]) -> Result<Vec<MuscleLengths>, SceneError> {
+    /// Poses every part at degree or tension `amount`, writing each muscle's lengths.
+    fn pose_at(&self, amount: f64, parts: &mut [PosedPart], lengths: &mut [MuscleLengths]) -> Result<(), SceneError> {
         let kind = self.settings.contraction;
-        let hinge = self.model.hinge.as_ref().map(|h| {
-            let angle = match kind {
-                ContractionKind::Isotonic => amount * h.max_angle,
-                ContractionKind::Isometric => 0.0,
-            };
-            (h, angle)
-        });
+        let hinge = self.model.hinge.as_ref().map(|h| (h, h.angle(kind, amount)));
         let placement = Placement { hinge };
         let rotation = placement.rotation();
         for (part, rig) in parts.iter_mut().zip(&self.bones) {
@@ -382,16 +423,14 @@ impl Animation {
                 _ => part.positions.copy_from_slice(&rig.relaxed.positions),
             }
         }
-        let mut lengths = Vec::with_capacity(self.rigs.len());
-        for ((rig, muscle), range) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges) {
+        for (((rig, muscle), range), out) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges).zip(lengths) {
             let contraction = Contraction { kind, amount, bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge) };
             let frame = Frame { placement, contraction };
-            let l = rig
+            *out = rig
                 .pose(&frame, &self.templates, &mut parts[range.clone()])
                 .map_err(|message| SceneError::Muscle { muscle: muscle.name.clone(), message })?;
-            lengths.push(l);
         }
-        Ok(lengths)
+        Ok(())
     }
 
     /// Writes frame `frame` into `scene`, allocating only when `scene` was made for another
@@ -404,14 +443,14 @@ impl Animation {
             *scene = self.allocate();
         }
         let amount = self.amount_at(frame);
-        let lengths = match self.settings.mode {
-            FrameMode::Exact => self.pose_at(amount, &mut scene.parts)?,
+        match self.settings.mode {
+            FrameMode::Exact => self.pose_at(amount, &mut scene.parts, &mut scene.lengths)?,
             FrameMode::Morph => self.pose_morphed(frame, scene)?,
-        };
+        }
         let kind = self.settings.contraction;
         for (i, ((readout, muscle), range)) in scene.muscles.iter_mut().zip(&self.model.muscles).zip(&self.ranges).enumerate() {
             let relaxed = self.rigs[i].relaxed_lengths();
-            let l = lengths[i];
+            let l = scene.lengths[i];
             let fibre = muscle.force.normalised_fibre_length(l.belly, relaxed.belly);
             let activation = match kind {
                 ContractionKind::Isotonic => muscle.force.isotonic_activation,
@@ -419,6 +458,7 @@ impl Animation {
             };
             *readout = MuscleReadout {
                 name: std::mem::take(&mut readout.name),
+                kind: readout.kind,
                 length: l.path,
                 belly_length: l.belly,
                 relaxed_belly_length: relaxed.belly,
@@ -430,37 +470,34 @@ impl Animation {
             };
         }
         scene.frame = frame;
-        scene.hinge_angle = self.model.hinge.as_ref().map(|h| match kind {
-            ContractionKind::Isotonic => amount * h.max_angle,
-            ContractionKind::Isometric => 0.0,
-        });
+        scene.hinge_angle = self.model.hinge.as_ref().map(|h| h.angle(kind, amount));
         Ok(())
     }
 
     /// Morph mode: blends the relaxed and final poses, computing them only when the
-    /// contraction settings change.
-    fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<Vec<MuscleLengths>, SceneError> {
+    /// contraction settings change (into buffers allocated the first time).
+    fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
         let s = &self.settings;
         let key = (self.build, s.contraction, s.amount.to_bits(), s.bulge.map(f64::to_bits));
-        if scene.morph.key != Some(key) {
-            let relaxed = self.pose_at(0.0, &mut scene.parts)?;
-            scene.morph.relaxed = scene.parts.iter().map(|p| p.positions.clone()).collect();
-            let contracted = self.pose_at(s.amount, &mut scene.parts)?;
-            scene.morph.contracted = scene.parts.iter().map(|p| p.positions.clone()).collect();
-            scene.morph.lengths = relaxed.into_iter().zip(contracted).collect();
-            scene.morph.key = Some(key);
+        let ends = &mut scene.morph;
+        if ends.key != Some(key) {
+            ends.key = None;
+            self.pose_at(0.0, &mut scene.parts, &mut scene.lengths)?;
+            keep_positions(&scene.parts, &mut ends.relaxed);
+            ends.relaxed_lengths.clone_from(&scene.lengths);
+            self.pose_at(s.amount, &mut scene.parts, &mut scene.lengths)?;
+            keep_positions(&scene.parts, &mut ends.contracted);
+            ends.contracted_lengths.clone_from(&scene.lengths);
+            ends.key = Some(key);
         }
         let t = frame as f64 / (s.frames - 1) as f64;
-        let tf = t as f32;
-        for ((part, from), to) in scene.parts.iter_mut().zip(&scene.morph.relaxed).zip(&scene.morph.contracted) {
-            crate::morph::blend(from, to, tf, &mut part.positions);
+        for ((part, from), to) in scene.parts.iter_mut().zip(&ends.relaxed).zip(&ends.contracted) {
+            crate::morph::blend(from, to, t as f32, &mut part.positions);
         }
-        Ok(scene
-            .morph
-            .lengths
-            .iter()
-            .map(|(a, b)| MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t })
-            .collect())
+        for ((l, a), b) in scene.lengths.iter_mut().zip(&ends.relaxed_lengths).zip(&ends.contracted_lengths) {
+            *l = MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t };
+        }
+        Ok(())
     }
 }
 
@@ -565,6 +602,68 @@ mod tests {
         let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
         assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25");
         assert_eq!(m.activation, 1.0);
+        let overridden = Settings { bulge: Some(2.0), ..*animation.settings() };
+        let animation = Animation::new(&model, overridden).unwrap();
+        animation.pose(1, &mut scene).unwrap();
+        let (lo, hi) = scene.parts[0].to_mesh().bounds();
+        let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
+        assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25");
+    }
+
+    /// Counts this thread's allocations, so a test can show that posing allocates nothing.
+    mod counting {
+        use std::alloc::{GlobalAlloc, Layout, System};
+        use std::cell::Cell;
+
+        thread_local!(static ALLOCATIONS: Cell<usize> = const { Cell::new(0) });
+
+        pub struct Counting;
+
+        // SAFETY: every call is forwarded unchanged to the system allocator.
+        unsafe impl GlobalAlloc for Counting {
+            unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+                unsafe { System.alloc(layout) }
+            }
+            unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+                unsafe { System.dealloc(ptr, layout) }
+            }
+            unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
+                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+                unsafe { System.realloc(ptr, layout, size) }
+            }
+        }
+
+        #[global_allocator]
+        static COUNTING: Counting = Counting;
+
+        pub fn allocations() -> usize {
+            ALLOCATIONS.with(Cell::get)
+        }
+    }
+
+    #[test]
+    fn posing_allocates_nothing_after_the_first_frame() {
+        for id in presets::IDS {
+            let model = preset(id);
+            for mode in [FrameMode::Exact, FrameMode::Morph] {
+                let mut animation = Animation::new(&model, settings(ContractionKind::Isotonic, mode, 2, 10)).unwrap();
+                let mut scene = PosedScene::default();
+                animation.pose(0, &mut scene).unwrap();
+                // Morph mode keeps its end poses on the first change of contraction, too.
+                animation.set_settings(Settings { amount: 0.5, ..*animation.settings() }).unwrap();
+                animation.pose(1, &mut scene).unwrap();
+                let before = counting::allocations();
+                for (kind, amount) in [(ContractionKind::Isotonic, 0.8), (ContractionKind::Isometric, 0.3)] {
+                    animation.set_settings(Settings { contraction: kind, amount, ..*animation.settings() }).unwrap();
+                    for frame in 0..10 {
+                        animation.pose(frame, &mut scene).unwrap();
+                    }
+                }
+                let made = counting::allocations() - before;
+                assert_eq!(made, 0, "{id} {mode:?}: posing 20 frames made {made} allocations");
+            }
+        }
     }
 
     #[test]
@@ -651,6 +750,22 @@ mod tests {
     }
 
     #[test]
+    fn arm_isometric_holds_the_elbow_and_raises_tension() {
+        let model = preset("arm");
+        let animation = Animation::new(&model, settings(ContractionKind::Isometric, FrameMode::Exact, 2, 5)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let first = scene.muscles.clone();
+        animation.pose(4, &mut scene).unwrap();
+        assert!((scene.hinge_angle.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "angle {:?}", scene.hinge_angle);
+        for (a, b) in first.iter().zip(&scene.muscles) {
+            assert_eq!(a.length, b.length, "{}: length changed under isometric contraction", a.name);
+            assert_eq!((a.activation, b.activation), (0.0, 1.0), "{}: activation", a.name);
+            assert!(b.force > a.force, "{}: force {} N → {} N", a.name, a.force, b.force);
+        }
+    }
+
+    #[test]
     fn arm_at_depth_five_has_about_two_hundred_thousand_triangles() {
         let model = preset("arm");
         let counts: Vec<usize> = (3..=5)
@@ -715,6 +830,21 @@ mod tests {
         morph.pose(4, &mut middle).unwrap();
         let end = middle.parts[0].positions[10].distance(last.parts[0].positions[10]);
         assert!(end < 1e-7, "morph's last frame is {end} m from the exact last frame");
+    }
+
+    #[test]
+    fn bipennate_vanes_have_mirrored_fibres_at_the_pennation_angle() {
+        let model = preset("bipennate");
+        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2)).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(0, &mut scene).unwrap();
+        let vanes: Vec<Vec3> = scene.parts.iter().filter(|p| p.kind == PartKind::Belly).map(|p| p.fibre_axis).collect();
+        assert_eq!(vanes.len(), 2);
+        for fibre in &vanes {
+            let angle = fibre.angle_between(Vec3::X).to_degrees();
+            assert!((angle - 14.0).abs() < 1e-3, "fibres at {angle}° to the line of action, want 14°");
+        }
+        assert!(vanes[0].y * vanes[1].y < 0.0, "fibres {} and {} lean the same way", vanes[0], vanes[1]);
     }
 
     #[test]

@@ -13,7 +13,7 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath};
-use super::{pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{fibre_direction, pose_path, pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ellipsoid {
@@ -24,24 +24,18 @@ pub struct Ellipsoid {
 pub(crate) struct Rig {
     shape: Ellipsoid,
     max_shortening: f64,
+    pennation: f64,
     relaxed: BellyShape,
     pub relaxed_lengths: MuscleLengths,
 }
 
 impl Rig {
     pub fn new(shape: &Ellipsoid, muscle: &Muscle) -> PoseResult<Rig> {
-        let path = shape.path.relaxed();
-        let belly = path.length() - shape.path.tendon_total();
-        if belly <= 0.0 {
-            return Err(format!(
-                "the tendons ({:.4} m) leave no room for the belly on a {:.4} m path",
-                shape.path.tendon_total(),
-                path.length()
-            ));
-        }
+        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
         Ok(Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
+            pennation: muscle.force.pennation,
             relaxed: BellyShape { a: shape.belly.width / 2.0, b: shape.belly.thickness / 2.0, c: belly / 2.0 },
             relaxed_lengths: MuscleLengths { path: path.length(), belly },
         })
@@ -60,26 +54,16 @@ impl Rig {
     }
 
     pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let path = self
-            .shape
-            .path
-            .posed(&frame.placement, &frame.contraction, self.max_shortening)
-            .map_err(|e| e.to_string())?;
+        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
-        let length = path.length() - self.shape.path.tendon_total();
         let belly = self.relaxed.contracted(length, &frame.contraction);
         let [origin, .., insertion] = *path.points();
         let axis = (insertion - origin).normalize_or(DVec3::X);
         let centre = path.point_at(tendons.origin_length + 0.5 * length);
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
-        pose_ellipsoid(
-            &templates.belly.positions,
-            centre,
-            belly_frame(axis, self.shape.belly.width_axis),
-            &belly,
-            &mut first.positions,
-        );
-        first.fibre_axis = axis.as_vec3();
+        let frame = belly_frame(axis, self.shape.belly.width_axis);
+        pose_ellipsoid(&templates.belly.positions, centre, frame, &belly, &mut first.positions);
+        first.fibre_axis = fibre_direction(frame, self.pennation);
         pose_tendons(&path, tendons, self.shape.belly.width_axis, 0.25 * belly.c, templates, rest);
         Ok(MuscleLengths { path: path.length(), belly: length })
     }

@@ -7,7 +7,7 @@
 //! stretches the offsets along the second principal axis by sqrt(f) and shrinks them along the
 //! third by 1/sqrt(f), f = 1 − t + k·t, weighted by the bulge profile w(u) = sin²(πu). Then every
 //! offset grows by (1 + β·w(u)), with β chosen so the mesh encloses its relaxed volume: the
-//! enclosed volume is a quadratic in β, solved exactly. Because w and its slope vanish at u = 0
+//! enclosed volume is a quadratic in β, solved to rounding error. Because w and its slope vanish at u = 0
 //! and u = 1, the ends keep their shape and the muscle bulges only between them.
 //!
 //! A relaxed/contracted pair of meshes is a morph-only muscle: its frames are always blends.
@@ -150,10 +150,14 @@ pub(crate) struct Rig {
     length: f64,
     relaxed_volume: f64,
     max_shortening: f64,
+    pennation: f64,
 }
 
 impl Rig {
-    pub fn new(shape: &MeshMuscle, muscle: &Muscle) -> Rig {
+    /// Checks the mesh again: a model's fields are public, so it may not have come through
+    /// [`MeshMuscle::new`], and posing indexes vertices by its triangles.
+    pub fn new(shape: &MeshMuscle, muscle: &Muscle) -> PoseResult<Rig> {
+        check_muscle_mesh(&shape.mesh).map_err(|e| e.to_string())?;
         let (centre, mut axes) = principal_axes(&shape.mesh.positions);
         if let Some(axis) = shape.axis {
             let across = (axes.y_axis - axis * axes.y_axis.dot(axis))
@@ -181,7 +185,7 @@ impl Rig {
                 }
             })
             .collect();
-        Rig {
+        Ok(Rig {
             start: centre + axes.x_axis * lo,
             axes,
             stations,
@@ -189,7 +193,8 @@ impl Rig {
             length,
             relaxed_volume: shape.mesh.volume(),
             max_shortening: muscle.contraction.max_shortening,
-        }
+            pennation: muscle.force.pennation,
+        })
     }
 
     pub fn relaxed_lengths(&self) -> MuscleLengths {
@@ -220,7 +225,10 @@ impl Rig {
             *o = (radial * s.weight).as_vec3();
         }
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 0.0);
-        part.fibre_axis = self.axes.x_axis.as_vec3();
+        part.fibre_axis = super::fibre_direction(
+            DMat3::from_cols(self.axes.y_axis, self.axes.z_axis, self.axes.x_axis),
+            self.pennation,
+        );
         let length = self.length * scale;
         Ok(MuscleLengths { path: length, belly: length })
     }
@@ -352,6 +360,20 @@ mod tests {
         inward.triangles.iter_mut().for_each(|t| t.swap(1, 2));
         assert!(matches!(Muscle::from_mesh("m", inward, None), Err(MeshError::NotPositive { .. })));
         assert_eq!(Muscle::from_mesh("m", Mesh::cube(), Some(Vec3::ZERO)).unwrap_err(), MeshError::ZeroAxis);
+    }
+
+    #[test]
+    fn a_broken_mesh_placed_in_a_model_by_hand_is_an_error_not_a_panic() {
+        let mut bad = Mesh::cube();
+        bad.triangles[0][0] = 99;
+        let mut muscle = Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
+        muscle.shape = crate::muscle::MuscleShape::Mesh(MeshMuscle { mesh: bad, axis: None, contracted: None });
+        let result = Animation::new(&Model::from_muscles("test", vec![muscle]), Settings::default());
+        assert!(
+            matches!(&result, Err(crate::scene::SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
+            "{:?}",
+            result.err()
+        );
     }
 
     #[test]

@@ -23,7 +23,7 @@ use crate::contraction::{BellyShape, Contraction};
 use crate::mesh::Mesh;
 use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
-use path::{belly_frame, Placement, PosedPath, Tendons};
+use path::{belly_frame, MusclePath, Placement, PosedPath, Tendons};
 
 /// The geometry of one muscle, by kind.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,6 +88,20 @@ pub(crate) struct Frame<'a> {
     pub contraction: Contraction,
 }
 
+impl Frame<'_> {
+    pub const RELAXED: Frame<'static> = Frame {
+        placement: Placement::RELAXED,
+        contraction: Contraction { kind: crate::contraction::ContractionKind::Isotonic, amount: 0.0, bulge: 1.0 },
+    };
+}
+
+/// A path-based muscle's path in one frame, and its belly's length there.
+pub(crate) fn pose_path(path: &MusclePath, frame: &Frame, max_shortening: f64) -> PoseResult<(PosedPath, f64)> {
+    let posed = path.posed(&frame.placement, &frame.contraction, max_shortening).map_err(|e| e.to_string())?;
+    let belly = posed.length() - path.tendon_total();
+    Ok((posed, belly))
+}
+
 /// A posing error, with the muscle still to be named by the caller.
 pub(crate) type PoseResult<T> = Result<T, String>;
 
@@ -106,7 +120,7 @@ impl Rig {
             MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
             MuscleShape::Cylinder(shape) => Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?),
             MuscleShape::Mesh(shape) => match &shape.contracted {
-                None => Rig::Mesh(mesh::Rig::new(shape, muscle)),
+                None => Rig::Mesh(mesh::Rig::new(shape, muscle)?),
                 Some(contracted) => Rig::MeshPair(mesh::PairRig::new(&shape.mesh, contracted)?),
             },
         })
@@ -153,6 +167,14 @@ pub(crate) fn pose_ellipsoid(template: &[Vec3], centre: DVec3, frame: DMat3, sha
     for (p, &q) in out.iter_mut().zip(template) {
         *p = centre + m * q;
     }
+}
+
+/// The fibres' direction in a belly whose frame is (across, through, along): the long axis
+/// turned by the pennation angle about the through axis, towards `across`. Mirrored vanes (whose
+/// width axes point apart) so get mirrored fibres, as in a bipennate muscle.
+pub(crate) fn fibre_direction(frame: DMat3, pennation: f64) -> Vec3 {
+    let (sin, cos) = pennation.sin_cos();
+    (frame.z_axis * cos + frame.x_axis * sin).as_vec3()
 }
 
 /// The tendon parts a path-based muscle has: one per end whose tendon has length.
@@ -223,10 +245,11 @@ pub(crate) fn scale_offsets_to_volume(
             positions[k].as_dvec3() - reference,
         );
         let (u, v, w) = (offsets[i].as_dvec3(), offsets[j].as_dvec3(), offsets[k].as_dvec3());
-        c[0] += p.dot(q.cross(r));
-        c[1] += u.dot(q.cross(r)) + p.dot(v.cross(r)) + p.dot(q.cross(w));
-        c[2] += u.dot(v.cross(r)) + u.dot(q.cross(w)) + p.dot(v.cross(w));
-        c[3] += u.dot(v.cross(w));
+        let (qr, vr, qw, vw) = (q.cross(r), v.cross(r), q.cross(w), v.cross(w));
+        c[0] += p.dot(qr);
+        c[1] += u.dot(qr) + p.dot(vr) + p.dot(qw);
+        c[2] += u.dot(vr) + u.dot(qw) + p.dot(vw);
+        c[3] += u.dot(vw);
     }
     let volume = |x: f64| (c[0] + x * (c[1] + x * (c[2] + x * c[3]))) / 6.0;
     let slope = |x: f64| (c[1] + x * (2.0 * c[2] + x * 3.0 * c[3])) / 6.0;
