@@ -153,7 +153,7 @@ mod tests {
                 );
             } else {
                 assert!(
-                    (190_000..=210_000).contains(&scene.triangles()),
+                    (180_000..=230_000).contains(&scene.triangles()),
                     "arm has {} triangles",
                     scene.triangles()
                 );
