@@ -15,12 +15,49 @@ use glam::Vec3;
 /// at the steep dark end of the curve.
 pub const ENCODE_ENTRIES: usize = 4096;
 
+/// An inclusive rectangle of samples; empty when `x0 > x1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rect {
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
+}
+
+impl Rect {
+    pub const EMPTY: Rect = Rect {
+        x0: i32::MAX,
+        y0: i32::MAX,
+        x1: i32::MIN,
+        y1: i32::MIN,
+    };
+
+    pub fn is_empty(&self) -> bool {
+        self.x0 > self.x1 || self.y0 > self.y1
+    }
+
+    #[inline]
+    pub fn include(&mut self, other: Rect) {
+        self.x0 = self.x0.min(other.x0);
+        self.y0 = self.y0.min(other.y0);
+        self.x1 = self.x1.max(other.x1);
+        self.y1 = self.y1.max(other.y1);
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
     height: u32,
     color: Vec<u8>,
     depth: Vec<f32>,
+    /// When set, every sample outside `written` holds this background and the far depth, so
+    /// the next clear to the same background only has to clear `written`: at 900×900 a full
+    /// clear measured 0.35 ms, most of a simple frame.
+    cleared_to: Option<[u8; 4]>,
+    written: Rect,
+    /// One row of the background, the source of the clear's row copies.
+    background_row: Vec<u8>,
 }
 
 impl Framebuffer {
@@ -31,6 +68,9 @@ impl Framebuffer {
             height,
             color: vec![0; n * 4],
             depth: vec![1.0; n],
+            cleared_to: None,
+            written: Rect::EMPTY,
+            background_row: vec![0; width as usize * 4],
         }
     }
 
@@ -62,6 +102,11 @@ impl Framebuffer {
         (&mut self.color, &mut self.depth)
     }
 
+    /// Records that samples inside `rect` were drawn since the last clear.
+    pub(crate) fn mark_written(&mut self, rect: Rect) {
+        self.written.include(rect);
+    }
+
     /// One pixel's RGBA.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = (y as usize * self.width as usize + x as usize) * 4;
@@ -73,20 +118,40 @@ impl Framebuffer {
         ]
     }
 
-    /// Fills colour with `background` and depth with the far plane. The first row is filled
-    /// pixel by pixel and then copied row by row, which compiles to `memcpy`.
+    /// Fills colour with `background` and depth with the far plane: only the samples drawn
+    /// since the previous clear when that was to the same background, else all of them.
     pub fn clear(&mut self, background: [u8; 4]) {
-        self.depth.fill(1.0);
-        let row = self.width as usize * 4;
-        if row == 0 {
+        let full = Rect {
+            x0: 0,
+            y0: 0,
+            x1: self.width as i32 - 1,
+            y1: self.height as i32 - 1,
+        };
+        let rect = if self.cleared_to == Some(background) {
+            self.written
+        } else {
+            full
+        };
+        if self.cleared_to != Some(background) {
+            for px in self.background_row.chunks_exact_mut(4) {
+                px.copy_from_slice(&background);
+            }
+        }
+        self.cleared_to = Some(background);
+        self.written = Rect::EMPTY;
+        if rect.is_empty() {
             return;
         }
-        let (first, rest) = self.color.split_at_mut(row);
-        for px in first.chunks_exact_mut(4) {
-            px.copy_from_slice(&background);
+        let (x0, x1) = (rect.x0.max(0) as usize, (rect.x1.min(full.x1) + 1) as usize);
+        let (y0, y1) = (rect.y0.max(0) as usize, (rect.y1.min(full.y1) + 1) as usize);
+        if x0 >= x1 {
+            return;
         }
-        for dst in rest.chunks_exact_mut(row) {
-            dst.copy_from_slice(first);
+        let w = self.width as usize;
+        for y in y0..y1 {
+            self.depth[y * w + x0..y * w + x1].fill(1.0);
+            self.color[(y * w + x0) * 4..(y * w + x1) * 4]
+                .copy_from_slice(&self.background_row[x0 * 4..x1 * 4]);
         }
     }
 
@@ -97,6 +162,7 @@ impl Framebuffer {
             (samples.width, samples.height),
             (self.width * factor, self.height * factor)
         );
+        self.cleared_to = None;
         let (f, sw) = (factor as usize, samples.width as usize);
         let scale = 1.0 / (f * f) as f32;
         for y in 0..self.height as usize {
@@ -233,6 +299,31 @@ mod tests {
         fb.clear([1, 2, 3, 4]);
         assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
         assert!(fb.depth().iter().all(|&d| d == 1.0));
+    }
+
+    #[test]
+    fn partial_clear_restores_exactly_what_was_drawn() {
+        let mut fb = Framebuffer::new(6, 4);
+        fb.clear([9, 9, 9, 255]);
+        fb.color[(2 * 6 + 3) * 4] = 200;
+        fb.depth[2 * 6 + 3] = 0.5;
+        fb.mark_written(Rect {
+            x0: 3,
+            y0: 2,
+            x1: 3,
+            y1: 2,
+        });
+        fb.clear([9, 9, 9, 255]);
+        assert!(
+            fb.color().chunks(4).all(|p| p == [9, 9, 9, 255]),
+            "a drawn pixel survived the clear"
+        );
+        assert!(fb.depth().iter().all(|&d| d == 1.0));
+        fb.clear([1, 2, 3, 4]);
+        assert!(
+            fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]),
+            "a new background must clear everything"
+        );
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! one `i64` add per edge per sample, no multiplication in the inner loop.
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
+use crate::framebuffer::Rect;
 
 /// A vertex after the perspective divide and viewport transform.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -57,6 +58,8 @@ pub struct Target<'a> {
     pub height: u32,
     pub color: &'a mut [u8],
     pub depth: &'a mut [f32],
+    /// Grows to cover every sample a triangle may have written.
+    pub written: Rect,
 }
 
 /// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
@@ -113,6 +116,7 @@ where
     if x0 > x1 || y0 > y1 {
         return 0;
     }
+    target.written.include(Rect { x0, y0, x1, y1 });
 
     // Edge k is opposite vertex k, so its value is vertex k's barycentric weight times `area`.
     let edges = [(1, 2), (2, 0), (0, 1)];
@@ -149,7 +153,11 @@ where
         // The triangle is convex, so a row's covered samples are contiguous: once the walk has
         // been inside and steps out, the rest of the row is empty.
         let mut entered = false;
-        for (dx, (depth, color)) in depth_row.iter_mut().zip(color_row.chunks_exact_mut(4)).enumerate() {
+        for (dx, (depth, color)) in depth_row
+            .iter_mut()
+            .zip(color_row.chunks_exact_mut(4))
+            .enumerate()
+        {
             if (e[0] | e[1] | e[2]) >= 0 {
                 entered = true;
                 let w1 = e[1] as f32 * inv_area;
@@ -158,12 +166,21 @@ where
                 if z <= *depth {
                     let iw = iw0 + w1 * diw1 + w2 * diw2;
                     let edge_distance = if want_edge_distance {
-                        (e[0] as f32 * inv_len[0]).min(e[1] as f32 * inv_len[1]).min(e[2] as f32 * inv_len[2])
+                        (e[0] as f32 * inv_len[0])
+                            .min(e[1] as f32 * inv_len[1])
+                            .min(e[2] as f32 * inv_len[2])
                     } else {
                         f32::INFINITY
                     };
                     let x = (x0u + dx) as u32;
-                    let fragment = Fragment { x, y: y as u32, w1, w2, inv_w: iw, edge_distance };
+                    let fragment = Fragment {
+                        x,
+                        y: y as u32,
+                        w1,
+                        w2,
+                        inv_w: iw,
+                        edge_distance,
+                    };
                     *depth = z;
                     color.copy_from_slice(&shade(&fragment));
                     written += 1;
@@ -204,6 +221,7 @@ mod tests {
             height,
             color: &mut color,
             depth: &mut depth,
+            written: Rect::EMPTY,
         };
         for t in triangles {
             fill_triangle(&mut target, t, false, |f| {
@@ -242,6 +260,7 @@ mod tests {
             height: 8,
             color: &mut color,
             depth: &mut depth,
+            written: Rect::EMPTY,
         };
         assert_eq!(fill_triangle(&mut target, &[a, b, c], false, |_| [1; 4]), 0);
         assert_eq!(fill_triangle(&mut target, &[a, c, b], false, |_| [1; 4]), 6);

@@ -19,7 +19,7 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 pub use crate::camera::{Camera, Projection};
 use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS};
 use crate::fixed::FDot8;
-use crate::framebuffer::{Framebuffer, SrgbTables};
+use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
 use crate::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
 use crate::scene::Part;
@@ -286,6 +286,7 @@ impl Renderer {
             height,
             color,
             depth,
+            written: Rect::EMPTY,
         };
         for d in drawables {
             draw(
@@ -301,6 +302,8 @@ impl Renderer {
         if settings.show_lights {
             draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
+        let written = target.written;
+        target_fb.mark_written(written);
         if settings.antialias {
             framebuffer.resolve_from(samples, factor, tables);
         }
@@ -384,23 +387,43 @@ fn draw(
     // positions are used as they are.
     if !frame.model_is_identity {
         scratch.world.clear();
-        scratch.world.extend(d.positions.iter().map(|&p| frame.model.transform_point3(p)));
+        scratch
+            .world
+            .extend(d.positions.iter().map(|&p| frame.model.transform_point3(p)));
     }
-    let world: &[Vec3] = if frame.model_is_identity { d.positions } else { &scratch.world };
+    let world: &[Vec3] = if frame.model_is_identity {
+        d.positions
+    } else {
+        &scratch.world
+    };
     scratch.clip.clear();
-    scratch.clip.extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
+    scratch
+        .clip
+        .extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
     scratch.codes.clear();
-    scratch.codes.extend(scratch.clip.iter().map(|&c| outcodes(c)));
+    scratch
+        .codes
+        .extend(scratch.clip.iter().map(|&c| outcodes(c)));
     // Vertices inside every clip plane are projected once here rather than once per triangle;
     // the others are only ever used through the clipper.
     scratch.screen.clear();
-    scratch.screen.extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
-        if code == 0 { frame.project(c) } else { ScreenVertex::default() }
-    }));
+    scratch
+        .screen
+        .extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
+            if code == 0 {
+                frame.project(c)
+            } else {
+                ScreenVertex::default()
+            }
+        }));
     if shading != Shading::Flat {
         vertex_normals(d.positions, d.triangles, &mut scratch.normals);
         for n in &mut scratch.normals {
-            let world_normal = if frame.model_is_identity { *n } else { frame.normal_matrix * *n };
+            let world_normal = if frame.model_is_identity {
+                *n
+            } else {
+                frame.normal_matrix * *n
+            };
             *n = world_normal.normalize_or_zero();
         }
     }
@@ -593,9 +616,7 @@ fn triangles<V, F, Face, S>(
             continue;
         }
         if c[0] | c[1] | c[2] == 0 {
-            let Some((sv, swapped, back)) =
-                orient(t.map(|i| g.screen[i]), frame, d.closed)
-            else {
+            let Some((sv, swapped, back)) = orient(t.map(|i| g.screen[i]), frame, d.closed) else {
                 continue;
             };
             fill(&sv, &varyings_of(t, swapped), &face(t, back));
@@ -666,6 +687,9 @@ fn draw_light_markers(
             ((cy - radius).floor() as i32).max(0),
             ((cy + radius).ceil() as i32).min(h - 1),
         );
+        if x0 <= x1 && y0 <= y1 {
+            target.written.include(Rect { x0, y0, x1, y1 });
+        }
         for y in y0..=y1 {
             for x in x0..=x1 {
                 let (dx, dy) = (x as f32 + 0.5 - cx, y as f32 + 0.5 - cy);

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use common::XorShift;
 use myomorph_core::fixed::{FDot8, SUBPIXEL_ONE};
+use myomorph_core::framebuffer::Rect;
 use myomorph_core::raster::{doubled_area, fill_triangle, ScreenVertex, Target};
 
 const SIZE: u32 = 48;
@@ -49,6 +50,7 @@ fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
         height: SIZE,
         color: &mut color,
         depth: &mut depth,
+        written: Rect::EMPTY,
     };
     for t in triangles {
         fill_triangle(&mut target, t, false, |f| {

@@ -308,3 +308,58 @@ fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
         "lit top {top} should be far brighter than the bottom {bottom}"
     );
 }
+
+/// The renderer clears only what the previous frame drew; nothing of that frame may survive.
+#[test]
+fn a_frame_shows_no_trace_of_the_frame_before() {
+    let (big, small) = (
+        Mesh::ellipsoid(3, 0.06, 0.05, 0.04),
+        Mesh::ellipsoid(3, 0.01, 0.01, 0.01),
+    );
+    let lights_on = RenderSettings {
+        show_lights: true,
+        lights: vec![Light::white(Vec3::new(0.05, 0.05, 0.1), 1.0)],
+        ..settings(Shading::Gouraud)
+    };
+    let mut fresh = Renderer::new(80, 60);
+    fresh.render(
+        &[Drawable::from_mesh(&small, Vec3::ONE)],
+        &Camera::default(),
+        &settings(Shading::Gouraud),
+    );
+    let mut reused = Renderer::new(80, 60);
+    for previous in [
+        lights_on.clone(),
+        RenderSettings {
+            antialias: true,
+            ..lights_on.clone()
+        },
+        lights_on,
+    ] {
+        reused.render(
+            &[Drawable::from_mesh(&big, Vec3::ONE)],
+            &Camera {
+                yaw: 0.5,
+                ..Camera::default()
+            },
+            &previous,
+        );
+        reused.render(
+            &[Drawable::from_mesh(&small, Vec3::ONE)],
+            &Camera::default(),
+            &settings(Shading::Gouraud),
+        );
+        let stale = fresh
+            .framebuffer()
+            .color()
+            .chunks(4)
+            .zip(reused.framebuffer().color().chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            stale, 0,
+            "{stale} pixels differ from a fresh render after a frame with {previous:?}"
+        );
+        assert_eq!(fresh.framebuffer().depth(), reused.framebuffer().depth());
+    }
+}
