@@ -202,6 +202,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec3;
 
     fn vertex(x: f32, y: f32) -> ScreenVertex {
         ScreenVertex {
@@ -264,5 +265,65 @@ mod tests {
         };
         assert_eq!(fill_triangle(&mut target, &[a, b, c], false, |_| [1; 4]), 0);
         assert_eq!(fill_triangle(&mut target, &[a, c, b], false, |_| [1; 4]), 6);
+    }
+
+    /// Perspective-correct weights must land on the point of the triangle that the sample's
+    /// ray hits; screen-space weights would not (the second assertion shows the test can tell).
+    #[test]
+    fn perspective_weights_find_the_point_the_ray_hits() {
+        // Camera space, looking down −z; screen x = c + f·X/−Z, y = c − f·Y/−Z.
+        let (f, c) = (40.0f32, 32.0f32);
+        let points = [
+            Vec3::new(-1.0, -1.0, -2.0),
+            Vec3::new(1.5, -0.5, -6.0),
+            Vec3::new(-0.5, 1.2, -3.0),
+        ];
+        let project = |p: Vec3| ScreenVertex {
+            x: FDot8::from_f32(c + f * p.x / -p.z),
+            y: FDot8::from_f32(c - f * p.y / -p.z),
+            z: 0.5,
+            inv_w: 1.0 / -p.z,
+        };
+        let mut sv = points.map(project);
+        let mut ps = points;
+        if doubled_area(&sv) < 0 {
+            sv.swap(1, 2);
+            ps.swap(1, 2);
+        }
+        let normal = (ps[1] - ps[0]).cross(ps[2] - ps[0]);
+        let (mut worst, mut worst_linear, mut samples) = (0.0f32, 0.0f32, 0);
+        let mut color = vec![0u8; 64 * 64 * 4];
+        let mut depth = vec![1.0f32; 64 * 64];
+        let mut target = Target {
+            width: 64,
+            height: 64,
+            color: &mut color,
+            depth: &mut depth,
+            written: Rect::EMPTY,
+        };
+        fill_triangle(&mut target, &sv, false, |frag| {
+            let (b1, b2) = frag.perspective(&sv);
+            let interpolated = ps[0] + (ps[1] - ps[0]) * b1 + (ps[2] - ps[0]) * b2;
+            let linear = ps[0] + (ps[1] - ps[0]) * frag.w1 + (ps[2] - ps[0]) * frag.w2;
+            let ray = Vec3::new(
+                (frag.x as f32 + 0.5 - c) / f,
+                -(frag.y as f32 + 0.5 - c) / f,
+                -1.0,
+            );
+            let hit = ray * (normal.dot(ps[0]) / normal.dot(ray));
+            worst = worst.max((interpolated - hit).length());
+            worst_linear = worst_linear.max((linear - hit).length());
+            samples += 1;
+            [0; 4]
+        });
+        assert!(samples > 100, "only {samples} samples covered");
+        assert!(
+            worst < 2e-3,
+            "perspective-correct point is {worst} from the ray hit"
+        );
+        assert!(
+            worst_linear > 0.1,
+            "screen-space weights were within {worst_linear}: the scene does not test perspective"
+        );
     }
 }

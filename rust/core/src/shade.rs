@@ -139,15 +139,33 @@ pub struct SurfaceModel {
     pub diffuse: Vec3,
     pub ks: f32,
     pub exponent: u32,
+    /// Squared cosine below which (n·h)^m is under 2⁻¹², finer than the sRGB table resolves;
+    /// the highlight is skipped there, which spares its square root, division and power over
+    /// most of a surface.
+    highlight_cutoff2: f32,
 }
 
 impl SurfaceModel {
     pub fn new(colour: Vec3, material: &Material, ambient: f32) -> SurfaceModel {
+        let exponent = material.shininess.round().clamp(1.0, 1024.0) as u32;
+        // Bisection with `powi` itself rather than a `powf` formula, so every platform finds
+        // the same cut-off.
+        let (mut lo, mut hi) = (0.0f32, 1.0f32);
+        for _ in 0..30 {
+            let mid = 0.5 * (lo + hi);
+            if powi(mid, exponent) < 1.0 / 4096.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let cutoff = lo;
         SurfaceModel {
             ambient: colour * (ambient * material.ka),
             diffuse: colour * material.kd,
             ks: material.ks,
-            exponent: material.shininess.round().clamp(1.0, 1024.0) as u32,
+            exponent,
+            highlight_cutoff2: cutoff * cutoff,
         }
     }
 
@@ -163,7 +181,11 @@ impl SurfaceModel {
         // Written for few divisions and square roots: one of each per light for the light
         // direction and one more pair for the half-vector; they are most of Phong's cost.
         let mut out = Irradiance::default();
-        let v = if self.ks > 0.0 { viewer.towards(p) } else { Vec3::ZERO };
+        let v = if self.ks > 0.0 {
+            viewer.towards(p)
+        } else {
+            Vec3::ZERO
+        };
         for light in lights {
             let to_light = light.position - p;
             let cos_times_d = n.dot(to_light);
@@ -181,7 +203,8 @@ impl SurfaceModel {
                 let h = to_light * inv_d + v;
                 let h2 = h.length_squared();
                 let cos_h = n.dot(h);
-                if h2 > 0.0 && cos_h > 0.0 {
+                // cos_h / |h| against the cut-off, squared to test before the square root.
+                if cos_h > 0.0 && cos_h * cos_h > self.highlight_cutoff2 * h2 {
                     out.specular += radiance * powi(cos_h / h2.sqrt(), self.exponent);
                 }
             }
@@ -325,6 +348,28 @@ mod tests {
             mirror.specular.x,
             off.specular.x
         );
+    }
+
+    #[test]
+    fn skipped_highlights_are_below_the_table_resolution() {
+        for shininess in [1.0, 8.0, 24.0, 100.0, 1000.0] {
+            let m = SurfaceModel::new(
+                Vec3::ONE,
+                &Material {
+                    shininess,
+                    ..Material::default()
+                },
+                0.0,
+            );
+            let cutoff = m.highlight_cutoff2.sqrt();
+            let below = powi(cutoff * 0.9999, m.exponent);
+            let above = powi(cutoff * 1.0001 + 1e-6, m.exponent);
+            assert!(
+                below < 1.0 / 4096.0 && above > 0.9 / 4096.0,
+                "m = {}: cut-off {cutoff}, {below} .. {above}",
+                m.exponent
+            );
+        }
     }
 
     #[test]
