@@ -567,6 +567,35 @@ fn orient(
     ))
 }
 
+/// Rasterizes one oriented triangle. Its varyings and face data are made on its first covered
+/// sample: at depth 7 most triangles are smaller than a pixel and many cover no sample centre at
+/// all, and per-face lighting of those measured an eighth of a flat frame.
+#[inline]
+fn fill_lazy<Face, S, M>(
+    target: &mut Target,
+    sv: &[ScreenVertex; 3],
+    wire: Option<f32>,
+    n: usize,
+    shade: &S,
+    make: M,
+) where
+    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    M: Fn() -> (Varyings, Face),
+{
+    let mut made: Option<(Varyings, Face)> = None;
+    let mut colour = |f: &Fragment| {
+        let (vs, fd) = made.get_or_insert_with(&make);
+        let weights = if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
+        shade(fd, vs, weights)
+    };
+    match wire {
+        None => fill_triangle(target, sv, false, colour),
+        Some(half) => fill_triangle(target, sv, true, |f| {
+            wire_over(colour(f), f.edge_distance, half)
+        }),
+    };
+}
+
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
 /// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
 /// triangle is seen from behind), `shade` colours a sample from the varyings and the
@@ -585,19 +614,11 @@ fn triangles<V, F, Face, S>(
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
     F: Fn([usize; 3], bool) -> Face,
+    Face: Copy,
     S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
 {
     let vertex_count = g.clip.len();
     let wire = frame.wire_half_width;
-    let mut fill = |sv: &[ScreenVertex; 3], vs: &Varyings, fd: &Face| {
-        let weights = |f: &Fragment| if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
-        match wire {
-            None => fill_triangle(target, sv, false, |f| shade(fd, vs, weights(f))),
-            Some(half) => fill_triangle(target, sv, true, |f| {
-                wire_over(shade(fd, vs, weights(f)), f.edge_distance, half)
-            }),
-        };
-    };
     let varyings_of = |t: [usize; 3], swapped: bool| {
         let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
         let order = if swapped { [t[0], t[2], t[1]] } else { t };
@@ -619,7 +640,9 @@ fn triangles<V, F, Face, S>(
             let Some((sv, swapped, back)) = orient(t.map(|i| g.screen[i]), frame, d.closed) else {
                 continue;
             };
-            fill(&sv, &varyings_of(t, swapped), &face(t, back));
+            fill_lazy(target, &sv, wire, n, &shade, || {
+                (varyings_of(t, swapped), face(t, back))
+            });
             stats.triangles_drawn += 1;
             continue;
         }
@@ -646,8 +669,9 @@ fn triangles<V, F, Face, S>(
             } else {
                 fan
             };
-            let fd = face_data.get_or_insert_with(|| face(t, back));
-            fill(&sv, &order.map(|v| v.varyings), fd);
+            let fd = *face_data.get_or_insert_with(|| face(t, back));
+            let vs = order.map(|v| v.varyings);
+            fill_lazy(target, &sv, wire, n, &shade, || (vs, fd));
         }
         stats.triangles_drawn += face_data.is_some() as usize;
     }
