@@ -169,8 +169,9 @@ impl SurfaceModel {
         }
     }
 
-    /// Light arriving at `p` with unit normal `n`.
-    #[inline]
+    /// Light arriving at `p` with unit normal `n`. Always inlined: LLVM kept it a call from the
+    /// Phong sample loop, which cost the arm scenario 1.3% more instructions (callgrind).
+    #[inline(always)]
     pub fn irradiance(
         &self,
         lights: &[PreparedLight],
