@@ -43,9 +43,16 @@ fn distance(plane: usize, v: Vec4) -> f32 {
     }
 }
 
-/// Bit `p` is set when `v` is outside plane `p`.
+/// Set in an outcode when a coordinate is NaN or infinite (a broken mesh or transform): such a
+/// vertex cannot be clipped meaningfully, so every triangle using it is dropped.
+pub const NOT_FINITE: u8 = 1 << 7;
+
+/// Bit `p` is set when `v` is outside plane `p`; [`NOT_FINITE`] when `v` is not finite.
 #[inline]
 pub fn outcodes(v: Vec4) -> u8 {
+    if !v.is_finite() {
+        return NOT_FINITE;
+    }
     (0..PLANES).fold(0, |code, p| code | (((distance(p, v) < 0.0) as u8) << p))
 }
 

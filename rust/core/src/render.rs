@@ -17,7 +17,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 pub use crate::camera::{Camera, Projection};
-use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS};
+use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
 use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
@@ -633,7 +633,7 @@ fn triangles<V, F, Face, S>(
             continue;
         }
         let c = t.map(|i| g.codes[i]);
-        if c[0] & c[1] & c[2] != 0 {
+        if c[0] & c[1] & c[2] != 0 || (c[0] | c[1] | c[2]) & NOT_FINITE != 0 {
             continue;
         }
         if c[0] | c[1] | c[2] == 0 {
@@ -689,7 +689,8 @@ fn draw_light_markers(
     let radius = LIGHT_MARKER_RADIUS_PX * factor as f32;
     for light in settings.lights.iter().take(MAX_LIGHTS) {
         let clip = frame.view_proj * light.position.extend(1.0);
-        if outcodes(clip) & 0b11 != 0 {
+        // Behind the near plane, beyond the far one, or not a position at all.
+        if outcodes(clip) & (0b11 | NOT_FINITE) != 0 {
             continue;
         }
         let (inv_w, w, h) = (1.0 / clip.w, target.width as i32, target.height as i32);

@@ -363,3 +363,34 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
         assert_eq!(fresh.framebuffer().depth(), reused.framebuffer().depth());
     }
 }
+
+/// A broken vertex (NaN or infinite) drops its triangles instead of reaching the rasterizer,
+/// whose fixed-point conversion would reject it.
+#[test]
+fn triangles_with_non_finite_vertices_are_dropped() {
+    let mut mesh = Mesh::ellipsoid(2, 0.03, 0.03, 0.03);
+    mesh.positions[0] = Vec3::new(f32::NAN, 0.0, 0.0);
+    mesh.positions[1] = Vec3::new(0.0, f32::INFINITY, 0.0);
+    let using_broken = mesh
+        .triangles
+        .iter()
+        .filter(|t| t.contains(&0) || t.contains(&1))
+        .count();
+    let mut renderer = Renderer::new(64, 64);
+    let drawable = Drawable {
+        closed: false,
+        ..Drawable::from_mesh(&mesh, Vec3::ONE)
+    };
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        renderer.render(&[drawable], &Camera::default(), &settings(shading));
+        let stats = renderer.stats();
+        assert!(
+            stats.triangles_drawn + using_broken <= stats.triangles_in,
+            "{shading:?}: {stats:?}, {using_broken} broken"
+        );
+        assert!(
+            covered(&renderer) > 100,
+            "{shading:?}: the intact triangles vanished too"
+        );
+    }
+}
