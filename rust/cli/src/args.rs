@@ -16,7 +16,7 @@ pub const USAGE: &str = "usage:
       --kind isotonic|isometric
       --degree X               isotonic degree or isometric tension, 0..=1 (default 1)
       --k X                    isometric bulge control (default 1.5)
-      --frames N               frames in the contraction, ≥ 1 (default 1: the relaxed muscle)
+      --frames N               frames from relaxed to --degree, ≥ 1 (default 1: just --degree)
       --frame-range A..B       only frames A to B−1 (A..=B includes B)
       --yaw DEG --pitch DEG --distance M   camera orbit (default 0, -15, 0.3)
       --light X,Y,Z,INTENSITY,RRGGBB       a point light (repeatable; default one white light)
