@@ -4,6 +4,9 @@
 //! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
 //! projection's z/w in [0, 1], nearer is smaller.
 //!
+//! A clear only touches the rectangle drawn since the previous clear when the background is
+//! unchanged, because a full clear at 900×900 costs as much as drawing a simple frame.
+//!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
 //! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
 //! rounding tie, so a platform whose `powf` differs in the last bit still builds the same

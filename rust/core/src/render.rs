@@ -5,9 +5,10 @@
 //! frame at a given size and mesh size, further frames allocate nothing, which the browser's
 //! frame loop depends on to keep garbage out of wasm memory.
 //!
-//! Per drawable, every vertex is transformed once (world position, clip position, outcode and,
-//! for smooth shading, an area-weighted normal). Triangles wholly inside the clip volume — almost
-//! all of them — go straight to the rasterizer; the rest are clipped in homogeneous space first.
+//! Per drawable, every vertex is transformed and projected once (world position, clip position,
+//! outcode, screen position and, for smooth shading, an area-weighted normal). Triangles inside
+//! every clip plane (near, far and the guard band) — almost all of them — go straight to the
+//! rasterizer; the rest are clipped in homogeneous space first.
 //! Each shading mode gets its own monomorphised triangle loop, so flat shading pays nothing for
 //! the attributes Phong shading interpolates.
 //!
