@@ -10,9 +10,19 @@ pub mod camera;
 pub mod clip;
 pub mod contraction;
 pub mod fixed;
+pub mod force;
 pub mod framebuffer;
+pub mod import;
 pub mod mesh;
+pub mod model;
+pub mod morph;
+pub mod muscle;
+pub mod presets;
 pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod viewer;
+
+/// Re-exported so the wasm and command-line crates use the same vector types.
+pub use glam;

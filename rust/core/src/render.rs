@@ -23,7 +23,7 @@ use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
 use crate::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
-use crate::scene::Part;
+use crate::scene::PosedPart;
 use crate::shade::{Irradiance, PreparedLight, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
 
@@ -100,10 +100,14 @@ impl<'a> Drawable<'a> {
     }
 
     /// A scene part, striated along its fibres if it has any.
-    pub fn from_part(part: &'a Part) -> Drawable<'a> {
+    pub fn from_part(part: &'a PosedPart) -> Drawable<'a> {
         Drawable {
+            positions: &part.positions,
+            triangles: &part.triangles,
+            colour: part.colour,
+            material: Material::default(),
             fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
-            ..Drawable::from_mesh(&part.mesh, part.colour)
+            closed: true,
         }
     }
 }

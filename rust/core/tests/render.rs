@@ -5,10 +5,19 @@ use glam::{Mat4, Vec3};
 use myomorph_core::camera::{Camera, Projection};
 use myomorph_core::mesh::Mesh;
 use myomorph_core::render::{Drawable, RenderSettings, Renderer};
-use myomorph_core::scene::{ContractionState, Fusiform};
+use myomorph_core::contraction::BellyShape;
 use myomorph_core::shade::{Light, Material, Shading};
 
 const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
+
+/// The default muscle's relaxed belly.
+const BELLY: BellyShape = BellyShape { a: 0.015, b: 0.010, c: 0.050 };
+
+/// That belly lying along world x (length), with its width along y and thickness along z, as
+/// the default view sees it side-on.
+fn belly_mesh(depth: u32) -> Mesh {
+    Mesh::ellipsoid(depth, BELLY.c as f32, BELLY.a as f32, BELLY.b as f32)
+}
 
 fn settings(shading: Shading) -> RenderSettings {
     RenderSettings {
@@ -73,9 +82,12 @@ fn drawing_the_same_mesh_twice_gives_identical_depth_and_the_later_colour() {
 
 #[test]
 fn after_the_first_frame_rendering_allocates_nothing() {
-    let muscle = Fusiform::default();
-    let parts = muscle.parts(4, &ContractionState::RELAXED);
-    let drawables: Vec<Drawable> = parts.iter().map(Drawable::from_part).collect();
+    let belly = belly_mesh(4);
+    let tendon = Mesh::ellipsoid(3, 0.02, 0.0025, 0.0025);
+    let drawables = [
+        Drawable { fibre_axis: Some(Vec3::X), ..Drawable::from_mesh(&belly, Vec3::new(0.58, 0.08, 0.07)) },
+        Drawable::from_mesh(&tendon, Vec3::new(0.82, 0.78, 0.68)),
+    ];
     let mut renderer = Renderer::new(120, 90);
     let all_on = RenderSettings {
         antialias: true,
@@ -215,11 +227,10 @@ fn closed_meshes_lose_their_back_faces_and_open_ones_keep_them() {
 /// brightest where its normal faces the light.
 #[test]
 fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
-    let muscle = Fusiform::default();
-    let shape = muscle.belly(&ContractionState::RELAXED);
-    let belly = &muscle.parts(6, &ContractionState::RELAXED)[0];
+    let shape = BELLY;
+    let belly = belly_mesh(6);
     let centre = {
-        let (lo, hi) = belly.mesh.bounds();
+        let (lo, hi) = belly.bounds();
         (lo + hi) * 0.5
     };
     let (size, height) = (256u32, 0.12f32);
@@ -241,7 +252,7 @@ fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
             ks: 0.0,
             shininess: 1.0,
         },
-        ..Drawable::from_part(belly)
+        ..Drawable::from_mesh(&belly, Vec3::new(0.58, 0.08, 0.07))
     };
     let mut renderer = Renderer::new(size, size);
     renderer.render(&[drawable], &camera, &lit);
