@@ -5,9 +5,10 @@
 //! frame at a given size and mesh size, further frames allocate nothing, which the browser's
 //! frame loop depends on to keep garbage out of wasm memory.
 //!
-//! Per drawable, every vertex is transformed once (world position, clip position, outcode and,
-//! for smooth shading, an area-weighted normal). Triangles wholly inside the clip volume — almost
-//! all of them — go straight to the rasterizer; the rest are clipped in homogeneous space first.
+//! Per drawable, every vertex is transformed and projected once (world position, clip position,
+//! outcode, screen position and, for smooth shading, an area-weighted normal). Triangles inside
+//! every clip plane (near, far and the guard band) — almost all of them — go straight to the
+//! rasterizer; the rest are clipped in homogeneous space first.
 //! Each shading mode gets its own monomorphised triangle loop, so flat shading pays nothing for
 //! the attributes Phong shading interpolates.
 //!
@@ -17,9 +18,9 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 pub use crate::camera::{Camera, Projection};
-use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS};
+use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
 use crate::fixed::FDot8;
-use crate::framebuffer::{Framebuffer, SrgbTables};
+use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
 use crate::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
 use crate::scene::PosedPart;
@@ -290,6 +291,7 @@ impl Renderer {
             height,
             color,
             depth,
+            written: Rect::EMPTY,
         };
         for d in drawables {
             draw(
@@ -305,6 +307,8 @@ impl Renderer {
         if settings.show_lights {
             draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
+        let written = target.written;
+        target_fb.mark_written(written);
         if settings.antialias {
             framebuffer.resolve_from(samples, factor, tables);
         }
@@ -388,23 +392,43 @@ fn draw(
     // positions are used as they are.
     if !frame.model_is_identity {
         scratch.world.clear();
-        scratch.world.extend(d.positions.iter().map(|&p| frame.model.transform_point3(p)));
+        scratch
+            .world
+            .extend(d.positions.iter().map(|&p| frame.model.transform_point3(p)));
     }
-    let world: &[Vec3] = if frame.model_is_identity { d.positions } else { &scratch.world };
+    let world: &[Vec3] = if frame.model_is_identity {
+        d.positions
+    } else {
+        &scratch.world
+    };
     scratch.clip.clear();
-    scratch.clip.extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
+    scratch
+        .clip
+        .extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
     scratch.codes.clear();
-    scratch.codes.extend(scratch.clip.iter().map(|&c| outcodes(c)));
+    scratch
+        .codes
+        .extend(scratch.clip.iter().map(|&c| outcodes(c)));
     // Vertices inside every clip plane are projected once here rather than once per triangle;
     // the others are only ever used through the clipper.
     scratch.screen.clear();
-    scratch.screen.extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
-        if code == 0 { frame.project(c) } else { ScreenVertex::default() }
-    }));
+    scratch
+        .screen
+        .extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
+            if code == 0 {
+                frame.project(c)
+            } else {
+                ScreenVertex::default()
+            }
+        }));
     if shading != Shading::Flat {
         vertex_normals(d.positions, d.triangles, &mut scratch.normals);
         for n in &mut scratch.normals {
-            let world_normal = if frame.model_is_identity { *n } else { frame.normal_matrix * *n };
+            let world_normal = if frame.model_is_identity {
+                *n
+            } else {
+                frame.normal_matrix * *n
+            };
             *n = world_normal.normalize_or_zero();
         }
     }
@@ -548,6 +572,35 @@ fn orient(
     ))
 }
 
+/// Rasterizes one oriented triangle. Its varyings and face data are made on its first covered
+/// sample: at depth 7 most triangles are smaller than a pixel and many cover no sample centre at
+/// all, and per-face lighting of those measured an eighth of a flat frame.
+#[inline]
+fn fill_lazy<Face, S, M>(
+    target: &mut Target,
+    sv: &[ScreenVertex; 3],
+    wire: Option<f32>,
+    n: usize,
+    shade: &S,
+    make: M,
+) where
+    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    M: Fn() -> (Varyings, Face),
+{
+    let mut made: Option<(Varyings, Face)> = None;
+    let mut colour = |f: &Fragment| {
+        let (vs, fd) = made.get_or_insert_with(&make);
+        let weights = if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
+        shade(fd, vs, weights)
+    };
+    match wire {
+        None => fill_triangle(target, sv, false, colour),
+        Some(half) => fill_triangle(target, sv, true, |f| {
+            wire_over(colour(f), f.edge_distance, half)
+        }),
+    };
+}
+
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
 /// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
 /// triangle is seen from behind), `shade` colours a sample from the varyings and the
@@ -566,19 +619,11 @@ fn triangles<V, F, Face, S>(
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
     F: Fn([usize; 3], bool) -> Face,
+    Face: Copy,
     S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
 {
     let vertex_count = g.clip.len();
     let wire = frame.wire_half_width;
-    let mut fill = |sv: &[ScreenVertex; 3], vs: &Varyings, fd: &Face| {
-        let weights = |f: &Fragment| if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
-        match wire {
-            None => fill_triangle(target, sv, false, |f| shade(fd, vs, weights(f))),
-            Some(half) => fill_triangle(target, sv, true, |f| {
-                wire_over(shade(fd, vs, weights(f)), f.edge_distance, half)
-            }),
-        };
-    };
     let varyings_of = |t: [usize; 3], swapped: bool| {
         let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
         let order = if swapped { [t[0], t[2], t[1]] } else { t };
@@ -593,16 +638,16 @@ fn triangles<V, F, Face, S>(
             continue;
         }
         let c = t.map(|i| g.codes[i]);
-        if c[0] & c[1] & c[2] != 0 {
+        if c[0] & c[1] & c[2] != 0 || (c[0] | c[1] | c[2]) & NOT_FINITE != 0 {
             continue;
         }
         if c[0] | c[1] | c[2] == 0 {
-            let Some((sv, swapped, back)) =
-                orient(t.map(|i| g.screen[i]), frame, d.closed)
-            else {
+            let Some((sv, swapped, back)) = orient(t.map(|i| g.screen[i]), frame, d.closed) else {
                 continue;
             };
-            fill(&sv, &varyings_of(t, swapped), &face(t, back));
+            fill_lazy(target, &sv, wire, n, &shade, || {
+                (varyings_of(t, swapped), face(t, back))
+            });
             stats.triangles_drawn += 1;
             continue;
         }
@@ -629,8 +674,9 @@ fn triangles<V, F, Face, S>(
             } else {
                 fan
             };
-            let fd = face_data.get_or_insert_with(|| face(t, back));
-            fill(&sv, &order.map(|v| v.varyings), fd);
+            let fd = *face_data.get_or_insert_with(|| face(t, back));
+            let vs = order.map(|v| v.varyings);
+            fill_lazy(target, &sv, wire, n, &shade, || (vs, fd));
         }
         stats.triangles_drawn += face_data.is_some() as usize;
     }
@@ -648,7 +694,8 @@ fn draw_light_markers(
     let radius = LIGHT_MARKER_RADIUS_PX * factor as f32;
     for light in settings.lights.iter().take(MAX_LIGHTS) {
         let clip = frame.view_proj * light.position.extend(1.0);
-        if outcodes(clip) & 0b11 != 0 {
+        // Behind the near plane, beyond the far one, or not a position at all.
+        if outcodes(clip) & (0b11 | NOT_FINITE) != 0 {
             continue;
         }
         let (inv_w, w, h) = (1.0 / clip.w, target.width as i32, target.height as i32);
@@ -670,6 +717,9 @@ fn draw_light_markers(
             ((cy - radius).floor() as i32).max(0),
             ((cy + radius).ceil() as i32).min(h - 1),
         );
+        if x0 <= x1 && y0 <= y1 {
+            target.written.include(Rect { x0, y0, x1, y1 });
+        }
         for y in y0..=y1 {
             for x in x0..=x1 {
                 let (dx, dy) = (x as f32 + 0.5 - cx, y as f32 + 0.5 - cy);

@@ -319,3 +319,89 @@ fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
         "lit top {top} should be far brighter than the bottom {bottom}"
     );
 }
+
+/// The renderer clears only what the previous frame drew; nothing of that frame may survive.
+#[test]
+fn a_frame_shows_no_trace_of_the_frame_before() {
+    let (big, small) = (
+        Mesh::ellipsoid(3, 0.06, 0.05, 0.04),
+        Mesh::ellipsoid(3, 0.01, 0.01, 0.01),
+    );
+    let lights_on = RenderSettings {
+        show_lights: true,
+        lights: vec![Light::white(Vec3::new(0.05, 0.05, 0.1), 1.0)],
+        ..settings(Shading::Gouraud)
+    };
+    let mut fresh = Renderer::new(80, 60);
+    fresh.render(
+        &[Drawable::from_mesh(&small, Vec3::ONE)],
+        &Camera::default(),
+        &settings(Shading::Gouraud),
+    );
+    let mut reused = Renderer::new(80, 60);
+    for previous in [
+        lights_on.clone(),
+        RenderSettings {
+            antialias: true,
+            ..lights_on.clone()
+        },
+        lights_on,
+    ] {
+        reused.render(
+            &[Drawable::from_mesh(&big, Vec3::ONE)],
+            &Camera {
+                yaw: 0.5,
+                ..Camera::default()
+            },
+            &previous,
+        );
+        reused.render(
+            &[Drawable::from_mesh(&small, Vec3::ONE)],
+            &Camera::default(),
+            &settings(Shading::Gouraud),
+        );
+        let stale = fresh
+            .framebuffer()
+            .color()
+            .chunks(4)
+            .zip(reused.framebuffer().color().chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            stale, 0,
+            "{stale} pixels differ from a fresh render after a frame with {previous:?}"
+        );
+        assert_eq!(fresh.framebuffer().depth(), reused.framebuffer().depth());
+    }
+}
+
+/// A broken vertex (NaN or infinite) drops its triangles instead of reaching the rasterizer,
+/// whose fixed-point conversion would reject it.
+#[test]
+fn triangles_with_non_finite_vertices_are_dropped() {
+    let mut mesh = Mesh::ellipsoid(2, 0.03, 0.03, 0.03);
+    mesh.positions[0] = Vec3::new(f32::NAN, 0.0, 0.0);
+    mesh.positions[1] = Vec3::new(0.0, f32::INFINITY, 0.0);
+    let using_broken = mesh
+        .triangles
+        .iter()
+        .filter(|t| t.contains(&0) || t.contains(&1))
+        .count();
+    let mut renderer = Renderer::new(64, 64);
+    let drawable = Drawable {
+        closed: false,
+        ..Drawable::from_mesh(&mesh, Vec3::ONE)
+    };
+    for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        renderer.render(&[drawable], &Camera::default(), &settings(shading));
+        let stats = renderer.stats();
+        assert!(
+            stats.triangles_drawn + using_broken <= stats.triangles_in,
+            "{shading:?}: {stats:?}, {using_broken} broken"
+        );
+        assert!(
+            covered(&renderer) > 100,
+            "{shading:?}: the intact triangles vanished too"
+        );
+    }
+}
