@@ -30,7 +30,7 @@ fn params() -> ViewParams {
 }
 
 fn viewer() -> Viewer {
-    let mut viewer = Viewer::new(64, 48);
+    let mut viewer = Viewer::new(128, 96);
     viewer.set_params(params()).unwrap();
     viewer.use_preset("fusiform").unwrap();
     viewer
