@@ -1,0 +1,276 @@
+// The viewer as a student uses it: opening files, moving lights, scrubbing, exporting, the
+// keyboard, languages and small screens.
+
+import { mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, Page } from 'playwright-core';
+import { PNG } from 'pngjs';
+import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, silhouette, type Pixels } from './browser';
+
+const FIXTURES = join(import.meta.dirname, '..', 'fixtures');
+const INVALID_OBJ = ['issue-140-zero-face-idx.obj', 'invalid-relative-vertex-index.obj', 'invalid-relative-texture-index.obj', 'test-nan.obj'];
+const INVALID_GLTF = ['invalid-accessor-past-view.gltf', 'invalid-external-buffer.gltf', 'invalid-index-out-of-range.gltf', 'invalid-json.gltf', 'invalid-truncated.glb'];
+
+let browser: Browser;
+beforeAll(async () => {
+  browser = await launch();
+});
+afterAll(async () => {
+  await browser?.close();
+});
+
+function differing(a: Pixels, b: Pixels): number {
+  let count = 0;
+  for (let i = 0; i < a.data.length; i += 4) if (a.data[i] !== b.data[i] || a.data[i + 1] !== b.data[i + 1] || a.data[i + 2] !== b.data[i + 2]) count++;
+  return count;
+}
+
+async function upload(page: Page, file: string, selector = '#upload'): Promise<void> {
+  await redrawAfter(page, () => page.setInputFiles(selector, file));
+}
+
+/** Mean brightness of the muscle's pixels in a vertical band of the canvas (fractions of width). */
+function bandBrightness(p: Pixels, background: readonly number[], from: number, to: number): number {
+  let sum = 0;
+  let n = 0;
+  for (let y = 0; y < p.height; y++) {
+    for (let x = Math.floor(from * p.width); x < to * p.width; x++) {
+      const c = pixel(p, x, y);
+      if (sameColour(c, background, 8)) continue;
+      sum += c[0] + c[1] + c[2];
+      n++;
+    }
+  }
+  return n ? sum / n : 0;
+}
+
+describe('opening files', () => {
+  it('renders every valid OBJ fixture and refuses the invalid ones, keeping the previous model', async () => {
+    const { page, errors } = await openApp(browser, inject('baseUrl'));
+    const objs = readdirSync(join(FIXTURES, 'obj')).filter((f) => f.endsWith('.obj'));
+    expect(objs.length).toBeGreaterThan(10);
+    for (const file of objs.filter((f) => !INVALID_OBJ.includes(f))) {
+      await upload(page, join(FIXTURES, 'obj', file));
+      expect(await page.locator('#alert').isVisible(), `${file}: ${await page.locator('#alert').textContent()}`).toBe(false);
+      expect(await page.locator('#status').textContent()).toContain(file);
+      const image = await canvasPixels(page);
+      expect(silhouette(image, pixel(image, 1, 1)).count, `${file} drew nothing`).toBeGreaterThan(50);
+    }
+    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
+    const torus = await canvasPixels(page);
+    for (const file of INVALID_OBJ) {
+      await page.setInputFiles('#upload', join(FIXTURES, 'obj', file));
+      const alert = page.locator('#alert');
+      await expect.poll(() => alert.isVisible(), { message: file }).toBe(true);
+      const text = (await alert.textContent()) ?? '';
+      expect(text, file).toContain(file);
+      expect(text, file).toMatch(/line \d+/);
+      expect(differing(torus, await canvasPixels(page)), `${file} changed the picture`).toBe(0);
+      await page.click('#alert-dismiss');
+    }
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('opens glTF and GLB, morphing to a morph target, and refuses broken ones', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await upload(page, join(FIXTURES, 'gltf', 'morph-cube.gltf'));
+    await redrawAfter(page, () => page.locator('#scrub').fill('0'));
+    const relaxed = await canvasPixels(page);
+    await redrawAfter(page, () => page.locator('#degree').fill('1'));
+    expect(differing(relaxed, await canvasPixels(page)), 'pixels changed by morphing to the target').toBeGreaterThan(500);
+    await upload(page, join(FIXTURES, 'gltf', 'three-cubes.glb'));
+    expect(await page.locator('#status').textContent()).toContain('three-cubes.glb');
+    for (const file of INVALID_GLTF) {
+      await page.setInputFiles('#upload', join(FIXTURES, 'gltf', file));
+      await expect.poll(() => page.locator('#alert').isVisible(), { message: file }).toBe(true);
+      expect(await page.locator('#alert').textContent()).toContain(file);
+      await page.click('#alert-dismiss');
+    }
+    await page.context().close();
+  });
+
+  it('opens a file dropped on the page and refuses one over 50 MB', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const text = readFileSync(join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'), 'utf8');
+    await redrawAfter(page, () =>
+      page.evaluate((contents) => {
+        const data = new DataTransfer();
+        data.items.add(new File([contents], 'dropped-torus.obj', { type: 'text/plain' }));
+        document.getElementById('view')!.dispatchEvent(new DragEvent('drop', { dataTransfer: data, bubbles: true }));
+      }, text),
+    );
+    expect(await page.locator('#status').textContent()).toContain('dropped-torus.obj');
+    const huge = join(mkdtempSync(join(tmpdir(), 'myomorph-')), 'huge.obj');
+    writeFileSync(huge, Buffer.alloc(51 * 1024 * 1024, 32));
+    await page.setInputFiles('#upload', huge);
+    await expect.poll(() => page.locator('#alert').isVisible()).toBe(true);
+    expect(await page.locator('#alert').textContent()).toContain('huge.obj');
+    expect(await page.locator('#alert').textContent()).toContain('50 MB');
+    await page.context().close();
+  });
+
+  it('takes a second OBJ as the contracted shape of the first', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
+    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'), '#upload-contracted');
+    expect(await page.locator('#alert').isVisible()).toBe(false);
+    await page.context().close();
+  });
+});
+
+describe('lights, playback and export', () => {
+  it('brightens the side a light moves to', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&shading=phong&lights=0,0.05,0.3,1,ffffff&ambient=0.05');
+    const before = await canvasPixels(page);
+    const background = pixel(before, 1, 1);
+    await redrawAfter(page, () => page.locator('#light-x-number').fill('-0.4'));
+    const after = await canvasPixels(page);
+    // Left end minus right end of the muscle: about even with the light in front, clearly
+    // positive once the light has moved to the left.
+    const lean = (p: Pixels) => bandBrightness(p, background, 0.05, 0.3) - bandBrightness(p, background, 0.7, 0.95);
+    expect(Math.abs(lean(before)), 'left/right imbalance with the light in front').toBeLessThan(20);
+    expect(lean(after), 'left end brighter than the right after the light moved left').toBeGreaterThan(40);
+    await page.context().close();
+  });
+
+  it('drags a light by its marker', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const box = (await page.locator('#view').boundingBox())!;
+    const marker = await page.evaluate(() => {
+      const link = new URLSearchParams(location.search);
+      return link.get('lights');
+    });
+    expect(marker).toBeNull();
+    // The default light sits up and to the right; find its marker as the brightest small spot.
+    const image = await canvasPixels(page);
+    let best = { x: 0, y: 0, v: 0 };
+    for (let y = 0; y < image.height / 2; y++) {
+      for (let x = image.width / 2; x < image.width; x++) {
+        const [r, g, b] = pixel(image, x, y);
+        if (r + g + b > best.v) best = { x, y, v: r + g + b };
+      }
+    }
+    expect(best.v).toBeGreaterThan(700);
+    await page.mouse.move(box.x + best.x, box.y + best.y);
+    await page.mouse.down();
+    await redrawAfter(page, () => page.mouse.move(box.x + best.x - 200, box.y + best.y, { steps: 5 }));
+    await page.mouse.up();
+    await page.waitForTimeout(400);
+    const lights = new URLSearchParams(await page.evaluate(() => location.search)).get('lights') ?? '';
+    expect(Number(lights.split(',')[0]), `lights=${lights}`).toBeLessThan(0.12);
+    await page.context().close();
+  });
+
+  it('changes the silhouette when the frame is scrubbed, stepped or picked from the filmstrip', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=8');
+    const background = pixel(await canvasPixels(page), 1, 1);
+    const last = silhouette(await canvasPixels(page), background);
+    await redrawAfter(page, () => page.locator('#scrub').fill('0'));
+    const first = silhouette(await canvasPixels(page), background);
+    expect(first.width).toBeGreaterThan(last.width);
+    expect(await page.locator('#frame-number').textContent()).toBe('1 of 8');
+    await redrawAfter(page, () => page.click('#next-frame'));
+    expect(await page.locator('#frame-number').textContent()).toBe('2 of 8');
+    await expect.poll(() => page.locator('.thumb').count()).toBe(8);
+    await redrawAfter(page, () => page.click('.thumb[data-frame="5"]'));
+    expect(await page.locator('#frame-number').textContent()).toBe('6 of 8');
+    expect(await page.locator('.thumb[data-frame="5"]').getAttribute('aria-selected')).toBe('true');
+    await page.context().close();
+  });
+
+  it('plays and pauses', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=60&frame=0');
+    await page.click('#play');
+    await expect.poll(async () => (await page.locator('#frame-number').textContent()) !== '1 of 60').toBe(true);
+    await page.click('#play');
+    const paused = await page.locator('#frame-number').textContent();
+    await page.waitForTimeout(300);
+    expect(await page.locator('#frame-number').textContent()).toBe(paused);
+    await page.context().close();
+  });
+
+  it('exports the frame as a PNG with the pixels on the canvas', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-png')]);
+    const png = PNG.sync.read(readFileSync((await download.path())!));
+    const shown = await canvasPixels(page);
+    expect([png.width, png.height]).toEqual([shown.width, shown.height]);
+    expect(differing(shown, { width: png.width, height: png.height, data: new Uint8Array(png.data) })).toBe(0);
+    await page.context().close();
+  });
+
+  it('shows readouts with volume kept and a force for each muscle', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1');
+    const rows = page.locator('#readouts tbody tr');
+    expect(await rows.count()).toBeGreaterThanOrEqual(5);
+    for (const text of await rows.allTextContents()) {
+      expect(text).toMatch(/cm³/);
+      expect(text).toMatch(/±0\.0%|[+−]0\.0%/);
+      expect(text).toMatch(/\d N/);
+    }
+    await page.context().close();
+  });
+});
+
+describe('access', () => {
+  it('works from the keyboard: arrows orbit the focused view, with a visible focus ring', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await page.focus('#view');
+    await page.keyboard.press('ArrowLeft');
+    await page.keyboard.press('+');
+    await page.waitForTimeout(400);
+    const [yaw, pitch, distance] = (new URLSearchParams(await page.evaluate(() => location.search)).get('cam') ?? '').split(',').map(Number);
+    expect([yaw, pitch]).toEqual([-5, 0]);
+    expect(distance, 'distance after + (zoom in)').toBeLessThan(0.21);
+    const outline = await page.evaluate(() => getComputedStyle(document.getElementById('view')!).outlineStyle);
+    expect(outline).toBe('solid');
+    await page.context().close();
+  });
+
+  it('labels every control and describes the canvas', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const unlabelled = await page.evaluate(() =>
+      [...document.querySelectorAll('input, select, button, textarea')]
+        .filter((e) => (e as HTMLElement).offsetParent !== null || (e as HTMLInputElement).type === 'file')
+        .filter((e) => {
+          const labelled = (e as HTMLInputElement).labels?.length || e.getAttribute('aria-label') || e.textContent?.trim();
+          return !labelled;
+        })
+        .map((e) => e.outerHTML.slice(0, 80)),
+    );
+    expect(unlabelled).toEqual([]);
+    expect(await page.locator('#view').getAttribute('aria-label')).toMatch(/Fusiform muscle, relaxed\. Frame 30 of 30/);
+    await page.context().close();
+  });
+
+  it('speaks Russian when the link asks', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&lang=ru');
+    expect(await page.locator('label[for="degree"]').textContent()).toContain('Степень');
+    expect(await page.evaluate(() => document.documentElement.lang)).toBe('ru');
+    await page.context().close();
+  });
+
+  it('does not autoplay when the user prefers reduced motion', async () => {
+    const context = await browser.newContext({ reducedMotion: 'reduce' });
+    const page = await context.newPage();
+    await page.goto(`${inject('baseUrl')}?v=1&play=1&degree=1&frame=0`);
+    await page.waitForFunction(() => Number(document.body.dataset.frames ?? 0) >= 1);
+    await page.waitForTimeout(400);
+    expect(await page.locator('#frame-number').textContent()).toBe('1 of 30');
+    expect(await page.locator('#play').getAttribute('aria-pressed')).toBe('false');
+    await context.close();
+  });
+
+  it('fits a phone screen without sideways scrolling', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '', { width: 390, height: 844 });
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+    expect(overflow).toBeLessThanOrEqual(0);
+    const canvas = (await page.locator('#view').boundingBox())!;
+    expect(canvas.width).toBeGreaterThan(350);
+    expect(canvas.height).toBeGreaterThan(250);
+    await page.context().close();
+  });
+});
