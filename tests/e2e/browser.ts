@@ -38,6 +38,11 @@ export async function openApp(
     if (message.type() === 'error') errors.push(message.text());
   });
   page.on('pageerror', (error) => errors.push(error.message));
+  await page.addInitScript(() => {
+    const violations: string[] = [];
+    (window as unknown as { cspViolations: string[] }).cspViolations = violations;
+    document.addEventListener('securitypolicyviolation', (e) => violations.push(`${e.violatedDirective}: ${e.blockedURI}`));
+  });
   await page.goto(`${baseUrl}${query}`);
   await waitForFrames(page, 1);
   return { page, foreignRequests, errors };

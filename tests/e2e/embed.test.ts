@@ -133,6 +133,16 @@ describe('the embedding API', () => {
     expect(size).toEqual(canvasSize);
   });
 
+  it('follows the size of its frame', async () => {
+    const before = await viewerFrame().evaluate(() => (document.getElementById('view') as HTMLCanvasElement).width);
+    await page.evaluate(() => {
+      (document.getElementById('viewer') as HTMLIFrameElement).width = '480';
+    });
+    await expect
+      .poll(() => viewerFrame().evaluate(() => (document.getElementById('view') as HTMLCanvasElement).width))
+      .toBeLessThan(before);
+  });
+
   it('answers unknown and malformed commands with an error', async () => {
     const unknown = await send({ type: 'explode' });
     expect(unknown.type).toBe('error');

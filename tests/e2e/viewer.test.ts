@@ -202,6 +202,37 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
+  it('records the whole contraction as a WebM video', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&aa=0');
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.click('#export-video')]);
+    expect(download.suggestedFilename()).toBe('myomorph-contraction.webm');
+    const video = readFileSync((await download.path())!);
+    expect(video.length).toBeGreaterThan(1000);
+    expect([...video.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
+    expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('6 of 6');
+    await page.context().close();
+  });
+
+  it('copies the link and offers an iframe snippet for the chosen size and controls', async () => {
+    const context = await browser.newContext({ viewport: { width: 1000, height: 700 } });
+    await context.grantPermissions(['clipboard-read', 'clipboard-write']);
+    const page = await context.newPage();
+    await page.goto(`${inject('baseUrl')}?v=1&degree=0.5`);
+    await page.waitForFunction(() => Number(document.body.dataset.frames ?? 0) >= 1);
+    await page.click('#copy-link');
+    await expect.poll(() => page.evaluate(() => navigator.clipboard.readText())).toContain('?v=1&degree=0.5');
+    await page.click('#embed');
+    await page.selectOption('#embed-size', '1024x640');
+    await page.locator('#embed-ui-lights').check();
+    const snippet = await page.inputValue('#embed-code');
+    expect(snippet).toMatch(/^<iframe src="[^"]*\?v=1&amp;degree=0\.5&amp;embed=1&amp;ui=playback,lights"/);
+    expect(snippet).toContain('width="1024" height="640"');
+    expect(snippet).toContain('sandbox="allow-scripts allow-same-origin');
+    await page.click('#embed-close');
+    expect(await page.locator('#embed-dialog').count()).toBe(0);
+    await context.close();
+  });
+
   it('shows readouts with volume kept and a force for each muscle', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1');
     const rows = page.locator('#readouts tbody tr');

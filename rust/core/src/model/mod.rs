@@ -4,7 +4,7 @@
 //! Loading checks everything before anything is built: a wrong or missing field, a number out of
 //! range, a negative size or a degenerate axis is a [`ModelError`] that names its JSON path
 //! (`muscles[2].belly.width: must be > 0, got -3`); JSON syntax errors give line and column. The
-//! format is documented in `docs/model-format.md` and described by
+//! format is documented in the README and described by
 //! `schema/myomorph-model.schema.json`; every built-in preset (`presets`) is a file in it.
 //!
 //! A validated model is in SI units (metres, radians, newtons), whatever `units` the file used.

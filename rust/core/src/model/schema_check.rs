@@ -10,7 +10,7 @@ use crate::presets;
 use crate::scene::{Animation, PosedScene, Settings};
 
 const SCHEMA: &str = include_str!("../../../../schema/myomorph-model.schema.json");
-const DOCS: &str = include_str!("../../../../docs/model-format.md");
+const DOCS: &str = include_str!("../../../../README.md");
 
 /// Keywords that only annotate.
 const ANNOTATIONS: [&str; 5] = ["$schema", "$id", "title", "description", "default"];
@@ -122,7 +122,7 @@ fn every_preset_satisfies_the_schema() {
 #[test]
 fn documented_examples_satisfy_the_schema_and_load() {
     let examples = documented_examples();
-    assert!(examples.len() >= 2, "docs/model-format.md has {} JSON examples", examples.len());
+    assert!(examples.len() >= 2, "README.md has {} JSON examples", examples.len());
     for (i, text) in examples.iter().enumerate() {
         let found = check(text);
         assert!(found.is_empty(), "example {i}: {found:#?}");
