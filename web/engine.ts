@@ -112,10 +112,14 @@ export class Engine {
     this.#image = null;
   }
 
-  /** Renders the current state and draws it; returns how long the render took. */
-  draw(): FrameStats {
+  /**
+   * Renders the current state and draws it; returns how long the render took. A preview skips
+   * antialiasing, for frames shown while the user drags or plays.
+   */
+  draw(preview = false): FrameStats {
     const started = performance.now();
-    this.#viewer.render();
+    if (preview) this.#viewer.renderPreview();
+    else this.#viewer.render();
     const ms = performance.now() - started;
     this.#context.putImageData(this.#frameImage(), 0, 0);
     return { ms, triangles: this.#viewer.triangleCount() };

@@ -15,6 +15,10 @@ import { buildPanels, defaultView } from './ui/panels';
 
 const MAX_DEVICE_PIXEL_RATIO = 2;
 const MAX_FILE_BYTES = 50 * 1024 * 1024;
+/** While changes keep coming this recently, slow antialiased frames are previewed without it. */
+const PREVIEW_MS = 200;
+/** A full frame slower than this is worth previewing while the user interacts. */
+const SLOW_FRAME_MS = 12;
 const THUMB_WIDTH = 96;
 const THUMB_HEIGHT = 60;
 /** Keys whose change alters the frames' shapes, so the filmstrip must be redrawn. */
@@ -194,9 +198,14 @@ async function main(): Promise<void> {
     panelHost.hidden = shown.length === 0;
   };
 
-  // Drawing: at most once per animation frame, however many changes arrive.
+  // Drawing: at most once per animation frame, however many changes arrive. While the user
+  // drags or plays, a slow antialiased frame is previewed without antialiasing and refined
+  // once the changes stop. Replies and snapshots follow the next frame shown, preview or not.
   let pending = 0;
   let drawn = 0;
+  let lastChange = 0;
+  let lastFullMs = 0;
+  let refine = 0;
   let shownFrame = -1;
   let afterDraw: (() => void)[] = [];
   let readouts: MuscleReadout[] = [];
@@ -207,24 +216,32 @@ async function main(): Promise<void> {
     if (pending) return;
     pending = requestAnimationFrame(() => {
       pending = 0;
-      const frame = engine.draw();
-      drawn++;
       const state = store.state;
+      const busy = state.play || performance.now() - lastChange < PREVIEW_MS;
+      const preview = state.aa && busy && lastFullMs > SLOW_FRAME_MS;
+      const frame = engine.draw(preview);
       stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1) });
       canvas.setAttribute('aria-label', describe(state, modelName, t));
       readouts = engine.readouts();
       renderReadoutTable(table, readouts, t);
       drawForcePlot(plot, curve, readouts, t);
       plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(readouts)}`);
-      document.body.dataset.frames = String(drawn);
       if (state.frame !== shownFrame) {
         shownFrame = state.frame;
         api.announceFrame(state.frame);
       }
-      api.announceReady();
       const callbacks = afterDraw;
       afterDraw = [];
       for (const callback of callbacks) callback();
+      if (preview) {
+        clearTimeout(refine);
+        refine = window.setTimeout(requestDraw, PREVIEW_MS);
+        return;
+      }
+      lastFullMs = frame.ms;
+      drawn++;
+      document.body.dataset.frames = String(drawn);
+      api.announceReady();
     });
   };
 
@@ -298,6 +315,7 @@ async function main(): Promise<void> {
   };
 
   store.subscribe((state, changed) => {
+    lastChange = performance.now();
     if (changed.has('preset') && !state.model) {
       try {
         usePreset(state.preset);

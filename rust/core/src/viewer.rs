@@ -545,6 +545,14 @@ impl Viewer {
         self.renderer.render(&drawables, &params.camera(), &self.settings);
     }
 
+    /// Renders without antialiasing whatever the parameters say: the page shows such a preview
+    /// while the user drags or plays, when a full frame would take too long, then refines.
+    pub fn render_preview(&mut self) {
+        let antialias = std::mem::replace(&mut self.settings.antialias, false);
+        self.render();
+        self.settings.antialias = antialias;
+    }
+
     /// Renders frame `frame` of the current contraction into the thumbnail buffer.
     pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), ParamError> {
         let Some(params) = &self.params else {

@@ -55,6 +55,12 @@ impl Viewer {
         self.inner.render();
     }
 
+    /// A frame without antialiasing, for previews while the user interacts.
+    #[wasm_bindgen(js_name = renderPreview)]
+    pub fn render_preview(&mut self) {
+        self.inner.render_preview();
+    }
+
     pub fn width(&self) -> u32 {
         self.inner.renderer().framebuffer().width()
     }
