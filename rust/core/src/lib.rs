@@ -19,6 +19,7 @@ pub mod morph;
 pub mod muscle;
 pub mod presets;
 pub mod raster;
+pub mod reference_scenes;
 pub mod render;
 pub mod scene;
 pub mod shade;

@@ -208,3 +208,48 @@ impl BenchScene {
 pub fn bench_scenarios() -> Vec<String> {
     bench_scenes::scenario_names()
 }
+
+/// One scene of `myomorph_core::reference_scenes`, rendered in wasm when it is built, so the
+/// browser test can compare the wasm frame with the reviewed PNG the native test uses.
+#[wasm_bindgen]
+pub struct ReferenceScene {
+    renderer: Renderer,
+}
+
+#[wasm_bindgen]
+impl ReferenceScene {
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str) -> Result<ReferenceScene, String> {
+        let scene = myomorph_core::reference_scenes::scene(name)
+            .ok_or_else(|| format!("unknown reference scene `{name}`"))?;
+        Ok(ReferenceScene { renderer: scene.render() })
+    }
+
+    pub fn width(&self) -> u32 {
+        self.renderer.framebuffer().width()
+    }
+
+    pub fn height(&self) -> u32 {
+        self.renderer.framebuffer().height()
+    }
+
+    /// Byte offset of the RGBA frame in wasm memory; valid while this scene lives.
+    #[wasm_bindgen(js_name = framePtr)]
+    pub fn frame_ptr(&self) -> usize {
+        self.renderer.framebuffer().color().as_ptr() as usize
+    }
+
+    #[wasm_bindgen(js_name = frameLen)]
+    pub fn frame_len(&self) -> usize {
+        self.renderer.framebuffer().color().len()
+    }
+}
+
+/// Every reference scene's name, which is also its PNG's file stem under `tests/reference/`.
+#[wasm_bindgen(js_name = referenceScenes)]
+pub fn reference_scenes() -> Vec<String> {
+    myomorph_core::reference_scenes::names()
+        .into_iter()
+        .map(String::from)
+        .collect()
+}

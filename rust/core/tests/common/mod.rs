@@ -52,30 +52,42 @@ fn read_png(path: &std::path::Path) -> Option<(u32, u32, Vec<u8>)> {
     Some((info.width, info.height, buf))
 }
 
+/// File stems of every PNG in `tests/reference/`, sorted.
+pub fn reference_pngs() -> Vec<String> {
+    let folder = repo_root().join("tests/reference");
+    let entries = std::fs::read_dir(&folder)
+        .unwrap_or_else(|e| panic!("cannot list {}: {e}", folder.display()));
+    let mut stems: Vec<String> = entries
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "png"))
+        .map(|path| path.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    stems.sort();
+    stems
+}
+
 /// Compares a frame with `tests/reference/<name>.png` exactly. With
 /// `MYOMORPH_UPDATE_REFERENCES=1` it rewrites the reference instead. On a mismatch it writes the
 /// frame and a diff image (differing pixels red, others a faint grey copy) to `tests/output/`
-/// and fails with the count, bounding box and first differing pixels.
-pub fn assert_matches_reference(name: &str, fb: &Framebuffer) {
+/// and returns the count, bounding box and first differing pixels.
+pub fn compare_with_reference(name: &str, fb: &Framebuffer) -> Result<(), String> {
     let reference = repo_root()
         .join("tests/reference")
         .join(format!("{name}.png"));
     let (w, h, actual) = (fb.width(), fb.height(), fb.color());
     if std::env::var("MYOMORPH_UPDATE_REFERENCES").is_ok_and(|v| v == "1") {
         write_png(&reference, w, h, actual);
-        return;
+        return Ok(());
     }
     let Some((rw, rh, expected)) = read_png(&reference) else {
-        panic!(
+        return Err(format!(
             "{} is missing; run with MYOMORPH_UPDATE_REFERENCES=1, then review it",
             reference.display()
-        );
+        ));
     };
-    assert_eq!(
-        (rw, rh),
-        (w, h),
-        "{name}: reference is {rw}×{rh}, frame is {w}×{h}"
-    );
+    if (rw, rh) != (w, h) {
+        return Err(format!("{name}: reference is {rw}×{rh}, frame is {w}×{h}"));
+    }
     let mut differing = Vec::new();
     let mut diff = vec![0u8; actual.len()];
     for (i, (a, e)) in actual.chunks(4).zip(expected.chunks(4)).enumerate() {
@@ -89,7 +101,7 @@ pub fn assert_matches_reference(name: &str, fb: &Framebuffer) {
         }
     }
     if differing.is_empty() {
-        return;
+        return Ok(());
     }
     let out = repo_root().join("tests/output");
     std::fs::create_dir_all(&out).unwrap();
@@ -104,7 +116,7 @@ pub fn assert_matches_reference(name: &str, fb: &Framebuffer) {
         .take(5)
         .map(|((x, y), a, e)| format!("({x},{y}) got {a:?} expected {e:?}"))
         .collect();
-    panic!(
+    Err(format!(
         "{name}: {} of {} pixels differ, within x {}..={} y {}..={}; first: {}; see tests/output/{name}.diff.png",
         differing.len(),
         w * h,
@@ -113,5 +125,5 @@ pub fn assert_matches_reference(name: &str, fb: &Framebuffer) {
         min.1,
         max.1,
         first.join(", ")
-    );
+    ))
 }
