@@ -1,7 +1,8 @@
 // The wasm build, run in Chromium, renders the scenes of myomorph_core::reference_scenes and must
 // match the reviewed PNGs in tests/reference/ that the native test
-// (rust/core/tests/reference_images.rs) compares with. On a mismatch the wasm frame and a diff
-// image go to tests/output/<name>.wasm.png and <name>.wasm.diff.png.
+// (rust/core/tests/reference_images.rs) compares with. The match is exact, as natively: the
+// wasm frames are bit for bit the native ones. On a mismatch the wasm frame and a diff image go
+// to tests/output/<name>.wasm.png and <name>.wasm.diff.png.
 
 import { mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';

@@ -166,8 +166,14 @@ pub fn scene(name: &str) -> Option<ReferenceScene> {
 fn fusiform(depth: u32) -> Vec<PosedPart> {
     let model = Model::from_json(presets::get("fusiform").expect("the fusiform preset exists"))
         .expect("the fusiform preset is valid");
-    let animation = Animation::new(&model, Settings { depth, ..Settings::default() })
-        .expect("the fusiform preset animates");
+    let animation = Animation::new(
+        &model,
+        Settings {
+            depth,
+            ..Settings::default()
+        },
+    )
+    .expect("the fusiform preset animates");
     let mut posed = PosedScene::default();
     animation.pose(0, &mut posed).expect("frame 0 exists");
     posed.parts
@@ -234,7 +240,10 @@ fn chequered_floor() -> Vec<(Mesh, Vec3)> {
                 .extend([[base, base + 3, base + 2], [base, base + 2, base + 1]]);
         }
     }
-    squares.into_iter().zip([Vec3::splat(0.12), Vec3::splat(0.35)]).collect()
+    squares
+        .into_iter()
+        .zip([Vec3::splat(0.12), Vec3::splat(0.35)])
+        .collect()
 }
 
 #[cfg(test)]
