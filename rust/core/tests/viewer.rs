@@ -36,6 +36,12 @@ fn viewer() -> Viewer {
     viewer
 }
 
+fn assert_same_frame(fresh: &Viewer, travelled: &Viewer) {
+    let pixels = |v: &Viewer| v.renderer().framebuffer().color().chunks(4).map(|p| p.to_vec()).collect::<Vec<_>>();
+    let differing = pixels(fresh).iter().zip(pixels(travelled)).filter(|(a, b)| **a != *b).count();
+    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+}
+
 fn drawn_pixels(viewer: &mut Viewer) -> usize {
     viewer.render();
     let fb = viewer.renderer().framebuffer();
@@ -178,15 +184,7 @@ fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
     travelled.resize(96, 64);
     travelled.render();
     assert_eq!(fresh.readouts(), travelled.readouts());
-    let differing = fresh
-        .renderer()
-        .framebuffer()
-        .color()
-        .chunks(4)
-        .zip(travelled.renderer().framebuffer().color().chunks(4))
-        .filter(|(a, b)| a != b)
-        .count();
-    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+    assert_same_frame(&fresh, &travelled);
 }
 
 #[test]
@@ -202,13 +200,5 @@ fn wireframe_frames_do_not_depend_on_earlier_frames() {
     }
     travelled.set_params(target).unwrap();
     travelled.render();
-    let differing = fresh
-        .renderer()
-        .framebuffer()
-        .color()
-        .chunks(4)
-        .zip(travelled.renderer().framebuffer().color().chunks(4))
-        .filter(|(a, b)| a != b)
-        .count();
-    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+    assert_same_frame(&fresh, &travelled);
 }
