@@ -133,6 +133,19 @@ describe('the embedding API', () => {
     expect(size).toEqual(canvasSize);
   });
 
+  it('leaves a plain wheel to scroll the course page, zooming only with ctrl', async () => {
+    const cancelled = await viewerFrame().evaluate(() => {
+      const canvas = document.getElementById('view')!;
+      const wheel = (ctrlKey: boolean) => {
+        const event = new WheelEvent('wheel', { deltaY: 100, ctrlKey, cancelable: true, bubbles: true });
+        canvas.dispatchEvent(event);
+        return event.defaultPrevented;
+      };
+      return [wheel(false), wheel(true)];
+    });
+    expect(cancelled).toEqual([false, true]);
+  });
+
   it('follows the size of its frame', async () => {
     const before = await viewerFrame().evaluate(() => (document.getElementById('view') as HTMLCanvasElement).width);
     await page.evaluate(() => {
