@@ -345,8 +345,9 @@ async function main(): Promise<void> {
         before.frames,
         Math.min(60, 30 * before.speed),
         (frame) => {
+          // The store applies the frame to the engine; drawing now puts it on the canvas for
+          // the recorder instead of waiting for the next animation frame.
           store.update({ frame });
-          engine.setState(store.state);
           engine.draw();
         },
         (frame) => messages.status(t('exporting', { frame: frame + 1, frames: before.frames })),
