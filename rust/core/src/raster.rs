@@ -84,21 +84,12 @@ fn is_top_left(a: &ScreenVertex, b: &ScreenVertex) -> bool {
     dy > 0 || (dy == 0 && dx < 0)
 }
 
-/// Fills a triangle whose [`doubled_area`] is positive (others are skipped), calling `shade`
-/// for each covered sample that passes the depth test. Returns the number of samples written.
-pub fn fill_triangle<F>(
-    target: &mut Target,
-    v: &[ScreenVertex; 3],
-    want_edge_distance: bool,
-    mut shade: F,
-) -> u32
-where
-    F: FnMut(&Fragment) -> [u8; 4],
-{
-    let area = doubled_area(v);
-    if area <= 0 || target.width == 0 || target.height == 0 {
-        return 0;
-    }
+/// The samples whose centres lie within a triangle's bounding box, clamped to a target of
+/// `width` × `height` samples; `None` when there are none. Needs no orientation, so the triangle
+/// loop rejects the many small triangles that miss every sample centre before it computes their
+/// area.
+#[inline]
+pub fn sample_bounds(v: &[ScreenVertex; 3], width: u32, height: u32) -> Option<Rect> {
     let half = SUBPIXEL_ONE / 2;
     let (min_x, max_x) = (
         v[0].x.0.min(v[1].x.0).min(v[2].x.0),
@@ -108,15 +99,56 @@ where
         v[0].y.0.min(v[1].y.0).min(v[2].y.0),
         v[0].y.0.max(v[1].y.0).max(v[2].y.0),
     );
-    // Samples whose centres lie within the bounds, clamped to the target.
     let x0 = ((min_x - half + SUBPIXEL_ONE - 1) >> 8).max(0);
-    let x1 = ((max_x - half) >> 8).min(target.width as i32 - 1);
+    let x1 = ((max_x - half) >> 8).min(width as i32 - 1);
     let y0 = ((min_y - half + SUBPIXEL_ONE - 1) >> 8).max(0);
-    let y1 = ((max_y - half) >> 8).min(target.height as i32 - 1);
-    if x0 > x1 || y0 > y1 {
+    let y1 = ((max_y - half) >> 8).min(height as i32 - 1);
+    (x0 <= x1 && y0 <= y1).then_some(Rect { x0, y0, x1, y1 })
+}
+
+/// Fills a triangle whose [`doubled_area`] is positive (others are skipped), calling `shade`
+/// for each covered sample that passes the depth test. Returns the number of samples written.
+pub fn fill_triangle<F>(
+    target: &mut Target,
+    v: &[ScreenVertex; 3],
+    want_edge_distance: bool,
+    shade: F,
+) -> u32
+where
+    F: FnMut(&Fragment) -> [u8; 4],
+{
+    let area = doubled_area(v);
+    if area <= 0 {
         return 0;
     }
-    target.written.include(Rect { x0, y0, x1, y1 });
+    match sample_bounds(v, target.width, target.height) {
+        Some(bounds) => fill_bounded(target, v, area, bounds, want_edge_distance, shade),
+        None => 0,
+    }
+}
+
+/// [`fill_triangle`] for a caller that has already computed the triangle's positive `area`
+/// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
+/// with them; computing them twice measured a tenth of the per-triangle cost.
+pub fn fill_bounded<F>(
+    target: &mut Target,
+    v: &[ScreenVertex; 3],
+    area: i64,
+    bounds: Rect,
+    want_edge_distance: bool,
+    mut shade: F,
+) -> u32
+where
+    F: FnMut(&Fragment) -> [u8; 4],
+{
+    debug_assert!(
+        area > 0 && area == doubled_area(v),
+        "area {area} is not the triangle's positive doubled area {}",
+        doubled_area(v)
+    );
+    debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
+    let Rect { x0, y0, x1, y1 } = bounds;
+    target.written.include(bounds);
 
     // Edge k is opposite vertex k, so its value is vertex k's barycentric weight times `area`.
     let edges = [(1, 2), (2, 0), (0, 1)];

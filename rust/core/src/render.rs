@@ -22,7 +22,7 @@ use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
 use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
-use crate::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
+use crate::raster::{doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Target};
 use crate::scene::PosedPart;
 use crate::shade::{Irradiance, PreparedLight, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
@@ -547,15 +547,24 @@ struct Geometry<'s> {
     clipper: &'s mut Clipper,
 }
 
-/// Orients a projected triangle for the rasterizer (which takes positive area only) and decides
-/// whether it is culled. Returns the oriented triangle, whether its vertices 1 and 2 were
-/// swapped, and whether it is seen from behind.
-#[inline]
-fn orient(
+/// A projected triangle made ready for the rasterizer.
+struct Oriented {
+    /// Wound so that `area` is positive.
     sv: [ScreenVertex; 3],
-    frame: &Frame,
-    closed: bool,
-) -> Option<([ScreenVertex; 3], bool, bool)> {
+    area: i64,
+    bounds: Option<Rect>,
+    /// Whether vertices 1 and 2 were swapped to make it so.
+    swapped: bool,
+    /// Whether it is seen from behind.
+    back: bool,
+}
+
+/// Orients a projected triangle for the rasterizer (which takes positive area only), or rejects
+/// it when it has no area or is a culled back face. Its sample box comes with it, `None` when no
+/// sample centre lies in it (a fifth of the arm's triangles): such a triangle counts as drawn,
+/// but costs no rasterizer set-up.
+#[inline]
+fn orient(sv: [ScreenVertex; 3], target: &Target, frame: &Frame, closed: bool) -> Option<Oriented> {
     let area = doubled_area(&sv);
     if area == 0 {
         return None;
@@ -565,11 +574,13 @@ fn orient(
     if back && closed {
         return None;
     }
-    Some((
-        if swapped { [sv[0], sv[2], sv[1]] } else { sv },
+    Some(Oriented {
+        sv: if swapped { [sv[0], sv[2], sv[1]] } else { sv },
+        area: area.abs(),
+        bounds: sample_bounds(&sv, target.width, target.height),
         swapped,
         back,
-    ))
+    })
 }
 
 /// Rasterizes one oriented triangle. Its varyings and face data are made on its first covered
@@ -578,7 +589,7 @@ fn orient(
 #[inline]
 fn fill_lazy<Face, S, M>(
     target: &mut Target,
-    sv: &[ScreenVertex; 3],
+    o: &Oriented,
     wire: Option<f32>,
     n: usize,
     shade: &S,
@@ -587,6 +598,10 @@ fn fill_lazy<Face, S, M>(
     S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
     M: Fn() -> (Varyings, Face),
 {
+    let Some(bounds) = o.bounds else {
+        return;
+    };
+    let sv = &o.sv;
     let mut made: Option<(Varyings, Face)> = None;
     let mut colour = |f: &Fragment| {
         let (vs, fd) = made.get_or_insert_with(&make);
@@ -594,8 +609,8 @@ fn fill_lazy<Face, S, M>(
         shade(fd, vs, weights)
     };
     match wire {
-        None => fill_triangle(target, sv, false, colour),
-        Some(half) => fill_triangle(target, sv, true, |f| {
+        None => fill_bounded(target, sv, o.area, bounds, false, colour),
+        Some(half) => fill_bounded(target, sv, o.area, bounds, true, |f| {
             wire_over(colour(f), f.edge_distance, half)
         }),
     };
@@ -642,11 +657,11 @@ fn triangles<V, F, Face, S>(
             continue;
         }
         if c[0] | c[1] | c[2] == 0 {
-            let Some((sv, swapped, back)) = orient(t.map(|i| g.screen[i]), frame, d.closed) else {
+            let Some(o) = orient(t.map(|i| g.screen[i]), target, frame, d.closed) else {
                 continue;
             };
-            fill_lazy(target, &sv, wire, n, &shade, || {
-                (varyings_of(t, swapped), face(t, back))
+            fill_lazy(target, &o, wire, n, &shade, || {
+                (varyings_of(t, o.swapped), face(t, o.back))
             });
             stats.triangles_drawn += 1;
             continue;
@@ -664,19 +679,18 @@ fn triangles<V, F, Face, S>(
         let mut face_data = None;
         for i in 1..vertices.len().saturating_sub(1) {
             let fan = [&vertices[0], &vertices[i], &vertices[i + 1]];
-            let Some((sv, swapped, back)) =
-                orient(fan.map(|v| frame.project(v.clip)), frame, d.closed)
+            let Some(o) = orient(fan.map(|v| frame.project(v.clip)), target, frame, d.closed)
             else {
                 continue;
             };
-            let order = if swapped {
+            let order = if o.swapped {
                 [fan[0], fan[2], fan[1]]
             } else {
                 fan
             };
-            let fd = *face_data.get_or_insert_with(|| face(t, back));
+            let fd = *face_data.get_or_insert_with(|| face(t, o.back));
             let vs = order.map(|v| v.varyings);
-            fill_lazy(target, &sv, wire, n, &shade, || (vs, fd));
+            fill_lazy(target, &o, wire, n, &shade, || (vs, fd));
         }
         stats.triangles_drawn += face_data.is_some() as usize;
     }
