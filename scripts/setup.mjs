@@ -104,7 +104,7 @@ function wasmSourceHash() {
     }
   };
   visit(join(root, 'rust'));
-  for (const file of ['Cargo.toml', 'Cargo.lock']) {
+  for (const file of ['Cargo.toml', 'Cargo.lock', '.cargo/config.toml']) {
     if (existsSync(join(root, file))) hash.update(readFileSync(join(root, file)));
   }
   return hash.digest('hex');
