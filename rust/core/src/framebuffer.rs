@@ -241,7 +241,9 @@ impl SrgbTables {
     /// Encodes one linear channel value, clamped to [0, 1].
     #[inline]
     pub fn encode_channel(&self, l: f32) -> u8 {
-        let i = (l.clamp(0.0, 1.0) * (ENCODE_ENTRIES - 1) as f32 + 0.5) as usize;
+        // Through i32: the index is at most 4095.5 (or NaN, which both conversions send to 0),
+        // and on x86-64 the saturating f32 → u64 conversion takes twice the instructions.
+        let i = (l.clamp(0.0, 1.0) * (ENCODE_ENTRIES - 1) as f32 + 0.5) as i32 as usize;
         self.encode[i.min(ENCODE_ENTRIES - 1)]
     }
 
