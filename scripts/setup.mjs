@@ -17,8 +17,9 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const forTests = process.argv.includes('--test');
 const pkgDir = join(root, 'web', 'pkg');
 
+// Progress goes to stderr, so that commands after the set-up (`npm run bench`) own stdout.
 function say(message) {
-  console.log(`[setup] ${message}`);
+  console.error(`[setup] ${message}`);
 }
 
 function fail(message) {
