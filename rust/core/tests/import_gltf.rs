@@ -5,21 +5,17 @@ use glam::Vec3;
 use myomorph_core::import::{self, GltfError, GltfInvalid, ImportErrorKind, ImportedObject};
 use myomorph_core::mesh::Mesh;
 
+mod common;
+
 fn fixture(name: &str) -> Vec<u8> {
-    let path = format!("{}/../../tests/fixtures/gltf/{name}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    common::fixture(&format!("gltf/{name}"))
 }
 
 fn load(name: &str) -> Vec<ImportedObject> {
-    import::load(name, &fixture(name)).unwrap_or_else(|e| panic!("{e}")).objects
+    common::import_fixture(&format!("gltf/{name}"))
 }
 
-fn error(name: &str, bytes: &[u8]) -> (String, ImportErrorKind) {
-    match import::load(name, bytes) {
-        Ok(imported) => panic!("{name} loaded {} objects but should fail", imported.objects.len()),
-        Err(e) => (e.to_string(), e.kind),
-    }
-}
+use common::import_error as error;
 
 fn assert_near(what: &str, actual: f64, expected: f64) {
     assert!((actual - expected).abs() < 1e-5, "{what}: {actual}, expected {expected}");

@@ -5,21 +5,17 @@ use glam::{DVec3, Vec3};
 use myomorph_core::import::{self, ImportErrorKind, ImportedObject, ObjError, MAX_FACE_CORNERS, MAX_TRIANGLES};
 use myomorph_core::mesh::Mesh;
 
+mod common;
+
 fn fixture(name: &str) -> Vec<u8> {
-    let path = format!("{}/../../tests/fixtures/obj/{name}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    common::fixture(&format!("obj/{name}"))
 }
 
 fn load(name: &str) -> Vec<ImportedObject> {
-    import::load(name, &fixture(name)).unwrap_or_else(|e| panic!("{e}")).objects
+    common::import_fixture(&format!("obj/{name}"))
 }
 
-fn error(name: &str, bytes: &[u8]) -> (String, ImportErrorKind) {
-    match import::load(name, bytes) {
-        Ok(imported) => panic!("{name} loaded {} objects but should fail", imported.objects.len()),
-        Err(e) => (e.to_string(), e.kind),
-    }
-}
+use common::import_error as error;
 
 fn union(objects: &[ImportedObject]) -> Mesh {
     let mut all = Mesh::default();

@@ -3,10 +3,9 @@
 
 use myomorph_core::viewer::{ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer};
 
-fn fixture(path: &str) -> Vec<u8> {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/");
-    std::fs::read(format!("{root}{path}")).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
+mod common;
+
+use common::fixture;
 
 fn params() -> ViewParams {
     ViewParams {

@@ -1,5 +1,5 @@
-//! Shared helpers of the rendering tests: the reference-image comparison and a tiny RNG.
-//! Each test crate uses only some of them.
+//! Shared helpers of the integration tests: fixtures and their import, the reference-image
+//! comparison and a tiny RNG. Each test crate uses only some of them.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
@@ -25,6 +25,26 @@ impl XorShift {
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A file under `tests/fixtures/`, e.g. `obj/cube.obj`.
+pub fn fixture(path: &str) -> Vec<u8> {
+    let full = repo_root().join("tests/fixtures").join(path);
+    std::fs::read(&full).unwrap_or_else(|e| panic!("{}: {e}", full.display()))
+}
+
+/// The objects of a fixture that must import.
+pub fn import_fixture(path: &str) -> Vec<myomorph_core::import::ImportedObject> {
+    let name = path.rsplit('/').next().unwrap_or(path);
+    myomorph_core::import::load(name, &fixture(path)).unwrap_or_else(|e| panic!("{e}")).objects
+}
+
+/// The message and kind of an import that must fail.
+pub fn import_error(name: &str, bytes: &[u8]) -> (String, myomorph_core::import::ImportErrorKind) {
+    match myomorph_core::import::load(name, bytes) {
+        Ok(imported) => panic!("{name} loaded {} objects but should fail", imported.objects.len()),
+        Err(e) => (e.to_string(), e.kind),
+    }
 }
 
 pub fn write_png(path: &std::path::Path, width: u32, height: u32, rgba: &[u8]) {
