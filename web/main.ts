@@ -87,14 +87,37 @@ async function readFile(file: File, onProgress: (fraction: number) => void): Pro
   });
 }
 
-/** Fetches a model URL, refusing bodies over the upload limit before reading them whole. */
-async function fetchModel(url: string): Promise<Uint8Array> {
+/**
+ * Fetches a model URL, reading the body as a stream so that one over the upload limit is
+ * refused as soon as it passes the limit, with progress when the size is known.
+ */
+async function fetchModel(url: string, onProgress: (fraction: number) => void): Promise<Uint8Array> {
   const response = await fetch(url, { credentials: 'omit' });
   if (!response.ok) throw new Error(`HTTP ${response.status}`);
+  const tooLarge = (bytes: number) => new Error(`${(bytes / 1e6).toFixed(1)} MB is over the 50 MB limit`);
   const declared = Number(response.headers.get('content-length') ?? 0);
-  if (declared > MAX_FILE_BYTES) throw new Error(`${(declared / 1e6).toFixed(1)} MB is over the 50 MB limit`);
-  const body = new Uint8Array(await response.arrayBuffer());
-  if (body.byteLength > MAX_FILE_BYTES) throw new Error(`${(body.byteLength / 1e6).toFixed(1)} MB is over the 50 MB limit`);
+  if (declared > MAX_FILE_BYTES) throw tooLarge(declared);
+  if (!response.body) return new Uint8Array(await response.arrayBuffer());
+  const reader = response.body.getReader();
+  const chunks: Uint8Array[] = [];
+  let received = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    received += value.byteLength;
+    if (received > MAX_FILE_BYTES) {
+      await reader.cancel();
+      throw tooLarge(received);
+    }
+    chunks.push(value);
+    if (declared > 0) onProgress(received / declared);
+  }
+  const body = new Uint8Array(received);
+  let offset = 0;
+  for (const chunk of chunks) {
+    body.set(chunk, offset);
+    offset += chunk.byteLength;
+  }
   return body;
 }
 
@@ -406,8 +429,10 @@ async function main(): Promise<void> {
   const modelUrl = store.state.model;
   if (modelUrl) {
     try {
-      messages.status(t('loading', { file: fileName(modelUrl) }));
-      openBytes(fileName(modelUrl), await fetchModel(modelUrl));
+      const name = fileName(modelUrl);
+      messages.status(t('loading', { file: name }));
+      const bytes = await fetchModel(modelUrl, (f) => messages.status(`${t('loading', { file: name })} ${Math.round(f * 100)}%`));
+      openBytes(name, bytes);
     } catch (error) {
       messages.status('');
       messages.alert(t('modelUrlFailed', { url: modelUrl, error: errorText(error) }));

@@ -93,6 +93,15 @@ describe('links', () => {
     await page.context().close();
   });
 
+  it('open the model file a link names', async () => {
+    const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&model=/tests/fixtures/obj/catmark_torus_creases0.obj`);
+    await expect.poll(() => page.locator('#status').textContent()).toContain('catmark_torus_creases0.obj');
+    expect(await page.locator('#alert').isVisible()).toBe(false);
+    expect(await page.locator('#model-label').textContent()).toContain('catmark_torus_creases0.obj');
+    expect(new URLSearchParams(await settledLink(page)).get('model')).toMatch(/\/tests\/fixtures\/obj\/catmark_torus_creases0\.obj$/);
+    await page.context().close();
+  });
+
   it('whose model URL fails fall back to the default preset and say why', async () => {
     const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&model=missing-model.obj`);
     const alert = page.locator('#alert');
