@@ -5,6 +5,7 @@
 import { LIMITS, type Camera as Cam, type Store } from './state';
 import { quantize, wrapDegrees } from './link';
 
+/** The core viewer's vertical field of view (`viewer::FOV_Y_DEGREES`), for pan distances. */
 export const FOV_Y_DEGREES = 40;
 const ORBIT_DEGREES_PER_PIXEL = 0.4;
 const KEY_ORBIT_DEGREES = 5;

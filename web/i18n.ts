@@ -255,6 +255,3 @@ export function translator(language: Language): Translate {
   return (key, values = {}) =>
     table[key].replace(/\{(\w+)\}/g, (whole, name: string) => (name in values ? String(values[name]) : whole));
 }
-
-export const LANGUAGES = Object.keys(TABLES) as Language[];
-export const messageKeys = (language: Language): string[] => Object.keys(TABLES[language]);

@@ -356,6 +356,28 @@ fn build(model: &Model, settings: Settings) -> Result<(Animation, Relaxed), Scen
     Ok((animation, Relaxed { lengths: frame.muscles.iter().map(|m| m.length).collect(), view }))
 }
 
+/// Poses `frame` of `model` at `settings` into `posed`, keeping the animation in `slot` when its
+/// depth still fits (only settings change) and building it anew otherwise; returns the relaxed
+/// frame's measurements when it built.
+fn pose_frame(
+    slot: &mut Option<Animation>,
+    model: &Model,
+    settings: Settings,
+    frame: u32,
+    posed: &mut PosedScene,
+) -> Result<Option<Relaxed>, SceneError> {
+    let (mut animation, rebuilt) = match slot.take() {
+        Some(a) if a.settings().depth == settings.depth => (a, None),
+        _ => {
+            let (a, relaxed) = build(model, settings)?;
+            (a, Some(relaxed))
+        }
+    };
+    let result = animation.set_settings(settings).and_then(|()| animation.pose(frame as usize, posed));
+    *slot = Some(animation);
+    result.map(|()| rebuilt)
+}
+
 impl Viewer {
     /// A viewer showing the default preset; nothing is drawn until parameters arrive.
     pub fn new(width: u32, height: u32) -> Viewer {
@@ -499,17 +521,10 @@ impl Viewer {
             _ => true,
         };
         if reposition {
-            let mut animation = match self.animation.take() {
-                Some(a) if a.settings().depth == settings.depth => a,
-                _ => {
-                    let (a, relaxed) = build(&self.model, settings).map_err(scene_error)?;
-                    self.relaxed = relaxed;
-                    a
-                }
-            };
-            let posed = animation.set_settings(settings).and_then(|()| animation.pose(params.frame as usize, &mut self.posed));
-            self.animation = Some(animation);
-            posed.map_err(scene_error)?;
+            let rebuilt = pose_frame(&mut self.animation, &self.model, settings, params.frame, &mut self.posed).map_err(scene_error)?;
+            if let Some(relaxed) = rebuilt {
+                self.relaxed = relaxed;
+            }
         }
         self.settings = RenderSettings {
             shading: match params.shading {
@@ -563,13 +578,7 @@ impl Viewer {
             return Err(ParamError { name: "frame", message: format!("frame {frame} is past the last frame {}", settings.frames - 1) });
         }
         let scene_error = |e: SceneError| ParamError { name: "model", message: e.to_string() };
-        let mut animation = match self.thumbnail_animation.take() {
-            Some(a) if a.settings().depth == settings.depth => a,
-            _ => Animation::new(&self.model, settings).map_err(scene_error)?,
-        };
-        let posed = animation.set_settings(settings).and_then(|()| animation.pose(frame as usize, &mut self.thumbnail_posed));
-        self.thumbnail_animation = Some(animation);
-        posed.map_err(scene_error)?;
+        pose_frame(&mut self.thumbnail_animation, &self.model, settings, frame, &mut self.thumbnail_posed).map_err(scene_error)?;
         self.thumbnails.resize(width, height);
         let render = RenderSettings { show_lights: false, antialias: false, wireframe: false, ..self.settings.clone() };
         self.thumbnails.render(&drawables(&self.thumbnail_posed.parts, &self.surfaces), &params.camera(), &render);
