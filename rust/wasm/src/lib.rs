@@ -6,6 +6,7 @@
 //! panic would poison the module for the rest of the page's life.
 
 use myomorph_core::bench_scenes;
+use myomorph_core::camera::Camera;
 use myomorph_core::glam::Vec3;
 use myomorph_core::render::Renderer;
 use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
@@ -26,6 +27,8 @@ fn check_size(width: u32, height: u32) -> Result<(), String> {
 #[wasm_bindgen]
 pub struct Viewer {
     inner: CoreViewer,
+    /// The camera of the parameters in force, for `viewProjection`.
+    camera: Option<Camera>,
 }
 
 #[wasm_bindgen]
@@ -35,6 +38,7 @@ impl Viewer {
         check_size(width, height)?;
         Ok(Viewer {
             inner: CoreViewer::new(width, height),
+            camera: None,
         })
     }
 
@@ -48,7 +52,10 @@ impl Viewer {
     #[wasm_bindgen(js_name = setParams)]
     pub fn set_params(&mut self, json: &str) -> Result<(), String> {
         let params = ViewParams::from_json(json).map_err(|e| e.to_string())?;
-        self.inner.set_params(params).map_err(|e| e.to_string())
+        let camera = params.camera();
+        self.inner.set_params(params).map_err(|e| e.to_string())?;
+        self.camera = Some(camera);
+        Ok(())
     }
 
     pub fn render(&mut self) {
@@ -128,6 +135,16 @@ impl Viewer {
         self.inner
             .unproject(x, y, depth)
             .map_or(Vec::new(), |p| p.to_array().to_vec())
+    }
+
+    /// The column-major view-projection matrix that `project` and `unproject` use at the current
+    /// size; empty before the first parameters. A page that renders in a worker sends it with
+    /// each frame, so the main thread can project points without a round trip.
+    #[wasm_bindgen(js_name = viewProjection)]
+    pub fn view_projection(&self) -> Vec<f32> {
+        let aspect = self.width() as f32 / self.height() as f32;
+        self.camera
+            .map_or(Vec::new(), |c| c.view_projection(aspect).to_cols_array().to_vec())
     }
 
     #[wasm_bindgen(js_name = renderThumbnail)]
