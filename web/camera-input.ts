@@ -47,9 +47,12 @@ export function pan(cam: Readonly<Cam>, dx: number, dy: number, height: number):
   return [quantize(cam[0]), quantize(cam[1]), quantize(cam[2]), move(0), move(1), move(2)];
 }
 
-export interface Projector {
+/** The frame shown: its size in pixels, and the projection of its camera. */
+export interface FrameProjector {
+  readonly width: number;
+  readonly height: number;
   project(x: number, y: number, z: number): { x: number; y: number; depth: number } | null;
-  unproject(x: number, y: number, depth: number): [number, number, number];
+  unproject(x: number, y: number, depth: number): [number, number, number] | null;
 }
 
 export interface CameraInputOptions {
@@ -57,28 +60,30 @@ export interface CameraInputOptions {
   /** The camera in use: the state's, or the one framing the model while the state has none. */
   camera(): Cam;
   canvas: HTMLCanvasElement;
-  projector: Projector;
+  /** The frame shown; null before the first, when input waits. */
+  view(): FrameProjector | null;
   onSelectLight(index: number): void;
 }
 
-export function attachCameraInput({ store, camera, canvas, projector, onSelectLight }: CameraInputOptions): void {
+export function attachCameraInput({ store, camera, canvas, view, onSelectLight }: CameraInputOptions): void {
   const pointers = new Map<number, { x: number; y: number }>();
   let mode: 'orbit' | 'pan' | { light: number; depth: number } | null = null;
   let pinchDistance = 0;
 
-  const toCanvas = (event: PointerEvent | WheelEvent): { x: number; y: number } => {
+  // Pointer positions are in the shown frame's pixels, which the canvas's CSS box scales.
+  const toFrame = (frame: FrameProjector, event: PointerEvent): { x: number; y: number } => {
     const rect = canvas.getBoundingClientRect();
     return {
-      x: ((event.clientX - rect.left) * canvas.width) / rect.width,
-      y: ((event.clientY - rect.top) * canvas.height) / rect.height,
+      x: ((event.clientX - rect.left) * frame.width) / rect.width,
+      y: ((event.clientY - rect.top) * frame.height) / rect.height,
     };
   };
 
-  const lightUnder = (at: { x: number; y: number }): { light: number; depth: number } | null => {
-    const scale = canvas.width / canvas.getBoundingClientRect().width || 1;
+  const lightUnder = (frame: FrameProjector, at: { x: number; y: number }): { light: number; depth: number } | null => {
+    const scale = frame.width / canvas.getBoundingClientRect().width || 1;
     let best: { light: number; depth: number; distance: number } | null = null;
     store.state.lights.forEach((l, light) => {
-      const p = projector.project(l.x, l.y, l.z);
+      const p = frame.project(l.x, l.y, l.z);
       if (!p) return;
       const distance = Math.hypot(p.x - at.x, p.y - at.y);
       if (distance <= MARKER_HIT_RADIUS * scale && (!best || distance < best.distance)) best = { light, depth: p.depth, distance };
@@ -89,9 +94,11 @@ export function attachCameraInput({ store, camera, canvas, projector, onSelectLi
   canvas.addEventListener('contextmenu', (event) => event.preventDefault());
 
   canvas.addEventListener('pointerdown', (event) => {
+    const frame = view();
+    if (!frame) return;
     canvas.focus();
     canvas.setPointerCapture(event.pointerId);
-    const at = toCanvas(event);
+    const at = toFrame(frame, event);
     pointers.set(event.pointerId, at);
     if (pointers.size === 2) {
       const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
@@ -99,7 +106,7 @@ export function attachCameraInput({ store, camera, canvas, projector, onSelectLi
       mode = 'pan';
       return;
     }
-    const hit = event.button === 0 && store.state.lights.length > 0 ? lightUnder(at) : null;
+    const hit = event.button === 0 && store.state.lights.length > 0 ? lightUnder(frame, at) : null;
     if (hit) {
       onSelectLight(hit.light);
       mode = hit;
@@ -110,24 +117,27 @@ export function attachCameraInput({ store, camera, canvas, projector, onSelectLi
 
   canvas.addEventListener('pointermove', (event) => {
     const previous = pointers.get(event.pointerId);
-    if (!previous || mode === null) return;
-    const at = toCanvas(event);
+    const frame = view();
+    if (!previous || mode === null || !frame) return;
+    const at = toFrame(frame, event);
     pointers.set(event.pointerId, at);
     const cam = camera();
     if (pointers.size === 2) {
       const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
       const distance = Math.hypot(a.x - b.x, a.y - b.y);
-      let next = pan(cam, (at.x - previous.x) / 2, (at.y - previous.y) / 2, canvas.height);
+      let next = pan(cam, (at.x - previous.x) / 2, (at.y - previous.y) / 2, frame.height);
       if (pinchDistance > 0 && distance > 0) next = zoom(next, pinchDistance / distance);
       pinchDistance = distance;
       store.update({ cam: next });
     } else if (mode === 'orbit') {
       store.update({ cam: orbit(cam, -(at.x - previous.x) * ORBIT_DEGREES_PER_PIXEL, -(at.y - previous.y) * ORBIT_DEGREES_PER_PIXEL) });
     } else if (mode === 'pan') {
-      store.update({ cam: pan(cam, at.x - previous.x, at.y - previous.y, canvas.height) });
+      store.update({ cam: pan(cam, at.x - previous.x, at.y - previous.y, frame.height) });
     } else {
       const { light, depth } = mode;
-      const [x, y, z] = projector.unproject(at.x, at.y, depth).map(quantize) as [number, number, number];
+      const point = frame.unproject(at.x, at.y, depth);
+      if (!point) return;
+      const [x, y, z] = point.map(quantize) as [number, number, number];
       store.update({ lights: store.state.lights.map((l, i) => (i === light ? { ...l, x, y, z } : l)) });
     }
   });
@@ -152,20 +162,23 @@ export function attachCameraInput({ store, camera, canvas, projector, onSelectLi
 
   canvas.addEventListener('keydown', (event) => {
     const cam = camera();
-    const step = canvas.height / 20;
+    // A key pans by a twentieth of the view's height, which is the same distance whatever the
+    // height in pixels, so before the first frame the canvas's CSS height serves.
+    const height = view()?.height ?? canvas.clientHeight;
+    const step = height / 20;
     let next: Cam | null = null;
     switch (event.key) {
       case 'ArrowLeft':
-        next = event.shiftKey ? pan(cam, -step, 0, canvas.height) : orbit(cam, -KEY_ORBIT_DEGREES, 0);
+        next = event.shiftKey ? pan(cam, -step, 0, height) : orbit(cam, -KEY_ORBIT_DEGREES, 0);
         break;
       case 'ArrowRight':
-        next = event.shiftKey ? pan(cam, step, 0, canvas.height) : orbit(cam, KEY_ORBIT_DEGREES, 0);
+        next = event.shiftKey ? pan(cam, step, 0, height) : orbit(cam, KEY_ORBIT_DEGREES, 0);
         break;
       case 'ArrowUp':
-        next = event.shiftKey ? pan(cam, 0, -step, canvas.height) : orbit(cam, 0, -KEY_ORBIT_DEGREES);
+        next = event.shiftKey ? pan(cam, 0, -step, height) : orbit(cam, 0, -KEY_ORBIT_DEGREES);
         break;
       case 'ArrowDown':
-        next = event.shiftKey ? pan(cam, 0, step, canvas.height) : orbit(cam, 0, KEY_ORBIT_DEGREES);
+        next = event.shiftKey ? pan(cam, 0, step, height) : orbit(cam, 0, KEY_ORBIT_DEGREES);
         break;
       case '+':
       case '=':

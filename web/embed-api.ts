@@ -23,7 +23,8 @@ export interface ApiHost {
   /** Runs `callback` right after the next frame is drawn (at once if nothing is pending). */
   afterDraw(callback: () => void): void;
   muscles(): MuscleState[];
-  snapshot(): string;
+  /** The frame shown, as a PNG data URL. */
+  snapshot(): Promise<string>;
   pageUrl(): string;
 }
 
@@ -135,7 +136,12 @@ export class EmbedApi {
         return;
       }
       case 'snapshot':
-        this.#host.afterDraw(() => reply({ type: 'snapshot', dataUrl: this.#host.snapshot() }));
+        this.#host.afterDraw(() => {
+          this.#host.snapshot().then(
+            (dataUrl) => reply({ type: 'snapshot', dataUrl }),
+            (error: unknown) => fail(error instanceof Error ? error.message : String(error)),
+          );
+        });
         return;
       default:
         fail(`unknown command ${JSON.stringify(message.type)}; expected set, play, pause, seek, getState or snapshot`);

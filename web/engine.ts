@@ -1,84 +1,138 @@
-// Loads the wasm viewer and puts its frames on a canvas. The frame lives in wasm memory; this
-// module wraps it in an ImageData once and re-wraps it only when the buffer moves (a resize, or
-// memory growth detaching the old ArrayBuffer), so drawing a frame copies nothing but putImageData.
+// The page's handle on the renderer. Where the browser can hand the canvas to a module worker,
+// the renderer (RenderCore) runs there and the main thread never renders or parses; elsewhere the
+// same RenderCore runs on the main thread behind the same asynchronous interface.
+//
+// State and size changes are only noted here, and sent just before the next call that depends on
+// them (a frame, a thumbnail, opening a model), so a burst of changes while a frame renders
+// costs the renderer one update, not one per change.
 
-import init, { Viewer, forceLengthCurve } from './pkg/myomorph_wasm.js';
+import { Projection } from './projection';
+import { errorMessage, type Args, type ForceCurve, type FrameReport, type FromWorker, type Method, type ModelSummary, type Result, type ToWorker } from './render-protocol';
 import type { Camera, ViewState } from './state';
-import { toViewParams } from './state';
-
-export interface FrameStats {
-  ms: number;
-  triangles: number;
-}
-
-export interface MuscleReadout {
-  name: string;
-  /** Metres, cubic metres and newtons. */
-  length: number;
-  relaxedLength: number;
-  volume: number;
-  relaxedVolume: number;
-  force: number;
-  maxForce: number;
-  fibreLength: number;
-  activation: number;
-}
-
-export interface ModelSummary {
-  name: string;
-  muscles: number;
-  triangles: number;
-  /** The camera that frames the relaxed model side-on. */
-  view: Camera;
-}
-
-/** Samples of the normalised Hill force-length curves, for the plot. */
-export interface ForceCurve {
-  length: Float64Array;
-  active: Float64Array;
-  passive: Float64Array;
-}
-
-function message(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
-}
 
 /** An error from the viewer, carrying its message as the page shows it. */
 export class ViewerError extends Error {}
 
-function guard<T>(call: () => T): T {
-  try {
-    return call();
-  } catch (error) {
-    throw new ViewerError(message(error));
+/** Carries calls to the renderer, wherever it runs, and brings back one answer for each. */
+export interface RenderChannel {
+  call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[]): Promise<Result<M>>;
+}
+
+class WorkerChannel implements RenderChannel {
+  readonly #worker: Worker;
+  readonly #pending = new Map<number, { resolve(value: unknown): void; reject(error: Error): void }>();
+  #nextId = 1;
+
+  constructor(worker: Worker) {
+    this.#worker = worker;
+    worker.addEventListener('message', ({ data }: MessageEvent<FromWorker>) => {
+      if (data.type !== 'reply') return;
+      const pending = this.#pending.get(data.id);
+      this.#pending.delete(data.id);
+      if (data.ok) pending?.resolve(data.value);
+      else pending?.reject(new Error(data.error));
+    });
+  }
+
+  call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[]): Promise<Result<M>> {
+    const id = this.#nextId++;
+    return new Promise((resolve, reject) => {
+      // The worker answers `method` with that method's result (render-worker.ts).
+      this.#pending.set(id, { resolve: (value) => resolve(value as Result<M>), reject });
+      const message: ToWorker = { type: 'call', id, method, args };
+      this.#worker.postMessage(message, transfer);
+    });
   }
 }
 
+function canRenderInWorker(): boolean {
+  return (
+    typeof Worker !== 'undefined' &&
+    typeof OffscreenCanvas !== 'undefined' &&
+    typeof HTMLCanvasElement.prototype.transferControlToOffscreen === 'function'
+  );
+}
+
+/**
+ * Starts the render worker and waits until its module has loaded; null where it cannot start (a
+ * browser without module workers fails to load it). Only then may the canvas be handed over,
+ * since a canvas whose control was transferred can never be drawn on by the page again.
+ */
+async function bootWorker(): Promise<Worker | null> {
+  if (!canRenderInWorker()) return null;
+  const worker = new Worker(new URL('./render-worker.ts', import.meta.url), { type: 'module' });
+  const booted = await new Promise<boolean>((resolve) => {
+    worker.addEventListener('message', ({ data }: MessageEvent<FromWorker>) => resolve(data.type === 'booted'), { once: true });
+    worker.addEventListener(
+      'error',
+      (event) => {
+        event.preventDefault();
+        resolve(false);
+      },
+      { once: true },
+    );
+  });
+  if (booted) return worker;
+  worker.terminate();
+  return null;
+}
+
+function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, height: number): Promise<RenderChannel> {
+  const offscreen = canvas.transferControlToOffscreen();
+  return new Promise((resolve, reject) => {
+    const listen = ({ data }: MessageEvent<FromWorker>): void => {
+      if (data.type !== 'opened' && data.type !== 'failed') return;
+      worker.removeEventListener('message', listen);
+      if (data.type === 'opened') resolve(new WorkerChannel(worker));
+      else reject(new Error(data.error));
+    };
+    worker.addEventListener('message', listen);
+    const message: ToWorker = { type: 'open', canvas: offscreen, width, height };
+    worker.postMessage(message, [offscreen]);
+  });
+}
+
+async function openOnMainThread(canvas: HTMLCanvasElement, width: number, height: number): Promise<RenderChannel> {
+  const { CallQueue, RenderCore } = await import('./render-core');
+  const queue = new CallQueue(await RenderCore.create(canvas, width, height));
+  return { call: (method, args) => queue.run(method, args) };
+}
+
 export class Engine {
-  readonly #viewer: Viewer;
-  readonly #memory: WebAssembly.Memory;
-  readonly #context: CanvasRenderingContext2D;
-  #image: ImageData | null = null;
+  readonly #channel: RenderChannel;
+  readonly #onRefused: (error: ViewerError) => void;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
+  #state: Readonly<ViewState> | null = null;
+  #sentState: Readonly<ViewState> | null = null;
+  #size: [number, number];
+  #sentSize: [number, number];
+  #view: Projection | null = null;
 
-  private constructor(viewer: Viewer, memory: WebAssembly.Memory, context: CanvasRenderingContext2D) {
-    this.#viewer = viewer;
-    this.#memory = memory;
-    this.#context = context;
+  /**
+   * `channel` reaches a renderer already sized `width`×`height`; `onRefused` hears of a state or
+   * size the viewer refused (it keeps the previous one).
+   */
+  constructor(channel: RenderChannel, width: number, height: number, onRefused: (error: ViewerError) => void) {
+    this.#channel = channel;
+    this.#size = this.#sentSize = [width, height];
+    this.#onRefused = onRefused;
   }
 
-  /** Streams and compiles the wasm module, then creates a viewer sized to the canvas. */
-  static async create(canvas: HTMLCanvasElement): Promise<Engine> {
-    const exports = await init();
-    const context = canvas.getContext('2d', { alpha: false });
-    if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
-    const viewer = new Viewer(Math.max(1, canvas.width), Math.max(1, canvas.height));
-    return new Engine(viewer, exports.memory, context);
+  /** Starts the renderer, in a worker when the browser allows, and sizes it `width`×`height`. */
+  static async create(canvas: HTMLCanvasElement, width: number, height: number, onRefused: (error: ViewerError) => void): Promise<Engine> {
+    const worker = await bootWorker();
+    const channel = worker ? await openWorker(worker, canvas, width, height) : await openOnMainThread(canvas, width, height);
+    return new Engine(channel, width, height, onRefused);
   }
 
-  /** Applies the state; throws with the viewer's message when it refuses a value. */
+  /** Notes the state to show; it reaches the renderer with the next call that needs it. */
   setState(state: Readonly<ViewState>): void {
-    guard(() => this.#viewer.setParams(toViewParams(state, this.#fit)));
+    this.#state = state;
+  }
+
+  /** Notes the frame size in pixels; it reaches the renderer with the next call that needs it. */
+  resize(width: number, height: number): void {
+    this.#size = [width, height];
   }
 
   /** The camera in use for `state`: its own, or the one framing the current model. */
@@ -86,82 +140,73 @@ export class Engine {
     return state.cam ?? [...this.#fit];
   }
 
-  usePreset(id: string): ModelSummary {
-    return this.#opened(guard(() => this.#viewer.usePreset(id)));
+  /** Projects points onto the frame last drawn; null before the first frame. */
+  get view(): Projection | null {
+    return this.#view;
   }
 
-  /** Opens a model file (JSON, OBJ, glTF, GLB); the current model stays when it fails. */
-  loadFile(name: string, bytes: Uint8Array): ModelSummary {
-    return this.#opened(guard(() => this.#viewer.loadFile(name, bytes)));
+  usePreset(id: string): Promise<ModelSummary> {
+    return this.#open(this.#call('usePreset', [id]));
   }
 
-  /** Gives the current single-mesh model a contracted shape to morph to. */
-  loadContracted(name: string, bytes: Uint8Array): ModelSummary {
-    return this.#opened(guard(() => this.#viewer.loadContracted(name, bytes)));
+  /** Opens a model file (JSON, OBJ, glTF, GLB), handing its bytes over; the current model stays when it fails. */
+  loadFile(name: string, bytes: Uint8Array, contracted = false): Promise<ModelSummary> {
+    return this.#open(this.#call('loadFile', [name, bytes, contracted], [bytes.buffer]));
   }
 
-  #opened(json: string): ModelSummary {
-    const summary = JSON.parse(json) as ModelSummary;
+  /** Renders the latest state and shows it. A preview skips antialiasing. */
+  async draw(preview: boolean): Promise<FrameReport> {
+    const report = await this.#call('draw', [preview]);
+    if (report.view) this.#view = new Projection(report.view);
+    return report;
+  }
+
+  /** Frame `frame` of the current contraction, rendered small. */
+  async thumbnail(frame: number, width: number, height: number): Promise<ImageData> {
+    const thumbnail = await this.#call('thumbnail', [frame, width, height]);
+    return new ImageData(new Uint8ClampedArray(thumbnail.pixels), thumbnail.width, thumbnail.height);
+  }
+
+  /** The frame last shown, as a PNG. */
+  snapshot(): Promise<Blob> {
+    return this.#call('snapshot', ['image/png']);
+  }
+
+  /** Renders the latest state at full quality, shows it, and returns it for a video. */
+  capture(): Promise<ImageBitmap> {
+    return this.#call('capture', []);
+  }
+
+  forceCurve(samples: number): Promise<ForceCurve> {
+    return this.#call('forceCurve', [samples]);
+  }
+
+  async #open(opened: Promise<ModelSummary>): Promise<ModelSummary> {
+    // The state goes again after the model, because the camera framing the new model may differ.
+    this.#sentState = null;
+    const summary = await opened;
     this.#fit = summary.view;
     return summary;
   }
 
-  resize(width: number, height: number): void {
-    if (width === this.#viewer.width() && height === this.#viewer.height()) return;
-    guard(() => this.#viewer.resize(width, height));
-    this.#image = null;
+  /** Sends what changed since the last call, ahead of a call that depends on it. */
+  #flush(): void {
+    const [width, height] = this.#size;
+    if (this.#size !== this.#sentSize) {
+      this.#sentSize = this.#size;
+      this.#channel.call('resize', [width, height], []).catch((error: unknown) => this.#onRefused(new ViewerError(errorMessage(error))));
+    }
+    const state = this.#state;
+    if (state && state !== this.#sentState) {
+      this.#sentState = state;
+      this.#channel.call('setState', [state], []).catch((error: unknown) => this.#onRefused(new ViewerError(errorMessage(error))));
+    }
   }
 
-  /**
-   * Renders the current state and draws it; returns how long the render took. A preview skips
-   * antialiasing, for frames shown while the user drags or plays.
-   */
-  draw(preview = false): FrameStats {
-    const started = performance.now();
-    if (preview) this.#viewer.renderPreview();
-    else this.#viewer.render();
-    const ms = performance.now() - started;
-    this.#context.putImageData(this.#frameImage(), 0, 0);
-    return { ms, triangles: this.#viewer.triangleCount() };
-  }
-
-  readouts(): MuscleReadout[] {
-    return JSON.parse(this.#viewer.readouts()) as MuscleReadout[];
-  }
-
-  /** Screen position (pixels) and depth of a world point; null when it is behind the camera. */
-  project(x: number, y: number, z: number): { x: number; y: number; depth: number } | null {
-    const p = this.#viewer.project(x, y, z);
-    return p.length === 3 ? { x: p[0]!, y: p[1]!, depth: p[2]! } : null;
-  }
-
-  /** The world point at a screen position and a depth given by `project`. */
-  unproject(x: number, y: number, depth: number): [number, number, number] {
-    const p = this.#viewer.unproject(x, y, depth);
-    return [p[0]!, p[1]!, p[2]!];
-  }
-
-  /** Renders frame `frame` of the current contraction at a small size and returns a copy. */
-  thumbnail(frame: number, width: number, height: number): ImageData {
-    guard(() => this.#viewer.renderThumbnail(frame, width, height));
-    const view = new Uint8ClampedArray(this.#memory.buffer, this.#viewer.thumbnailPtr(), width * height * 4);
-    return new ImageData(new Uint8ClampedArray(view), width, height);
-  }
-
-  static forceCurve(samples: number): ForceCurve {
-    const flat = forceLengthCurve(samples);
-    const pick = (offset: number) => Float64Array.from({ length: samples }, (_, i) => flat[i * 3 + offset]!);
-    return { length: pick(0), active: pick(1), passive: pick(2) };
-  }
-
-  #frameImage(): ImageData {
-    const width = this.#viewer.width();
-    const height = this.#viewer.height();
-    const ptr = this.#viewer.framePtr();
-    const image = this.#image;
-    if (image && image.data.buffer === this.#memory.buffer && image.data.byteOffset === ptr) return image;
-    const view = new Uint8ClampedArray(this.#memory.buffer, ptr, this.#viewer.frameLen());
-    this.#image = new ImageData(view, width, height);
-    return this.#image;
+  #call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[] = []): Promise<Result<M>> {
+    this.#flush();
+    return this.#channel.call(method, args, transfer).catch((error: unknown) => {
+      throw new ViewerError(errorMessage(error));
+    });
   }
 }

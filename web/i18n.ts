@@ -29,6 +29,7 @@ const en = {
   uploadHint: 'JSON, OBJ, glTF or GLB; or drop a file on the view.',
   dropHere: 'Drop the model file to open it',
   loading: 'Loading {file}…',
+  opening: 'Opening {file}…',
   loaded: 'Opened {file}: {muscles} muscles, {triangles} triangles.',
   uploadedModel: 'Uploaded: {file}',
   // Contraction
@@ -150,6 +151,7 @@ const ru: Table = {
   uploadHint: 'JSON, OBJ, glTF или GLB; или перетащите файл на изображение.',
   dropHere: 'Отпустите файл, чтобы открыть модель',
   loading: 'Загрузка {file}…',
+  opening: 'Открывается {file}…',
   loaded: 'Открыт {file}: мышц — {muscles}, треугольников — {triangles}.',
   uploadedModel: 'Загружено: {file}',
   type: 'Тип',

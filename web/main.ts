@@ -1,14 +1,17 @@
-// Boots the page: reads the link into the one Store, starts the wasm Engine that draws it, and
-// wires the controls, the link, the embedding API and the exports to that Store.
+// Boots the page: reads the link into the one Store, starts the Engine whose renderer draws it
+// (in a worker where the browser allows), and wires the controls, the link, the embedding API
+// and the exports to that Store.
 
 import { attachCameraInput } from './camera-input';
 import { EmbedApi, type MuscleState } from './embed-api';
-import { Engine, type ForceCurve, type MuscleReadout } from './engine';
+import { Engine } from './engine';
+import { FrameScheduler } from './frame-scheduler';
 import { chooseLanguage, translator, type Translate } from './i18n';
 import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
-import { canvasBlob, copyText, currentLink, download, openEmbedDialog, recordVideo, videoType } from './share';
+import type { MuscleReadout } from './render-protocol';
+import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, videoType } from './share';
 import { PANELS, Store, defaultState, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
@@ -21,6 +24,8 @@ const PREVIEW_MS = 200;
 const SLOW_FRAME_MS = 12;
 const THUMB_WIDTH = 96;
 const THUMB_HEIGHT = 60;
+/** The filmstrip waits for a gap between frames, but never longer than this per thumbnail. */
+const THUMB_WAIT_MS = 500;
 /** Keys whose change alters the frames' shapes, so the filmstrip must be redrawn. */
 const SHAPE_KEYS: readonly (keyof ViewState)[] = ['preset', 'model', 'type', 'degree', 'k', 'frames', 'mode', 'depth', 'shading', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights'];
 
@@ -143,25 +148,33 @@ async function main(): Promise<void> {
   const stats = element('stats', HTMLParagraphElement);
   stage.setAttribute('aria-label', t('view'));
 
-  const engine = await Engine.create(canvas);
+  // The frame's size in pixels: the canvas's CSS size times the device pixel ratio.
+  const frameSize = (): [number, number] => {
+    const ratio = Math.min(window.devicePixelRatio || 1, MAX_DEVICE_PIXEL_RATIO);
+    return [Math.max(1, Math.round(canvas.clientWidth * ratio)), Math.max(1, Math.round(canvas.clientHeight * ratio))];
+  };
+  let size = frameSize();
+  const engine = await Engine.create(canvas, ...size, (error) => messages.alert(error.message));
   const player = new Player(store);
   let modelName = t('presetFusiform');
 
-  // The model: a preset, a model URL from the link, or a file the user opens.
-  const usePreset = (id: string): void => {
-    const summary = engine.usePreset(id);
+  // The model: a preset, a model URL from the link, or a file the user opens. The renderer
+  // opens it (in the worker, off the main thread) while the status says so.
+  const usePreset = async (id: string): Promise<void> => {
+    const summary = await engine.usePreset(id);
     modelName = summary.name;
     panels.setModelLabel(null);
+    requestDraw();
   };
-  const openBytes = (name: string, bytes: Uint8Array, contracted = false): void => {
-    const summary = contracted ? engine.loadContracted(name, bytes) : engine.loadFile(name, bytes);
+  const openBytes = async (name: string, bytes: Uint8Array, contracted = false): Promise<void> => {
+    messages.status(t('opening', { file: name }));
+    const summary = await engine.loadFile(name, bytes, contracted);
     modelName = summary.name;
     panels.setModelLabel(t('uploadedModel', { file: name }));
     messages.clearAlert();
     messages.status(t('loaded', { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() }));
-    // A new model is shown framed; the store update re-applies the state when that moves the view.
+    // A new model is shown framed; the engine sends the state again after any model it opens.
     store.update(defaultView());
-    applyToEngine();
     invalidateFilmstrip();
     requestDraw();
   };
@@ -173,7 +186,7 @@ async function main(): Promise<void> {
     messages.status(t('loading', { file: file.name }));
     try {
       const bytes = await readFile(file, (f) => messages.status(`${t('loading', { file: file.name })} ${Math.round(f * 100)}%`));
-      openBytes(file.name, bytes, contracted);
+      await openBytes(file.name, bytes, contracted);
     } catch (error) {
       messages.status('');
       messages.alert(t('fileFailed', { file: file.name, error: errorText(error) }));
@@ -194,7 +207,7 @@ async function main(): Promise<void> {
     },
     onEmbed: () => openEmbedDialog(store.state, t),
     onExportPng: () => {
-      canvasBlob(canvas).then(
+      engine.snapshot().then(
         (blob) => download(blob, `myomorph-frame-${store.state.frame + 1}.png`),
         (error: unknown) => messages.alert(errorText(error)),
       );
@@ -221,88 +234,82 @@ async function main(): Promise<void> {
     panelHost.hidden = shown.length === 0;
   };
 
-  // Drawing: at most once per animation frame, however many changes arrive. While the user
-  // drags or plays, a slow antialiased frame is previewed without antialiasing and refined
-  // once the changes stop. Replies and snapshots follow the next frame shown, preview or not.
-  let pending = 0;
+  // Drawing: one frame at a time, started on an animation frame, showing the latest state
+  // however many changes arrived while the previous one rendered. While the user drags or
+  // plays, a slow antialiased frame is previewed without antialiasing and refined once the
+  // changes stop. Replies and snapshots follow the next frame shown, preview or not.
   let drawn = 0;
   let lastChange = 0;
   let lastFullMs = 0;
   let refine = 0;
   let shownFrame = -1;
-  let afterDraw: (() => void)[] = [];
   let readouts: MuscleReadout[] = [];
-  const curve: ForceCurve = Engine.forceCurve(121);
+  const curve = await engine.forceCurve(121);
   const table = element('readouts', HTMLTableElement);
   const plot = element('force-plot', HTMLCanvasElement);
-  const requestDraw = (): void => {
-    if (pending) return;
-    pending = requestAnimationFrame(() => {
-      pending = 0;
-      const state = store.state;
-      const busy = state.play || performance.now() - lastChange < PREVIEW_MS;
-      const preview = state.aa && busy && lastFullMs > SLOW_FRAME_MS;
-      const frame = engine.draw(preview);
-      stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1) });
-      canvas.setAttribute('aria-label', describe(state, modelName, t));
-      readouts = engine.readouts();
-      renderReadoutTable(table, readouts, t);
-      drawForcePlot(plot, curve, readouts, t);
-      plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(readouts)}`);
-      if (state.frame !== shownFrame) {
-        shownFrame = state.frame;
-        api.announceFrame(state.frame);
-      }
-      const callbacks = afterDraw;
-      afterDraw = [];
-      for (const callback of callbacks) callback();
-      if (preview) {
-        clearTimeout(refine);
-        refine = window.setTimeout(requestDraw, PREVIEW_MS);
-        return;
-      }
-      lastFullMs = frame.ms;
-      drawn++;
-      document.body.dataset.frames = String(drawn);
-      api.announceReady();
-    });
+  const renderFrame = async (): Promise<void> => {
+    const state = store.state;
+    const busy = state.play || performance.now() - lastChange < PREVIEW_MS;
+    const preview = state.aa && busy && lastFullMs > SLOW_FRAME_MS;
+    const frame = await engine.draw(preview);
+    stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1) });
+    canvas.setAttribute('aria-label', describe(state, modelName, t));
+    readouts = frame.readouts;
+    renderReadoutTable(table, readouts, t);
+    drawForcePlot(plot, curve, readouts, t);
+    plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(readouts)}`);
+    if (state.frame !== shownFrame) {
+      shownFrame = state.frame;
+      api.announceFrame(state.frame);
+    }
+    if (preview) {
+      clearTimeout(refine);
+      refine = window.setTimeout(requestDraw, PREVIEW_MS);
+      return;
+    }
+    lastFullMs = frame.ms;
+    drawn++;
+    document.body.dataset.frames = String(drawn);
+    api.announceReady();
   };
+  const scheduler = new FrameScheduler(renderFrame, (error) => messages.alert(errorText(error)));
+  const requestDraw = (): void => scheduler.request();
 
   const api = new EmbedApi({
     store,
-    afterDraw: (callback) => {
-      afterDraw.push(callback);
-      requestDraw();
-    },
+    afterDraw: (callback) => scheduler.request(callback),
     muscles: (): MuscleState[] => readouts.map(({ name, length, volume, force }) => ({ name, length, volume, force })),
-    snapshot: () => canvas.toDataURL('image/png'),
+    snapshot: async () => blobDataUrl(await engine.snapshot()),
     pageUrl: () => window.location.href,
   });
 
-  // The filmstrip: every frame as a thumbnail, drawn a few at a time between frames.
+  // The filmstrip: every frame as a thumbnail, rendered one at a time in the gaps between
+  // frames, so that the main view waits for one small thumbnail at most.
   const filmstrip = element('filmstrip', HTMLDivElement);
-  let thumbJob = 0;
+  let filmstripJob = 0;
   const invalidateFilmstrip = (): void => {
-    cancelIdleCallback(thumbJob);
+    const job = ++filmstripJob;
     const { frames } = store.state;
     const items = Array.from({ length: frames }, (_, i) => {
       const thumb = h('canvas', { width: String(THUMB_WIDTH), height: String(THUMB_HEIGHT) });
       const item = h('button', { type: 'button', class: 'thumb', role: 'option', 'data-frame': String(i), 'aria-label': t('thumbnail', { frame: i + 1 }) }, thumb);
       item.addEventListener('click', () => store.update({ frame: i, play: false }));
-      return item;
+      return { item, thumb };
     });
-    filmstrip.replaceChildren(...items);
+    filmstrip.replaceChildren(...items.map(({ item }) => item));
     markFilmstrip(store.state.frame);
-    let next = 0;
-    const work = (deadline: IdleDeadline): void => {
-      while (next < items.length && (deadline.timeRemaining() > 4 || deadline.didTimeout)) {
-        const image = engine.thumbnail(next, THUMB_WIDTH, THUMB_HEIGHT);
-        (items[next]!.firstChild as HTMLCanvasElement).getContext('2d')?.putImageData(image, 0, 0);
-        next++;
+    if (filmstrip.closest('[hidden]')) return;
+    const fill = async (): Promise<void> => {
+      for (const [frame, { thumb }] of items.entries()) {
+        await scheduler.whenIdle(THUMB_WAIT_MS);
+        if (job !== filmstripJob) return;
+        const image = await engine.thumbnail(frame, THUMB_WIDTH, THUMB_HEIGHT);
+        if (job !== filmstripJob) return;
+        thumb.getContext('2d')?.putImageData(image, 0, 0);
       }
-      if (next < items.length) thumbJob = requestIdleCallback(work, { timeout: 500 });
     };
-    if (!filmstrip.closest('[hidden]')) thumbJob = requestIdleCallback(work, { timeout: 500 });
+    // A newer filmstrip makes this one's errors moot: its frames may no longer exist.
+    fill().catch((error: unknown) => job === filmstripJob && messages.alert(errorText(error)));
   };
   const markFilmstrip = (frame: number): void => {
     for (const item of filmstrip.children) {
@@ -320,14 +327,6 @@ async function main(): Promise<void> {
     }, 150);
   };
 
-  const applyToEngine = (): void => {
-    try {
-      engine.setState(store.state);
-    } catch (error) {
-      messages.alert(errorText(error));
-    }
-  };
-
   const sync = (state: Readonly<ViewState>): void => {
     for (const control of panels.controls) control.sync(state);
     miniScrub.max = String(state.frames - 1);
@@ -339,15 +338,9 @@ async function main(): Promise<void> {
 
   store.subscribe((state, changed) => {
     lastChange = performance.now();
-    if (changed.has('preset') && !state.model) {
-      try {
-        usePreset(state.preset);
-      } catch (error) {
-        messages.alert(errorText(error));
-      }
-    }
+    if (changed.has('preset') && !state.model) usePreset(state.preset).catch((error: unknown) => messages.alert(errorText(error)));
     if (changed.has('embed') || changed.has('ui')) layout(state);
-    applyToEngine();
+    engine.setState(state);
     sync(state);
     if (SHAPE_KEYS.some((key) => changed.has(key))) invalidateFilmstrip();
     updateLink();
@@ -364,14 +357,13 @@ async function main(): Promise<void> {
     store.update({ play: false });
     try {
       const blob = await recordVideo(
-        canvas,
         before.frames,
         Math.min(60, 30 * before.speed),
         (frame) => {
-          // The store applies the frame to the engine; drawing now puts it on the canvas for
-          // the recorder instead of waiting for the next animation frame.
+          // The store hands the frame to the engine; capturing renders it at full quality
+          // for the recorder instead of waiting for the next animation frame.
           store.update({ frame });
-          engine.draw();
+          return engine.capture();
         },
         (frame) => messages.status(t('exporting', { frame: frame + 1, frames: before.frames })),
       );
@@ -406,43 +398,40 @@ async function main(): Promise<void> {
     store,
     camera: () => engine.camera(store.state),
     canvas,
-    projector: engine,
+    view: () => engine.view,
     onSelectLight: (index) => panels.selectLight(index),
   });
 
+  // The renderer sizes the canvas's bitmap (the page may no longer own it); this only says when.
   const fitCanvas = (): void => {
-    const ratio = Math.min(window.devicePixelRatio || 1, MAX_DEVICE_PIXEL_RATIO);
-    const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
-    const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
-    if (canvas.width !== width || canvas.height !== height) {
-      canvas.width = width;
-      canvas.height = height;
-      engine.resize(width, height);
+    const next = frameSize();
+    if (next[0] !== size[0] || next[1] !== size[1]) {
+      size = next;
+      engine.resize(...size);
       requestDraw();
     }
   };
   new ResizeObserver(fitCanvas).observe(canvas);
-  fitCanvas();
 
   // The first model: the link's URL if it has one (falling back to the preset), else the preset.
-  usePreset(store.state.preset);
+  await usePreset(store.state.preset);
   const modelUrl = store.state.model;
   if (modelUrl) {
     try {
       const name = fileName(modelUrl);
       messages.status(t('loading', { file: name }));
       const bytes = await fetchModel(modelUrl, (f) => messages.status(`${t('loading', { file: name })} ${Math.round(f * 100)}%`));
-      openBytes(name, bytes);
+      await openBytes(name, bytes);
     } catch (error) {
       messages.status('');
       messages.alert(t('modelUrlFailed', { url: modelUrl, error: errorText(error) }));
       store.update({ model: null, preset: defaultState().preset });
-      usePreset(defaultState().preset);
+      await usePreset(defaultState().preset);
     }
   }
   layout(store.state);
   store.update(canonical(store.state, window.location.href));
-  applyToEngine();
+  engine.setState(store.state);
   sync(store.state);
   invalidateFilmstrip();
   requestDraw();

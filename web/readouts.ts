@@ -1,7 +1,7 @@
 // Readouts that teach: each muscle's length, volume and force at the shown frame, and the Hill
 // force-length curve with the current operating point.
 
-import type { ForceCurve, MuscleReadout } from './engine';
+import type { ForceCurve, MuscleReadout } from './render-protocol';
 import type { Translate } from './i18n';
 import { h } from './ui/dom';
 

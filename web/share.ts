@@ -84,10 +84,13 @@ export function download(blob: Blob, name: string): void {
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
-export function canvasBlob(canvas: HTMLCanvasElement, type = 'image/png'): Promise<Blob> {
-  return new Promise((resolve, reject) =>
-    canvas.toBlob((blob) => (blob ? resolve(blob) : reject(new Error('the canvas could not be encoded'))), type),
-  );
+export function blobDataUrl(blob: Blob): Promise<string> {
+  return new Promise((resolve, reject) => {
+    const reader = new FileReader();
+    reader.onerror = () => reject(reader.error ?? new Error('the image could not be read'));
+    reader.onload = () => resolve(reader.result as string);
+    reader.readAsDataURL(blob);
+  });
 }
 
 export function videoType(): string | null {
@@ -96,28 +99,36 @@ export function videoType(): string | null {
 }
 
 /**
- * Records every frame of the contraction as WebM: each frame is drawn by `drawFrame`, then pushed
- * to a capture stream by hand, so the video has every frame whatever the machine's speed.
+ * Records every frame of the contraction as WebM. `renderFrame` returns each frame as a bitmap,
+ * which is drawn on a recording canvas of this page's own and pushed to its capture stream by
+ * hand, so the video has every frame whatever the machine's speed. (The view's canvas can be
+ * captured too once a worker draws on it, but it updates when the worker's frame reaches the
+ * screen, so a capture could not be tied to one frame.)
  */
 export async function recordVideo(
-  canvas: HTMLCanvasElement,
   frames: number,
   fps: number,
-  drawFrame: (frame: number) => void,
+  renderFrame: (frame: number) => Promise<ImageBitmap>,
   onProgress: (frame: number) => void,
 ): Promise<Blob> {
   const type = videoType();
   if (!type) throw new Error('WebM recording is not supported');
+  const first = await renderFrame(0);
+  const canvas = h('canvas', { width: String(first.width), height: String(first.height) });
+  const context = canvas.getContext('2d', { alpha: false });
   const stream = canvas.captureStream(0);
   const track = stream.getVideoTracks()[0] as CanvasCaptureMediaStreamTrack | undefined;
-  if (!track) throw new Error('the canvas cannot be captured');
+  if (!context || !track) throw new Error('the video cannot be recorded');
   const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 8_000_000 });
   const chunks: Blob[] = [];
   recorder.addEventListener('dataavailable', (event) => chunks.push(event.data));
   const stopped = new Promise<void>((resolve) => recorder.addEventListener('stop', () => resolve()));
   recorder.start();
+  let bitmap = first;
   for (let frame = 0; frame < frames; frame++) {
-    drawFrame(frame);
+    if (frame > 0) bitmap = await renderFrame(frame);
+    context.drawImage(bitmap, 0, 0);
+    bitmap.close();
     track.requestFrame();
     onProgress(frame);
     await new Promise((resolve) => setTimeout(resolve, 1000 / fps));

@@ -2,7 +2,9 @@
 // downloads a browser. Every page refuses requests to any host but the test server, so a test
 // fails if the app reaches for the network.
 
+import { readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
+import { PNG } from 'pngjs';
 import { launchChromium } from '../../scripts/chromium.mjs';
 
 export async function launch(): Promise<Browser> {
@@ -66,19 +68,17 @@ export interface Pixels {
   data: Uint8Array;
 }
 
-/** Reads back what the canvas shows. */
-export async function canvasPixels(page: Page, selector = '#view'): Promise<Pixels> {
-  const { width, height, base64 } = await page.evaluate((sel) => {
-    const canvas = document.querySelector(sel) as HTMLCanvasElement;
-    const context = canvas.getContext('2d') as CanvasRenderingContext2D;
-    const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
-    let binary = '';
-    for (let i = 0; i < data.length; i += 0x8000) {
-      binary += String.fromCharCode(...data.subarray(i, i + 0x8000));
-    }
-    return { width: canvas.width, height: canvas.height, base64: btoa(binary) };
-  }, selector);
-  return { width, height, data: new Uint8Array(Buffer.from(base64, 'base64')) };
+/**
+ * Reads back the frame as the user gets it: the PNG that "Export PNG" downloads. (The page
+ * cannot read the view's canvas itself once a worker draws on it.)
+ */
+export async function canvasPixels(page: Page): Promise<Pixels> {
+  const [download] = await Promise.all([
+    page.waitForEvent('download'),
+    page.evaluate(() => (document.getElementById('export-png') as HTMLButtonElement).click()),
+  ]);
+  const png = PNG.sync.read(readFileSync((await download.path())!));
+  return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
 }
 
 export function pixel(p: Pixels, x: number, y: number): [number, number, number, number] {
