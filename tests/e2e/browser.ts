@@ -19,13 +19,20 @@ export interface AppPage {
   errors: string[];
 }
 
+export interface OpenOptions {
+  viewport?: { width: number; height: number };
+  deviceScaleFactor?: number;
+  /** Runs in the page before any of its scripts, to take browser features away. */
+  beforeLoad?: () => void;
+}
+
 export async function openApp(
   browser: Browser,
   baseUrl: string,
   query = '',
-  viewport = { width: 1000, height: 700 },
+  { viewport = { width: 1000, height: 700 }, deviceScaleFactor = 1, beforeLoad }: OpenOptions = {},
 ): Promise<AppPage> {
-  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  const context = await browser.newContext({ viewport, deviceScaleFactor });
   const page = await context.newPage();
   const origin = new URL(baseUrl).origin;
   const foreignRequests: string[] = [];
@@ -45,6 +52,7 @@ export async function openApp(
     (window as unknown as { cspViolations: string[] }).cspViolations = violations;
     document.addEventListener('securitypolicyviolation', (e) => violations.push(`${e.violatedDirective}: ${e.blockedURI}`));
   });
+  if (beforeLoad) await page.addInitScript(beforeLoad);
   await page.goto(`${baseUrl}${query}`);
   await waitForFrames(page, 1);
   return { page, foreignRequests, errors };

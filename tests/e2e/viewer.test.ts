@@ -192,13 +192,17 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
-  it('exports the frame as a PNG with the pixels on the canvas', async () => {
+  it('exports the frame as a PNG with the pixels shown on screen', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-png')]);
+    expect(download.suggestedFilename()).toBe('myomorph-frame-30.png');
     const png = PNG.sync.read(readFileSync((await download.path())!));
-    const shown = await canvasPixels(page);
-    expect([png.width, png.height]).toEqual([shown.width, shown.height]);
-    expect(differing(shown, { width: png.width, height: png.height, data: new Uint8Array(png.data) })).toBe(0);
+    // The statistics line lies over the view; the screenshot should show the frame alone.
+    await page.evaluate(() => (document.getElementById('stats')!.style.visibility = 'hidden'));
+    const shot = PNG.sync.read(await page.locator('#view').screenshot());
+    expect([png.width, png.height]).toEqual([shot.width, shot.height]);
+    const toPixels = (p: PNG): Pixels => ({ width: p.width, height: p.height, data: new Uint8Array(p.data) });
+    expect(differing(toPixels(shot), toPixels(png)), 'pixels that differ between the PNG and the screen').toBe(0);
     await page.context().close();
   });
 
@@ -296,7 +300,7 @@ describe('access', () => {
   });
 
   it('fits a phone screen without sideways scrolling', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'), '', { width: 390, height: 844 });
+    const { page } = await openApp(browser, inject('baseUrl'), '', { viewport: { width: 390, height: 844 } });
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
     expect(overflow).toBeLessThanOrEqual(0);
     const canvas = (await page.locator('#view').boundingBox())!;

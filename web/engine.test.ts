@@ -1,0 +1,85 @@
+import { describe, expect, it } from 'vitest';
+import { Engine, ViewerError, type RenderChannel } from './engine';
+import type { Args, FrameReport, Method, ModelSummary, Result } from './render-protocol';
+import { defaultState, type Camera } from './state';
+
+interface Sent {
+  method: Method;
+  args: unknown[];
+  transfer: Transferable[];
+}
+
+const FRAME: FrameReport = { ms: 1, triangles: 12, readouts: [], view: null };
+const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0] };
+
+/** A renderer that records what it is sent and answers from `answers`, or refuses with `refuse`. */
+function fakeRenderer(refuse: Partial<Record<Method, string>> = {}) {
+  const sent: Sent[] = [];
+  const answers: Partial<Record<Method, unknown>> = { draw: FRAME, usePreset: SUMMARY, loadFile: SUMMARY };
+  const channel: RenderChannel = {
+    call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[]): Promise<Result<M>> {
+      sent.push({ method, args: [...args], transfer });
+      const refusal = refuse[method];
+      return refusal ? Promise.reject(new Error(refusal)) : Promise.resolve(answers[method] as Result<M>);
+    },
+  };
+  const refused: ViewerError[] = [];
+  const engine = new Engine(channel, 100, 50, (error) => refused.push(error));
+  return { engine, sent, refused, methods: () => sent.map((s) => s.method) };
+}
+
+describe('engine', () => {
+  it('sends only the latest state and size, once, ahead of the next frame', async () => {
+    const { engine, sent, methods } = fakeRenderer();
+    const states = [0.2, 0.5, 0.9].map((degree) => ({ ...defaultState(), degree }));
+    for (const state of states) engine.setState(state);
+    engine.resize(200, 100);
+    engine.resize(300, 150);
+    expect(sent, 'changes alone send nothing').toEqual([]);
+    await engine.draw(false);
+    expect(methods()).toEqual(['resize', 'setState', 'draw']);
+    expect(sent[0]!.args).toEqual([300, 150]);
+    expect(sent[1]!.args).toEqual([states[2]]);
+    await engine.draw(true);
+    expect(methods().slice(3), 'an unchanged state is not sent again').toEqual(['draw']);
+    expect(sent[3]!.args).toEqual([true]);
+  });
+
+  it('sends the state again after opening a model, whose framing camera it then uses', async () => {
+    const { engine, methods } = fakeRenderer();
+    const state = defaultState();
+    engine.setState(state);
+    await engine.draw(false);
+    const summary = await engine.usePreset('arm');
+    expect(summary.name).toBe('torus');
+    await engine.draw(false);
+    expect(methods()).toEqual(['setState', 'draw', 'usePreset', 'setState', 'draw']);
+    expect(engine.camera(state)).toEqual(SUMMARY.view);
+    const own: Camera = [10, 0, 1, 0, 0, 0];
+    expect(engine.camera({ ...state, cam: own })).toEqual(own);
+  });
+
+  it('hands file bytes over instead of copying them', async () => {
+    const { engine, sent } = fakeRenderer();
+    const bytes = new Uint8Array([1, 2, 3]);
+    await engine.loadFile('a.obj', bytes, true);
+    expect(sent[0]!.args).toEqual(['a.obj', bytes, true]);
+    expect(sent[0]!.transfer).toEqual([bytes.buffer]);
+  });
+
+  it('reports a refused state, still draws, and does not send the same refused state again', async () => {
+    const { engine, refused, methods } = fakeRenderer({ setState: 'shading: unknown value' });
+    engine.setState({ ...defaultState(), degree: 0.3 });
+    await engine.draw(false);
+    await engine.draw(false);
+    expect(refused.map((e) => [e instanceof ViewerError, e.message])).toEqual([[true, 'shading: unknown value']]);
+    expect(methods()).toEqual(['setState', 'draw', 'draw']);
+  });
+
+  it('rejects a failed call with a ViewerError carrying the viewer message', async () => {
+    const { engine } = fakeRenderer({ loadFile: 'bad.obj: line 3: face index 0' });
+    const failed = engine.loadFile('bad.obj', new Uint8Array(4));
+    await expect(failed).rejects.toBeInstanceOf(ViewerError);
+    await expect(failed).rejects.toThrow('bad.obj: line 3: face index 0');
+  });
+});
