@@ -20,7 +20,7 @@ export interface MuscleState {
 
 export interface ApiHost {
   store: Store;
-  /** Runs `callback` right after the next frame is drawn (at once if nothing is pending). */
+  /** Runs `callback` once a frame that started after this call has been drawn. */
   afterDraw(callback: () => void): void;
   muscles(): MuscleState[];
   /** The frame shown, as a PNG data URL. */

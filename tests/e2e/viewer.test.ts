@@ -112,6 +112,22 @@ describe('opening files', () => {
     await page.context().close();
   });
 
+  it('says it is reading the file, then opening it, then what it opened', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await page.evaluate(() => {
+      const status = document.getElementById('status')!;
+      const seen: string[] = [];
+      (window as unknown as { statuses: string[] }).statuses = seen;
+      new MutationObserver(() => seen.push(status.textContent ?? '')).observe(status, { childList: true, characterData: true, subtree: true });
+    });
+    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
+    const seen = await page.evaluate(() => (window as unknown as { statuses: string[] }).statuses);
+    const step = (pattern: RegExp) => seen.findIndex((text) => pattern.test(text));
+    const steps = [step(/^Loading catmark_torus_creases0\.obj/), step(/^Opening catmark_torus_creases0\.obj/), step(/^Opened catmark_torus_creases0\.obj/)];
+    expect(steps.every((i) => i >= 0) && steps[0]! < steps[1]! && steps[1]! < steps[2]!, JSON.stringify(seen)).toBe(true);
+    await page.context().close();
+  });
+
   it('takes a second OBJ as the contracted shape of the first', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
