@@ -164,7 +164,6 @@ async function main(): Promise<void> {
     const summary = await engine.usePreset(id);
     modelName = summary.name;
     panels.setModelLabel(null);
-    requestDraw();
   };
   const openBytes = async (name: string, bytes: Uint8Array, contracted = false): Promise<void> => {
     messages.status(t('opening', { file: name }));
@@ -309,7 +308,9 @@ async function main(): Promise<void> {
       }
     };
     // A newer filmstrip makes this one's errors moot: its frames may no longer exist.
-    fill().catch((error: unknown) => job === filmstripJob && messages.alert(errorText(error)));
+    fill().catch((error: unknown) => {
+      if (job === filmstripJob) messages.alert(errorText(error));
+    });
   };
   const markFilmstrip = (frame: number): void => {
     for (const item of filmstrip.children) {
@@ -411,7 +412,6 @@ async function main(): Promise<void> {
       requestDraw();
     }
   };
-  new ResizeObserver(fitCanvas).observe(canvas);
 
   // The first model: the link's URL if it has one (falling back to the preset), else the preset.
   await usePreset(store.state.preset);
@@ -433,8 +433,11 @@ async function main(): Promise<void> {
   store.update(canonical(store.state, window.location.href));
   engine.setState(store.state);
   sync(store.state);
-  invalidateFilmstrip();
+  // Observed only now, so that no frame is asked for before the renderer has a state to show.
+  new ResizeObserver(fitCanvas).observe(canvas);
   requestDraw();
+  // After the first frame is asked for, so that the filmstrip waits for it.
+  invalidateFilmstrip();
 }
 
 main().catch((error: unknown) => {
