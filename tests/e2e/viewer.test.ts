@@ -27,6 +27,33 @@ function differing(a: Pixels, b: Pixels): number {
   return count;
 }
 
+/**
+ * Counts the frames (SimpleBlocks) in a WebM file by walking its EBML elements, stepping into the
+ * Segment and its Clusters, whose sizes a live recording leaves unknown.
+ */
+function webmFrames(file: Uint8Array): number {
+  const SEGMENT = 0x18538067;
+  const CLUSTER = 0x1f43b675;
+  const SIMPLE_BLOCK = 0xa3;
+  const vint = (at: number, keepMarker: boolean): { value: number; length: number } => {
+    const first = file[at]!;
+    const length = Math.clz32(first) - 23;
+    let value = keepMarker ? first : first & (0xff >> length);
+    for (let i = 1; i < length; i++) value = value * 256 + file[at + i]!;
+    return { value, length };
+  };
+  let frames = 0;
+  for (let at = 0; at < file.length; ) {
+    const id = vint(at, true);
+    const size = vint(at + id.length, false);
+    at += id.length + size.length;
+    if (id.value === SEGMENT || id.value === CLUSTER) continue;
+    if (id.value === SIMPLE_BLOCK) frames++;
+    at += size.value;
+  }
+  return frames;
+}
+
 async function upload(page: Page, file: string, selector = '#upload'): Promise<void> {
   await redrawAfter(page, () => page.setInputFiles(selector, file));
 }
@@ -229,6 +256,7 @@ describe('lights, playback and export', () => {
     const video = readFileSync((await download.path())!);
     expect(video.length).toBeGreaterThan(1000);
     expect([...video.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
+    expect(webmFrames(video), 'frames in the video').toBe(6);
     expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('6 of 6');
     await page.context().close();
   });
