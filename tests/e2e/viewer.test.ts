@@ -27,6 +27,33 @@ function differing(a: Pixels, b: Pixels): number {
   return count;
 }
 
+/**
+ * Counts the frames (SimpleBlocks) in a WebM file by walking its EBML elements, stepping into the
+ * Segment and its Clusters, whose sizes a live recording leaves unknown.
+ */
+function webmFrames(file: Uint8Array): number {
+  const SEGMENT = 0x18538067;
+  const CLUSTER = 0x1f43b675;
+  const SIMPLE_BLOCK = 0xa3;
+  const vint = (at: number, keepMarker: boolean): { value: number; length: number } => {
+    const first = file[at]!;
+    const length = Math.clz32(first) - 23;
+    let value = keepMarker ? first : first & (0xff >> length);
+    for (let i = 1; i < length; i++) value = value * 256 + file[at + i]!;
+    return { value, length };
+  };
+  let frames = 0;
+  for (let at = 0; at < file.length; ) {
+    const id = vint(at, true);
+    const size = vint(at + id.length, false);
+    at += id.length + size.length;
+    if (id.value === SEGMENT || id.value === CLUSTER) continue;
+    if (id.value === SIMPLE_BLOCK) frames++;
+    at += size.value;
+  }
+  return frames;
+}
+
 async function upload(page: Page, file: string, selector = '#upload'): Promise<void> {
   await redrawAfter(page, () => page.setInputFiles(selector, file));
 }
@@ -112,6 +139,22 @@ describe('opening files', () => {
     await page.context().close();
   });
 
+  it('says it is reading the file, then opening it, then what it opened', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    await page.evaluate(() => {
+      const status = document.getElementById('status')!;
+      const seen: string[] = [];
+      (window as unknown as { statuses: string[] }).statuses = seen;
+      new MutationObserver(() => seen.push(status.textContent ?? '')).observe(status, { childList: true, characterData: true, subtree: true });
+    });
+    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
+    const seen = await page.evaluate(() => (window as unknown as { statuses: string[] }).statuses);
+    const step = (pattern: RegExp) => seen.findIndex((text) => pattern.test(text));
+    const steps = [step(/^Loading catmark_torus_creases0\.obj/), step(/^Opening catmark_torus_creases0\.obj/), step(/^Opened catmark_torus_creases0\.obj/)];
+    expect(steps.every((i) => i >= 0) && steps[0]! < steps[1]! && steps[1]! < steps[2]!, JSON.stringify(seen)).toBe(true);
+    await page.context().close();
+  });
+
   it('takes a second OBJ as the contracted shape of the first', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
@@ -192,13 +235,17 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
-  it('exports the frame as a PNG with the pixels on the canvas', async () => {
+  it('exports the frame as a PNG with the pixels shown on screen', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-png')]);
+    expect(download.suggestedFilename()).toBe('myomorph-frame-30.png');
     const png = PNG.sync.read(readFileSync((await download.path())!));
-    const shown = await canvasPixels(page);
-    expect([png.width, png.height]).toEqual([shown.width, shown.height]);
-    expect(differing(shown, { width: png.width, height: png.height, data: new Uint8Array(png.data) })).toBe(0);
+    // The statistics line lies over the view; the screenshot should show the frame alone.
+    await page.evaluate(() => (document.getElementById('stats')!.style.visibility = 'hidden'));
+    const shot = PNG.sync.read(await page.locator('#view').screenshot());
+    expect([png.width, png.height]).toEqual([shot.width, shot.height]);
+    const toPixels = (p: PNG): Pixels => ({ width: p.width, height: p.height, data: new Uint8Array(p.data) });
+    expect(differing(toPixels(shot), toPixels(png)), 'pixels that differ between the PNG and the screen').toBe(0);
     await page.context().close();
   });
 
@@ -209,6 +256,7 @@ describe('lights, playback and export', () => {
     const video = readFileSync((await download.path())!);
     expect(video.length).toBeGreaterThan(1000);
     expect([...video.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
+    expect(webmFrames(video), 'frames in the video').toBe(6);
     expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('6 of 6');
     await page.context().close();
   });
@@ -296,7 +344,7 @@ describe('access', () => {
   });
 
   it('fits a phone screen without sideways scrolling', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'), '', { width: 390, height: 844 });
+    const { page } = await openApp(browser, inject('baseUrl'), '', { viewport: { width: 390, height: 844 } });
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
     expect(overflow).toBeLessThanOrEqual(0);
     const canvas = (await page.locator('#view').boundingBox())!;
