@@ -23,6 +23,7 @@ pub mod reference_scenes;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod simd;
 pub mod viewer;
 
 /// Re-exported so the wasm and command-line crates use the same vector types.

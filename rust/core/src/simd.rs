@@ -1,0 +1,106 @@
+//! Four-lane vectors for the rasterizer's and the lighting's inner loops.
+//!
+//! Three back-ends with one meaning: SSE2 on x86-64 (always present there), `simd128` on wasm32
+//! when the build enables it, and plain arrays everywhere else — the wasm build for browsers
+//! without wasm SIMD among them. Every operation is a lane-wise IEEE operation (no fused
+//! multiply-add, no approximate reciprocal), so all three compute bit-identical results, and
+//! native and browser frames stay equal whichever build the page loads. The [`scalar`] back-end
+//! is compiled on every target so a test can hold the others to it.
+//!
+//! glam's `Vec4` is SIMD too, but it has no lane-wise square root, division by a vector or
+//! integer lanes, which are what these loops need.
+
+#[cfg(target_arch = "x86_64")]
+mod sse2;
+#[cfg(target_arch = "x86_64")]
+pub use sse2::{F32x4, I32x4, Mask4};
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod wasm;
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+pub use wasm::{F32x4, I32x4, Mask4};
+
+pub mod scalar;
+#[cfg(not(any(
+    target_arch = "x86_64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+)))]
+pub use scalar::{F32x4, I32x4, Mask4};
+
+/// Which back-end this build uses, for benchmark reports.
+pub const BACKEND: &str = if cfg!(target_arch = "x86_64") {
+    "sse2"
+} else if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) {
+    "simd128"
+} else {
+    "scalar"
+};
+
+#[cfg(test)]
+mod tests {
+    use super::scalar;
+    use super::{F32x4, I32x4};
+
+    /// A fixed pseudo-random sequence of awkward f32 values: tiny, huge, negative, zero.
+    fn values() -> Vec<f32> {
+        let mut state = 0x2545_f491_u32;
+        let mut out = vec![0.0, -0.0, 1.0, -1.0, 1e-30, 3.4e38, 0.1, 7.0];
+        for _ in 0..400 {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            let magnitude = (state % 1000) as f32 / 37.0 - 13.0;
+            let sign = if state & 1 == 0 { 1.0 } else { -1.0 };
+            out.push(sign * 2f32.powf(magnitude) * (1.0 + (state >> 8) as f32 / 16_777_216.0));
+        }
+        out
+    }
+
+    fn quads(v: &[f32]) -> impl Iterator<Item = [f32; 4]> + '_ {
+        v.windows(4).map(|w| [w[0], w[1], w[2], w[3]])
+    }
+
+    fn same(a: [f32; 4], b: [f32; 4]) -> bool {
+        a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+    }
+
+    #[test]
+    fn float_lanes_match_the_scalar_back_end_bit_for_bit() {
+        let v = values();
+        for (a, b) in quads(&v).zip(quads(&v).skip(5)) {
+            let (fa, fb) = (F32x4::from_array(a), F32x4::from_array(b));
+            let (sa, sb) = (scalar::F32x4::from_array(a), scalar::F32x4::from_array(b));
+            let cases = [
+                ("add", (fa + fb).to_array(), (sa + sb).to_array()),
+                ("sub", (fa - fb).to_array(), (sa - sb).to_array()),
+                ("mul", (fa * fb).to_array(), (sa * sb).to_array()),
+                ("div", (fa / fb).to_array(), (sa / sb).to_array()),
+                ("sqrt", fa.abs().sqrt().to_array(), sa.abs().sqrt().to_array()),
+                (
+                    "select",
+                    fa.gt(fb).select(fa, fb).to_array(),
+                    sa.gt(sb).select(sa, sb).to_array(),
+                ),
+            ];
+            for (name, simd, reference) in cases {
+                assert!(same(simd, reference), "{name}({a:?}, {b:?}): {simd:?} vs {reference:?}");
+            }
+            assert_eq!(fa.gt(fb).bitmask(), sa.gt(sb).bitmask(), "gt({a:?}, {b:?})");
+            assert_eq!(fa.le(fb).bitmask(), sa.le(sb).bitmask(), "le({a:?}, {b:?})");
+        }
+    }
+
+    #[test]
+    fn integer_lanes_match_the_scalar_back_end() {
+        let v: Vec<i32> = values().iter().map(|&x| (x * 1000.0).clamp(-2e9, 2e9) as i32).collect();
+        for w in v.windows(8) {
+            let (a, b) = ([w[0], w[1], w[2], w[3]], [w[4], w[5], w[6], w[7]]);
+            let (ia, ib) = (I32x4::from_array(a), I32x4::from_array(b));
+            let (sa, sb) = (scalar::I32x4::from_array(a), scalar::I32x4::from_array(b));
+            assert_eq!((ia + ib).to_array(), (sa + sb).to_array());
+            assert_eq!((ia | ib).to_array(), (sa | sb).to_array());
+            assert_eq!(ia.non_negative_mask(), sa.non_negative_mask(), "{a:?}");
+            assert!(same(ia.to_f32().to_array(), sa.to_f32().to_array()), "{a:?}");
+        }
+    }
+}

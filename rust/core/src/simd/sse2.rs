@@ -1,0 +1,121 @@
+//! SSE2, part of every x86-64 processor, so no run-time detection is needed.
+
+use std::arch::x86_64::*;
+use std::ops::{Add, BitOr, Div, Mul, Sub};
+
+#[derive(Clone, Copy, Debug)]
+pub struct F32x4(__m128);
+
+#[derive(Clone, Copy, Debug)]
+pub struct I32x4(__m128i);
+
+/// The result of a lane-wise comparison: all ones in a set lane.
+#[derive(Clone, Copy, Debug)]
+pub struct Mask4(__m128);
+
+// SAFETY (every `unsafe` block below): SSE2 is part of the x86-64 baseline, so its intrinsics
+// are always available; loads and stores go through arrays of exactly four lanes.
+
+impl F32x4 {
+    #[inline]
+    pub fn splat(v: f32) -> F32x4 {
+        F32x4(unsafe { _mm_set1_ps(v) })
+    }
+
+    #[inline]
+    pub fn from_array(a: [f32; 4]) -> F32x4 {
+        F32x4(unsafe { _mm_loadu_ps(a.as_ptr()) })
+    }
+
+    #[inline]
+    pub fn to_array(self) -> [f32; 4] {
+        let mut out = [0.0; 4];
+        unsafe { _mm_storeu_ps(out.as_mut_ptr(), self.0) };
+        out
+    }
+
+    #[inline]
+    pub fn sqrt(self) -> F32x4 {
+        F32x4(unsafe { _mm_sqrt_ps(self.0) })
+    }
+
+    #[inline]
+    pub fn abs(self) -> F32x4 {
+        F32x4(unsafe { _mm_andnot_ps(_mm_set1_ps(-0.0), self.0) })
+    }
+
+    #[inline]
+    pub fn gt(self, rhs: F32x4) -> Mask4 {
+        Mask4(unsafe { _mm_cmpgt_ps(self.0, rhs.0) })
+    }
+
+    #[inline]
+    pub fn le(self, rhs: F32x4) -> Mask4 {
+        Mask4(unsafe { _mm_cmple_ps(self.0, rhs.0) })
+    }
+}
+
+impl Mask4 {
+    #[inline]
+    pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {
+        F32x4(unsafe { _mm_or_ps(_mm_and_ps(self.0, if_true.0), _mm_andnot_ps(self.0, if_false.0)) })
+    }
+
+    #[inline]
+    pub fn and(self, rhs: Mask4) -> Mask4 {
+        Mask4(unsafe { _mm_and_ps(self.0, rhs.0) })
+    }
+
+    #[inline]
+    pub fn bitmask(self) -> u32 {
+        unsafe { _mm_movemask_ps(self.0) as u32 }
+    }
+}
+
+impl I32x4 {
+    #[inline]
+    pub fn splat(v: i32) -> I32x4 {
+        I32x4(unsafe { _mm_set1_epi32(v) })
+    }
+
+    #[inline]
+    pub fn from_array(a: [i32; 4]) -> I32x4 {
+        I32x4(unsafe { _mm_loadu_si128(a.as_ptr().cast()) })
+    }
+
+    #[inline]
+    pub fn to_array(self) -> [i32; 4] {
+        let mut out = [0; 4];
+        unsafe { _mm_storeu_si128(out.as_mut_ptr().cast(), self.0) };
+        out
+    }
+
+    #[inline]
+    pub fn non_negative_mask(self) -> u32 {
+        !unsafe { _mm_movemask_ps(_mm_castsi128_ps(self.0)) as u32 } & 0xf
+    }
+
+    #[inline]
+    pub fn to_f32(self) -> F32x4 {
+        F32x4(unsafe { _mm_cvtepi32_ps(self.0) })
+    }
+}
+
+macro_rules! binary {
+    ($type:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
+        impl $trait for $type {
+            type Output = $type;
+            #[inline]
+            fn $method(self, rhs: $type) -> $type {
+                $type(unsafe { $intrinsic(self.0, rhs.0) })
+            }
+        }
+    };
+}
+
+binary!(F32x4, Add, add, _mm_add_ps);
+binary!(F32x4, Sub, sub, _mm_sub_ps);
+binary!(F32x4, Mul, mul, _mm_mul_ps);
+binary!(F32x4, Div, div, _mm_div_ps);
+binary!(I32x4, Add, add, _mm_add_epi32);
+binary!(I32x4, BitOr, bitor, _mm_or_si128);
