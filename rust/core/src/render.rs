@@ -24,7 +24,7 @@ use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
 use crate::raster::{doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Target};
 use crate::scene::PosedPart;
-use crate::shade::{Irradiance, PreparedLight, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
+use crate::shade::{Irradiance, PreparedLights, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
 
 /// Largest output width or height; sizes beyond it are clamped. With 2×2 supersampling the
@@ -164,16 +164,15 @@ struct Frame {
     width: f32,
     height: f32,
     viewer: Viewer,
-    lights: [PreparedLight; MAX_LIGHTS],
-    light_count: usize,
+    lights: PreparedLights,
     ambient: f32,
     wire_half_width: Option<f32>,
     striation: bool,
 }
 
 impl Frame {
-    fn lights(&self) -> &[PreparedLight] {
-        &self.lights[..self.light_count]
+    fn lights(&self) -> &PreparedLights {
+        &self.lights
     }
 
     #[inline]
@@ -336,11 +335,6 @@ fn frame_constants(
             Viewer::Direction((camera.eye() - camera.target).normalize_or(Vec3::Z))
         }
     };
-    let mut lights = [PreparedLight::default(); MAX_LIGHTS];
-    let light_count = settings.lights.len().min(MAX_LIGHTS);
-    for (slot, light) in lights.iter_mut().zip(&settings.lights) {
-        *slot = PreparedLight::new(light);
-    }
     let linear = Mat3::from_mat4(settings.model);
     Frame {
         view_proj,
@@ -351,8 +345,7 @@ fn frame_constants(
         width: width as f32,
         height: height as f32,
         viewer,
-        lights,
-        light_count,
+        lights: PreparedLights::new(&settings.lights),
         ambient: settings.ambient,
         wire_half_width: settings
             .wireframe
@@ -516,12 +509,13 @@ fn draw(
                 }
             };
             let shade = |&flip: &bool, v: &Varyings, b: Weights| {
-                let mut normal = interpolate(v, 0, b).normalize_or_zero();
+                let p = interpolate(v, 3, b);
+                let (mut normal, towards) =
+                    surface.normal_and_view(&frame.viewer, p, interpolate(v, 0, b));
                 if flip {
                     normal = -normal;
                 }
-                let e =
-                    surface.irradiance(frame.lights(), &frame.viewer, interpolate(v, 3, b), normal);
+                let e = surface.irradiance_towards(frame.lights(), towards, p, normal);
                 tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
             };
             triangles(

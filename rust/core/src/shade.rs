@@ -10,10 +10,12 @@
 //! an integer and raised by repeated squaring: `powf` per light per pixel measured as the
 //! single largest cost of Phong shading, and integer exponents are what the model uses anyway.
 //!
-//! Everything here is plain f32 arithmetic (no `sin`, `cos`, `powf` per pixel), so native and
-//! wasm builds shade the same.
+//! Everything here is plain IEEE f32 arithmetic (no `sin`, `cos`, `powf` per pixel; lane-wise
+//! where it runs in [`crate::simd`]), so native and wasm builds shade the same.
 
 use glam::Vec3;
+
+use crate::simd::F32x4;
 
 /// Most lights a scene may have; further lights are ignored.
 pub const MAX_LIGHTS: usize = 8;
@@ -80,27 +82,87 @@ impl Default for Material {
     }
 }
 
-/// A light reduced to what the per-sample loop needs.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct PreparedLight {
-    pub position: Vec3,
-    /// colour × intensity.
-    pub radiance: Vec3,
-    /// 1/d0², or 0 for no falloff.
-    pub falloff: f32,
+/// Up to four lights side by side in SIMD lanes, what the per-sample loop reads.
+#[derive(Clone, Copy, Debug)]
+struct LightGroup {
+    x: F32x4,
+    y: F32x4,
+    z: F32x4,
+    /// 1/d0² per light, or 0 for no falloff.
+    falloff: F32x4,
+    /// 1 in the lanes that hold a light, 0 in the others.
+    present: F32x4,
+    /// colour × intensity of each light, red, green, blue in lanes 0–2.
+    radiance: [F32x4; 4],
+    len: usize,
 }
 
-impl PreparedLight {
-    pub fn new(light: &Light) -> PreparedLight {
-        PreparedLight {
-            position: light.position,
-            radiance: light.colour * light.intensity,
-            falloff: if light.falloff {
-                1.0 / (FALLOFF_DISTANCE * FALLOFF_DISTANCE)
-            } else {
-                0.0
-            },
+impl LightGroup {
+    const EMPTY: LightGroup = LightGroup {
+        x: F32x4::ZERO,
+        y: F32x4::ZERO,
+        z: F32x4::ZERO,
+        falloff: F32x4::ZERO,
+        present: F32x4::ZERO,
+        radiance: [F32x4::ZERO; 4],
+        len: 0,
+    };
+}
+
+/// The lights of a frame, prepared once and read for every sample, vertex or face lit.
+#[derive(Clone, Copy, Debug)]
+pub struct PreparedLights {
+    groups: [LightGroup; MAX_LIGHTS / 4],
+    group_count: usize,
+}
+
+impl Default for PreparedLights {
+    fn default() -> Self {
+        PreparedLights::new(&[])
+    }
+}
+
+impl PreparedLights {
+    /// The first [`MAX_LIGHTS`] of `lights`.
+    pub fn new(lights: &[Light]) -> PreparedLights {
+        let lights = &lights[..lights.len().min(MAX_LIGHTS)];
+        let mut groups = [LightGroup::EMPTY; MAX_LIGHTS / 4];
+        for (group, chunk) in groups.iter_mut().zip(lights.chunks(4)) {
+            let lane = |f: &dyn Fn(&Light) -> f32| {
+                F32x4::from_array([0, 1, 2, 3].map(|i| chunk.get(i).map_or(0.0, f)))
+            };
+            *group = LightGroup {
+                x: lane(&|l| l.position.x),
+                y: lane(&|l| l.position.y),
+                z: lane(&|l| l.position.z),
+                falloff: lane(&|l| {
+                    if l.falloff {
+                        1.0 / (FALLOFF_DISTANCE * FALLOFF_DISTANCE)
+                    } else {
+                        0.0
+                    }
+                }),
+                present: lane(&|_| 1.0),
+                radiance: [0, 1, 2, 3].map(|i| {
+                    chunk.get(i).map_or(F32x4::ZERO, |l| {
+                        F32x4::from_vec3(l.colour * l.intensity)
+                    })
+                }),
+                len: chunk.len(),
+            };
         }
+        PreparedLights {
+            groups,
+            group_count: lights.len().div_ceil(4),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.groups[..self.group_count].iter().map(|g| g.len).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.group_count == 0
     }
 }
 
@@ -171,46 +233,92 @@ impl SurfaceModel {
 
     /// Light arriving at `p` with unit normal `n`. Always inlined: LLVM kept it a call from the
     /// Phong sample loop, which cost the arm scenario 1.3% more instructions (callgrind).
+    ///
+    /// Four lights are lit at once, one per SIMD lane: the square roots and divisions of the
+    /// light direction and the half-vector are most of Phong's cost, and one lane-wise
+    /// instruction does them for four lights. Each lane does exactly the arithmetic of the
+    /// one-light-at-a-time formula, and the lights' terms are summed in light order, so the
+    /// result is bit for bit the formula's (`lanes_light_like_the_formula` holds it to that).
     #[inline(always)]
     pub fn irradiance(
         &self,
-        lights: &[PreparedLight],
+        lights: &PreparedLights,
         viewer: &Viewer,
         p: Vec3,
         n: Vec3,
     ) -> Irradiance {
-        // Written for few divisions and square roots: one of each per light for the light
-        // direction and one more pair for the half-vector; they are most of Phong's cost.
-        let mut out = Irradiance::default();
         let v = if self.ks > 0.0 {
             viewer.towards(p)
         } else {
             Vec3::ZERO
         };
-        for light in lights {
-            let to_light = light.position - p;
-            let cos_times_d = n.dot(to_light);
-            if cos_times_d <= 0.0 {
+        self.irradiance_towards(lights, v, p, n)
+    }
+
+    /// The unit normal for the unnormalised interpolated normal `n` at `p`, and the unit vector
+    /// towards the viewer that [`SurfaceModel::irradiance_towards`] takes (zero when there is no
+    /// highlight to light). Both are normalised by one lane-wise square root and division,
+    /// with glam's `normalize_or_zero` arithmetic, for the per-sample loop.
+    #[inline(always)]
+    pub fn normal_and_view(&self, viewer: &Viewer, p: Vec3, n: Vec3) -> (Vec3, Vec3) {
+        match *viewer {
+            Viewer::At(eye) if self.ks > 0.0 => normalize_pair(n, eye - p),
+            Viewer::Direction(d) if self.ks > 0.0 => (n.normalize_or_zero(), d),
+            _ => (n.normalize_or_zero(), Vec3::ZERO),
+        }
+    }
+
+    /// [`SurfaceModel::irradiance`] with the unit vector `v` towards the viewer already known.
+    #[inline(always)]
+    pub fn irradiance_towards(
+        &self,
+        lights: &PreparedLights,
+        v: Vec3,
+        p: Vec3,
+        n: Vec3,
+    ) -> Irradiance {
+        let zero = F32x4::ZERO;
+        let one = F32x4::splat(1.0);
+        let highlights = self.ks > 0.0;
+        let (px, py, pz) = (F32x4::splat(p.x), F32x4::splat(p.y), F32x4::splat(p.z));
+        let (nx, ny, nz) = (F32x4::splat(n.x), F32x4::splat(n.y), F32x4::splat(n.z));
+        let mut diffuse = zero;
+        let mut specular = zero;
+        for g in &lights.groups[..lights.group_count] {
+            let (tx, ty, tz) = (g.x - px, g.y - py, g.z - pz);
+            let cos_times_d = nx * tx + ny * ty + nz * tz;
+            let lit = cos_times_d.gt(zero).and(g.present.gt(zero));
+            if lit.bitmask() == 0 {
                 continue;
             }
-            let d2 = to_light.length_squared();
-            let inv_d = 1.0 / d2.sqrt();
-            let mut radiance = light.radiance;
-            if light.falloff > 0.0 {
-                radiance *= 1.0 / (1.0 + d2 * light.falloff);
-            }
-            out.diffuse += radiance * (cos_times_d * inv_d);
-            if self.ks > 0.0 {
-                let h = to_light * inv_d + v;
-                let h2 = h.length_squared();
-                let cos_h = n.dot(h);
+            let d2 = tx * tx + ty * ty + tz * tz;
+            let inv_d = one / d2.sqrt();
+            let attenuation = g.falloff.gt(zero).select(one / (one + d2 * g.falloff), one);
+            let facing = lit.select(cos_times_d * inv_d, zero);
+            let mut shine = zero;
+            if highlights {
+                let (vx, vy, vz) = (F32x4::splat(v.x), F32x4::splat(v.y), F32x4::splat(v.z));
+                let (hx, hy, hz) = (tx * inv_d + vx, ty * inv_d + vy, tz * inv_d + vz);
+                let h2 = hx * hx + hy * hy + hz * hz;
+                let cos_h = nx * hx + ny * hy + nz * hz;
                 // cos_h / |h| against the cut-off, squared to test before the square root.
-                if cos_h > 0.0 && cos_h * cos_h > self.highlight_cutoff2 * h2 {
-                    out.specular += radiance * powi(cos_h / h2.sqrt(), self.exponent);
+                let bright = lit
+                    .and(cos_h.gt(zero))
+                    .and((cos_h * cos_h).gt(F32x4::splat(self.highlight_cutoff2) * h2));
+                if bright.bitmask() != 0 {
+                    shine = bright.select(powi4(cos_h / h2.sqrt(), self.exponent), zero);
                 }
             }
+            for (l, radiance) in g.radiance[..g.len].iter().enumerate() {
+                let radiance = *radiance * attenuation.broadcast(l);
+                diffuse = diffuse + radiance * facing.broadcast(l);
+                specular = specular + radiance * shine.broadcast(l);
+            }
         }
-        out
+        Irradiance {
+            diffuse: diffuse.to_vec3(),
+            specular: specular.to_vec3(),
+        }
     }
 
     /// The linear colour for irradiance `e` and striation factor `s`.
@@ -218,6 +326,36 @@ impl SurfaceModel {
     pub fn colour(&self, e: &Irradiance, s: f32) -> Vec3 {
         self.ambient + self.diffuse * e.diffuse * s + e.specular * self.ks
     }
+}
+
+/// `a.normalize_or_zero()` and `b.normalize_or_zero()`, with one lane-wise square root and
+/// division for both.
+#[inline(always)]
+fn normalize_pair(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
+    let squared = F32x4::from_array([a.dot(a), b.dot(b), 1.0, 1.0]);
+    let [ra, rb, _, _] = (F32x4::splat(1.0) / squared.sqrt()).to_array();
+    let scale = |v: Vec3, r: f32| {
+        if r.is_finite() && r > 0.0 {
+            v * r
+        } else {
+            Vec3::ZERO
+        }
+    };
+    (scale(a, ra), scale(b, rb))
+}
+
+/// [`powi`] in four lanes, with the same multiplications in the same order.
+#[inline]
+fn powi4(mut x: F32x4, mut n: u32) -> F32x4 {
+    let mut r = F32x4::splat(1.0);
+    while n > 0 {
+        if n & 1 == 1 {
+            r = r * x;
+        }
+        x = x * x;
+        n >>= 1;
+    }
+    r
 }
 
 /// x^n by repeated squaring.
@@ -281,10 +419,7 @@ mod tests {
             },
             0.0,
         );
-        let lights = [PreparedLight::new(&Light::white(
-            Vec3::new(0.0, 0.0, 10.0),
-            1.0,
-        ))];
+        let lights = PreparedLights::new(&[Light::white(Vec3::new(0.0, 0.0, 10.0), 1.0)]);
         let viewer = Viewer::Direction(Vec3::Z);
         let head_on = surface
             .irradiance(&lights, &viewer, Vec3::ZERO, Vec3::Z)
@@ -312,7 +447,7 @@ mod tests {
             ..Light::white(Vec3::new(0.0, 0.0, FALLOFF_DISTANCE), 1.0)
         };
         let e = surface.irradiance(
-            &[PreparedLight::new(&light)],
+            &PreparedLights::new(&[light]),
             &Viewer::Direction(Vec3::Z),
             Vec3::ZERO,
             Vec3::Z,
@@ -332,10 +467,7 @@ mod tests {
             },
             0.0,
         );
-        let lights = [PreparedLight::new(&Light::white(
-            Vec3::new(1.0, 0.0, 1.0) * 100.0,
-            1.0,
-        ))];
+        let lights = PreparedLights::new(&[Light::white(Vec3::new(1.0, 0.0, 1.0) * 100.0, 1.0)]);
         let mirror = surface.irradiance(
             &lights,
             &Viewer::Direction(Vec3::new(-1.0, 0.0, 1.0).normalize()),
@@ -349,6 +481,102 @@ mod tests {
             mirror.specular.x,
             off.specular.x
         );
+    }
+
+    /// The lighting formula one light at a time, as the module's doc states it: what the
+    /// four-lane [`SurfaceModel::irradiance`] must reproduce bit for bit.
+    fn formula(m: &SurfaceModel, lights: &[Light], viewer: &Viewer, p: Vec3, n: Vec3) -> Irradiance {
+        let mut out = Irradiance::default();
+        let v = if m.ks > 0.0 { viewer.towards(p) } else { Vec3::ZERO };
+        for light in lights.iter().take(MAX_LIGHTS) {
+            let to_light = light.position - p;
+            let cos_times_d = n.dot(to_light);
+            if cos_times_d <= 0.0 {
+                continue;
+            }
+            let d2 = to_light.length_squared();
+            let inv_d = 1.0 / d2.sqrt();
+            let mut radiance = light.colour * light.intensity;
+            if light.falloff {
+                radiance *= 1.0 / (1.0 + d2 * (1.0 / (FALLOFF_DISTANCE * FALLOFF_DISTANCE)));
+            }
+            out.diffuse += radiance * (cos_times_d * inv_d);
+            if m.ks > 0.0 {
+                let h = to_light * inv_d + v;
+                let h2 = h.length_squared();
+                let cos_h = n.dot(h);
+                if cos_h > 0.0 && cos_h * cos_h > m.highlight_cutoff2 * h2 {
+                    out.specular += radiance * powi(cos_h / h2.sqrt(), m.exponent);
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn lanes_light_like_the_formula() {
+        let mut state = 0x9e37_79b9_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        let mut compared = 0;
+        for case in 0..2000 {
+            let count = case % (MAX_LIGHTS + 2);
+            let lights: Vec<Light> = (0..count)
+                .map(|_| Light {
+                    position: Vec3::new(next(), next(), next()) * 0.4,
+                    colour: Vec3::new(next().abs(), next().abs(), next().abs()),
+                    intensity: next().abs() * 2.0,
+                    falloff: next() > 0.0,
+                })
+                .collect();
+            let material = Material {
+                ks: if case % 3 == 0 { 0.0 } else { next().abs() },
+                shininess: 1.0 + next().abs() * 60.0,
+                ..Material::default()
+            };
+            let m = SurfaceModel::new(Vec3::ONE, &material, 0.1);
+            let viewer = if case % 2 == 0 {
+                Viewer::At(Vec3::new(next(), next(), 1.0))
+            } else {
+                Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
+            };
+            let p = Vec3::new(next(), next(), next()) * 0.05;
+            let n = Vec3::new(next(), next(), next()).normalize_or(Vec3::Z);
+            let lanes = m.irradiance(&PreparedLights::new(&lights), &viewer, p, n);
+            let expected = formula(&m, &lights, &viewer, p, n);
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            assert_eq!(
+                (bits(lanes.diffuse), bits(lanes.specular)),
+                (bits(expected.diffuse), bits(expected.specular)),
+                "case {case}, {count} lights: {lanes:?} vs the formula's {expected:?}"
+            );
+            compared += (expected.specular != Vec3::ZERO) as usize;
+        }
+        assert!(compared > 200, "only {compared} cases had a highlight");
+    }
+
+    #[test]
+    fn paired_normalisation_is_glams() {
+        let cases = [
+            Vec3::new(3.0, -4.0, 12.0),
+            Vec3::ZERO,
+            Vec3::new(1e-30, 0.0, 0.0),
+            Vec3::new(1e30, 2e30, -3e30),
+            Vec3::new(f32::NAN, 0.0, 1.0),
+            Vec3::new(0.1, 0.7, -0.3),
+        ];
+        for a in cases {
+            for b in cases {
+                let (na, nb) = normalize_pair(a, b);
+                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                assert_eq!(bits(na), bits(a.normalize_or_zero()), "{a}");
+                assert_eq!(bits(nb), bits(b.normalize_or_zero()), "{b}");
+            }
+        }
     }
 
     #[test]

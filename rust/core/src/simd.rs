@@ -36,6 +36,21 @@ pub const BACKEND: &str = if cfg!(target_arch = "x86_64") {
     "scalar"
 };
 
+impl F32x4 {
+    /// x, y, z in lanes 0–2, zero in lane 3.
+    #[inline]
+    pub fn from_vec3(v: glam::Vec3) -> F32x4 {
+        F32x4::from_array([v.x, v.y, v.z, 0.0])
+    }
+
+    /// Lanes 0–2.
+    #[inline]
+    pub fn to_vec3(self) -> glam::Vec3 {
+        let [x, y, z, _] = self.to_array();
+        glam::Vec3::new(x, y, z)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::scalar;
@@ -76,6 +91,7 @@ mod tests {
                 ("mul", (fa * fb).to_array(), (sa * sb).to_array()),
                 ("div", (fa / fb).to_array(), (sa / sb).to_array()),
                 ("sqrt", fa.abs().sqrt().to_array(), sa.abs().sqrt().to_array()),
+                ("broadcast", fa.broadcast(2).to_array(), sa.broadcast(2).to_array()),
                 (
                     "select",
                     fa.gt(fb).select(fa, fb).to_array(),

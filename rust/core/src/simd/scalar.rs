@@ -14,6 +14,8 @@ pub struct I32x4([i32; 4]);
 pub struct Mask4([bool; 4]);
 
 impl F32x4 {
+    pub const ZERO: F32x4 = F32x4([0.0; 4]);
+
     #[inline]
     pub fn splat(v: f32) -> F32x4 {
         F32x4([v; 4])
@@ -27,6 +29,12 @@ impl F32x4 {
     #[inline]
     pub fn to_array(self) -> [f32; 4] {
         self.0
+    }
+
+    /// Every lane set to lane `lane` (0..4).
+    #[inline]
+    pub fn broadcast(self, lane: usize) -> F32x4 {
+        F32x4([self.0[lane & 3]; 4])
     }
 
     #[inline]

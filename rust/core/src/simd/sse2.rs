@@ -17,6 +17,9 @@ pub struct Mask4(__m128);
 // are always available; loads and stores go through arrays of exactly four lanes.
 
 impl F32x4 {
+    // SAFETY: `__m128` is four f32 lanes, the layout of `[f32; 4]`.
+    pub const ZERO: F32x4 = F32x4(unsafe { std::mem::transmute::<[f32; 4], __m128>([0.0; 4]) });
+
     #[inline]
     pub fn splat(v: f32) -> F32x4 {
         F32x4(unsafe { _mm_set1_ps(v) })
@@ -32,6 +35,19 @@ impl F32x4 {
         let mut out = [0.0; 4];
         unsafe { _mm_storeu_ps(out.as_mut_ptr(), self.0) };
         out
+    }
+
+    /// Every lane set to lane `lane` (0..4); a constant `lane` folds to one shuffle.
+    #[inline]
+    pub fn broadcast(self, lane: usize) -> F32x4 {
+        F32x4(unsafe {
+            match lane & 3 {
+                0 => _mm_shuffle_ps::<0x00>(self.0, self.0),
+                1 => _mm_shuffle_ps::<0x55>(self.0, self.0),
+                2 => _mm_shuffle_ps::<0xaa>(self.0, self.0),
+                _ => _mm_shuffle_ps::<0xff>(self.0, self.0),
+            }
+        })
     }
 
     #[inline]

@@ -15,6 +15,8 @@ pub struct I32x4(v128);
 pub struct Mask4(v128);
 
 impl F32x4 {
+    pub const ZERO: F32x4 = F32x4(f32x4(0.0, 0.0, 0.0, 0.0));
+
     #[inline]
     pub fn splat(v: f32) -> F32x4 {
         F32x4(f32x4_splat(v))
@@ -33,6 +35,17 @@ impl F32x4 {
             f32x4_extract_lane::<2>(self.0),
             f32x4_extract_lane::<3>(self.0),
         ]
+    }
+
+    /// Every lane set to lane `lane` (0..4); a constant `lane` folds to one shuffle.
+    #[inline]
+    pub fn broadcast(self, lane: usize) -> F32x4 {
+        F32x4(match lane & 3 {
+            0 => i32x4_shuffle::<0, 0, 0, 0>(self.0, self.0),
+            1 => i32x4_shuffle::<1, 1, 1, 1>(self.0, self.0),
+            2 => i32x4_shuffle::<2, 2, 2, 2>(self.0, self.0),
+            _ => i32x4_shuffle::<3, 3, 3, 3>(self.0, self.0),
+        })
     }
 
     #[inline]
