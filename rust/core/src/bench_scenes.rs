@@ -12,8 +12,8 @@ use crate::camera::Camera;
 use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
 use crate::model::Model;
 use crate::presets;
-use crate::scene::{Animation, PosedScene, Settings};
 use crate::render::{Drawable, RenderSettings};
+use crate::scene::{Animation, PosedScene, Settings};
 use crate::shade::{Light, Material, Shading};
 
 /// One benchmark scenario: meshes, camera, settings and frame size.
@@ -99,12 +99,21 @@ fn report(depth: u32) -> BenchScene {
 /// The `arm` preset at subdivision depth 5 (about 196,000 triangles), half-way through its
 /// elbow flexion, seen from the front and above.
 fn arm() -> BenchScene {
-    let model = Model::from_json(presets::get("arm").expect("the arm preset exists")).expect("the arm preset is valid");
-    let settings = Settings { depth: 5, frames: 3, ..Settings::default() };
+    let model = Model::from_json(presets::get("arm").expect("the arm preset exists"))
+        .expect("the arm preset is valid");
+    let settings = Settings {
+        depth: 5,
+        frames: 3,
+        ..Settings::default()
+    };
     let animation = Animation::new(&model, settings).expect("the arm preset animates");
     let mut posed = PosedScene::default();
     animation.pose(1, &mut posed).expect("frame 1 exists");
-    let meshes = posed.parts.iter().map(|p| (p.to_mesh(), p.colour)).collect();
+    let meshes = posed
+        .parts
+        .iter()
+        .map(|p| (p.to_mesh(), p.colour))
+        .collect();
     BenchScene {
         name: "arm".to_string(),
         width: 1280,

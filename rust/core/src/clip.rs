@@ -50,6 +50,20 @@ pub const NOT_FINITE: u8 = 1 << 7;
 /// Bit `p` is set when `v` is outside plane `p`; [`NOT_FINITE`] when `v` is not finite.
 #[inline]
 pub fn outcodes(v: Vec4) -> u8 {
+    // Almost every vertex is inside every plane: six comparisons without branches settle it.
+    // A NaN fails every comparison, and an infinite coordinate fails one unless it is w = +∞,
+    // so those all take the full path below.
+    let g = GUARD_BAND * v.w;
+    let inside = (v.z >= 0.0)
+        & (v.w - v.z >= 0.0)
+        & (v.x + g >= 0.0)
+        & (g - v.x >= 0.0)
+        & (v.y + g >= 0.0)
+        & (g - v.y >= 0.0)
+        & (v.w < f32::INFINITY);
+    if inside {
+        return 0;
+    }
     if !v.is_finite() {
         return NOT_FINITE;
     }
@@ -159,6 +173,43 @@ mod tests {
             clip: Vec4::new(x, y, z, w),
             varyings,
         }
+    }
+
+    #[test]
+    fn outcodes_follow_the_planes_for_every_kind_of_coordinate() {
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            -2.0,
+            0.5,
+            1e-30,
+            3e38,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
+        let mut checked = 0;
+        for &x in &special {
+            for &y in &special {
+                for &z in &special {
+                    for &w in &special {
+                        let v = Vec4::new(x, y, z, w);
+                        let expected = if v.is_finite() {
+                            (0..PLANES)
+                                .fold(0, |code, p| code | (((distance(p, v) < 0.0) as u8) << p))
+                        } else {
+                            NOT_FINITE
+                        };
+                        assert_eq!(outcodes(v), expected, "outcodes of {v}");
+                        checked += (expected == 0) as usize;
+                    }
+                }
+            }
+        }
+        assert!(checked > 100, "only {checked} inside vertices were checked");
     }
 
     #[test]

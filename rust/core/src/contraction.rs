@@ -90,13 +90,18 @@ impl BellyShape {
     pub fn isometric(&self, tension: f64, bulge: f64) -> BellyShape {
         let r = (1.0 - tension + bulge * tension) * (self.a / self.b);
         let b = (self.a * self.b / r).sqrt();
-        BellyShape { a: b * r, b, c: self.c }
+        BellyShape {
+            a: b * r,
+            b,
+            c: self.c,
+        }
     }
 
     /// The belly at a given length and contraction, from the relaxed belly `self`: the isotonic
     /// law to reach `length`, then the isometric ratio change (an identity at zero tension).
     pub fn contracted(&self, length: f64, contraction: &Contraction) -> BellyShape {
-        self.isotonic(length).isometric(contraction.tension(), contraction.bulge)
+        self.isotonic(length)
+            .isometric(contraction.tension(), contraction.bulge)
     }
 }
 
@@ -104,7 +109,11 @@ impl BellyShape {
 mod tests {
     use super::*;
 
-    const RELAXED: BellyShape = BellyShape { a: 1.5, b: 1.0, c: 5.0 };
+    const RELAXED: BellyShape = BellyShape {
+        a: 1.5,
+        b: 1.0,
+        c: 5.0,
+    };
 
     fn round4(x: f64) -> f64 {
         (x * 1e4).round() / 1e4
@@ -125,8 +134,16 @@ mod tests {
             let degree = i as f64 / 100.0;
             let s = RELAXED.isotonic(RELAXED.length() * (1.0 - 0.3 * degree));
             let drift = (s.volume() - v).abs() / v;
-            assert!(drift < 1e-9, "degree {degree}: volume {} vs {v} (relative {drift:e})", s.volume());
-            assert!((s.a / s.b - 1.5).abs() < 1e-12, "degree {degree}: ratio {}", s.a / s.b);
+            assert!(
+                drift < 1e-9,
+                "degree {degree}: volume {} vs {v} (relative {drift:e})",
+                s.volume()
+            );
+            assert!(
+                (s.a / s.b - 1.5).abs() < 1e-12,
+                "degree {degree}: ratio {}",
+                s.a / s.b
+            );
             assert!((s.length() - RELAXED.length() * (1.0 - 0.3 * degree)).abs() < 1e-12);
         }
     }
@@ -137,10 +154,18 @@ mod tests {
         for i in 0..=100 {
             let t = i as f64 / 100.0;
             let s = RELAXED.isometric(t, 1.5);
-            assert!((s.volume() - v).abs() / v < 1e-9, "tension {t}: volume {}", s.volume());
+            assert!(
+                (s.volume() - v).abs() / v < 1e-9,
+                "tension {t}: volume {}",
+                s.volume()
+            );
             assert_eq!(s.c, RELAXED.c);
             let expected_ratio = (1.0 - t + 1.5 * t) * 1.5;
-            assert!((s.a / s.b - expected_ratio).abs() < 1e-12, "tension {t}: ratio {}", s.a / s.b);
+            assert!(
+                (s.a / s.b - expected_ratio).abs() < 1e-12,
+                "tension {t}: ratio {}",
+                s.a / s.b
+            );
         }
     }
 }

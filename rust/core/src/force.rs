@@ -27,7 +27,8 @@ pub fn passive_force_length(l: f64) -> f64 {
     if l <= 1.0 {
         return 0.0;
     }
-    ((PASSIVE_SHAPE * (l - 1.0) / PASSIVE_STRAIN_AT_MAX_FORCE).exp() - 1.0) / (PASSIVE_SHAPE.exp() - 1.0)
+    ((PASSIVE_SHAPE * (l - 1.0) / PASSIVE_STRAIN_AT_MAX_FORCE).exp() - 1.0)
+        / (PASSIVE_SHAPE.exp() - 1.0)
 }
 
 /// A muscle's force parameters, in SI units.
@@ -68,7 +69,9 @@ impl ForceParams {
     /// F = F_max · (a · f_L(l̃) + f_PE(l̃)) · cos α, in newtons.
     pub fn force(&self, activation: f64, normalised_fibre_length: f64) -> f64 {
         let l = normalised_fibre_length;
-        self.max_force * (activation * active_force_length(l) + passive_force_length(l)) * self.pennation.cos()
+        self.max_force
+            * (activation * active_force_length(l) + passive_force_length(l))
+            * self.pennation.cos()
     }
 }
 
@@ -86,7 +89,11 @@ pub fn force_length_curves(from: f64, to: f64, samples: usize) -> Vec<CurvePoint
     (0..=steps)
         .map(|i| {
             let l = from + (to - from) * i as f64 / steps as f64;
-            CurvePoint { normalised_fibre_length: l, active: active_force_length(l), passive: passive_force_length(l) }
+            CurvePoint {
+                normalised_fibre_length: l,
+                active: active_force_length(l),
+                passive: passive_force_length(l),
+            }
         })
         .collect()
 }
@@ -96,17 +103,32 @@ mod tests {
     use super::*;
 
     fn close(got: f64, want: f64, what: &str) {
-        assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "{what}: got {got}, want {want}");
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{what}: got {got}, want {want}"
+        );
     }
 
     #[test]
     fn active_curve_peaks_at_optimal_length_and_matches_the_gaussian() {
         close(active_force_length(1.0), 1.0, "f_L(1)");
         // exp(−0.25/0.5) = exp(−0.5)
-        close(active_force_length(0.5), 0.606_530_659_712_633_4, "f_L(0.5)");
-        close(active_force_length(1.5), 0.606_530_659_712_633_4, "f_L(1.5)");
+        close(
+            active_force_length(0.5),
+            0.606_530_659_712_633_4,
+            "f_L(0.5)",
+        );
+        close(
+            active_force_length(1.5),
+            0.606_530_659_712_633_4,
+            "f_L(1.5)",
+        );
         // exp(−0.04/0.5) = exp(−0.08)
-        close(active_force_length(0.8), 0.923_116_346_386_635_8, "f_L(0.8)");
+        close(
+            active_force_length(0.8),
+            0.923_116_346_386_635_8,
+            "f_L(0.8)",
+        );
     }
 
     #[test]
@@ -122,19 +144,40 @@ mod tests {
 
     #[test]
     fn hill_force_combines_activation_curves_and_pennation() {
-        let p = ForceParams { max_force: 798.52, pennation: 0.2094, ..ForceParams::default() };
-        close(p.force(1.0, 1.0), 798.52 * 0.2094f64.cos(), "full activation at optimal length");
+        let p = ForceParams {
+            max_force: 798.52,
+            pennation: 0.2094,
+            ..ForceParams::default()
+        };
+        close(
+            p.force(1.0, 1.0),
+            798.52 * 0.2094f64.cos(),
+            "full activation at optimal length",
+        );
         close(p.force(0.0, 1.0), 0.0, "no activation, no stretch");
         let l = 1.3;
-        let want = 798.52 * (0.4 * active_force_length(l) + passive_force_length(l)) * 0.2094f64.cos();
+        let want =
+            798.52 * (0.4 * active_force_length(l) + passive_force_length(l)) * 0.2094f64.cos();
         close(p.force(0.4, l), want, "partial activation when stretched");
     }
 
     #[test]
     fn fibres_shorten_with_the_belly() {
-        let p = ForceParams { optimal_fibre_length: 0.1157, relaxed_fibre_length: 0.13, ..ForceParams::default() };
-        close(p.normalised_fibre_length(0.2, 0.2), 0.13 / 0.1157, "relaxed");
-        close(p.normalised_fibre_length(0.15, 0.2), 0.13 / 0.1157 * 0.75, "shortened by a quarter");
+        let p = ForceParams {
+            optimal_fibre_length: 0.1157,
+            relaxed_fibre_length: 0.13,
+            ..ForceParams::default()
+        };
+        close(
+            p.normalised_fibre_length(0.2, 0.2),
+            0.13 / 0.1157,
+            "relaxed",
+        );
+        close(
+            p.normalised_fibre_length(0.15, 0.2),
+            0.13 / 0.1157 * 0.75,
+            "shortened by a quarter",
+        );
     }
 
     #[test]

@@ -21,12 +21,24 @@ pub struct Mesh {
 /// What is wrong with a mesh that should enclose a volume.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum TopologyError {
-    IndexOutOfRange { triangle: usize, index: u32, vertices: usize },
-    DegenerateTriangle { triangle: usize },
+    IndexOutOfRange {
+        triangle: usize,
+        index: u32,
+        vertices: usize,
+    },
+    DegenerateTriangle {
+        triangle: usize,
+    },
     /// A directed edge used by two triangles: neighbours disagree about winding.
-    InconsistentWinding { from: u32, to: u32 },
+    InconsistentWinding {
+        from: u32,
+        to: u32,
+    },
     /// An edge with no triangle on its other side.
-    OpenEdge { from: u32, to: u32 },
+    OpenEdge {
+        from: u32,
+        to: u32,
+    },
 }
 
 impl std::fmt::Display for TopologyError {
@@ -77,7 +89,10 @@ impl Mesh {
             .iter()
             .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
             .collect();
-        Mesh { positions, triangles }
+        Mesh {
+            positions,
+            triangles,
+        }
     }
 
     /// The report's sphere: the cube subdivided `depth` times (each triangle into four, sharing
@@ -110,7 +125,8 @@ impl Mesh {
         let mut positions = self.positions.clone();
         positions.reserve(self.triangles.len() * 3 / 2);
         let mut triangles = Vec::with_capacity(self.triangles.len() * 4);
-        let mut midpoints: HashMap<(u32, u32), u32> = HashMap::with_capacity(self.triangles.len() * 2);
+        let mut midpoints: HashMap<(u32, u32), u32> =
+            HashMap::with_capacity(self.triangles.len() * 2);
         let mut midpoint = |i: u32, j: u32, positions: &mut Vec<Vec3>| -> u32 {
             let key = (i.min(j), i.max(j));
             *midpoints.entry(key).or_insert_with(|| {
@@ -124,12 +140,19 @@ impl Mesh {
             let ca = midpoint(c, a, &mut positions);
             triangles.extend_from_slice(&[[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
         }
-        Mesh { positions, triangles }
+        Mesh {
+            positions,
+            triangles,
+        }
     }
 
     pub fn triangle(&self, t: usize) -> [Vec3; 3] {
         let [a, b, c] = self.triangles[t];
-        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+        [
+            self.positions[a as usize],
+            self.positions[b as usize],
+            self.positions[c as usize],
+        ]
     }
 
     /// Enclosed volume by the divergence theorem, accumulated in f64. Exact for any closed,
@@ -154,7 +177,11 @@ impl Mesh {
         let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(self.triangles.len() * 3);
         for (t, tri) in self.triangles.iter().enumerate() {
             if let Some(&index) = tri.iter().find(|&&i| i as usize >= n) {
-                return Err(TopologyError::IndexOutOfRange { triangle: t, index, vertices: n });
+                return Err(TopologyError::IndexOutOfRange {
+                    triangle: t,
+                    index,
+                    vertices: n,
+                });
             }
             if tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] {
                 return Err(TopologyError::DegenerateTriangle { triangle: t });
@@ -164,7 +191,10 @@ impl Mesh {
                 let count = edges.entry(edge).or_insert(0);
                 *count += 1;
                 if *count > 1 {
-                    return Err(TopologyError::InconsistentWinding { from: edge.0, to: edge.1 });
+                    return Err(TopologyError::InconsistentWinding {
+                        from: edge.0,
+                        to: edge.1,
+                    });
                 }
             }
         }
@@ -179,9 +209,10 @@ impl Mesh {
         if self.positions.is_empty() {
             return (Vec3::ZERO, Vec3::ZERO);
         }
-        self.positions
-            .iter()
-            .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+        self.positions.iter().fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        )
     }
 
     /// Merges vertices at exactly the same position, so parts that were stored separately (OBJ
@@ -206,15 +237,22 @@ impl Mesh {
             .map(|t| t.map(|i| remap[i as usize]))
             .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
             .collect();
-        Mesh { positions, triangles }
+        Mesh {
+            positions,
+            triangles,
+        }
     }
 
     /// Appends another mesh's triangles, re-indexed, so several parts can be drawn as one.
     pub fn append(&mut self, other: &Mesh) {
         let base = self.positions.len() as u32;
         self.positions.extend_from_slice(&other.positions);
-        self.triangles
-            .extend(other.triangles.iter().map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        self.triangles.extend(
+            other
+                .triangles
+                .iter()
+                .map(|t| [t[0] + base, t[1] + base, t[2] + base]),
+        );
     }
 }
 
@@ -228,7 +266,11 @@ mod tests {
             let mesh = Mesh::unit_sphere(depth);
             let expected = 12 * 4usize.pow(depth);
             assert_eq!(mesh.triangles.len(), expected, "depth {depth}");
-            assert_eq!(mesh.positions.len(), 6 * 4usize.pow(depth) + 2, "depth {depth}: vertices");
+            assert_eq!(
+                mesh.positions.len(),
+                6 * 4usize.pow(depth) + 2,
+                "depth {depth}: vertices"
+            );
         }
     }
 
@@ -242,10 +284,15 @@ mod tests {
                 .iter()
                 .map(|p| {
                     let q = p.as_dvec3();
-                    ((q.x / a as f64).powi(2) + (q.y / b as f64).powi(2) + (q.z / c as f64).powi(2) - 1.0).abs()
+                    ((q.x / a as f64).powi(2) + (q.y / b as f64).powi(2) + (q.z / c as f64).powi(2)
+                        - 1.0)
+                        .abs()
                 })
                 .fold(0.0, f64::max);
-            assert!(worst < 1e-6, "depth {depth}: a vertex is {worst:e} off the ellipsoid");
+            assert!(
+                worst < 1e-6,
+                "depth {depth}: a vertex is {worst:e} off the ellipsoid"
+            );
         }
     }
 
@@ -253,7 +300,8 @@ mod tests {
     fn subdivided_meshes_are_closed_and_wound_outward() {
         for depth in 0..=MAX_SUBDIVISION_DEPTH {
             let mesh = Mesh::ellipsoid(depth, 1.5, 1.0, 5.0);
-            mesh.check_closed().unwrap_or_else(|e| panic!("depth {depth}: {e}"));
+            mesh.check_closed()
+                .unwrap_or_else(|e| panic!("depth {depth}: {e}"));
             let outward = (0..mesh.triangles.len()).all(|t| {
                 let [p, q, r] = mesh.triangle(t);
                 (q - p).cross(r - p).dot(p + q + r) > 0.0
@@ -267,7 +315,10 @@ mod tests {
     fn volume_converges_to_the_ellipsoid_formula() {
         let exact = 4.0 / 3.0 * std::f64::consts::PI * 1.5 * 1.0 * 5.0;
         let v7 = Mesh::ellipsoid(7, 1.5, 1.0, 5.0).volume();
-        assert!((v7 - exact).abs() / exact < 1e-3, "depth 7 volume {v7} vs {exact}");
+        assert!(
+            (v7 - exact).abs() / exact < 1e-3,
+            "depth 7 volume {v7} vs {exact}"
+        );
         assert!((Mesh::cube().volume() - 8.0).abs() < 1e-12);
     }
 
@@ -276,7 +327,10 @@ mod tests {
         let cube = Mesh::cube();
         let mut apart = Mesh::default();
         for t in &cube.triangles {
-            apart.append(&Mesh { positions: t.map(|i| cube.positions[i as usize]).to_vec(), triangles: vec![[0, 1, 2]] });
+            apart.append(&Mesh {
+                positions: t.map(|i| cube.positions[i as usize]).to_vec(),
+                triangles: vec![[0, 1, 2]],
+            });
         }
         assert!(apart.check_closed().is_err());
         let welded = apart.welded();
@@ -289,12 +343,21 @@ mod tests {
     fn closedness_check_finds_open_and_flipped_meshes() {
         let mut open = Mesh::cube();
         open.triangles.pop();
-        assert!(matches!(open.check_closed(), Err(TopologyError::OpenEdge { .. })));
+        assert!(matches!(
+            open.check_closed(),
+            Err(TopologyError::OpenEdge { .. })
+        ));
         let mut flipped = Mesh::cube();
         flipped.triangles[0].swap(1, 2);
-        assert!(matches!(flipped.check_closed(), Err(TopologyError::InconsistentWinding { .. })));
+        assert!(matches!(
+            flipped.check_closed(),
+            Err(TopologyError::InconsistentWinding { .. })
+        ));
         let mut bad = Mesh::cube();
         bad.triangles[3][1] = 99;
-        assert!(matches!(bad.check_closed(), Err(TopologyError::IndexOutOfRange { index: 99, .. })));
+        assert!(matches!(
+            bad.check_closed(),
+            Err(TopologyError::IndexOutOfRange { index: 99, .. })
+        ));
     }
 }

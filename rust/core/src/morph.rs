@@ -45,9 +45,14 @@ pub struct TriangleMatch {
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum MorphError {
-    EmptyMesh { which: &'static str },
+    EmptyMesh {
+        which: &'static str,
+    },
     /// A triangle names a vertex the mesh does not have.
-    BadIndex { which: &'static str, triangle: usize },
+    BadIndex {
+        which: &'static str,
+        triangle: usize,
+    },
 }
 
 impl std::fmt::Display for MorphError {
@@ -55,7 +60,10 @@ impl std::fmt::Display for MorphError {
         match self {
             MorphError::EmptyMesh { which } => write!(f, "the {which} mesh has no triangles"),
             MorphError::BadIndex { which, triangle } => {
-                write!(f, "triangle {triangle} of the {which} mesh names a vertex it does not have")
+                write!(
+                    f,
+                    "triangle {triangle} of the {which} mesh names a vertex it does not have"
+                )
             }
         }
     }
@@ -124,7 +132,10 @@ impl Morph {
     pub fn mesh_at(&self, t: f32) -> Mesh {
         let mut positions = vec![Vec3::ZERO; self.from.len()];
         self.at(t, &mut positions);
-        Mesh { positions, triangles: self.triangles.clone() }
+        Mesh {
+            positions,
+            triangles: self.triangles.clone(),
+        }
     }
 }
 
@@ -132,7 +143,11 @@ fn check(mesh: &Mesh, which: &'static str) -> Result<(), MorphError> {
     if mesh.triangles.is_empty() {
         return Err(MorphError::EmptyMesh { which });
     }
-    match mesh.triangles.iter().position(|t| t.iter().any(|&i| i as usize >= mesh.positions.len())) {
+    match mesh
+        .triangles
+        .iter()
+        .position(|t| t.iter().any(|&i| i as usize >= mesh.positions.len()))
+    {
         Some(triangle) => Err(MorphError::BadIndex { which, triangle }),
         None => Ok(()),
     }
@@ -172,7 +187,11 @@ pub fn match_triangles(from: &Mesh, to: &Mesh) -> Vec<TriangleMatch> {
             if !a_taken[i as usize] && !b_taken[j as usize] {
                 a_taken[i as usize] = true;
                 b_taken[j as usize] = true;
-                matches.push(TriangleMatch { from: i, to: j, rotation });
+                matches.push(TriangleMatch {
+                    from: i,
+                    to: j,
+                    rotation,
+                });
             }
         }
         a_free.retain(|&i| !a_taken[i as usize]);
@@ -184,15 +203,33 @@ pub fn match_triangles(from: &Mesh, to: &Mesh) -> Vec<TriangleMatch> {
     if !a_free.is_empty() {
         let tree = NearTree::new(&b_keys, &all_b);
         for &i in &a_free {
-            let (travel_rot, j) = cheapest(&a[i as usize], &b, tree.nearest(a_keys[i as usize], CANDIDATES), false);
-            matches.push(TriangleMatch { from: i, to: j, rotation: travel_rot });
+            let (travel_rot, j) = cheapest(
+                &a[i as usize],
+                &b,
+                tree.nearest(a_keys[i as usize], CANDIDATES),
+                false,
+            );
+            matches.push(TriangleMatch {
+                from: i,
+                to: j,
+                rotation: travel_rot,
+            });
         }
     }
     if !b_free.is_empty() {
         let tree = NearTree::new(&a_keys, &all_a);
         for &j in &b_free {
-            let (rotation, i) = cheapest(&b[j as usize], &a, tree.nearest(b_keys[j as usize], CANDIDATES), true);
-            matches.push(TriangleMatch { from: i, to: j, rotation });
+            let (rotation, i) = cheapest(
+                &b[j as usize],
+                &a,
+                tree.nearest(b_keys[j as usize], CANDIDATES),
+                true,
+            );
+            matches.push(TriangleMatch {
+                from: i,
+                to: j,
+                rotation,
+            });
         }
     }
     matches
@@ -200,12 +237,21 @@ pub fn match_triangles(from: &Mesh, to: &Mesh) -> Vec<TriangleMatch> {
 
 /// The candidate of least travel for a leftover triangle `t`, and the rotation to use. When
 /// `reversed`, `t` belongs to the second mesh, and the rotation is expressed from the first.
-fn cheapest(t: &[Vec3; 3], others: &[[Vec3; 3]], candidates: Vec<u32>, reversed: bool) -> (u8, u32) {
+fn cheapest(
+    t: &[Vec3; 3],
+    others: &[[Vec3; 3]],
+    candidates: Vec<u32>,
+    reversed: bool,
+) -> (u8, u32) {
     candidates
         .into_iter()
         .map(|c| {
             let o = &others[c as usize];
-            let (travel, rotation) = if reversed { least_travel(o, t) } else { least_travel(t, o) };
+            let (travel, rotation) = if reversed {
+                least_travel(o, t)
+            } else {
+                least_travel(t, o)
+            };
             (travel, rotation, c)
         })
         .min_by(|x, y| x.0.total_cmp(&y.0))
@@ -222,14 +268,18 @@ fn centroid(t: &[Vec3; 3]) -> Vec3 {
 fn normalised_triangles(mesh: &Mesh) -> Vec<[Vec3; 3]> {
     let (lo, hi) = mesh.bounds();
     let size = (hi - lo).max(Vec3::splat(f32::MIN_POSITIVE));
-    (0..mesh.triangles.len()).map(|t| mesh.triangle(t).map(|p| (p - lo) / size)).collect()
+    (0..mesh.triangles.len())
+        .map(|t| mesh.triangle(t).map(|p| (p - lo) / size))
+        .collect()
 }
 
 /// The least summed vertex distance from `a` to `b` over b's three winding-preserving rotations.
 fn least_travel(a: &[Vec3; 3], b: &[Vec3; 3]) -> (f32, u8) {
     (0..3u8)
         .map(|r| {
-            let travel = (0..3).map(|k| a[k].distance(b[(k + r as usize) % 3])).sum::<f32>();
+            let travel = (0..3)
+                .map(|k| a[k].distance(b[(k + r as usize) % 3]))
+                .sum::<f32>();
             (travel, r)
         })
         .min_by(|x, y| x.0.total_cmp(&y.0))
@@ -284,7 +334,11 @@ fn search(nodes: &[(Vec3, u32)], depth: usize, p: Vec3, k: usize, best: &mut Vec
     }
     let axis = depth % 3;
     let offset = p[axis] - q[axis];
-    let (near, far) = if offset < 0.0 { (&nodes[..mid], &nodes[mid + 1..]) } else { (&nodes[mid + 1..], &nodes[..mid]) };
+    let (near, far) = if offset < 0.0 {
+        (&nodes[..mid], &nodes[mid + 1..])
+    } else {
+        (&nodes[mid + 1..], &nodes[..mid])
+    };
     search(near, depth + 1, p, k, best);
     if best.len() < k || offset * offset < best[best.len() - 1].0 {
         search(far, depth + 1, p, k, best);
@@ -299,7 +353,9 @@ mod tests {
     fn shuffled(mesh: &Mesh, seed: u64) -> Mesh {
         let mut state = seed;
         let mut next = |n: usize| {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 33) as usize) % n
         };
         // Renumber vertices, reorder triangles, and start each triangle at another vertex.
@@ -313,7 +369,11 @@ mod tests {
             new_index[old] = new as u32;
         }
         let positions = order.iter().map(|&old| mesh.positions[old]).collect();
-        let mut triangles: Vec<[u32; 3]> = mesh.triangles.iter().map(|t| t.map(|i| new_index[i as usize])).collect();
+        let mut triangles: Vec<[u32; 3]> = mesh
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| new_index[i as usize]))
+            .collect();
         for i in (1..triangles.len()).rev() {
             let j = next(i + 1);
             triangles.swap(i, j);
@@ -321,13 +381,26 @@ mod tests {
         for t in &mut triangles {
             t.rotate_left(next(3));
         }
-        Mesh { positions, triangles }
+        Mesh {
+            positions,
+            triangles,
+        }
     }
 
     /// Each morph vertex's (from, to) pair, sorted, to compare correspondences independently of
     /// numbering.
     fn pairs(m: &Morph) -> Vec<([u32; 3], [u32; 3])> {
-        let mut p: Vec<_> = m.from.iter().zip(&m.to).map(|(a, b)| (a.to_array().map(f32::to_bits), b.to_array().map(f32::to_bits))).collect();
+        let mut p: Vec<_> = m
+            .from
+            .iter()
+            .zip(&m.to)
+            .map(|(a, b)| {
+                (
+                    a.to_array().map(f32::to_bits),
+                    b.to_array().map(f32::to_bits),
+                )
+            })
+            .collect();
         p.sort();
         p
     }
@@ -340,7 +413,11 @@ mod tests {
         assert_eq!(morph.correspondence, Correspondence::ByIndex);
         let half = morph.mesh_at(0.5);
         let expected = (a.positions[17] + b.positions[17]) * 0.5;
-        assert!(half.positions[17].distance(expected) < 1e-6, "{} vs {expected}", half.positions[17]);
+        assert!(
+            half.positions[17].distance(expected) < 1e-6,
+            "{} vs {expected}",
+            half.positions[17]
+        );
     }
 
     fn assert_matched_back(relaxed: &Mesh, contracted: &Mesh, seed: u64) {
@@ -348,10 +425,18 @@ mod tests {
         let morph = Morph::between(relaxed, &shuffled(contracted, seed)).unwrap();
         assert_eq!(morph.correspondence, Correspondence::MatchedTriangles);
         assert_eq!(morph.triangles.len(), relaxed.triangles.len());
-        assert_eq!(morph.from.len(), relaxed.positions.len(), "seed {seed}: welding should rebuild the shared vertices");
+        assert_eq!(
+            morph.from.len(),
+            relaxed.positions.len(),
+            "seed {seed}: welding should rebuild the shared vertices"
+        );
         let (got, want) = (pairs(&morph), pairs(&truth));
         let wrong = got.iter().zip(&want).filter(|(a, b)| a != b).count();
-        assert!(wrong == 0, "seed {seed}: {wrong} of {} vertex pairs differ from the true correspondence", want.len());
+        assert!(
+            wrong == 0,
+            "seed {seed}: {wrong} of {} vertex pairs differ from the true correspondence",
+            want.len()
+        );
         morph.mesh_at(0.5).check_closed().unwrap();
     }
 
@@ -380,8 +465,19 @@ mod tests {
         // (9% shorter) every triangle is matched back; from about 0.5 the bulge carries some
         // triangles past their neighbours and greedy matching pairs a few wrongly.
         let relaxed = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
-        let model = Model::from_muscles("m", vec![Muscle::from_mesh("m", relaxed.clone(), None).unwrap()]);
-        let animation = Animation::new(&model, Settings { frames: 2, amount: 0.3, ..Settings::default() }).unwrap();
+        let model = Model::from_muscles(
+            "m",
+            vec![Muscle::from_mesh("m", relaxed.clone(), None).unwrap()],
+        );
+        let animation = Animation::new(
+            &model,
+            Settings {
+                frames: 2,
+                amount: 0.3,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(1, &mut scene).unwrap();
         assert_matched_back(&relaxed, &scene.parts[0].to_mesh(), 11);
@@ -405,16 +501,29 @@ mod tests {
         let mut used_b: Vec<u32> = matched.iter().map(|m| m.to).collect();
         used_b.sort();
         used_b.dedup();
-        assert_eq!(used_b.len(), b.triangles.len(), "every triangle of the larger mesh is used");
+        assert_eq!(
+            used_b.len(),
+            b.triangles.len(),
+            "every triangle of the larger mesh is used"
+        );
         assert_eq!(matched.len(), b.triangles.len());
     }
 
     #[test]
     fn empty_and_broken_meshes_are_errors() {
         let cube = Mesh::cube();
-        assert_eq!(Morph::between(&Mesh::default(), &cube), Err(MorphError::EmptyMesh { which: "first" }));
+        assert_eq!(
+            Morph::between(&Mesh::default(), &cube),
+            Err(MorphError::EmptyMesh { which: "first" })
+        );
         let mut bad = Mesh::cube();
         bad.triangles[5][2] = 40;
-        assert_eq!(Morph::between(&cube, &bad), Err(MorphError::BadIndex { which: "second", triangle: 5 }));
+        assert_eq!(
+            Morph::between(&cube, &bad),
+            Err(MorphError::BadIndex {
+                which: "second",
+                triangle: 5
+            })
+        );
     }
 }

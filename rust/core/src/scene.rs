@@ -103,7 +103,10 @@ impl Settings {
     pub fn validate(&self) -> Result<(), SceneError> {
         let setting = |name, message: String| Err(SceneError::Setting { name, message });
         if !(0.0..=1.0).contains(&self.amount) {
-            return setting("amount", format!("degree or tension must be in [0, 1], got {}", self.amount));
+            return setting(
+                "amount",
+                format!("degree or tension must be in [0, 1], got {}", self.amount),
+            );
         }
         if let Some(k) = self.bulge {
             if !(k > 0.0 && k <= 10.0) {
@@ -111,10 +114,22 @@ impl Settings {
             }
         }
         if !(MIN_FRAMES..=MAX_FRAMES).contains(&self.frames) {
-            return setting("frames", format!("must be from {MIN_FRAMES} to {MAX_FRAMES}, got {}", self.frames));
+            return setting(
+                "frames",
+                format!(
+                    "must be from {MIN_FRAMES} to {MAX_FRAMES}, got {}",
+                    self.frames
+                ),
+            );
         }
         if self.depth > MAX_SUBDIVISION_DEPTH {
-            return setting("depth", format!("must be from 0 to {MAX_SUBDIVISION_DEPTH}, got {}", self.depth));
+            return setting(
+                "depth",
+                format!(
+                    "must be from 0 to {MAX_SUBDIVISION_DEPTH}, got {}",
+                    self.depth
+                ),
+            );
         }
         Ok(())
     }
@@ -123,10 +138,19 @@ impl Settings {
 /// Why an animation cannot be built or posed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SceneError {
-    Setting { name: &'static str, message: String },
+    Setting {
+        name: &'static str,
+        message: String,
+    },
     /// A muscle cannot take the shape a frame asks of it.
-    Muscle { muscle: String, message: String },
-    FrameOutOfRange { frame: usize, frames: usize },
+    Muscle {
+        muscle: String,
+        message: String,
+    },
+    FrameOutOfRange {
+        frame: usize,
+        frames: usize,
+    },
 }
 
 impl std::fmt::Display for SceneError {
@@ -135,7 +159,11 @@ impl std::fmt::Display for SceneError {
             SceneError::Setting { name, message } => write!(f, "{name}: {message}"),
             SceneError::Muscle { muscle, message } => write!(f, "muscle {muscle:?}: {message}"),
             SceneError::FrameOutOfRange { frame, frames } => {
-                write!(f, "frame {frame} does not exist: the animation has frames 0 to {}", frames - 1)
+                write!(
+                    f,
+                    "frame {frame} does not exist: the animation has frames 0 to {}",
+                    frames - 1
+                )
             }
         }
     }
@@ -169,7 +197,10 @@ impl PosedPart {
 
     /// A copy as a plain mesh.
     pub fn to_mesh(&self) -> Mesh {
-        Mesh { positions: self.positions.clone(), triangles: self.triangles.clone() }
+        Mesh {
+            positions: self.positions.clone(),
+            triangles: self.triangles.clone(),
+        }
     }
 }
 
@@ -251,7 +282,11 @@ impl BoneRig {
             |j| {
                 let u = j as f64 / last;
                 let r = bone.radius * profile_at(&bone.profile, u);
-                Section { centre: bone.from.lerp(bone.to, u), across: frame.x_axis * r, through: frame.y_axis * r }
+                Section {
+                    centre: bone.from.lerp(bone.to, u),
+                    across: frame.x_axis * r,
+                    through: frame.y_axis * r,
+                }
             },
             Self::DOME,
         );
@@ -283,12 +318,26 @@ impl Animation {
         let rigs = model
             .muscles
             .iter()
-            .map(|m| Rig::new(m, &templates).map_err(|message| SceneError::Muscle { muscle: m.name.clone(), message }))
+            .map(|m| {
+                Rig::new(m, &templates).map_err(|message| SceneError::Muscle {
+                    muscle: m.name.clone(),
+                    message,
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let bones: Vec<BoneRig> = model
             .bones
             .iter()
-            .map(|b| BoneRig::new(b, model.hinge.as_ref().is_some_and(|h| h.bones.contains(&b.name)), settings.depth))
+            .map(|b| {
+                BoneRig::new(
+                    b,
+                    model
+                        .hinge
+                        .as_ref()
+                        .is_some_and(|h| h.bones.contains(&b.name)),
+                    settings.depth,
+                )
+            })
             .collect();
         let mut animation = Animation {
             model: model.clone(),
@@ -305,13 +354,21 @@ impl Animation {
         animation.triangle_count = specs.iter().map(|(s, _)| s.triangles.len()).sum();
         let mut start = animation.bones.len();
         for (i, _) in animation.rigs.iter().enumerate() {
-            let end = start + specs[start..].iter().take_while(|(_, m)| *m == Some(i)).count();
+            let end = start
+                + specs[start..]
+                    .iter()
+                    .take_while(|(_, m)| *m == Some(i))
+                    .count();
             animation.ranges.push(start..end);
             start = end;
         }
         let mut relaxed = animation.scene_from(specs);
         animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
-        animation.relaxed_volumes = animation.ranges.iter().map(|r| belly_volume(&relaxed.parts[r.clone()])).collect();
+        animation.relaxed_volumes = animation
+            .ranges
+            .iter()
+            .map(|r| belly_volume(&relaxed.parts[r.clone()]))
+            .collect();
         Ok(animation)
     }
 
@@ -328,9 +385,16 @@ impl Animation {
             };
             (spec, None)
         });
-        let muscles = self.rigs.iter().zip(&self.model.muscles).enumerate().flat_map(|(i, (rig, muscle))| {
-            rig.parts(muscle, &self.templates).into_iter().map(move |spec| (spec, Some(i)))
-        });
+        let muscles = self
+            .rigs
+            .iter()
+            .zip(&self.model.muscles)
+            .enumerate()
+            .flat_map(|(i, (rig, muscle))| {
+                rig.parts(muscle, &self.templates)
+                    .into_iter()
+                    .map(move |spec| (spec, Some(i)))
+            });
         bones.chain(muscles).collect()
     }
 
@@ -403,13 +467,30 @@ impl Animation {
             })
             .collect();
         let lengths = self.rigs.iter().map(Rig::relaxed_lengths).collect();
-        PosedScene { parts, muscles, frame: 0, hinge_angle: None, built: Some(self.build), lengths, morph: MorphEnds::default() }
+        PosedScene {
+            parts,
+            muscles,
+            frame: 0,
+            hinge_angle: None,
+            built: Some(self.build),
+            lengths,
+            morph: MorphEnds::default(),
+        }
     }
 
     /// Poses every part at degree or tension `amount`, writing each muscle's lengths.
-    fn pose_at(&self, amount: f64, parts: &mut [PosedPart], lengths: &mut [MuscleLengths]) -> Result<(), SceneError> {
+    fn pose_at(
+        &self,
+        amount: f64,
+        parts: &mut [PosedPart],
+        lengths: &mut [MuscleLengths],
+    ) -> Result<(), SceneError> {
         let kind = self.settings.contraction;
-        let hinge = self.model.hinge.as_ref().map(|h| (h, h.angle(kind, amount)));
+        let hinge = self
+            .model
+            .hinge
+            .as_ref()
+            .map(|h| (h, h.angle(kind, amount)));
         let placement = Placement { hinge };
         let rotation = placement.rotation();
         for (part, rig) in parts.iter_mut().zip(&self.bones) {
@@ -423,12 +504,28 @@ impl Animation {
                 _ => part.positions.copy_from_slice(&rig.relaxed.positions),
             }
         }
-        for (((rig, muscle), range), out) in self.rigs.iter().zip(&self.model.muscles).zip(&self.ranges).zip(lengths) {
-            let contraction = Contraction { kind, amount, bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge) };
-            let frame = Frame { placement, contraction };
+        for (((rig, muscle), range), out) in self
+            .rigs
+            .iter()
+            .zip(&self.model.muscles)
+            .zip(&self.ranges)
+            .zip(lengths)
+        {
+            let contraction = Contraction {
+                kind,
+                amount,
+                bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge),
+            };
+            let frame = Frame {
+                placement,
+                contraction,
+            };
             *out = rig
                 .pose(&frame, &self.templates, &mut parts[range.clone()])
-                .map_err(|message| SceneError::Muscle { muscle: muscle.name.clone(), message })?;
+                .map_err(|message| SceneError::Muscle {
+                    muscle: muscle.name.clone(),
+                    message,
+                })?;
         }
         Ok(())
     }
@@ -437,7 +534,10 @@ impl Animation {
     /// build (or is new).
     pub fn pose(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
         if frame >= self.settings.frames {
-            return Err(SceneError::FrameOutOfRange { frame, frames: self.settings.frames });
+            return Err(SceneError::FrameOutOfRange {
+                frame,
+                frames: self.settings.frames,
+            });
         }
         if scene.built != Some(self.build) {
             *scene = self.allocate();
@@ -448,7 +548,13 @@ impl Animation {
             FrameMode::Morph => self.pose_morphed(frame, scene)?,
         }
         let kind = self.settings.contraction;
-        for (i, ((readout, muscle), range)) in scene.muscles.iter_mut().zip(&self.model.muscles).zip(&self.ranges).enumerate() {
+        for (i, ((readout, muscle), range)) in scene
+            .muscles
+            .iter_mut()
+            .zip(&self.model.muscles)
+            .zip(&self.ranges)
+            .enumerate()
+        {
             let relaxed = self.rigs[i].relaxed_lengths();
             let l = scene.lengths[i];
             let fibre = muscle.force.normalised_fibre_length(l.belly, relaxed.belly);
@@ -478,7 +584,12 @@ impl Animation {
     /// contraction settings change (into buffers allocated the first time).
     fn pose_morphed(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
         let s = &self.settings;
-        let key = (self.build, s.contraction, s.amount.to_bits(), s.bulge.map(f64::to_bits));
+        let key = (
+            self.build,
+            s.contraction,
+            s.amount.to_bits(),
+            s.bulge.map(f64::to_bits),
+        );
         let ends = &mut scene.morph;
         if ends.key != Some(key) {
             ends.key = None;
@@ -491,18 +602,35 @@ impl Animation {
             ends.key = Some(key);
         }
         let t = frame as f64 / (s.frames - 1) as f64;
-        for ((part, from), to) in scene.parts.iter_mut().zip(&ends.relaxed).zip(&ends.contracted) {
+        for ((part, from), to) in scene
+            .parts
+            .iter_mut()
+            .zip(&ends.relaxed)
+            .zip(&ends.contracted)
+        {
             crate::morph::blend(from, to, t as f32, &mut part.positions);
         }
-        for ((l, a), b) in scene.lengths.iter_mut().zip(&ends.relaxed_lengths).zip(&ends.contracted_lengths) {
-            *l = MuscleLengths { path: a.path + (b.path - a.path) * t, belly: a.belly + (b.belly - a.belly) * t };
+        for ((l, a), b) in scene
+            .lengths
+            .iter_mut()
+            .zip(&ends.relaxed_lengths)
+            .zip(&ends.contracted_lengths)
+        {
+            *l = MuscleLengths {
+                path: a.path + (b.path - a.path) * t,
+                belly: a.belly + (b.belly - a.belly) * t,
+            };
         }
         Ok(())
     }
 }
 
 fn belly_volume(parts: &[PosedPart]) -> f64 {
-    parts.iter().filter(|p| p.kind == PartKind::Belly).map(PosedPart::volume).sum()
+    parts
+        .iter()
+        .filter(|p| p.kind == PartKind::Belly)
+        .map(PosedPart::volume)
+        .sum()
 }
 
 #[cfg(test)]
@@ -514,8 +642,20 @@ mod tests {
         Model::from_json(presets::get(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
     }
 
-    fn settings(contraction: ContractionKind, mode: FrameMode, depth: u32, frames: usize) -> Settings {
-        Settings { contraction, amount: 1.0, bulge: None, frames, mode, depth }
+    fn settings(
+        contraction: ContractionKind,
+        mode: FrameMode,
+        depth: u32,
+        frames: usize,
+    ) -> Settings {
+        Settings {
+            contraction,
+            amount: 1.0,
+            bulge: None,
+            frames,
+            mode,
+            depth,
+        }
     }
 
     #[test]
@@ -523,7 +663,8 @@ mod tests {
         for id in presets::IDS {
             let model = preset(id);
             for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
-                let animation = Animation::new(&model, settings(kind, FrameMode::Exact, 3, 9)).unwrap();
+                let animation =
+                    Animation::new(&model, settings(kind, FrameMode::Exact, 3, 9)).unwrap();
                 let mut scene = PosedScene::default();
                 for frame in 0..animation.frame_count() {
                     animation.pose(frame, &mut scene).unwrap();
@@ -547,13 +688,18 @@ mod tests {
     fn every_preset_poses_closed_meshes_with_sane_bounds() {
         for id in presets::IDS {
             let model = preset(id);
-            let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 3)).unwrap();
+            let animation = Animation::new(
+                &model,
+                settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 3),
+            )
+            .unwrap();
             let mut scene = PosedScene::default();
             for frame in [0, 2] {
                 animation.pose(frame, &mut scene).unwrap();
                 for part in &scene.parts {
                     let mesh = part.to_mesh();
-                    mesh.check_closed().unwrap_or_else(|e| panic!("{id} frame {frame} {}: {e}", part.name));
+                    mesh.check_closed()
+                        .unwrap_or_else(|e| panic!("{id} frame {frame} {}: {e}", part.name));
                     let (lo, hi) = mesh.bounds();
                     let size = hi - lo;
                     assert!(
@@ -561,8 +707,17 @@ mod tests {
                         "{id} frame {frame} {}: bounds {lo} .. {hi} leave the metre around the origin",
                         part.name
                     );
-                    assert!(size.min_element() > 1e-3, "{id} frame {frame} {}: flat bounds {size}", part.name);
-                    assert!(part.volume() > 0.0, "{id} frame {frame} {}: volume {}", part.name, part.volume());
+                    assert!(
+                        size.min_element() > 1e-3,
+                        "{id} frame {frame} {}: flat bounds {size}",
+                        part.name
+                    );
+                    assert!(
+                        part.volume() > 0.0,
+                        "{id} frame {frame} {}: volume {}",
+                        part.name,
+                        part.volume()
+                    );
                 }
             }
         }
@@ -571,43 +726,82 @@ mod tests {
     #[test]
     fn fusiform_isotonic_shortens_the_belly_by_its_maximum_and_keeps_tendon_length() {
         let model = preset("fusiform");
-        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 5)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 5),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(0, &mut scene).unwrap();
         let relaxed = scene.muscles[0].clone();
         animation.pose(4, &mut scene).unwrap();
         let full = &scene.muscles[0];
         let shortening = relaxed.belly_length - full.belly_length;
-        assert!((shortening - 0.3 * 0.1).abs() < 1e-9, "belly shortened by {shortening} m, want 0.03");
-        let tendons = (relaxed.length - relaxed.belly_length, full.length - full.belly_length);
-        assert!((tendons.0 - 0.04).abs() < 1e-9 && (tendons.1 - 0.04).abs() < 1e-9, "tendons {tendons:?}");
+        assert!(
+            (shortening - 0.3 * 0.1).abs() < 1e-9,
+            "belly shortened by {shortening} m, want 0.03"
+        );
+        let tendons = (
+            relaxed.length - relaxed.belly_length,
+            full.length - full.belly_length,
+        );
+        assert!(
+            (tendons.0 - 0.04).abs() < 1e-9 && (tendons.1 - 0.04).abs() < 1e-9,
+            "tendons {tendons:?}"
+        );
         // The belly's tip reaches the insertion tendon: the insertion moved by the shortening.
-        let belly_max_x = |s: &PosedScene| s.parts[0].positions.iter().map(|p| p.x).fold(f32::MIN, f32::max);
+        let belly_max_x = |s: &PosedScene| {
+            s.parts[0]
+                .positions
+                .iter()
+                .map(|p| p.x)
+                .fold(f32::MIN, f32::max)
+        };
         animation.pose(0, &mut scene).unwrap();
         let x0 = belly_max_x(&scene);
         animation.pose(4, &mut scene).unwrap();
         let moved = (x0 - belly_max_x(&scene)) as f64;
-        assert!((moved - 0.03).abs() < 1e-5, "the belly's far tip moved {moved} m, want 0.03");
+        assert!(
+            (moved - 0.03).abs() < 1e-5,
+            "the belly's far tip moved {moved} m, want 0.03"
+        );
     }
 
     #[test]
     fn isometric_contraction_keeps_length_and_widens_by_k() {
         let model = preset("fusiform");
-        let animation = Animation::new(&model, settings(ContractionKind::Isometric, FrameMode::Exact, 3, 3)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isometric, FrameMode::Exact, 3, 3),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(2, &mut scene).unwrap();
         let m = &scene.muscles[0];
-        assert!((m.belly_length - 0.1).abs() < 1e-12, "belly length {}", m.belly_length);
+        assert!(
+            (m.belly_length - 0.1).abs() < 1e-12,
+            "belly length {}",
+            m.belly_length
+        );
         let (lo, hi) = scene.parts[0].to_mesh().bounds();
         let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
-        assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25");
+        assert!(
+            (ratio - 1.5 * 1.5).abs() < 1e-4,
+            "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25"
+        );
         assert_eq!(m.activation, 1.0);
-        let overridden = Settings { bulge: Some(2.0), ..*animation.settings() };
+        let overridden = Settings {
+            bulge: Some(2.0),
+            ..*animation.settings()
+        };
         let animation = Animation::new(&model, overridden).unwrap();
         animation.pose(1, &mut scene).unwrap();
         let (lo, hi) = scene.parts[0].to_mesh().bounds();
         let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
-        assert!((ratio - 1.5 * 1.5).abs() < 1e-4, "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25");
+        assert!(
+            (ratio - 1.5 * 1.5).abs() < 1e-4,
+            "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25"
+        );
     }
 
     /// Counts this thread's allocations, so a test can show that posing allocates nothing.
@@ -647,21 +841,40 @@ mod tests {
         for id in presets::IDS {
             let model = preset(id);
             for mode in [FrameMode::Exact, FrameMode::Morph] {
-                let mut animation = Animation::new(&model, settings(ContractionKind::Isotonic, mode, 2, 10)).unwrap();
+                let mut animation =
+                    Animation::new(&model, settings(ContractionKind::Isotonic, mode, 2, 10))
+                        .unwrap();
                 let mut scene = PosedScene::default();
                 animation.pose(0, &mut scene).unwrap();
                 // Morph mode keeps its end poses on the first change of contraction, too.
-                animation.set_settings(Settings { amount: 0.5, ..*animation.settings() }).unwrap();
+                animation
+                    .set_settings(Settings {
+                        amount: 0.5,
+                        ..*animation.settings()
+                    })
+                    .unwrap();
                 animation.pose(1, &mut scene).unwrap();
                 let before = counting::allocations();
-                for (kind, amount) in [(ContractionKind::Isotonic, 0.8), (ContractionKind::Isometric, 0.3)] {
-                    animation.set_settings(Settings { contraction: kind, amount, ..*animation.settings() }).unwrap();
+                for (kind, amount) in [
+                    (ContractionKind::Isotonic, 0.8),
+                    (ContractionKind::Isometric, 0.3),
+                ] {
+                    animation
+                        .set_settings(Settings {
+                            contraction: kind,
+                            amount,
+                            ..*animation.settings()
+                        })
+                        .unwrap();
                     for frame in 0..10 {
                         animation.pose(frame, &mut scene).unwrap();
                     }
                 }
                 let made = counting::allocations() - before;
-                assert_eq!(made, 0, "{id} {mode:?}: posing 20 frames made {made} allocations");
+                assert_eq!(
+                    made, 0,
+                    "{id} {mode:?}: posing 20 frames made {made} allocations"
+                );
             }
         }
     }
@@ -669,14 +882,26 @@ mod tests {
     #[test]
     fn posing_again_reuses_every_buffer() {
         let model = preset("arm");
-        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(0, &mut scene).unwrap();
-        let buffers: Vec<_> = scene.parts.iter().map(|p| (p.positions.as_ptr(), p.triangles.as_ptr())).collect();
+        let buffers: Vec<_> = scene
+            .parts
+            .iter()
+            .map(|p| (p.positions.as_ptr(), p.triangles.as_ptr()))
+            .collect();
         for frame in 1..10 {
             animation.pose(frame, &mut scene).unwrap();
         }
-        let again: Vec<_> = scene.parts.iter().map(|p| (p.positions.as_ptr(), p.triangles.as_ptr())).collect();
+        let again: Vec<_> = scene
+            .parts
+            .iter()
+            .map(|p| (p.positions.as_ptr(), p.triangles.as_ptr()))
+            .collect();
         assert!(buffers == again, "posing moved a part's buffers");
     }
 
@@ -684,9 +909,14 @@ mod tests {
     fn bezier_length(p: [glam::DVec3; 4]) -> f64 {
         let at = |u: f64| {
             let v = 1.0 - u;
-            p[0] * (v * v * v) + p[1] * (3.0 * v * v * u) + p[2] * (3.0 * v * u * u) + p[3] * (u * u * u)
+            p[0] * (v * v * v)
+                + p[1] * (3.0 * v * v * u)
+                + p[2] * (3.0 * v * u * u)
+                + p[3] * (u * u * u)
         };
-        (1..=4000).map(|i| (at(i as f64 / 4000.0) - at((i - 1) as f64 / 4000.0)).length()).sum()
+        (1..=4000)
+            .map(|i| (at(i as f64 / 4000.0) - at((i - 1) as f64 / 4000.0)).length())
+            .sum()
     }
 
     #[test]
@@ -695,31 +925,55 @@ mod tests {
         let model = preset("arm");
         let hinge = model.hinge.clone().unwrap();
         let frames = 8;
-        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, frames)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, frames),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         let mut relaxed = Vec::new();
         for frame in 0..frames {
             animation.pose(frame, &mut scene).unwrap();
             let angle = 140f64.to_radians() * frame as f64 / (frames - 1) as f64;
-            assert!((scene.hinge_angle.unwrap() - angle).abs() < 1e-9, "frame {frame}: angle {:?}", scene.hinge_angle);
+            assert!(
+                (scene.hinge_angle.unwrap() - angle).abs() < 1e-9,
+                "frame {frame}: angle {:?}",
+                scene.hinge_angle
+            );
             // Turn the forearm's attachments by hand: about z through the pivot at the origin.
             let turn = |a: &crate::muscle::path::Attachment| match a.bone.as_deref() {
                 Some("ulna" | "radius") => {
                     let (s, c) = angle.sin_cos();
-                    glam::DVec3::new(c * a.point.x - s * a.point.y, s * a.point.x + c * a.point.y, a.point.z)
+                    glam::DVec3::new(
+                        c * a.point.x - s * a.point.y,
+                        s * a.point.x + c * a.point.y,
+                        a.point.z,
+                    )
                 }
                 _ => a.point,
             };
             for (muscle, readout) in model.muscles.iter().zip(&scene.muscles) {
                 let expected = match &muscle.shape {
-                    MuscleShape::Ellipsoid(e) => turn(&e.path.insertion).distance(turn(&e.path.origin)),
+                    MuscleShape::Ellipsoid(e) => {
+                        turn(&e.path.insertion).distance(turn(&e.path.origin))
+                    }
                     MuscleShape::Bellies(b) => {
                         let [c1, c2] = b.path.controls.as_ref().unwrap();
-                        bezier_length([turn(&b.path.origin), turn(c1), turn(c2), turn(&b.path.insertion)])
+                        bezier_length([
+                            turn(&b.path.origin),
+                            turn(c1),
+                            turn(c2),
+                            turn(&b.path.insertion),
+                        ])
                     }
                     MuscleShape::Cylinder(c) => {
                         let [c1, c2] = c.path.controls.as_ref().unwrap();
-                        bezier_length([turn(&c.path.origin), turn(c1), turn(c2), turn(&c.path.insertion)])
+                        bezier_length([
+                            turn(&c.path.origin),
+                            turn(c1),
+                            turn(c2),
+                            turn(&c.path.insertion),
+                        ])
                     }
                     MuscleShape::Mesh(_) => panic!("{}: the arm has no mesh muscles", muscle.name),
                 };
@@ -752,16 +1006,39 @@ mod tests {
     #[test]
     fn arm_isometric_holds_the_elbow_and_raises_tension() {
         let model = preset("arm");
-        let animation = Animation::new(&model, settings(ContractionKind::Isometric, FrameMode::Exact, 2, 5)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isometric, FrameMode::Exact, 2, 5),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(0, &mut scene).unwrap();
         let first = scene.muscles.clone();
         animation.pose(4, &mut scene).unwrap();
-        assert!((scene.hinge_angle.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12, "angle {:?}", scene.hinge_angle);
+        assert!(
+            (scene.hinge_angle.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
+            "angle {:?}",
+            scene.hinge_angle
+        );
         for (a, b) in first.iter().zip(&scene.muscles) {
-            assert_eq!(a.length, b.length, "{}: length changed under isometric contraction", a.name);
-            assert_eq!((a.activation, b.activation), (0.0, 1.0), "{}: activation", a.name);
-            assert!(b.force > a.force, "{}: force {} N → {} N", a.name, a.force, b.force);
+            assert_eq!(
+                a.length, b.length,
+                "{}: length changed under isometric contraction",
+                a.name
+            );
+            assert_eq!(
+                (a.activation, b.activation),
+                (0.0, 1.0),
+                "{}: activation",
+                a.name
+            );
+            assert!(
+                b.force > a.force,
+                "{}: force {} N → {} N",
+                a.name,
+                a.force,
+                b.force
+            );
         }
     }
 
@@ -769,10 +1046,24 @@ mod tests {
     fn arm_at_depth_five_has_about_two_hundred_thousand_triangles() {
         let model = preset("arm");
         let counts: Vec<usize> = (3..=5)
-            .map(|depth| Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, depth, 2)).unwrap().triangle_count())
+            .map(|depth| {
+                Animation::new(
+                    &model,
+                    settings(ContractionKind::Isotonic, FrameMode::Exact, depth, 2),
+                )
+                .unwrap()
+                .triangle_count()
+            })
             .collect();
-        assert!((180_000..=220_000).contains(&counts[2]), "depth 5: {} triangles", counts[2]);
-        assert!(counts[0] * 12 < counts[2] && counts[2] < counts[0] * 20, "counts by depth 3..5: {counts:?}");
+        assert!(
+            (180_000..=220_000).contains(&counts[2]),
+            "depth 5: {} triangles",
+            counts[2]
+        );
+        assert!(
+            counts[0] * 12 < counts[2] && counts[2] < counts[0] * 20,
+            "counts by depth 3..5: {counts:?}"
+        );
     }
 
     /// The largest relative volume drift of any muscle over every frame of every preset.
@@ -804,17 +1095,41 @@ mod tests {
     fn morph_mode_drifts_in_volume_by_up_to_three_percent() {
         let (morph, at) = largest_drift(FrameMode::Morph);
         let (exact, _) = largest_drift(FrameMode::Exact);
-        println!("largest volume drift: morph {:.3}% ({at}), exact {:.5}%", 100.0 * morph, 100.0 * exact);
-        assert!((0.025..0.035).contains(&morph), "morph mode's largest drift is {:.3}% ({at})", 100.0 * morph);
-        assert!(exact < 1e-3, "exact mode's largest drift is {:.5}%", 100.0 * exact);
+        println!(
+            "largest volume drift: morph {:.3}% ({at}), exact {:.5}%",
+            100.0 * morph,
+            100.0 * exact
+        );
+        assert!(
+            (0.025..0.035).contains(&morph),
+            "morph mode's largest drift is {:.3}% ({at})",
+            100.0 * morph
+        );
+        assert!(
+            exact < 1e-3,
+            "exact mode's largest drift is {:.5}%",
+            100.0 * exact
+        );
     }
 
     #[test]
     fn morph_mode_blends_the_end_frames_linearly() {
         let model = preset("biceps");
-        let exact = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 5)).unwrap();
-        let morph = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Morph, 2, 5)).unwrap();
-        let (mut first, mut last, mut middle) = (PosedScene::default(), PosedScene::default(), PosedScene::default());
+        let exact = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 5),
+        )
+        .unwrap();
+        let morph = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Morph, 2, 5),
+        )
+        .unwrap();
+        let (mut first, mut last, mut middle) = (
+            PosedScene::default(),
+            PosedScene::default(),
+            PosedScene::default(),
+        );
         exact.pose(0, &mut first).unwrap();
         exact.pose(4, &mut last).unwrap();
         morph.pose(2, &mut middle).unwrap();
@@ -825,43 +1140,101 @@ mod tests {
                 .zip(a.positions.iter().zip(&b.positions))
                 .map(|(p, (a, b))| p.distance((*a + *b) * 0.5))
                 .fold(0.0, f32::max);
-            assert!(worst < 1e-7, "{}: halfway frame is {worst} m from the midpoint of the end frames", part.name);
+            assert!(
+                worst < 1e-7,
+                "{}: halfway frame is {worst} m from the midpoint of the end frames",
+                part.name
+            );
         }
         morph.pose(4, &mut middle).unwrap();
         let end = middle.parts[0].positions[10].distance(last.parts[0].positions[10]);
-        assert!(end < 1e-7, "morph's last frame is {end} m from the exact last frame");
+        assert!(
+            end < 1e-7,
+            "morph's last frame is {end} m from the exact last frame"
+        );
     }
 
     #[test]
     fn bipennate_vanes_have_mirrored_fibres_at_the_pennation_angle() {
         let model = preset("bipennate");
-        let animation = Animation::new(&model, settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2)).unwrap();
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2),
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(0, &mut scene).unwrap();
-        let vanes: Vec<Vec3> = scene.parts.iter().filter(|p| p.kind == PartKind::Belly).map(|p| p.fibre_axis).collect();
+        let vanes: Vec<Vec3> = scene
+            .parts
+            .iter()
+            .filter(|p| p.kind == PartKind::Belly)
+            .map(|p| p.fibre_axis)
+            .collect();
         assert_eq!(vanes.len(), 2);
         for fibre in &vanes {
             let angle = fibre.angle_between(Vec3::X).to_degrees();
-            assert!((angle - 14.0).abs() < 1e-3, "fibres at {angle}° to the line of action, want 14°");
+            assert!(
+                (angle - 14.0).abs() < 1e-3,
+                "fibres at {angle}° to the line of action, want 14°"
+            );
         }
-        assert!(vanes[0].y * vanes[1].y < 0.0, "fibres {} and {} lean the same way", vanes[0], vanes[1]);
+        assert!(
+            vanes[0].y * vanes[1].y < 0.0,
+            "fibres {} and {} lean the same way",
+            vanes[0],
+            vanes[1]
+        );
     }
 
     #[test]
     fn frame_out_of_range_and_bad_settings_are_errors() {
         let model = preset("fusiform");
-        let animation = Animation::new(&model, Settings { frames: 4, ..Settings::default() }).unwrap();
+        let animation = Animation::new(
+            &model,
+            Settings {
+                frames: 4,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
-        assert_eq!(animation.pose(4, &mut scene), Err(SceneError::FrameOutOfRange { frame: 4, frames: 4 }));
+        assert_eq!(
+            animation.pose(4, &mut scene),
+            Err(SceneError::FrameOutOfRange {
+                frame: 4,
+                frames: 4
+            })
+        );
         for bad in [
-            Settings { frames: 1, ..Settings::default() },
-            Settings { frames: 241, ..Settings::default() },
-            Settings { amount: 1.5, ..Settings::default() },
-            Settings { amount: f64::NAN, ..Settings::default() },
-            Settings { bulge: Some(0.0), ..Settings::default() },
-            Settings { depth: 8, ..Settings::default() },
+            Settings {
+                frames: 1,
+                ..Settings::default()
+            },
+            Settings {
+                frames: 241,
+                ..Settings::default()
+            },
+            Settings {
+                amount: 1.5,
+                ..Settings::default()
+            },
+            Settings {
+                amount: f64::NAN,
+                ..Settings::default()
+            },
+            Settings {
+                bulge: Some(0.0),
+                ..Settings::default()
+            },
+            Settings {
+                depth: 8,
+                ..Settings::default()
+            },
         ] {
-            assert!(matches!(Animation::new(&model, bad), Err(SceneError::Setting { .. })), "{bad:?} was accepted");
+            assert!(
+                matches!(Animation::new(&model, bad), Err(SceneError::Setting { .. })),
+                "{bad:?} was accepted"
+            );
         }
     }
 }

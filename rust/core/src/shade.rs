@@ -144,9 +144,9 @@ impl PreparedLights {
                 }),
                 present: lane(&|_| 1.0),
                 radiance: [0, 1, 2, 3].map(|i| {
-                    chunk.get(i).map_or(F32x4::ZERO, |l| {
-                        F32x4::from_vec3(l.colour * l.intensity)
-                    })
+                    chunk
+                        .get(i)
+                        .map_or(F32x4::ZERO, |l| F32x4::from_vec3(l.colour * l.intensity))
                 }),
                 len: chunk.len(),
             };
@@ -485,9 +485,19 @@ mod tests {
 
     /// The lighting formula one light at a time, as the module's doc states it: what the
     /// four-lane [`SurfaceModel::irradiance`] must reproduce bit for bit.
-    fn formula(m: &SurfaceModel, lights: &[Light], viewer: &Viewer, p: Vec3, n: Vec3) -> Irradiance {
+    fn formula(
+        m: &SurfaceModel,
+        lights: &[Light],
+        viewer: &Viewer,
+        p: Vec3,
+        n: Vec3,
+    ) -> Irradiance {
         let mut out = Irradiance::default();
-        let v = if m.ks > 0.0 { viewer.towards(p) } else { Vec3::ZERO };
+        let v = if m.ks > 0.0 {
+            viewer.towards(p)
+        } else {
+            Vec3::ZERO
+        };
         for light in lights.iter().take(MAX_LIGHTS) {
             let to_light = light.position - p;
             let cos_times_d = n.dot(to_light);

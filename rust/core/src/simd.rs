@@ -76,7 +76,9 @@ mod tests {
     }
 
     fn same(a: [f32; 4], b: [f32; 4]) -> bool {
-        a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+        a.iter()
+            .zip(&b)
+            .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
     }
 
     #[test]
@@ -90,8 +92,16 @@ mod tests {
                 ("sub", (fa - fb).to_array(), (sa - sb).to_array()),
                 ("mul", (fa * fb).to_array(), (sa * sb).to_array()),
                 ("div", (fa / fb).to_array(), (sa / sb).to_array()),
-                ("sqrt", fa.abs().sqrt().to_array(), sa.abs().sqrt().to_array()),
-                ("broadcast", fa.broadcast(2).to_array(), sa.broadcast(2).to_array()),
+                (
+                    "sqrt",
+                    fa.abs().sqrt().to_array(),
+                    sa.abs().sqrt().to_array(),
+                ),
+                (
+                    "broadcast",
+                    fa.broadcast(2).to_array(),
+                    sa.broadcast(2).to_array(),
+                ),
                 (
                     "select",
                     fa.gt(fb).select(fa, fb).to_array(),
@@ -99,7 +109,10 @@ mod tests {
                 ),
             ];
             for (name, simd, reference) in cases {
-                assert!(same(simd, reference), "{name}({a:?}, {b:?}): {simd:?} vs {reference:?}");
+                assert!(
+                    same(simd, reference),
+                    "{name}({a:?}, {b:?}): {simd:?} vs {reference:?}"
+                );
             }
             assert_eq!(fa.gt(fb).bitmask(), sa.gt(sb).bitmask(), "gt({a:?}, {b:?})");
             assert_eq!(fa.le(fb).bitmask(), sa.le(sb).bitmask(), "le({a:?}, {b:?})");
@@ -108,7 +121,10 @@ mod tests {
 
     #[test]
     fn integer_lanes_match_the_scalar_back_end() {
-        let v: Vec<i32> = values().iter().map(|&x| (x * 1000.0).clamp(-2e9, 2e9) as i32).collect();
+        let v: Vec<i32> = values()
+            .iter()
+            .map(|&x| (x * 1000.0).clamp(-2e9, 2e9) as i32)
+            .collect();
         for w in v.windows(8) {
             let (a, b) = ([w[0], w[1], w[2], w[3]], [w[4], w[5], w[6], w[7]]);
             let (ia, ib) = (I32x4::from_array(a), I32x4::from_array(b));
@@ -116,7 +132,10 @@ mod tests {
             assert_eq!((ia + ib).to_array(), (sa + sb).to_array());
             assert_eq!((ia | ib).to_array(), (sa | sb).to_array());
             assert_eq!(ia.non_negative_mask(), sa.non_negative_mask(), "{a:?}");
-            assert!(same(ia.to_f32().to_array(), sa.to_f32().to_array()), "{a:?}");
+            assert!(
+                same(ia.to_f32().to_array(), sa.to_f32().to_array()),
+                "{a:?}"
+            );
         }
     }
 }

@@ -11,14 +11,19 @@ use serde::Deserialize;
 use crate::contraction::ContractionKind;
 use crate::force;
 use crate::framebuffer::linear_from_srgb;
-use crate::mesh::MAX_SUBDIVISION_DEPTH;
 use crate::import::{self, Format};
 use crate::mesh::Mesh;
+use crate::mesh::MAX_SUBDIVISION_DEPTH;
 use crate::model::{Model, Muscle};
 use crate::muscle::MuscleShape;
 use crate::presets;
-use crate::render::{Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading};
-use crate::scene::{Animation, FrameMode, PartKind, PosedPart, PosedScene, SceneError, Settings, MAX_FRAMES, MIN_FRAMES};
+use crate::render::{
+    Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading,
+};
+use crate::scene::{
+    Animation, FrameMode, PartKind, PosedPart, PosedScene, SceneError, Settings, MAX_FRAMES,
+    MIN_FRAMES,
+};
 
 pub const MAX_LIGHTS: usize = crate::shade::MAX_LIGHTS;
 
@@ -310,7 +315,6 @@ pub fn force_length_samples(n: usize) -> Vec<f64> {
         .collect()
 }
 
-
 /// Thumbnails are small: subdivision beyond this depth adds nothing visible to them.
 const THUMBNAIL_MAX_DEPTH: u32 = 4;
 
@@ -347,13 +351,22 @@ fn build(model: &Model, settings: Settings) -> Result<(Animation, Relaxed), Scen
     let animation = Animation::new(model, settings)?;
     let mut frame = PosedScene::default();
     animation.pose(0, &mut frame)?;
-    let (min, max) = frame
-        .parts
-        .iter()
-        .flat_map(|p| p.positions.iter())
-        .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-    let view = if min.x <= max.x { fit_view(min, max) } else { fit_view(Vec3::ZERO, Vec3::ZERO) };
-    Ok((animation, Relaxed { lengths: frame.muscles.iter().map(|m| m.length).collect(), view }))
+    let (min, max) = frame.parts.iter().flat_map(|p| p.positions.iter()).fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let view = if min.x <= max.x {
+        fit_view(min, max)
+    } else {
+        fit_view(Vec3::ZERO, Vec3::ZERO)
+    };
+    Ok((
+        animation,
+        Relaxed {
+            lengths: frame.muscles.iter().map(|m| m.length).collect(),
+            view,
+        },
+    ))
 }
 
 /// Poses `frame` of `model` at `settings` into `posed`, keeping the animation in `slot` when its
@@ -373,7 +386,9 @@ fn pose_frame(
             (a, Some(relaxed))
         }
     };
-    let result = animation.set_settings(settings).and_then(|()| animation.pose(frame as usize, posed));
+    let result = animation
+        .set_settings(settings)
+        .and_then(|()| animation.pose(frame as usize, posed));
     *slot = Some(animation);
     result.map(|()| rebuilt)
 }
@@ -419,7 +434,8 @@ impl Viewer {
     /// open ones are shown as surfaces. The current model stays on any error.
     pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
         if import::detect(name, bytes) == Format::MyomorphJson {
-            let text = std::str::from_utf8(bytes).map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
+            let text = std::str::from_utf8(bytes)
+                .map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
             let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
             return self.show_model(model, Vec::new());
         }
@@ -435,12 +451,18 @@ impl Viewer {
             }
             let muscle = match object.contracted {
                 Some(contracted) => {
-                    let target = Mesh { positions: contracted, triangles: object.mesh.triangles.clone() };
+                    let target = Mesh {
+                        positions: contracted,
+                        triangles: object.mesh.triangles.clone(),
+                    };
                     Muscle::from_mesh_pair(&object.name, object.mesh, target)
                 }
                 None => Muscle::from_mesh(&object.name, object.mesh, None),
             };
-            muscles.push(muscle.map_err(|e| LoadError(format!("{name}, object \"{}\": {e}", object.name)))?);
+            muscles.push(
+                muscle
+                    .map_err(|e| LoadError(format!("{name}, object \"{}\": {e}", object.name)))?,
+            );
         }
         // Open groups often close up together (a cube written as six faces): then they are one muscle.
         let mut surfaces = Vec::new();
@@ -479,14 +501,20 @@ impl Viewer {
     /// Makes `model` current if an animation of it can be built with the current parameters.
     fn show_model(&mut self, model: Model, surfaces: Vec<Mesh>) -> Result<ModelSummary, LoadError> {
         if let Some(params) = &self.params {
-            let (animation, relaxed) = build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
+            let (animation, relaxed) =
+                build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
             let mut posed = PosedScene::default();
-            animation.pose(params.frame as usize, &mut posed).map_err(|e| LoadError(e.to_string()))?;
+            animation
+                .pose(params.frame as usize, &mut posed)
+                .map_err(|e| LoadError(e.to_string()))?;
             self.animation = Some(animation);
             self.relaxed = relaxed;
             self.posed = posed;
         } else {
-            let settings = Settings { depth: 0, ..Settings::default() };
+            let settings = Settings {
+                depth: 0,
+                ..Settings::default()
+            };
             let (_, relaxed) = build(&model, settings).map_err(|e| LoadError(e.to_string()))?;
             self.relaxed = relaxed;
             self.animation = None;
@@ -514,14 +542,26 @@ impl Viewer {
     /// parameters and pose stay.
     pub fn set_params(&mut self, params: ViewParams) -> Result<(), ParamError> {
         params.validate()?;
-        let scene_error = |e: SceneError| ParamError { name: "model", message: e.to_string() };
+        let scene_error = |e: SceneError| ParamError {
+            name: "model",
+            message: e.to_string(),
+        };
         let settings = params.animation_settings();
         let reposition = match (&self.animation, &self.params) {
-            (Some(animation), Some(old)) => *animation.settings() != settings || old.frame != params.frame,
+            (Some(animation), Some(old)) => {
+                *animation.settings() != settings || old.frame != params.frame
+            }
             _ => true,
         };
         if reposition {
-            let rebuilt = pose_frame(&mut self.animation, &self.model, settings, params.frame, &mut self.posed).map_err(scene_error)?;
+            let rebuilt = pose_frame(
+                &mut self.animation,
+                &self.model,
+                settings,
+                params.frame,
+                &mut self.posed,
+            )
+            .map_err(scene_error)?;
             if let Some(relaxed) = rebuilt {
                 self.relaxed = relaxed;
             }
@@ -557,7 +597,8 @@ impl Viewer {
     pub fn render(&mut self) {
         let Some(params) = &self.params else { return };
         let drawables = drawables(&self.posed.parts, &self.surfaces);
-        self.renderer.render(&drawables, &params.camera(), &self.settings);
+        self.renderer
+            .render(&drawables, &params.camera(), &self.settings);
     }
 
     /// Renders without antialiasing whatever the parameters say: the page shows such a preview
@@ -569,19 +610,55 @@ impl Viewer {
     }
 
     /// Renders frame `frame` of the current contraction into the thumbnail buffer.
-    pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), ParamError> {
+    pub fn render_thumbnail(
+        &mut self,
+        frame: u32,
+        width: u32,
+        height: u32,
+    ) -> Result<(), ParamError> {
         let Some(params) = &self.params else {
-            return Err(ParamError { name: "frame", message: "no parameters set yet".into() });
+            return Err(ParamError {
+                name: "frame",
+                message: "no parameters set yet".into(),
+            });
         };
-        let settings = Settings { depth: params.depth.min(THUMBNAIL_MAX_DEPTH), ..params.animation_settings() };
+        let settings = Settings {
+            depth: params.depth.min(THUMBNAIL_MAX_DEPTH),
+            ..params.animation_settings()
+        };
         if frame as usize >= settings.frames {
-            return Err(ParamError { name: "frame", message: format!("frame {frame} is past the last frame {}", settings.frames - 1) });
+            return Err(ParamError {
+                name: "frame",
+                message: format!(
+                    "frame {frame} is past the last frame {}",
+                    settings.frames - 1
+                ),
+            });
         }
-        let scene_error = |e: SceneError| ParamError { name: "model", message: e.to_string() };
-        pose_frame(&mut self.thumbnail_animation, &self.model, settings, frame, &mut self.thumbnail_posed).map_err(scene_error)?;
+        let scene_error = |e: SceneError| ParamError {
+            name: "model",
+            message: e.to_string(),
+        };
+        pose_frame(
+            &mut self.thumbnail_animation,
+            &self.model,
+            settings,
+            frame,
+            &mut self.thumbnail_posed,
+        )
+        .map_err(scene_error)?;
         self.thumbnails.resize(width, height);
-        let render = RenderSettings { show_lights: false, antialias: false, wireframe: false, ..self.settings.clone() };
-        self.thumbnails.render(&drawables(&self.thumbnail_posed.parts, &self.surfaces), &params.camera(), &render);
+        let render = RenderSettings {
+            show_lights: false,
+            antialias: false,
+            wireframe: false,
+            ..self.settings.clone()
+        };
+        self.thumbnails.render(
+            &drawables(&self.thumbnail_posed.parts, &self.surfaces),
+            &params.camera(),
+            &render,
+        );
         Ok(())
     }
 
@@ -599,7 +676,11 @@ impl Viewer {
             return None;
         }
         let ndc = clip.truncate() / clip.w;
-        Some(Vec3::new((ndc.x * 0.5 + 0.5) * w, (0.5 - ndc.y * 0.5) * h, ndc.z))
+        Some(Vec3::new(
+            (ndc.x * 0.5 + 0.5) * w,
+            (0.5 - ndc.y * 0.5) * h,
+            ndc.z,
+        ))
     }
 
     /// The world point at pixel (x, y) and depth `depth` as [`Viewer::project`] gives it.
@@ -642,13 +723,22 @@ impl Viewer {
     }
 
     pub fn triangle_count(&self) -> usize {
-        self.posed.triangle_count() + self.surfaces.iter().map(|s| s.triangles.len()).sum::<usize>()
+        self.posed.triangle_count()
+            + self
+                .surfaces
+                .iter()
+                .map(|s| s.triangles.len())
+                .sum::<usize>()
     }
 }
 
 fn preset_model(id: &str) -> Result<Model, LoadError> {
-    let text = presets::get(id)
-        .ok_or_else(|| LoadError(format!("unknown preset \"{id}\"; the presets are {}", presets::IDS.join(", "))))?;
+    let text = presets::get(id).ok_or_else(|| {
+        LoadError(format!(
+            "unknown preset \"{id}\"; the presets are {}",
+            presets::IDS.join(", ")
+        ))
+    })?;
     Model::from_json(text).map_err(|e| LoadError(format!("preset {id}: {e}")))
 }
 
@@ -680,7 +770,10 @@ fn surfaces_view(surfaces: &[Mesh]) -> [f32; 6] {
         .iter()
         .filter(|s| !s.positions.is_empty())
         .map(Mesh::bounds)
-        .fold((Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)), |(lo, hi), (a, b)| (lo.min(a), hi.max(b)));
+        .fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+        );
     if min.x <= max.x {
         fit_view(min, max)
     } else {
@@ -691,5 +784,6 @@ fn surfaces_view(surfaces: &[Mesh]) -> [f32; 6] {
 /// A file name without its folder and extension, as a model name.
 fn file_stem(name: &str) -> &str {
     let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
-    base.rsplit_once('.').map_or(base, |(stem, _)| if stem.is_empty() { base } else { stem })
+    base.rsplit_once('.')
+        .map_or(base, |(stem, _)| if stem.is_empty() { base } else { stem })
 }

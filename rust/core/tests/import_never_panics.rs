@@ -25,7 +25,9 @@ const HOSTILE_NUMBERS: [&str; 12] = [
     "99999999999999999999",
 ];
 
-const HOSTILE_BYTES: [u8; 14] = [0, 0xFF, 0x80, b'-', b'/', b'#', b' ', b'\n', b'0', b'9', b'{', b'"', b'.', b'f'];
+const HOSTILE_BYTES: [u8; 14] = [
+    0, 0xFF, 0x80, b'-', b'/', b'#', b' ', b'\n', b'0', b'9', b'{', b'"', b'.', b'f',
+];
 
 /// SplitMix64: a fixed, dependency-free sequence so every run tries the same cases.
 struct Rng(u64);
@@ -64,7 +66,9 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut Rng) -> String {
         }
         3 => {
             let n = 1 + rng.below(16);
-            let inserted: Vec<u8> = (0..n).map(|_| HOSTILE_BYTES[rng.below(HOSTILE_BYTES.len())]).collect();
+            let inserted: Vec<u8> = (0..n)
+                .map(|_| HOSTILE_BYTES[rng.below(HOSTILE_BYTES.len())])
+                .collect();
             bytes.splice(at..at, inserted);
             format!("insert {n} bytes at {at}")
         }
@@ -78,8 +82,12 @@ fn mutate(bytes: &mut Vec<u8>, rng: &mut Rng) -> String {
         _ => {
             // Replace the digit run at or after `at` with a hostile number.
             let start = (at..len).find(|&i| bytes[i].is_ascii_digit());
-            let Some(start) = start else { return "no digits to replace".into() };
-            let end = (start..len).find(|&i| !bytes[i].is_ascii_digit()).unwrap_or(len);
+            let Some(start) = start else {
+                return "no digits to replace".into();
+            };
+            let end = (start..len)
+                .find(|&i| !bytes[i].is_ascii_digit())
+                .unwrap_or(len);
             let number = HOSTILE_NUMBERS[rng.below(HOSTILE_NUMBERS.len())];
             bytes.splice(start..end, number.bytes());
             format!("replace digits {start}..{end} with {number}")
@@ -95,7 +103,9 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
         let mut names: Vec<String> = std::fs::read_dir(&dir)
             .unwrap_or_else(|e| panic!("{dir}: {e}"))
             .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
-            .filter(|name| name.ends_with(".obj") || name.ends_with(".gltf") || name.ends_with(".glb"))
+            .filter(|name| {
+                name.ends_with(".obj") || name.ends_with(".gltf") || name.ends_with(".glb")
+            })
             .collect();
         names.sort();
         for name in names {
@@ -109,19 +119,32 @@ fn seeds() -> Vec<(String, Vec<u8>)> {
 #[test]
 fn mutated_fixtures_never_panic_the_loader() {
     let seeds = seeds();
-    assert!(seeds.len() >= 20, "expected the OBJ and glTF fixtures, found {} files", seeds.len());
+    assert!(
+        seeds.len() >= 20,
+        "expected the OBJ and glTF fixtures, found {} files",
+        seeds.len()
+    );
     let mut rng = Rng(0x4D59_4F4D_4F52_5048);
     let mut panics = Vec::new();
     let mut outcomes = [0usize; 2];
     for (name, seed) in &seeds {
         for case in 0..CASES_PER_SEED {
             let mut bytes = seed.clone();
-            let steps: Vec<String> = (0..1 + rng.below(3)).map(|_| mutate(&mut bytes, &mut rng)).collect();
+            let steps: Vec<String> = (0..1 + rng.below(3))
+                .map(|_| mutate(&mut bytes, &mut rng))
+                .collect();
             // Every fourth case hides the extension, so detection by content is exercised too.
-            let file_name = if case % 4 == 0 { "upload" } else { name.as_str() };
+            let file_name = if case % 4 == 0 {
+                "upload"
+            } else {
+                name.as_str()
+            };
             match catch_unwind(AssertUnwindSafe(|| import::load(file_name, &bytes))) {
                 Ok(result) => outcomes[result.is_ok() as usize] += 1,
-                Err(_) => panics.push(format!("{name} case {case} as '{file_name}': {}", steps.join(", "))),
+                Err(_) => panics.push(format!(
+                    "{name} case {case} as '{file_name}': {}",
+                    steps.join(", ")
+                )),
             }
         }
     }
@@ -130,9 +153,17 @@ fn mutated_fixtures_never_panic_the_loader() {
         "{} of {} mutated inputs panicked; first ones:\n{}",
         panics.len(),
         seeds.len() * CASES_PER_SEED,
-        panics.iter().take(10).cloned().collect::<Vec<_>>().join("\n")
+        panics
+            .iter()
+            .take(10)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
     // Mutations that never parse, or never fail, would test little.
     let [errors, loads] = outcomes;
-    assert!(errors > 600 && loads > 600, "{loads} inputs loaded and {errors} failed; expected both to be common");
+    assert!(
+        errors > 600 && loads > 600,
+        "{loads} inputs loaded and {errors} failed; expected both to be common"
+    );
 }

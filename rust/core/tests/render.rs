@@ -3,15 +3,19 @@
 
 use glam::{Mat4, Vec3};
 use myomorph_core::camera::{Camera, Projection};
+use myomorph_core::contraction::BellyShape;
 use myomorph_core::mesh::Mesh;
 use myomorph_core::render::{Drawable, RenderSettings, Renderer};
-use myomorph_core::contraction::BellyShape;
 use myomorph_core::shade::{Light, Material, Shading};
 
 const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
 
 /// The default muscle's relaxed belly.
-const BELLY: BellyShape = BellyShape { a: 0.015, b: 0.010, c: 0.050 };
+const BELLY: BellyShape = BellyShape {
+    a: 0.015,
+    b: 0.010,
+    c: 0.050,
+};
 
 /// That belly lying along world x (length), with its width along y and thickness along z, as
 /// the default view sees it side-on.
@@ -85,7 +89,10 @@ fn after_the_first_frame_rendering_allocates_nothing() {
     let belly = belly_mesh(4);
     let tendon = Mesh::ellipsoid(3, 0.02, 0.0025, 0.0025);
     let drawables = [
-        Drawable { fibre_axis: Some(Vec3::X), ..Drawable::from_mesh(&belly, Vec3::new(0.58, 0.08, 0.07)) },
+        Drawable {
+            fibre_axis: Some(Vec3::X),
+            ..Drawable::from_mesh(&belly, Vec3::new(0.58, 0.08, 0.07))
+        },
         Drawable::from_mesh(&tendon, Vec3::new(0.82, 0.78, 0.68)),
     ];
     let mut renderer = Renderer::new(120, 90);

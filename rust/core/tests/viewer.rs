@@ -1,7 +1,9 @@
 //! The viewer session as the page drives it: parameters in, frames out, files opened or refused
 //! without losing what was shown.
 
-use myomorph_core::viewer::{ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer};
+use myomorph_core::viewer::{
+    ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer,
+};
 
 mod common;
 
@@ -24,7 +26,11 @@ fn params() -> ViewParams {
         pos: [0.0; 3],
         rot: [0.0; 3],
         ambient: 0.15,
-        lights: vec![LightParam { position: [0.1, 0.2, 0.3], intensity: 1.0, colour: 0xffffff }],
+        lights: vec![LightParam {
+            position: [0.1, 0.2, 0.3],
+            intensity: 1.0,
+            colour: 0xffffff,
+        }],
     }
 }
 
@@ -36,9 +42,23 @@ fn viewer() -> Viewer {
 }
 
 fn assert_same_frame(fresh: &Viewer, travelled: &Viewer) {
-    let pixels = |v: &Viewer| v.renderer().framebuffer().color().chunks(4).map(|p| p.to_vec()).collect::<Vec<_>>();
-    let differing = pixels(fresh).iter().zip(pixels(travelled)).filter(|(a, b)| **a != *b).count();
-    assert_eq!(differing, 0, "{differing} pixels differ between the fresh and the travelled viewer");
+    let pixels = |v: &Viewer| {
+        v.renderer()
+            .framebuffer()
+            .color()
+            .chunks(4)
+            .map(|p| p.to_vec())
+            .collect::<Vec<_>>()
+    };
+    let differing = pixels(fresh)
+        .iter()
+        .zip(pixels(travelled))
+        .filter(|(a, b)| **a != *b)
+        .count();
+    assert_eq!(
+        differing, 0,
+        "{differing} pixels differ between the fresh and the travelled viewer"
+    );
 }
 
 fn drawn_pixels(viewer: &mut Viewer) -> usize {
@@ -52,12 +72,22 @@ fn drawn_pixels(viewer: &mut Viewer) -> usize {
 fn every_preset_opens_and_renders() {
     let mut viewer = viewer();
     for id in myomorph_core::presets::IDS {
-        let summary = viewer.use_preset(id).unwrap_or_else(|e| panic!("{id}: {e}"));
+        let summary = viewer
+            .use_preset(id)
+            .unwrap_or_else(|e| panic!("{id}: {e}"));
         assert!(summary.triangles > 0, "{id}: no triangles");
         let [_, _, distance, ..] = summary.view;
-        viewer.set_params(ViewParams { cam: summary.view, ..params() }).unwrap();
+        viewer
+            .set_params(ViewParams {
+                cam: summary.view,
+                ..params()
+            })
+            .unwrap();
         assert!(distance > 0.0, "{id}: view {:?}", summary.view);
-        assert!(drawn_pixels(&mut viewer) > 100, "{id}: almost nothing drawn");
+        assert!(
+            drawn_pixels(&mut viewer) > 100,
+            "{id}: almost nothing drawn"
+        );
         assert!(!viewer.readouts().is_empty(), "{id}: no readouts");
     }
 }
@@ -77,17 +107,29 @@ fn valid_obj_fixtures_open_and_render() {
         "leading-decimal-dot-issue-201.obj",
     ] {
         let mut viewer = viewer();
-        let summary = viewer.load_file(file, &fixture(&format!("obj/{file}"))).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let summary = viewer
+            .load_file(file, &fixture(&format!("obj/{file}")))
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
         assert!(summary.triangles > 0, "{file}: {summary:?}");
-        viewer.set_params(ViewParams { cam: summary.view, ..params() }).unwrap();
-        assert!(drawn_pixels(&mut viewer) > 20, "{file}: nothing drawn with {summary:?}");
+        viewer
+            .set_params(ViewParams {
+                cam: summary.view,
+                ..params()
+            })
+            .unwrap();
+        assert!(
+            drawn_pixels(&mut viewer) > 20,
+            "{file}: nothing drawn with {summary:?}"
+        );
     }
 }
 
 #[test]
 fn a_cube_written_as_six_groups_becomes_one_closed_muscle() {
     let mut viewer = viewer();
-    let summary = viewer.load_file("cube.obj", &fixture("obj/cube.obj")).unwrap();
+    let summary = viewer
+        .load_file("cube.obj", &fixture("obj/cube.obj"))
+        .unwrap();
     assert_eq!((summary.muscles, summary.surfaces), (1, 0), "{summary:?}");
     let volume = viewer.readouts()[0].relaxed_volume;
     assert!((volume - 8.0).abs() < 1e-6, "cube volume {volume}");
@@ -103,13 +145,28 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
         ("obj/invalid-relative-texture-index.obj", "line"),
         ("obj/test-nan.obj", "line"),
     ] {
-        let error = viewer.load_file(file.rsplit('/').next().unwrap(), &fixture(file)).unwrap_err().to_string();
-        assert!(error.contains(expected) && error.contains(".obj"), "{file}: {error}");
+        let error = viewer
+            .load_file(file.rsplit('/').next().unwrap(), &fixture(file))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains(expected) && error.contains(".obj"),
+            "{file}: {error}"
+        );
         assert_eq!(viewer.summary(), before, "{file} changed the model");
     }
-    let error = viewer.load_file("notes.txt", b"hello there, this is not a model").unwrap_err().to_string();
+    let error = viewer
+        .load_file("notes.txt", b"hello there, this is not a model")
+        .unwrap_err()
+        .to_string();
     assert!(error.starts_with("notes.txt"), "{error}");
-    let error = viewer.load_file("bad.json", br#"{"format": "myomorph", "version": 1, "muscles": [{"kind": "ellipsoid"}]}"#).unwrap_err().to_string();
+    let error = viewer
+        .load_file(
+            "bad.json",
+            br#"{"format": "myomorph", "version": 1, "muscles": [{"kind": "ellipsoid"}]}"#,
+        )
+        .unwrap_err()
+        .to_string();
     assert!(error.contains("muscles[0]"), "{error}");
     assert_eq!(viewer.summary(), before);
 }
@@ -117,26 +174,48 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
 #[test]
 fn gltf_morph_targets_become_the_contracted_shape() {
     let mut viewer = viewer();
-    let summary = viewer.load_file("morph-cube.gltf", &fixture("gltf/morph-cube.gltf")).unwrap();
+    let summary = viewer
+        .load_file("morph-cube.gltf", &fixture("gltf/morph-cube.gltf"))
+        .unwrap();
     assert_eq!(summary.muscles, 1, "{summary:?}");
-    viewer.set_params(ViewParams { frame: 0, ..params() }).unwrap();
+    viewer
+        .set_params(ViewParams {
+            frame: 0,
+            ..params()
+        })
+        .unwrap();
     let relaxed = viewer.readouts()[0].length;
     viewer.set_params(params()).unwrap();
     let contracted = viewer.readouts()[0].length;
-    assert!(contracted != relaxed, "the morph target did not change the muscle: {relaxed} → {contracted}");
+    assert!(
+        contracted != relaxed,
+        "the morph target did not change the muscle: {relaxed} → {contracted}"
+    );
 }
 
 #[test]
 fn a_second_obj_gives_the_contracted_shape() {
     let mut viewer = self::viewer();
-    viewer.load_file("torus.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap();
+    viewer
+        .load_file("torus.obj", &fixture("obj/catmark_torus_creases0.obj"))
+        .unwrap();
     let torus = viewer.readouts()[0].relaxed_volume;
-    viewer.load_contracted("torus-contracted.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap();
+    viewer
+        .load_contracted(
+            "torus-contracted.obj",
+            &fixture("obj/catmark_torus_creases0.obj"),
+        )
+        .unwrap();
     assert_eq!(viewer.summary().muscles, 1);
     let volume = viewer.readouts()[0].volume;
-    assert!((volume - torus).abs() < 1e-9 * torus, "morphing a torus to itself changed its volume: {torus} → {volume}");
+    assert!(
+        (volume - torus).abs() < 1e-9 * torus,
+        "morphing a torus to itself changed its volume: {torus} → {volume}"
+    );
     let mut fusiform = self::viewer();
-    let error = fusiform.load_contracted("torus.obj", &fixture("obj/catmark_torus_creases0.obj")).unwrap_err();
+    let error = fusiform
+        .load_contracted("torus.obj", &fixture("obj/catmark_torus_creases0.obj"))
+        .unwrap_err();
     assert!(error.to_string().contains("one closed mesh"), "{error}");
 }
 
@@ -145,11 +224,27 @@ fn bad_parameters_are_refused_and_the_previous_ones_stay() {
     let mut viewer = viewer();
     let before = viewer.readouts();
     for bad in [
-        ViewParams { degree: 1.5, ..params() },
-        ViewParams { frames: 1, frame: 0, ..params() },
-        ViewParams { frame: 10, ..params() },
-        ViewParams { depth: 8, ..params() },
-        ViewParams { cam: [0.0, 0.0, f32::NAN, 0.0, 0.0, 0.0], ..params() },
+        ViewParams {
+            degree: 1.5,
+            ..params()
+        },
+        ViewParams {
+            frames: 1,
+            frame: 0,
+            ..params()
+        },
+        ViewParams {
+            frame: 10,
+            ..params()
+        },
+        ViewParams {
+            depth: 8,
+            ..params()
+        },
+        ViewParams {
+            cam: [0.0, 0.0, f32::NAN, 0.0, 0.0, 0.0],
+            ..params()
+        },
     ] {
         let error = viewer.set_params(bad.clone()).unwrap_err();
         assert!(!error.to_string().is_empty());
@@ -159,24 +254,56 @@ fn bad_parameters_are_refused_and_the_previous_ones_stay() {
 
 #[test]
 fn json_params_name_unknown_fields() {
-    let error = ViewParams::from_json(r#"{"degree": 0.5}"#).unwrap_err().to_string();
+    let error = ViewParams::from_json(r#"{"degree": 0.5}"#)
+        .unwrap_err()
+        .to_string();
     assert!(error.contains("params"), "{error}");
 }
 
 #[test]
 fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
-    let target = ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, frames: 12, frame: 7, depth: 4, ..params() };
+    let target = ViewParams {
+        kind: ContractionKindParam::Isometric,
+        degree: 0.8,
+        k: 2.5,
+        frames: 12,
+        frame: 7,
+        depth: 4,
+        ..params()
+    };
     let mut fresh = Viewer::new(96, 64);
     fresh.set_params(target.clone()).unwrap();
     fresh.use_preset("fusiform").unwrap();
     fresh.render();
     let mut travelled = viewer();
     for step in [
-        ViewParams { kind: ContractionKindParam::Isometric, ..params() },
-        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, ..params() },
-        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, ..params() },
-        ViewParams { kind: ContractionKindParam::Isometric, degree: 0.8, k: 2.5, frames: 12, frame: 11, ..params() },
-        ViewParams { depth: 4, ..target.clone() },
+        ViewParams {
+            kind: ContractionKindParam::Isometric,
+            ..params()
+        },
+        ViewParams {
+            kind: ContractionKindParam::Isometric,
+            degree: 0.8,
+            ..params()
+        },
+        ViewParams {
+            kind: ContractionKindParam::Isometric,
+            degree: 0.8,
+            k: 2.5,
+            ..params()
+        },
+        ViewParams {
+            kind: ContractionKindParam::Isometric,
+            degree: 0.8,
+            k: 2.5,
+            frames: 12,
+            frame: 11,
+            ..params()
+        },
+        ViewParams {
+            depth: 4,
+            ..target.clone()
+        },
     ] {
         travelled.set_params(step).unwrap();
     }
@@ -188,13 +315,23 @@ fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
 
 #[test]
 fn wireframe_frames_do_not_depend_on_earlier_frames() {
-    let target = ViewParams { wire: true, cam: [-94.4, 16.0, 0.21, 0.0, 0.0, 0.0], ..params() };
+    let target = ViewParams {
+        wire: true,
+        cam: [-94.4, 16.0, 0.21, 0.0, 0.0, 0.0],
+        ..params()
+    };
     let mut fresh = viewer();
     fresh.set_params(target.clone()).unwrap();
     fresh.render();
     let mut travelled = viewer();
     for yaw in [0.0, -20.0, -50.0, -80.0] {
-        travelled.set_params(ViewParams { wire: true, cam: [yaw, 5.0, 0.21, 0.0, 0.0, 0.0], ..params() }).unwrap();
+        travelled
+            .set_params(ViewParams {
+                wire: true,
+                cam: [yaw, 5.0, 0.21, 0.0, 0.0, 0.0],
+                ..params()
+            })
+            .unwrap();
         travelled.render();
     }
     travelled.set_params(target).unwrap();

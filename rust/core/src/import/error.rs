@@ -34,15 +34,30 @@ pub enum ObjError {
     /// OBJ counts vertices from 1 (and from -1 backwards), so 0 names nothing.
     IndexZero,
     /// `index` as written: positive counts from the first vertex, negative back from the last.
-    IndexOutOfRange { index: i64, vertices: usize },
+    IndexOutOfRange {
+        index: i64,
+        vertices: usize,
+    },
     /// A face corner that is not `v`, `v/vt`, `v//vn` or `v/vt/vn` with integer indices.
-    MalformedCorner { text: String },
-    MalformedNumber { text: String },
+    MalformedCorner {
+        text: String,
+    },
+    MalformedNumber {
+        text: String,
+    },
     /// `nan`, `inf`, or a number too large for 32-bit floats.
-    NonFiniteNumber { text: String },
-    TooFewCoordinates { found: usize },
-    TooFewCorners { found: usize },
-    TooManyCorners { found: usize },
+    NonFiniteNumber {
+        text: String,
+    },
+    TooFewCoordinates {
+        found: usize,
+    },
+    TooFewCorners {
+        found: usize,
+    },
+    TooManyCorners {
+        found: usize,
+    },
     /// Reading this line would pass [`MAX_TRIANGLES`].
     TooManyTriangles,
 }
@@ -53,27 +68,58 @@ pub enum GltfError {
     Json(String),
     /// The JSON is well-formed but breaks the glTF schema.
     Invalid(GltfInvalid),
-    GlbTruncated { needed: usize, length: usize },
+    GlbTruncated {
+        needed: usize,
+        length: usize,
+    },
     GlbVersion(u32),
     GlbNoJsonChunk,
     /// A buffer refers to the GLB binary chunk, but there is none (or this is a `.gltf`).
     MissingBinChunk,
-    ExternalBuffer { uri: String },
+    ExternalBuffer {
+        uri: String,
+    },
     Base64,
-    BufferTooShort { declared: usize, actual: usize },
+    BufferTooShort {
+        declared: usize,
+        actual: usize,
+    },
     /// An accessor, or the buffer view under it, reaches past the bytes it reads from.
-    OutOfBounds { end: usize, length: usize },
+    OutOfBounds {
+        end: usize,
+        length: usize,
+    },
     /// `expected` and `found` in glTF's terms, such as `FLOAT VEC3`.
-    WrongAccessorType { expected: &'static str, found: String },
+    WrongAccessorType {
+        expected: &'static str,
+        found: String,
+    },
     MissingPositions,
-    IndexOutOfRange { index: u32, vertices: usize },
-    SparseIndexOutOfRange { index: u32, count: usize },
-    IndexCountNotTriangles { count: usize },
-    NonFinitePosition { vertex: usize },
-    MorphTargetLength { displacements: usize, vertices: usize },
+    IndexOutOfRange {
+        index: u32,
+        vertices: usize,
+    },
+    SparseIndexOutOfRange {
+        index: u32,
+        count: usize,
+    },
+    IndexCountNotTriangles {
+        count: usize,
+    },
+    NonFinitePosition {
+        vertex: usize,
+    },
+    MorphTargetLength {
+        displacements: usize,
+        vertices: usize,
+    },
     /// A node reached a second time while walking the scene: glTF nodes must form trees.
-    NodeReachedTwice { node: usize },
-    TooManyVertices { count: usize },
+    NodeReachedTwice {
+        node: usize,
+    },
+    TooManyVertices {
+        count: usize,
+    },
     TooManyTriangles,
 }
 

@@ -32,15 +32,24 @@ const BASE64: GeneralPurpose = GeneralPurpose::new(
 );
 
 fn fail(at: impl Into<String>, error: GltfError) -> ImportErrorKind {
-    ImportErrorKind::Gltf { at: at.into(), error }
+    ImportErrorKind::Gltf {
+        at: at.into(),
+        error,
+    }
 }
 
-pub(super) fn parse_glb(bytes: &[u8], default_name: &str) -> Result<Vec<ImportedObject>, ImportErrorKind> {
+pub(super) fn parse_glb(
+    bytes: &[u8],
+    default_name: &str,
+) -> Result<Vec<ImportedObject>, ImportErrorKind> {
     let (json, bin) = split_glb(bytes).map_err(|error| fail("", error))?;
     parse(json, bin, default_name)
 }
 
-pub(super) fn parse_json(bytes: &[u8], default_name: &str) -> Result<Vec<ImportedObject>, ImportErrorKind> {
+pub(super) fn parse_json(
+    bytes: &[u8],
+    default_name: &str,
+) -> Result<Vec<ImportedObject>, ImportErrorKind> {
     parse(bytes, None, default_name)
 }
 
@@ -51,7 +60,10 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), GltfError> {
         bytes
             .get(at..end)
             .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-            .ok_or(GltfError::GlbTruncated { needed: end, length: bytes.len() })
+            .ok_or(GltfError::GlbTruncated {
+                needed: end,
+                length: bytes.len(),
+            })
     };
     let version = word(4)?;
     if version != 2 {
@@ -59,7 +71,10 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), GltfError> {
     }
     let declared = word(8)? as usize;
     if declared > bytes.len() {
-        return Err(GltfError::GlbTruncated { needed: declared, length: bytes.len() });
+        return Err(GltfError::GlbTruncated {
+            needed: declared,
+            length: bytes.len(),
+        });
     }
     let bytes = &bytes[..declared];
     let chunk = |at: usize| -> Result<(u32, &[u8]), GltfError> {
@@ -67,7 +82,10 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), GltfError> {
         let kind = word(at + 4)?;
         let start = at + 8;
         let end = start.checked_add(length).filter(|&end| end <= bytes.len());
-        let end = end.ok_or(GltfError::GlbTruncated { needed: start.saturating_add(length), length: bytes.len() })?;
+        let end = end.ok_or(GltfError::GlbTruncated {
+            needed: start.saturating_add(length),
+            length: bytes.len(),
+        })?;
         Ok((kind, &bytes[start..end]))
     };
     const JSON: u32 = u32::from_le_bytes(*b"JSON");
@@ -88,13 +106,22 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), GltfError> {
     Ok((json, bin))
 }
 
-fn parse(json: &[u8], bin: Option<&[u8]>, default_name: &str) -> Result<Vec<ImportedObject>, ImportErrorKind> {
-    let root: gltf::json::Root =
-        gltf::json::deserialize::from_slice(json).map_err(|e| fail("", GltfError::Json(e.to_string())))?;
+fn parse(
+    json: &[u8],
+    bin: Option<&[u8]>,
+    default_name: &str,
+) -> Result<Vec<ImportedObject>, ImportErrorKind> {
+    let root: gltf::json::Root = gltf::json::deserialize::from_slice(json)
+        .map_err(|e| fail("", GltfError::Json(e.to_string())))?;
     validate(&root)?;
     let document = Document::from_json_without_validation(root);
     let buffers = buffers(&document, bin)?;
-    let mut reader = Reader { buffers, objects: Vec::new(), triangles: 0, default_name };
+    let mut reader = Reader {
+        buffers,
+        objects: Vec::new(),
+        triangles: 0,
+        default_name,
+    };
     for (mesh, node_name, world) in placed_meshes(&document)? {
         reader.mesh(&mesh, node_name, world)?;
     }
@@ -110,7 +137,9 @@ fn parse(json: &[u8], bin: Option<&[u8]>, default_name: &str) -> Result<Vec<Impo
 fn validate(root: &gltf::json::Root) -> Result<(), ImportErrorKind> {
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, primitive) in mesh.primitives.iter().enumerate() {
-            let position = primitive.attributes.get(&gltf::json::validation::Checked::Valid(Semantic::Positions));
+            let position = primitive
+                .attributes
+                .get(&gltf::json::validation::Checked::Valid(Semantic::Positions));
             if position.is_some_and(|index| index.value() >= root.accessors.len()) {
                 let at = format!("meshes[{m}].primitives[{p}].attributes[\"POSITION\"]");
                 return Err(fail(at, GltfError::Invalid(GltfInvalid::IndexOutOfBounds)));
@@ -147,23 +176,47 @@ fn validate(root: &gltf::json::Root) -> Result<(), ImportErrorKind> {
 }
 
 /// Each buffer's bytes, cut to its declared length.
-fn buffers<'a>(document: &Document, bin: Option<&'a [u8]>) -> Result<Vec<Cow<'a, [u8]>>, ImportErrorKind> {
+fn buffers<'a>(
+    document: &Document,
+    bin: Option<&'a [u8]>,
+) -> Result<Vec<Cow<'a, [u8]>>, ImportErrorKind> {
     document
         .buffers()
         .map(|buffer| {
             let at = format!("buffers[{}]", buffer.index());
             let data: Cow<[u8]> = match buffer.source() {
-                gltf::buffer::Source::Bin => bin.ok_or_else(|| fail(&at, GltfError::MissingBinChunk))?.into(),
+                gltf::buffer::Source::Bin => bin
+                    .ok_or_else(|| fail(&at, GltfError::MissingBinChunk))?
+                    .into(),
                 gltf::buffer::Source::Uri(uri) => {
-                    match uri.strip_prefix("data:").and_then(|rest| rest.split_once(";base64,")) {
-                        Some((_, encoded)) => BASE64.decode(encoded).map_err(|_| fail(&at, GltfError::Base64))?.into(),
-                        None => return Err(fail(&at, GltfError::ExternalBuffer { uri: uri.to_string() })),
+                    match uri
+                        .strip_prefix("data:")
+                        .and_then(|rest| rest.split_once(";base64,"))
+                    {
+                        Some((_, encoded)) => BASE64
+                            .decode(encoded)
+                            .map_err(|_| fail(&at, GltfError::Base64))?
+                            .into(),
+                        None => {
+                            return Err(fail(
+                                &at,
+                                GltfError::ExternalBuffer {
+                                    uri: uri.to_string(),
+                                },
+                            ))
+                        }
                     }
                 }
             };
             let declared = buffer.length();
             if data.len() < declared {
-                return Err(fail(&at, GltfError::BufferTooShort { declared, actual: data.len() }));
+                return Err(fail(
+                    &at,
+                    GltfError::BufferTooShort {
+                        declared,
+                        actual: data.len(),
+                    },
+                ));
             }
             Ok(match data {
                 Cow::Borrowed(slice) => Cow::Borrowed(&slice[..declared]),
@@ -184,16 +237,26 @@ type Placed<'a> = (gltf::Mesh<'a>, Option<&'a str>, Mat4);
 /// are defined. The walk uses an explicit stack and marks visited nodes, so a cyclic or shared
 /// hierarchy (which the schema check does not catch) is an error rather than a stack overflow.
 fn placed_meshes(document: &Document) -> Result<Vec<Placed<'_>>, ImportErrorKind> {
-    let Some(scene) = document.default_scene().or_else(|| document.scenes().next()) else {
-        return Ok(document.meshes().map(|mesh| (mesh, None, Mat4::IDENTITY)).collect());
+    let Some(scene) = document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+    else {
+        return Ok(document
+            .meshes()
+            .map(|mesh| (mesh, None, Mat4::IDENTITY))
+            .collect());
     };
     let mut visited = vec![false; document.nodes().len()];
-    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|node| (node, Mat4::IDENTITY)).collect();
+    let mut stack: Vec<(gltf::Node, Mat4)> =
+        scene.nodes().map(|node| (node, Mat4::IDENTITY)).collect();
     stack.reverse();
     let mut placed = Vec::new();
     while let Some((node, parent)) = stack.pop() {
         if std::mem::replace(&mut visited[node.index()], true) {
-            return Err(fail(format!("nodes[{}]", node.index()), GltfError::NodeReachedTwice { node: node.index() }));
+            return Err(fail(
+                format!("nodes[{}]", node.index()),
+                GltfError::NodeReachedTwice { node: node.index() },
+            ));
         }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         let children: Vec<gltf::Node> = node.children().collect();
@@ -213,7 +276,12 @@ struct Reader<'a, 'b> {
 }
 
 impl Reader<'_, '_> {
-    fn mesh(&mut self, mesh: &gltf::Mesh, node_name: Option<&str>, world: Mat4) -> Result<(), ImportErrorKind> {
+    fn mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        node_name: Option<&str>,
+        world: Mat4,
+    ) -> Result<(), ImportErrorKind> {
         let name = node_name
             .or(mesh.name())
             .map(str::to_string)
@@ -240,17 +308,29 @@ impl Reader<'_, '_> {
         world: Mat4,
     ) -> Result<Option<ImportedObject>, ImportErrorKind> {
         let mode = primitive.mode();
-        if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        if !matches!(
+            mode,
+            Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+        ) {
             return Ok(None);
         }
-        let positions_accessor =
-            primitive.get(&Semantic::Positions).ok_or_else(|| fail(at, GltfError::MissingPositions))?;
-        let positions_at = format!("{at}.attributes.POSITION (accessor {})", positions_accessor.index());
+        let positions_accessor = primitive
+            .get(&Semantic::Positions)
+            .ok_or_else(|| fail(at, GltfError::MissingPositions))?;
+        let positions_at = format!(
+            "{at}.attributes.POSITION (accessor {})",
+            positions_accessor.index()
+        );
         let vertices = positions_accessor.count();
-        let corners = primitive.indices().map_or(vertices, |indices| indices.count());
+        let corners = primitive
+            .indices()
+            .map_or(vertices, |indices| indices.count());
         let triangles = match mode {
             Mode::Triangles if corners % 3 != 0 => {
-                return Err(fail(format!("{at}.indices"), GltfError::IndexCountNotTriangles { count: corners }))
+                return Err(fail(
+                    format!("{at}.indices"),
+                    GltfError::IndexCountNotTriangles { count: corners },
+                ))
             }
             Mode::Triangles => corners / 3,
             _ => corners.saturating_sub(2),
@@ -260,13 +340,18 @@ impl Reader<'_, '_> {
             return Err(fail(at, GltfError::TooManyTriangles));
         }
 
-        let positions = self.vec3s(&positions_accessor).map_err(|e| fail(&positions_at, e))?;
+        let positions = self
+            .vec3s(&positions_accessor)
+            .map_err(|e| fail(&positions_at, e))?;
         let indices: Vec<u32> = match primitive.indices() {
             Some(accessor) => {
                 let indices_at = format!("{at}.indices (accessor {})", accessor.index());
                 let indices = self.indices(&accessor).map_err(|e| fail(&indices_at, e))?;
                 if let Some(&index) = indices.iter().find(|&&i| i as usize >= vertices) {
-                    return Err(fail(indices_at, GltfError::IndexOutOfRange { index, vertices }));
+                    return Err(fail(
+                        indices_at,
+                        GltfError::IndexOutOfRange { index, vertices },
+                    ));
                 }
                 indices
             }
@@ -284,19 +369,32 @@ impl Reader<'_, '_> {
                 .enumerate()
                 .map(|(vertex, &p)| {
                     let q = world.transform_point3(p);
-                    q.is_finite().then_some(q).ok_or(GltfError::NonFinitePosition { vertex })
+                    q.is_finite()
+                        .then_some(q)
+                        .ok_or(GltfError::NonFinitePosition { vertex })
                 })
                 .collect()
         };
-        let contracted = match primitive.morph_targets().next().and_then(|target| target.positions()) {
+        let contracted = match primitive
+            .morph_targets()
+            .next()
+            .and_then(|target| target.positions())
+        {
             Some(accessor) => {
                 let target_at = format!("{at}.targets[0].POSITION (accessor {})", accessor.index());
                 let displacements = self.vec3s(&accessor).map_err(|e| fail(&target_at, e))?;
                 if displacements.len() != vertices {
-                    let error = GltfError::MorphTargetLength { displacements: displacements.len(), vertices };
+                    let error = GltfError::MorphTargetLength {
+                        displacements: displacements.len(),
+                        vertices,
+                    };
                     return Err(fail(target_at, error));
                 }
-                let moved: Vec<Vec3> = positions.iter().zip(&displacements).map(|(&p, &d)| p + d).collect();
+                let moved: Vec<Vec3> = positions
+                    .iter()
+                    .zip(&displacements)
+                    .map(|(&p, &d)| p + d)
+                    .collect();
                 Some(place(&moved).map_err(|e| fail(&target_at, e))?)
             }
             None => None,
@@ -305,14 +403,23 @@ impl Reader<'_, '_> {
         if triangles.is_empty() {
             return Ok(None);
         }
-        Ok(Some(ImportedObject::new(name, Mesh { positions, triangles }, contracted)))
+        Ok(Some(ImportedObject::new(
+            name,
+            Mesh {
+                positions,
+                triangles,
+            },
+            contracted,
+        )))
     }
 
     fn vec3s(&self, accessor: &Accessor) -> Result<Vec<Vec3>, GltfError> {
         if accessor.data_type() != DataType::F32 || accessor.dimensions() != Dimensions::Vec3 {
             return Err(wrong_type("FLOAT VEC3", accessor));
         }
-        read(&self.buffers, accessor, 12, Vec3::ZERO, |b| Vec3::new(f32_at(b, 0), f32_at(b, 4), f32_at(b, 8)))
+        read(&self.buffers, accessor, 12, Vec3::ZERO, |b| {
+            Vec3::new(f32_at(b, 0), f32_at(b, 4), f32_at(b, 8))
+        })
     }
 
     fn indices(&self, accessor: &Accessor) -> Result<Vec<u32>, GltfError> {
@@ -321,8 +428,12 @@ impl Reader<'_, '_> {
         }
         match accessor.data_type() {
             DataType::U8 => read(&self.buffers, accessor, 1, 0, |b| b[0] as u32),
-            DataType::U16 => read(&self.buffers, accessor, 2, 0, |b| u16::from_le_bytes([b[0], b[1]]) as u32),
-            DataType::U32 => read(&self.buffers, accessor, 4, 0, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+            DataType::U16 => read(&self.buffers, accessor, 2, 0, |b| {
+                u16::from_le_bytes([b[0], b[1]]) as u32
+            }),
+            DataType::U32 => read(&self.buffers, accessor, 4, 0, |b| {
+                u32::from_le_bytes([b[0], b[1], b[2], b[3]])
+            }),
             _ => Err(wrong_type("SCALAR unsigned integer", accessor)),
         }
     }
@@ -346,7 +457,10 @@ fn wrong_type(expected: &'static str, accessor: &Accessor) -> GltfError {
         Dimensions::Mat3 => "MAT3",
         Dimensions::Mat4 => "MAT4",
     };
-    GltfError::WrongAccessorType { expected, found: format!("{component} {dimensions}") }
+    GltfError::WrongAccessorType {
+        expected,
+        found: format!("{component} {dimensions}"),
+    }
 }
 
 fn corners_to_triangles(mode: Mode, indices: &[u32]) -> Box<dyn Iterator<Item = [u32; 3]> + '_> {
@@ -359,7 +473,12 @@ fn corners_to_triangles(mode: Mode, indices: &[u32]) -> Box<dyn Iterator<Item = 
                 [w[1], w[0], w[2]]
             }
         })),
-        Mode::TriangleFan => Box::new(indices.windows(2).skip(1).map(move |w| [indices[0], w[0], w[1]])),
+        Mode::TriangleFan => Box::new(
+            indices
+                .windows(2)
+                .skip(1)
+                .map(move |w| [indices[0], w[0], w[1]]),
+        ),
         _ => Box::new(indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]])),
     }
 }
@@ -392,10 +511,15 @@ fn read<T: Copy>(
                     .and_then(|n| n.checked_add(size))
                     .unwrap_or(usize::MAX);
                 if end > data.len() {
-                    return Err(GltfError::OutOfBounds { end, length: data.len() });
+                    return Err(GltfError::OutOfBounds {
+                        end,
+                        length: data.len(),
+                    });
                 }
             }
-            (0..count).map(|i| decode(&data[accessor.offset() + i * stride..][..size])).collect()
+            (0..count)
+                .map(|i| decode(&data[accessor.offset() + i * stride..][..size]))
+                .collect()
         }
         None => vec![zero; count],
     };
@@ -407,12 +531,27 @@ fn read<T: Copy>(
             gltf::accessor::sparse::IndexType::U16 => 2,
             gltf::accessor::sparse::IndexType::U32 => 4,
         };
-        let index_bytes = packed(view_bytes(buffers, &indices.view())?, indices.offset(), n, index_size)?;
+        let index_bytes = packed(
+            view_bytes(buffers, &indices.view())?,
+            indices.offset(),
+            n,
+            index_size,
+        )?;
         let values = sparse.values();
-        let value_bytes = packed(view_bytes(buffers, &values.view())?, values.offset(), n, size)?;
-        for (index, value) in index_bytes.chunks_exact(index_size).zip(value_bytes.chunks_exact(size)) {
+        let value_bytes = packed(
+            view_bytes(buffers, &values.view())?,
+            values.offset(),
+            n,
+            size,
+        )?;
+        for (index, value) in index_bytes
+            .chunks_exact(index_size)
+            .zip(value_bytes.chunks_exact(size))
+        {
             let index = index.iter().rev().fold(0u32, |acc, &b| acc << 8 | b as u32);
-            let slot = elements.get_mut(index as usize).ok_or(GltfError::SparseIndexOutOfRange { index, count })?;
+            let slot = elements
+                .get_mut(index as usize)
+                .ok_or(GltfError::SparseIndexOutOfRange { index, count })?;
             *slot = decode(value);
         }
     }
@@ -421,12 +560,26 @@ fn read<T: Copy>(
 
 /// `n` tightly packed elements of `size` bytes from `offset` in `data`.
 fn packed(data: &[u8], offset: usize, n: usize, size: usize) -> Result<&[u8], GltfError> {
-    let end = n.checked_mul(size).and_then(|len| len.checked_add(offset)).unwrap_or(usize::MAX);
-    data.get(offset..end).ok_or(GltfError::OutOfBounds { end, length: data.len() })
+    let end = n
+        .checked_mul(size)
+        .and_then(|len| len.checked_add(offset))
+        .unwrap_or(usize::MAX);
+    data.get(offset..end).ok_or(GltfError::OutOfBounds {
+        end,
+        length: data.len(),
+    })
 }
 
-fn view_bytes<'a>(buffers: &'a [Cow<[u8]>], view: &gltf::buffer::View) -> Result<&'a [u8], GltfError> {
+fn view_bytes<'a>(
+    buffers: &'a [Cow<[u8]>],
+    view: &gltf::buffer::View,
+) -> Result<&'a [u8], GltfError> {
     let buffer = &buffers[view.buffer().index()];
     let end = view.offset().saturating_add(view.length());
-    buffer.get(view.offset()..end).ok_or(GltfError::OutOfBounds { end, length: buffer.len() })
+    buffer
+        .get(view.offset()..end)
+        .ok_or(GltfError::OutOfBounds {
+            end,
+            length: buffer.len(),
+        })
 }

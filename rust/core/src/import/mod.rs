@@ -78,7 +78,12 @@ pub struct ImportedObject {
 impl ImportedObject {
     fn new(name: String, mesh: Mesh, contracted: Option<Vec<Vec3>>) -> ImportedObject {
         let closed = mesh.check_closed().is_ok();
-        ImportedObject { name, mesh, contracted, closed }
+        ImportedObject {
+            name,
+            mesh,
+            contracted,
+            closed,
+        }
     }
 }
 
@@ -92,7 +97,10 @@ pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
         return Format::Glb;
     }
     let text = strip_bom(bytes);
-    let first = text.iter().position(|b| !b.is_ascii_whitespace()).map(|i| text[i]);
+    let first = text
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .map(|i| text[i]);
     if first == Some(b'{') {
         #[derive(Deserialize)]
         struct Probe {
@@ -100,7 +108,9 @@ pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
             asset: Option<IgnoredAny>,
         }
         return match serde_json::from_slice::<Probe>(text) {
-            Ok(probe) if probe.format.as_ref().and_then(|f| f.as_str()) == Some("myomorph") => Format::MyomorphJson,
+            Ok(probe) if probe.format.as_ref().and_then(|f| f.as_str()) == Some("myomorph") => {
+                Format::MyomorphJson
+            }
             Ok(probe) if probe.asset.is_some() => Format::Gltf,
             _ => match extension.as_str() {
                 "gltf" => Format::Gltf,
@@ -120,7 +130,10 @@ pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
 /// Reads an uploaded mesh file into named objects. `file_name` is used for format hints, for
 /// default object names, and at the front of every error message.
 pub fn load(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportError> {
-    let fail = |kind| ImportError { file_name: file_name.to_string(), kind };
+    let fail = |kind| ImportError {
+        file_name: file_name.to_string(),
+        kind,
+    };
     if bytes.len() > MAX_FILE_BYTES {
         return Err(fail(ImportErrorKind::TooLarge { bytes: bytes.len() }));
     }
@@ -172,9 +185,21 @@ mod tests {
     #[test]
     fn content_outranks_the_extension() {
         assert_eq!(detect("model.obj", b"glTF\x02\0\0\0"), Format::Glb);
-        assert_eq!(detect("model.obj", br#"{"asset": {"version": "2.0"}}"#), Format::Gltf);
-        assert_eq!(detect("m.gltf", br#"{"format": "myomorph", "asset": {}}"#), Format::MyomorphJson);
-        assert_eq!(detect("upload", b"# exported\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), Format::Obj);
+        assert_eq!(
+            detect("model.obj", br#"{"asset": {"version": "2.0"}}"#),
+            Format::Gltf
+        );
+        assert_eq!(
+            detect("m.gltf", br#"{"format": "myomorph", "asset": {}}"#),
+            Format::MyomorphJson
+        );
+        assert_eq!(
+            detect(
+                "upload",
+                b"# exported\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+            ),
+            Format::Obj
+        );
     }
 
     #[test]

@@ -24,17 +24,32 @@ use crate::mesh::Mesh;
 
 /// Whether the first statement of `text` is one that only OBJ files start with.
 pub(super) fn looks_like_obj(text: &[u8]) -> bool {
-    let statement =
-        text.split(|&b| b == b'\n').map(|line| strip_comment(line).trim_ascii()).find(|line| !line.is_empty());
-    let Some(statement) = statement else { return false };
-    let keyword = statement.split(|b| b.is_ascii_whitespace()).next().unwrap_or_default();
-    matches!(keyword, b"v" | b"vt" | b"vn" | b"vp" | b"f" | b"o" | b"g" | b"s" | b"usemtl" | b"mtllib")
+    let statement = text
+        .split(|&b| b == b'\n')
+        .map(|line| strip_comment(line).trim_ascii())
+        .find(|line| !line.is_empty());
+    let Some(statement) = statement else {
+        return false;
+    };
+    let keyword = statement
+        .split(|b| b.is_ascii_whitespace())
+        .next()
+        .unwrap_or_default();
+    matches!(
+        keyword,
+        b"v" | b"vt" | b"vn" | b"vp" | b"f" | b"o" | b"g" | b"s" | b"usemtl" | b"mtllib"
+    )
 }
 
-pub(super) fn parse(bytes: &[u8], default_name: &str) -> Result<Vec<ImportedObject>, ImportErrorKind> {
+pub(super) fn parse(
+    bytes: &[u8],
+    default_name: &str,
+) -> Result<Vec<ImportedObject>, ImportErrorKind> {
     let mut reader = Reader::new(default_name);
     for (i, line) in bytes.split(|&b| b == b'\n').enumerate() {
-        reader.statement(line).map_err(|error| ImportErrorKind::Obj { line: i + 1, error })?;
+        reader
+            .statement(line)
+            .map_err(|error| ImportErrorKind::Obj { line: i + 1, error })?;
     }
     reader.finish_object();
     Ok(reader.objects)
@@ -43,7 +58,8 @@ pub(super) fn parse(bytes: &[u8], default_name: &str) -> Result<Vec<ImportedObje
 /// Cuts a comment: `#` at the start of the line or after whitespace. A `#` inside a token is
 /// kept, so that MSVC's `1.#IND` is reported as the bad number it is.
 fn strip_comment(line: &[u8]) -> &[u8] {
-    let starts_comment = |i: usize| line[i] == b'#' && (i == 0 || line[i - 1].is_ascii_whitespace());
+    let starts_comment =
+        |i: usize| line[i] == b'#' && (i == 0 || line[i - 1].is_ascii_whitespace());
     match (0..line.len()).find(|&i| starts_comment(i)) {
         Some(hash) => &line[..hash],
         None => line,
@@ -78,7 +94,11 @@ impl<'a> Reader<'a> {
             default_name,
             positions: Vec::new(),
             local: Vec::new(),
-            current: Object { name: default_name.to_string(), id: 0, mesh: Mesh::default() },
+            current: Object {
+                name: default_name.to_string(),
+                id: 0,
+                mesh: Mesh::default(),
+            },
             objects: Vec::new(),
             triangles: 0,
             face: Vec::new(),
@@ -87,13 +107,21 @@ impl<'a> Reader<'a> {
     }
 
     fn statement(&mut self, line: &[u8]) -> Result<(), ObjError> {
-        let mut tokens = strip_comment(line).split(|b| b.is_ascii_whitespace()).filter(|t| !t.is_empty());
+        let mut tokens = strip_comment(line)
+            .split(|b| b.is_ascii_whitespace())
+            .filter(|t| !t.is_empty());
         match tokens.next() {
             Some(b"v") => self.vertex(tokens),
             Some(b"f") => self.face(tokens),
             Some(b"o" | b"g") => {
-                let words: Vec<String> = tokens.map(|t| String::from_utf8_lossy(t).into_owned()).collect();
-                let name = if words.is_empty() { self.default_name.to_string() } else { words.join(" ") };
+                let words: Vec<String> = tokens
+                    .map(|t| String::from_utf8_lossy(t).into_owned())
+                    .collect();
+                let name = if words.is_empty() {
+                    self.default_name.to_string()
+                } else {
+                    words.join(" ")
+                };
                 self.start_object(name);
                 Ok(())
             }
@@ -120,7 +148,9 @@ impl<'a> Reader<'a> {
         self.face.clear();
         for token in tokens {
             if self.face.len() == MAX_FACE_CORNERS {
-                return Err(ObjError::TooManyCorners { found: MAX_FACE_CORNERS + 1 });
+                return Err(ObjError::TooManyCorners {
+                    found: MAX_FACE_CORNERS + 1,
+                });
             }
             let vertex = self.corner(token)?;
             self.face.push(vertex);
@@ -142,12 +172,17 @@ impl<'a> Reader<'a> {
             return Ok(());
         }
         self.corners.clear();
-        self.corners.extend(self.face.iter().map(|&v| self.positions[v as usize]));
+        self.corners
+            .extend(self.face.iter().map(|&v| self.positions[v as usize]));
         for [a, b, c] in triangulate(&self.corners) {
             let (a, b, c) = (self.face[a], self.face[b], self.face[c]);
             // An outline that comes back to a corner can leave a triangle with no area there.
             if a != b && b != c && c != a {
-                let triangle = [self.local_index(a), self.local_index(b), self.local_index(c)];
+                let triangle = [
+                    self.local_index(a),
+                    self.local_index(b),
+                    self.local_index(c),
+                ];
                 self.current.mesh.triangles.push(triangle);
             }
         }
@@ -156,7 +191,9 @@ impl<'a> Reader<'a> {
 
     /// The file vertex index of one face corner, `v[/vt[/vn]]`.
     fn corner(&self, token: &[u8]) -> Result<u32, ObjError> {
-        let malformed = || ObjError::MalformedCorner { text: String::from_utf8_lossy(token).into_owned() };
+        let malformed = || ObjError::MalformedCorner {
+            text: String::from_utf8_lossy(token).into_owned(),
+        };
         let mut parts = token.split(|&b| b == b'/');
         let vertex = parts.next().ok_or_else(malformed)?;
         let vertex = resolve(integer(vertex).ok_or_else(malformed)?, self.positions.len())?;
@@ -177,7 +214,10 @@ impl<'a> Reader<'a> {
         let slot = &mut self.local[vertex as usize];
         if slot.0 != self.current.id {
             *slot = (self.current.id, self.current.mesh.positions.len() as u32);
-            self.current.mesh.positions.push(self.positions[vertex as usize]);
+            self.current
+                .mesh
+                .positions
+                .push(self.positions[vertex as usize]);
         }
         slot.1
     }

@@ -122,7 +122,10 @@ mod tests {
     use super::*;
 
     fn shoelace(points: &[DVec2]) -> f64 {
-        (0..points.len()).map(|i| points[i].perp_dot(points[(i + 1) % points.len()])).sum::<f64>() / 2.0
+        (0..points.len())
+            .map(|i| points[i].perp_dot(points[(i + 1) % points.len()]))
+            .sum::<f64>()
+            / 2.0
     }
 
     /// Even-odd rule; the test points are triangle centroids, never on an edge.
@@ -140,13 +143,20 @@ mod tests {
     /// Checks the triangulation of a planar outline in the z = 0 plane: n - 2 triangles, all
     /// counter-clockwise, centroids inside, areas adding up to the outline's.
     fn assert_covers(name: &str, outline: &[DVec2]) {
-        let corners: Vec<Vec3> = outline.iter().map(|p| Vec3::new(p.x as f32, p.y as f32, 0.0)).collect();
+        let corners: Vec<Vec3> = outline
+            .iter()
+            .map(|p| Vec3::new(p.x as f32, p.y as f32, 0.0))
+            .collect();
         let triangles = triangulate(&corners);
         assert_eq!(triangles.len(), outline.len() - 2, "{name}: triangle count");
         let mut total = 0.0;
         for (t, &[a, b, c]) in triangles.iter().enumerate() {
             let area = turn(outline[a], outline[b], outline[c]) / 2.0;
-            assert!(area > 0.0, "{name}: triangle {t} {:?} has area {area}", [a, b, c]);
+            assert!(
+                area > 0.0,
+                "{name}: triangle {t} {:?} has area {area}",
+                [a, b, c]
+            );
             let centroid = (outline[a] + outline[b] + outline[c]) / 3.0;
             assert!(
                 inside(outline, centroid),
@@ -156,7 +166,10 @@ mod tests {
             total += area;
         }
         let expected = shoelace(outline);
-        assert!((total - expected).abs() < 1e-9 * expected, "{name}: triangles cover {total}, outline {expected}");
+        assert!(
+            (total - expected).abs() < 1e-9 * expected,
+            "{name}: triangles cover {total}, outline {expected}"
+        );
     }
 
     fn outline(points: &[(f64, f64)]) -> Vec<DVec2> {
@@ -165,7 +178,17 @@ mod tests {
 
     #[test]
     fn concave_outlines_are_covered_exactly_from_inside() {
-        assert_covers("L", &outline(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)]));
+        assert_covers(
+            "L",
+            &outline(&[
+                (0.0, 0.0),
+                (2.0, 0.0),
+                (2.0, 1.0),
+                (1.0, 1.0),
+                (1.0, 3.0),
+                (0.0, 3.0),
+            ]),
+        );
         let star: Vec<DVec2> = (0..10)
             .map(|i| {
                 let angle = i as f64 * std::f64::consts::PI / 5.0;
@@ -191,20 +214,36 @@ mod tests {
                 (0.0, 3.0),
             ]),
         );
-        assert_covers("collinear corner", &outline(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]));
+        assert_covers(
+            "collinear corner",
+            &outline(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)]),
+        );
     }
 
     #[test]
     fn tilted_faces_keep_their_winding() {
         // An L in a plane tilted about x, wound so that its normal points along (0, -1, 1).
-        let flat = [(0.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0), (0.0, 3.0)];
+        let flat = [
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 3.0),
+            (0.0, 3.0),
+        ];
         let corners: Vec<Vec3> = flat.iter().map(|&(x, y)| Vec3::new(x, y, y)).collect();
         let expected_normal = Vec3::new(0.0, -1.0, 1.0).normalize();
         let triangles = triangulate(&corners);
         assert_eq!(triangles.len(), 4);
         for &[a, b, c] in &triangles {
-            let n = (corners[b] - corners[a]).cross(corners[c] - corners[a]).normalize();
-            assert!(n.dot(expected_normal) > 0.999, "triangle {:?} faces {n}", [a, b, c]);
+            let n = (corners[b] - corners[a])
+                .cross(corners[c] - corners[a])
+                .normalize();
+            assert!(
+                n.dot(expected_normal) > 0.999,
+                "triangle {:?} faces {n}",
+                [a, b, c]
+            );
         }
     }
 

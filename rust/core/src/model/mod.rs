@@ -58,7 +58,10 @@ pub struct ContractionParams {
 
 impl Default for ContractionParams {
     fn default() -> Self {
-        ContractionParams { max_shortening: 0.3, bulge: 1.5 }
+        ContractionParams {
+            max_shortening: 0.3,
+            bulge: 1.5,
+        }
     }
 }
 
@@ -104,20 +107,37 @@ impl Hinge {
 /// Why a model file could not be loaded.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
-    TooLarge { bytes: usize, limit: usize },
+    TooLarge {
+        bytes: usize,
+        limit: usize,
+    },
     /// The text is not JSON.
-    Syntax { line: usize, column: usize, message: String },
+    Syntax {
+        line: usize,
+        column: usize,
+        message: String,
+    },
     /// The JSON is not a valid model: `path` names the field (`muscles[2].belly.width`).
-    Invalid { path: String, message: String },
+    Invalid {
+        path: String,
+        message: String,
+    },
 }
 
 impl std::fmt::Display for ModelError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ModelError::TooLarge { bytes, limit } => {
-                write!(f, "the file is {bytes} bytes; a model may be at most {limit} bytes")
+                write!(
+                    f,
+                    "the file is {bytes} bytes; a model may be at most {limit} bytes"
+                )
             }
-            ModelError::Syntax { line, column, message } => write!(f, "line {line}, column {column}: {message}"),
+            ModelError::Syntax {
+                line,
+                column,
+                message,
+            } => write!(f, "line {line}, column {column}: {message}"),
             ModelError::Invalid { path, message } => write!(f, "{path}: {message}"),
         }
     }
@@ -129,12 +149,22 @@ impl Muscle {
     /// A muscle of kind `mesh` from an uploaded mesh (OBJ or glTF, parsed elsewhere), contracted
     /// along `axis` or its principal axis, with default contraction and force parameters.
     pub fn from_mesh(name: &str, mesh: Mesh, axis: Option<Vec3>) -> Result<Muscle, MeshError> {
-        Ok(Muscle::with_shape(name, MuscleShape::Mesh(MeshMuscle::new(mesh, axis)?)))
+        Ok(Muscle::with_shape(
+            name,
+            MuscleShape::Mesh(MeshMuscle::new(mesh, axis)?),
+        ))
     }
 
     /// A morph-only muscle from a relaxed and a contracted mesh: every frame is a blend.
-    pub fn from_mesh_pair(name: &str, relaxed: Mesh, contracted: Mesh) -> Result<Muscle, MeshError> {
-        Ok(Muscle::with_shape(name, MuscleShape::Mesh(MeshMuscle::pair(relaxed, contracted)?)))
+    pub fn from_mesh_pair(
+        name: &str,
+        relaxed: Mesh,
+        contracted: Mesh,
+    ) -> Result<Muscle, MeshError> {
+        Ok(Muscle::with_shape(
+            name,
+            MuscleShape::Mesh(MeshMuscle::pair(relaxed, contracted)?),
+        ))
     }
 
     fn with_shape(name: &str, shape: MuscleShape) -> Muscle {
@@ -151,7 +181,12 @@ impl Muscle {
 impl Model {
     /// A model of the given muscles alone, without bones or hinge: for uploaded meshes.
     pub fn from_muscles(name: &str, muscles: Vec<Muscle>) -> Model {
-        Model { name: name.to_string(), muscles, bones: Vec::new(), hinge: None }
+        Model {
+            name: name.to_string(),
+            muscles,
+            bones: Vec::new(),
+            hinge: None,
+        }
     }
 
     /// Parses and validates a model file.
@@ -178,7 +213,9 @@ mod tests {
 
     /// The minimal model with `from` replaced by `to`, which must occur in it.
     fn edited(from: &str, to: &str) -> String {
-        let i = MINIMAL.rfind(from).unwrap_or_else(|| panic!("{from:?} is not in the model"));
+        let i = MINIMAL
+            .rfind(from)
+            .unwrap_or_else(|| panic!("{from:?} is not in the model"));
         format!("{}{to}{}", &MINIMAL[..i], &MINIMAL[i + from.len()..])
     }
 
@@ -193,27 +230,48 @@ mod tests {
     fn minimal_model_loads_with_defaults() {
         let model = Model::from_json(MINIMAL).unwrap();
         assert_eq!(model.muscles.len(), 3);
-        assert_eq!(model.muscles[0].contraction, ContractionParams { max_shortening: 0.3, bulge: 1.5 });
+        assert_eq!(
+            model.muscles[0].contraction,
+            ContractionParams {
+                max_shortening: 0.3,
+                bulge: 1.5
+            }
+        );
         assert!(model.hinge.is_none() && model.bones.is_empty());
     }
 
     #[test]
     fn a_negative_size_is_named_by_its_json_path() {
         let text = edited(r#""width": 0.02"#, r#""width": -3"#);
-        assert_eq!(error_of(&text), "muscles[2].belly.width: must be > 0, got -3");
+        assert_eq!(
+            error_of(&text),
+            "muscles[2].belly.width: must be > 0, got -3"
+        );
     }
 
     #[test]
     fn missing_unknown_and_mistyped_fields_are_named() {
-        assert_eq!(error_of(&edited(r#", "thickness": 0.01"#, "")), "muscles[2].belly.thickness: missing");
-        let unknown = error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "thicknes": 2"#));
-        assert!(unknown.starts_with("muscles[2].belly.thicknes: unknown field"), "{unknown}");
+        assert_eq!(
+            error_of(&edited(r#", "thickness": 0.01"#, "")),
+            "muscles[2].belly.thickness: missing"
+        );
+        let unknown = error_of(&edited(
+            r#""thickness": 0.01"#,
+            r#""thickness": 0.01, "thicknes": 2"#,
+        ));
+        assert!(
+            unknown.starts_with("muscles[2].belly.thicknes: unknown field"),
+            "{unknown}"
+        );
         assert_eq!(
             error_of(&edited(r#""kind": "ellipsoid""#, r#""kind": "blob""#)),
             r#"muscles[2].kind: must be "ellipsoid", "bellies", "cylinder" or "mesh", got "blob""#
         );
         assert_eq!(
-            error_of(&edited(r#""insertion": [0.1, 0, 0]"#, r#""insertion": [0.1, 0]"#)),
+            error_of(&edited(
+                r#""insertion": [0.1, 0, 0]"#,
+                r#""insertion": [0.1, 0]"#
+            )),
             "muscles[2].insertion: expected 3 numbers, got 2"
         );
         assert_eq!(
@@ -224,60 +282,127 @@ mod tests {
             error_of(&edited(r#""name": "c""#, r#""name": "a""#)),
             r#"muscles[2].name: "a" is already the name of an earlier entry"#
         );
-        assert_eq!(error_of(&MINIMAL.replace(r#""version": 1"#, r#""version": 2"#)), "version: this reader knows version 1 only, got 2");
+        assert_eq!(
+            error_of(&MINIMAL.replace(r#""version": 1"#, r#""version": 2"#)),
+            "version: this reader knows version 1 only, got 2"
+        );
     }
 
     #[test]
     fn non_finite_numbers_and_degenerate_axes_are_errors() {
         for (bad, at) in [("1e999", "number out of range"), ("NaN", "expected value")] {
-            let e = Model::from_json(&edited(r#""width": 0.02"#, &format!(r#""width": {bad}"#))).unwrap_err();
+            let e = Model::from_json(&edited(r#""width": 0.02"#, &format!(r#""width": {bad}"#)))
+                .unwrap_err();
             assert!(
                 matches!(&e, ModelError::Syntax { line: 9, message, .. } if message == at),
                 "{bad}: {e:?}"
             );
         }
         assert_eq!(
-            error_of(&edited(r#""insertion": [0.1, 0, 0]"#, r#""insertion": [0, 0, 0]"#)),
+            error_of(&edited(
+                r#""insertion": [0.1, 0, 0]"#,
+                r#""insertion": [0, 0, 0]"#
+            )),
             "muscles[2].insertion: coincides with the origin: the muscle has no axis"
         );
-        let along = error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "width_axis": [2, 0, 0]"#));
-        assert!(along.starts_with("muscles[2].belly.width_axis: runs along the muscle's axis"), "{along}");
+        let along = error_of(&edited(
+            r#""thickness": 0.01"#,
+            r#""thickness": 0.01, "width_axis": [2, 0, 0]"#,
+        ));
+        assert!(
+            along.starts_with("muscles[2].belly.width_axis: runs along the muscle's axis"),
+            "{along}"
+        );
         assert_eq!(
-            error_of(&edited(r#""thickness": 0.01"#, r#""thickness": 0.01, "width_axis": [0, 0, 0]"#)),
+            error_of(&edited(
+                r#""thickness": 0.01"#,
+                r#""thickness": 0.01, "width_axis": [0, 0, 0]"#
+            )),
             "muscles[2].belly.width_axis: a direction must not be the zero vector"
         );
-        let tendons = error_of(&edited(r#""thickness": 0.01 }"#, r#""thickness": 0.01 }, "tendons": { "origin": 0.06, "insertion": 0.05 }"#));
-        assert!(tendons.starts_with("muscles[2].tendons: the tendons (0.1100 m together) leave no room"), "{tendons}");
+        let tendons = error_of(&edited(
+            r#""thickness": 0.01 }"#,
+            r#""thickness": 0.01 }, "tendons": { "origin": 0.06, "insertion": 0.05 }"#,
+        ));
+        assert!(
+            tendons
+                .starts_with("muscles[2].tendons: the tendons (0.1100 m together) leave no room"),
+            "{tendons}"
+        );
     }
 
     #[test]
     fn syntax_errors_give_line_and_column() {
         let text = "{\n  \"format\": \"myomorph\",\n  \"version\": 1,\n  \"muscles\": [,]\n}";
         let e = Model::from_json(text).unwrap_err();
-        assert!(matches!(e, ModelError::Syntax { line: 4, column: 15, .. }), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                ModelError::Syntax {
+                    line: 4,
+                    column: 15,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
         assert!(e.to_string().starts_with("line 4, column 15: "), "{e}");
     }
 
     #[test]
     fn oversized_files_are_refused_before_parsing() {
         let text = " ".repeat(MAX_FILE_BYTES + 1);
-        assert_eq!(Model::from_json(&text), Err(ModelError::TooLarge { bytes: MAX_FILE_BYTES + 1, limit: MAX_FILE_BYTES }));
+        assert_eq!(
+            Model::from_json(&text),
+            Err(ModelError::TooLarge {
+                bytes: MAX_FILE_BYTES + 1,
+                limit: MAX_FILE_BYTES
+            })
+        );
     }
 
     #[test]
     fn units_convert_to_si() {
         let text = MINIMAL
-            .replacen(r#""version": 1,"#, r#""version": 1, "units": { "length": "cm", "angle": "deg" },"#, 1)
+            .replacen(
+                r#""version": 1,"#,
+                r#""version": 1, "units": { "length": "cm", "angle": "deg" },"#,
+                1,
+            )
             .replace(r#"[0.1, 0, 0]"#, "[10, 0, 0]")
-            .replace(r#""width": 0.02, "thickness": 0.01"#, r#""width": 2, "thickness": 1"#)
-            .replacen(r#""thickness": 1 }"#, r#""thickness": 1 }, "force": { "pennation": 30, "optimal_fibre_length": 8 }"#, 1);
+            .replace(
+                r#""width": 0.02, "thickness": 0.01"#,
+                r#""width": 2, "thickness": 1"#,
+            )
+            .replacen(
+                r#""thickness": 1 }"#,
+                r#""thickness": 1 }, "force": { "pennation": 30, "optimal_fibre_length": 8 }"#,
+                1,
+            );
         let model = Model::from_json(&text).unwrap();
-        let MuscleShape::Ellipsoid(shape) = &model.muscles[0].shape else { panic!("not an ellipsoid") };
-        assert!((shape.path.insertion.point.x - 0.1).abs() < 1e-12, "insertion {}", shape.path.insertion.point);
-        assert!((shape.belly.width - 0.02).abs() < 1e-12, "width {}", shape.belly.width);
+        let MuscleShape::Ellipsoid(shape) = &model.muscles[0].shape else {
+            panic!("not an ellipsoid")
+        };
+        assert!(
+            (shape.path.insertion.point.x - 0.1).abs() < 1e-12,
+            "insertion {}",
+            shape.path.insertion.point
+        );
+        assert!(
+            (shape.belly.width - 0.02).abs() < 1e-12,
+            "width {}",
+            shape.belly.width
+        );
         let force = &model.muscles[0].force;
-        assert!((force.pennation - std::f64::consts::PI / 6.0).abs() < 1e-12, "pennation {}", force.pennation);
-        assert!((force.optimal_fibre_length - 0.08).abs() < 1e-12 && (force.relaxed_fibre_length - 0.08).abs() < 1e-12);
+        assert!(
+            (force.pennation - std::f64::consts::PI / 6.0).abs() < 1e-12,
+            "pennation {}",
+            force.pennation
+        );
+        assert!(
+            (force.optimal_fibre_length - 0.08).abs() < 1e-12
+                && (force.relaxed_fibre_length - 0.08).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -295,9 +420,21 @@ mod tests {
                 .replacen(r#""insertion": [0.1, 0, 0]"#, &format!(r#""insertion": {{ "point": [0.1, 0, 0], "bone": "{attached}" }}"#), 1)
         };
         assert!(Model::from_json(&with_bones("ulna", "ulna")).is_ok());
-        let held = with_bones("ulna", "ulna").replace(r#""max_angle": 2 }"#, r#""max_angle": 2, "hold_angle": 2.5 }"#);
-        assert_eq!(error_of(&held), "hinge.hold_angle: must be in [0, max_angle = 2], got 2.5");
-        assert_eq!(error_of(&with_bones("radius", "ulna")), r#"hinge.bones[0]: no bone named "radius" (bones: ulna)"#);
-        assert_eq!(error_of(&with_bones("ulna", "femur")), r#"muscles[0].insertion.bone: no bone named "femur" (bones: ulna)"#);
+        let held = with_bones("ulna", "ulna").replace(
+            r#""max_angle": 2 }"#,
+            r#""max_angle": 2, "hold_angle": 2.5 }"#,
+        );
+        assert_eq!(
+            error_of(&held),
+            "hinge.hold_angle: must be in [0, max_angle = 2], got 2.5"
+        );
+        assert_eq!(
+            error_of(&with_bones("radius", "ulna")),
+            r#"hinge.bones[0]: no bone named "radius" (bones: ulna)"#
+        );
+        assert_eq!(
+            error_of(&with_bones("ulna", "femur")),
+            r#"muscles[0].insertion.bone: no bone named "femur" (bones: ulna)"#
+        );
     }
 }

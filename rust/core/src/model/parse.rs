@@ -7,9 +7,9 @@ use serde_json::Value;
 use super::reader::{Node, Object};
 use super::{Bone, ContractionParams, Hinge, Model, ModelError, Muscle, FORMAT, VERSION};
 use crate::force::ForceParams;
+use crate::mesh::Mesh;
 use crate::muscle::bellies::Bellies;
 use crate::muscle::cylinder::Cylinder;
-use crate::mesh::Mesh;
 use crate::muscle::ellipsoid::Ellipsoid;
 use crate::muscle::mesh::{check_muscle_mesh, MeshMuscle};
 use crate::muscle::path::{Attachment, BellySize, FixedEnd, MusclePath, Tendons};
@@ -41,12 +41,22 @@ struct Units {
 
 pub(super) fn model(text: &str) -> Result<Model, ModelError> {
     if text.len() > MAX_FILE_BYTES {
-        return Err(ModelError::TooLarge { bytes: text.len(), limit: MAX_FILE_BYTES });
+        return Err(ModelError::TooLarge {
+            bytes: text.len(),
+            limit: MAX_FILE_BYTES,
+        });
     }
     let value: Value = serde_json::from_str(text).map_err(|e| {
         let full = e.to_string();
-        let message = full.rsplit_once(" at line ").map_or(full.as_str(), |(m, _)| m).to_string();
-        ModelError::Syntax { line: e.line(), column: e.column(), message }
+        let message = full
+            .rsplit_once(" at line ")
+            .map_or(full.as_str(), |(m, _)| m)
+            .to_string();
+        ModelError::Syntax {
+            line: e.line(),
+            column: e.column(),
+            message,
+        }
     })?;
     let root = Node::root(&value);
     let mut top = root.object()?;
@@ -56,7 +66,10 @@ pub(super) fn model(text: &str) -> Result<Model, ModelError> {
     }
     let version = top.required("version")?;
     if version.value.as_u64() != Some(VERSION) {
-        return Err(version.error(format!("this reader knows version {VERSION} only, got {}", version.value)));
+        return Err(version.error(format!(
+            "this reader knows version {VERSION} only, got {}",
+            version.value
+        )));
     }
     let name = match top.optional("name") {
         Some(n) => n.string()?.to_string(),
@@ -64,7 +77,10 @@ pub(super) fn model(text: &str) -> Result<Model, ModelError> {
     };
     let units = match top.optional("units") {
         Some(n) => units(&n)?,
-        None => Units { length: 1.0, angle: 1.0 },
+        None => Units {
+            length: 1.0,
+            angle: 1.0,
+        },
     };
     let bones = match top.optional("bones") {
         Some(n) => list(&n, MAX_BONES, |b| bone(b, units))?,
@@ -72,7 +88,9 @@ pub(super) fn model(text: &str) -> Result<Model, ModelError> {
     };
     let bone_names: Vec<&str> = bones.iter().map(|b| b.name.as_str()).collect();
     let muscles_node = top.required("muscles")?;
-    let muscles = list(&muscles_node, MAX_MUSCLES, |m| muscle(m, units, &bone_names))?;
+    let muscles = list(&muscles_node, MAX_MUSCLES, |m| {
+        muscle(m, units, &bone_names)
+    })?;
     if muscles.is_empty() {
         return Err(muscles_node.error("a model needs at least one muscle"));
     }
@@ -85,7 +103,12 @@ pub(super) fn model(text: &str) -> Result<Model, ModelError> {
         None => None,
     };
     top.finish()?;
-    Ok(Model { name, muscles, bones, hinge })
+    Ok(Model {
+        name,
+        muscles,
+        bones,
+        hinge,
+    })
 }
 
 fn units(node: &Node) -> Result<Units, ModelError> {
@@ -111,7 +134,11 @@ fn units(node: &Node) -> Result<Units, ModelError> {
     Ok(Units { length, angle })
 }
 
-fn list<T>(node: &Node, max: u64, item: impl Fn(&Node) -> Result<T, ModelError>) -> Result<Vec<T>, ModelError> {
+fn list<T>(
+    node: &Node,
+    max: u64,
+    item: impl Fn(&Node) -> Result<T, ModelError>,
+) -> Result<Vec<T>, ModelError> {
     let items = node.array()?;
     if items.len() as u64 > max {
         return Err(node.error(format!("at most {max} entries, got {}", items.len())));
@@ -162,7 +189,8 @@ fn point(node: &Node, units: Units) -> Result<DVec3, ModelError> {
 
 fn direction(node: &Node) -> Result<DVec3, ModelError> {
     let v = DVec3::from_array(node.numbers::<3>()?);
-    v.try_normalize().ok_or_else(|| node.error("a direction must not be the zero vector"))
+    v.try_normalize()
+        .ok_or_else(|| node.error("a direction must not be the zero vector"))
 }
 
 fn length(node: &Node, units: Units) -> Result<f64, ModelError> {
@@ -172,7 +200,10 @@ fn length(node: &Node, units: Units) -> Result<f64, ModelError> {
 fn profile(node: &Node) -> Result<Vec<f64>, ModelError> {
     let items = node.array()?;
     if items.is_empty() || items.len() > MAX_PROFILE {
-        return Err(node.error(format!("needs 1 to {MAX_PROFILE} values, got {}", items.len())));
+        return Err(node.error(format!(
+            "needs 1 to {MAX_PROFILE} values, got {}",
+            items.len()
+        )));
     }
     items.iter().map(|n| n.positive()).collect()
 }
@@ -180,7 +211,10 @@ fn profile(node: &Node) -> Result<Vec<f64>, ModelError> {
 /// `[x, y, z]`, or `{"point": [x, y, z], "bone": name}` for a point that a hinged bone carries.
 fn attachment(node: &Node, units: Units, bones: &[&str]) -> Result<Attachment, ModelError> {
     if node.value.is_array() {
-        return Ok(Attachment { point: point(node, units)?, bone: None });
+        return Ok(Attachment {
+            point: point(node, units)?,
+            bone: None,
+        });
     }
     let mut o = node.object()?;
     let p = point(&o.required("point")?, units)?;
@@ -231,7 +265,13 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
             };
             b.finish()?;
             check_belly(&belly_node, &path, &belly)?;
-            MuscleShape::Bellies(Bellies { path, belly, count, profile, overlap })
+            MuscleShape::Bellies(Bellies {
+                path,
+                belly,
+                count,
+                profile,
+                overlap,
+            })
         }
         "cylinder" => {
             let path = muscle_path(&mut o, units, bones, true)?;
@@ -244,7 +284,11 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
             };
             b.finish()?;
             check_belly(&belly_node, &path, &belly)?;
-            MuscleShape::Cylinder(Cylinder { path, belly, profile })
+            MuscleShape::Cylinder(Cylinder {
+                path,
+                belly,
+                profile,
+            })
         }
         "mesh" => {
             let mesh_node = o.required("mesh")?;
@@ -257,7 +301,11 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
                 Some(n) => Some(inline_mesh(&n, units)?),
                 None => None,
             };
-            MuscleShape::Mesh(MeshMuscle { mesh: relaxed, axis, contracted })
+            MuscleShape::Mesh(MeshMuscle {
+                mesh: relaxed,
+                axis,
+                contracted,
+            })
         }
         other => {
             return Err(kind_node.error(format!(
@@ -274,11 +322,22 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
         None => ForceParams::default(),
     };
     o.finish()?;
-    Ok(Muscle { name, colour, shape, contraction, force })
+    Ok(Muscle {
+        name,
+        colour,
+        shape,
+        contraction,
+        force,
+    })
 }
 
 /// The attachments, optional Bézier controls, fixed end and tendons of a path-based muscle.
-fn muscle_path(o: &mut Object, units: Units, bones: &[&str], curved: bool) -> Result<MusclePath, ModelError> {
+fn muscle_path(
+    o: &mut Object,
+    units: Units,
+    bones: &[&str],
+    curved: bool,
+) -> Result<MusclePath, ModelError> {
     let origin = attachment(&o.required("origin")?, units, bones)?;
     let insertion_node = o.required("insertion")?;
     let insertion = attachment(&insertion_node, units, bones)?;
@@ -291,9 +350,15 @@ fn muscle_path(o: &mut Object, units: Units, bones: &[&str], curved: bool) -> Re
             Some(n) => {
                 let items = n.array()?;
                 if items.len() != 2 {
-                    return Err(n.error(format!("a cubic Bézier has 2 control points, got {}", items.len())));
+                    return Err(n.error(format!(
+                        "a cubic Bézier has 2 control points, got {}",
+                        items.len()
+                    )));
                 }
-                Some([attachment(&items[0], units, bones)?, attachment(&items[1], units, bones)?])
+                Some([
+                    attachment(&items[0], units, bones)?,
+                    attachment(&items[1], units, bones)?,
+                ])
             }
         }
     } else {
@@ -304,7 +369,11 @@ fn muscle_path(o: &mut Object, units: Units, bones: &[&str], curved: bool) -> Re
         Some(n) => match n.string()? {
             "origin" => FixedEnd::Origin,
             "insertion" => FixedEnd::Insertion,
-            other => return Err(n.error(format!("must be \"origin\" or \"insertion\", got {other:?}"))),
+            other => {
+                return Err(n.error(format!(
+                    "must be \"origin\" or \"insertion\", got {other:?}"
+                )))
+            }
         },
     };
     let tendons = match o.optional("tendons") {
@@ -316,16 +385,31 @@ fn muscle_path(o: &mut Object, units: Units, bones: &[&str], curved: bool) -> Re
         },
         Some(n) => {
             let mut t = n.object()?;
-            let origin_length = t.optional("origin").map_or(Ok(0.0), |n| n.non_negative())? * units.length;
-            let insertion_length = t.optional("insertion").map_or(Ok(0.0), |n| n.non_negative())? * units.length;
+            let origin_length =
+                t.optional("origin").map_or(Ok(0.0), |n| n.non_negative())? * units.length;
+            let insertion_length = t
+                .optional("insertion")
+                .map_or(Ok(0.0), |n| n.non_negative())?
+                * units.length;
             let radius = match t.optional("radius") {
                 Some(n) => length(&n, units)?,
                 None => DEFAULT_TENDON_RADIUS,
             };
             let colour = colour(&mut t, DEFAULT_TENDON_COLOUR)?;
             t.finish()?;
-            let tendons = Tendons { origin_length, insertion_length, radius, colour };
-            let path = MusclePath { origin: origin.clone(), insertion: insertion.clone(), controls: controls.clone(), fixed_end, tendons: tendons.clone() };
+            let tendons = Tendons {
+                origin_length,
+                insertion_length,
+                radius,
+                colour,
+            };
+            let path = MusclePath {
+                origin: origin.clone(),
+                insertion: insertion.clone(),
+                controls: controls.clone(),
+                fixed_end,
+                tendons: tendons.clone(),
+            };
             let total = path.relaxed().length();
             if path.tendon_total() >= total {
                 return Err(n.error(format!(
@@ -336,7 +420,13 @@ fn muscle_path(o: &mut Object, units: Units, bones: &[&str], curved: bool) -> Re
             tendons
         }
     };
-    Ok(MusclePath { origin, insertion, controls, fixed_end, tendons })
+    Ok(MusclePath {
+        origin,
+        insertion,
+        controls,
+        fixed_end,
+        tendons,
+    })
 }
 
 fn to_vec3(c: [f64; 3]) -> Vec3 {
@@ -350,7 +440,11 @@ fn belly_size(b: &mut Object, units: Units) -> Result<BellySize, ModelError> {
         Some(n) => direction(&n)?,
         None => DVec3::Y,
     };
-    Ok(BellySize { width, thickness, width_axis })
+    Ok(BellySize {
+        width,
+        thickness,
+        width_axis,
+    })
 }
 
 /// The width must be measurable across the muscle: its axis may not run along the chord.
@@ -380,15 +474,21 @@ fn contraction(node: &Node) -> Result<ContractionParams, ModelError> {
         None => defaults.bulge,
     };
     o.finish()?;
-    Ok(ContractionParams { max_shortening, bulge })
+    Ok(ContractionParams {
+        max_shortening,
+        bulge,
+    })
 }
 
 fn force(node: &Node, units: Units) -> Result<ForceParams, ModelError> {
     let mut o = node.object()?;
     let d = ForceParams::default();
-    let max_force = o.optional("max_force").map_or(Ok(d.max_force), |n| n.non_negative())?;
-    let optimal_fibre_length =
-        o.optional("optimal_fibre_length").map_or(Ok(d.optimal_fibre_length), |n| length(&n, units))?;
+    let max_force = o
+        .optional("max_force")
+        .map_or(Ok(d.max_force), |n| n.non_negative())?;
+    let optimal_fibre_length = o
+        .optional("optimal_fibre_length")
+        .map_or(Ok(d.optimal_fibre_length), |n| length(&n, units))?;
     let pennation = match o.optional("pennation") {
         Some(n) => {
             let limit = 1.4 / units.angle;
@@ -396,11 +496,20 @@ fn force(node: &Node, units: Units) -> Result<ForceParams, ModelError> {
         }
         None => d.pennation,
     };
-    let relaxed_fibre_length =
-        o.optional("relaxed_fibre_length").map_or(Ok(optimal_fibre_length), |n| length(&n, units))?;
-    let isotonic_activation = o.optional("activation").map_or(Ok(d.isotonic_activation), |n| n.fraction())?;
+    let relaxed_fibre_length = o
+        .optional("relaxed_fibre_length")
+        .map_or(Ok(optimal_fibre_length), |n| length(&n, units))?;
+    let isotonic_activation = o
+        .optional("activation")
+        .map_or(Ok(d.isotonic_activation), |n| n.fraction())?;
     o.finish()?;
-    Ok(ForceParams { max_force, optimal_fibre_length, pennation, relaxed_fibre_length, isotonic_activation })
+    Ok(ForceParams {
+        max_force,
+        optimal_fibre_length,
+        pennation,
+        relaxed_fibre_length,
+        isotonic_activation,
+    })
 }
 
 fn bone(node: &Node, units: Units) -> Result<Bone, ModelError> {
@@ -419,7 +528,14 @@ fn bone(node: &Node, units: Units) -> Result<Bone, ModelError> {
         None => vec![1.0],
     };
     o.finish()?;
-    Ok(Bone { name, colour, from, to, radius, profile })
+    Ok(Bone {
+        name,
+        colour,
+        from,
+        to,
+        radius,
+        profile,
+    })
 }
 
 fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError> {
@@ -441,16 +557,27 @@ fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError>
         .collect::<Result<Vec<_>, _>>()?;
     let max_node = o.required("max_angle")?;
     let limit = std::f64::consts::PI / units.angle;
-    let max_angle = max_node.number_where("must be in (0, 180°]", |x| x > 0.0 && x <= limit * (1.0 + 1e-12))? * units.angle;
+    let max_angle = max_node.number_where("must be in (0, 180°]", |x| {
+        x > 0.0 && x <= limit * (1.0 + 1e-12)
+    })? * units.angle;
     let hold_angle = match o.optional("hold_angle") {
         Some(n) => {
             let max = max_angle / units.angle;
-            n.number_where(&format!("must be in [0, max_angle = {}]", max_node.value), |x| (0.0..=max).contains(&x))? * units.angle
+            n.number_where(
+                &format!("must be in [0, max_angle = {}]", max_node.value),
+                |x| (0.0..=max).contains(&x),
+            )? * units.angle
         }
         None => 0.0,
     };
     o.finish()?;
-    Ok(Hinge { pivot, axis, bones: moving, max_angle, hold_angle })
+    Ok(Hinge {
+        pivot,
+        axis,
+        bones: moving,
+        max_angle,
+        hold_angle,
+    })
 }
 
 /// `{"positions": [[x, y, z], ...], "triangles": [[i, j, k], ...]}`, closed and wound outward.
@@ -459,7 +586,10 @@ fn inline_mesh(node: &Node, units: Units) -> Result<Mesh, ModelError> {
     let positions_node = o.required("positions")?;
     let items = positions_node.array()?;
     if items.len() > MAX_INLINE_VERTICES {
-        return Err(positions_node.error(format!("at most {MAX_INLINE_VERTICES} vertices inline, got {}", items.len())));
+        return Err(positions_node.error(format!(
+            "at most {MAX_INLINE_VERTICES} vertices inline, got {}",
+            items.len()
+        )));
     }
     let positions = items
         .iter()
@@ -473,7 +603,10 @@ fn inline_mesh(node: &Node, units: Units) -> Result<Mesh, ModelError> {
         .map(|t| {
             let corners = t.array()?;
             if corners.len() != 3 {
-                return Err(t.error(format!("a triangle has 3 vertex indices, got {}", corners.len())));
+                return Err(t.error(format!(
+                    "a triangle has 3 vertex indices, got {}",
+                    corners.len()
+                )));
             }
             let mut tri = [0u32; 3];
             for (slot, c) in tri.iter_mut().zip(&corners) {
@@ -483,7 +616,10 @@ fn inline_mesh(node: &Node, units: Units) -> Result<Mesh, ModelError> {
         })
         .collect::<Result<Vec<_>, ModelError>>()?;
     o.finish()?;
-    let mesh = Mesh { positions, triangles };
+    let mesh = Mesh {
+        positions,
+        triangles,
+    };
     check_muscle_mesh(&mesh).map_err(|e| triangles_node.error(e.to_string()))?;
     Ok(mesh)
 }

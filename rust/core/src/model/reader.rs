@@ -17,7 +17,10 @@ pub(crate) struct Node<'a> {
 
 impl<'a> Node<'a> {
     pub fn root(value: &'a Value) -> Node<'a> {
-        Node { value, path: String::new() }
+        Node {
+            value,
+            path: String::new(),
+        }
     }
 
     pub fn path(&self) -> &str {
@@ -29,7 +32,10 @@ impl<'a> Node<'a> {
     }
 
     pub fn error(&self, message: impl Into<String>) -> ModelError {
-        ModelError::Invalid { path: self.path().to_string(), message: message.into() }
+        ModelError::Invalid {
+            path: self.path().to_string(),
+            message: message.into(),
+        }
     }
 
     fn got(&self, expected: &str) -> ModelError {
@@ -38,7 +44,11 @@ impl<'a> Node<'a> {
 
     pub fn object(&self) -> Result<Object<'a>, ModelError> {
         match self.value {
-            Value::Object(map) => Ok(Object { map, path: self.path.clone(), seen: Vec::new() }),
+            Value::Object(map) => Ok(Object {
+                map,
+                path: self.path.clone(),
+                seen: Vec::new(),
+            }),
             _ => Err(self.got("an object")),
         }
     }
@@ -48,7 +58,10 @@ impl<'a> Node<'a> {
             Value::Array(items) => Ok(items
                 .iter()
                 .enumerate()
-                .map(|(i, value)| Node { value, path: format!("{}[{i}]", self.path) })
+                .map(|(i, value)| Node {
+                    value,
+                    path: format!("{}[{i}]", self.path),
+                })
                 .collect()),
             _ => Err(self.got("an array")),
         }
@@ -131,7 +144,10 @@ impl<'a> Object<'a> {
 
     pub fn optional(&mut self, key: &'static str) -> Option<Node<'a>> {
         self.seen.push(key);
-        self.map.get(key).map(|value| Node { value, path: self.child(key) })
+        self.map.get(key).map(|value| Node {
+            value,
+            path: self.child(key),
+        })
     }
 
     pub fn required(&mut self, key: &'static str) -> Result<Node<'a>, ModelError> {

@@ -16,20 +16,29 @@ const DOCS: &str = include_str!("../../../../README.md");
 const ANNOTATIONS: [&str; 5] = ["$schema", "$id", "title", "description", "default"];
 
 fn resolve<'a>(root: &'a Value, reference: &str) -> &'a Value {
-    let name = reference.strip_prefix("#/$defs/").unwrap_or_else(|| panic!("unsupported $ref {reference}"));
+    let name = reference
+        .strip_prefix("#/$defs/")
+        .unwrap_or_else(|| panic!("unsupported $ref {reference}"));
     &root["$defs"][name]
 }
 
 /// Every violation of `schema` by `value`, as "path: what".
 fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<String> {
     let mut out = Vec::new();
-    let Value::Object(keywords) = schema else { panic!("schema at {path} is not an object") };
+    let Value::Object(keywords) = schema else {
+        panic!("schema at {path} is not an object")
+    };
     for (keyword, rule) in keywords {
         let mut fail = |what: String| out.push(format!("{path}: {what}"));
         match keyword.as_str() {
             k if ANNOTATIONS.contains(&k) => {}
             "$defs" => {}
-            "$ref" => out.extend(violations(root, resolve(root, rule.as_str().unwrap()), value, path)),
+            "$ref" => out.extend(violations(
+                root,
+                resolve(root, rule.as_str().unwrap()),
+                value,
+                path,
+            )),
             "type" => {
                 let ok = match rule.as_str().unwrap() {
                     "object" => value.is_object(),
@@ -44,22 +53,41 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
                 }
             }
             "const" if value != rule => fail(format!("is not {rule}")),
-            "enum" if !rule.as_array().unwrap().contains(value) => fail(format!("is not one of {rule}")),
-            "minimum" if value.as_f64().is_some_and(|x| x < rule.as_f64().unwrap()) => fail(format!("is below {rule}")),
-            "maximum" if value.as_f64().is_some_and(|x| x > rule.as_f64().unwrap()) => fail(format!("is above {rule}")),
+            "enum" if !rule.as_array().unwrap().contains(value) => {
+                fail(format!("is not one of {rule}"))
+            }
+            "minimum" if value.as_f64().is_some_and(|x| x < rule.as_f64().unwrap()) => {
+                fail(format!("is below {rule}"))
+            }
+            "maximum" if value.as_f64().is_some_and(|x| x > rule.as_f64().unwrap()) => {
+                fail(format!("is above {rule}"))
+            }
             "exclusiveMinimum" if value.as_f64().is_some_and(|x| x <= rule.as_f64().unwrap()) => {
                 fail(format!("is not above {rule}"))
             }
-            "minLength" if value.as_str().is_some_and(|s| (s.chars().count() as u64) < rule.as_u64().unwrap()) => {
+            "minLength"
+                if value
+                    .as_str()
+                    .is_some_and(|s| (s.chars().count() as u64) < rule.as_u64().unwrap()) =>
+            {
                 fail(format!("is shorter than {rule}"))
             }
-            "minItems" if value.as_array().is_some_and(|a| (a.len() as u64) < rule.as_u64().unwrap()) => {
+            "minItems"
+                if value
+                    .as_array()
+                    .is_some_and(|a| (a.len() as u64) < rule.as_u64().unwrap()) =>
+            {
                 fail(format!("has fewer than {rule} items"))
             }
-            "maxItems" if value.as_array().is_some_and(|a| (a.len() as u64) > rule.as_u64().unwrap()) => {
+            "maxItems"
+                if value
+                    .as_array()
+                    .is_some_and(|a| (a.len() as u64) > rule.as_u64().unwrap()) =>
+            {
                 fail(format!("has more than {rule} items"))
             }
-            "const" | "enum" | "minimum" | "maximum" | "exclusiveMinimum" | "minLength" | "minItems" | "maxItems" => {}
+            "const" | "enum" | "minimum" | "maximum" | "exclusiveMinimum" | "minLength"
+            | "minItems" | "maxItems" => {}
             "items" => {
                 for (i, item) in value.as_array().into_iter().flatten().enumerate() {
                     out.extend(violations(root, rule, item, &format!("{path}[{i}]")));
@@ -67,7 +95,10 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
             }
             "required" => {
                 for key in rule.as_array().unwrap() {
-                    if value.as_object().is_some_and(|o| !o.contains_key(key.as_str().unwrap())) {
+                    if value
+                        .as_object()
+                        .is_some_and(|o| !o.contains_key(key.as_str().unwrap()))
+                    {
                         fail(format!("lacks {key}"));
                     }
                 }
@@ -80,7 +111,11 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
                 }
             }
             "additionalProperties" => {
-                assert_eq!(rule, &Value::Bool(false), "only additionalProperties: false is supported");
+                assert_eq!(
+                    rule,
+                    &Value::Bool(false),
+                    "only additionalProperties: false is supported"
+                );
                 let known = schema["properties"].as_object().unwrap();
                 for key in value.as_object().into_iter().flat_map(|o| o.keys()) {
                     if !known.contains_key(key) {
@@ -89,9 +124,16 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
                 }
             }
             "oneOf" => {
-                let passing = rule.as_array().unwrap().iter().filter(|s| violations(root, s, value, path).is_empty()).count();
+                let passing = rule
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|s| violations(root, s, value, path).is_empty())
+                    .count();
                 if passing != 1 {
-                    fail(format!("matches {passing} of the oneOf alternatives, not exactly 1"));
+                    fail(format!(
+                        "matches {passing} of the oneOf alternatives, not exactly 1"
+                    ));
                 }
             }
             other => panic!("the schema uses {other:?}, which this check does not know"),
@@ -108,7 +150,10 @@ fn check(text: &str) -> Vec<String> {
 
 /// The JSON code blocks of the format's documentation.
 fn documented_examples() -> Vec<&'static str> {
-    DOCS.split("```json").skip(1).filter_map(|block| block.split("```").next()).collect()
+    DOCS.split("```json")
+        .skip(1)
+        .filter_map(|block| block.split("```").next())
+        .collect()
 }
 
 #[test]
@@ -122,20 +167,37 @@ fn every_preset_satisfies_the_schema() {
 #[test]
 fn documented_examples_satisfy_the_schema_and_load() {
     let examples = documented_examples();
-    assert!(examples.len() >= 2, "README.md has {} JSON examples", examples.len());
+    assert!(
+        examples.len() >= 2,
+        "README.md has {} JSON examples",
+        examples.len()
+    );
     for (i, text) in examples.iter().enumerate() {
         let found = check(text);
         assert!(found.is_empty(), "example {i}: {found:#?}");
         let model = Model::from_json(text).unwrap_or_else(|e| panic!("example {i}: {e}"));
-        let animation = Animation::new(&model, Settings { frames: 2, depth: 2, ..Settings::default() }).unwrap();
-        animation.pose(1, &mut PosedScene::default()).unwrap_or_else(|e| panic!("example {i}: {e}"));
+        let animation = Animation::new(
+            &model,
+            Settings {
+                frames: 2,
+                depth: 2,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
+        animation
+            .pose(1, &mut PosedScene::default())
+            .unwrap_or_else(|e| panic!("example {i}: {e}"));
     }
 }
 
 #[test]
 fn schema_and_loader_both_refuse_unknown_fields_and_bad_sizes() {
     let fusiform = presets::get("fusiform").unwrap();
-    for (from, to) in [(r#""width": 0.03"#, r#""wdith": 0.03"#), (r#""width": 0.03"#, r#""width": -0.03"#)] {
+    for (from, to) in [
+        (r#""width": 0.03"#, r#""wdith": 0.03"#),
+        (r#""width": 0.03"#, r#""width": -0.03"#),
+    ] {
         let bad = fusiform.replace(from, to);
         assert!(!check(&bad).is_empty(), "the schema accepts {to}");
         assert!(Model::from_json(&bad).is_err(), "the loader accepts {to}");

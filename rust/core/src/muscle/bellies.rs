@@ -13,7 +13,10 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
-use super::{fibre_direction, pose_path, pose_ellipsoid, pose_tendons, profile_at, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{
+    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, profile_at, tendon_parts, Frame,
+    MuscleLengths, PartSpec, PoseResult, Templates,
+};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bellies {
@@ -72,7 +75,10 @@ impl Rig {
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
             relaxed,
-            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+            relaxed_lengths: MuscleLengths {
+                path: path.length(),
+                belly,
+            },
         })
     }
 
@@ -90,28 +96,56 @@ impl Rig {
         parts
     }
 
-    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+    pub fn pose(
+        &self,
+        frame: &Frame,
+        templates: &Templates,
+        parts: &mut [PosedPart],
+    ) -> PoseResult<MuscleLengths> {
         let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
         if parts.len() < self.shape.count {
-            return Err(format!("{} parts for {} bellies", parts.len(), self.shape.count));
+            return Err(format!(
+                "{} parts for {} bellies",
+                parts.len(),
+                self.shape.count
+            ));
         }
         let (bellies, rest) = parts.split_at_mut(self.shape.count);
         let mut overlap = 0.0;
         for (i, (part, relaxed)) in bellies.iter_mut().zip(&self.relaxed).enumerate() {
-            let (a, b) = chord(&path, belly_ends(&self.shape, tendons.origin_length, length, i));
+            let (a, b) = chord(
+                &path,
+                belly_ends(&self.shape, tendons.origin_length, length, i),
+            );
             let span = (b - a).length();
             let axis = (b - a).normalize_or(DVec3::X);
             let belly = relaxed.contracted(span, &frame.contraction);
             let frame = belly_frame(axis, self.shape.belly.width_axis);
-            pose_ellipsoid(&templates.belly.positions, 0.5 * (a + b), frame, &belly, &mut part.positions);
+            pose_ellipsoid(
+                &templates.belly.positions,
+                0.5 * (a + b),
+                frame,
+                &belly,
+                &mut part.positions,
+            );
             part.fibre_axis = fibre_direction(frame, self.pennation);
             if i == 0 {
                 overlap = 0.25 * belly.c;
             }
         }
-        pose_tendons(&path, tendons, self.shape.belly.width_axis, overlap, templates, rest);
-        Ok(MuscleLengths { path: path.length(), belly: length })
+        pose_tendons(
+            &path,
+            tendons,
+            self.shape.belly.width_axis,
+            overlap,
+            templates,
+            rest,
+        );
+        Ok(MuscleLengths {
+            path: path.length(),
+            belly: length,
+        })
     }
 }
 
@@ -125,16 +159,31 @@ mod tests {
     fn each_belly_keeps_its_own_volume() {
         let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
         for contraction in [ContractionKind::Isotonic, ContractionKind::Isometric] {
-            let settings = Settings { contraction, frames: 6, depth: 3, mode: FrameMode::Exact, ..Settings::default() };
+            let settings = Settings {
+                contraction,
+                frames: 6,
+                depth: 3,
+                mode: FrameMode::Exact,
+                ..Settings::default()
+            };
             let animation = Animation::new(&model, settings).unwrap();
             let mut scene = PosedScene::default();
             animation.pose(0, &mut scene).unwrap();
             let relaxed: Vec<f64> = scene.parts.iter().map(|p| p.volume()).collect();
             for frame in 1..6 {
                 animation.pose(frame, &mut scene).unwrap();
-                for (part, v0) in scene.parts.iter().zip(&relaxed).filter(|(p, _)| p.kind == PartKind::Belly) {
+                for (part, v0) in scene
+                    .parts
+                    .iter()
+                    .zip(&relaxed)
+                    .filter(|(p, _)| p.kind == PartKind::Belly)
+                {
                     let drift = (part.volume() - v0).abs() / v0;
-                    assert!(drift < 1e-5, "{contraction:?} frame {frame} {}: drift {drift:.2e}", part.name);
+                    assert!(
+                        drift < 1e-5,
+                        "{contraction:?} frame {frame} {}: drift {drift:.2e}",
+                        part.name
+                    );
                 }
             }
         }
@@ -143,7 +192,15 @@ mod tests {
     #[test]
     fn bellies_follow_the_thickness_profile() {
         let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
-        let animation = Animation::new(&model, Settings { frames: 2, depth: 3, ..Settings::default() }).unwrap();
+        let animation = Animation::new(
+            &model,
+            Settings {
+                frames: 2,
+                depth: 3,
+                ..Settings::default()
+            },
+        )
+        .unwrap();
         let mut scene = PosedScene::default();
         animation.pose(0, &mut scene).unwrap();
         // Long head, profile [0.4, 0.9, 1.0, 0.8, 0.4] read at the 4 belly centres 1/8, 3/8, 5/8, 7/8.
@@ -153,7 +210,10 @@ mod tests {
             let ratio = (volumes[i] / volumes[0]).sqrt();
             let want = expected[i] / expected[0];
             // Volume ∝ a·b·c: the chords (c) differ a little along the curve, so compare roughly.
-            assert!((ratio / want - 1.0).abs() < 0.05, "belly {i}: size ratio {ratio:.3}, profile gives {want:.3}");
+            assert!(
+                (ratio / want - 1.0).abs() < 0.05,
+                "belly {i}: size ratio {ratio:.3}, profile gives {want:.3}"
+            );
         }
     }
 }

@@ -19,7 +19,10 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
-use super::{fibre_direction, pose_path, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{
+    fibre_direction, pose_path, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts,
+    Frame, MuscleLengths, PartSpec, PoseResult, Templates,
+};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cylinder {
@@ -62,7 +65,12 @@ impl Tube {
                 (phi.cos(), phi.sin())
             })
             .collect();
-        Tube { sections, around, cap_rings, angles }
+        Tube {
+            sections,
+            around,
+            cap_rings,
+            angles,
+        }
     }
 
     fn rings(&self) -> usize {
@@ -82,7 +90,12 @@ impl Tube {
         let mut triangles = Vec::with_capacity(2 * self.around * rings);
         for j in 0..rings - 1 {
             for k in 0..m {
-                let (a, b, c, d) = (ring(j, k), ring(j, k + 1), ring(j + 1, k + 1), ring(j + 1, k));
+                let (a, b, c, d) = (
+                    ring(j, k),
+                    ring(j, k + 1),
+                    ring(j + 1, k + 1),
+                    ring(j + 1, k),
+                );
                 triangles.push([a, b, d]);
                 triangles.push([b, c, d]);
             }
@@ -99,7 +112,13 @@ impl Tube {
     /// it (`offsets`), so that sections can then be scaled together about their centres. Each
     /// end is rounded into a half-ellipsoid reaching `dome` times its section's mean radius
     /// beyond the end.
-    pub fn write(&self, section: impl Fn(usize) -> Section, dome: f64, positions: &mut [Vec3], offsets: &mut [Vec3]) {
+    pub fn write(
+        &self,
+        section: impl Fn(usize) -> Section,
+        dome: f64,
+        positions: &mut [Vec3],
+        offsets: &mut [Vec3],
+    ) {
         let mut ring = |r: usize, centre: DVec3, across: DVec3, through: DVec3, lift: DVec3| {
             for (k, &(cos, sin)) in self.angles.iter().enumerate() {
                 positions[r * self.around + k] = centre.as_vec3();
@@ -112,13 +131,28 @@ impl Tube {
             ring(cap + j, s.centre, s.across, s.through, DVec3::ZERO);
         }
         let mut tips = [(DVec3::ZERO, DVec3::ZERO); 2];
-        for (slot, (end, sign)) in [(section(0), -1.0), (section(self.sections - 1), 1.0)].into_iter().enumerate() {
+        for (slot, (end, sign)) in [(section(0), -1.0), (section(self.sections - 1), 1.0)]
+            .into_iter()
+            .enumerate()
+        {
             let radius = 0.5 * (end.across.length() + end.through.length());
-            let lift = end.across.cross(end.through).normalize_or(DVec3::X) * (sign * dome * radius);
+            let lift =
+                end.across.cross(end.through).normalize_or(DVec3::X) * (sign * dome * radius);
             for i in 1..=cap {
-                let (sin, cos) = (std::f64::consts::FRAC_PI_2 * i as f64 / (cap + 1) as f64).sin_cos();
-                let r = if slot == 0 { cap - i } else { cap + self.sections - 1 + i };
-                ring(r, end.centre, end.across * cos, end.through * cos, lift * sin);
+                let (sin, cos) =
+                    (std::f64::consts::FRAC_PI_2 * i as f64 / (cap + 1) as f64).sin_cos();
+                let r = if slot == 0 {
+                    cap - i
+                } else {
+                    cap + self.sections - 1 + i
+                };
+                ring(
+                    r,
+                    end.centre,
+                    end.across * cos,
+                    end.through * cos,
+                    lift * sin,
+                );
             }
             tips[slot] = (end.centre, lift);
         }
@@ -138,7 +172,10 @@ impl Tube {
         for (p, o) in positions.iter_mut().zip(&offsets) {
             *p += *o;
         }
-        Mesh { positions, triangles: self.triangles() }
+        Mesh {
+            positions,
+            triangles: self.triangles(),
+        }
     }
 }
 
@@ -163,7 +200,10 @@ impl Rig {
         let relaxed_sections = (0..tube.sections)
             .map(|j| {
                 let size = profile_at(&shape.profile, j as f64 / (tube.sections - 1) as f64);
-                (0.5 * shape.belly.width * size, 0.5 * shape.belly.thickness * size)
+                (
+                    0.5 * shape.belly.width * size,
+                    0.5 * shape.belly.thickness * size,
+                )
             })
             .collect();
         let mut rig = Rig {
@@ -173,7 +213,10 @@ impl Rig {
             pennation: muscle.force.pennation,
             relaxed_sections,
             relaxed_volume: 0.0,
-            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+            relaxed_lengths: MuscleLengths {
+                path: path.length(),
+                belly,
+            },
         };
         let mut positions = vec![Vec3::ZERO; rig.tube.vertex_count()];
         let mut offsets = positions.clone();
@@ -181,7 +224,11 @@ impl Rig {
         for (p, o) in positions.iter_mut().zip(&offsets) {
             *p += *o;
         }
-        rig.relaxed_volume = Mesh { positions, triangles: rig.tube.triangles() }.volume();
+        rig.relaxed_volume = Mesh {
+            positions,
+            triangles: rig.tube.triangles(),
+        }
+        .volume();
         Ok(rig)
     }
 
@@ -203,7 +250,11 @@ impl Rig {
                 let s = start + length * j as f64 / last;
                 let frame = belly_frame(path.tangent_at(s), self.shape.belly.width_axis);
                 let (a, b) = self.relaxed_sections[j];
-                Section { centre: path.point_at(s), across: frame.x_axis * (a * across), through: frame.y_axis * (b * through) }
+                Section {
+                    centre: path.point_at(s),
+                    across: frame.x_axis * (a * across),
+                    through: frame.y_axis * (b * through),
+                }
             },
             MUSCLE_DOME,
             positions,
@@ -223,19 +274,49 @@ impl Rig {
         parts
     }
 
-    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+    pub fn pose(
+        &self,
+        frame: &Frame,
+        templates: &Templates,
+        parts: &mut [PosedPart],
+    ) -> PoseResult<MuscleLengths> {
         let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let scale = section_scale(self.relaxed_lengths.belly, length);
         let ratio = frame.contraction.ratio_factor().sqrt();
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
-        let PosedPart { positions, offsets, triangles, .. } = first;
-        self.write_sections(&path, length, scale * ratio, scale / ratio, positions, offsets);
+        let PosedPart {
+            positions,
+            offsets,
+            triangles,
+            ..
+        } = first;
+        self.write_sections(
+            &path,
+            length,
+            scale * ratio,
+            scale / ratio,
+            positions,
+            offsets,
+        );
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 1.0);
         let [origin, .., insertion] = *path.points();
         let chord = (insertion - origin).normalize_or(DVec3::X);
-        first.fibre_axis = fibre_direction(belly_frame(chord, self.shape.belly.width_axis), self.pennation);
-        pose_tendons(&path, &self.shape.path.tendons, self.shape.belly.width_axis, 0.05 * length, templates, rest);
-        Ok(MuscleLengths { path: path.length(), belly: length })
+        first.fibre_axis = fibre_direction(
+            belly_frame(chord, self.shape.belly.width_axis),
+            self.pennation,
+        );
+        pose_tendons(
+            &path,
+            &self.shape.path.tendons,
+            self.shape.belly.width_axis,
+            0.05 * length,
+            templates,
+            rest,
+        );
+        Ok(MuscleLengths {
+            path: path.length(),
+            belly: length,
+        })
     }
 }
 
@@ -273,7 +354,13 @@ mod tests {
     /// Width of the belly part at the frame, across y (its width axis).
     fn widths(text: &str, kind: ContractionKind) -> (f64, f64, f64, f64) {
         let model = Model::from_json(text).unwrap();
-        let settings = Settings { contraction: kind, frames: 2, depth: 4, mode: FrameMode::Exact, ..Settings::default() };
+        let settings = Settings {
+            contraction: kind,
+            frames: 2,
+            depth: 4,
+            mode: FrameMode::Exact,
+            ..Settings::default()
+        };
         let animation = Animation::new(&model, settings).unwrap();
         let mut scene = PosedScene::default();
         let width = |s: &PosedScene| {
@@ -284,7 +371,12 @@ mod tests {
         let (w0, t0) = width(&scene);
         animation.pose(1, &mut scene).unwrap();
         let (w1, t1) = width(&scene);
-        (w1 / w0, t1 / t0, scene.muscles[0].belly_length / scene.muscles[0].relaxed_belly_length, scene.muscles[0].volume / scene.muscles[0].relaxed_volume)
+        (
+            w1 / w0,
+            t1 / t0,
+            scene.muscles[0].belly_length / scene.muscles[0].relaxed_belly_length,
+            scene.muscles[0].volume / scene.muscles[0].relaxed_volume,
+        )
     }
 
     const STRAIGHT: &str = r#"{"format": "myomorph", "version": 1, "muscles": [{"name": "c", "kind": "cylinder",
@@ -297,7 +389,10 @@ mod tests {
         assert!((length - 0.7).abs() < 1e-9, "length ratio {length}");
         let law = (1.0 / length).sqrt();
         for (what, ratio) in [("width", width), ("thickness", thickness)] {
-            assert!((ratio / law - 1.0).abs() < 0.01, "{what} grew by {ratio}, sqrt(l_n / l) = {law}");
+            assert!(
+                (ratio / law - 1.0).abs() < 0.01,
+                "{what} grew by {ratio}, sqrt(l_n / l) = {law}"
+            );
         }
         assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
     }
@@ -307,7 +402,10 @@ mod tests {
         let text = crate::presets::get("bipennate").unwrap();
         let (width, _, length, volume) = widths(text, ContractionKind::Isotonic);
         let law = (1.0 / length).sqrt();
-        assert!((width / law - 1.0).abs() < 0.02, "width grew by {width}, sqrt(l_n / l) = {law}");
+        assert!(
+            (width / law - 1.0).abs() < 0.02,
+            "width grew by {width}, sqrt(l_n / l) = {law}"
+        );
         assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
     }
 
@@ -316,8 +414,15 @@ mod tests {
         let (width, thickness, length, volume) = widths(STRAIGHT, ContractionKind::Isometric);
         assert_eq!(length, 1.0);
         let ratio = width / thickness;
-        assert!((ratio - 1.5).abs() < 0.01, "width/thickness changed by {ratio}, k = 1.5 asks 1.5");
-        assert!((width * thickness - 1.0).abs() < 0.01, "section area changed by {}", width * thickness);
+        assert!(
+            (ratio - 1.5).abs() < 0.01,
+            "width/thickness changed by {ratio}, k = 1.5 asks 1.5"
+        );
+        assert!(
+            (width * thickness - 1.0).abs() < 0.01,
+            "section area changed by {}",
+            width * thickness
+        );
         assert!((volume - 1.0).abs() < 1e-5, "volume ratio {volume}");
     }
 }

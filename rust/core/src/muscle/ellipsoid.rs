@@ -13,7 +13,10 @@ use crate::model::Muscle;
 use crate::scene::{PartKind, PosedPart};
 
 use super::path::{belly_frame, BellySize, MusclePath};
-use super::{fibre_direction, pose_path, pose_ellipsoid, pose_tendons, tendon_parts, Frame, MuscleLengths, PartSpec, PoseResult, Templates};
+use super::{
+    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Frame, MuscleLengths,
+    PartSpec, PoseResult, Templates,
+};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ellipsoid {
@@ -36,8 +39,15 @@ impl Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
-            relaxed: BellyShape { a: shape.belly.width / 2.0, b: shape.belly.thickness / 2.0, c: belly / 2.0 },
-            relaxed_lengths: MuscleLengths { path: path.length(), belly },
+            relaxed: BellyShape {
+                a: shape.belly.width / 2.0,
+                b: shape.belly.thickness / 2.0,
+                c: belly / 2.0,
+            },
+            relaxed_lengths: MuscleLengths {
+                path: path.length(),
+                belly,
+            },
         })
     }
 
@@ -53,7 +63,12 @@ impl Rig {
         parts
     }
 
-    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+    pub fn pose(
+        &self,
+        frame: &Frame,
+        templates: &Templates,
+        parts: &mut [PosedPart],
+    ) -> PoseResult<MuscleLengths> {
         let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
         let belly = self.relaxed.contracted(length, &frame.contraction);
@@ -62,9 +77,25 @@ impl Rig {
         let centre = path.point_at(tendons.origin_length + 0.5 * length);
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
         let frame = belly_frame(axis, self.shape.belly.width_axis);
-        pose_ellipsoid(&templates.belly.positions, centre, frame, &belly, &mut first.positions);
+        pose_ellipsoid(
+            &templates.belly.positions,
+            centre,
+            frame,
+            &belly,
+            &mut first.positions,
+        );
         first.fibre_axis = fibre_direction(frame, self.pennation);
-        pose_tendons(&path, tendons, self.shape.belly.width_axis, 0.25 * belly.c, templates, rest);
-        Ok(MuscleLengths { path: path.length(), belly: length })
+        pose_tendons(
+            &path,
+            tendons,
+            self.shape.belly.width_axis,
+            0.25 * belly.c,
+            templates,
+            rest,
+        );
+        Ok(MuscleLengths {
+            path: path.length(),
+            belly: length,
+        })
     }
 }

@@ -36,9 +36,13 @@ pub struct MeshMuscle {
 pub enum MeshError {
     Topology(TopologyError),
     TooFewTriangles(usize),
-    NonFinite { vertex: usize },
+    NonFinite {
+        vertex: usize,
+    },
     /// The mesh encloses no volume or is wound inward.
-    NotPositive { volume: f64 },
+    NotPositive {
+        volume: f64,
+    },
     ZeroAxis,
     Morph(MorphError),
 }
@@ -85,7 +89,11 @@ impl MeshMuscle {
             Some(a) => Some(a.as_dvec3().try_normalize().ok_or(MeshError::ZeroAxis)?),
             None => None,
         };
-        Ok(MeshMuscle { mesh, axis, contracted: None })
+        Ok(MeshMuscle {
+            mesh,
+            axis,
+            contracted: None,
+        })
     }
 
     /// A morph-only muscle from a relaxed and a contracted mesh (two OBJ files, or a glTF mesh
@@ -93,7 +101,11 @@ impl MeshMuscle {
     pub fn pair(relaxed: Mesh, contracted: Mesh) -> Result<MeshMuscle, MeshError> {
         check_muscle_mesh(&relaxed)?;
         check_muscle_mesh(&contracted)?;
-        Ok(MeshMuscle { mesh: relaxed, axis: None, contracted: Some(contracted) })
+        Ok(MeshMuscle {
+            mesh: relaxed,
+            axis: None,
+            contracted: Some(contracted),
+        })
     }
 }
 
@@ -123,9 +135,12 @@ fn principal_axes(points: &[Vec3]) -> (DVec3, DMat3) {
         .max_by(|a, b| (cov * *a).length().total_cmp(&(cov * *b).length()))
         .unwrap_or(DVec3::X);
     let first = dominant(cov, (seed + DVec3::new(1e-3, 2e-3, 3e-3)).normalize());
-    let project = DMat3::IDENTITY - DMat3::from_cols(first * first.x, first * first.y, first * first.z);
+    let project =
+        DMat3::IDENTITY - DMat3::from_cols(first * first.x, first * first.y, first * first.z);
     let second = dominant(project * cov * project, first.any_orthonormal_vector());
-    let second = (second - first * second.dot(first)).try_normalize().unwrap_or_else(|| first.any_orthonormal_vector());
+    let second = (second - first * second.dot(first))
+        .try_normalize()
+        .unwrap_or_else(|| first.any_orthonormal_vector());
     (centre, DMat3::from_cols(first, second, first.cross(second)))
 }
 
@@ -165,7 +180,12 @@ impl Rig {
                 .unwrap_or_else(|| axis.any_orthonormal_vector());
             axes = DMat3::from_cols(axis, across, axis.cross(across));
         }
-        let along: Vec<f64> = shape.mesh.positions.iter().map(|p| (p.as_dvec3() - centre).dot(axes.x_axis)).collect();
+        let along: Vec<f64> = shape
+            .mesh
+            .positions
+            .iter()
+            .map(|p| (p.as_dvec3() - centre).dot(axes.x_axis))
+            .collect();
         let lo = along.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = along.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let length = (hi - lo).max(f64::MIN_POSITIVE);
@@ -198,7 +218,10 @@ impl Rig {
     }
 
     pub fn relaxed_lengths(&self) -> MuscleLengths {
-        MuscleLengths { path: self.length, belly: self.length }
+        MuscleLengths {
+            path: self.length,
+            belly: self.length,
+        }
     }
 
     pub fn parts(&self, muscle: &Muscle) -> Vec<PartSpec> {
@@ -216,8 +239,17 @@ impl Rig {
         let scale = 1.0 - self.max_shortening * c.degree().clamp(0.0, 1.0);
         let q = c.ratio_factor().sqrt();
         let part = parts.first_mut().ok_or("no belly part")?;
-        let PosedPart { positions, offsets, triangles, .. } = part;
-        for ((p, o), s) in positions.iter_mut().zip(offsets.iter_mut()).zip(&self.stations) {
+        let PosedPart {
+            positions,
+            offsets,
+            triangles,
+            ..
+        } = part;
+        for ((p, o), s) in positions
+            .iter_mut()
+            .zip(offsets.iter_mut())
+            .zip(&self.stations)
+        {
             let across = s.across * (1.0 + (q - 1.0) * s.weight);
             let through = s.through * (1.0 + (1.0 / q - 1.0) * s.weight);
             let radial = self.axes.y_axis * across + self.axes.z_axis * through;
@@ -230,7 +262,10 @@ impl Rig {
             self.pennation,
         );
         let length = self.length * scale;
-        Ok(MuscleLengths { path: length, belly: length })
+        Ok(MuscleLengths {
+            path: length,
+            belly: length,
+        })
     }
 }
 
@@ -243,7 +278,9 @@ pub(crate) struct PairRig {
 
 fn extent(points: &[Vec3], axis: DVec3) -> f64 {
     let along = points.iter().map(|p| p.as_dvec3().dot(axis));
-    let (lo, hi) = along.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| (lo.min(a), hi.max(a)));
+    let (lo, hi) = along.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
+        (lo.min(a), hi.max(a))
+    });
     hi - lo
 }
 
@@ -251,12 +288,22 @@ impl PairRig {
     pub fn new(relaxed: &Mesh, contracted: &Mesh) -> PoseResult<PairRig> {
         let morph = Morph::between(relaxed, contracted).map_err(|e| e.to_string())?;
         let axis = principal_axes(&relaxed.positions).1.x_axis;
-        let lengths = (extent(&relaxed.positions, axis), extent(&contracted.positions, axis));
-        Ok(PairRig { morph, axis, lengths })
+        let lengths = (
+            extent(&relaxed.positions, axis),
+            extent(&contracted.positions, axis),
+        );
+        Ok(PairRig {
+            morph,
+            axis,
+            lengths,
+        })
     }
 
     pub fn relaxed_lengths(&self) -> MuscleLengths {
-        MuscleLengths { path: self.lengths.0, belly: self.lengths.0 }
+        MuscleLengths {
+            path: self.lengths.0,
+            belly: self.lengths.0,
+        }
     }
 
     pub fn parts(&self, muscle: &Muscle) -> Vec<PartSpec> {
@@ -276,7 +323,10 @@ impl PairRig {
         self.morph.at(t as f32, &mut part.positions);
         part.fibre_axis = self.axis.as_vec3();
         let length = self.lengths.0 + (self.lengths.1 - self.lengths.0) * t;
-        Ok(MuscleLengths { path: length, belly: length })
+        Ok(MuscleLengths {
+            path: length,
+            belly: length,
+        })
     }
 }
 
@@ -300,8 +350,16 @@ mod tests {
 
     fn animate(muscle: Muscle, kind: ContractionKind) -> (Animation, PosedScene) {
         let model = Model::from_muscles("test", vec![muscle]);
-        let settings = Settings { contraction: kind, frames: 5, mode: FrameMode::Exact, ..Settings::default() };
-        (Animation::new(&model, settings).unwrap(), PosedScene::default())
+        let settings = Settings {
+            contraction: kind,
+            frames: 5,
+            mode: FrameMode::Exact,
+            ..Settings::default()
+        };
+        (
+            Animation::new(&model, settings).unwrap(),
+            PosedScene::default(),
+        )
     }
 
     #[test]
@@ -309,14 +367,25 @@ mod tests {
         let (mesh, long) = tilted_belly();
         let (_, axes) = principal_axes(&mesh.positions);
         let alignment = axes.x_axis.dot(long.as_dvec3()).abs();
-        assert!(alignment > 1.0 - 1e-9, "principal axis {} vs long axis {long}: |cos| = {alignment}", axes.x_axis);
-        assert!(axes.determinant() > 0.999, "axes are not a right-handed frame: det {}", axes.determinant());
+        assert!(
+            alignment > 1.0 - 1e-9,
+            "principal axis {} vs long axis {long}: |cos| = {alignment}",
+            axes.x_axis
+        );
+        assert!(
+            axes.determinant() > 0.999,
+            "axes are not a right-handed frame: det {}",
+            axes.determinant()
+        );
     }
 
     #[test]
     fn mesh_muscle_shortens_keeps_volume_and_its_origin_end() {
         let (mesh, long) = tilted_belly();
-        let (animation, mut scene) = animate(Muscle::from_mesh("m", mesh.clone(), None).unwrap(), ContractionKind::Isotonic);
+        let (animation, mut scene) = animate(
+            Muscle::from_mesh("m", mesh.clone(), None).unwrap(),
+            ContractionKind::Isotonic,
+        );
         let relaxed_volume = mesh.volume();
         for frame in 0..5 {
             animation.pose(frame, &mut scene).unwrap();
@@ -324,42 +393,79 @@ mod tests {
             assert!(drift < 1e-5, "frame {frame}: volume drift {:.2e}", drift);
         }
         let m = &scene.muscles[0];
-        assert!((m.belly_length / m.relaxed_belly_length - 0.7).abs() < 1e-9, "length ratio {}", m.belly_length / m.relaxed_belly_length);
+        assert!(
+            (m.belly_length / m.relaxed_belly_length - 0.7).abs() < 1e-9,
+            "length ratio {}",
+            m.belly_length / m.relaxed_belly_length
+        );
         // The origin end is the vertex of least axial coordinate (the ellipsoid's tip, along
         // −long or +long); it must not move. The middle must widen.
         let axis = principal_axes(&mesh.positions).1.x_axis.as_vec3();
-        let tip = (0..mesh.positions.len()).min_by(|&a, &b| mesh.positions[a].dot(axis).total_cmp(&mesh.positions[b].dot(axis))).unwrap();
+        let tip = (0..mesh.positions.len())
+            .min_by(|&a, &b| {
+                mesh.positions[a]
+                    .dot(axis)
+                    .total_cmp(&mesh.positions[b].dot(axis))
+            })
+            .unwrap();
         let moved = scene.parts[0].positions[tip].distance(mesh.positions[tip]);
         assert!(moved < 1e-6, "the origin tip moved {moved} m");
         let centre = mesh.positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
-        let girth = |points: &[Vec3], centre: Vec3| points.iter().map(|p| (*p - centre).reject_from(long).length()).fold(0.0, f32::max);
-        let posed_centre = scene.parts[0].positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
-        let (before, after) = (girth(&mesh.positions, centre), girth(&scene.parts[0].positions, posed_centre));
-        assert!(after > before * 1.1, "widest offset from the axis {before} → {after}: no bulge");
+        let girth = |points: &[Vec3], centre: Vec3| {
+            points
+                .iter()
+                .map(|p| (*p - centre).reject_from(long).length())
+                .fold(0.0, f32::max)
+        };
+        let posed_centre =
+            scene.parts[0].positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
+        let (before, after) = (
+            girth(&mesh.positions, centre),
+            girth(&scene.parts[0].positions, posed_centre),
+        );
+        assert!(
+            after > before * 1.1,
+            "widest offset from the axis {before} → {after}: no bulge"
+        );
     }
 
     #[test]
     fn mesh_muscle_isometric_keeps_volume_and_length_and_changes_the_ratio() {
         let mesh = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
-        let (animation, mut scene) = animate(Muscle::from_mesh("m", mesh.clone(), Some(Vec3::Z)).unwrap(), ContractionKind::Isometric);
+        let (animation, mut scene) = animate(
+            Muscle::from_mesh("m", mesh.clone(), Some(Vec3::Z)).unwrap(),
+            ContractionKind::Isometric,
+        );
         animation.pose(4, &mut scene).unwrap();
         let drift = (scene.parts[0].volume() - mesh.volume()).abs() / mesh.volume();
         assert!(drift < 1e-5, "volume drift {drift:.2e}");
         let (lo, hi) = scene.parts[0].to_mesh().bounds();
         assert!(((hi.z - lo.z) - 0.1).abs() < 1e-6, "length {}", hi.z - lo.z);
         let ratio = (hi.x - lo.x) / (hi.y - lo.y);
-        assert!(ratio > 1.5 * 1.3, "width/thickness went from 1.5 to {ratio}; with k = 1.5 it should grow towards 2.25");
+        assert!(
+            ratio > 1.5 * 1.3,
+            "width/thickness went from 1.5 to {ratio}; with k = 1.5 it should grow towards 2.25"
+        );
     }
 
     #[test]
     fn broken_meshes_are_refused() {
         let mut open = Mesh::cube();
         open.triangles.pop();
-        assert!(matches!(Muscle::from_mesh("m", open, None), Err(MeshError::Topology(TopologyError::OpenEdge { .. }))));
+        assert!(matches!(
+            Muscle::from_mesh("m", open, None),
+            Err(MeshError::Topology(TopologyError::OpenEdge { .. }))
+        ));
         let mut inward = Mesh::cube();
         inward.triangles.iter_mut().for_each(|t| t.swap(1, 2));
-        assert!(matches!(Muscle::from_mesh("m", inward, None), Err(MeshError::NotPositive { .. })));
-        assert_eq!(Muscle::from_mesh("m", Mesh::cube(), Some(Vec3::ZERO)).unwrap_err(), MeshError::ZeroAxis);
+        assert!(matches!(
+            Muscle::from_mesh("m", inward, None),
+            Err(MeshError::NotPositive { .. })
+        ));
+        assert_eq!(
+            Muscle::from_mesh("m", Mesh::cube(), Some(Vec3::ZERO)).unwrap_err(),
+            MeshError::ZeroAxis
+        );
     }
 
     #[test]
@@ -367,8 +473,15 @@ mod tests {
         let mut bad = Mesh::cube();
         bad.triangles[0][0] = 99;
         let mut muscle = Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
-        muscle.shape = crate::muscle::MuscleShape::Mesh(MeshMuscle { mesh: bad, axis: None, contracted: None });
-        let result = Animation::new(&Model::from_muscles("test", vec![muscle]), Settings::default());
+        muscle.shape = crate::muscle::MuscleShape::Mesh(MeshMuscle {
+            mesh: bad,
+            axis: None,
+            contracted: None,
+        });
+        let result = Animation::new(
+            &Model::from_muscles("test", vec![muscle]),
+            Settings::default(),
+        );
         assert!(
             matches!(&result, Err(crate::scene::SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
             "{:?}",
@@ -383,11 +496,23 @@ mod tests {
         let muscle = Muscle::from_mesh_pair("pair", relaxed.clone(), contracted.clone()).unwrap();
         let (animation, mut scene) = animate(muscle, ContractionKind::Isotonic);
         animation.pose(4, &mut scene).unwrap();
-        let worst = scene.parts[0].positions.iter().zip(&contracted.positions).map(|(a, b)| a.distance(*b)).fold(0.0, f32::max);
-        assert!(worst < 1e-7, "last frame is {worst} m from the contracted mesh");
+        let worst = scene.parts[0]
+            .positions
+            .iter()
+            .zip(&contracted.positions)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0, f32::max);
+        assert!(
+            worst < 1e-7,
+            "last frame is {worst} m from the contracted mesh"
+        );
         animation.pose(2, &mut scene).unwrap();
         let m = &scene.muscles[0];
-        assert!((m.belly_length - 0.085).abs() < 1e-6, "halfway length {}", m.belly_length);
+        assert!(
+            (m.belly_length - 0.085).abs() < 1e-6,
+            "halfway length {}",
+            m.belly_length
+        );
     }
 
     #[test]
@@ -401,11 +526,22 @@ mod tests {
         };
         let all = "[0,4,6],[0,6,2],[1,3,7],[1,7,5],[0,1,5],[0,5,4],[2,6,7],[2,7,3],[0,2,3],[0,3,1],[4,5,7],[4,7,6]";
         let model = Model::from_json(&cube(all)).unwrap();
-        assert!(matches!(&model.muscles[0].shape, crate::muscle::MuscleShape::Mesh(m) if m.mesh.triangles.len() == 12));
+        assert!(
+            matches!(&model.muscles[0].shape, crate::muscle::MuscleShape::Mesh(m) if m.mesh.triangles.len() == 12)
+        );
         let open = all.rsplit_once(",[4,7,6]").unwrap().0;
         let e = Model::from_json(&cube(open)).unwrap_err().to_string();
-        assert!(e.starts_with("muscles[0].mesh.triangles: edge ") && e.ends_with("the mesh is not closed"), "{e}");
-        let e = Model::from_json(&cube(&all.replace("[4,7,6]", "[4,7,9]"))).unwrap_err().to_string();
-        assert_eq!(e, "muscles[0].mesh.triangles[11][2]: must be a whole number from 0 to 7, got 9");
+        assert!(
+            e.starts_with("muscles[0].mesh.triangles: edge ")
+                && e.ends_with("the mesh is not closed"),
+            "{e}"
+        );
+        let e = Model::from_json(&cube(&all.replace("[4,7,6]", "[4,7,9]")))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "muscles[0].mesh.triangles[11][2]: must be a whole number from 0 to 7, got 9"
+        );
     }
 }

@@ -55,7 +55,11 @@ pub(crate) struct Templates {
 
 impl Templates {
     pub fn new(depth: u32) -> Templates {
-        Templates { depth, belly: Mesh::unit_sphere(depth), tendon: Mesh::unit_sphere(tendon_depth(depth)) }
+        Templates {
+            depth,
+            belly: Mesh::unit_sphere(depth),
+            tendon: Mesh::unit_sphere(tendon_depth(depth)),
+        }
     }
 }
 
@@ -91,13 +95,23 @@ pub(crate) struct Frame<'a> {
 impl Frame<'_> {
     pub const RELAXED: Frame<'static> = Frame {
         placement: Placement::RELAXED,
-        contraction: Contraction { kind: crate::contraction::ContractionKind::Isotonic, amount: 0.0, bulge: 1.0 },
+        contraction: Contraction {
+            kind: crate::contraction::ContractionKind::Isotonic,
+            amount: 0.0,
+            bulge: 1.0,
+        },
     };
 }
 
 /// A path-based muscle's path in one frame, and its belly's length there.
-pub(crate) fn pose_path(path: &MusclePath, frame: &Frame, max_shortening: f64) -> PoseResult<(PosedPath, f64)> {
-    let posed = path.posed(&frame.placement, &frame.contraction, max_shortening).map_err(|e| e.to_string())?;
+pub(crate) fn pose_path(
+    path: &MusclePath,
+    frame: &Frame,
+    max_shortening: f64,
+) -> PoseResult<(PosedPath, f64)> {
+    let posed = path
+        .posed(&frame.placement, &frame.contraction, max_shortening)
+        .map_err(|e| e.to_string())?;
     let belly = posed.length() - path.tendon_total();
     Ok((posed, belly))
 }
@@ -118,7 +132,9 @@ impl Rig {
         Ok(match &muscle.shape {
             MuscleShape::Ellipsoid(shape) => Rig::Ellipsoid(ellipsoid::Rig::new(shape, muscle)?),
             MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
-            MuscleShape::Cylinder(shape) => Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?),
+            MuscleShape::Cylinder(shape) => {
+                Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?)
+            }
             MuscleShape::Mesh(shape) => match &shape.contracted {
                 None => Rig::Mesh(mesh::Rig::new(shape, muscle)?),
                 Some(contracted) => Rig::MeshPair(mesh::PairRig::new(&shape.mesh, contracted)?),
@@ -148,7 +164,12 @@ impl Rig {
     }
 
     /// Overwrites the positions of this muscle's parts (in the order `parts` gave them).
-    pub fn pose(&self, frame: &Frame, templates: &Templates, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+    pub fn pose(
+        &self,
+        frame: &Frame,
+        templates: &Templates,
+        parts: &mut [PosedPart],
+    ) -> PoseResult<MuscleLengths> {
         match self {
             Rig::Ellipsoid(rig) => rig.pose(frame, templates, parts),
             Rig::Bellies(rig) => rig.pose(frame, templates, parts),
@@ -161,7 +182,13 @@ impl Rig {
 
 /// Places a unit-sphere template as the ellipsoid `shape` centred at `centre`, its long axis
 /// (c) along the frame's third column.
-pub(crate) fn pose_ellipsoid(template: &[Vec3], centre: DVec3, frame: DMat3, shape: &BellyShape, out: &mut [Vec3]) {
+pub(crate) fn pose_ellipsoid(
+    template: &[Vec3],
+    centre: DVec3,
+    frame: DMat3,
+    shape: &BellyShape,
+    out: &mut [Vec3],
+) {
     let m = (frame * DMat3::from_diagonal(DVec3::new(shape.a, shape.b, shape.c))).as_mat3();
     let centre = centre.as_vec3();
     for (p, &q) in out.iter_mut().zip(template) {
@@ -178,18 +205,25 @@ pub(crate) fn fibre_direction(frame: DMat3, pennation: f64) -> Vec3 {
 }
 
 /// The tendon parts a path-based muscle has: one per end whose tendon has length.
-pub(crate) fn tendon_parts(muscle: &Muscle, tendons: &Tendons, templates: &Templates) -> Vec<PartSpec> {
-    [("origin", tendons.origin_length), ("insertion", tendons.insertion_length)]
-        .into_iter()
-        .filter(|&(_, length)| length > 0.0)
-        .map(|(end, _)| PartSpec {
-            kind: PartKind::Tendon,
-            name: format!("{} ({end} tendon)", muscle.name),
-            colour: tendons.colour,
-            vertices: templates.tendon.positions.len(),
-            triangles: templates.tendon.triangles.clone(),
-        })
-        .collect()
+pub(crate) fn tendon_parts(
+    muscle: &Muscle,
+    tendons: &Tendons,
+    templates: &Templates,
+) -> Vec<PartSpec> {
+    [
+        ("origin", tendons.origin_length),
+        ("insertion", tendons.insertion_length),
+    ]
+    .into_iter()
+    .filter(|&(_, length)| length > 0.0)
+    .map(|(end, _)| PartSpec {
+        kind: PartKind::Tendon,
+        name: format!("{} ({end} tendon)", muscle.name),
+        colour: tendons.colour,
+        vertices: templates.tendon.positions.len(),
+        triangles: templates.tendon.triangles.clone(),
+    })
+    .collect()
 }
 
 /// Poses the tendons made by [`tendon_parts`]. Each reaches a little into the belly (`overlap`)
@@ -205,7 +239,11 @@ pub(crate) fn pose_tendons(
     let length = path.length();
     let ends = [
         (tendons.origin_length, 0.0, tendons.origin_length + overlap),
-        (tendons.insertion_length, length - tendons.insertion_length - overlap, length),
+        (
+            tendons.insertion_length,
+            length - tendons.insertion_length - overlap,
+            length,
+        ),
     ];
     let mut parts = parts.iter_mut();
     for (tendon_length, from, to) in ends {
@@ -216,8 +254,18 @@ pub(crate) fn pose_tendons(
         let (a, b) = (path.point_at(from), path.point_at(to));
         let axis = (b - a).normalize_or(DVec3::X);
         let half = (0.5 * (b - a).length()).max(tendons.radius);
-        let shape = BellyShape { a: tendons.radius, b: tendons.radius, c: half };
-        pose_ellipsoid(&templates.tendon.positions, 0.5 * (a + b), belly_frame(axis, width_axis), &shape, &mut part.positions);
+        let shape = BellyShape {
+            a: tendons.radius,
+            b: tendons.radius,
+            c: half,
+        };
+        pose_ellipsoid(
+            &templates.tendon.positions,
+            0.5 * (a + b),
+            belly_frame(axis, width_axis),
+            &shape,
+            &mut part.positions,
+        );
         part.fibre_axis = axis.as_vec3();
     }
 }
@@ -244,7 +292,11 @@ pub(crate) fn scale_offsets_to_volume(
             positions[j].as_dvec3() - reference,
             positions[k].as_dvec3() - reference,
         );
-        let (u, v, w) = (offsets[i].as_dvec3(), offsets[j].as_dvec3(), offsets[k].as_dvec3());
+        let (u, v, w) = (
+            offsets[i].as_dvec3(),
+            offsets[j].as_dvec3(),
+            offsets[k].as_dvec3(),
+        );
         let (qr, vr, qw, vw) = (q.cross(r), v.cross(r), q.cross(w), v.cross(w));
         c[0] += p.dot(qr);
         c[1] += u.dot(qr) + p.dot(vr) + p.dot(qw);

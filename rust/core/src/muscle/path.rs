@@ -66,14 +66,17 @@ impl Placement<'_> {
 
     pub fn place(&self, attachment: &Attachment) -> DVec3 {
         match (self.hinge, &attachment.bone) {
-            (Some((hinge, angle)), Some(bone)) if hinge.bones.contains(bone) => hinge.rotate(attachment.point, angle),
+            (Some((hinge, angle)), Some(bone)) if hinge.bones.contains(bone) => {
+                hinge.rotate(attachment.point, angle)
+            }
             _ => attachment.point,
         }
     }
 
     /// The hinge's rotation at this frame, for the bones it moves.
     pub fn rotation(&self) -> Option<(DVec3, DQuat)> {
-        self.hinge.map(|(hinge, angle)| (hinge.pivot, DQuat::from_axis_angle(hinge.axis, angle)))
+        self.hinge
+            .map(|(hinge, angle)| (hinge.pivot, DQuat::from_axis_angle(hinge.axis, angle)))
     }
 }
 
@@ -112,7 +115,11 @@ impl PosedPath {
         let s = s.clamp(0.0, self.length());
         let i = self.arc.partition_point(|&a| a < s).clamp(1, ARC_SAMPLES);
         let span = self.arc[i] - self.arc[i - 1];
-        let within = if span > 0.0 { (s - self.arc[i - 1]) / span } else { 0.0 };
+        let within = if span > 0.0 {
+            (s - self.arc[i - 1]) / span
+        } else {
+            0.0
+        };
         (i as f64 - 1.0 + within) / ARC_SAMPLES as f64
     }
 
@@ -126,7 +133,8 @@ impl PosedPath {
         let [p0, p1, p2, p3] = self.points;
         let v = 1.0 - u;
         let d = 3.0 * v * v * (p1 - p0) + 6.0 * v * u * (p2 - p1) + 3.0 * u * u * (p3 - p2);
-        d.try_normalize().unwrap_or_else(|| (p3 - p0).normalize_or(DVec3::X))
+        d.try_normalize()
+            .unwrap_or_else(|| (p3 - p0).normalize_or(DVec3::X))
     }
 }
 
@@ -193,7 +201,10 @@ impl MusclePath {
         let path = PosedPath::new(placed);
         let belly = path.length() - self.tendon_total();
         if belly <= 0.0 {
-            return Err(PathError::NoBelly { path_length: path.length(), tendons: self.tendon_total() });
+            return Err(PathError::NoBelly {
+                path_length: path.length(),
+                tendons: self.tendon_total(),
+            });
         }
         if placement.hinge.is_some() || contraction.kind == ContractionKind::Isometric {
             return Ok(path);
@@ -252,12 +263,21 @@ mod tests {
             insertion: at(DVec3::new(0.2, 0.0, 0.0)),
             controls: controls.map(|[a, b]| [at(a), at(b)]),
             fixed_end: FixedEnd::Origin,
-            tendons: Tendons { origin_length: tendons.0, insertion_length: tendons.1, radius: 0.002, colour: Vec3::ONE },
+            tendons: Tendons {
+                origin_length: tendons.0,
+                insertion_length: tendons.1,
+                radius: 0.002,
+                colour: Vec3::ONE,
+            },
         }
     }
 
     fn isotonic(degree: f64) -> Contraction {
-        Contraction { kind: ContractionKind::Isotonic, amount: degree, bulge: 1.5 }
+        Contraction {
+            kind: ContractionKind::Isotonic,
+            amount: degree,
+            bulge: 1.5,
+        }
     }
 
     #[test]
@@ -265,7 +285,10 @@ mod tests {
         let p = path(None, (0.0, 0.0)).relaxed();
         assert!((p.length() - 0.2).abs() < 1e-12, "length {}", p.length());
         let mid = p.point_at(0.05);
-        assert!(mid.distance(DVec3::new(0.05, 0.0, 0.0)) < 1e-12, "point at 5 cm: {mid}");
+        assert!(
+            mid.distance(DVec3::new(0.05, 0.0, 0.0)) < 1e-12,
+            "point at 5 cm: {mid}"
+        );
     }
 
     #[test]
@@ -275,10 +298,15 @@ mod tests {
             let muscle = path(controls, (0.02, 0.03));
             let relaxed = muscle.relaxed().length() - 0.05;
             for degree in [0.25, 0.5, 1.0] {
-                let posed = muscle.posed(&Placement::RELAXED, &isotonic(degree), 0.3).unwrap();
+                let posed = muscle
+                    .posed(&Placement::RELAXED, &isotonic(degree), 0.3)
+                    .unwrap();
                 let belly = posed.length() - 0.05;
                 let want = relaxed * (1.0 - 0.3 * degree);
-                assert!((belly - want).abs() < 1e-9, "{controls:?} degree {degree}: belly {belly}, want {want}");
+                assert!(
+                    (belly - want).abs() < 1e-9,
+                    "{controls:?} degree {degree}: belly {belly}, want {want}"
+                );
                 assert_eq!(posed.points()[0], DVec3::ZERO, "the fixed origin moved");
             }
         }
@@ -287,9 +315,18 @@ mod tests {
     #[test]
     fn impossible_paths_are_errors() {
         let short = path(None, (0.12, 0.1));
-        assert!(matches!(short.posed(&Placement::RELAXED, &isotonic(0.0), 0.3), Err(PathError::NoBelly { .. })));
+        assert!(matches!(
+            short.posed(&Placement::RELAXED, &isotonic(0.0), 0.3),
+            Err(PathError::NoBelly { .. })
+        ));
         // Bowed so far that squeezing it flat along the chord cannot take 90% off its belly.
-        let arched = path(Some([DVec3::new(0.0, 0.2, 0.0), DVec3::new(0.2, 0.2, 0.0)]), (0.0, 0.0));
-        assert!(matches!(arched.posed(&Placement::RELAXED, &isotonic(1.0), 0.9), Err(PathError::CannotShorten { .. })));
+        let arched = path(
+            Some([DVec3::new(0.0, 0.2, 0.0), DVec3::new(0.2, 0.2, 0.0)]),
+            (0.0, 0.0),
+        );
+        assert!(matches!(
+            arched.posed(&Placement::RELAXED, &isotonic(1.0), 0.9),
+            Err(PathError::CannotShorten { .. })
+        ));
     }
 }

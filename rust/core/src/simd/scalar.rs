@@ -62,7 +62,13 @@ impl Mask4 {
     /// Lanes of `if_true` where the mask is set, of `if_false` elsewhere.
     #[inline]
     pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {
-        F32x4([0, 1, 2, 3].map(|i| if self.0[i] { if_true.0[i] } else { if_false.0[i] }))
+        F32x4([0, 1, 2, 3].map(|i| {
+            if self.0[i] {
+                if_true.0[i]
+            } else {
+                if_false.0[i]
+            }
+        }))
     }
 
     #[inline]

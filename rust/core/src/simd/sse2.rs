@@ -74,7 +74,12 @@ impl F32x4 {
 impl Mask4 {
     #[inline]
     pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {
-        F32x4(unsafe { _mm_or_ps(_mm_and_ps(self.0, if_true.0), _mm_andnot_ps(self.0, if_false.0)) })
+        F32x4(unsafe {
+            _mm_or_ps(
+                _mm_and_ps(self.0, if_true.0),
+                _mm_andnot_ps(self.0, if_false.0),
+            )
+        })
     }
 
     #[inline]

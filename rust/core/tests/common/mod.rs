@@ -36,13 +36,18 @@ pub fn fixture(path: &str) -> Vec<u8> {
 /// The objects of a fixture that must import.
 pub fn import_fixture(path: &str) -> Vec<myomorph_core::import::ImportedObject> {
     let name = path.rsplit('/').next().unwrap_or(path);
-    myomorph_core::import::load(name, &fixture(path)).unwrap_or_else(|e| panic!("{e}")).objects
+    myomorph_core::import::load(name, &fixture(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .objects
 }
 
 /// The message and kind of an import that must fail.
 pub fn import_error(name: &str, bytes: &[u8]) -> (String, myomorph_core::import::ImportErrorKind) {
     match myomorph_core::import::load(name, bytes) {
-        Ok(imported) => panic!("{name} loaded {} objects but should fail", imported.objects.len()),
+        Ok(imported) => panic!(
+            "{name} loaded {} objects but should fail",
+            imported.objects.len()
+        ),
         Err(e) => (e.to_string(), e.kind),
     }
 }
