@@ -1,23 +1,32 @@
 #!/usr/bin/env node
-// `npm run bench`: times the release wasm build in headless Chromium and prints a JSON array in
-// the same shape as `myomorph bench` (engine "wasm"). Pass a scenario name to run only that one.
+// `npm run bench`: times both release wasm builds in headless Chromium, simd128 then scalar, and
+// prints one JSON array in the shape of `myomorph bench` (engine "wasm") with a `build` field
+// telling the two apart. Pass a scenario name to run only that one.
 
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serveStatic } from './static-server.mjs';
 import { launchChromium } from './chromium.mjs';
 
+const BUILDS = ['simd128', 'scalar'];
+
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const only = process.argv[2];
 const server = await serveStatic(root, '/', root);
 const browser = await launchChromium();
 try {
-  const page = await browser.newPage();
-  page.setDefaultTimeout(300_000);
-  const query = only ? `?scenario=${encodeURIComponent(only)}` : '';
-  await page.goto(`${server.origin}/tests/bench/index.html${query}`);
-  const results = await page.evaluate(() => window.benchmark);
-  if (results.error) throw new Error(results.error);
+  const results = [];
+  for (const build of BUILDS) {
+    // One page per build: each loads only the build it times, on a fresh heap.
+    const page = await browser.newPage();
+    page.setDefaultTimeout(300_000);
+    const query = new URLSearchParams({ build, ...(only ? { scenario: only } : {}) });
+    await page.goto(`${server.origin}/tests/bench/index.html?${query}`);
+    const rows = await page.evaluate(() => window.benchmark);
+    if (rows.error) throw new Error(`${build}: ${rows.error}`);
+    results.push(...rows);
+    await page.close();
+  }
   console.log(JSON.stringify(results, null, 2));
 } finally {
   await browser.close();

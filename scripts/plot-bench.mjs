@@ -1,15 +1,21 @@
 #!/usr/bin/env node
 // Draws the benchmark figure for the README: milliseconds per frame against triangle count for
 // the report's ellipsoid (like the report's figure 4.1), native and wasm, from the JSON that
-// `myomorph bench` and `npm run bench` print.
+// `myomorph bench` and `npm run bench` print. Wasm rows carrying a `build` (simd128, scalar) make
+// one series per build; older files without it make one `wasm` series.
 //
 //   node scripts/plot-bench.mjs native.json wasm.json > docs/benchmarks.svg
 
 import { readFileSync } from 'node:fs';
 
-const series = process.argv.slice(2).map((file) => JSON.parse(readFileSync(file, 'utf8')));
-const points = series.map((rows) => rows.filter((r) => r.scenario.startsWith('report-depth-')));
-const all = points.flat();
+const rows = process.argv.slice(2).flatMap((file) => JSON.parse(readFileSync(file, 'utf8')));
+const label = (row) => (row.build ? `${row.engine} ${row.build}` : row.engine);
+const bySeries = new Map();
+for (const row of rows.filter((r) => r.scenario.startsWith('report-depth-'))) {
+  bySeries.set(label(row), [...(bySeries.get(label(row)) ?? []), row]);
+}
+const points = [...bySeries.entries()];
+const all = points.flatMap(([, series]) => series);
 if (all.length === 0) throw new Error('no report-depth-* results in the given files');
 
 const W = 640, H = 400, L = 70, R = 20, T = 30, B = 60;
@@ -19,7 +25,7 @@ const [x0, x1] = [Math.floor(Math.min(...xs)), Math.ceil(Math.max(...xs))];
 const yMax = Math.max(...all.map((p) => p.ms_per_frame)) * 1.1;
 const px = (t) => L + ((logX(t) - x0) / (x1 - x0)) * (W - L - R);
 const py = (ms) => H - B - (ms / yMax) * (H - T - B);
-const colours = { native: '#a3271f', wasm: '#1d5fd1' };
+const colours = { native: '#a3271f', wasm: '#1d5fd1', 'wasm simd128': '#1d5fd1', 'wasm scalar': '#7a9fd8' };
 
 const out = [];
 out.push(`<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 ${W} ${H}" font-family="sans-serif" font-size="12">`);
@@ -34,13 +40,12 @@ for (let ms = 0; ms <= yMax; ms += step) {
 }
 out.push(`<text x="${(L + W - R) / 2}" y="${H - 20}" text-anchor="middle">triangles (subdivision depth 1–7), 900×900, flat, one light</text>`);
 out.push(`<text transform="translate(18 ${(T + H - B) / 2}) rotate(-90)" text-anchor="middle">ms per frame</text>`);
-points.forEach((rows, i) => {
-  const engine = rows[0]?.engine ?? `series ${i + 1}`;
-  const colour = colours[engine] ?? '#333';
-  const sorted = [...rows].sort((a, b) => a.triangles - b.triangles);
+points.forEach(([name, series], i) => {
+  const colour = colours[name] ?? '#333';
+  const sorted = [...series].sort((a, b) => a.triangles - b.triangles);
   out.push(`<polyline fill="none" stroke="${colour}" stroke-width="2" points="${sorted.map((p) => `${px(p.triangles)},${py(p.ms_per_frame)}`).join(' ')}"/>`);
   for (const p of sorted) out.push(`<circle cx="${px(p.triangles)}" cy="${py(p.ms_per_frame)}" r="3.5" fill="${colour}"/>`);
-  out.push(`<text x="${L + 12}" y="${T + 14 + i * 16}" fill="${colour}">${engine}</text>`);
+  out.push(`<text x="${L + 12}" y="${T + 14 + i * 16}" fill="${colour}">${name}</text>`);
 });
 out.push('</svg>');
 console.log(out.join('\n'));

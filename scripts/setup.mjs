@@ -1,6 +1,7 @@
 #!/usr/bin/env node
 // Brings a fresh machine (Node 20, npm, rustup with stable Rust) to a built Myomorph, installing
-// only what is missing, then builds the wasm package when its sources changed.
+// only what is missing, then builds each of the two wasm packages (simd128 and scalar) whose
+// sources or flags changed.
 //
 //   node scripts/setup.mjs            set-up for `npm start`
 //   node scripts/setup.mjs --test     also makes sure a Chromium exists for the browser tests
@@ -9,13 +10,34 @@
 
 import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
-import { existsSync, readFileSync, readdirSync, statSync, writeFileSync, mkdirSync } from 'node:fs';
+import { existsSync, readFileSync, readdirSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, relative } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const forTests = process.argv.includes('--test');
-const pkgDir = join(root, 'web', 'pkg');
+
+// Features every supported browser has; the builds differ only in wasm SIMD.
+const WASM_OPT_ARGS = ['-O3', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals'];
+
+/**
+ * The two wasm packages, `web/pkg-<name>/`. Browsers with wasm SIMD load simd128; the rest (Safari
+ * before 16.4, for one) load scalar (web/wasm-build.ts chooses). Each build has its own cargo
+ * target directory, `target/wasm-<name>/`: their flags differ, and a shared one would recompile
+ * every crate for each build on every set-up.
+ */
+const WASM_BUILDS = [
+  {
+    name: 'simd128',
+    rustflags: '-C target-feature=+simd128',
+    wasmOpt: [...WASM_OPT_ARGS, '--enable-simd'],
+  },
+  {
+    name: 'scalar',
+    rustflags: '',
+    wasmOpt: WASM_OPT_ARGS,
+  },
+];
 
 // Progress goes to stderr, so that commands after the set-up (`npm run bench`) own stdout.
 function say(message) {
@@ -28,10 +50,10 @@ function fail(message) {
 }
 
 /** Runs a command with inherited output; exits the set-up when it fails. */
-function run(command, args, what) {
+function run(command, args, what, env = process.env) {
   say(what);
   const started = Date.now();
-  const result = spawnSync(command, args, { cwd: root, stdio: 'inherit', env: process.env });
+  const result = spawnSync(command, args, { cwd: root, stdio: 'inherit', env });
   if (result.error) fail(`${what} failed: ${result.error.message}`);
   if (result.status !== 0) fail(`${what} failed (exit code ${result.status}).`);
   say(`  done in ${((Date.now() - started) / 1000).toFixed(1)} s`);
@@ -90,9 +112,10 @@ function wasmTools() {
   }
 }
 
-/** Hash of everything that goes into the wasm package, so unchanged sources skip the build. */
-function wasmSourceHash() {
+/** Hash of everything that goes into a wasm package, its flags included, so an unchanged build is skipped. */
+function wasmSourceHash(build) {
   const hash = createHash('sha256');
+  hash.update(JSON.stringify({ rustflags: build.rustflags, wasmOpt: build.wasmOpt }));
   const visit = (path) => {
     for (const entry of readdirSync(path, { withFileTypes: true }).sort((a, b) => a.name.localeCompare(b.name))) {
       const full = join(path, entry.name);
@@ -111,19 +134,34 @@ function wasmSourceHash() {
   return hash.digest('hex');
 }
 
-function wasmPackage() {
+/**
+ * Builds `web/pkg-<name>/myomorph_<name>.js` and its `_bg.wasm`. wasm-pack compiles and binds
+ * (its own wasm-opt step is off in rust/wasm/Cargo.toml, since it would give both builds the same
+ * flags); wasm-opt then runs here with the build's own.
+ */
+function wasmPackage(build) {
+  const pkgDir = join(root, 'web', `pkg-${build.name}`);
+  const outName = `myomorph_${build.name}`;
+  const wasm = join(pkgDir, `${outName}_bg.wasm`);
   const stamp = join(pkgDir, '.source-hash');
-  const hash = wasmSourceHash();
-  if (existsSync(join(pkgDir, 'myomorph_wasm_bg.wasm')) && existsSync(stamp) && readFileSync(stamp, 'utf8') === hash) {
-    say('wasm package is up to date.');
+  const hash = wasmSourceHash(build);
+  if (existsSync(wasm) && existsSync(stamp) && readFileSync(stamp, 'utf8') === hash) {
+    say(`wasm package ${build.name} is up to date.`);
     return;
   }
+  // RUSTFLAGS set here, even empty, overrides any in the environment or a cargo config, so each
+  // build gets exactly the flags its hash covers.
+  const env = { ...process.env, RUSTFLAGS: build.rustflags, CARGO_TARGET_DIR: join(root, 'target', `wasm-${build.name}`) };
+  delete env.CARGO_ENCODED_RUSTFLAGS;
   run(
     'wasm-pack',
-    ['build', 'rust/wasm', '--release', '--target', 'web', '--out-dir', '../../web/pkg', '--out-name', 'myomorph_wasm', '--no-pack'],
-    'Building the wasm package (release)…',
+    ['build', 'rust/wasm', '--release', '--target', 'web', '--out-dir', `../../web/pkg-${build.name}`, '--out-name', outName, '--no-pack'],
+    `Building the wasm package ${build.name} (release)…`,
+    env,
   );
-  mkdirSync(pkgDir, { recursive: true });
+  const optimised = join(pkgDir, `${outName}_bg.opt.wasm`);
+  run('wasm-opt', [wasm, '-o', optimised, ...build.wasmOpt], `Optimising the wasm package ${build.name} (wasm-opt ${build.wasmOpt.join(' ')})…`);
+  renameSync(optimised, wasm);
   writeFileSync(stamp, hash);
 }
 
@@ -149,6 +187,6 @@ function chromium() {
 nodePackages();
 rustToolchain();
 wasmTools();
-wasmPackage();
+for (const build of WASM_BUILDS) wasmPackage(build);
 if (forTests) chromium();
 say('ready.');

@@ -24,7 +24,7 @@ function fakeRenderer(refuse: Partial<Record<Method, string>> = {}) {
     },
   };
   const refused: ViewerError[] = [];
-  const engine = new Engine(channel, 100, 50, (error) => refused.push(error));
+  const engine = new Engine(channel, 'scalar', 100, 50, (error) => refused.push(error));
   return { engine, sent, refused, methods: () => sent.map((s) => s.method) };
 }
 

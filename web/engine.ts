@@ -9,6 +9,7 @@
 import { Projection } from './projection';
 import { errorMessage, type Args, type ForceCurve, type FrameReport, type FromWorker, type Method, type ModelSummary, type Result, type ToWorker } from './render-protocol';
 import type { Camera, ViewState } from './state';
+import { chooseWasmBuild, type WasmBuild } from './wasm-build';
 
 /** An error from the viewer, carrying its message as the page shows it. */
 export class ViewerError extends Error {}
@@ -77,7 +78,7 @@ async function bootWorker(): Promise<Worker | null> {
   return null;
 }
 
-function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, height: number): Promise<RenderChannel> {
+function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild): Promise<RenderChannel> {
   const offscreen = canvas.transferControlToOffscreen();
   return new Promise((resolve, reject) => {
     const listen = ({ data }: MessageEvent<FromWorker>): void => {
@@ -87,18 +88,20 @@ function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, he
       else reject(new Error(data.error));
     };
     worker.addEventListener('message', listen);
-    const message: ToWorker = { type: 'open', canvas: offscreen, width, height };
+    const message: ToWorker = { type: 'open', canvas: offscreen, width, height, build };
     worker.postMessage(message, [offscreen]);
   });
 }
 
-async function openOnMainThread(canvas: HTMLCanvasElement, width: number, height: number): Promise<RenderChannel> {
+async function openOnMainThread(canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild): Promise<RenderChannel> {
   const { CallQueue, RenderCore } = await import('./render-core');
-  const queue = new CallQueue(await RenderCore.create(canvas, width, height));
+  const queue = new CallQueue(await RenderCore.create(canvas, width, height, build));
   return { call: (method, args) => queue.run(method, args) };
 }
 
 export class Engine {
+  /** The wasm build the renderer runs. */
+  readonly build: WasmBuild;
   readonly #channel: RenderChannel;
   readonly #onRefused: (error: ViewerError) => void;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
@@ -109,20 +112,25 @@ export class Engine {
   #view: Projection | null = null;
 
   /**
-   * `channel` reaches a renderer already sized `width`×`height`; `onRefused` hears of a state or
-   * size the viewer refused (it keeps the previous one).
+   * `channel` reaches a renderer already sized `width`×`height` and running `build`; `onRefused`
+   * hears of a state or size the viewer refused (it keeps the previous one).
    */
-  constructor(channel: RenderChannel, width: number, height: number, onRefused: (error: ViewerError) => void) {
+  constructor(channel: RenderChannel, build: WasmBuild, width: number, height: number, onRefused: (error: ViewerError) => void) {
+    this.build = build;
     this.#channel = channel;
     this.#size = this.#sentSize = [width, height];
     this.#onRefused = onRefused;
   }
 
-  /** Starts the renderer, in a worker when the browser allows, and sizes it `width`×`height`. */
+  /**
+   * Starts the renderer, in a worker when the browser allows, with the wasm build this browser
+   * can run, and sizes it `width`×`height`.
+   */
   static async create(canvas: HTMLCanvasElement, width: number, height: number, onRefused: (error: ViewerError) => void): Promise<Engine> {
+    const build = chooseWasmBuild();
     const worker = await bootWorker();
-    const channel = worker ? await openWorker(worker, canvas, width, height) : await openOnMainThread(canvas, width, height);
-    return new Engine(channel, width, height, onRefused);
+    const channel = worker ? await openWorker(worker, canvas, width, height, build) : await openOnMainThread(canvas, width, height, build);
+    return new Engine(channel, build, width, height, onRefused);
   }
 
   /** Notes the state to show; it reaches the renderer with the next call that needs it. */

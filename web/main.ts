@@ -155,6 +155,9 @@ async function main(): Promise<void> {
   };
   let size = frameSize();
   const engine = await Engine.create(canvas, ...size, (error) => messages.alert(error.message));
+  // Which wasm build renders, for the stats line and for tests.
+  document.body.dataset.wasmBuild = engine.build;
+  const buildName = t(engine.build === 'simd128' ? 'buildSimd128' : 'buildScalar');
   const player = new Player(store);
   let modelName = t('presetFusiform');
 
@@ -251,7 +254,7 @@ async function main(): Promise<void> {
     const busy = state.play || performance.now() - lastChange < PREVIEW_MS;
     const preview = state.aa && busy && lastFullMs > SLOW_FRAME_MS;
     const frame = await engine.draw(preview);
-    stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1) });
+    stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1), build: buildName });
     canvas.setAttribute('aria-label', describe(state, modelName, t));
     readouts = frame.readouts;
     renderReadoutTable(table, readouts, t);

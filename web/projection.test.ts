@@ -1,12 +1,12 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initSync, Viewer } from './pkg/myomorph_wasm.js';
+import { initSync, Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { Projection } from './projection';
 import { defaultState, toViewParams, type Camera } from './state';
 
 beforeAll(() => {
-  initSync({ module: readFileSync(join(import.meta.dirname, 'pkg', 'myomorph_wasm_bg.wasm')) });
+  initSync({ module: readFileSync(join(import.meta.dirname, 'pkg-simd128', 'myomorph_simd128_bg.wasm')) });
 });
 
 /** A viewer showing the default scene from `cam`, and the main thread's projection of its frame. */

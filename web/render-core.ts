@@ -7,9 +7,10 @@
 // once and re-wraps it only when the buffer moves (a resize, or memory growth detaching the old
 // ArrayBuffer), so drawing a frame costs no allocation or copy beyond putImageData.
 
-import init, { Viewer, forceLengthCurve } from './pkg/myomorph_wasm.js';
+import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type ViewState } from './state';
+import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 
 type Canvas = OffscreenCanvas | HTMLCanvasElement;
 type Context = OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D;
@@ -19,29 +20,29 @@ function isOffscreen(canvas: Canvas): canvas is OffscreenCanvas {
 }
 
 export class RenderCore {
+  readonly #wasm: LoadedWasm;
   readonly #viewer: Viewer;
-  readonly #memory: WebAssembly.Memory;
   readonly #canvas: Canvas;
   readonly #context: Context;
   #image: ImageData | null = null;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
 
-  private constructor(viewer: Viewer, memory: WebAssembly.Memory, canvas: Canvas, context: Context) {
+  private constructor(wasm: LoadedWasm, viewer: Viewer, canvas: Canvas, context: Context) {
+    this.#wasm = wasm;
     this.#viewer = viewer;
-    this.#memory = memory;
     this.#canvas = canvas;
     this.#context = context;
   }
 
-  /** Streams and compiles the wasm module, then creates a viewer of the given size. */
-  static async create(canvas: Canvas, width: number, height: number): Promise<RenderCore> {
-    const exports = await init();
+  /** Streams and compiles the wasm `build`, then creates a viewer of the given size. */
+  static async create(canvas: Canvas, width: number, height: number, build: WasmBuild): Promise<RenderCore> {
+    const wasm = await loadWasm(build);
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
-    const viewer = new Viewer(width, height);
+    const viewer = new wasm.glue.Viewer(width, height);
     canvas.width = width;
     canvas.height = height;
-    return new RenderCore(viewer, exports.memory, canvas, context);
+    return new RenderCore(wasm, viewer, canvas, context);
   }
 
   /** Applies the state; throws with the viewer's message when it refuses a value. */
@@ -93,7 +94,7 @@ export class RenderCore {
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail {
     this.#viewer.renderThumbnail(frame, width, height);
-    const view = new Uint8ClampedArray(this.#memory.buffer, this.#viewer.thumbnailPtr(), width * height * 4);
+    const view = new Uint8ClampedArray(this.#wasm.memory.buffer, this.#viewer.thumbnailPtr(), width * height * 4);
     return { width, height, pixels: view.slice().buffer };
   }
 
@@ -113,7 +114,7 @@ export class RenderCore {
   }
 
   forceCurve(samples: number): ForceCurve {
-    const flat = forceLengthCurve(samples);
+    const flat = this.#wasm.glue.forceLengthCurve(samples);
     const pick = (offset: number) => Float64Array.from({ length: samples }, (_, i) => flat[i * 3 + offset]!);
     return { length: pick(0), active: pick(1), passive: pick(2) };
   }
@@ -128,8 +129,8 @@ export class RenderCore {
     const height = this.#viewer.height();
     const ptr = this.#viewer.framePtr();
     const image = this.#image;
-    if (image && image.data.buffer === this.#memory.buffer && image.data.byteOffset === ptr) return image;
-    const view = new Uint8ClampedArray(this.#memory.buffer, ptr, this.#viewer.frameLen());
+    if (image && image.data.buffer === this.#wasm.memory.buffer && image.data.byteOffset === ptr) return image;
+    const view = new Uint8ClampedArray(this.#wasm.memory.buffer, ptr, this.#viewer.frameLen());
     this.#image = new ImageData(view, width, height);
     return this.#image;
   }

@@ -4,6 +4,7 @@
 
 import type { RenderCore } from './render-core';
 import type { Camera } from './state';
+import type { WasmBuild } from './wasm-build';
 
 export interface MuscleReadout {
   name: string;
@@ -63,9 +64,12 @@ export type Method = 'setState' | 'resize' | 'usePreset' | 'loadFile' | 'draw' |
 export type Args<M extends Method> = Parameters<RenderCore[M]>;
 export type Result<M extends Method> = Awaited<ReturnType<RenderCore[M]>>;
 
-/** Main thread to worker. `open` comes first and once, with the canvas the worker draws on. */
+/**
+ * Main thread to worker. `open` comes first and once, with the canvas the worker draws on and the
+ * wasm build the page chose for this browser.
+ */
 export type ToWorker =
-  | { type: 'open'; canvas: OffscreenCanvas; width: number; height: number }
+  | { type: 'open'; canvas: OffscreenCanvas; width: number; height: number; build: WasmBuild }
   | { type: 'call'; id: number; method: Method; args: unknown[] };
 
 /**

@@ -1,7 +1,8 @@
-// Times the release wasm build on the same scenarios as `myomorph bench`: each frame is rendered
-// by the wasm module and timed here, since wasm32 has no clock of its own.
+// Times one release wasm build (`?build=simd128` or `?build=scalar`) on the same scenarios as
+// `myomorph bench`: each frame is rendered by the wasm module and timed here, since wasm32 has no
+// clock of its own.
 
-import init, { BenchScene, benchScenarios } from '../../web/pkg/myomorph_wasm.js';
+const BUILDS = ['simd128', 'scalar'];
 
 const WARMUP_FRAMES = 3;
 const MIN_FRAMES = 15;
@@ -14,8 +15,12 @@ function median(values) {
 }
 
 async function run() {
+  const query = new URLSearchParams(location.search);
+  const build = query.get('build');
+  if (!BUILDS.includes(build)) throw new Error(`?build= must be one of ${BUILDS.join(', ')}, got ${build}`);
+  const { default: init, BenchScene, benchScenarios } = await import(`../../web/pkg-${build}/myomorph_${build}.js`);
   await init();
-  const only = new URLSearchParams(location.search).get('scenario');
+  const only = query.get('scenario');
   const results = [];
   for (const name of benchScenarios()) {
     if (only && name !== only) continue;
@@ -37,6 +42,7 @@ async function run() {
       shading: scene.shading(),
       ms_per_frame: Number(median(times).toFixed(3)),
       frames_timed: times.length,
+      build,
     });
     scene.free();
   }

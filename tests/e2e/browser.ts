@@ -15,6 +15,8 @@ export interface AppPage {
   page: Page;
   /** URLs the page tried to fetch from any other host. */
   foreignRequests: string[];
+  /** Every URL the page and its workers requested, in order. */
+  requests: string[];
   /** Messages the page logged as errors, and uncaught exceptions. */
   errors: string[];
 }
@@ -36,7 +38,9 @@ export async function openApp(
   const page = await context.newPage();
   const origin = new URL(baseUrl).origin;
   const foreignRequests: string[] = [];
+  const requests: string[] = [];
   const errors: string[] = [];
+  context.on('request', (request) => requests.push(request.url()));
   await page.route('**/*', (route) => {
     const url = route.request().url();
     if (url.startsWith(origin) || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
@@ -55,7 +59,7 @@ export async function openApp(
   if (beforeLoad) await page.addInitScript(beforeLoad);
   await page.goto(`${baseUrl}${query}`);
   await waitForFrames(page, 1);
-  return { page, foreignRequests, errors };
+  return { page, foreignRequests, requests, errors };
 }
 
 /** Waits until the page has drawn at least `count` frames since it loaded. */

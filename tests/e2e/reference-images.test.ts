@@ -1,8 +1,9 @@
-// The wasm build, run in Chromium, renders the scenes of myomorph_core::reference_scenes and must
-// match the reviewed PNGs in tests/reference/ that the native test
-// (rust/core/tests/reference_images.rs) compares with. The match is exact, as natively: the
-// wasm frames are bit for bit the native ones. On a mismatch the wasm frame and a diff image go
-// to tests/output/<name>.wasm.png and <name>.wasm.diff.png.
+// Both wasm builds, simd128 and scalar, run in Chromium, render the scenes of
+// myomorph_core::reference_scenes and must match the reviewed PNGs in tests/reference/ that the
+// native test (rust/core/tests/reference_images.rs) compares with. The match is exact, as
+// natively: each build's frames are bit for bit the native ones, so the browser's choice of build
+// never changes a pixel. On a mismatch the wasm frame and a diff image go to
+// tests/output/<name>.wasm-<build>.png and <name>.wasm-<build>.diff.png.
 
 import { mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -10,6 +11,7 @@ import { PNG } from 'pngjs';
 import type { Browser } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { serveStatic } from '../../scripts/static-server.mjs';
+import type { WasmBuild } from '../../web/wasm-build';
 import { launch } from './browser';
 
 const root = join(import.meta.dirname, '..', '..');
@@ -29,32 +31,38 @@ interface Frame {
 
 type PageFrames = { name: string; width: number; height: number; rgba: string }[] | { error: string };
 
+const BUILDS: readonly WasmBuild[] = ['simd128', 'scalar'];
+
 let browser: Browser;
 let closeServer: () => Promise<void>;
-const frames = new Map<string, Frame>();
+const frames = new Map<WasmBuild, Map<string, Frame>>();
 
-beforeAll(async () => {
-  // The page imports ../../web/pkg/, so this server serves the repository root.
-  const server = await serveStatic(root, '/', root);
-  closeServer = server.close;
-  browser = await launch();
+/** Renders every reference scene with `build` on the reference page. */
+async function renderScenes(origin: string, build: WasmBuild): Promise<Map<string, Frame>> {
   const page = await browser.newPage();
   const errors: string[] = [];
   page.on('pageerror', (error) => errors.push(error.message));
   page.on('console', (message) => {
     if (message.type() === 'error') errors.push(message.text());
   });
-  await page.goto(`${server.origin}/tests/reference-page/index.html`);
+  await page.goto(`${origin}/tests/reference-page/index.html?build=${build}`);
   await page
     .waitForFunction(() => 'referenceFrames' in window, undefined, { timeout: 30_000 })
     .catch(() => {
-      throw new Error(`the reference page did not start: ${errors.join('; ') || 'no error logged'}`);
+      throw new Error(`the reference page (${build}) did not start: ${errors.join('; ') || 'no error logged'}`);
     });
   const result = await page.evaluate(() => (window as unknown as { referenceFrames: Promise<PageFrames> }).referenceFrames);
-  if ('error' in result) throw new Error(`the reference page failed: ${result.error}`);
-  for (const { name, width, height, rgba } of result) {
-    frames.set(name, { name, width, height, rgba: new Uint8Array(Buffer.from(rgba, 'base64')) });
-  }
+  await page.close();
+  if ('error' in result) throw new Error(`the reference page (${build}) failed: ${result.error}`);
+  return new Map(result.map(({ name, width, height, rgba }) => [name, { name, width, height, rgba: new Uint8Array(Buffer.from(rgba, 'base64')) }]));
+}
+
+beforeAll(async () => {
+  // The page imports ../../web/pkg-<build>/, so this server serves the repository root.
+  const server = await serveStatic(root, '/', root);
+  closeServer = server.close;
+  browser = await launch();
+  for (const build of BUILDS) frames.set(build, await renderScenes(server.origin, build));
 });
 afterAll(async () => {
   await browser?.close();
@@ -62,15 +70,15 @@ afterAll(async () => {
 });
 
 /**
- * Compares a wasm frame with its reference PNG exactly and returns null when they match;
+ * Compares a frame of `build` with its reference PNG exactly and returns null when they match;
  * otherwise writes the frame and a diff image (differing pixels red, others a faint grey copy)
  * and returns the count, bounding box and first differing pixels.
  */
-function mismatch(frame: Frame): string | null {
+function mismatch(frame: Frame, build: WasmBuild): string | null {
   const reference = PNG.sync.read(readFileSync(join(referenceDir, `${frame.name}.png`)));
   const { width, height, rgba } = frame;
   if (reference.width !== width || reference.height !== height) {
-    return `${frame.name}: reference is ${reference.width}×${reference.height}, wasm frame is ${width}×${height}`;
+    return `${frame.name}: reference is ${reference.width}×${reference.height}, ${build} frame is ${width}×${height}`;
   }
   const diff = new PNG({ width, height });
   const differing: { x: number; y: number; got: number[]; expected: number[] }[] = [];
@@ -86,8 +94,9 @@ function mismatch(frame: Frame): string | null {
   mkdirSync(outputDir, { recursive: true });
   const actual = new PNG({ width, height });
   actual.data.set(rgba);
-  writeFileSync(join(outputDir, `${frame.name}.wasm.png`), PNG.sync.write(actual));
-  writeFileSync(join(outputDir, `${frame.name}.wasm.diff.png`), PNG.sync.write(diff));
+  const output = `${frame.name}.wasm-${build}`;
+  writeFileSync(join(outputDir, `${output}.png`), PNG.sync.write(actual));
+  writeFileSync(join(outputDir, `${output}.diff.png`), PNG.sync.write(diff));
   const xs = differing.map((d) => d.x);
   const ys = differing.map((d) => d.y);
   const first = differing
@@ -95,20 +104,20 @@ function mismatch(frame: Frame): string | null {
     .map((d) => `(${d.x},${d.y}) got [${d.got}] expected [${d.expected}]`)
     .join(', ');
   return (
-    `${frame.name}: ${differing.length} of ${width * height} pixels differ, ` +
+    `${frame.name} (${build}): ${differing.length} of ${width * height} pixels differ, ` +
     `within x ${Math.min(...xs)}..=${Math.max(...xs)} y ${Math.min(...ys)}..=${Math.max(...ys)}; ` +
-    `first: ${first}; see tests/output/${frame.name}.wasm.diff.png`
+    `first: ${first}; see tests/output/${output}.diff.png`
   );
 }
 
-describe('the wasm build in Chromium', () => {
+describe.each(BUILDS)('the %s wasm build in Chromium', (build) => {
   it('renders a scene for every reference PNG and no other', () => {
-    expect([...frames.keys()].sort()).toEqual(referenceNames);
+    expect([...(frames.get(build)?.keys() ?? [])].sort()).toEqual(referenceNames);
   });
 
   it.each(referenceNames)('renders %s exactly like its reference PNG', (name) => {
-    const frame = frames.get(name);
-    if (!frame) throw new Error(`the wasm build has no reference scene ${name}`);
-    expect(mismatch(frame)).toBeNull();
+    const frame = frames.get(build)?.get(name);
+    if (!frame) throw new Error(`the ${build} build has no reference scene ${name}`);
+    expect(mismatch(frame, build)).toBeNull();
   });
 });

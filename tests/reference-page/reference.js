@@ -1,7 +1,8 @@
-// Renders every reference scene with the release wasm build and hands the RGBA frames to the
-// browser test (tests/e2e/reference-images.test.ts), which compares them with tests/reference/.
+// Renders every reference scene with one release wasm build (`?build=simd128` or `?build=scalar`)
+// and hands the RGBA frames to the browser test (tests/e2e/reference-images.test.ts), which
+// compares them with tests/reference/.
 
-import init, { ReferenceScene, referenceScenes } from '../../web/pkg/myomorph_wasm.js';
+const BUILDS = ['simd128', 'scalar'];
 
 function base64(bytes) {
   let binary = '';
@@ -12,6 +13,9 @@ function base64(bytes) {
 }
 
 async function run() {
+  const build = new URLSearchParams(location.search).get('build');
+  if (!BUILDS.includes(build)) throw new Error(`?build= must be one of ${BUILDS.join(', ')}, got ${build}`);
+  const { default: init, ReferenceScene, referenceScenes } = await import(`../../web/pkg-${build}/myomorph_${build}.js`);
   const wasm = await init();
   const frames = [];
   for (const name of referenceScenes()) {
