@@ -7,6 +7,7 @@
 // once and re-wraps it only when the buffer moves (a resize, or memory growth detaching the old
 // ArrayBuffer), so drawing a frame costs no allocation or copy beyond putImageData.
 
+// The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type ViewState } from './state';

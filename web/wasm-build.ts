@@ -1,9 +1,12 @@
 // Which of the two wasm builds runs here, and loading it. The simd128 build (wasm SIMD, four
 // lanes at a time) is for browsers that can compile it; the scalar build computes the same pixels
 // without SIMD, for those that cannot (Safari before 16.4, for one). The page chooses once and
-// tells the render worker, so both always run the same build and a test can force the fallback
-// from the page alone. Each build is its own chunk, so a browser downloads only the one it runs.
+// tells the render worker, so the page knows which build runs and a test can force the fallback
+// from the page alone (init scripts do not reach workers). Each build is its own chunk, so a
+// browser downloads only the one it runs.
 
+// Both builds' glue is generated from the same crate with the same interface, so the simd128
+// build's types stand for either.
 import type * as Glue from './pkg-simd128/myomorph_simd128.js';
 
 export type WasmBuild = 'simd128' | 'scalar';

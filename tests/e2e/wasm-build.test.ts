@@ -35,7 +35,9 @@ async function open(options: OpenOptions = {}): Promise<{ page: Page; errors: st
   return { page, errors, wasmFiles };
 }
 
+/** Checks that the page loaded its build within its Content-Security-Policy and drew the muscle. */
 async function expectDrawsTheMuscle(page: Page): Promise<Pixels> {
+  expect(await page.evaluate(() => (window as unknown as { cspViolations: string[] }).cspViolations)).toEqual([]);
   const frame = await canvasPixels(page);
   expect(silhouette(frame, pixel(frame, 1, 1)).count, 'pixels of the muscle').toBeGreaterThan(1000);
   return frame;
