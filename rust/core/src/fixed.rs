@@ -25,9 +25,11 @@ pub struct FDot8(pub i32);
 
 impl FDot8 {
     /// Rounds to the nearest 1/256 of a sample, ties to even, by the magic-number trick: adding
-    /// 1.5·2²³ leaves no fractional bits in an f32, so the addition itself rounds. That is plain
-    /// IEEE arithmetic, identical on x86 and wasm, where `floor`/`round` would be a libm call on
-    /// x86 without SSE4.1 (measured at 4% of a flat-shaded frame).
+    /// 1.5·2²³ leaves no fractional bits in an f32, so the addition itself rounds, and for
+    /// magnitudes up to 2²² the sum's bit pattern is the magic number's plus the rounded value.
+    /// That is plain IEEE arithmetic, identical on x86 and wasm, where `floor`/`round` would be a
+    /// libm call on x86 without SSE4.1 (measured at 4% of a flat-shaded frame), and reading the
+    /// bits spares the saturating float-to-int conversion (8% of the arm's flat frame).
     #[inline]
     pub fn from_f32(v: f32) -> FDot8 {
         debug_assert!(
@@ -35,7 +37,7 @@ impl FDot8 {
             "screen coordinate {v} is outside the guard band of ±{MAX_COORD_PX} samples"
         );
         const MAGIC: f32 = 12_582_912.0;
-        FDot8(((v * SUBPIXEL_ONE as f32 + MAGIC) - MAGIC) as i32)
+        FDot8((v * SUBPIXEL_ONE as f32 + MAGIC).to_bits() as i32 - MAGIC.to_bits() as i32)
     }
 
     /// The sample column or row containing this coordinate.
@@ -76,6 +78,8 @@ mod tests {
             (-3.25, -832),
             (0.3, 77),
             (1000.3, 256077),
+            (MAX_COORD_PX, 1 << 22),
+            (-MAX_COORD_PX, -(1 << 22)),
         ] {
             assert_eq!(
                 FDot8::from_f32(v).0,
@@ -83,6 +87,16 @@ mod tests {
                 "{v} snapped to {:?}",
                 FDot8::from_f32(v)
             );
+        }
+    }
+
+    #[test]
+    fn snapping_agrees_with_rounding_across_the_guard_band() {
+        let mut v = -MAX_COORD_PX;
+        while v <= MAX_COORD_PX {
+            let expected = (v as f64 * SUBPIXEL_ONE as f64).round_ties_even() as i32;
+            assert_eq!(FDot8::from_f32(v).0, expected, "{v}");
+            v += 0.377;
         }
     }
 
