@@ -106,17 +106,33 @@ pub fn sample_bounds(v: &[ScreenVertex; 3], width: u32, height: u32) -> Option<R
     (x0 <= x1 && y0 <= y1).then_some(Rect { x0, y0, x1, y1 })
 }
 
+/// What the rasterizer does with the samples it finds.
+pub trait Shade {
+    /// Colours a covered sample that passed the depth test; `color` is its RGBA8.
+    fn sample(&mut self, fragment: &Fragment, color: &mut [u8]);
+
+    /// Called after each row with the whole colour plane, so that a shader which batches its
+    /// samples can write the colours it holds before its batch overflows.
+    #[inline]
+    fn row_done(&mut self, _color: &mut [u8]) {}
+}
+
+/// A closure from fragment to colour shades each sample as it comes.
+impl<F: FnMut(&Fragment) -> [u8; 4]> Shade for F {
+    #[inline]
+    fn sample(&mut self, fragment: &Fragment, color: &mut [u8]) {
+        color.copy_from_slice(&self(fragment));
+    }
+}
+
 /// Fills a triangle whose [`doubled_area`] is positive (others are skipped), calling `shade`
 /// for each covered sample that passes the depth test. Returns the number of samples written.
-pub fn fill_triangle<F>(
+pub fn fill_triangle<S: Shade>(
     target: &mut Target,
     v: &[ScreenVertex; 3],
     want_edge_distance: bool,
-    shade: F,
-) -> u32
-where
-    F: FnMut(&Fragment) -> [u8; 4],
-{
+    shade: S,
+) -> u32 {
     let area = doubled_area(v);
     if area <= 0 {
         return 0;
@@ -130,17 +146,14 @@ where
 /// [`fill_triangle`] for a caller that has already computed the triangle's positive `area`
 /// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
 /// with them; computing them twice measured a tenth of the per-triangle cost.
-pub fn fill_bounded<F>(
+pub fn fill_bounded<S: Shade>(
     target: &mut Target,
     v: &[ScreenVertex; 3],
     area: i64,
     bounds: Rect,
     want_edge_distance: bool,
-    mut shade: F,
-) -> u32
-where
-    F: FnMut(&Fragment) -> [u8; 4],
-{
+    mut shade: S,
+) -> u32 {
     debug_assert!(
         area > 0 && area == doubled_area(v),
         "area {area} is not the triangle's positive doubled area {}",
@@ -214,7 +227,7 @@ where
                         edge_distance,
                     };
                     *depth = z;
-                    color.copy_from_slice(&shade(&fragment));
+                    shade.sample(&fragment, color);
                     written += 1;
                 }
             } else if entered {
@@ -224,6 +237,7 @@ where
                 e[k] += step_x[k];
             }
         }
+        shade.row_done(target.color);
         for k in 0..3 {
             row[k] += step_y[k];
         }
@@ -257,7 +271,7 @@ mod tests {
             written: Rect::EMPTY,
         };
         for t in triangles {
-            fill_triangle(&mut target, t, false, |f| {
+            fill_triangle(&mut target, t, false, |f: &Fragment| {
                 count[(f.y * width + f.x) as usize] += 1;
                 [0; 4]
             });
@@ -295,8 +309,14 @@ mod tests {
             depth: &mut depth,
             written: Rect::EMPTY,
         };
-        assert_eq!(fill_triangle(&mut target, &[a, b, c], false, |_| [1; 4]), 0);
-        assert_eq!(fill_triangle(&mut target, &[a, c, b], false, |_| [1; 4]), 6);
+        assert_eq!(
+            fill_triangle(&mut target, &[a, b, c], false, |_: &Fragment| [1; 4]),
+            0
+        );
+        assert_eq!(
+            fill_triangle(&mut target, &[a, c, b], false, |_: &Fragment| [1; 4]),
+            6
+        );
     }
 
     /// Perspective-correct weights must land on the point of the triangle that the sample's
@@ -333,7 +353,7 @@ mod tests {
             depth: &mut depth,
             written: Rect::EMPTY,
         };
-        fill_triangle(&mut target, &sv, false, |frag| {
+        fill_triangle(&mut target, &sv, false, |frag: &Fragment| {
             let (b1, b2) = frag.perspective(&sv);
             let interpolated = ps[0] + (ps[1] - ps[0]) * b1 + (ps[2] - ps[0]) * b2;
             let linear = ps[0] + (ps[1] - ps[0]) * frag.w1 + (ps[2] - ps[0]) * frag.w2;

@@ -22,7 +22,9 @@ use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
 use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
-use crate::raster::{doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Target};
+use crate::raster::{
+    doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Shade, Target,
+};
 use crate::scene::PosedPart;
 use crate::shade::{Irradiance, PreparedLights, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
@@ -131,6 +133,7 @@ struct Scratch {
     codes: Vec<u8>,
     screen: Vec<ScreenVertex>,
     vertex_light: Vec<Irradiance>,
+    pending: Vec<PendingSample>,
     clipper: Clipper,
 }
 
@@ -142,6 +145,7 @@ impl Scratch {
             + self.codes.capacity()
             + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
             + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
+            + self.pending.capacity() * std::mem::size_of::<PendingSample>()
     }
 }
 
@@ -284,6 +288,9 @@ impl Renderer {
             factor,
         );
         let (width, height) = (target_fb.width(), target_fb.height());
+        // Room for a full batch of Phong samples plus the longest row, reserved whatever the
+        // shading so that switching modes allocates nothing either.
+        scratch.pending.reserve(PHONG_BATCH + width as usize);
         let (color, depth) = target_fb.buffers_mut();
         let mut target = Target {
             width,
@@ -437,6 +444,7 @@ fn draw(
         None => 1.0,
     };
     let positions = d.positions;
+    let wire = frame.wire_half_width;
     let geometry = Geometry {
         clip: &scratch.clip,
         codes: &scratch.codes,
@@ -460,11 +468,23 @@ fn draw(
                 let shade = |face: &(Irradiance, [u8; 4]), v: &Varyings, b: Weights| {
                     tables.encode_opaque(surface.colour(&face.0, stripe_at(v, 0, b)))
                 };
-                triangles(geometry, target, frame, d, 3, vary, face, shade, stats);
+                let mut sink = Immediate { shade, wire };
+                triangles(geometry, target, frame, d, 3, vary, face, &mut sink, stats);
             } else {
                 // One colour per triangle: the sample loop only tests depth and stores it.
                 let shade = |face: &(Irradiance, [u8; 4]), _: &Varyings, _: Weights| face.1;
-                triangles(geometry, target, frame, d, 0, |_, _| {}, face, shade, stats);
+                let mut sink = Immediate { shade, wire };
+                triangles(
+                    geometry,
+                    target,
+                    frame,
+                    d,
+                    0,
+                    |_, _| {},
+                    face,
+                    &mut sink,
+                    stats,
+                );
             }
         }
         Shading::Gouraud => {
@@ -496,7 +516,18 @@ fn draw(
                 };
                 tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
             };
-            triangles(geometry, target, frame, d, n, vary, |_, _| (), shade, stats);
+            let mut sink = Immediate { shade, wire };
+            triangles(
+                geometry,
+                target,
+                frame,
+                d,
+                n,
+                vary,
+                |_, _| (),
+                &mut sink,
+                stats,
+            );
         }
         Shading::Phong => {
             let n = if striation.is_some() { 9 } else { 6 };
@@ -508,15 +539,17 @@ fn draw(
                     put(out, 6, positions[i]);
                 }
             };
-            let shade = |&flip: &bool, v: &Varyings, b: Weights| {
-                let p = interpolate(v, 3, b);
-                let (mut normal, towards) =
-                    surface.normal_and_view(&frame.viewer, p, interpolate(v, 0, b));
-                if flip {
-                    normal = -normal;
-                }
-                let e = surface.irradiance_towards(frame.lights(), towards, p, normal);
-                tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
+            let queue = &mut scratch.pending;
+            queue.clear();
+            let mut batch = PhongBatch {
+                queue,
+                width: target.width,
+                surface: &surface,
+                lights: frame.lights(),
+                viewer: &frame.viewer,
+                tables,
+                striation,
+                wire,
             };
             triangles(
                 geometry,
@@ -526,9 +559,10 @@ fn draw(
                 n,
                 vary,
                 |_, flip| flip,
-                shade,
+                &mut batch,
                 stats,
             );
+            batch.flush(target.color);
         }
     }
 }
@@ -577,45 +611,192 @@ fn orient(sv: [ScreenVertex; 3], target: &Target, frame: &Frame, closed: bool) -
     })
 }
 
-/// Rasterizes one oriented triangle. Its varyings and face data are made on its first covered
-/// sample: at depth 7 most triangles are smaller than a pixel and many cover no sample centre at
-/// all, and per-face lighting of those measured an eighth of a flat frame.
+/// Where the triangle loop sends each covered sample that passed the depth test, with its
+/// triangle's varyings and face data and its perspective-correct weights.
+trait SampleSink<Face> {
+    fn sample(
+        &mut self,
+        face: &Face,
+        v: &Varyings,
+        weights: Weights,
+        f: &Fragment,
+        color: &mut [u8],
+    );
+
+    /// After each rasterized row, with the whole colour plane (see [`Shade::row_done`]).
+    #[inline]
+    fn row_done(&mut self, _color: &mut [u8]) {}
+}
+
+/// Shades each sample as it comes with `shade`, then lays the wireframe over it.
+struct Immediate<S> {
+    shade: S,
+    wire: Option<f32>,
+}
+
+impl<Face, S: Fn(&Face, &Varyings, Weights) -> [u8; 4]> SampleSink<Face> for Immediate<S> {
+    #[inline]
+    fn sample(
+        &mut self,
+        face: &Face,
+        v: &Varyings,
+        weights: Weights,
+        f: &Fragment,
+        color: &mut [u8],
+    ) {
+        let mut c = (self.shade)(face, v, weights);
+        if let Some(half) = self.wire {
+            c = wire_over(c, f.edge_distance, half);
+        }
+        color.copy_from_slice(&c);
+    }
+}
+
+/// Samples waiting in a [`PhongBatch`] before it lights them.
+const PHONG_BATCH: usize = 64;
+
+/// One Phong sample waiting to be lit.
+#[derive(Clone, Copy, Debug, Default)]
+struct PendingSample {
+    /// Index of the sample in the target.
+    index: u32,
+    /// Interpolated, not yet normalised.
+    normal: Vec3,
+    position: Vec3,
+    stripe: f32,
+    flip: bool,
+    edge_distance: f32,
+}
+
+/// Phong shading four samples at a time: samples are collected as the rasterizer finds them
+/// (their depth is already written) and lit in batches by [`SurfaceModel::phong4`], whose lanes
+/// share the long chain of square roots and divisions each sample needs. Colours are written
+/// in the order the samples came, so where two samples of a batch cover the same sample the
+/// later one wins, as it does when shading at once. A batch is written out after a row once it
+/// holds [`PHONG_BATCH`] samples, and at the end of each drawable.
+struct PhongBatch<'a> {
+    queue: &'a mut Vec<PendingSample>,
+    width: u32,
+    surface: &'a SurfaceModel,
+    lights: &'a PreparedLights,
+    viewer: &'a Viewer,
+    tables: &'a SrgbTables,
+    striation: Option<Striation>,
+    wire: Option<f32>,
+}
+
+impl PhongBatch<'_> {
+    fn flush(&mut self, color: &mut [u8]) {
+        for chunk in self.queue.chunks(4) {
+            // A short last chunk repeats its first sample in the spare lanes.
+            let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
+            let lane = [pick(0), pick(1), pick(2), pick(3)];
+            let lit = self.surface.phong4(
+                self.lights,
+                self.viewer,
+                lane.map(|s| s.normal),
+                lane.map(|s| s.position),
+                lane.map(|s| s.flip),
+                lane.map(|s| s.stripe),
+            );
+            for (s, linear) in chunk.iter().zip(lit) {
+                let mut c = self.tables.encode_opaque(linear);
+                if let Some(half) = self.wire {
+                    c = wire_over(c, s.edge_distance, half);
+                }
+                let i = s.index as usize * 4;
+                color[i..i + 4].copy_from_slice(&c);
+            }
+        }
+        self.queue.clear();
+    }
+}
+
+impl SampleSink<bool> for PhongBatch<'_> {
+    #[inline]
+    fn sample(&mut self, &flip: &bool, v: &Varyings, b: Weights, f: &Fragment, _: &mut [u8]) {
+        self.queue.push(PendingSample {
+            index: f.y * self.width + f.x,
+            normal: interpolate(v, 0, b),
+            position: interpolate(v, 3, b),
+            stripe: self
+                .striation
+                .map_or(1.0, |s| s.factor(interpolate(v, 6, b))),
+            flip,
+            edge_distance: f.edge_distance,
+        });
+    }
+
+    #[inline]
+    fn row_done(&mut self, color: &mut [u8]) {
+        if self.queue.len() >= PHONG_BATCH {
+            self.flush(color);
+        }
+    }
+}
+
+/// Hands one triangle's samples to a sink, making the triangle's varyings and face data on its
+/// first covered sample: at depth 7 most triangles are smaller than a pixel and many cover no
+/// sample centre at all, and per-face lighting of those measured an eighth of a flat frame.
+struct Lazy<'a, Face, K, M> {
+    sv: &'a [ScreenVertex; 3],
+    n: usize,
+    make: M,
+    made: Option<(Varyings, Face)>,
+    sink: &'a mut K,
+}
+
+impl<Face, K: SampleSink<Face>, M: Fn() -> (Varyings, Face)> Shade for Lazy<'_, Face, K, M> {
+    #[inline]
+    fn sample(&mut self, f: &Fragment, color: &mut [u8]) {
+        let make = &self.make;
+        let (v, face) = self.made.get_or_insert_with(make);
+        let weights = if self.n > 0 {
+            f.perspective(self.sv)
+        } else {
+            (0.0, 0.0)
+        };
+        self.sink.sample(face, v, weights, f, color);
+    }
+
+    #[inline]
+    fn row_done(&mut self, color: &mut [u8]) {
+        self.sink.row_done(color);
+    }
+}
+
+/// Rasterizes one oriented triangle into `sink` (see [`Lazy`]).
 #[inline]
-fn fill_lazy<Face, S, M>(
+fn fill_lazy<Face, K, M>(
     target: &mut Target,
     o: &Oriented,
-    wire: Option<f32>,
+    wire: bool,
     n: usize,
-    shade: &S,
+    sink: &mut K,
     make: M,
 ) where
-    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    K: SampleSink<Face>,
     M: Fn() -> (Varyings, Face),
 {
     let Some(bounds) = o.bounds else {
         return;
     };
-    let sv = &o.sv;
-    let mut made: Option<(Varyings, Face)> = None;
-    let mut colour = |f: &Fragment| {
-        let (vs, fd) = made.get_or_insert_with(&make);
-        let weights = if n > 0 { f.perspective(sv) } else { (0.0, 0.0) };
-        shade(fd, vs, weights)
+    let lazy = Lazy {
+        sv: &o.sv,
+        n,
+        make,
+        made: None,
+        sink,
     };
-    match wire {
-        None => fill_bounded(target, sv, o.area, bounds, false, colour),
-        Some(half) => fill_bounded(target, sv, o.area, bounds, true, |f| {
-            wire_over(colour(f), f.edge_distance, half)
-        }),
-    };
+    fill_bounded(target, &o.sv, o.area, bounds, wire, lazy);
 }
 
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
 /// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
-/// triangle is seen from behind), `shade` colours a sample from the varyings and the
+/// triangle is seen from behind), `sink` colours a sample from the varyings and the
 /// perspective-correct weights (left at zero when there are no varyings).
 #[allow(clippy::too_many_arguments)]
-fn triangles<V, F, Face, S>(
+fn triangles<V, F, Face, K>(
     g: Geometry,
     target: &mut Target,
     frame: &Frame,
@@ -623,16 +804,16 @@ fn triangles<V, F, Face, S>(
     n: usize,
     vary: V,
     face: F,
-    shade: S,
+    sink: &mut K,
     stats: &mut RenderStats,
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
     F: Fn([usize; 3], bool) -> Face,
     Face: Copy,
-    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    K: SampleSink<Face>,
 {
     let vertex_count = g.clip.len();
-    let wire = frame.wire_half_width;
+    let wire = frame.wire_half_width.is_some();
     let varyings_of = |t: [usize; 3], swapped: bool| {
         let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
         let order = if swapped { [t[0], t[2], t[1]] } else { t };
@@ -654,7 +835,7 @@ fn triangles<V, F, Face, S>(
             let Some(o) = orient(t.map(|i| g.screen[i]), target, frame, d.closed) else {
                 continue;
             };
-            fill_lazy(target, &o, wire, n, &shade, || {
+            fill_lazy(target, &o, wire, n, sink, || {
                 (varyings_of(t, o.swapped), face(t, o.back))
             });
             stats.triangles_drawn += 1;
@@ -684,7 +865,7 @@ fn triangles<V, F, Face, S>(
             };
             let fd = *face_data.get_or_insert_with(|| face(t, o.back));
             let vs = order.map(|v| v.varyings);
-            fill_lazy(target, &o, wire, n, &shade, || (vs, fd));
+            fill_lazy(target, &o, wire, n, sink, || (vs, fd));
         }
         stats.triangles_drawn += face_data.is_some() as usize;
     }

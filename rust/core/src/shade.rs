@@ -114,6 +114,18 @@ impl LightGroup {
 pub struct PreparedLights {
     groups: [LightGroup; MAX_LIGHTS / 4],
     group_count: usize,
+    /// The same lights one by one, for [`SurfaceModel::phong4`], which puts samples in the lanes.
+    singles: [SingleLight; MAX_LIGHTS],
+    count: usize,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct SingleLight {
+    position: Vec3,
+    /// colour × intensity.
+    radiance: Vec3,
+    /// 1/d0², or 0 for no falloff.
+    falloff: f32,
 }
 
 impl Default for PreparedLights {
@@ -151,18 +163,32 @@ impl PreparedLights {
                 len: chunk.len(),
             };
         }
+        let mut singles = [SingleLight::default(); MAX_LIGHTS];
+        for (single, l) in singles.iter_mut().zip(lights) {
+            *single = SingleLight {
+                position: l.position,
+                radiance: l.colour * l.intensity,
+                falloff: if l.falloff {
+                    1.0 / (FALLOFF_DISTANCE * FALLOFF_DISTANCE)
+                } else {
+                    0.0
+                },
+            };
+        }
         PreparedLights {
             groups,
             group_count: lights.len().div_ceil(4),
+            singles,
+            count: lights.len(),
         }
     }
 
     pub fn len(&self) -> usize {
-        self.groups[..self.group_count].iter().map(|g| g.len).sum()
+        self.count
     }
 
     pub fn is_empty(&self) -> bool {
-        self.group_count == 0
+        self.count == 0
     }
 }
 
@@ -319,6 +345,103 @@ impl SurfaceModel {
             diffuse: diffuse.to_vec3(),
             specular: specular.to_vec3(),
         }
+    }
+
+    /// The Phong colour of four samples at once, one per lane: for each, the interpolated
+    /// (unnormalised) normal `n`, the position `p`, whether it is seen from behind (`flip`, which
+    /// turns the normal round) and its striation factor. Lane for lane it does the arithmetic of
+    /// [`SurfaceModel::normal_and_view`], [`SurfaceModel::irradiance_towards`] and
+    /// [`SurfaceModel::colour`], so it returns their colours bit for bit
+    /// (`four_samples_shade_like_one`); doing four at a time shares the long chain of square
+    /// roots and divisions per sample, which is what bounds Phong's speed.
+    pub fn phong4(
+        &self,
+        lights: &PreparedLights,
+        viewer: &Viewer,
+        n: [Vec3; 4],
+        p: [Vec3; 4],
+        flip: [bool; 4],
+        stripe: [f32; 4],
+    ) -> [Vec3; 4] {
+        let zero = F32x4::ZERO;
+        let one = F32x4::splat(1.0);
+        let lanes =
+            |v: &[Vec3; 4], c: usize| F32x4::from_array([v[0][c], v[1][c], v[2][c], v[3][c]]);
+        let (px, py, pz) = (lanes(&p, 0), lanes(&p, 1), lanes(&p, 2));
+        let normalize = |x: F32x4, y: F32x4, z: F32x4| {
+            let r = one / (x * x + y * y + z * z).sqrt();
+            let ok = r.gt(zero).and(F32x4::splat(f32::INFINITY).gt(r));
+            (
+                ok.select(x * r, zero),
+                ok.select(y * r, zero),
+                ok.select(z * r, zero),
+            )
+        };
+        let (nx, ny, nz) = normalize(lanes(&n, 0), lanes(&n, 1), lanes(&n, 2));
+        let sign = F32x4::from_array(flip.map(|f| if f { -1.0 } else { 1.0 }));
+        let (nx, ny, nz) = (nx * sign, ny * sign, nz * sign);
+        let highlights = self.ks > 0.0;
+        let (vx, vy, vz) = match *viewer {
+            Viewer::At(eye) if highlights => normalize(
+                F32x4::splat(eye.x) - px,
+                F32x4::splat(eye.y) - py,
+                F32x4::splat(eye.z) - pz,
+            ),
+            Viewer::Direction(d) if highlights => {
+                (F32x4::splat(d.x), F32x4::splat(d.y), F32x4::splat(d.z))
+            }
+            _ => (zero, zero, zero),
+        };
+        let mut diffuse = [zero; 3];
+        let mut specular = [zero; 3];
+        let cutoff2 = F32x4::splat(self.highlight_cutoff2);
+        for light in &lights.singles[..lights.count] {
+            let tx = F32x4::splat(light.position.x) - px;
+            let ty = F32x4::splat(light.position.y) - py;
+            let tz = F32x4::splat(light.position.z) - pz;
+            let cos_times_d = nx * tx + ny * ty + nz * tz;
+            let lit = cos_times_d.gt(zero);
+            if lit.bitmask() == 0 {
+                continue;
+            }
+            let d2 = tx * tx + ty * ty + tz * tz;
+            let inv_d = one / d2.sqrt();
+            let radiance = light.radiance.to_array().map(F32x4::splat);
+            let radiance = if light.falloff > 0.0 {
+                let attenuation = one / (one + d2 * F32x4::splat(light.falloff));
+                radiance.map(|r| r * attenuation)
+            } else {
+                radiance
+            };
+            let facing = lit.select(cos_times_d * inv_d, zero);
+            for c in 0..3 {
+                diffuse[c] = diffuse[c] + radiance[c] * facing;
+            }
+            if highlights {
+                let (hx, hy, hz) = (tx * inv_d + vx, ty * inv_d + vy, tz * inv_d + vz);
+                let h2 = hx * hx + hy * hy + hz * hz;
+                let cos_h = nx * hx + ny * hy + nz * hz;
+                let bright = lit
+                    .and(cos_h.gt(zero))
+                    .and((cos_h * cos_h).gt(cutoff2 * h2));
+                if bright.bitmask() != 0 {
+                    let shine = bright.select(powi4(cos_h / h2.sqrt(), self.exponent), zero);
+                    for c in 0..3 {
+                        specular[c] = specular[c] + radiance[c] * shine;
+                    }
+                }
+            }
+        }
+        let stripe = F32x4::from_array(stripe);
+        let ks = F32x4::splat(self.ks);
+        let channel = |c: usize| {
+            (F32x4::splat(self.ambient[c])
+                + F32x4::splat(self.diffuse[c]) * diffuse[c] * stripe
+                + specular[c] * ks)
+                .to_array()
+        };
+        let [r, g, b] = [channel(0), channel(1), channel(2)];
+        [0, 1, 2, 3].map(|i| Vec3::new(r[i], g[i], b[i]))
     }
 
     /// The linear colour for irradiance `e` and striation factor `s`.
@@ -567,6 +690,64 @@ mod tests {
             compared += (expected.specular != Vec3::ZERO) as usize;
         }
         assert!(compared > 200, "only {compared} cases had a highlight");
+    }
+
+    #[test]
+    fn four_samples_shade_like_one() {
+        let mut state = 0x1234_5677_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for case in 0..1500 {
+            let count = case % (MAX_LIGHTS + 1);
+            let lights: Vec<Light> = (0..count)
+                .map(|_| Light {
+                    position: Vec3::new(next(), next(), next()) * 0.4,
+                    colour: Vec3::new(next().abs(), next().abs(), next().abs()),
+                    intensity: next().abs() * 2.0,
+                    falloff: next() > 0.0,
+                })
+                .collect();
+            let material = Material {
+                ks: if case % 3 == 0 { 0.0 } else { next().abs() },
+                shininess: 1.0 + next().abs() * 60.0,
+                ..Material::default()
+            };
+            let m = SurfaceModel::new(Vec3::new(0.6, 0.1, 0.08), &material, 0.1);
+            let viewer = if case % 2 == 0 {
+                Viewer::At(Vec3::new(next(), next(), 1.0))
+            } else {
+                Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
+            };
+            let prepared = PreparedLights::new(&lights);
+            let n = [0; 4]
+                .map(|_| Vec3::new(next(), next(), next()) * if case % 7 == 0 { 0.0 } else { 3.0 });
+            let p = [0; 4].map(|_| Vec3::new(next(), next(), next()) * 0.05);
+            let flip = [0; 4].map(|_| next() > 0.3);
+            let stripe = [0; 4].map(|_| 0.65 + next().abs() * 0.35);
+            let four = m.phong4(&prepared, &viewer, n, p, flip, stripe);
+            for i in 0..4 {
+                let (mut normal, towards) = m.normal_and_view(&viewer, p[i], n[i]);
+                if flip[i] {
+                    normal = -normal;
+                }
+                let one = m.colour(
+                    &m.irradiance_towards(&prepared, towards, p[i], normal),
+                    stripe[i],
+                );
+                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                assert_eq!(
+                    bits(four[i]),
+                    bits(one),
+                    "case {case}, lane {i}: {} vs {}",
+                    four[i],
+                    one
+                );
+            }
+        }
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use common::XorShift;
 use myomorph_core::fixed::{FDot8, SUBPIXEL_ONE};
 use myomorph_core::framebuffer::Rect;
-use myomorph_core::raster::{doubled_area, fill_triangle, ScreenVertex, Target};
+use myomorph_core::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
 
 const SIZE: u32 = 48;
 
@@ -53,7 +53,7 @@ fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
         written: Rect::EMPTY,
     };
     for t in triangles {
-        fill_triangle(&mut target, t, false, |f| {
+        fill_triangle(&mut target, t, false, |f: &Fragment| {
             count[(f.y * SIZE + f.x) as usize] += 1;
             [0; 4]
         });
