@@ -468,23 +468,11 @@ fn draw(
                 let shade = |face: &(Irradiance, [u8; 4]), v: &Varyings, b: Weights| {
                     tables.encode_opaque(surface.colour(&face.0, stripe_at(v, 0, b)))
                 };
-                let mut sink = Immediate { shade, wire };
-                triangles(geometry, target, frame, d, 3, vary, face, &mut sink, stats);
+                immediate(geometry, target, frame, d, 3, vary, face, shade, stats);
             } else {
                 // One colour per triangle: the sample loop only tests depth and stores it.
                 let shade = |face: &(Irradiance, [u8; 4]), _: &Varyings, _: Weights| face.1;
-                let mut sink = Immediate { shade, wire };
-                triangles(
-                    geometry,
-                    target,
-                    frame,
-                    d,
-                    0,
-                    |_, _| {},
-                    face,
-                    &mut sink,
-                    stats,
-                );
+                immediate(geometry, target, frame, d, 0, |_, _| {}, face, shade, stats);
             }
         }
         Shading::Gouraud => {
@@ -516,18 +504,7 @@ fn draw(
                 };
                 tables.encode_opaque(surface.colour(&e, stripe_at(v, 6, b)))
             };
-            let mut sink = Immediate { shade, wire };
-            triangles(
-                geometry,
-                target,
-                frame,
-                d,
-                n,
-                vary,
-                |_, _| (),
-                &mut sink,
-                stats,
-            );
+            immediate(geometry, target, frame, d, n, vary, |_, _| (), shade, stats);
         }
         Shading::Phong => {
             let n = if striation.is_some() { 9 } else { 6 };
@@ -628,13 +605,18 @@ trait SampleSink<Face> {
     fn row_done(&mut self, _color: &mut [u8]) {}
 }
 
-/// Shades each sample as it comes with `shade`, then lays the wireframe over it.
-struct Immediate<S> {
+/// Shades each sample as it comes with `shade`; with `WIRE`, lays the wireframe of half-width
+/// `half` over it. The overlay is a type parameter so that frames without it pay nothing per
+/// sample (a run-time test there measured 7% of a flat frame).
+struct Immediate<S, const WIRE: bool> {
     shade: S,
-    wire: Option<f32>,
+    half: f32,
 }
 
-impl<Face, S: Fn(&Face, &Varyings, Weights) -> [u8; 4]> SampleSink<Face> for Immediate<S> {
+impl<Face, S, const WIRE: bool> SampleSink<Face> for Immediate<S, WIRE>
+where
+    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+{
     #[inline]
     fn sample(
         &mut self,
@@ -645,10 +627,40 @@ impl<Face, S: Fn(&Face, &Varyings, Weights) -> [u8; 4]> SampleSink<Face> for Imm
         color: &mut [u8],
     ) {
         let mut c = (self.shade)(face, v, weights);
-        if let Some(half) = self.wire {
-            c = wire_over(c, f.edge_distance, half);
+        if WIRE {
+            c = wire_over(c, f.edge_distance, self.half);
         }
         color.copy_from_slice(&c);
+    }
+}
+
+/// The triangle loop with samples shaded as they come ([`Immediate`]).
+#[allow(clippy::too_many_arguments)]
+fn immediate<V, F, Face, S>(
+    g: Geometry,
+    target: &mut Target,
+    frame: &Frame,
+    d: &Drawable,
+    n: usize,
+    vary: V,
+    face: F,
+    shade: S,
+    stats: &mut RenderStats,
+) where
+    V: Fn(usize, &mut [f32; MAX_VARYINGS]),
+    F: Fn([usize; 3], bool) -> Face,
+    Face: Copy,
+    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+{
+    match frame.wire_half_width {
+        None => {
+            let mut sink = Immediate::<S, false> { shade, half: 0.0 };
+            triangles(g, target, frame, d, n, vary, face, &mut sink, stats);
+        }
+        Some(half) => {
+            let mut sink = Immediate::<S, true> { shade, half };
+            triangles(g, target, frame, d, n, vary, face, &mut sink, stats);
+        }
     }
 }
 
