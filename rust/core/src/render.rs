@@ -15,7 +15,7 @@
 //! Antialiasing renders into a buffer twice the size in each direction (2×2 ordered grid
 //! supersampling) and averages it down in linear light.
 
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 pub use crate::camera::{Camera, Projection};
 use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
@@ -128,7 +128,9 @@ pub struct RenderStats {
 #[derive(Debug, Default)]
 struct Scratch {
     world: Vec<Vec3>,
-    normals: Vec<Vec3>,
+    /// Vec3A: SIMD lanes for the cross products and sums (bit-identical to Vec3's, lane for
+    /// lane, in the same order).
+    normals: Vec<Vec3A>,
     clip: Vec<Vec4>,
     codes: Vec<u8>,
     screen: Vec<ScreenVertex>,
@@ -140,7 +142,7 @@ struct Scratch {
 impl Scratch {
     fn bytes(&self) -> usize {
         self.world.capacity() * 12
-            + self.normals.capacity() * 12
+            + self.normals.capacity() * std::mem::size_of::<Vec3A>()
             + self.clip.capacity() * 16
             + self.codes.capacity()
             + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
@@ -363,15 +365,16 @@ fn frame_constants(
 
 /// Area-weighted vertex normals: each triangle adds its unnormalised cross product (twice its
 /// area along its normal) to its three vertices.
-fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], normals: &mut Vec<Vec3>) {
+fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], normals: &mut Vec<Vec3A>) {
     normals.clear();
-    normals.resize(positions.len(), Vec3::ZERO);
+    normals.resize(positions.len(), Vec3A::ZERO);
     for t in triangles {
         let [a, b, c] = t.map(|i| i as usize);
         if a.max(b).max(c) >= positions.len() {
             continue;
         }
-        let n = (positions[b] - positions[a]).cross(positions[c] - positions[a]);
+        let [pa, pb, pc] = [a, b, c].map(|i| Vec3A::from(positions[i]));
+        let n = (pb - pa).cross(pc - pa);
         normals[a] += n;
         normals[b] += n;
         normals[c] += n;
@@ -479,6 +482,7 @@ fn draw(
             let light = &mut scratch.vertex_light;
             light.clear();
             for (&p, &normal) in world.iter().zip(&scratch.normals) {
+                let normal = Vec3::from(normal);
                 let towards = frame.viewer.towards(p);
                 // Open surfaces are lit on whichever side faces the viewer.
                 let normal = if !d.closed && normal.dot(towards) < 0.0 {
@@ -510,7 +514,7 @@ fn draw(
             let n = if striation.is_some() { 9 } else { 6 };
             let normals = &scratch.normals;
             let vary = |i: usize, out: &mut [f32; MAX_VARYINGS]| {
-                put(out, 0, normals[i]);
+                put(out, 0, normals[i].into());
                 put(out, 3, world[i]);
                 if n == 9 {
                     put(out, 6, positions[i]);
