@@ -182,14 +182,6 @@ impl PreparedLights {
             count: lights.len(),
         }
     }
-
-    pub fn len(&self) -> usize {
-        self.count
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.count == 0
-    }
 }
 
 /// Where the viewer is, for the specular term.
@@ -257,12 +249,13 @@ impl SurfaceModel {
         }
     }
 
-    /// Light arriving at `p` with unit normal `n`. Always inlined: LLVM kept it a call from the
-    /// Phong sample loop, which cost the arm scenario 1.3% more instructions (callgrind).
+    /// Light arriving at `p` with unit normal `n`: one face for flat shading, one vertex for
+    /// Gouraud ([`SurfaceModel::phong4`] lights Phong's samples). Always inlined: as a call from
+    /// a shading loop it measured 1.3% more instructions on the arm scenario (callgrind).
     ///
     /// Four lights are lit at once, one per SIMD lane: the square roots and divisions of the
-    /// light direction and the half-vector are most of Phong's cost, and one lane-wise
-    /// instruction does them for four lights. Each lane does exactly the arithmetic of the
+    /// light direction and the half-vector are most of the cost, and one lane-wise instruction
+    /// does them for four lights. Each lane does exactly the arithmetic of the
     /// one-light-at-a-time formula, and the lights' terms are summed in light order, so the
     /// result is bit for bit the formula's (`lanes_light_like_the_formula` holds it to that).
     #[inline(always)]
@@ -278,31 +271,6 @@ impl SurfaceModel {
         } else {
             Vec3::ZERO
         };
-        self.irradiance_towards(lights, v, p, n)
-    }
-
-    /// The unit normal for the unnormalised interpolated normal `n` at `p`, and the unit vector
-    /// towards the viewer that [`SurfaceModel::irradiance_towards`] takes (zero when there is no
-    /// highlight to light). Both are normalised by one lane-wise square root and division,
-    /// with glam's `normalize_or_zero` arithmetic, for the per-sample loop.
-    #[inline(always)]
-    pub fn normal_and_view(&self, viewer: &Viewer, p: Vec3, n: Vec3) -> (Vec3, Vec3) {
-        match *viewer {
-            Viewer::At(eye) if self.ks > 0.0 => normalize_pair(n, eye - p),
-            Viewer::Direction(d) if self.ks > 0.0 => (n.normalize_or_zero(), d),
-            _ => (n.normalize_or_zero(), Vec3::ZERO),
-        }
-    }
-
-    /// [`SurfaceModel::irradiance`] with the unit vector `v` towards the viewer already known.
-    #[inline(always)]
-    pub fn irradiance_towards(
-        &self,
-        lights: &PreparedLights,
-        v: Vec3,
-        p: Vec3,
-        n: Vec3,
-    ) -> Irradiance {
         let zero = F32x4::ZERO;
         let one = F32x4::splat(1.0);
         let highlights = self.ks > 0.0;
@@ -350,8 +318,8 @@ impl SurfaceModel {
     /// The Phong colour of four samples at once, one per lane: for each, the interpolated
     /// (unnormalised) normal `n`, the position `p`, whether it is seen from behind (`flip`, which
     /// turns the normal round) and its striation factor. Lane for lane it does the arithmetic of
-    /// [`SurfaceModel::normal_and_view`], [`SurfaceModel::irradiance_towards`] and
-    /// [`SurfaceModel::colour`], so it returns their colours bit for bit
+    /// glam's `normalize_or_zero` for the normal and the view vector, [`SurfaceModel::irradiance`]
+    /// and [`SurfaceModel::colour`], so it returns their colours bit for bit
     /// (`four_samples_shade_like_one`); doing four at a time shares the long chain of square
     /// roots and divisions per sample, which is what bounds Phong's speed.
     pub fn phong4(
@@ -449,22 +417,6 @@ impl SurfaceModel {
     pub fn colour(&self, e: &Irradiance, s: f32) -> Vec3 {
         self.ambient + self.diffuse * e.diffuse * s + e.specular * self.ks
     }
-}
-
-/// `a.normalize_or_zero()` and `b.normalize_or_zero()`, with one lane-wise square root and
-/// division for both.
-#[inline(always)]
-fn normalize_pair(a: Vec3, b: Vec3) -> (Vec3, Vec3) {
-    let squared = F32x4::from_array([a.dot(a), b.dot(b), 1.0, 1.0]);
-    let [ra, rb, _, _] = (F32x4::splat(1.0) / squared.sqrt()).to_array();
-    let scale = |v: Vec3, r: f32| {
-        if r.is_finite() && r > 0.0 {
-            v * r
-        } else {
-            Vec3::ZERO
-        }
-    };
-    (scale(a, ra), scale(b, rb))
 }
 
 /// [`powi`] in four lanes, with the same multiplications in the same order.
@@ -646,37 +598,54 @@ mod tests {
         out
     }
 
-    #[test]
-    fn lanes_light_like_the_formula() {
-        let mut state = 0x9e37_79b9_u32;
-        let mut next = move || {
+    /// Numbers in [-1, 1) from a fixed xorshift sequence.
+    fn xorshift(seed: u32) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
             state ^= state << 13;
             state ^= state >> 17;
             state ^= state << 5;
             state as f32 / u32::MAX as f32 * 2.0 - 1.0
+        }
+    }
+
+    /// Case `case` of a random lighting test: `case % light_counts` lights of random position,
+    /// colour, intensity and falloff; a surface of `colour` whose highlight is off in every third
+    /// case; a perspective viewer in even cases and an orthographic one in odd.
+    fn random_lighting(
+        next: &mut impl FnMut() -> f32,
+        case: usize,
+        light_counts: usize,
+        colour: Vec3,
+    ) -> (Vec<Light>, SurfaceModel, Viewer) {
+        let lights = (0..case % light_counts)
+            .map(|_| Light {
+                position: Vec3::new(next(), next(), next()) * 0.4,
+                colour: Vec3::new(next().abs(), next().abs(), next().abs()),
+                intensity: next().abs() * 2.0,
+                falloff: next() > 0.0,
+            })
+            .collect();
+        let material = Material {
+            ks: if case % 3 == 0 { 0.0 } else { next().abs() },
+            shininess: 1.0 + next().abs() * 60.0,
+            ..Material::default()
         };
+        let viewer = if case % 2 == 0 {
+            Viewer::At(Vec3::new(next(), next(), 1.0))
+        } else {
+            Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
+        };
+        (lights, SurfaceModel::new(colour, &material, 0.1), viewer)
+    }
+
+    #[test]
+    fn lanes_light_like_the_formula() {
+        let mut next = xorshift(0x9e37_79b9);
         let mut compared = 0;
         for case in 0..2000 {
-            let count = case % (MAX_LIGHTS + 2);
-            let lights: Vec<Light> = (0..count)
-                .map(|_| Light {
-                    position: Vec3::new(next(), next(), next()) * 0.4,
-                    colour: Vec3::new(next().abs(), next().abs(), next().abs()),
-                    intensity: next().abs() * 2.0,
-                    falloff: next() > 0.0,
-                })
-                .collect();
-            let material = Material {
-                ks: if case % 3 == 0 { 0.0 } else { next().abs() },
-                shininess: 1.0 + next().abs() * 60.0,
-                ..Material::default()
-            };
-            let m = SurfaceModel::new(Vec3::ONE, &material, 0.1);
-            let viewer = if case % 2 == 0 {
-                Viewer::At(Vec3::new(next(), next(), 1.0))
-            } else {
-                Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
-            };
+            let (lights, m, viewer) = random_lighting(&mut next, case, MAX_LIGHTS + 2, Vec3::ONE);
+            let count = lights.len();
             let p = Vec3::new(next(), next(), next()) * 0.05;
             let n = Vec3::new(next(), next(), next()).normalize_or(Vec3::Z);
             let lanes = m.irradiance(&PreparedLights::new(&lights), &viewer, p, n);
@@ -694,34 +663,10 @@ mod tests {
 
     #[test]
     fn four_samples_shade_like_one() {
-        let mut state = 0x1234_5677_u32;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 17;
-            state ^= state << 5;
-            state as f32 / u32::MAX as f32 * 2.0 - 1.0
-        };
+        let mut next = xorshift(0x1234_5677);
         for case in 0..1500 {
-            let count = case % (MAX_LIGHTS + 1);
-            let lights: Vec<Light> = (0..count)
-                .map(|_| Light {
-                    position: Vec3::new(next(), next(), next()) * 0.4,
-                    colour: Vec3::new(next().abs(), next().abs(), next().abs()),
-                    intensity: next().abs() * 2.0,
-                    falloff: next() > 0.0,
-                })
-                .collect();
-            let material = Material {
-                ks: if case % 3 == 0 { 0.0 } else { next().abs() },
-                shininess: 1.0 + next().abs() * 60.0,
-                ..Material::default()
-            };
-            let m = SurfaceModel::new(Vec3::new(0.6, 0.1, 0.08), &material, 0.1);
-            let viewer = if case % 2 == 0 {
-                Viewer::At(Vec3::new(next(), next(), 1.0))
-            } else {
-                Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
-            };
+            let colour = Vec3::new(0.6, 0.1, 0.08);
+            let (lights, m, viewer) = random_lighting(&mut next, case, MAX_LIGHTS + 1, colour);
             let prepared = PreparedLights::new(&lights);
             let n = [0; 4]
                 .map(|_| Vec3::new(next(), next(), next()) * if case % 7 == 0 { 0.0 } else { 3.0 });
@@ -730,14 +675,11 @@ mod tests {
             let stripe = [0; 4].map(|_| 0.65 + next().abs() * 0.35);
             let four = m.phong4(&prepared, &viewer, n, p, flip, stripe);
             for i in 0..4 {
-                let (mut normal, towards) = m.normal_and_view(&viewer, p[i], n[i]);
+                let mut normal = n[i].normalize_or_zero();
                 if flip[i] {
                     normal = -normal;
                 }
-                let one = m.colour(
-                    &m.irradiance_towards(&prepared, towards, p[i], normal),
-                    stripe[i],
-                );
+                let one = m.colour(&m.irradiance(&prepared, &viewer, p[i], normal), stripe[i]);
                 let bits = |v: Vec3| v.to_array().map(f32::to_bits);
                 assert_eq!(
                     bits(four[i]),
@@ -746,26 +688,6 @@ mod tests {
                     four[i],
                     one
                 );
-            }
-        }
-    }
-
-    #[test]
-    fn paired_normalisation_is_glams() {
-        let cases = [
-            Vec3::new(3.0, -4.0, 12.0),
-            Vec3::ZERO,
-            Vec3::new(1e-30, 0.0, 0.0),
-            Vec3::new(1e30, 2e30, -3e30),
-            Vec3::new(f32::NAN, 0.0, 1.0),
-            Vec3::new(0.1, 0.7, -0.3),
-        ];
-        for a in cases {
-            for b in cases {
-                let (na, nb) = normalize_pair(a, b);
-                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
-                assert_eq!(bits(na), bits(a.normalize_or_zero()), "{a}");
-                assert_eq!(bits(nb), bits(b.normalize_or_zero()), "{b}");
             }
         }
     }

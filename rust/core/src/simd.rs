@@ -1,4 +1,4 @@
-//! Four-lane vectors for the rasterizer's and the lighting's inner loops.
+//! Four-lane f32 vectors for the lighting's inner loops.
 //!
 //! Three back-ends with one meaning: SSE2 on x86-64 (always present there), `simd128` on wasm32
 //! when the build enables it, and plain arrays everywhere else — the wasm build for browsers
@@ -7,34 +7,25 @@
 //! native and browser frames stay equal whichever build the page loads. The [`scalar`] back-end
 //! is compiled on every target so a test can hold the others to it.
 //!
-//! glam's `Vec4` is SIMD too, but it has no lane-wise square root, division by a vector or
-//! integer lanes, which are what these loops need.
+//! glam's `Vec4` is SIMD too, but it has no lane-wise square root, which every lighting step
+//! needs.
 
 #[cfg(target_arch = "x86_64")]
 mod sse2;
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F32x4, I32x4, Mask4};
+pub use sse2::{F32x4, Mask4};
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod wasm;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-pub use wasm::{F32x4, I32x4, Mask4};
+pub use wasm::{F32x4, Mask4};
 
 pub mod scalar;
 #[cfg(not(any(
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")
 )))]
-pub use scalar::{F32x4, I32x4, Mask4};
-
-/// Which back-end this build uses, for benchmark reports.
-pub const BACKEND: &str = if cfg!(target_arch = "x86_64") {
-    "sse2"
-} else if cfg!(all(target_arch = "wasm32", target_feature = "simd128")) {
-    "simd128"
-} else {
-    "scalar"
-};
+pub use scalar::{F32x4, Mask4};
 
 impl F32x4 {
     /// x, y, z in lanes 0–2, zero in lane 3.
@@ -54,7 +45,7 @@ impl F32x4 {
 #[cfg(test)]
 mod tests {
     use super::scalar;
-    use super::{F32x4, I32x4};
+    use super::F32x4;
 
     /// A fixed pseudo-random sequence of awkward f32 values: tiny, huge, negative, zero.
     fn values() -> Vec<f32> {
@@ -94,8 +85,8 @@ mod tests {
                 ("div", (fa / fb).to_array(), (sa / sb).to_array()),
                 (
                     "sqrt",
-                    fa.abs().sqrt().to_array(),
-                    sa.abs().sqrt().to_array(),
+                    (fa * fa).sqrt().to_array(),
+                    (sa * sa).sqrt().to_array(),
                 ),
                 (
                     "broadcast",
@@ -115,26 +106,10 @@ mod tests {
                 );
             }
             assert_eq!(fa.gt(fb).bitmask(), sa.gt(sb).bitmask(), "gt({a:?}, {b:?})");
-            assert_eq!(fa.le(fb).bitmask(), sa.le(sb).bitmask(), "le({a:?}, {b:?})");
-        }
-    }
-
-    #[test]
-    fn integer_lanes_match_the_scalar_back_end() {
-        let v: Vec<i32> = values()
-            .iter()
-            .map(|&x| (x * 1000.0).clamp(-2e9, 2e9) as i32)
-            .collect();
-        for w in v.windows(8) {
-            let (a, b) = ([w[0], w[1], w[2], w[3]], [w[4], w[5], w[6], w[7]]);
-            let (ia, ib) = (I32x4::from_array(a), I32x4::from_array(b));
-            let (sa, sb) = (scalar::I32x4::from_array(a), scalar::I32x4::from_array(b));
-            assert_eq!((ia + ib).to_array(), (sa + sb).to_array());
-            assert_eq!((ia | ib).to_array(), (sa | sb).to_array());
-            assert_eq!(ia.non_negative_mask(), sa.non_negative_mask(), "{a:?}");
-            assert!(
-                same(ia.to_f32().to_array(), sa.to_f32().to_array()),
-                "{a:?}"
+            assert_eq!(
+                fa.gt(fb).and(fa.gt(F32x4::ZERO)).bitmask(),
+                sa.gt(sb).and(sa.gt(scalar::F32x4::ZERO)).bitmask(),
+                "and({a:?}, {b:?})"
             );
         }
     }

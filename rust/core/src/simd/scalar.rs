@@ -1,13 +1,10 @@
 //! The portable back-end: four plain lanes. Used where no SIMD instruction set is available,
 //! and in tests as the definition the other back-ends must match.
 
-use std::ops::{Add, BitOr, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct F32x4([f32; 4]);
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct I32x4([i32; 4]);
 
 /// The result of a lane-wise comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,18 +40,8 @@ impl F32x4 {
     }
 
     #[inline]
-    pub fn abs(self) -> F32x4 {
-        F32x4(self.0.map(f32::abs))
-    }
-
-    #[inline]
     pub fn gt(self, rhs: F32x4) -> Mask4 {
         Mask4([0, 1, 2, 3].map(|i| self.0[i] > rhs.0[i]))
-    }
-
-    #[inline]
-    pub fn le(self, rhs: F32x4) -> Mask4 {
-        Mask4([0, 1, 2, 3].map(|i| self.0[i] <= rhs.0[i]))
     }
 }
 
@@ -83,35 +70,6 @@ impl Mask4 {
     }
 }
 
-impl I32x4 {
-    #[inline]
-    pub fn splat(v: i32) -> I32x4 {
-        I32x4([v; 4])
-    }
-
-    #[inline]
-    pub fn from_array(a: [i32; 4]) -> I32x4 {
-        I32x4(a)
-    }
-
-    #[inline]
-    pub fn to_array(self) -> [i32; 4] {
-        self.0
-    }
-
-    /// Bit i is set when lane i is zero or positive.
-    #[inline]
-    pub fn non_negative_mask(self) -> u32 {
-        (0..4).fold(0, |m, i| m | ((self.0[i] >= 0) as u32) << i)
-    }
-
-    /// Each lane converted to the nearest f32, as `as f32` does.
-    #[inline]
-    pub fn to_f32(self) -> F32x4 {
-        F32x4(self.0.map(|v| v as f32))
-    }
-}
-
 macro_rules! lanewise {
     ($type:ident, $trait:ident, $method:ident, $op:tt) => {
         impl $trait for $type {
@@ -128,13 +86,3 @@ lanewise!(F32x4, Add, add, +);
 lanewise!(F32x4, Sub, sub, -);
 lanewise!(F32x4, Mul, mul, *);
 lanewise!(F32x4, Div, div, /);
-lanewise!(I32x4, BitOr, bitor, |);
-
-impl Add for I32x4 {
-    type Output = I32x4;
-    /// Wrapping, like the SIMD instructions.
-    #[inline]
-    fn add(self, rhs: I32x4) -> I32x4 {
-        I32x4([0, 1, 2, 3].map(|i| self.0[i].wrapping_add(rhs.0[i])))
-    }
-}

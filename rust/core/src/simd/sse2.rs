@@ -1,13 +1,10 @@
 //! SSE2, part of every x86-64 processor, so no run-time detection is needed.
 
 use std::arch::x86_64::*;
-use std::ops::{Add, BitOr, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(__m128);
-
-#[derive(Clone, Copy, Debug)]
-pub struct I32x4(__m128i);
 
 /// The result of a lane-wise comparison: all ones in a set lane.
 #[derive(Clone, Copy, Debug)]
@@ -56,18 +53,8 @@ impl F32x4 {
     }
 
     #[inline]
-    pub fn abs(self) -> F32x4 {
-        F32x4(unsafe { _mm_andnot_ps(_mm_set1_ps(-0.0), self.0) })
-    }
-
-    #[inline]
     pub fn gt(self, rhs: F32x4) -> Mask4 {
         Mask4(unsafe { _mm_cmpgt_ps(self.0, rhs.0) })
-    }
-
-    #[inline]
-    pub fn le(self, rhs: F32x4) -> Mask4 {
-        Mask4(unsafe { _mm_cmple_ps(self.0, rhs.0) })
     }
 }
 
@@ -93,35 +80,6 @@ impl Mask4 {
     }
 }
 
-impl I32x4 {
-    #[inline]
-    pub fn splat(v: i32) -> I32x4 {
-        I32x4(unsafe { _mm_set1_epi32(v) })
-    }
-
-    #[inline]
-    pub fn from_array(a: [i32; 4]) -> I32x4 {
-        I32x4(unsafe { _mm_loadu_si128(a.as_ptr().cast()) })
-    }
-
-    #[inline]
-    pub fn to_array(self) -> [i32; 4] {
-        let mut out = [0; 4];
-        unsafe { _mm_storeu_si128(out.as_mut_ptr().cast(), self.0) };
-        out
-    }
-
-    #[inline]
-    pub fn non_negative_mask(self) -> u32 {
-        !unsafe { _mm_movemask_ps(_mm_castsi128_ps(self.0)) as u32 } & 0xf
-    }
-
-    #[inline]
-    pub fn to_f32(self) -> F32x4 {
-        F32x4(unsafe { _mm_cvtepi32_ps(self.0) })
-    }
-}
-
 macro_rules! binary {
     ($type:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
         impl $trait for $type {
@@ -138,5 +96,3 @@ binary!(F32x4, Add, add, _mm_add_ps);
 binary!(F32x4, Sub, sub, _mm_sub_ps);
 binary!(F32x4, Mul, mul, _mm_mul_ps);
 binary!(F32x4, Div, div, _mm_div_ps);
-binary!(I32x4, Add, add, _mm_add_epi32);
-binary!(I32x4, BitOr, bitor, _mm_or_si128);

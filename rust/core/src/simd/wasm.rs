@@ -2,13 +2,10 @@
 //! the page loads that build where the browser validates SIMD, the scalar one elsewhere.
 
 use std::arch::wasm32::*;
-use std::ops::{Add, BitOr, Div, Mul, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(v128);
-
-#[derive(Clone, Copy, Debug)]
-pub struct I32x4(v128);
 
 /// The result of a lane-wise comparison: all ones in a set lane.
 #[derive(Clone, Copy, Debug)]
@@ -54,18 +51,8 @@ impl F32x4 {
     }
 
     #[inline]
-    pub fn abs(self) -> F32x4 {
-        F32x4(f32x4_abs(self.0))
-    }
-
-    #[inline]
     pub fn gt(self, rhs: F32x4) -> Mask4 {
         Mask4(f32x4_gt(self.0, rhs.0))
-    }
-
-    #[inline]
-    pub fn le(self, rhs: F32x4) -> Mask4 {
-        Mask4(f32x4_le(self.0, rhs.0))
     }
 }
 
@@ -86,38 +73,6 @@ impl Mask4 {
     }
 }
 
-impl I32x4 {
-    #[inline]
-    pub fn splat(v: i32) -> I32x4 {
-        I32x4(i32x4_splat(v))
-    }
-
-    #[inline]
-    pub fn from_array(a: [i32; 4]) -> I32x4 {
-        I32x4(i32x4(a[0], a[1], a[2], a[3]))
-    }
-
-    #[inline]
-    pub fn to_array(self) -> [i32; 4] {
-        [
-            i32x4_extract_lane::<0>(self.0),
-            i32x4_extract_lane::<1>(self.0),
-            i32x4_extract_lane::<2>(self.0),
-            i32x4_extract_lane::<3>(self.0),
-        ]
-    }
-
-    #[inline]
-    pub fn non_negative_mask(self) -> u32 {
-        !(i32x4_bitmask(self.0) as u32) & 0xf
-    }
-
-    #[inline]
-    pub fn to_f32(self) -> F32x4 {
-        F32x4(f32x4_convert_i32x4(self.0))
-    }
-}
-
 macro_rules! binary {
     ($type:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
         impl $trait for $type {
@@ -134,5 +89,3 @@ binary!(F32x4, Add, add, f32x4_add);
 binary!(F32x4, Sub, sub, f32x4_sub);
 binary!(F32x4, Mul, mul, f32x4_mul);
 binary!(F32x4, Div, div, f32x4_div);
-binary!(I32x4, Add, add, i32x4_add);
-binary!(I32x4, BitOr, bitor, v128_or);
