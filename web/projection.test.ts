@@ -13,7 +13,8 @@ beforeAll(() => {
 function viewerAndProjection(cam: Camera, width: number, height: number): { viewer: Viewer; projection: Projection } {
   const viewer = new Viewer(width, height);
   viewer.setParams(toViewParams({ ...defaultState(), cam }, cam));
-  return { viewer, projection: new Projection({ matrix: viewer.viewProjection(), width, height }) };
+  const both = viewer.viewProjection();
+  return { viewer, projection: new Projection({ matrix: both.slice(0, 16), inverse: both.slice(16), width, height }) };
 }
 
 const POINTS: [number, number, number][] = [

@@ -121,8 +121,9 @@ export class RenderCore {
   }
 
   #view(): FrameView | null {
-    const matrix = this.#viewer.viewProjection();
-    return matrix.length === 16 ? { matrix, width: this.#viewer.width(), height: this.#viewer.height() } : null;
+    const both = this.#viewer.viewProjection();
+    if (both.length !== 32) return null;
+    return { matrix: both.slice(0, 16), inverse: both.slice(16), width: this.#viewer.width(), height: this.#viewer.height() };
   }
 
   #frameImage(): ImageData {

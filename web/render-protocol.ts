@@ -37,7 +37,9 @@ export interface ForceCurve {
 /** The camera of a drawn frame: what the main thread needs to project points onto it. */
 export interface FrameView {
   /** Column-major view-projection matrix, as the core viewer's `project` uses it. */
-  matrix: Float32Array;
+  matrix: Float64Array;
+  /** Its inverse, for unprojecting. */
+  inverse: Float64Array;
   width: number;
   height: number;
 }

@@ -666,12 +666,19 @@ impl Viewer {
         &self.thumbnails
     }
 
+    /// The view-projection matrix of the parameters in force at the current size, which
+    /// [`Viewer::project`] and [`Viewer::unproject`] use; `None` before the first parameters.
+    pub fn view_projection(&self) -> Option<Mat4> {
+        let params = self.params.as_ref()?;
+        let (w, h) = self.size();
+        Some(params.camera().view_projection(w / h))
+    }
+
     /// Where a world point lands on screen: pixel x, y and a depth for [`Viewer::unproject`];
     /// `None` behind the camera.
     pub fn project(&self, world: Vec3) -> Option<Vec3> {
-        let params = self.params.as_ref()?;
         let (w, h) = self.size();
-        let clip = params.camera().view_projection(w / h) * world.extend(1.0);
+        let clip = self.view_projection()? * world.extend(1.0);
         if clip.w <= 0.0 {
             return None;
         }
@@ -685,9 +692,8 @@ impl Viewer {
 
     /// The world point at pixel (x, y) and depth `depth` as [`Viewer::project`] gives it.
     pub fn unproject(&self, x: f32, y: f32, depth: f32) -> Option<Vec3> {
-        let params = self.params.as_ref()?;
         let (w, h) = self.size();
-        let inverse = params.camera().view_projection(w / h).inverse();
+        let inverse = self.view_projection()?.inverse();
         let ndc = Vec3::new(x / w * 2.0 - 1.0, 1.0 - y / h * 2.0, depth);
         let p = inverse * ndc.extend(1.0);
         (p.w != 0.0).then(|| p.truncate() / p.w)

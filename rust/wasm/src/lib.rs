@@ -6,7 +6,6 @@
 //! panic would poison the module for the rest of the page's life.
 
 use myomorph_core::bench_scenes;
-use myomorph_core::camera::Camera;
 use myomorph_core::glam::Vec3;
 use myomorph_core::render::Renderer;
 use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
@@ -27,8 +26,6 @@ fn check_size(width: u32, height: u32) -> Result<(), String> {
 #[wasm_bindgen]
 pub struct Viewer {
     inner: CoreViewer,
-    /// The camera of the parameters in force, for `viewProjection`.
-    camera: Option<Camera>,
 }
 
 #[wasm_bindgen]
@@ -38,7 +35,6 @@ impl Viewer {
         check_size(width, height)?;
         Ok(Viewer {
             inner: CoreViewer::new(width, height),
-            camera: None,
         })
     }
 
@@ -52,10 +48,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = setParams)]
     pub fn set_params(&mut self, json: &str) -> Result<(), String> {
         let params = ViewParams::from_json(json).map_err(|e| e.to_string())?;
-        let camera = params.camera();
-        self.inner.set_params(params).map_err(|e| e.to_string())?;
-        self.camera = Some(camera);
-        Ok(())
+        self.inner.set_params(params).map_err(|e| e.to_string())
     }
 
     pub fn render(&mut self) {
@@ -137,14 +130,16 @@ impl Viewer {
             .map_or(Vec::new(), |p| p.to_array().to_vec())
     }
 
-    /// The column-major view-projection matrix that `project` and `unproject` use at the current
-    /// size; empty before the first parameters. A page that renders in a worker sends it with
-    /// each frame, so the main thread can project points without a round trip.
+    /// The column-major view-projection matrix that `project` uses at the current size, then its
+    /// inverse: 32 numbers, none before the first parameters. A page that renders in a worker
+    /// sends them with each frame, so the main thread can project and unproject points without
+    /// a round trip. The inverse is taken in f64, so a pixel unprojects to within a micrometre.
     #[wasm_bindgen(js_name = viewProjection)]
-    pub fn view_projection(&self) -> Vec<f32> {
-        let aspect = self.width() as f32 / self.height() as f32;
-        self.camera
-            .map_or(Vec::new(), |c| c.view_projection(aspect).to_cols_array().to_vec())
+    pub fn view_projection(&self) -> Vec<f64> {
+        self.inner.view_projection().map_or(Vec::new(), |m| {
+            let m = m.as_dmat4();
+            [m.to_cols_array(), m.inverse().to_cols_array()].concat()
+        })
     }
 
     #[wasm_bindgen(js_name = renderThumbnail)]
