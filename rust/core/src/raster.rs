@@ -14,6 +14,7 @@
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::Rect;
+use crate::simd::I32x4;
 
 /// A vertex after the perspective divide and viewport transform.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -160,12 +161,49 @@ pub fn fill_bounded<S: Shade>(
         doubled_area(v)
     );
     debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
-    let Rect { x0, y0, x1, y1 } = bounds;
     target.written.include(bounds);
+    let (row, step_x, step_y, plane) = set_up(v, area, bounds, want_edge_distance);
+    if fits_i32_lanes(v) {
+        let (row, step_x, step_y) = (lanes(row), lanes(step_x), lanes(step_y));
+        walk(
+            target,
+            bounds,
+            row,
+            step_x,
+            step_y,
+            &plane,
+            want_edge_distance,
+            &mut shade,
+        )
+    } else {
+        walk(
+            target,
+            bounds,
+            row,
+            step_x,
+            step_y,
+            &plane,
+            want_edge_distance,
+            &mut shade,
+        )
+    }
+}
 
+/// The edge values at the box's top-left sample, their steps along a row and down a column, and
+/// the interpolation plane.
+#[inline]
+fn set_up(
+    v: &[ScreenVertex; 3],
+    area: i64,
+    bounds: Rect,
+    want_edge_distance: bool,
+) -> ([i64; 3], [i64; 3], [i64; 3], Plane) {
     // Edge k is opposite vertex k, so its value is vertex k's barycentric weight times `area`.
     let edges = [(1, 2), (2, 0), (0, 1)];
-    let (cx, cy) = (FDot8::sample_centre(x0), FDot8::sample_centre(y0));
+    let (cx, cy) = (
+        FDot8::sample_centre(bounds.x0),
+        FDot8::sample_centre(bounds.y0),
+    );
     let mut row = [0i64; 3];
     let mut step_x = [0i64; 3];
     let mut step_y = [0i64; 3];
@@ -181,11 +219,123 @@ pub fn fill_bounded<S: Shade>(
             inv_len[k] = 1.0 / ((dx * dx + dy * dy).sqrt() * SUBPIXEL_ONE as f32);
         }
     }
+    let plane = Plane {
+        inv_area: 1.0 / area as f32,
+        z0: v[0].z,
+        dz1: v[1].z - v[0].z,
+        dz2: v[2].z - v[0].z,
+        iw0: v[0].inv_w,
+        diw1: v[1].inv_w - v[0].inv_w,
+        diw2: v[2].inv_w - v[0].inv_w,
+        inv_len,
+    };
+    (row, step_x, step_y, plane)
+}
 
-    let inv_area = 1.0 / area as f32;
-    let (z0, dz1, dz2) = (v[0].z, v[1].z - v[0].z, v[2].z - v[0].z);
-    let iw0 = v[0].inv_w;
-    let (diw1, diw2) = (v[1].inv_w - iw0, v[2].inv_w - iw0);
+/// What a triangle's samples interpolate: depth and 1/w over the screen-space weights, and the
+/// edges' reciprocal lengths for the edge distance.
+struct Plane {
+    inv_area: f32,
+    z0: f32,
+    dz1: f32,
+    dz2: f32,
+    iw0: f32,
+    diw1: f32,
+    diw2: f32,
+    inv_len: [f32; 3],
+}
+
+/// Largest extent, in [`FDot8`] units along either axis, of a triangle whose edge values the
+/// walk keeps in i32 lanes. At every sample centre inside its box, an edge value is a sum of two
+/// products of coordinate differences no larger than the extent, so it stays under
+/// 2·(2¹⁴)² = 2²⁹ in magnitude; values stepped past the box may wrap, but are never tested.
+const I32_LANES_EXTENT: i32 = 1 << 14;
+
+/// Whether a triangle is small enough for [`EdgeLanes`]: 64 samples along each axis, which all
+/// but a handful of a dense mesh's triangles are.
+#[inline]
+fn fits_i32_lanes(v: &[ScreenVertex; 3]) -> bool {
+    let extent = |c: [i32; 3]| c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2]);
+    extent(v.map(|p| p.x.0)) < I32_LANES_EXTENT && extent(v.map(|p| p.y.0)) < I32_LANES_EXTENT
+}
+
+/// A sample's three edge values, stepped from sample to sample.
+trait Edges: Copy {
+    fn step(self, by: Self) -> Self;
+    /// Whether every edge value is non-negative: the sample is covered.
+    fn covers(self) -> bool;
+    /// The values as f32.
+    fn floats(self) -> [f32; 3];
+}
+
+/// Edge values of a triangle that [`fits_i32_lanes`] in the lanes of an [`EdgeLanes`].
+#[inline]
+fn lanes(e: [i64; 3]) -> EdgeLanes {
+    EdgeLanes(I32x4::from_array([
+        e[0] as i32,
+        e[1] as i32,
+        e[2] as i32,
+        0,
+    ]))
+}
+
+/// Exact for any triangle within the guard band.
+impl Edges for [i64; 3] {
+    #[inline]
+    fn step(self, by: Self) -> Self {
+        [self[0] + by[0], self[1] + by[1], self[2] + by[2]]
+    }
+
+    #[inline]
+    fn covers(self) -> bool {
+        (self[0] | self[1] | self[2]) >= 0
+    }
+
+    #[inline]
+    fn floats(self) -> [f32; 3] {
+        self.map(|e| e as f32)
+    }
+}
+
+/// The three edge values in the lanes of one vector (the fourth lane stays zero), for
+/// triangles that [`fits_i32_lanes`]. One register holds what three 64-bit ones held, which is
+/// what the browser's compiler, short of registers in the whole triangle loop, needed; the
+/// values and their f32 conversions are the same as the `i64` walk's.
+#[derive(Clone, Copy)]
+struct EdgeLanes(I32x4);
+
+impl Edges for EdgeLanes {
+    #[inline]
+    fn step(self, by: Self) -> Self {
+        EdgeLanes(self.0 + by.0)
+    }
+
+    #[inline]
+    fn covers(self) -> bool {
+        self.0.sign_mask() == 0
+    }
+
+    #[inline]
+    fn floats(self) -> [f32; 3] {
+        let [a, b, c, _] = self.0.to_f32().to_array();
+        [a, b, c]
+    }
+}
+
+/// Walks a triangle's sample box row by row from the edge values `row` at its top-left sample.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn walk<E: Edges, S: Shade>(
+    target: &mut Target,
+    bounds: Rect,
+    mut row: E,
+    step_x: E,
+    step_y: E,
+    plane: &Plane,
+    want_edge_distance: bool,
+    shade: &mut S,
+) -> u32 {
+    let Rect { x0, y0, x1, y1 } = bounds;
     let width = target.width as usize;
     let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
@@ -203,17 +353,18 @@ pub fn fill_bounded<S: Shade>(
             .zip(color_row.chunks_exact_mut(4))
             .enumerate()
         {
-            if (e[0] | e[1] | e[2]) >= 0 {
+            if e.covers() {
                 entered = true;
-                let w1 = e[1] as f32 * inv_area;
-                let w2 = e[2] as f32 * inv_area;
-                let z = z0 + w1 * dz1 + w2 * dz2;
+                let f = e.floats();
+                let w1 = f[1] * plane.inv_area;
+                let w2 = f[2] * plane.inv_area;
+                let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
                 if z <= *depth {
-                    let iw = iw0 + w1 * diw1 + w2 * diw2;
+                    let iw = plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2;
                     let edge_distance = if want_edge_distance {
-                        (e[0] as f32 * inv_len[0])
-                            .min(e[1] as f32 * inv_len[1])
-                            .min(e[2] as f32 * inv_len[2])
+                        (f[0] * plane.inv_len[0])
+                            .min(f[1] * plane.inv_len[1])
+                            .min(f[2] * plane.inv_len[2])
                     } else {
                         f32::INFINITY
                     };
@@ -233,14 +384,10 @@ pub fn fill_bounded<S: Shade>(
             } else if entered {
                 break;
             }
-            for k in 0..3 {
-                e[k] += step_x[k];
-            }
+            e = e.step(step_x);
         }
         shade.row_done(target.color);
-        for k in 0..3 {
-            row[k] += step_y[k];
-        }
+        row = row.step(step_y);
     }
     written
 }
@@ -257,6 +404,96 @@ mod tests {
             z: 0.5,
             inv_w: 1.0,
         }
+    }
+
+    /// Every fragment a walk of `v` emits (depth test always passing), as bits for comparison.
+    fn fragments<E: Edges>(
+        v: &[ScreenVertex; 3],
+        size: u32,
+        wrap: impl Fn([i64; 3]) -> E,
+    ) -> Vec<[u32; 6]> {
+        let area = doubled_area(v);
+        let Some(bounds) = sample_bounds(v, size, size) else {
+            return Vec::new();
+        };
+        let mut color = vec![0u8; (size * size * 4) as usize];
+        let mut depth = vec![f32::INFINITY; (size * size) as usize];
+        let mut target = Target {
+            width: size,
+            height: size,
+            color: &mut color,
+            depth: &mut depth,
+            written: Rect::EMPTY,
+        };
+        let (row, step_x, step_y, plane) = set_up(v, area, bounds, true);
+        let mut out = Vec::new();
+        let mut record = |f: &Fragment| {
+            out.push([
+                f.x,
+                f.y,
+                f.w1.to_bits(),
+                f.w2.to_bits(),
+                f.inv_w.to_bits(),
+                f.edge_distance.to_bits(),
+            ]);
+            [0; 4]
+        };
+        let (row, step_x, step_y) = (wrap(row), wrap(step_x), wrap(step_y));
+        walk(
+            &mut target,
+            bounds,
+            row,
+            step_x,
+            step_y,
+            &plane,
+            true,
+            &mut record,
+        );
+        out
+    }
+
+    /// The i32-lane walk that small triangles take emits exactly the fragments of the i64 walk,
+    /// up to the largest extent it is used for. (Edge values are relative to a vertex, so where
+    /// on the target the triangle lies does not matter.)
+    #[test]
+    fn lane_walk_matches_the_wide_walk() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |n: i32| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as i32
+        };
+        let size = 160;
+        let (mut compared, mut covered) = (0, 0);
+        while compared < 3000 {
+            // Extents from a fraction of a sample up to the lane walk's limit, placed anywhere.
+            let extent = [64, 1024, I32_LANES_EXTENT - 1][next(3) as usize];
+            let (ox, oy) = (
+                next(size as i32 * 256 - extent),
+                next(size as i32 * 256 - extent),
+            );
+            let mut v = [0; 3].map(|_| ScreenVertex {
+                x: FDot8(ox + next(extent)),
+                y: FDot8(oy + next(extent)),
+                z: next(1000) as f32 / 1000.0,
+                inv_w: 1.0 + next(1000) as f32 / 100.0,
+            });
+            if doubled_area(&v) < 0 {
+                v.swap(1, 2);
+            }
+            if doubled_area(&v) == 0 || !fits_i32_lanes(&v) {
+                continue;
+            }
+            let wide = fragments(&v, size, |e| e);
+            assert_eq!(fragments(&v, size, lanes), wide, "triangle {v:?}");
+            covered += wide.len();
+            compared += 1;
+        }
+        assert!(covered > 10_000, "only {covered} fragments compared");
+        // A triangle one sample past the limit takes the i64 walk.
+        let wide = [vertex(0.0, 0.0), vertex(64.0, 0.0), vertex(0.0, 64.0)];
+        assert!(!fits_i32_lanes(&wide));
     }
 
     fn coverage(width: u32, height: u32, triangles: &[[ScreenVertex; 3]]) -> Vec<u8> {

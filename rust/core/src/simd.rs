@@ -1,4 +1,4 @@
-//! Four-lane f32 vectors for the lighting's inner loops.
+//! Four-lane vectors: f32 for the lighting's inner loops, i32 for the rasterizer's edge values.
 //!
 //! Three back-ends with one meaning: SSE2 on x86-64 (always present there), `simd128` on wasm32
 //! when the build enables it, and plain arrays everywhere else — the wasm build for browsers
@@ -13,19 +13,19 @@
 #[cfg(target_arch = "x86_64")]
 mod sse2;
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F32x4, Mask4};
+pub use sse2::{F32x4, I32x4, Mask4};
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod wasm;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-pub use wasm::{F32x4, Mask4};
+pub use wasm::{F32x4, I32x4, Mask4};
 
 pub mod scalar;
 #[cfg(not(any(
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")
 )))]
-pub use scalar::{F32x4, Mask4};
+pub use scalar::{F32x4, I32x4, Mask4};
 
 impl F32x4 {
     /// x, y, z in lanes 0–2, zero in lane 3.
@@ -45,7 +45,7 @@ impl F32x4 {
 #[cfg(test)]
 mod tests {
     use super::scalar;
-    use super::F32x4;
+    use super::{F32x4, I32x4};
 
     /// A fixed pseudo-random sequence of awkward f32 values: tiny, huge, negative, zero.
     fn values() -> Vec<f32> {
@@ -111,6 +111,28 @@ mod tests {
                 sa.gt(sb).and(sa.gt(scalar::F32x4::ZERO)).bitmask(),
                 "and({a:?}, {b:?})"
             );
+        }
+    }
+
+    #[test]
+    fn integer_lanes_match_the_scalar_back_end() {
+        let v = values();
+        let ints: Vec<i32> = v
+            .iter()
+            .map(|x| (x.to_bits() as i32) >> (x.to_bits() % 7))
+            .chain([i32::MIN, i32::MAX, -1, 0, 1, 1 << 29, -(1 << 29) + 1])
+            .collect();
+        for w in ints.windows(8) {
+            let (a, b) = ([w[0], w[1], w[2], w[3]], [w[4], w[5], w[6], w[7]]);
+            let (ia, ib) = (I32x4::from_array(a), I32x4::from_array(b));
+            let (sa, sb) = (scalar::I32x4::from_array(a), scalar::I32x4::from_array(b));
+            assert_eq!((ia + ib).to_array(), (sa + sb).to_array(), "{a:?} + {b:?}");
+            assert_eq!(ia.sign_mask(), sa.sign_mask(), "sign_mask({a:?})");
+            assert!(
+                same(ia.to_f32().to_array(), sa.to_f32().to_array()),
+                "to_f32({a:?})"
+            );
+            assert_eq!(sa.to_f32().to_array(), a.map(|x| x as f32));
         }
     }
 }

@@ -10,7 +10,12 @@ use myomorph_core::fixed::{FDot8, SUBPIXEL_ONE};
 use myomorph_core::framebuffer::Rect;
 use myomorph_core::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
 
+/// The target's side: small triangles, whose edge values the rasterizer keeps in i32 lanes.
 const SIZE: u32 = 48;
+
+/// A target on which most random triangles exceed the lane walk's 64 samples and take its i64
+/// walk.
+const WIDE_SIZE: u32 = 200;
 
 /// An undirected edge by its endpoints' coordinates.
 type EdgeKey = ((i32, i32), (i32, i32));
@@ -26,8 +31,8 @@ fn vertex(x: i32, y: i32) -> ScreenVertex {
 
 /// A coordinate in FDot8 units, inside the target or a little beyond it; half the time on the
 /// half-sample lattice so edges pass exactly through sample centres.
-fn coordinate(rng: &mut XorShift) -> i32 {
-    let v = rng.range(-4 * SUBPIXEL_ONE, (SIZE as i32 + 4) * SUBPIXEL_ONE);
+fn coordinate(rng: &mut XorShift, size: u32) -> i32 {
+    let v = rng.range(-4 * SUBPIXEL_ONE, (size as i32 + 4) * SUBPIXEL_ONE);
     if rng.next() % 2 == 0 {
         v & !(SUBPIXEL_ONE / 2 - 1)
     } else {
@@ -42,19 +47,23 @@ fn edge(a: &ScreenVertex, b: &ScreenVertex, px: i32, py: i32) -> i64 {
 /// Checks a set of positively wound triangles: no sample is covered twice, and every sample in
 /// the closed union that is not on a boundary edge (one used by a single triangle) is covered.
 fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
-    let mut color = vec![0u8; (SIZE * SIZE * 4) as usize];
-    let mut depth = vec![1.0f32; (SIZE * SIZE) as usize];
-    let mut count = vec![0u32; (SIZE * SIZE) as usize];
+    check_on(SIZE, triangles, case)
+}
+
+fn check_on(size: u32, triangles: &[[ScreenVertex; 3]], case: &str) {
+    let mut color = vec![0u8; (size * size * 4) as usize];
+    let mut depth = vec![1.0f32; (size * size) as usize];
+    let mut count = vec![0u32; (size * size) as usize];
     let mut target = Target {
-        width: SIZE,
-        height: SIZE,
+        width: size,
+        height: size,
         color: &mut color,
         depth: &mut depth,
         written: Rect::EMPTY,
     };
     for t in triangles {
         fill_triangle(&mut target, t, false, |f: &Fragment| {
-            count[(f.y * SIZE + f.x) as usize] += 1;
+            count[(f.y * size + f.x) as usize] += 1;
             [0; 4]
         });
     }
@@ -66,10 +75,10 @@ fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
             *uses.entry((a.min(b), a.max(b))).or_default() += 1;
         }
     }
-    for y in 0..SIZE as i32 {
-        for x in 0..SIZE as i32 {
+    for y in 0..size as i32 {
+        for x in 0..size as i32 {
             let (px, py) = (FDot8::sample_centre(x).0, FDot8::sample_centre(y).0);
-            let c = count[(y as u32 * SIZE + x as u32) as usize];
+            let c = count[(y as u32 * size + x as u32) as usize];
             assert!(c <= 1, "{case}: sample ({x},{y}) covered {c} times");
             let mut inside = false;
             let mut on_boundary = false;
@@ -95,19 +104,14 @@ fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
     }
 }
 
-#[test]
-fn triangle_pairs_sharing_an_edge_cover_each_sample_once() {
-    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+/// `count` pairs of triangles sharing an edge, vertices anywhere on a `size` target or a little
+/// beyond it.
+fn check_pairs(size: u32, count: usize, seed: u64) {
+    let mut rng = XorShift(seed);
     let mut checked = 0;
-    while checked < 2000 {
-        let (a, b) = (
-            vertex(coordinate(&mut rng), coordinate(&mut rng)),
-            vertex(coordinate(&mut rng), coordinate(&mut rng)),
-        );
-        let (c, d) = (
-            vertex(coordinate(&mut rng), coordinate(&mut rng)),
-            vertex(coordinate(&mut rng), coordinate(&mut rng)),
-        );
+    while checked < count {
+        let mut point = || vertex(coordinate(&mut rng, size), coordinate(&mut rng, size));
+        let (a, b, c, d) = (point(), point(), point(), point());
         let (first, second) = ([a, b, c], [b, a, d]);
         // Only pairs with c and d on opposite sides of ab form a surface; both then wind alike.
         let (s1, s2) = (doubled_area(&first), doubled_area(&second));
@@ -119,9 +123,19 @@ fn triangle_pairs_sharing_an_edge_cover_each_sample_once() {
         } else {
             [[a, c, b], [b, d, a]]
         };
-        check(&pair, &format!("pair {checked}: {pair:?}"));
+        check_on(size, &pair, &format!("pair {checked} on {size}²: {pair:?}"));
         checked += 1;
     }
+}
+
+#[test]
+fn triangle_pairs_sharing_an_edge_cover_each_sample_once() {
+    check_pairs(SIZE, 2000, 0x9e37_79b9_7f4a_7c15);
+}
+
+#[test]
+fn large_triangle_pairs_sharing_an_edge_cover_each_sample_once() {
+    check_pairs(WIDE_SIZE, 300, 0x6a09_e667_f3bc_c908);
 }
 
 #[test]

@@ -6,6 +6,10 @@ use std::ops::{Add, Div, Mul, Sub};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct F32x4([f32; 4]);
 
+/// Four i32 lanes; additions wrap, as SIMD integer additions do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct I32x4([i32; 4]);
+
 /// The result of a lane-wise comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Mask4([bool; 4]);
@@ -67,6 +71,38 @@ impl Mask4 {
     #[inline]
     pub fn bitmask(self) -> u32 {
         (0..4).fold(0, |m, i| m | (self.0[i] as u32) << i)
+    }
+}
+
+impl I32x4 {
+    #[inline]
+    pub fn from_array(a: [i32; 4]) -> I32x4 {
+        I32x4(a)
+    }
+
+    #[inline]
+    pub fn to_array(self) -> [i32; 4] {
+        self.0
+    }
+
+    /// Bit i is set when lane i is negative.
+    #[inline]
+    pub fn sign_mask(self) -> u32 {
+        (0..4).fold(0, |m, i| m | ((self.0[i] < 0) as u32) << i)
+    }
+
+    /// Each lane converted to the nearest f32.
+    #[inline]
+    pub fn to_f32(self) -> F32x4 {
+        F32x4(self.0.map(|v| v as f32))
+    }
+}
+
+impl Add for I32x4 {
+    type Output = I32x4;
+    #[inline]
+    fn add(self, rhs: I32x4) -> I32x4 {
+        I32x4([0, 1, 2, 3].map(|i| self.0[i].wrapping_add(rhs.0[i])))
     }
 }
 

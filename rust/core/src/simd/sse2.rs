@@ -6,6 +6,10 @@ use std::ops::{Add, Div, Mul, Sub};
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(__m128);
 
+/// Four i32 lanes; additions wrap.
+#[derive(Clone, Copy, Debug)]
+pub struct I32x4(__m128i);
+
 /// The result of a lane-wise comparison: all ones in a set lane.
 #[derive(Clone, Copy, Debug)]
 pub struct Mask4(__m128);
@@ -77,6 +81,41 @@ impl Mask4 {
     #[inline]
     pub fn bitmask(self) -> u32 {
         unsafe { _mm_movemask_ps(self.0) as u32 }
+    }
+}
+
+impl I32x4 {
+    #[inline]
+    pub fn from_array(a: [i32; 4]) -> I32x4 {
+        I32x4(unsafe { _mm_setr_epi32(a[0], a[1], a[2], a[3]) })
+    }
+
+    #[inline]
+    pub fn to_array(self) -> [i32; 4] {
+        let mut out = [0; 4];
+        unsafe { _mm_storeu_si128(out.as_mut_ptr().cast(), self.0) };
+        out
+    }
+
+    /// Bit i is set when lane i is negative.
+    #[inline]
+    pub fn sign_mask(self) -> u32 {
+        unsafe { _mm_movemask_ps(_mm_castsi128_ps(self.0)) as u32 }
+    }
+
+    /// Each lane converted to the nearest f32 (the default rounding mode, which Rust never
+    /// changes).
+    #[inline]
+    pub fn to_f32(self) -> F32x4 {
+        F32x4(unsafe { _mm_cvtepi32_ps(self.0) })
+    }
+}
+
+impl Add for I32x4 {
+    type Output = I32x4;
+    #[inline]
+    fn add(self, rhs: I32x4) -> I32x4 {
+        I32x4(unsafe { _mm_add_epi32(self.0, rhs.0) })
     }
 }
 

@@ -7,6 +7,10 @@ use std::ops::{Add, Div, Mul, Sub};
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(v128);
 
+/// Four i32 lanes; additions wrap.
+#[derive(Clone, Copy, Debug)]
+pub struct I32x4(v128);
+
 /// The result of a lane-wise comparison: all ones in a set lane.
 #[derive(Clone, Copy, Debug)]
 pub struct Mask4(v128);
@@ -70,6 +74,43 @@ impl Mask4 {
     #[inline]
     pub fn bitmask(self) -> u32 {
         i32x4_bitmask(self.0) as u32
+    }
+}
+
+impl I32x4 {
+    #[inline]
+    pub fn from_array(a: [i32; 4]) -> I32x4 {
+        I32x4(i32x4(a[0], a[1], a[2], a[3]))
+    }
+
+    #[inline]
+    pub fn to_array(self) -> [i32; 4] {
+        [
+            i32x4_extract_lane::<0>(self.0),
+            i32x4_extract_lane::<1>(self.0),
+            i32x4_extract_lane::<2>(self.0),
+            i32x4_extract_lane::<3>(self.0),
+        ]
+    }
+
+    /// Bit i is set when lane i is negative.
+    #[inline]
+    pub fn sign_mask(self) -> u32 {
+        i32x4_bitmask(self.0) as u32
+    }
+
+    /// Each lane converted to the nearest f32.
+    #[inline]
+    pub fn to_f32(self) -> F32x4 {
+        F32x4(f32x4_convert_i32x4(self.0))
+    }
+}
+
+impl Add for I32x4 {
+    type Output = I32x4;
+    #[inline]
+    fn add(self, rhs: I32x4) -> I32x4 {
+        I32x4(i32x4_add(self.0, rhs.0))
     }
 }
 
