@@ -14,6 +14,8 @@
 
 use glam::Vec3;
 
+use crate::simd::F32x4;
+
 /// Entries of the linear → sRGB table; steps of 1/4095 change the sRGB code by under one even
 /// at the steep dark end of the curve.
 pub const ENCODE_ENTRIES: usize = 4096;
@@ -256,6 +258,24 @@ impl SrgbTables {
         ]
     }
 
+    /// Four linear colours at once, given as red, green and blue lanes: the same codes as
+    /// [`SrgbTables::encode`] on each (clamped to [0, 1], NaN to 0).
+    #[inline]
+    pub fn encode4(&self, [r, g, b]: [F32x4; 3]) -> [[u8; 3]; 4] {
+        let (zero, one) = (F32x4::ZERO, F32x4::splat(1.0));
+        let scale = F32x4::splat((ENCODE_ENTRIES - 1) as f32);
+        let half = F32x4::splat(0.5);
+        let index = |l: F32x4| {
+            // NaN fails the first comparison, as it becomes 0 in `encode_channel`.
+            let l = l.gt(zero).select(l, zero);
+            let l = one.gt(l).select(l, one);
+            (l * scale + half).truncate().to_array()
+        };
+        let [r, g, b] = [index(r), index(g), index(b)];
+        let code = |i: i32| self.encode[(i as usize).min(ENCODE_ENTRIES - 1)];
+        [0, 1, 2, 3].map(|k| [code(r[k]), code(g[k]), code(b[k])])
+    }
+
     /// Opaque RGBA8 of a linear colour.
     #[inline]
     pub fn encode_opaque(&self, linear: Vec3) -> [u8; 4] {
@@ -283,6 +303,39 @@ mod tests {
             })
             .fold(f64::MAX, f64::min);
         assert!(worst > 1e-9, "an entry is {worst:e} from a rounding tie");
+    }
+
+    #[test]
+    fn four_at_a_time_encode_like_one() {
+        let tables = SrgbTables::new();
+        let mut values = vec![
+            f32::NAN,
+            -0.0,
+            0.0,
+            -1.0,
+            1.0,
+            1.5,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        values.extend((0..=40_000).map(|i| i as f32 / 40_000.0));
+        values.extend((0..4096).map(|i| (i as f32 + 0.5) / 4095.0));
+        for quad in values.chunks(4).filter(|q| q.len() == 4) {
+            for rotation in 0..3 {
+                let lane = |c: usize| {
+                    F32x4::from_array([0, 1, 2, 3].map(|k| quad[(k + c + rotation) % 4]))
+                };
+                let four = tables.encode4([lane(0), lane(1), lane(2)]);
+                for (k, rgb) in four.iter().enumerate() {
+                    let one = Vec3::new(
+                        quad[(k + rotation) % 4],
+                        quad[(k + 1 + rotation) % 4],
+                        quad[(k + 2 + rotation) % 4],
+                    );
+                    assert_eq!(*rgb, tables.encode(one), "{one}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -342,47 +342,49 @@ fn walk<E: Edges, S: Shade>(
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
     for y in y0..y1 + 1 {
         let mut e = row;
+        // The triangle is convex, so a row's covered samples are one run. Its start is found
+        // by a loop that holds nothing but the edge values, which most of a small triangle's
+        // box is spent in; the run is walked from there until the first sample outside.
+        let mut start = x0u;
+        while start < x1u && !e.covers() {
+            e = e.step(step_x);
+            start += 1;
+        }
         let base = y as usize * width;
-        let depth_row = &mut target.depth[base + x0u..base + x1u];
-        let color_row = &mut target.color[(base + x0u) * 4..(base + x1u) * 4];
-        // The triangle is convex, so a row's covered samples are contiguous: once the walk has
-        // been inside and steps out, the rest of the row is empty.
-        let mut entered = false;
+        let depth_row = &mut target.depth[base + start..base + x1u];
+        let color_row = &mut target.color[(base + start) * 4..(base + x1u) * 4];
         for (dx, (depth, color)) in depth_row
             .iter_mut()
             .zip(color_row.chunks_exact_mut(4))
             .enumerate()
         {
-            if e.covers() {
-                entered = true;
-                let f = e.floats();
-                let w1 = f[1] * plane.inv_area;
-                let w2 = f[2] * plane.inv_area;
-                let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
-                if z <= *depth {
-                    let iw = plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2;
-                    let edge_distance = if want_edge_distance {
-                        (f[0] * plane.inv_len[0])
-                            .min(f[1] * plane.inv_len[1])
-                            .min(f[2] * plane.inv_len[2])
-                    } else {
-                        f32::INFINITY
-                    };
-                    let x = (x0u + dx) as u32;
-                    let fragment = Fragment {
-                        x,
-                        y: y as u32,
-                        w1,
-                        w2,
-                        inv_w: iw,
-                        edge_distance,
-                    };
-                    *depth = z;
-                    shade.sample(&fragment, color);
-                    written += 1;
-                }
-            } else if entered {
+            if !e.covers() {
                 break;
+            }
+            let f = e.floats();
+            let w1 = f[1] * plane.inv_area;
+            let w2 = f[2] * plane.inv_area;
+            let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
+            if z <= *depth {
+                let iw = plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2;
+                let edge_distance = if want_edge_distance {
+                    (f[0] * plane.inv_len[0])
+                        .min(f[1] * plane.inv_len[1])
+                        .min(f[2] * plane.inv_len[2])
+                } else {
+                    f32::INFINITY
+                };
+                let fragment = Fragment {
+                    x: (start + dx) as u32,
+                    y: y as u32,
+                    w1,
+                    w2,
+                    inv_w: iw,
+                    edge_distance,
+                };
+                *depth = z;
+                shade.sample(&fragment, color);
+                written += 1;
             }
             e = e.step(step_x);
         }

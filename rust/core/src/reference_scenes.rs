@@ -20,11 +20,12 @@ use crate::shade::{Light, Shading};
 const SIZE: u32 = 96;
 
 /// Every scene's name, which is also its PNG's file stem, in the order the tests report them.
-const NAMES: [&str; 10] = [
+const NAMES: [&str; 11] = [
     "shading_flat",
     "shading_gouraud",
     "shading_phong",
     "near_plane_floor",
+    "near_plane_phong",
     "coloured_lights",
     "antialias_off",
     "antialias_on",
@@ -96,6 +97,23 @@ pub fn scene(name: &str) -> Option<ReferenceScene> {
                     ..Camera::default()
                 },
                 lit(Shading::Gouraud),
+            )
+        },
+        // The same cut, Phong shaded and striated: normals, positions and fibre coordinates
+        // all pass through the clipper.
+        "near_plane_phong" => ReferenceScene {
+            open_meshes: chequered_floor(),
+            ..scene(
+                fusiform(3),
+                Camera {
+                    pitch: -0.3,
+                    distance: 0.2,
+                    ..Camera::default()
+                },
+                RenderSettings {
+                    striation: true,
+                    ..lit(Shading::Phong)
+                },
             )
         },
         "coloured_lights" => {

@@ -18,7 +18,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 pub use crate::camera::{Camera, Projection};
-use crate::clip::{outcodes, ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
+use crate::clip::{outcodes, ClipVertex, Clipper, MAX_CLIPPED, MAX_VARYINGS, NOT_FINITE};
 use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
@@ -136,6 +136,7 @@ struct Scratch {
     screen: Vec<ScreenVertex>,
     vertex_light: Vec<Irradiance>,
     pending: Vec<PendingSample>,
+    clipped: Vec<ClippedVertex>,
     clipper: Clipper,
 }
 
@@ -148,6 +149,7 @@ impl Scratch {
             + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
             + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
             + self.pending.capacity() * std::mem::size_of::<PendingSample>()
+            + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
     }
 }
 
@@ -293,6 +295,7 @@ impl Renderer {
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
+        scratch.clipped.reserve(CLIPPED_ROOM);
         let (color, depth) = target_fb.buffers_mut();
         let mut target = Target {
             width,
@@ -520,10 +523,14 @@ fn draw(
                     put(out, 6, positions[i]);
                 }
             };
-            let queue = &mut scratch.pending;
-            queue.clear();
+            scratch.pending.clear();
+            scratch.clipped.clear();
             let mut batch = PhongBatch {
-                queue,
+                queue: &mut scratch.pending,
+                clipped: &mut scratch.clipped,
+                normals,
+                world,
+                positions,
                 width: target.width,
                 surface: &surface,
                 lights: frame.lights(),
@@ -532,17 +539,7 @@ fn draw(
                 striation,
                 wire,
             };
-            triangles(
-                geometry,
-                target,
-                frame,
-                d,
-                n,
-                vary,
-                |_, flip| flip,
-                &mut batch,
-                stats,
-            );
+            triangles(geometry, target, frame, d, n, &vary, &mut batch, stats);
             batch.flush(target.color);
         }
     }
@@ -592,44 +589,80 @@ fn orient(sv: [ScreenVertex; 3], target: &Target, frame: &Frame, closed: bool) -
     })
 }
 
-/// Where the triangle loop sends each covered sample that passed the depth test, with its
-/// triangle's varyings and face data and its perspective-correct weights.
-trait SampleSink<Face> {
-    fn sample(
-        &mut self,
-        face: &Face,
-        v: &Varyings,
-        weights: Weights,
-        f: &Fragment,
-        color: &mut [u8],
-    );
+/// Where the triangle loop sends a triangle's covered samples that passed the depth test. The
+/// sink makes each triangle's per-triangle data (`Face`) itself, from the mesh's vertex indices
+/// or from a clipped polygon's vertices, and colours the samples from it.
+trait SampleSink {
+    type Face;
+
+    /// The data of mesh triangle `t` (as stored, before orientation), rasterized with vertices
+    /// 1 and 2 `swapped`, seen from behind when `back`.
+    fn mesh_face(&mut self, t: [usize; 3], swapped: bool, back: bool) -> Self::Face;
+
+    /// The data of one triangle of the clipped polygon of mesh triangle `t`, its vertices in
+    /// rasterized order.
+    fn clipped_face(&mut self, t: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> Self::Face;
+
+    fn sample(&mut self, face: &Self::Face, f: &Fragment, sv: &[ScreenVertex; 3], color: &mut [u8]);
 
     /// After each rasterized row, with the whole colour plane (see [`Shade::row_done`]).
     #[inline]
     fn row_done(&mut self, _color: &mut [u8]) {}
+
+    /// Before a clipped polygon's faces are made, with the whole colour plane.
+    #[inline]
+    fn before_clipped(&mut self, _color: &mut [u8]) {}
 }
 
-/// Shades each sample as it comes with `shade`; with `WIRE`, lays the wireframe of half-width
+/// Shades each sample as it comes with `shade`, from the triangle's `n` varyings (written per
+/// vertex by `vary`) and its data from `face`; with `WIRE`, lays the wireframe of half-width
 /// `half` over it. The overlay is a type parameter so that frames without it pay nothing per
 /// sample (a run-time test there measured 7% of a flat frame).
-struct Immediate<S, const WIRE: bool> {
+struct Immediate<'v, V, F, S, const WIRE: bool> {
+    n: usize,
+    vary: &'v V,
+    face: F,
     shade: S,
     half: f32,
 }
 
-impl<Face, S, const WIRE: bool> SampleSink<Face> for Immediate<S, WIRE>
+impl<V, F, FaceData, S, const WIRE: bool> SampleSink for Immediate<'_, V, F, S, WIRE>
 where
-    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    V: Fn(usize, &mut [f32; MAX_VARYINGS]),
+    F: Fn([usize; 3], bool) -> FaceData,
+    FaceData: Copy,
+    S: Fn(&FaceData, &Varyings, Weights) -> [u8; 4],
 {
+    type Face = (Varyings, FaceData);
+
+    #[inline]
+    fn mesh_face(&mut self, t: [usize; 3], swapped: bool, back: bool) -> Self::Face {
+        let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
+        let order = if swapped { [t[0], t[2], t[1]] } else { t };
+        for k in 0..3 {
+            (self.vary)(order[k], &mut vs[k]);
+        }
+        (vs, (self.face)(t, back))
+    }
+
+    #[inline]
+    fn clipped_face(&mut self, t: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> Self::Face {
+        (fan.map(|v| v.varyings), (self.face)(t, back))
+    }
+
     #[inline]
     fn sample(
         &mut self,
-        face: &Face,
-        v: &Varyings,
-        weights: Weights,
+        (v, face): &Self::Face,
         f: &Fragment,
+        sv: &[ScreenVertex; 3],
         color: &mut [u8],
     ) {
+        let weights = if self.n > 0 {
+            f.perspective(sv)
+        } else {
+            (0.0, 0.0)
+        };
         let mut c = (self.shade)(face, v, weights);
         if WIRE {
             c = wire_over(c, f.edge_distance, self.half);
@@ -640,7 +673,7 @@ where
 
 /// The triangle loop with samples shaded as they come ([`Immediate`]).
 #[allow(clippy::too_many_arguments)]
-fn immediate<V, F, Face, S>(
+fn immediate<V, F, FaceData, S>(
     g: Geometry,
     target: &mut Target,
     frame: &Frame,
@@ -652,18 +685,30 @@ fn immediate<V, F, Face, S>(
     stats: &mut RenderStats,
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
-    F: Fn([usize; 3], bool) -> Face,
-    Face: Copy,
-    S: Fn(&Face, &Varyings, Weights) -> [u8; 4],
+    F: Fn([usize; 3], bool) -> FaceData,
+    FaceData: Copy,
+    S: Fn(&FaceData, &Varyings, Weights) -> [u8; 4],
 {
     match frame.wire_half_width {
         None => {
-            let mut sink = Immediate::<S, false> { shade, half: 0.0 };
-            triangles(g, target, frame, d, n, vary, face, &mut sink, stats);
+            let mut sink = Immediate::<V, F, S, false> {
+                n,
+                vary: &vary,
+                face,
+                shade,
+                half: 0.0,
+            };
+            triangles(g, target, frame, d, n, &vary, &mut sink, stats);
         }
         Some(half) => {
-            let mut sink = Immediate::<S, true> { shade, half };
-            triangles(g, target, frame, d, n, vary, face, &mut sink, stats);
+            let mut sink = Immediate::<V, F, S, true> {
+                n,
+                vary: &vary,
+                face,
+                shade,
+                half,
+            };
+            triangles(g, target, frame, d, n, &vary, &mut sink, stats);
         }
     }
 }
@@ -671,27 +716,49 @@ fn immediate<V, F, Face, S>(
 /// Samples waiting in a [`PhongBatch`] before it lights them.
 const PHONG_BATCH: usize = 64;
 
-/// One Phong sample waiting to be lit.
+/// One Phong sample waiting to be lit: where it is, and the triangle and perspective-correct
+/// weights to interpolate its normal and position from.
 #[derive(Clone, Copy, Debug, Default)]
 struct PendingSample {
     /// Index of the sample in the target.
     index: u32,
-    /// Interpolated, not yet normalised.
-    normal: Vec3,
-    position: Vec3,
-    stripe: f32,
-    flip: bool,
+    /// The triangle's vertices in rasterized order: indices into the drawable's vertices, or
+    /// from the drawable's vertex count on, into [`PhongBatch::clipped`].
+    vertices: [u32; 3],
+    weights: Weights,
     edge_distance: f32,
+    flip: bool,
 }
 
-/// Phong shading four samples at a time: samples are collected as the rasterizer finds them
-/// (their depth is already written) and lit in batches by [`SurfaceModel::phong4`], whose lanes
-/// share the long chain of square roots and divisions each sample needs. Colours are written
-/// in the order the samples came, so where two samples of a batch cover the same sample the
-/// later one wins, as it does when shading at once. A batch is written out after a row once it
-/// holds [`PHONG_BATCH`] samples, and at the end of each drawable.
+/// A vertex a clipper made: normal, world position and object position.
+type ClippedVertex = [Vec3; 3];
+
+/// Room for the clipped vertices of a batch: a batch is written out before a clipped polygon
+/// could overflow it, so it never grows.
+const CLIPPED_ROOM: usize = 16 * 3 * (MAX_CLIPPED - 2);
+
+/// What a Phong triangle hands its samples.
+#[derive(Clone, Copy, Debug)]
+struct PhongFace {
+    vertices: [u32; 3],
+    flip: bool,
+}
+
+/// Phong shading four samples at a time. The rasterizer's part per sample is small: it queues
+/// the sample's index, its triangle's vertices and its weights (its depth is already written).
+/// The batch then interpolates normals and positions and lights four samples per pass of
+/// [`SurfaceModel::phong4`], whose lanes share the long chain of square roots and divisions each
+/// sample needs, and encodes their sRGB four at a time. Colours are written in the order the
+/// samples came, so where two samples of a batch cover the same sample the later one wins, as
+/// it does when shading at once. A batch is written out after a row once it holds
+/// [`PHONG_BATCH`] samples, and at the end of each drawable.
 struct PhongBatch<'a> {
     queue: &'a mut Vec<PendingSample>,
+    /// Vertices of clipped triangles, this drawable's so far.
+    clipped: &'a mut Vec<ClippedVertex>,
+    normals: &'a [Vec3A],
+    world: &'a [Vec3],
+    positions: &'a [Vec3],
     width: u32,
     surface: &'a SurfaceModel,
     lights: &'a PreparedLights,
@@ -702,21 +769,46 @@ struct PhongBatch<'a> {
 }
 
 impl PhongBatch<'_> {
+    /// Normal, world position and object position of vertex `i` (see [`PendingSample`]).
+    #[inline]
+    fn vertex(&self, i: u32) -> [Vec3; 3] {
+        let i = i as usize;
+        match self.normals.get(i) {
+            Some(&n) => [n.into(), self.world[i], self.positions[i]],
+            None => self.clipped[i - self.normals.len()],
+        }
+    }
+
     fn flush(&mut self, color: &mut [u8]) {
         for chunk in self.queue.chunks(4) {
             // A short last chunk repeats its first sample in the spare lanes.
             let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
             let lane = [pick(0), pick(1), pick(2), pick(3)];
+            let mut normal = [Vec3::ZERO; 4];
+            let mut position = [Vec3::ZERO; 4];
+            let mut stripe = [1.0; 4];
+            for (k, s) in lane.iter().enumerate() {
+                let [a, b, c] = s.vertices.map(|i| self.vertex(i));
+                let (b1, b2) = s.weights;
+                // The same operations in the same order as `interpolate` on varyings.
+                let at = |j: usize| a[j] + (b[j] - a[j]) * b1 + (c[j] - a[j]) * b2;
+                normal[k] = at(0);
+                position[k] = at(1);
+                if let Some(st) = &self.striation {
+                    stripe[k] = st.factor(at(2));
+                }
+            }
             let lit = self.surface.phong4(
                 self.lights,
                 self.viewer,
-                lane.map(|s| s.normal),
-                lane.map(|s| s.position),
+                normal,
+                position,
                 lane.map(|s| s.flip),
-                lane.map(|s| s.stripe),
+                stripe,
             );
-            for (s, linear) in chunk.iter().zip(lit) {
-                let mut c = self.tables.encode_opaque(linear);
+            let encoded = self.tables.encode4(lit);
+            for (s, &rgb) in chunk.iter().zip(&encoded) {
+                let mut c = [rgb[0], rgb[1], rgb[2], 255];
                 if let Some(half) = self.wire {
                     c = wire_over(c, s.edge_distance, half);
                 }
@@ -728,18 +820,38 @@ impl PhongBatch<'_> {
     }
 }
 
-impl SampleSink<bool> for PhongBatch<'_> {
+impl SampleSink for PhongBatch<'_> {
+    type Face = PhongFace;
+
     #[inline]
-    fn sample(&mut self, &flip: &bool, v: &Varyings, b: Weights, f: &Fragment, _: &mut [u8]) {
+    fn mesh_face(&mut self, t: [usize; 3], swapped: bool, back: bool) -> PhongFace {
+        let order = if swapped { [t[0], t[2], t[1]] } else { t };
+        PhongFace {
+            vertices: order.map(|i| i as u32),
+            flip: back,
+        }
+    }
+
+    fn clipped_face(&mut self, _: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> PhongFace {
+        let base = (self.normals.len() + self.clipped.len()) as u32;
+        for v in fan {
+            let at = |o: usize| Vec3::new(v.varyings[o], v.varyings[o + 1], v.varyings[o + 2]);
+            self.clipped.push([at(0), at(3), at(6)]);
+        }
+        PhongFace {
+            vertices: [base, base + 1, base + 2],
+            flip: back,
+        }
+    }
+
+    #[inline]
+    fn sample(&mut self, face: &PhongFace, f: &Fragment, sv: &[ScreenVertex; 3], _: &mut [u8]) {
         self.queue.push(PendingSample {
             index: f.y * self.width + f.x,
-            normal: interpolate(v, 0, b),
-            position: interpolate(v, 3, b),
-            stripe: self
-                .striation
-                .map_or(1.0, |s| s.factor(interpolate(v, 6, b))),
-            flip,
+            vertices: face.vertices,
+            weights: f.perspective(sv),
             edge_distance: f.edge_distance,
+            flip: face.flip,
         });
     }
 
@@ -749,30 +861,46 @@ impl SampleSink<bool> for PhongBatch<'_> {
             self.flush(color);
         }
     }
+
+    fn before_clipped(&mut self, color: &mut [u8]) {
+        if self.clipped.len() + 3 * (MAX_CLIPPED - 2) > CLIPPED_ROOM {
+            self.flush(color);
+            // No triangle is being rasterized and no sample waits: nothing refers to them.
+            // (A flush after a row must keep them: the row's triangle may have more rows.)
+            self.clipped.clear();
+        }
+    }
 }
 
-/// Hands one triangle's samples to a sink, making the triangle's varyings and face data on its
-/// first covered sample: at depth 7 most triangles are smaller than a pixel and many cover no
-/// sample centre at all, and per-face lighting of those measured an eighth of a flat frame.
-struct Lazy<'a, Face, K, M> {
+/// How a triangle's face data is made: on its first covered sample from its mesh indices, or
+/// already made (clipped triangles).
+enum Pending<Face> {
+    Mesh {
+        t: [usize; 3],
+        swapped: bool,
+        back: bool,
+    },
+    Made(Face),
+}
+
+/// Hands one triangle's samples to a sink, making the triangle's face data on its first covered
+/// sample: at depth 7 most triangles are smaller than a pixel and many cover no sample centre
+/// at all, and per-face lighting of those measured an eighth of a flat frame.
+struct Lazy<'a, K: SampleSink> {
     sv: &'a [ScreenVertex; 3],
-    n: usize,
-    make: M,
-    made: Option<(Varyings, Face)>,
+    face: Pending<K::Face>,
     sink: &'a mut K,
 }
 
-impl<Face, K: SampleSink<Face>, M: Fn() -> (Varyings, Face)> Shade for Lazy<'_, Face, K, M> {
+impl<K: SampleSink> Shade for Lazy<'_, K> {
     #[inline]
     fn sample(&mut self, f: &Fragment, color: &mut [u8]) {
-        let make = &self.make;
-        let (v, face) = self.made.get_or_insert_with(make);
-        let weights = if self.n > 0 {
-            f.perspective(self.sv)
-        } else {
-            (0.0, 0.0)
-        };
-        self.sink.sample(face, v, weights, f, color);
+        if let Pending::Mesh { t, swapped, back } = self.face {
+            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back));
+        }
+        if let Pending::Made(face) = &self.face {
+            self.sink.sample(face, f, self.sv, color);
+        }
     }
 
     #[inline]
@@ -783,61 +911,43 @@ impl<Face, K: SampleSink<Face>, M: Fn() -> (Varyings, Face)> Shade for Lazy<'_, 
 
 /// Rasterizes one oriented triangle into `sink` (see [`Lazy`]).
 #[inline]
-fn fill_lazy<Face, K, M>(
+fn fill_lazy<K: SampleSink>(
     target: &mut Target,
     o: &Oriented,
     wire: bool,
-    n: usize,
     sink: &mut K,
-    make: M,
-) where
-    K: SampleSink<Face>,
-    M: Fn() -> (Varyings, Face),
-{
+    face: Pending<K::Face>,
+) {
     let Some(bounds) = o.bounds else {
         return;
     };
     let lazy = Lazy {
         sv: &o.sv,
-        n,
-        make,
-        made: None,
+        face,
         sink,
     };
     fill_bounded(target, &o.sv, o.area, bounds, wire, lazy);
 }
 
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
-/// `vary` writes a vertex's `n` varyings, `face` computes per-triangle data (told whether the
-/// triangle is seen from behind), `sink` colours a sample from the varyings and the
-/// perspective-correct weights (left at zero when there are no varyings).
+/// `vary` writes a vertex's `n` varyings for the clipper to interpolate; `sink` makes each
+/// triangle's face data and colours its samples.
 #[allow(clippy::too_many_arguments)]
-fn triangles<V, F, Face, K>(
+fn triangles<V, K>(
     g: Geometry,
     target: &mut Target,
     frame: &Frame,
     d: &Drawable,
     n: usize,
-    vary: V,
-    face: F,
+    vary: &V,
     sink: &mut K,
     stats: &mut RenderStats,
 ) where
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
-    F: Fn([usize; 3], bool) -> Face,
-    Face: Copy,
-    K: SampleSink<Face>,
+    K: SampleSink,
 {
     let vertex_count = g.clip.len();
     let wire = frame.wire_half_width.is_some();
-    let varyings_of = |t: [usize; 3], swapped: bool| {
-        let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
-        let order = if swapped { [t[0], t[2], t[1]] } else { t };
-        for k in 0..3 {
-            vary(order[k], &mut vs[k]);
-        }
-        vs
-    };
     for tri in d.triangles {
         let t = tri.map(|i| i as usize);
         if t[0].max(t[1]).max(t[2]) >= vertex_count {
@@ -851,23 +961,32 @@ fn triangles<V, F, Face, K>(
             let Some(o) = orient(t.map(|i| g.screen[i]), target, frame, d.closed) else {
                 continue;
             };
-            fill_lazy(target, &o, wire, n, sink, || {
-                (varyings_of(t, o.swapped), face(t, o.back))
-            });
+            let face = Pending::Mesh {
+                t,
+                swapped: o.swapped,
+                back: o.back,
+            };
+            fill_lazy(target, &o, wire, sink, face);
             stats.triangles_drawn += 1;
             continue;
         }
         stats.triangles_clipped += 1;
-        let vs = varyings_of(t, false);
-        let input = [0, 1, 2].map(|k| ClipVertex {
-            clip: g.clip[t[k]],
-            varyings: vs[k],
+        let input = [0, 1, 2].map(|k| {
+            let mut varyings = [0.0; MAX_VARYINGS];
+            vary(t[k], &mut varyings);
+            ClipVertex {
+                clip: g.clip[t[k]],
+                varyings,
+            }
         });
         let polygon = g
             .clipper
             .clip([&input[0], &input[1], &input[2]], c[0] | c[1] | c[2], n);
         let vertices = polygon.vertices();
-        let mut face_data = None;
+        sink.before_clipped(target.color);
+        // Face data is per mesh triangle: every triangle of its polygon is seen from the side
+        // the first one is.
+        let mut back = None;
         for i in 1..vertices.len().saturating_sub(1) {
             let fan = [&vertices[0], &vertices[i], &vertices[i + 1]];
             let Some(o) = orient(fan.map(|v| frame.project(v.clip)), target, frame, d.closed)
@@ -879,11 +998,11 @@ fn triangles<V, F, Face, K>(
             } else {
                 fan
             };
-            let fd = *face_data.get_or_insert_with(|| face(t, o.back));
-            let vs = order.map(|v| v.varyings);
-            fill_lazy(target, &o, wire, n, sink, || (vs, fd));
+            let back = *back.get_or_insert(o.back);
+            let face = Pending::Made(sink.clipped_face(t, order, back));
+            fill_lazy(target, &o, wire, sink, face);
         }
-        stats.triangles_drawn += face_data.is_some() as usize;
+        stats.triangles_drawn += back.is_some() as usize;
     }
 }
 

@@ -321,7 +321,9 @@ impl SurfaceModel {
     /// glam's `normalize_or_zero` for the normal and the view vector, [`SurfaceModel::irradiance`]
     /// and [`SurfaceModel::colour`], so it returns their colours bit for bit
     /// (`four_samples_shade_like_one`); doing four at a time shares the long chain of square
-    /// roots and divisions per sample, which is what bounds Phong's speed.
+    /// roots and divisions per sample, which is what bounds Phong's speed. The colours come
+    /// back in lanes: red, green and blue of the four samples.
+    #[inline]
     pub fn phong4(
         &self,
         lights: &PreparedLights,
@@ -330,7 +332,7 @@ impl SurfaceModel {
         p: [Vec3; 4],
         flip: [bool; 4],
         stripe: [f32; 4],
-    ) -> [Vec3; 4] {
+    ) -> [F32x4; 3] {
         let zero = F32x4::ZERO;
         let one = F32x4::splat(1.0);
         let lanes =
@@ -403,13 +405,11 @@ impl SurfaceModel {
         let stripe = F32x4::from_array(stripe);
         let ks = F32x4::splat(self.ks);
         let channel = |c: usize| {
-            (F32x4::splat(self.ambient[c])
+            F32x4::splat(self.ambient[c])
                 + F32x4::splat(self.diffuse[c]) * diffuse[c] * stripe
-                + specular[c] * ks)
-                .to_array()
+                + specular[c] * ks
         };
-        let [r, g, b] = [channel(0), channel(1), channel(2)];
-        [0, 1, 2, 3].map(|i| Vec3::new(r[i], g[i], b[i]))
+        [channel(0), channel(1), channel(2)]
     }
 
     /// The linear colour for irradiance `e` and striation factor `s`.
@@ -673,7 +673,10 @@ mod tests {
             let p = [0; 4].map(|_| Vec3::new(next(), next(), next()) * 0.05);
             let flip = [0; 4].map(|_| next() > 0.3);
             let stripe = [0; 4].map(|_| 0.65 + next().abs() * 0.35);
-            let four = m.phong4(&prepared, &viewer, n, p, flip, stripe);
+            let [r, g, b] = m
+                .phong4(&prepared, &viewer, n, p, flip, stripe)
+                .map(F32x4::to_array);
+            let four = [0, 1, 2, 3].map(|i| Vec3::new(r[i], g[i], b[i]));
             for i in 0..4 {
                 let mut normal = n[i].normalize_or_zero();
                 if flip[i] {

@@ -133,6 +133,13 @@ mod tests {
                 "to_f32({a:?})"
             );
             assert_eq!(sa.to_f32().to_array(), a.map(|x| x as f32));
+            // Truncation, on lanes within ±2^30.
+            let f = a.map(|x| (x >> 2) as f32 * 0.75);
+            assert_eq!(
+                F32x4::from_array(f).truncate().to_array(),
+                scalar::F32x4::from_array(f).truncate().to_array(),
+                "truncate({f:?})"
+            );
         }
     }
 }

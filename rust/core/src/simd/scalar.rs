@@ -38,6 +38,12 @@ impl F32x4 {
         F32x4([self.0[lane & 3]; 4])
     }
 
+    /// Each lane truncated toward zero; only for lanes well within the i32 range.
+    #[inline]
+    pub fn truncate(self) -> I32x4 {
+        I32x4(self.0.map(|v| v as i32))
+    }
+
     #[inline]
     pub fn sqrt(self) -> F32x4 {
         F32x4(self.0.map(f32::sqrt))

@@ -51,6 +51,12 @@ impl F32x4 {
         })
     }
 
+    /// Each lane truncated toward zero; only for lanes well within the i32 range.
+    #[inline]
+    pub fn truncate(self) -> I32x4 {
+        I32x4(unsafe { _mm_cvttps_epi32(self.0) })
+    }
+
     #[inline]
     pub fn sqrt(self) -> F32x4 {
         F32x4(unsafe { _mm_sqrt_ps(self.0) })

@@ -49,6 +49,12 @@ impl F32x4 {
         })
     }
 
+    /// Each lane truncated toward zero; only for lanes well within the i32 range.
+    #[inline]
+    pub fn truncate(self) -> I32x4 {
+        I32x4(i32x4_trunc_sat_f32x4(self.0))
+    }
+
     #[inline]
     pub fn sqrt(self) -> F32x4 {
         F32x4(f32x4_sqrt(self.0))
