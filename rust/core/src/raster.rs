@@ -191,7 +191,7 @@ pub fn fill_bounded<S: Shade>(
 
 /// The edge values at the box's top-left sample, their steps along a row and down a column, and
 /// the interpolation plane.
-#[inline]
+#[inline(always)]
 fn set_up(
     v: &[ScreenVertex; 3],
     area: i64,

@@ -407,26 +407,23 @@ fn draw(
     } else {
         &scratch.world
     };
+    // One pass per vertex: clip position, outcodes, and for vertices inside every clip plane
+    // the screen position, projected once here rather than once per triangle (the others are
+    // only ever used through the clipper).
     scratch.clip.clear();
-    scratch
-        .clip
-        .extend(world.iter().map(|w| frame.view_proj * w.extend(1.0)));
     scratch.codes.clear();
-    scratch
-        .codes
-        .extend(scratch.clip.iter().map(|&c| outcodes(c)));
-    // Vertices inside every clip plane are projected once here rather than once per triangle;
-    // the others are only ever used through the clipper.
     scratch.screen.clear();
-    scratch
-        .screen
-        .extend(scratch.clip.iter().zip(&scratch.codes).map(|(&c, &code)| {
-            if code == 0 {
-                frame.project(c)
-            } else {
-                ScreenVertex::default()
-            }
-        }));
+    for w in world {
+        let c = frame.view_proj * w.extend(1.0);
+        let code = outcodes(c);
+        scratch.clip.push(c);
+        scratch.codes.push(code);
+        scratch.screen.push(if code == 0 {
+            frame.project(c)
+        } else {
+            ScreenVertex::default()
+        });
+    }
     if shading != Shading::Flat {
         vertex_normals(d.positions, d.triangles, &mut scratch.normals);
         for n in &mut scratch.normals {
