@@ -147,6 +147,7 @@ pub fn fill_triangle<S: Shade>(
 /// [`fill_triangle`] for a caller that has already computed the triangle's positive `area`
 /// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
 /// with them; computing them twice measured a tenth of the per-triangle cost.
+#[inline(always)]
 pub fn fill_bounded<S: Shade>(
     target: &mut Target,
     v: &[ScreenVertex; 3],
