@@ -728,7 +728,7 @@ struct PendingSample {
 }
 
 /// A vertex a clipper made: normal, world position and object position.
-type ClippedVertex = [Vec3; 3];
+type ClippedVertex = [Vec3A; 3];
 
 /// Room for the clipped vertices of a batch: a batch is written out before a clipped polygon
 /// could overflow it, so it never grows.
@@ -768,10 +768,10 @@ struct PhongBatch<'a> {
 impl PhongBatch<'_> {
     /// Normal, world position and object position of vertex `i` (see [`PendingSample`]).
     #[inline]
-    fn vertex(&self, i: u32) -> [Vec3; 3] {
+    fn vertex(&self, i: u32) -> [Vec3A; 3] {
         let i = i as usize;
         match self.normals.get(i) {
-            Some(&n) => [n.into(), self.world[i], self.positions[i]],
+            Some(&n) => [n, self.world[i].into(), self.positions[i].into()],
             None => self.clipped[i - self.normals.len()],
         }
     }
@@ -781,8 +781,8 @@ impl PhongBatch<'_> {
             // A short last chunk repeats its first sample in the spare lanes.
             let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
             let lane = [pick(0), pick(1), pick(2), pick(3)];
-            let mut normal = [Vec3::ZERO; 4];
-            let mut position = [Vec3::ZERO; 4];
+            let mut normal = [Vec3A::ZERO; 4];
+            let mut position = [Vec3A::ZERO; 4];
             let mut stripe = [1.0; 4];
             for (k, s) in lane.iter().enumerate() {
                 let [a, b, c] = s.vertices.map(|i| self.vertex(i));
@@ -792,7 +792,7 @@ impl PhongBatch<'_> {
                 normal[k] = at(0);
                 position[k] = at(1);
                 if let Some(st) = &self.striation {
-                    stripe[k] = st.factor(at(2));
+                    stripe[k] = st.factor(at(2).into());
                 }
             }
             let lit = self.surface.phong4(
@@ -832,7 +832,7 @@ impl SampleSink for PhongBatch<'_> {
     fn clipped_face(&mut self, _: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> PhongFace {
         let base = (self.normals.len() + self.clipped.len()) as u32;
         for v in fan {
-            let at = |o: usize| Vec3::new(v.varyings[o], v.varyings[o + 1], v.varyings[o + 2]);
+            let at = |o: usize| Vec3A::new(v.varyings[o], v.varyings[o + 1], v.varyings[o + 2]);
             self.clipped.push([at(0), at(3), at(6)]);
         }
         PhongFace {

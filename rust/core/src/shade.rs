@@ -13,7 +13,7 @@
 //! Everything here is plain IEEE f32 arithmetic (no `sin`, `cos`, `powf` per pixel; lane-wise
 //! where it runs in [`crate::simd`]), so native and wasm builds shade the same.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::simd::F32x4;
 
@@ -328,16 +328,14 @@ impl SurfaceModel {
         &self,
         lights: &PreparedLights,
         viewer: &Viewer,
-        n: [Vec3; 4],
-        p: [Vec3; 4],
+        n: [Vec3A; 4],
+        p: [Vec3A; 4],
         flip: [bool; 4],
         stripe: [f32; 4],
     ) -> [F32x4; 3] {
         let zero = F32x4::ZERO;
         let one = F32x4::splat(1.0);
-        let lanes =
-            |v: &[Vec3; 4], c: usize| F32x4::from_array([v[0][c], v[1][c], v[2][c], v[3][c]]);
-        let (px, py, pz) = (lanes(&p, 0), lanes(&p, 1), lanes(&p, 2));
+        let [px, py, pz] = F32x4::transpose3(p);
         let normalize = |x: F32x4, y: F32x4, z: F32x4| {
             let r = one / (x * x + y * y + z * z).sqrt();
             let ok = r.gt(zero).and(F32x4::splat(f32::INFINITY).gt(r));
@@ -347,7 +345,8 @@ impl SurfaceModel {
                 ok.select(z * r, zero),
             )
         };
-        let (nx, ny, nz) = normalize(lanes(&n, 0), lanes(&n, 1), lanes(&n, 2));
+        let [nx, ny, nz] = F32x4::transpose3(n);
+        let (nx, ny, nz) = normalize(nx, ny, nz);
         let sign = F32x4::from_array(flip.map(|f| if f { -1.0 } else { 1.0 }));
         let (nx, ny, nz) = (nx * sign, ny * sign, nz * sign);
         let highlights = self.ks > 0.0;
@@ -674,7 +673,14 @@ mod tests {
             let flip = [0; 4].map(|_| next() > 0.3);
             let stripe = [0; 4].map(|_| 0.65 + next().abs() * 0.35);
             let [r, g, b] = m
-                .phong4(&prepared, &viewer, n, p, flip, stripe)
+                .phong4(
+                    &prepared,
+                    &viewer,
+                    n.map(Vec3A::from),
+                    p.map(Vec3A::from),
+                    flip,
+                    stripe,
+                )
                 .map(F32x4::to_array);
             let four = [0, 1, 2, 3].map(|i| Vec3::new(r[i], g[i], b[i]));
             for i in 0..4 {

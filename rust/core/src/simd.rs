@@ -115,6 +115,21 @@ mod tests {
     }
 
     #[test]
+    fn transposes_match_the_scalar_back_end() {
+        let v = values();
+        for w in v.windows(12).step_by(5) {
+            let vecs = [0, 1, 2, 3].map(|i| glam::Vec3A::new(w[3 * i], w[3 * i + 1], w[3 * i + 2]));
+            let simd = F32x4::transpose3(vecs).map(F32x4::to_array);
+            let reference = scalar::F32x4::transpose3(vecs).map(scalar::F32x4::to_array);
+            assert_eq!(
+                simd.map(|l| l.map(f32::to_bits)),
+                reference.map(|l| l.map(f32::to_bits))
+            );
+            assert_eq!(reference[1], vecs.map(|p| p.y));
+        }
+    }
+
+    #[test]
     fn integer_lanes_match_the_scalar_back_end() {
         let v = values();
         let ints: Vec<i32> = v

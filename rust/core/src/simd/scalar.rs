@@ -22,6 +22,12 @@ impl F32x4 {
         F32x4([v; 4])
     }
 
+    /// The x, y and z components of four vectors, each in the lanes of one vector.
+    #[inline]
+    pub fn transpose3(v: [glam::Vec3A; 4]) -> [F32x4; 3] {
+        [0, 1, 2].map(|c| F32x4(v.map(|p| p[c])))
+    }
+
     #[inline]
     pub fn from_array(a: [f32; 4]) -> F32x4 {
         F32x4(a)
