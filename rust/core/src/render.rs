@@ -766,17 +766,33 @@ struct PhongBatch<'a> {
 }
 
 impl PhongBatch<'_> {
-    /// Normal, world position and object position of vertex `i` (see [`PendingSample`]).
+    /// Normal, world position and (with `STRIPES`, otherwise zero) object position of vertex
+    /// `i` (see [`PendingSample`]).
     #[inline]
-    fn vertex(&self, i: u32) -> [Vec3A; 3] {
+    fn vertex<const STRIPES: bool>(&self, i: u32) -> [Vec3A; 3] {
         let i = i as usize;
-        match self.normals.get(i) {
-            Some(&n) => [n, self.world[i].into(), self.positions[i].into()],
-            None => self.clipped[i - self.normals.len()],
+        match (self.normals.get(i), self.world.get(i)) {
+            (Some(&n), Some(&w)) => {
+                let object = match STRIPES {
+                    true => self.positions.get(i).copied().unwrap_or_default().into(),
+                    false => Vec3A::ZERO,
+                };
+                [n, w.into(), object]
+            }
+            _ => self.clipped[i - self.normals.len()],
         }
     }
 
     fn flush(&mut self, color: &mut [u8]) {
+        if self.striation.is_some() {
+            self.flush_with::<true>(color)
+        } else {
+            self.flush_with::<false>(color)
+        }
+    }
+
+    /// Lights and writes the queue; object positions are fetched only for `STRIPES`.
+    fn flush_with<const STRIPES: bool>(&mut self, color: &mut [u8]) {
         for chunk in self.queue.chunks(4) {
             // A short last chunk repeats its first sample in the spare lanes.
             let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
@@ -785,13 +801,13 @@ impl PhongBatch<'_> {
             let mut position = [Vec3A::ZERO; 4];
             let mut stripe = [1.0; 4];
             for (k, s) in lane.iter().enumerate() {
-                let [a, b, c] = s.vertices.map(|i| self.vertex(i));
+                let [a, b, c] = s.vertices.map(|i| self.vertex::<STRIPES>(i));
                 let (b1, b2) = s.weights;
                 // The same operations in the same order as `interpolate` on varyings.
                 let at = |j: usize| a[j] + (b[j] - a[j]) * b1 + (c[j] - a[j]) * b2;
                 normal[k] = at(0);
                 position[k] = at(1);
-                if let Some(st) = &self.striation {
+                if let (true, Some(st)) = (STRIPES, &self.striation) {
                     stripe[k] = st.factor(at(2).into());
                 }
             }
