@@ -748,10 +748,11 @@ struct PhongFace {
 /// sample needs, and encodes their sRGB four at a time. Colours are written in the order the
 /// samples came, so where two samples of a batch cover the same sample the later one wins, as
 /// it does when shading at once. A batch is written out after a row once it holds
-/// [`PHONG_BATCH`] samples, and at the end of each drawable.
+/// [`PHONG_BATCH`] samples, before a clipped polygon when the table of clipped vertices could
+/// overflow ([`CLIPPED_ROOM`]), and at the end of each drawable.
 struct PhongBatch<'a> {
     queue: &'a mut Vec<PendingSample>,
-    /// Vertices of clipped triangles, this drawable's so far.
+    /// Vertices of clipped triangles, this drawable's since the table was last emptied.
     clipped: &'a mut Vec<ClippedVertex>,
     normals: &'a [Vec3A],
     world: &'a [Vec3],
