@@ -9,8 +9,10 @@
 //!   twice writes bit-identical depth. The depth test is `z <= stored`: a later draw of the same
 //!   surface wins.
 //!
-//! Traversal is the bounding box (clamped to the target) walked with incremental edge steps:
-//! one `i64` add per edge per sample, no multiplication in the inner loop.
+//! Traversal is the bounding box (clamped to the target) walked row by row with incremental
+//! edge steps, no multiplication in the inner loop: for triangles under 64 samples across (all
+//! but a handful of a dense mesh's) the three edge values step together as one `i32x4` add,
+//! exact at that size; larger triangles step three `i64` values.
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::Rect;
