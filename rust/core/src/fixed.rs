@@ -10,6 +10,8 @@
 //! coordinates fit 23 bits and edge-function products (the differences of two coordinates
 //! multiplied together) fit 48 bits of an `i64`.
 
+use crate::simd::{F32x4, I32x4};
+
 /// Fractional bits of [`FDot8`].
 pub const SUBPIXEL_BITS: u32 = 8;
 
@@ -40,6 +42,14 @@ impl FDot8 {
         FDot8((v * SUBPIXEL_ONE as f32 + MAGIC).to_bits() as i32 - MAGIC.to_bits() as i32)
     }
 
+    /// [`FDot8::from_f32`] of four coordinates, the same bits lane for lane (no range check).
+    #[inline]
+    pub fn from_f32x4(v: F32x4) -> I32x4 {
+        const MAGIC: f32 = 12_582_912.0;
+        let bits = (v * F32x4::splat(SUBPIXEL_ONE as f32) + F32x4::splat(MAGIC)).to_bits();
+        bits + I32x4::from_array([(MAGIC.to_bits() as i32).wrapping_neg(); 4])
+    }
+
     /// The sample column or row containing this coordinate.
     #[inline]
     pub fn floor_px(self) -> i32 {
@@ -65,6 +75,25 @@ impl FDot8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn four_at_a_time_snap_like_one() {
+        let mut values: Vec<f32> =
+            vec![0.0, -0.0, 0.5, -0.5, 1.0 / 512.0, 3.0 / 512.0, MAX_COORD_PX];
+        values.push(-MAX_COORD_PX);
+        let mut state = 0x9e37_79b9_u32;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            values.push((state as f32 / u32::MAX as f32 - 0.5) * 2.0 * MAX_COORD_PX);
+            values.push((state % 4096) as f32 / 512.0 - 4.0);
+        }
+        for q in values.chunks_exact(4) {
+            let four = FDot8::from_f32x4(F32x4::from_array([q[0], q[1], q[2], q[3]])).to_array();
+            assert_eq!(four, [0, 1, 2, 3].map(|k| FDot8::from_f32(q[k]).0), "{q:?}");
+        }
+    }
 
     #[test]
     fn snapping_rounds_to_the_nearest_256th_ties_to_even() {

@@ -18,7 +18,9 @@
 use glam::{Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 pub use crate::camera::{Camera, Projection};
-use crate::clip::{outcodes, ClipVertex, Clipper, MAX_CLIPPED, MAX_VARYINGS, NOT_FINITE};
+use crate::clip::{
+    outcodes, ClipVertex, Clipper, GUARD_BAND, MAX_CLIPPED, MAX_VARYINGS, NOT_FINITE,
+};
 use crate::fixed::FDot8;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
 use crate::mesh::Mesh;
@@ -28,6 +30,7 @@ use crate::raster::{
 use crate::scene::PosedPart;
 use crate::shade::{Irradiance, PreparedLights, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
+use crate::simd::F32x4;
 
 /// Largest output width or height; sizes beyond it are clamped. With 2×2 supersampling the
 /// sample buffer stays within the rasterizer's fixed-point range.
@@ -181,6 +184,26 @@ struct Frame {
 impl Frame {
     fn lights(&self) -> &PreparedLights {
         &self.lights
+    }
+
+    /// [`Frame::project`] of four clip positions given by their x, y, z and w lanes: the same
+    /// operations lane for lane, so the same bits.
+    #[inline]
+    fn project4(&self, [x, y, z, w]: [F32x4; 4]) -> [ScreenVertex; 4] {
+        let half = F32x4::splat(0.5);
+        let inv_w = F32x4::splat(1.0) / w;
+        let sx = (x * inv_w * half + half) * F32x4::splat(self.width);
+        let sy = (half - y * inv_w * half) * F32x4::splat(self.height);
+        let fixed = |v: F32x4| F32x4::from_bits(FDot8::from_f32x4(v));
+        F32x4::transpose4([fixed(sx), fixed(sy), z * inv_w, inv_w]).map(|v| {
+            let [x, y, z, inv_w] = v.to_array();
+            ScreenVertex {
+                x: FDot8(x.to_bits() as i32),
+                y: FDot8(y.to_bits() as i32),
+                z,
+                inv_w,
+            }
+        })
     }
 
     #[inline]
@@ -366,6 +389,60 @@ fn frame_constants(
     }
 }
 
+/// Clip position and outcodes of every vertex, and for vertices inside every clip plane the
+/// screen position, projected once here rather than once per triangle (the others are only
+/// ever used through the clipper). Four vertices at a time: when all four are inside, which is
+/// almost always, the outcodes' inside test and the projection run in lanes.
+fn vertex_stage(
+    world: &[Vec3],
+    frame: &Frame,
+    clip: &mut Vec<Vec4>,
+    codes: &mut Vec<u8>,
+    screen: &mut Vec<ScreenVertex>,
+) {
+    clip.clear();
+    codes.clear();
+    screen.clear();
+    let one_by_one = |c: Vec4, codes: &mut Vec<u8>, screen: &mut Vec<ScreenVertex>| {
+        let code = outcodes(c);
+        codes.push(code);
+        screen.push(if code == 0 {
+            frame.project(c)
+        } else {
+            ScreenVertex::default()
+        });
+    };
+    let mut quads = world.chunks_exact(4);
+    for quad in &mut quads {
+        let c = [0, 1, 2, 3].map(|k| frame.view_proj * quad[k].extend(1.0));
+        clip.extend_from_slice(&c);
+        let [x, y, z, w] = F32x4::transpose4(c.map(F32x4::from_vec4));
+        // `outcodes`' inside test, lane for lane.
+        let (zero, g) = (F32x4::ZERO, F32x4::splat(GUARD_BAND) * w);
+        let inside = z
+            .ge(zero)
+            .and((w - z).ge(zero))
+            .and((x + g).ge(zero))
+            .and((g - x).ge(zero))
+            .and((y + g).ge(zero))
+            .and((g - y).ge(zero))
+            .and(F32x4::splat(f32::INFINITY).gt(w));
+        if inside.bitmask() == 0b1111 {
+            codes.extend_from_slice(&[0; 4]);
+            screen.extend_from_slice(&frame.project4([x, y, z, w]));
+        } else {
+            for &c in &c {
+                one_by_one(c, codes, screen);
+            }
+        }
+    }
+    for w in quads.remainder() {
+        let c = frame.view_proj * w.extend(1.0);
+        clip.push(c);
+        one_by_one(c, codes, screen);
+    }
+}
+
 /// Area-weighted vertex normals: each triangle adds its unnormalised cross product (twice its
 /// area along its normal) to its three vertices.
 fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], normals: &mut Vec<Vec3A>) {
@@ -407,23 +484,13 @@ fn draw(
     } else {
         &scratch.world
     };
-    // One pass per vertex: clip position, outcodes, and for vertices inside every clip plane
-    // the screen position, projected once here rather than once per triangle (the others are
-    // only ever used through the clipper).
-    scratch.clip.clear();
-    scratch.codes.clear();
-    scratch.screen.clear();
-    for w in world {
-        let c = frame.view_proj * w.extend(1.0);
-        let code = outcodes(c);
-        scratch.clip.push(c);
-        scratch.codes.push(code);
-        scratch.screen.push(if code == 0 {
-            frame.project(c)
-        } else {
-            ScreenVertex::default()
-        });
-    }
+    vertex_stage(
+        world,
+        frame,
+        &mut scratch.clip,
+        &mut scratch.codes,
+        &mut scratch.screen,
+    );
     if shading != Shading::Flat {
         vertex_normals(d.positions, d.triangles, &mut scratch.normals);
         for n in &mut scratch.normals {
@@ -1075,5 +1142,69 @@ fn draw_light_markers(
                 target.color[i * 4..i * 4 + 4].copy_from_slice(&c);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-at-a-time vertex stage gives every vertex the clip position, outcodes and screen
+    /// position the one-vertex operations give it, bit for bit, inside the frustum or not.
+    #[test]
+    fn vertex_stage_in_lanes_matches_one_vertex_at_a_time() {
+        let camera = Camera {
+            distance: 2.0,
+            ..Camera::default()
+        };
+        let frame = frame_constants(&camera, &RenderSettings::default(), 640, 360, 1);
+        let mut state = 0x2545_f491_u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 - 0.5
+        };
+        // Quads of vertices in view (which take the lanes), beside it, behind the eye or
+        // beyond the far plane, a few that are not positions at all, and mixed quads; 4001 of
+        // them, so the last quad is short.
+        let mut world: Vec<Vec3> = (0..4001)
+            .map(|i| {
+                let spread = [1.0, 1.0, 1.0, 8.0, 500.0][(i / 4 + i / 1000) % 5];
+                Vec3::new(next(), next(), next()) * spread
+            })
+            .collect();
+        world[7] = Vec3::new(f32::NAN, 0.0, 0.0);
+        world[13] = Vec3::new(0.0, f32::INFINITY, 0.0);
+        let (mut clip, mut codes, mut screen) = (Vec::new(), Vec::new(), Vec::new());
+        vertex_stage(&world, &frame, &mut clip, &mut codes, &mut screen);
+        assert_eq!((clip.len(), codes.len(), screen.len()), (4001, 4001, 4001));
+        let bits = |v: &ScreenVertex| (v.x, v.y, v.z.to_bits(), v.inv_w.to_bits());
+        let mut inside = 0;
+        for (i, w) in world.iter().enumerate() {
+            let c = frame.view_proj * w.extend(1.0);
+            let code = outcodes(c);
+            assert_eq!(
+                clip[i].to_array().map(f32::to_bits),
+                c.to_array().map(f32::to_bits)
+            );
+            assert_eq!(codes[i], code, "vertex {i} at {w}");
+            let expected = if code == 0 {
+                inside += 1;
+                frame.project(c)
+            } else {
+                ScreenVertex::default()
+            };
+            assert_eq!(bits(&screen[i]), bits(&expected), "vertex {i} at {w}");
+        }
+        assert!(inside > 2000 && inside < 3900, "{inside} of 4001 inside");
+        // Both paths ran: quads wholly inside (lanes) and quads partly outside (one by one).
+        let quads = codes.chunks_exact(4);
+        let whole = quads.clone().filter(|q| q.iter().all(|&c| c == 0)).count();
+        let mixed = quads.filter(|q| q.contains(&0) && q.iter().any(|&c| c != 0));
+        assert!(
+            whole > 300 && mixed.count() > 10,
+            "{whole} quads wholly inside"
+        );
     }
 }

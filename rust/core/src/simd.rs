@@ -130,6 +130,34 @@ mod tests {
     }
 
     #[test]
+    fn four_by_four_transposes_bit_casts_and_ge_match_the_scalar_back_end() {
+        let v = values();
+        for w in v.windows(16).step_by(3) {
+            let quad = |i: usize| [w[4 * i], w[4 * i + 1], w[4 * i + 2], w[4 * i + 3]];
+            let simd = F32x4::transpose4([0, 1, 2, 3].map(|i| F32x4::from_array(quad(i))));
+            let reference =
+                scalar::F32x4::transpose4([0, 1, 2, 3].map(|i| scalar::F32x4::from_array(quad(i))));
+            assert!(
+                (0..4).all(|i| same(simd[i].to_array(), reference[i].to_array())),
+                "{w:?}"
+            );
+            assert_eq!(reference[2].to_array()[1].to_bits(), quad(1)[2].to_bits());
+            let (a, b) = (F32x4::from_array(quad(0)), F32x4::from_array(quad(1)));
+            let (sa, sb) = (
+                scalar::F32x4::from_array(quad(0)),
+                scalar::F32x4::from_array(quad(1)),
+            );
+            assert_eq!(a.ge(b).bitmask(), sa.ge(sb).bitmask(), "ge({w:?})");
+            assert_eq!(a.to_bits().to_array(), quad(0).map(|x| x.to_bits() as i32));
+            assert_eq!(a.to_bits().to_array(), sa.to_bits().to_array());
+            assert!(same(F32x4::from_bits(a.to_bits()).to_array(), quad(0)));
+        }
+        let v4 = glam::Vec4::new(1.0, -2.0, 3.5, f32::NAN);
+        assert!(same(F32x4::from_vec4(v4).to_array(), v4.to_array()));
+        assert!(same(scalar::F32x4::from_vec4(v4).to_array(), v4.to_array()));
+    }
+
+    #[test]
     fn integer_lanes_match_the_scalar_back_end() {
         let v = values();
         let ints: Vec<i32> = v

@@ -28,6 +28,34 @@ impl F32x4 {
         [0, 1, 2].map(|c| F32x4(v.map(|p| p[c])))
     }
 
+    /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.
+    #[inline]
+    pub fn transpose4(v: [F32x4; 4]) -> [F32x4; 4] {
+        [0, 1, 2, 3].map(|i| F32x4(v.map(|l| l.0[i])))
+    }
+
+    #[inline]
+    pub fn from_vec4(v: glam::Vec4) -> F32x4 {
+        F32x4(v.to_array())
+    }
+
+    /// The lanes' bit patterns.
+    #[inline]
+    pub fn to_bits(self) -> I32x4 {
+        I32x4(self.0.map(|v| v.to_bits() as i32))
+    }
+
+    /// Lanes with the given bit patterns.
+    #[inline]
+    pub fn from_bits(bits: I32x4) -> F32x4 {
+        F32x4(bits.0.map(|b| f32::from_bits(b as u32)))
+    }
+
+    #[inline]
+    pub fn ge(self, rhs: F32x4) -> Mask4 {
+        Mask4([0, 1, 2, 3].map(|i| self.0[i] >= rhs.0[i]))
+    }
+
     #[inline]
     pub fn from_array(a: [f32; 4]) -> F32x4 {
         F32x4(a)

@@ -41,6 +41,43 @@ impl F32x4 {
         }
     }
 
+    /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.
+    #[inline]
+    pub fn transpose4([a, b, c, d]: [F32x4; 4]) -> [F32x4; 4] {
+        unsafe {
+            let (ab_low, cd_low) = (_mm_unpacklo_ps(a.0, b.0), _mm_unpacklo_ps(c.0, d.0));
+            let (ab_high, cd_high) = (_mm_unpackhi_ps(a.0, b.0), _mm_unpackhi_ps(c.0, d.0));
+            [
+                F32x4(_mm_movelh_ps(ab_low, cd_low)),
+                F32x4(_mm_movehl_ps(cd_low, ab_low)),
+                F32x4(_mm_movelh_ps(ab_high, cd_high)),
+                F32x4(_mm_movehl_ps(cd_high, ab_high)),
+            ]
+        }
+    }
+
+    #[inline]
+    pub fn from_vec4(v: glam::Vec4) -> F32x4 {
+        F32x4(v.into())
+    }
+
+    /// The lanes' bit patterns.
+    #[inline]
+    pub fn to_bits(self) -> I32x4 {
+        I32x4(unsafe { _mm_castps_si128(self.0) })
+    }
+
+    /// Lanes with the given bit patterns.
+    #[inline]
+    pub fn from_bits(bits: I32x4) -> F32x4 {
+        F32x4(unsafe { _mm_castsi128_ps(bits.0) })
+    }
+
+    #[inline]
+    pub fn ge(self, rhs: F32x4) -> Mask4 {
+        Mask4(unsafe { _mm_cmpge_ps(self.0, rhs.0) })
+    }
+
     #[inline]
     pub fn from_array(a: [f32; 4]) -> F32x4 {
         F32x4(unsafe { _mm_loadu_ps(a.as_ptr()) })

@@ -42,6 +42,47 @@ impl F32x4 {
         ]
     }
 
+    /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.
+    #[inline]
+    pub fn transpose4([a, b, c, d]: [F32x4; 4]) -> [F32x4; 4] {
+        let (ab_low, cd_low) = (
+            i32x4_shuffle::<0, 4, 1, 5>(a.0, b.0),
+            i32x4_shuffle::<0, 4, 1, 5>(c.0, d.0),
+        );
+        let (ab_high, cd_high) = (
+            i32x4_shuffle::<2, 6, 3, 7>(a.0, b.0),
+            i32x4_shuffle::<2, 6, 3, 7>(c.0, d.0),
+        );
+        [
+            F32x4(i32x4_shuffle::<0, 1, 4, 5>(ab_low, cd_low)),
+            F32x4(i32x4_shuffle::<2, 3, 6, 7>(ab_low, cd_low)),
+            F32x4(i32x4_shuffle::<0, 1, 4, 5>(ab_high, cd_high)),
+            F32x4(i32x4_shuffle::<2, 3, 6, 7>(ab_high, cd_high)),
+        ]
+    }
+
+    #[inline]
+    pub fn from_vec4(v: glam::Vec4) -> F32x4 {
+        F32x4(v.into())
+    }
+
+    /// The lanes' bit patterns.
+    #[inline]
+    pub fn to_bits(self) -> I32x4 {
+        I32x4(self.0)
+    }
+
+    /// Lanes with the given bit patterns.
+    #[inline]
+    pub fn from_bits(bits: I32x4) -> F32x4 {
+        F32x4(bits.0)
+    }
+
+    #[inline]
+    pub fn ge(self, rhs: F32x4) -> Mask4 {
+        Mask4(f32x4_ge(self.0, rhs.0))
+    }
+
     #[inline]
     pub fn from_array(a: [f32; 4]) -> F32x4 {
         F32x4(f32x4(a[0], a[1], a[2], a[3]))
