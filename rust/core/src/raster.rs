@@ -165,42 +165,44 @@ pub fn fill_bounded<S: Shade>(
     );
     debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
     target.written.include(bounds);
-    let (row, step_x, step_y, plane) = set_up(v, area, bounds, want_edge_distance);
+    let (edges, plane) = set_up(v, area, bounds, want_edge_distance);
+    // The edge distance is asked for by the wireframe overlay only.
+    let wire = want_edge_distance;
     if fits_i32_lanes(v) {
-        let (row, step_x, step_y) = (lanes(row), lanes(step_x), lanes(step_y));
-        walk(
-            target,
-            bounds,
-            row,
-            step_x,
-            step_y,
-            &plane,
-            want_edge_distance,
-            &mut shade,
-        )
+        walk(target, bounds, edges.map(lanes), &plane, wire, &mut shade)
     } else {
-        walk(
-            target,
-            bounds,
-            row,
-            step_x,
-            step_y,
-            &plane,
-            want_edge_distance,
-            &mut shade,
-        )
+        walk(target, bounds, edges, &plane, wire, &mut shade)
     }
 }
 
-/// The edge values at the box's top-left sample, their steps along a row and down a column, and
-/// the interpolation plane.
+/// A triangle's edge values at its box's top-left sample, and their steps along a row and down
+/// a column.
+#[derive(Clone, Copy)]
+struct EdgeSteps<E> {
+    top_left: E,
+    step_x: E,
+    step_y: E,
+}
+
+impl<E> EdgeSteps<E> {
+    #[inline]
+    fn map<F>(self, f: impl Fn(E) -> F) -> EdgeSteps<F> {
+        EdgeSteps {
+            top_left: f(self.top_left),
+            step_x: f(self.step_x),
+            step_y: f(self.step_y),
+        }
+    }
+}
+
+/// The edge values and steps of a triangle's box, and its interpolation plane.
 #[inline(always)]
 fn set_up(
     v: &[ScreenVertex; 3],
     area: i64,
     bounds: Rect,
     want_edge_distance: bool,
-) -> ([i64; 3], [i64; 3], [i64; 3], Plane) {
+) -> (EdgeSteps<[i64; 3]>, Plane) {
     // Edge k is opposite vertex k, so its value is vertex k's barycentric weight times `area`.
     let edges = [(1, 2), (2, 0), (0, 1)];
     let (cx, cy) = (
@@ -232,11 +234,16 @@ fn set_up(
         diw2: v[2].inv_w - v[0].inv_w,
         inv_len,
     };
-    (row, step_x, step_y, plane)
+    let edges = EdgeSteps {
+        top_left: row,
+        step_x,
+        step_y,
+    };
+    (edges, plane)
 }
 
 /// What a triangle's samples interpolate: depth and 1/w over the screen-space weights, and the
-/// edges' reciprocal lengths for the edge distance.
+/// edges' reciprocal lengths for the edge distance (zero when it is not wanted).
 struct Plane {
     inv_area: f32,
     z0: f32,
@@ -325,15 +332,12 @@ impl Edges for EdgeLanes {
     }
 }
 
-/// Walks a triangle's sample box row by row from the edge values `row` at its top-left sample.
-#[allow(clippy::too_many_arguments)]
+/// Walks a triangle's sample box row by row from its edge values and steps.
 #[inline(always)]
 fn walk<E: Edges, S: Shade>(
     target: &mut Target,
     bounds: Rect,
-    mut row: E,
-    step_x: E,
-    step_y: E,
+    edges: EdgeSteps<E>,
     plane: &Plane,
     want_edge_distance: bool,
     shade: &mut S,
@@ -343,6 +347,11 @@ fn walk<E: Edges, S: Shade>(
     let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
+    let EdgeSteps {
+        top_left: mut row,
+        step_x,
+        step_y,
+    } = edges;
     for y in y0..y1 + 1 {
         let mut e = row;
         // The triangle is convex, so a row's covered samples are one run. Its start is found
@@ -371,9 +380,10 @@ fn walk<E: Edges, S: Shade>(
             if z <= *depth {
                 let iw = plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2;
                 let edge_distance = if want_edge_distance {
-                    (f[0] * plane.inv_len[0])
-                        .min(f[1] * plane.inv_len[1])
-                        .min(f[2] * plane.inv_len[2])
+                    let inv_len = plane.inv_len;
+                    (f[0] * inv_len[0])
+                        .min(f[1] * inv_len[1])
+                        .min(f[2] * inv_len[2])
                 } else {
                     f32::INFINITY
                 };
@@ -430,7 +440,7 @@ mod tests {
             depth: &mut depth,
             written: Rect::EMPTY,
         };
-        let (row, step_x, step_y, plane) = set_up(v, area, bounds, true);
+        let (edges, plane) = set_up(v, area, bounds, true);
         let mut out = Vec::new();
         let mut record = |f: &Fragment| {
             out.push([
@@ -443,13 +453,10 @@ mod tests {
             ]);
             [0; 4]
         };
-        let (row, step_x, step_y) = (wrap(row), wrap(step_x), wrap(step_y));
         walk(
             &mut target,
             bounds,
-            row,
-            step_x,
-            step_y,
+            edges.map(wrap),
             &plane,
             true,
             &mut record,

@@ -83,39 +83,30 @@ pub fn scene(name: &str) -> Option<ReferenceScene> {
         camera,
         settings,
     };
+    // The eye so close to the muscle that the near plane cuts it and the floor beneath.
+    let near_plane = |settings| ReferenceScene {
+        open_meshes: chequered_floor(),
+        ..scene(
+            fusiform(3),
+            Camera {
+                pitch: -0.3,
+                distance: 0.2,
+                ..Camera::default()
+            },
+            settings,
+        )
+    };
     Some(match name {
         "shading_flat" => scene(fusiform(3), three_quarter(), lit(Shading::Flat)),
         "shading_gouraud" => scene(fusiform(3), three_quarter(), lit(Shading::Gouraud)),
         "shading_phong" => scene(fusiform(3), three_quarter(), lit(Shading::Phong)),
-        "near_plane_floor" => ReferenceScene {
-            open_meshes: chequered_floor(),
-            ..scene(
-                fusiform(3),
-                Camera {
-                    pitch: -0.3,
-                    distance: 0.2,
-                    ..Camera::default()
-                },
-                lit(Shading::Gouraud),
-            )
-        },
+        "near_plane_floor" => near_plane(lit(Shading::Gouraud)),
         // The same cut, Phong shaded and striated: normals, positions and fibre coordinates
         // all pass through the clipper.
-        "near_plane_phong" => ReferenceScene {
-            open_meshes: chequered_floor(),
-            ..scene(
-                fusiform(3),
-                Camera {
-                    pitch: -0.3,
-                    distance: 0.2,
-                    ..Camera::default()
-                },
-                RenderSettings {
-                    striation: true,
-                    ..lit(Shading::Phong)
-                },
-            )
-        },
+        "near_plane_phong" => near_plane(RenderSettings {
+            striation: true,
+            ..lit(Shading::Phong)
+        }),
         "coloured_lights" => {
             let mut parts = fusiform(4);
             for part in &mut parts {

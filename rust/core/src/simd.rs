@@ -27,6 +27,28 @@ pub mod scalar;
 )))]
 pub use scalar::{F32x4, I32x4, Mask4};
 
+/// Operations built from the back-ends' own, for the back-end in use and for the scalar one
+/// the tests hold it to.
+macro_rules! derived {
+    ($f32x4:ty) => {
+        impl $f32x4 {
+            /// The x, y and z components of four vectors, each in the lanes of one vector.
+            #[inline]
+            pub fn transpose3(v: [glam::Vec3A; 4]) -> [$f32x4; 3] {
+                let [x, y, z, _] = <$f32x4>::transpose4(v.map(<$f32x4>::from_vec3a));
+                [x, y, z]
+            }
+        }
+    };
+}
+
+derived!(F32x4);
+#[cfg(any(
+    target_arch = "x86_64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+))]
+derived!(scalar::F32x4);
+
 impl F32x4 {
     /// x, y, z in lanes 0–2, zero in lane 3.
     #[inline]

@@ -172,23 +172,23 @@ mod tests {
         );
     }
 
+    /// An L: two by three, with a one-by-two notch.
+    const L_SHAPE: [(f64, f64); 6] = [
+        (0.0, 0.0),
+        (2.0, 0.0),
+        (2.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 3.0),
+        (0.0, 3.0),
+    ];
+
     fn outline(points: &[(f64, f64)]) -> Vec<DVec2> {
         points.iter().map(|&(x, y)| DVec2::new(x, y)).collect()
     }
 
     #[test]
     fn concave_outlines_are_covered_exactly_from_inside() {
-        assert_covers(
-            "L",
-            &outline(&[
-                (0.0, 0.0),
-                (2.0, 0.0),
-                (2.0, 1.0),
-                (1.0, 1.0),
-                (1.0, 3.0),
-                (0.0, 3.0),
-            ]),
-        );
+        assert_covers("L", &outline(&L_SHAPE));
         let star: Vec<DVec2> = (0..10)
             .map(|i| {
                 let angle = i as f64 * std::f64::consts::PI / 5.0;
@@ -223,15 +223,10 @@ mod tests {
     #[test]
     fn tilted_faces_keep_their_winding() {
         // An L in a plane tilted about x, wound so that its normal points along (0, -1, 1).
-        let flat = [
-            (0.0, 0.0),
-            (2.0, 0.0),
-            (2.0, 1.0),
-            (1.0, 1.0),
-            (1.0, 3.0),
-            (0.0, 3.0),
-        ];
-        let corners: Vec<Vec3> = flat.iter().map(|&(x, y)| Vec3::new(x, y, y)).collect();
+        let corners: Vec<Vec3> = L_SHAPE
+            .iter()
+            .map(|&(x, y)| Vec3::new(x as f32, y as f32, y as f32))
+            .collect();
         let expected_normal = Vec3::new(0.0, -1.0, 1.0).normalize();
         let triangles = triangulate(&corners);
         assert_eq!(triangles.len(), 4);

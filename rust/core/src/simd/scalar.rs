@@ -22,10 +22,10 @@ impl F32x4 {
         F32x4([v; 4])
     }
 
-    /// The x, y and z components of four vectors, each in the lanes of one vector.
+    /// Lanes 0–2 are x, y and z; lane 3 is zero.
     #[inline]
-    pub fn transpose3(v: [glam::Vec3A; 4]) -> [F32x4; 3] {
-        [0, 1, 2].map(|c| F32x4(v.map(|p| p[c])))
+    pub fn from_vec3a(v: glam::Vec3A) -> F32x4 {
+        F32x4([v.x, v.y, v.z, 0.0])
     }
 
     /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.

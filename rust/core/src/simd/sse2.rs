@@ -26,19 +26,10 @@ impl F32x4 {
         F32x4(unsafe { _mm_set1_ps(v) })
     }
 
-    /// The x, y and z components of four vectors, each in the lanes of one vector.
+    /// Lanes 0–2 are x, y and z; lane 3 is whatever the vector holds there.
     #[inline]
-    pub fn transpose3(v: [glam::Vec3A; 4]) -> [F32x4; 3] {
-        let [a, b, c, d] = v.map(__m128::from);
-        unsafe {
-            let (ab_low, cd_low) = (_mm_unpacklo_ps(a, b), _mm_unpacklo_ps(c, d));
-            let (ab_high, cd_high) = (_mm_unpackhi_ps(a, b), _mm_unpackhi_ps(c, d));
-            [
-                F32x4(_mm_movelh_ps(ab_low, cd_low)),
-                F32x4(_mm_movehl_ps(cd_low, ab_low)),
-                F32x4(_mm_movelh_ps(ab_high, cd_high)),
-            ]
-        }
+    pub fn from_vec3a(v: glam::Vec3A) -> F32x4 {
+        F32x4(v.into())
     }
 
     /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.

@@ -23,23 +23,10 @@ impl F32x4 {
         F32x4(f32x4_splat(v))
     }
 
-    /// The x, y and z components of four vectors, each in the lanes of one vector.
+    /// Lanes 0–2 are x, y and z; lane 3 is whatever the vector holds there.
     #[inline]
-    pub fn transpose3(v: [glam::Vec3A; 4]) -> [F32x4; 3] {
-        let [a, b, c, d] = v.map(v128::from);
-        let (ab_low, cd_low) = (
-            i32x4_shuffle::<0, 4, 1, 5>(a, b),
-            i32x4_shuffle::<0, 4, 1, 5>(c, d),
-        );
-        let (ab_high, cd_high) = (
-            i32x4_shuffle::<2, 6, 3, 7>(a, b),
-            i32x4_shuffle::<2, 6, 3, 7>(c, d),
-        );
-        [
-            F32x4(i32x4_shuffle::<0, 1, 4, 5>(ab_low, cd_low)),
-            F32x4(i32x4_shuffle::<2, 3, 6, 7>(ab_low, cd_low)),
-            F32x4(i32x4_shuffle::<0, 1, 4, 5>(ab_high, cd_high)),
-        ]
+    pub fn from_vec3a(v: glam::Vec3A) -> F32x4 {
+        F32x4(v.into())
     }
 
     /// Four vectors' lanes swapped with their positions: lane j of output i is lane i of input j.
