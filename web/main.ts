@@ -11,7 +11,7 @@ import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
 import type { MuscleReadout } from './render-protocol';
-import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, videoType } from './share';
+import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoUnsupportedError } from './share';
 import { PANELS, Store, defaultState, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
@@ -353,10 +353,9 @@ async function main(): Promise<void> {
 
   // Video export: every frame of the contraction, in order, at the playback speed.
   const exportVideo = async (): Promise<void> => {
-    if (!videoType()) {
-      messages.alert(t('videoUnsupported'));
-      return;
-    }
+    const videoButton = element('export-video', HTMLButtonElement);
+    if (videoButton.disabled) return;
+    videoButton.disabled = true;
     const before = store.state;
     store.update({ play: false });
     try {
@@ -374,8 +373,10 @@ async function main(): Promise<void> {
       download(blob, 'myomorph-contraction.webm');
       messages.status('');
     } catch (error) {
-      messages.alert(errorText(error));
+      messages.status('');
+      messages.alert(error instanceof VideoUnsupportedError ? t('videoUnsupported') : errorText(error));
     } finally {
+      videoButton.disabled = false;
       store.update({ frame: before.frame });
     }
   };

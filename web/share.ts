@@ -5,6 +5,7 @@ import { serializeLink } from './link';
 import { PANELS, type Panel, type ViewState } from './state';
 import type { Translate } from './i18n';
 import { button, h } from './ui/dom';
+import type { VideoCodec } from 'mediabunny';
 
 export function currentLink(state: Readonly<ViewState>, location: Location): string {
   return `${location.origin}${location.pathname}${serializeLink(state)}`;
@@ -93,17 +94,23 @@ export function blobDataUrl(blob: Blob): Promise<string> {
   });
 }
 
-export function videoType(): string | null {
-  if (typeof MediaRecorder === 'undefined') return null;
-  return ['video/webm;codecs=vp9', 'video/webm;codecs=vp8', 'video/webm'].find((type) => MediaRecorder.isTypeSupported(type)) ?? null;
+/** Thrown by `recordVideo` where the browser has no WebM video encoder (WebCodecs). */
+export class VideoUnsupportedError extends Error {
+  constructor() {
+    super('this browser cannot encode WebM video');
+    this.name = 'VideoUnsupportedError';
+  }
 }
 
+/** WebM's video codecs, best first. */
+const WEBM_CODECS: VideoCodec[] = ['vp9', 'vp8', 'av1'];
+
 /**
- * Records every frame of the contraction as WebM. `renderFrame` returns each frame as a bitmap,
- * which is drawn on a recording canvas of this page's own and pushed to its capture stream by
- * hand, so the video has every frame whatever the machine's speed. (The view's canvas can be
- * captured too once a worker draws on it, but it updates when the worker's frame reaches the
- * screen, so a capture could not be tied to one frame.)
+ * Records every frame of the contraction as WebM. `renderFrame` returns each frame as a bitmap;
+ * each is encoded by WebCodecs with its own timestamp (frame / fps) and muxed by Mediabunny, so the
+ * video has every frame, each lasting 1 / fps, however fast the machine renders and encodes.
+ * (A MediaRecorder on a canvas capture stream encodes in real time and drops frames when the
+ * machine is busy.)
  */
 export async function recordVideo(
   frames: number,
@@ -111,30 +118,49 @@ export async function recordVideo(
   renderFrame: (frame: number) => Promise<ImageBitmap>,
   onProgress: (frame: number) => void,
 ): Promise<Blob> {
-  const type = videoType();
-  if (!type) throw new Error('WebM recording is not supported');
-  const first = await renderFrame(0);
-  const canvas = h('canvas', { width: String(first.width), height: String(first.height) });
-  const context = canvas.getContext('2d', { alpha: false });
-  const stream = canvas.captureStream(0);
-  const track = stream.getVideoTracks()[0] as CanvasCaptureMediaStreamTrack | undefined;
-  if (!context || !track) throw new Error('the video cannot be recorded');
-  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 8_000_000 });
-  const chunks: Blob[] = [];
-  recorder.addEventListener('dataavailable', (event) => chunks.push(event.data));
-  const stopped = new Promise<void>((resolve) => recorder.addEventListener('stop', () => resolve()));
-  recorder.start();
-  let bitmap = first;
-  for (let frame = 0; frame < frames; frame++) {
-    if (frame > 0) bitmap = await renderFrame(frame);
-    context.drawImage(bitmap, 0, 0);
+  if (typeof VideoEncoder === 'undefined' || typeof VideoFrame === 'undefined') throw new VideoUnsupportedError();
+  // The muxer is loaded on the first export: it is most of the page's script otherwise.
+  const { BufferTarget, getFirstEncodableVideoCodec, Output, Quality, VideoSample, VideoSampleSource, WebMOutputFormat } =
+    await import('mediabunny');
+  let bitmap = await renderFrame(0);
+  try {
+    const { width, height } = bitmap;
+    // Thin tendons and sharp silhouettes on a flat background. A variable bitrate of 0.6 bits per
+    // pixel (8 Mbit/s for a 650-pixel square view at 30 fps) keeps them; the encoders' own
+    // quantizer setting for 'very high' quality left ghosts of the tendons in later frames. The
+    // flat background costs little: sixty frames are a few hundred kilobytes.
+    const bitrate = Math.min(50e6, Math.max(4e6, 0.6 * width * height * fps));
+    const quality = new Quality({ bitrate, bitrateMode: 'variable' });
+    const codec = await getFirstEncodableVideoCodec(WEBM_CODECS, { width, height, quality });
+    if (!codec) throw new VideoUnsupportedError();
+    const target = new BufferTarget();
+    const output = new Output({ format: new WebMOutputFormat(), target });
+    const source = new VideoSampleSource({ codec, quality });
+    output.addVideoTrack(source, { frameRate: fps });
+    await output.start();
+    try {
+      for (let frame = 0; frame < frames; frame++) {
+        if (frame > 0) {
+          bitmap.close();
+          bitmap = await renderFrame(frame);
+        }
+        const sample = new VideoSample(bitmap, { timestamp: frame / fps, duration: 1 / fps });
+        try {
+          // Resolves when the encoder can take the next frame (backpressure).
+          await source.add(sample);
+        } finally {
+          sample.close();
+        }
+        onProgress(frame);
+      }
+      await output.finalize();
+    } catch (error) {
+      await output.cancel();
+      throw error;
+    }
+    if (!target.buffer) throw new Error('the video encoder returned no data');
+    return new Blob([target.buffer], { type: 'video/webm' });
+  } finally {
     bitmap.close();
-    track.requestFrame();
-    onProgress(frame);
-    await new Promise((resolve) => setTimeout(resolve, 1000 / fps));
   }
-  recorder.stop();
-  await stopped;
-  track.stop();
-  return new Blob(chunks, { type: 'video/webm' });
 }

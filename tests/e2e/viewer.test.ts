@@ -28,12 +28,14 @@ function differing(a: Pixels, b: Pixels): number {
 }
 
 /**
- * Counts the frames (SimpleBlocks) in a WebM file by walking its EBML elements, stepping into the
- * Segment and its Clusters, whose sizes a live recording leaves unknown.
+ * The times in milliseconds of the frames in a WebM file (its SimpleBlocks, and the Blocks of its
+ * BlockGroups), read by walking its EBML elements and stepping into the Segment, its Clusters and
+ * their BlockGroups.
  */
-function webmFrames(file: Uint8Array): number {
-  const SEGMENT = 0x18538067;
-  const CLUSTER = 0x1f43b675;
+function webmFrameTimes(file: Uint8Array): number[] {
+  const CONTAINERS = [0x18538067, 0x1f43b675, 0xa0]; // Segment, Cluster, BlockGroup
+  const CLUSTER_TIMESTAMP = 0xe7;
+  const BLOCK = 0xa1;
   const SIMPLE_BLOCK = 0xa3;
   const vint = (at: number, keepMarker: boolean): { value: number; length: number } => {
     const first = file[at]!;
@@ -42,16 +44,63 @@ function webmFrames(file: Uint8Array): number {
     for (let i = 1; i < length; i++) value = value * 256 + file[at + i]!;
     return { value, length };
   };
-  let frames = 0;
+  const times: number[] = [];
+  let clusterTime = 0;
   for (let at = 0; at < file.length; ) {
     const id = vint(at, true);
     const size = vint(at + id.length, false);
     at += id.length + size.length;
-    if (id.value === SEGMENT || id.value === CLUSTER) continue;
-    if (id.value === SIMPLE_BLOCK) frames++;
+    if (CONTAINERS.includes(id.value)) continue;
+    if (id.value === CLUSTER_TIMESTAMP) {
+      clusterTime = 0;
+      for (let i = 0; i < size.value; i++) clusterTime = clusterTime * 256 + file[at + i]!;
+    }
+    if (id.value === SIMPLE_BLOCK || id.value === BLOCK) {
+      const track = vint(at, false);
+      // The block's timestamp: a signed 16-bit offset from its cluster's, after the track number.
+      const relative = (((file[at + track.length]! << 8) | file[at + track.length + 1]!) << 16) >> 16;
+      times.push(clusterTime + relative);
+    }
     at += size.value;
   }
-  return frames;
+  return times;
+}
+
+/**
+ * Plays a WebM file in a video element of the page, as a user's browser would, and returns the
+ * picture shown at each of the given times (seconds) as pixels.
+ */
+async function playWebm(page: Page, file: Uint8Array, times: number[]): Promise<Pixels[]> {
+  const pngs = await page.evaluate(
+    async ({ base64, times }) => {
+      const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+      const video = document.createElement('video');
+      video.muted = true;
+      video.src = URL.createObjectURL(new Blob([bytes], { type: 'video/webm' }));
+      await new Promise((resolve, reject) => {
+        video.onloadeddata = resolve;
+        video.onerror = () => reject(new Error(`the video does not play: ${video.error?.message}`));
+      });
+      const images: string[] = [];
+      for (const time of times) {
+        await new Promise((resolve) => {
+          video.onseeked = resolve;
+          video.currentTime = time;
+        });
+        const canvas = new OffscreenCanvas(video.videoWidth, video.videoHeight);
+        canvas.getContext('2d')!.drawImage(video, 0, 0);
+        const png = new Uint8Array(await (await canvas.convertToBlob({ type: 'image/png' })).arrayBuffer());
+        images.push(btoa(Array.from(png, (b) => String.fromCharCode(b)).join('')));
+      }
+      URL.revokeObjectURL(video.src);
+      return images;
+    },
+    { base64: Buffer.from(file).toString('base64'), times },
+  );
+  return pngs.map((base64) => {
+    const png = PNG.sync.read(Buffer.from(base64, 'base64'));
+    return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
+  });
 }
 
 async function upload(page: Page, file: string, selector = '#upload'): Promise<void> {
@@ -249,15 +298,43 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
-  it('records the whole contraction as a WebM video', async () => {
+  it('records the whole contraction as a WebM video with every frame shown', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&aa=0');
+    const last = await canvasPixels(page);
+    await redrawAfter(page, () => page.locator('#scrub').fill('0'));
+    const first = await canvasPixels(page);
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.click('#export-video')]);
     expect(download.suggestedFilename()).toBe('myomorph-contraction.webm');
-    const video = readFileSync((await download.path())!);
-    expect(video.length).toBeGreaterThan(1000);
-    expect([...video.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
-    expect(webmFrames(video), 'frames in the video').toBe(6);
-    expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('6 of 6');
+    const file = readFileSync((await download.path())!);
+    expect([...file.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
+    // Every frame, one every 1/30 s at speed 1 (the file keeps milliseconds).
+    expect(webmFrameTimes(file), 'frame times in the video').toEqual([0, 33, 67, 100, 133, 167]);
+    expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('1 of 6');
+    expect(await page.locator('#export-video').isDisabled(), 'the button is enabled again').toBe(false);
+
+    // Played back, the video's first and last frames show what the view showed at those frames.
+    const [played0, played5] = await playWebm(page, file, [0.01, 0.18]);
+    const background = pixel(first, 1, 1);
+    for (const [name, frame, shown] of [['first', played0!, first], ['last', played5!, last]] as const) {
+      expect([frame.width, frame.height], `${name} frame's size`).toEqual([shown.width, shown.height]);
+      const got = silhouette(frame, background);
+      const want = silhouette(shown, background);
+      for (const edge of ['minX', 'maxX', 'minY', 'maxY'] as const) {
+        expect(Math.abs(got[edge] - want[edge]), `${name} frame's ${edge}: ${got[edge]}, on screen ${want[edge]}`).toBeLessThanOrEqual(2);
+      }
+    }
+    expect(silhouette(first, background).width - silhouette(last, background).width, 'the muscle shortens').toBeGreaterThan(10);
+    await page.context().close();
+  });
+
+  it('says so where the browser cannot encode video, keeping the frame shown', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&frame=3', {
+      beforeLoad: () => delete (window as { VideoEncoder?: unknown }).VideoEncoder,
+    });
+    await page.click('#export-video');
+    await expect.poll(() => page.locator('#alert').isVisible()).toBe(true);
+    expect(await page.locator('#alert').textContent()).toContain('cannot record WebM video');
+    expect(await page.locator('#frame-number').textContent(), 'the shown frame is kept').toBe('4 of 6');
     await page.context().close();
   });
 
