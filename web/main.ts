@@ -321,13 +321,16 @@ async function main(): Promise<void> {
     }
   };
 
-  // The link follows the state without adding history entries.
+  // The link follows the state without adding history entries, 150 ms after the last change;
+  // `data-link-pending` on the body says a write is due (tests wait for it to go).
   let linkTimer = 0;
   const updateLink = (): void => {
     clearTimeout(linkTimer);
+    document.body.dataset.linkPending = '';
     linkTimer = window.setTimeout(() => {
       const link = serializeLink(store.state);
       if (link !== window.location.search) history.replaceState(history.state, '', link);
+      delete document.body.dataset.linkPending;
     }, 150);
   };
 

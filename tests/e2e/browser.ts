@@ -67,6 +67,12 @@ export async function waitForFrames(page: Page, count: number): Promise<void> {
   await page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) >= n, count, { timeout: 30_000 });
 }
 
+/** The page's link (its query) once it has caught up with the latest change. */
+export async function settledLink(page: Page): Promise<string> {
+  await page.waitForFunction(() => !('linkPending' in document.body.dataset), undefined, { timeout: 10_000 });
+  return page.evaluate(() => window.location.search);
+}
+
 /** Does `action` and waits until the page has drawn a frame after it. */
 export async function redrawAfter(page: Page, action: () => Promise<unknown>): Promise<void> {
   const before = await page.evaluate(() => Number(document.body.dataset.frames ?? 0));

@@ -2,7 +2,7 @@
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
-import { canvasPixels, launch, openApp, redrawAfter } from './browser';
+import { canvasPixels, launch, openApp, redrawAfter, settledLink } from './browser';
 
 let browser: Browser;
 beforeAll(async () => {
@@ -11,12 +11,6 @@ beforeAll(async () => {
 afterAll(async () => {
   await browser?.close();
 });
-
-async function settledLink(page: Page): Promise<string> {
-  // The page writes the link 150 ms after the last change.
-  await page.waitForTimeout(400);
-  return page.evaluate(() => window.location.search);
-}
 
 /** Where two equally sized images differ: the count and the first few positions. */
 function differingPixels(a: Uint8Array, b: Uint8Array, width: number): { count: number; first: string[] } {

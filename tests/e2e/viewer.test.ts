@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, silhouette, type Pixels } from './browser';
+import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, settledLink, silhouette, type Pixels } from './browser';
 
 const FIXTURES = join(import.meta.dirname, '..', 'fixtures');
 const INVALID_OBJ = ['issue-140-zero-face-idx.obj', 'invalid-relative-vertex-index.obj', 'invalid-relative-texture-index.obj', 'test-nan.obj'];
@@ -250,8 +250,7 @@ describe('lights, playback and export', () => {
     await page.mouse.down();
     await redrawAfter(page, () => page.mouse.move(box.x + best.x - 200, box.y + best.y, { steps: 5 }));
     await page.mouse.up();
-    await page.waitForTimeout(400);
-    const lights = new URLSearchParams(await page.evaluate(() => location.search)).get('lights') ?? '';
+    const lights = new URLSearchParams(await settledLink(page)).get('lights') ?? '';
     expect(Number(lights.split(',')[0]), `lights=${lights}`).toBeLessThan(0.12);
     await page.context().close();
   });
@@ -379,8 +378,7 @@ describe('access', () => {
     await page.focus('#view');
     await page.keyboard.press('ArrowLeft');
     await page.keyboard.press('+');
-    await page.waitForTimeout(400);
-    const [yaw, pitch, distance] = (new URLSearchParams(await page.evaluate(() => location.search)).get('cam') ?? '').split(',').map(Number);
+    const [yaw, pitch, distance] = (new URLSearchParams(await settledLink(page)).get('cam') ?? '').split(',').map(Number);
     expect([yaw, pitch]).toEqual([-5, 0]);
     expect(distance, 'distance after + (zoom in)').toBeLessThan(0.21);
     const outline = await page.evaluate(() => getComputedStyle(document.getElementById('view')!).outlineStyle);
