@@ -351,16 +351,19 @@ async function main(): Promise<void> {
     sync(state);
     if (SHAPE_KEYS.some((key) => changed.has(key))) invalidateFilmstrip();
     updateLink();
-    requestDraw();
+    // While a video is recorded, its captures draw each frame (once) on the view.
+    if (!recording) requestDraw();
   });
 
   // Video export: every frame of the contraction, in order, at the playback speed.
+  let recording = false;
   const exportVideo = async (): Promise<void> => {
     const videoButton = element('export-video', HTMLButtonElement);
     if (videoButton.disabled) return;
     videoButton.disabled = true;
     const before = store.state;
     store.update({ play: false });
+    recording = true;
     try {
       const blob = await recordVideo(
         before.frames,
@@ -379,6 +382,7 @@ async function main(): Promise<void> {
       messages.status('');
       messages.alert(error instanceof VideoUnsupportedError ? t('videoUnsupported') : errorText(error));
     } finally {
+      recording = false;
       videoButton.disabled = false;
       store.update({ frame: before.frame });
     }

@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, settledLink, silhouette, type Pixels } from './browser';
+import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, settledLink, silhouette, waitForFrames, type Pixels } from './browser';
 
 const FIXTURES = join(import.meta.dirname, '..', 'fixtures');
 const INVALID_OBJ = ['issue-140-zero-face-idx.obj', 'invalid-relative-vertex-index.obj', 'invalid-relative-texture-index.obj', 'test-nan.obj'];
@@ -302,6 +302,7 @@ describe('lights, playback and export', () => {
     const last = await canvasPixels(page);
     await redrawAfter(page, () => page.locator('#scrub').fill('0'));
     const first = await canvasPixels(page);
+    const drawn = await page.evaluate(() => Number(document.body.dataset.frames));
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.click('#export-video')]);
     expect(download.suggestedFilename()).toBe('myomorph-contraction.webm');
     const file = readFileSync((await download.path())!);
@@ -310,6 +311,10 @@ describe('lights, playback and export', () => {
     expect(webmFrameTimes(file), 'frame times in the video').toEqual([0, 33, 67, 100, 133, 167]);
     expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('1 of 6');
     expect(await page.locator('#export-video').isDisabled(), 'the button is enabled again').toBe(false);
+    // The recorder's captures draw the frames on the view; the view itself draws once more, to
+    // show the frame it showed before.
+    await waitForFrames(page, drawn + 1);
+    expect(await page.evaluate(() => Number(document.body.dataset.frames)), 'frames the view drew itself').toBe(drawn + 1);
 
     // Played back, the video's first and last frames show what the view showed at those frames.
     const [played0, played5] = await playWebm(page, file, [0.01, 0.18]);
