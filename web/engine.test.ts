@@ -10,7 +10,7 @@ interface Sent {
 }
 
 const FRAME: FrameReport = { ms: 1, triangles: 12, readouts: [], view: null };
-const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0] };
+const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm' };
 
 /** A renderer that records what it is sent and answers from `answers`, or refuses with `refuse`. */
 function fakeRenderer(refuse: Partial<Record<Method, string>> = {}) {
@@ -62,8 +62,8 @@ describe('engine', () => {
   it('hands file bytes over instead of copying them', async () => {
     const { engine, sent } = fakeRenderer();
     const bytes = new Uint8Array([1, 2, 3]);
-    await engine.loadFile('a.obj', bytes, true);
-    expect(sent[0]!.args).toEqual(['a.obj', bytes, true]);
+    await engine.loadFile('a.obj', bytes, true, 'mm');
+    expect(sent[0]!.args).toEqual(['a.obj', bytes, true, 'mm']);
     expect(sent[0]!.transfer).toEqual([bytes.buffer]);
   });
 
@@ -78,7 +78,7 @@ describe('engine', () => {
 
   it('rejects a failed call with a ViewerError carrying the viewer message', async () => {
     const { engine } = fakeRenderer({ loadFile: 'bad.obj: line 3: face index 0' });
-    const failed = engine.loadFile('bad.obj', new Uint8Array(4));
+    const failed = engine.loadFile('bad.obj', new Uint8Array(4), false, 'auto');
     await expect(failed).rejects.toBeInstanceOf(ViewerError);
     await expect(failed).rejects.toThrow('bad.obj: line 3: face index 0');
   });

@@ -8,7 +8,7 @@
 
 import { Projection } from './projection';
 import { errorMessage, type Args, type ForceCurve, type FrameReport, type FromWorker, type Method, type ModelSummary, type Result, type ToWorker } from './render-protocol';
-import type { Camera, ViewState } from './state';
+import type { Camera, MeshUnits, ViewState } from './state';
 import { chooseWasmBuild, type WasmBuild } from './wasm-build';
 
 /** An error from the viewer, carrying its message as the page shows it. */
@@ -157,9 +157,18 @@ export class Engine {
     return this.#open(this.#call('usePreset', [id]));
   }
 
-  /** Opens a model file (JSON, OBJ, glTF, GLB), handing its bytes over; the current model stays when it fails. */
-  loadFile(name: string, bytes: Uint8Array, contracted = false): Promise<ModelSummary> {
-    return this.#open(this.#call('loadFile', [name, bytes, contracted], [bytes.buffer]));
+  /**
+   * Opens a model file (JSON, OBJ, glTF, GLB; a mesh's coordinates read in `units`), handing its
+   * bytes over; the current model stays when it fails.
+   */
+  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): Promise<ModelSummary> {
+    return this.#open(this.#call('loadFile', [name, bytes, contracted, units], [bytes.buffer]));
+  }
+
+  /** Reads the current mesh file again in `units`; null when the model is not from a mesh file. */
+  async rereadIn(units: MeshUnits): Promise<ModelSummary | null> {
+    const summary = await this.#call('rereadIn', [units]);
+    return summary && this.#open(Promise.resolve(summary));
   }
 
   /** Renders the latest state and shows it. A preview skips antialiasing. */

@@ -7,6 +7,7 @@ function everyParameterSet(): ViewState {
     ...defaultState(),
     preset: 'biceps',
     model: 'https://example.org/models/arm.json',
+    units: 'mm',
     type: 'isometric',
     degree: 0.75,
     k: 2.25,
@@ -78,6 +79,13 @@ describe('links', () => {
     expect(state.aa).toBe(defaults.aa);
     expect(state.ui).toEqual(['lights']);
     expect(notices.map((n) => n.param)).toEqual(['v', 'shading', 'degree', 'lights', 'pos', 'evil', 'aa', 'ui']);
+  });
+
+  it('carry the unit of a mesh file, and ignore one they do not know', () => {
+    expect(parseLink('?v=1&units=cm').state.units).toBe('cm');
+    const { state, notices } = parseLink('?v=1&units=inch');
+    expect(state.units).toBe('auto');
+    expect(notices).toEqual([{ param: 'units', action: 'ignored', detail: '"inch" is not one of auto, m, cm, mm' }]);
   });
 
   it('refuse model URLs that are neither https nor same-origin', () => {

@@ -6,6 +6,7 @@
 
 import {
   LIMITS,
+  MESH_UNITS,
   PANELS,
   PRESETS,
   defaultState,
@@ -22,7 +23,7 @@ export const LINK_VERSION = '1';
 
 /** The parameters in the order a link writes them. */
 export const PARAM_NAMES = [
-  'preset', 'model', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'play', 'loop', 'speed', 'shading',
+  'preset', 'model', 'units', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'play', 'loop', 'speed', 'shading',
   'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'lang', 'embed', 'ui',
 ] as const;
 export type ParamName = (typeof PARAM_NAMES)[number];
@@ -183,6 +184,11 @@ export function applyParams(
         else r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" is not an https or same-origin URL` });
         break;
       }
+      case 'units': {
+        const v = parseChoice(r, name, raw, MESH_UNITS);
+        if (v) state.units = v;
+        break;
+      }
       case 'type': {
         const v = parseChoice(r, name, raw, ['isotonic', 'isometric'] as const);
         if (v) state.type = v;
@@ -339,6 +345,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
     case 'lang':
       return state.lang;
     case 'preset':
+    case 'units':
     case 'type':
     case 'mode':
     case 'loop':

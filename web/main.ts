@@ -10,9 +10,9 @@ import { chooseLanguage, translator, type Translate } from './i18n';
 import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
-import type { MuscleReadout } from './render-protocol';
+import type { ModelSummary, MuscleReadout } from './render-protocol';
 import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoUnsupportedError } from './share';
-import { PANELS, Store, defaultState, type ViewState } from './state';
+import { PANELS, Store, defaultState, type MeshUnits, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
 
@@ -22,6 +22,8 @@ const MAX_FILE_BYTES = 50 * 1024 * 1024;
 const PREVIEW_MS = 200;
 /** A full frame slower than this is worth previewing while the user interacts. */
 const SLOW_FRAME_MS = 12;
+/** The status line's name of each unit a mesh can be read in. */
+const UNIT_NAMES = { m: 'unitNameM', cm: 'unitNameCm', mm: 'unitNameMm' } as const;
 const THUMB_WIDTH = 96;
 const THUMB_HEIGHT = 60;
 /** The filmstrip waits for a gap between frames, but never longer than this per thumbnail. */
@@ -163,22 +165,38 @@ async function main(): Promise<void> {
 
   // The model: a preset, a model URL from the link, or a file the user opens. The renderer
   // opens it (in the worker, off the main thread) while the status says so.
+  // The file the current model came from, for the status line when it is read in other units.
+  let openedFile: string | null = null;
   const usePreset = async (id: string): Promise<void> => {
     const summary = await engine.usePreset(id);
     modelName = summary.name;
+    openedFile = null;
     panels.setModelLabel(null);
   };
-  const openBytes = async (name: string, bytes: Uint8Array, contracted = false): Promise<void> => {
-    messages.status(t('opening', { file: name }));
-    const summary = await engine.loadFile(name, bytes, contracted);
+  const showOpened = (name: string, summary: ModelSummary): void => {
     modelName = summary.name;
+    openedFile = name;
     panels.setModelLabel(t('uploadedModel', { file: name }));
     messages.clearAlert();
-    messages.status(t('loaded', { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() }));
+    const counts = { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() };
+    messages.status(summary.units ? t('loadedMesh', { ...counts, units: t(UNIT_NAMES[summary.units]) }) : t('loaded', counts));
     // A new model is shown framed; the engine sends the state again after any model it opens.
     store.update(defaultView());
     invalidateFilmstrip();
     requestDraw();
+  };
+  const openBytes = async (name: string, bytes: Uint8Array, contracted = false): Promise<void> => {
+    messages.status(t('opening', { file: name }));
+    showOpened(name, await engine.loadFile(name, bytes, contracted, store.state.units));
+  };
+  // Choosing other units reads the open mesh file again in them (the renderer kept its bytes).
+  const rereadInUnits = async (units: MeshUnits): Promise<void> => {
+    try {
+      const summary = await engine.rereadIn(units);
+      if (summary && openedFile) showOpened(openedFile, summary);
+    } catch (error) {
+      messages.alert(errorText(error));
+    }
   };
   const openFile = async (file: File, contracted = false): Promise<void> => {
     if (file.size > MAX_FILE_BYTES) {
@@ -346,6 +364,7 @@ async function main(): Promise<void> {
   store.subscribe((state, changed) => {
     lastChange = performance.now();
     if (changed.has('preset') && !state.model) usePreset(state.preset).catch((error: unknown) => messages.alert(errorText(error)));
+    if (changed.has('units')) void rereadInUnits(state.units);
     if (changed.has('embed') || changed.has('ui')) layout(state);
     engine.setState(state);
     sync(state);

@@ -10,7 +10,7 @@
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, Result, Thumbnail } from './render-protocol';
-import { toViewParams, type Camera, type ViewState } from './state';
+import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 
 type Canvas = OffscreenCanvas | HTMLCanvasElement;
@@ -27,6 +27,8 @@ export class RenderCore {
   readonly #context: Context;
   #image: ImageData | null = null;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
+  /** The mesh file (and contracted shape) the current model was read from, to read again in other units. */
+  #source: { file: [string, Uint8Array]; contracted: [string, Uint8Array] | null } | null = null;
 
   private constructor(wasm: LoadedWasm, viewer: Viewer, canvas: Canvas, context: Context) {
     this.#wasm = wasm;
@@ -60,15 +62,42 @@ export class RenderCore {
   }
 
   usePreset(id: string): ModelSummary {
-    return this.#opened(this.#viewer.usePreset(id));
+    const summary = this.#opened(this.#viewer.usePreset(id));
+    this.#source = null;
+    return summary;
   }
 
   /**
-   * Opens a model file (JSON, OBJ, glTF, GLB), or with `contracted` gives the current
-   * single-mesh model a contracted shape to morph to; the current model stays when it fails.
+   * Opens a model file (JSON, OBJ, glTF, GLB; a mesh's coordinates read in `units`), or with
+   * `contracted` gives the current single-mesh model a contracted shape to morph to; the current
+   * model stays when it fails.
    */
-  loadFile(name: string, bytes: Uint8Array, contracted: boolean): ModelSummary {
-    return this.#opened(contracted ? this.#viewer.loadContracted(name, bytes) : this.#viewer.loadFile(name, bytes));
+  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): ModelSummary {
+    if (contracted) {
+      const summary = this.#opened(this.#viewer.loadContracted(name, bytes));
+      if (this.#source) this.#source.contracted = [name, bytes];
+      return summary;
+    }
+    const summary = this.#opened(this.#viewer.loadFile(name, bytes, units));
+    this.#source = summary.units ? { file: [name, bytes], contracted: null } : null;
+    return summary;
+  }
+
+  /**
+   * Reads the current model's mesh file, and its contracted shape, again in `units`; null when
+   * the model did not come from a mesh file.
+   */
+  rereadIn(units: MeshUnits): ModelSummary | null {
+    const source = this.#source;
+    if (!source) return null;
+    const summary = this.#opened(this.#viewer.loadFile(...source.file, units));
+    if (!source.contracted) return summary;
+    try {
+      return this.#opened(this.#viewer.loadContracted(...source.contracted));
+    } catch (error) {
+      source.contracted = null;
+      throw error;
+    }
   }
 
   #opened(json: string): ModelSummary {

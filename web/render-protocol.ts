@@ -25,6 +25,8 @@ export interface ModelSummary {
   triangles: number;
   /** The camera that frames the relaxed model side-on. */
   view: Camera;
+  /** The unit a mesh file was read in (a guess resolved); null for presets and Myomorph models. */
+  units: 'm' | 'cm' | 'mm' | null;
 }
 
 /** Samples of the normalised Hill force-length curves, for the plot. */
@@ -62,7 +64,7 @@ export interface Thumbnail {
 }
 
 /** The renderer's calls: every public method of `RenderCore`. */
-export type Method = 'setState' | 'resize' | 'usePreset' | 'loadFile' | 'draw' | 'thumbnail' | 'snapshot' | 'capture' | 'forceCurve';
+export type Method = 'setState' | 'resize' | 'usePreset' | 'loadFile' | 'rereadIn' | 'draw' | 'thumbnail' | 'snapshot' | 'capture' | 'forceCurve';
 export type Args<M extends Method> = Parameters<RenderCore[M]>;
 export type Result<M extends Method> = Awaited<ReturnType<RenderCore[M]>>;
 

@@ -11,6 +11,9 @@ export type Language = 'en' | 'ru';
 export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'readouts', 'share'] as const;
 export type Panel = (typeof PANELS)[number];
 export const PRESETS = ['fusiform', 'biceps', 'bipennate', 'arm'] as const;
+/** How a mesh file's coordinates are read: guessed from its size, or metres, cm or mm. */
+export const MESH_UNITS = ['auto', 'm', 'cm', 'mm'] as const;
+export type MeshUnits = (typeof MESH_UNITS)[number];
 
 /** yaw°, pitch°, distance (m), target x, y, z (m). */
 export type Camera = [number, number, number, number, number, number];
@@ -28,6 +31,8 @@ export interface ViewState {
   preset: string;
   /** URL of a model file to fetch instead of the preset, or null. */
   model: string | null;
+  /** The unit of an opened mesh file's coordinates (Myomorph models say their own). */
+  units: MeshUnits;
   type: ContractionType;
   /** Isotonic degree or isometric tension, 0..1, reached at the last frame. */
   degree: number;
@@ -65,7 +70,7 @@ export const LIMITS = {
   frames: { min: 2, max: 240 },
   speed: { min: 0.1, max: 4 },
   pitch: { min: -89, max: 89 },
-  // Uploaded meshes carry no units and are read as metres, so a model in millimetres is large.
+  // A mesh read in metres that was drawn in millimetres is large.
   position: { min: -100000, max: 100000 },
   depth: { min: 0, max: 7 },
   ambient: { min: 0, max: 1 },
@@ -78,6 +83,7 @@ export function defaultState(): ViewState {
   return {
     preset: 'fusiform',
     model: null,
+    units: 'auto',
     type: 'isotonic',
     degree: 0,
     k: 1.5,

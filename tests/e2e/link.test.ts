@@ -96,6 +96,15 @@ describe('links', () => {
     await page.context().close();
   });
 
+  it('open a model file in the unit they name', async () => {
+    const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&units=cm&model=/tests/fixtures/obj/cube.obj`);
+    await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Opened cube\.obj: .* read in centimetres\.$/);
+    expect(await page.inputValue('#units')).toBe('cm');
+    // A 2 cm cube: 8 cm³.
+    await expect.poll(() => page.locator('#readouts tbody tr td:nth-child(3)').first().textContent()).toBe('8.00 cm³');
+    await page.context().close();
+  });
+
   it('whose model URL fails fall back to the default preset and say why', async () => {
     const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&model=missing-model.obj`);
     const alert = page.locator('#alert');

@@ -204,6 +204,37 @@ describe('opening files', () => {
     await page.context().close();
   });
 
+  it('reads a mesh in the unit its size suggests, or the one the user picks, and frames it alike', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const status = page.locator('#status');
+    const volume = () => page.locator('#readouts tbody tr td:nth-child(3)').first().textContent();
+    // cube.obj is 2 units on a side: metres, by its size.
+    await upload(page, join(FIXTURES, 'obj', 'cube.obj'));
+    expect(await status.textContent()).toMatch(/read in metres\.$/);
+    expect(await volume()).toBe('8000000.00 cm³');
+    const background = pixel(await canvasPixels(page), 1, 1);
+    const inMetres = silhouette(await canvasPixels(page), background);
+    // Picked: millimetres. The file is read again, 8 mm³ now, and framed as before.
+    await redrawAfter(page, () => page.selectOption('#units', 'mm'));
+    await expect.poll(() => status.textContent()).toMatch(/read in millimetres\.$/);
+    await expect.poll(volume).toBe('0.01 cm³');
+    const inMillimetres = silhouette(await canvasPixels(page), background);
+    for (const edge of ['minX', 'maxX', 'minY', 'maxY'] as const) {
+      expect(Math.abs(inMillimetres[edge] - inMetres[edge]), `${edge}: ${inMillimetres[edge]} in mm, ${inMetres[edge]} in m`).toBeLessThanOrEqual(2);
+    }
+    expect(new URLSearchParams(await settledLink(page)).get('units')).toBe('mm');
+    // Guessed: a 200-unit cube is millimetres, 0.2 m on a side.
+    await redrawAfter(page, () => page.selectOption('#units', 'auto'));
+    const folder = mkdtempSync(join(tmpdir(), 'myomorph-units-'));
+    const big = readFileSync(join(FIXTURES, 'obj', 'cube.obj'), 'utf8').replace(/^v (.*)$/gm, (_, xyz: string) => `v ${xyz.trim().split(/\s+/).map((c) => Number(c) * 100).join(' ')}`);
+    writeFileSync(join(folder, 'segmented-muscle.obj'), big);
+    await upload(page, join(folder, 'segmented-muscle.obj'));
+    expect(await status.textContent()).toMatch(/^Opened segmented-muscle\.obj: .* read in millimetres\.$/);
+    expect(await volume()).toBe('8000.00 cm³');
+    expect(await page.locator('#alert').isVisible()).toBe(false);
+    await page.context().close();
+  });
+
   it('takes a second OBJ as the contracted shape of the first', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));

@@ -84,6 +84,20 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
     fileInput('upload', t('uploadModel'), '.json,.obj,.gltf,.glb,application/json,model/gltf+json,model/gltf-binary', hooks.onOpenFile),
     fileInput('upload-contracted', t('uploadContracted'), '.obj', hooks.onOpenContracted),
     h('p', { class: 'hint' }, t('uploadHint')),
+    add(
+      select(store, t, {
+        id: 'units',
+        label: 'meshUnits',
+        options: [
+          ['auto', 'unitsAuto'],
+          ['m', 'unitsM'],
+          ['cm', 'unitsCm'],
+          ['mm', 'unitsMm'],
+        ],
+        get: (s) => s.units,
+        set: (units) => ({ units }),
+      }),
+    ),
   );
 
   // Contraction

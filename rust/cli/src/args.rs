@@ -4,14 +4,19 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use myomorph_core::import::MeshUnits;
 use myomorph_core::mesh::MAX_SUBDIVISION_DEPTH;
 use myomorph_core::presets;
-use myomorph_core::viewer::{ContractionKindParam as ContractionKind, LightParam as Light, ModeParam, ShadingParam as Shading};
+use myomorph_core::viewer::{
+    ContractionKindParam as ContractionKind, LightParam as Light, ModeParam,
+    ShadingParam as Shading,
+};
 
 pub const USAGE: &str = "usage:
   myomorph render [options]   write PNG frames of a contraction
       --preset ID              fusiform, biceps, bipennate or arm (default fusiform)
       --model FILE             a model file (Myomorph JSON, OBJ, glTF, GLB) instead of a preset
+      --units auto|m|cm|mm     the unit of a mesh file's coordinates (default auto: guessed from its size)
       --width N --height N     frame size in pixels (default 640×480)
       --depth N                belly subdivision depth 0..=7 (default 5)
       --kind isotonic|isometric
@@ -64,6 +69,8 @@ impl std::error::Error for ArgError {}
 pub struct RenderArgs {
     pub preset: String,
     pub model: Option<PathBuf>,
+    /// The unit of a mesh file's coordinates.
+    pub units: MeshUnits,
     pub mode: ModeParam,
     pub width: u32,
     pub height: u32,
@@ -193,6 +200,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
     let mut r = RenderArgs {
         preset: "fusiform".into(),
         model: None,
+        units: MeshUnits::Auto,
         mode: ModeParam::Exact,
         width: 640,
         height: 480,
@@ -224,16 +232,34 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
             "--preset" => {
                 let id = value("--preset")?;
                 if presets::get(id).is_none() {
-                    return Err(ArgError::BadValue { option: "--preset", value: id.into(), expected: "fusiform, biceps, bipennate or arm" });
+                    return Err(ArgError::BadValue {
+                        option: "--preset",
+                        value: id.into(),
+                        expected: "fusiform, biceps, bipennate or arm",
+                    });
                 }
                 r.preset = id.into();
             }
             "--model" => r.model = Some(PathBuf::from(value("--model")?)),
+            "--units" => {
+                let v = value("--units")?;
+                r.units = MeshUnits::parse(v).ok_or_else(|| ArgError::BadValue {
+                    option: "--units",
+                    value: v.into(),
+                    expected: "auto, m, cm or mm",
+                })?;
+            }
             "--mode" => {
                 r.mode = match value("--mode")? {
                     "exact" => ModeParam::Exact,
                     "morph" => ModeParam::Morph,
-                    v => return Err(ArgError::BadValue { option: "--mode", value: v.into(), expected: "exact or morph" }),
+                    v => {
+                        return Err(ArgError::BadValue {
+                            option: "--mode",
+                            value: v.into(),
+                            expected: "exact or morph",
+                        })
+                    }
                 }
             }
             "--width" => r.width = number("--width", value("--width")?, "a width in pixels")?,
@@ -280,7 +306,11 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
                 )?
             }
             "--frames" => {
-                r.frames = number("--frames", value("--frames")?, "a frame count from 2 to 240")?;
+                r.frames = number(
+                    "--frames",
+                    value("--frames")?,
+                    "a frame count from 2 to 240",
+                )?;
                 in_range(
                     "--frames",
                     r.frames as f64,
@@ -383,8 +413,23 @@ mod tests {
             (r.width, r.height, r.frames, r.range, r.shading, r.aa),
             (320, 200, 10, (2, 5), Shading::Flat, true)
         );
-        assert_eq!(r.lights, vec![Light { position: [0.1, 0.2, 0.3], intensity: 1.5, colour: 0xff8000 }]);
+        assert_eq!(
+            r.lights,
+            vec![Light {
+                position: [0.1, 0.2, 0.3],
+                intensity: 1.5,
+                colour: 0xff8000
+            }]
+        );
         assert_eq!(r.out, PathBuf::from("x"));
+        assert_eq!(r.units, MeshUnits::Auto);
+        let Command::Render(r) = parse(&args("render --model m.obj --units mm")).unwrap() else {
+            panic!("not a render command")
+        };
+        assert_eq!(
+            (r.model, r.units),
+            (Some(PathBuf::from("m.obj")), MeshUnits::Millimetres)
+        );
     }
 
     #[test]
@@ -394,6 +439,10 @@ mod tests {
                 .unwrap_err()
                 .to_string(),
             "--shading `toon`: expected flat, gouraud or phong"
+        );
+        assert_eq!(
+            parse(&args("render --units inch")).unwrap_err().to_string(),
+            "--units `inch`: expected auto, m, cm or mm"
         );
         assert!(matches!(
             parse(&args("render --light 1,2,3")),

@@ -104,12 +104,23 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
         aa: r.aa,
         striation: r.striation,
         wire: r.wire,
-        cam: [r.yaw_deg, r.pitch_deg, r.distance.unwrap_or(fit_distance), x, y, z],
+        cam: [
+            r.yaw_deg,
+            r.pitch_deg,
+            r.distance.unwrap_or(fit_distance),
+            x,
+            y,
+            z,
+        ],
         pos: [0.0; 3],
         rot: [0.0; 3],
         ambient: 0.15,
         lights: if r.lights.is_empty() {
-            vec![LightParam { position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff }]
+            vec![LightParam {
+                position: [0.12, 0.18, 0.3],
+                intensity: 0.9,
+                colour: 0xffffff,
+            }]
         } else {
             r.lights.clone()
         },
@@ -119,16 +130,27 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
 /// Renders through the same viewer session the browser uses, so a frame written here is the
 /// frame the page shows for the same parameters.
 fn render(r: &RenderArgs) -> Result<(), CliError> {
-    std::fs::create_dir_all(&r.out).map_err(|error| CliError::Io { path: r.out.clone(), error })?;
+    std::fs::create_dir_all(&r.out).map_err(|error| CliError::Io {
+        path: r.out.clone(),
+        error,
+    })?;
     let mut viewer = Viewer::new(r.width, r.height);
     viewer.set_light_markers(r.show_lights);
     let first = params(r, 0, [0.0, 0.0, 0.3, 0.0, 0.0, 0.0]);
-    viewer.set_params(first.clone()).map_err(|e| CliError::Model(e.to_string()))?;
+    viewer
+        .set_params(first.clone())
+        .map_err(|e| CliError::Model(e.to_string()))?;
     let summary = match &r.model {
         Some(path) => {
-            let bytes = std::fs::read(path).map_err(|error| CliError::Io { path: path.clone(), error })?;
-            let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-            viewer.load_file(&name, &bytes)
+            let bytes = std::fs::read(path).map_err(|error| CliError::Io {
+                path: path.clone(),
+                error,
+            })?;
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            viewer.load_file(&name, &bytes, r.units)
         }
         None => viewer.use_preset(&r.preset),
     }
@@ -136,12 +158,23 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
     let frames = r.range.0..r.range.1.min(r.frames);
     let count = frames.len();
     for i in frames {
-        viewer.set_params(params(r, i, summary.view)).map_err(|e| CliError::Model(e.to_string()))?;
+        viewer
+            .set_params(params(r, i, summary.view))
+            .map_err(|e| CliError::Model(e.to_string()))?;
         viewer.render();
         let fb = viewer.renderer().framebuffer();
-        write_png(&r.out.join(format!("frame_{i:04}.png")), fb.width(), fb.height(), fb.color())?;
+        write_png(
+            &r.out.join(format!("frame_{i:04}.png")),
+            fb.width(),
+            fb.height(),
+            fb.color(),
+        )?;
     }
-    eprintln!("wrote {count} frame(s) of {} to {}", summary.name, r.out.display());
+    eprintln!(
+        "wrote {count} frame(s) of {} to {}",
+        summary.name,
+        r.out.display()
+    );
     Ok(())
 }
 

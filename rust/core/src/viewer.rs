@@ -11,7 +11,7 @@ use serde::Deserialize;
 use crate::contraction::ContractionKind;
 use crate::force;
 use crate::framebuffer::linear_from_srgb;
-use crate::import::{self, Format};
+use crate::import::{self, Format, MeshUnits};
 use crate::mesh::Mesh;
 use crate::mesh::MAX_SUBDIVISION_DEPTH;
 use crate::model::{Model, Muscle};
@@ -259,6 +259,9 @@ pub struct ModelSummary {
     pub triangles: usize,
     /// The camera that frames the relaxed model side-on: yaw°, pitch°, distance, target x, y, z.
     pub view: [f32; 6],
+    /// The unit a mesh file was read in (`m`, `cm` or `mm`; a guess resolved); `None` for presets
+    /// and Myomorph models, which say their own units.
+    pub units: Option<&'static str>,
 }
 
 /// Vertical field of view of the page's camera.
@@ -337,6 +340,8 @@ pub struct Viewer {
     params: Option<ViewParams>,
     settings: RenderSettings,
     light_markers: bool,
+    /// The unit the current model's mesh file was read in; `None` unless it came from one.
+    mesh_units: Option<MeshUnits>,
 }
 
 /// What frame 0, always relaxed, tells about a model.
@@ -410,6 +415,7 @@ impl Viewer {
             params: None,
             settings: RenderSettings::default(),
             light_markers: true,
+            mesh_units: None,
         }
     }
 
@@ -426,20 +432,28 @@ impl Viewer {
     /// Switches to a built-in preset by id.
     pub fn use_preset(&mut self, id: &str) -> Result<ModelSummary, LoadError> {
         let model = preset_model(id)?;
-        self.show_model(model, Vec::new())
+        self.show_model(model, Vec::new(), None)
     }
 
     /// Opens a model file: a Myomorph model (JSON), or meshes (OBJ, glTF, GLB) where each closed
     /// object becomes a `mesh` muscle (morphed to its first glTF morph target if it has one) and
-    /// open ones are shown as surfaces. The current model stays on any error.
-    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
+    /// open ones are shown as surfaces. Mesh coordinates are read in `units` (a Myomorph model
+    /// says its own). The current model stays on any error.
+    pub fn load_file(
+        &mut self,
+        name: &str,
+        bytes: &[u8],
+        units: MeshUnits,
+    ) -> Result<ModelSummary, LoadError> {
         if import::detect(name, bytes) == Format::MyomorphJson {
             let text = std::str::from_utf8(bytes)
                 .map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
             let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
-            return self.show_model(model, Vec::new());
+            return self.show_model(model, Vec::new(), None);
         }
-        let imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        let mut imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        let units = units.resolve(&imported);
+        imported.scale(units.metres().unwrap_or(1.0));
         let mut muscles = Vec::new();
         let mut open = Mesh::default();
         let mut open_objects = Vec::new();
@@ -472,11 +486,16 @@ impl Viewer {
                 Err(_) => surfaces = open_objects,
             }
         }
-        self.show_model(Model::from_muscles(file_stem(name), muscles), surfaces)
+        self.show_model(
+            Model::from_muscles(file_stem(name), muscles),
+            surfaces,
+            Some(units),
+        )
     }
 
     /// Gives the current single-mesh model a contracted shape (OBJ, glTF or GLB; its objects are
-    /// taken together as one mesh), morphed to over the frames.
+    /// taken together as one mesh, in the unit the relaxed mesh was read in), morphed to over
+    /// the frames.
     pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
         let relaxed = match self.model.muscles.as_slice() {
             [Muscle { shape: MuscleShape::Mesh(m), .. }] if self.surfaces.is_empty() => m.mesh.clone(),
@@ -486,7 +505,9 @@ impl Viewer {
                 )))
             }
         };
-        let imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        let units = self.mesh_units.unwrap_or(MeshUnits::Metres);
+        let mut imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
+        imported.scale(units.metres().unwrap_or(1.0));
         let mut contracted = Mesh::default();
         for object in &imported.objects {
             contracted.append(&object.mesh);
@@ -495,11 +516,20 @@ impl Viewer {
         let muscle = Muscle::from_mesh_pair(&muscle_name, relaxed, contracted.welded())
             .map_err(|e| LoadError(format!("{name}: {e}")))?;
         let model_name = self.model.name.clone();
-        self.show_model(Model::from_muscles(&model_name, vec![muscle]), Vec::new())
+        self.show_model(
+            Model::from_muscles(&model_name, vec![muscle]),
+            Vec::new(),
+            Some(units),
+        )
     }
 
     /// Makes `model` current if an animation of it can be built with the current parameters.
-    fn show_model(&mut self, model: Model, surfaces: Vec<Mesh>) -> Result<ModelSummary, LoadError> {
+    fn show_model(
+        &mut self,
+        model: Model,
+        surfaces: Vec<Mesh>,
+        mesh_units: Option<MeshUnits>,
+    ) -> Result<ModelSummary, LoadError> {
         if let Some(params) = &self.params {
             let (animation, relaxed) =
                 build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
@@ -522,6 +552,7 @@ impl Viewer {
         self.thumbnail_animation = None;
         self.model = model;
         self.surfaces = surfaces;
+        self.mesh_units = mesh_units;
         if self.model.muscles.is_empty() {
             self.relaxed.view = surfaces_view(&self.surfaces);
         }
@@ -535,6 +566,7 @@ impl Viewer {
             surfaces: self.surfaces.len(),
             triangles: self.triangle_count(),
             view: self.relaxed.view,
+            units: self.mesh_units.map(MeshUnits::name),
         }
     }
 

@@ -1,6 +1,7 @@
 //! The viewer session as the page drives it: parameters in, frames out, files opened or refused
 //! without losing what was shown.
 
+use myomorph_core::import::MeshUnits;
 use myomorph_core::viewer::{
     ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer,
 };
@@ -108,7 +109,8 @@ fn valid_obj_fixtures_open_and_render() {
     ] {
         let mut viewer = viewer();
         let summary = viewer
-            .load_file(file, &fixture(&format!("obj/{file}")))
+            // In metres, as written: the test's lights sit around the model then.
+            .load_file(file, &fixture(&format!("obj/{file}")), MeshUnits::Metres)
             .unwrap_or_else(|e| panic!("{file}: {e}"));
         assert!(summary.triangles > 0, "{file}: {summary:?}");
         viewer
@@ -128,7 +130,7 @@ fn valid_obj_fixtures_open_and_render() {
 fn a_cube_written_as_six_groups_becomes_one_closed_muscle() {
     let mut viewer = viewer();
     let summary = viewer
-        .load_file("cube.obj", &fixture("obj/cube.obj"))
+        .load_file("cube.obj", &fixture("obj/cube.obj"), MeshUnits::Auto)
         .unwrap();
     assert_eq!((summary.muscles, summary.surfaces), (1, 0), "{summary:?}");
     let volume = viewer.readouts()[0].relaxed_volume;
@@ -146,7 +148,11 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
         ("obj/test-nan.obj", "line"),
     ] {
         let error = viewer
-            .load_file(file.rsplit('/').next().unwrap(), &fixture(file))
+            .load_file(
+                file.rsplit('/').next().unwrap(),
+                &fixture(file),
+                MeshUnits::Auto,
+            )
             .unwrap_err()
             .to_string();
         assert!(
@@ -156,7 +162,11 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
         assert_eq!(viewer.summary(), before, "{file} changed the model");
     }
     let error = viewer
-        .load_file("notes.txt", b"hello there, this is not a model")
+        .load_file(
+            "notes.txt",
+            b"hello there, this is not a model",
+            MeshUnits::Auto,
+        )
         .unwrap_err()
         .to_string();
     assert!(error.starts_with("notes.txt"), "{error}");
@@ -164,6 +174,7 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
         .load_file(
             "bad.json",
             br#"{"format": "myomorph", "version": 1, "muscles": [{"kind": "ellipsoid"}]}"#,
+            MeshUnits::Auto,
         )
         .unwrap_err()
         .to_string();
@@ -175,7 +186,11 @@ fn invalid_files_are_refused_with_their_line_and_keep_the_current_model() {
 fn gltf_morph_targets_become_the_contracted_shape() {
     let mut viewer = viewer();
     let summary = viewer
-        .load_file("morph-cube.gltf", &fixture("gltf/morph-cube.gltf"))
+        .load_file(
+            "morph-cube.gltf",
+            &fixture("gltf/morph-cube.gltf"),
+            MeshUnits::Auto,
+        )
         .unwrap();
     assert_eq!(summary.muscles, 1, "{summary:?}");
     viewer
@@ -197,7 +212,11 @@ fn gltf_morph_targets_become_the_contracted_shape() {
 fn a_second_obj_gives_the_contracted_shape() {
     let mut viewer = self::viewer();
     viewer
-        .load_file("torus.obj", &fixture("obj/catmark_torus_creases0.obj"))
+        .load_file(
+            "torus.obj",
+            &fixture("obj/catmark_torus_creases0.obj"),
+            MeshUnits::Auto,
+        )
         .unwrap();
     let torus = viewer.readouts()[0].relaxed_volume;
     viewer
@@ -337,4 +356,87 @@ fn wireframe_frames_do_not_depend_on_earlier_frames() {
     travelled.set_params(target).unwrap();
     travelled.render();
     assert_same_frame(&fresh, &travelled);
+}
+
+#[test]
+fn mesh_files_are_read_in_the_chosen_or_guessed_unit() {
+    let mut viewer = viewer();
+    // The cube is 2 units on a side: read in metres when guessed, 8 m³.
+    let summary = viewer
+        .load_file("cube.obj", &fixture("obj/cube.obj"), MeshUnits::Auto)
+        .unwrap();
+    assert_eq!(summary.units, Some("m"));
+    let metres = viewer.readouts()[0].relaxed_volume;
+    let distance = summary.view[2];
+    for (units, name, factor) in [
+        (MeshUnits::Centimetres, "cm", 1e-2),
+        (MeshUnits::Millimetres, "mm", 1e-3),
+    ] {
+        let summary = viewer
+            .load_file("cube.obj", &fixture("obj/cube.obj"), units)
+            .unwrap();
+        assert_eq!(summary.units, Some(name));
+        let volume = viewer.readouts()[0].relaxed_volume;
+        let want = metres * factor * factor * factor;
+        assert!(
+            (volume - want).abs() < 1e-6 * want,
+            "{name}: {volume} m³, want {want}"
+        );
+        // The camera frames the smaller model as it framed the larger: distance scales too.
+        let scaled = summary.view[2] / (distance * factor as f32);
+        assert!(
+            (scaled - 1.0).abs() < 0.05,
+            "{name}: distance {}",
+            summary.view[2]
+        );
+    }
+    // A 200-unit cube is guessed to be millimetres: 0.2 m on a side.
+    let big = String::from_utf8(fixture("obj/cube.obj"))
+        .unwrap()
+        .lines()
+        .map(|line| match line.strip_prefix("v ") {
+            Some(v) => {
+                let scaled: Vec<String> = v
+                    .split_whitespace()
+                    .map(|c| (c.parse::<f64>().unwrap() * 100.0).to_string())
+                    .collect();
+                format!("v {}", scaled.join(" "))
+            }
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let summary = viewer
+        .load_file("big-cube.obj", big.as_bytes(), MeshUnits::Auto)
+        .unwrap();
+    assert_eq!(summary.units, Some("mm"));
+    let volume = viewer.readouts()[0].relaxed_volume;
+    assert!((volume - 0.008).abs() < 1e-9, "200 mm cube: {volume} m³");
+    // Myomorph models and presets carry their own units.
+    assert_eq!(viewer.use_preset("fusiform").unwrap().units, None);
+}
+
+#[test]
+fn a_contracted_shape_is_read_in_the_relaxed_shape_unit() {
+    let mut viewer = viewer();
+    viewer
+        .load_file(
+            "torus.obj",
+            &fixture("obj/catmark_torus_creases0.obj"),
+            MeshUnits::Millimetres,
+        )
+        .unwrap();
+    let relaxed = viewer.readouts()[0].relaxed_volume;
+    let summary = viewer
+        .load_contracted(
+            "torus-contracted.obj",
+            &fixture("obj/catmark_torus_creases0.obj"),
+        )
+        .unwrap();
+    assert_eq!(summary.units, Some("mm"));
+    let volume = viewer.readouts()[0].volume;
+    assert!(
+        (volume - relaxed).abs() < 1e-9 * relaxed,
+        "{relaxed} → {volume}"
+    );
 }

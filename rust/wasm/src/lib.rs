@@ -7,6 +7,7 @@
 
 use myomorph_core::bench_scenes;
 use myomorph_core::glam::Vec3;
+use myomorph_core::import::MeshUnits;
 use myomorph_core::render::Renderer;
 use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
 use wasm_bindgen::prelude::*;
@@ -94,11 +95,18 @@ impl Viewer {
             .map_err(|e| e.to_string())
     }
 
-    /// Opens a model file (Myomorph JSON, OBJ, glTF or GLB); the current model stays on error.
+    /// Opens a model file (Myomorph JSON, OBJ, glTF or GLB), a mesh's coordinates read in
+    /// `units` (`auto`, `m`, `cm` or `mm`); the current model stays on error.
     #[wasm_bindgen(js_name = loadFile)]
-    pub fn load_file(&mut self, name: &str, bytes: &[u8]) -> Result<String, String> {
+    pub fn load_file(&mut self, name: &str, bytes: &[u8], units: &str) -> Result<String, String> {
+        let units = MeshUnits::parse(units).ok_or_else(|| {
+            format!(
+                "units: `{units}` is not one of {}",
+                MeshUnits::NAMES.join(", ")
+            )
+        })?;
         self.inner
-            .load_file(name, bytes)
+            .load_file(name, bytes, units)
             .map(|s| to_json(&s))
             .map_err(|e| e.to_string())
     }
@@ -194,14 +202,19 @@ pub struct BenchScene {
 impl BenchScene {
     #[wasm_bindgen(constructor)]
     pub fn new(name: &str) -> Result<BenchScene, String> {
-        let scene = bench_scenes::scenario(name).ok_or_else(|| format!("unknown scenario `{name}`"))?;
+        let scene =
+            bench_scenes::scenario(name).ok_or_else(|| format!("unknown scenario `{name}`"))?;
         let renderer = Renderer::new(scene.width, scene.height);
         Ok(BenchScene { scene, renderer })
     }
 
     #[wasm_bindgen(js_name = renderFrame)]
     pub fn render_frame(&mut self) {
-        self.renderer.render(&self.scene.drawables(), &self.scene.camera, &self.scene.settings);
+        self.renderer.render(
+            &self.scene.drawables(),
+            &self.scene.camera,
+            &self.scene.settings,
+        );
     }
 
     pub fn triangles(&self) -> usize {
@@ -240,7 +253,9 @@ impl ReferenceScene {
     pub fn new(name: &str) -> Result<ReferenceScene, String> {
         let scene = myomorph_core::reference_scenes::scene(name)
             .ok_or_else(|| format!("unknown reference scene `{name}`"))?;
-        Ok(ReferenceScene { renderer: scene.render() })
+        Ok(ReferenceScene {
+            renderer: scene.render(),
+        })
     }
 
     pub fn width(&self) -> u32 {

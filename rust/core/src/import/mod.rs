@@ -18,12 +18,14 @@ mod error;
 mod gltf;
 mod obj;
 mod triangulate;
+mod units;
 
 use glam::Vec3;
 use serde::de::IgnoredAny;
 use serde::Deserialize;
 
 pub use error::{GltfError, GltfInvalid, ImportError, ImportErrorKind, ObjError};
+pub use units::MeshUnits;
 
 use crate::mesh::Mesh;
 
