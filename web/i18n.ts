@@ -30,8 +30,8 @@ const en = {
   dropHere: 'Drop the model file to open it',
   loading: 'Loading {file}…',
   opening: 'Opening {file}…',
-  loaded: 'Opened {file}: {muscles} muscles, {triangles} triangles.',
-  loadedMesh: 'Opened {file}: {muscles} muscles, {triangles} triangles, read in {units}.',
+  loaded: 'Opened {file}: {muscles|# muscle|# muscles}, {triangles} triangles.',
+  loadedMesh: 'Opened {file}: {muscles|# muscle|# muscles}, {triangles} triangles, read in {units}.',
   meshUnits: 'Mesh units',
   unitsAuto: 'Guess from size',
   unitsM: 'Metres',
@@ -274,8 +274,18 @@ export function chooseLanguage(requested: Language | null, browserLanguages: rea
 
 export type Translate = (key: MessageKey, values?: Record<string, string | number>) => string;
 
+/**
+ * Fills `{name}` with its value. `{name|one|other}` picks the form for a number by the
+ * language's plural rules, with `#` standing for the number: `{n|# muscle|# muscles}`.
+ */
 export function translator(language: Language): Translate {
   const table = TABLES[language];
+  const plurals = new Intl.PluralRules(language);
   return (key, values = {}) =>
-    table[key].replace(/\{(\w+)\}/g, (whole, name: string) => (name in values ? String(values[name]) : whole));
+    table[key].replace(/\{(\w+)(?:\|([^|}]*)\|([^|}]*))?\}/g, (whole, name: string, one?: string, other?: string) => {
+      if (!(name in values)) return whole;
+      const value = values[name]!;
+      if (one === undefined || other === undefined || typeof value !== 'number') return String(value);
+      return (plurals.select(value) === 'one' ? one : other).replace('#', String(value));
+    });
 }
