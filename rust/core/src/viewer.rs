@@ -352,14 +352,22 @@ struct Relaxed {
 }
 
 /// Builds an animation and measures its relaxed frame.
-fn build(model: &Model, settings: Settings) -> Result<(Animation, Relaxed), SceneError> {
+/// The view frames the relaxed model and the file's open `surfaces` together.
+fn build(
+    model: &Model,
+    surfaces: &[Mesh],
+    settings: Settings,
+) -> Result<(Animation, Relaxed), SceneError> {
     let animation = Animation::new(model, settings)?;
     let mut frame = PosedScene::default();
     animation.pose(0, &mut frame)?;
-    let (min, max) = frame.parts.iter().flat_map(|p| p.positions.iter()).fold(
-        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(lo, hi), &p| (lo.min(p), hi.max(p)),
-    );
+    let parts = frame.parts.iter().flat_map(|p| p.positions.iter());
+    let (min, max) = parts
+        .chain(surfaces.iter().flat_map(|s| s.positions.iter()))
+        .fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
     let view = if min.x <= max.x {
         fit_view(min, max)
     } else {
@@ -380,6 +388,7 @@ fn build(model: &Model, settings: Settings) -> Result<(Animation, Relaxed), Scen
 fn pose_frame(
     slot: &mut Option<Animation>,
     model: &Model,
+    surfaces: &[Mesh],
     settings: Settings,
     frame: u32,
     posed: &mut PosedScene,
@@ -387,7 +396,7 @@ fn pose_frame(
     let (mut animation, rebuilt) = match slot.take() {
         Some(a) if a.settings().depth == settings.depth => (a, None),
         _ => {
-            let (a, relaxed) = build(model, settings)?;
+            let (a, relaxed) = build(model, surfaces, settings)?;
             (a, Some(relaxed))
         }
     };
@@ -531,8 +540,8 @@ impl Viewer {
         mesh_units: Option<MeshUnits>,
     ) -> Result<ModelSummary, LoadError> {
         if let Some(params) = &self.params {
-            let (animation, relaxed) =
-                build(&model, params.animation_settings()).map_err(|e| LoadError(e.to_string()))?;
+            let (animation, relaxed) = build(&model, &surfaces, params.animation_settings())
+                .map_err(|e| LoadError(e.to_string()))?;
             let mut posed = PosedScene::default();
             animation
                 .pose(params.frame as usize, &mut posed)
@@ -545,7 +554,8 @@ impl Viewer {
                 depth: 0,
                 ..Settings::default()
             };
-            let (_, relaxed) = build(&model, settings).map_err(|e| LoadError(e.to_string()))?;
+            let (_, relaxed) =
+                build(&model, &surfaces, settings).map_err(|e| LoadError(e.to_string()))?;
             self.relaxed = relaxed;
             self.animation = None;
         }
@@ -553,9 +563,6 @@ impl Viewer {
         self.model = model;
         self.surfaces = surfaces;
         self.mesh_units = mesh_units;
-        if self.model.muscles.is_empty() {
-            self.relaxed.view = surfaces_view(&self.surfaces);
-        }
         Ok(self.summary())
     }
 
@@ -589,6 +596,7 @@ impl Viewer {
             let rebuilt = pose_frame(
                 &mut self.animation,
                 &self.model,
+                &self.surfaces,
                 settings,
                 params.frame,
                 &mut self.posed,
@@ -674,6 +682,7 @@ impl Viewer {
         pose_frame(
             &mut self.thumbnail_animation,
             &self.model,
+            &self.surfaces,
             settings,
             frame,
             &mut self.thumbnail_posed,
@@ -800,23 +809,6 @@ fn drawables<'a>(parts: &'a [PosedPart], surfaces: &'a [Mesh]) -> Vec<Drawable<'
             ..Drawable::from_mesh(mesh, SURFACE_COLOUR)
         }))
         .collect()
-}
-
-/// The view framing a model made of surfaces only.
-fn surfaces_view(surfaces: &[Mesh]) -> [f32; 6] {
-    let (min, max) = surfaces
-        .iter()
-        .filter(|s| !s.positions.is_empty())
-        .map(Mesh::bounds)
-        .fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
-        );
-    if min.x <= max.x {
-        fit_view(min, max)
-    } else {
-        fit_view(Vec3::ZERO, Vec3::ZERO)
-    }
 }
 
 /// A file name without its folder and extension, as a model name.

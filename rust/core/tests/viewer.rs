@@ -440,3 +440,56 @@ fn a_contracted_shape_is_read_in_the_relaxed_shape_unit() {
         "{relaxed} → {volume}"
     );
 }
+
+#[test]
+fn the_view_frames_open_surfaces_with_the_muscles() {
+    // A closed 1 m cube at the origin and an open 1 m square 9 m along x.
+    let obj = "o cube
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 4 1 5 8
+o sheet
+v 9 0 0.5
+v 10 0 0.5
+v 10 1 0.5
+v 9 1 0.5
+f 9 10 11 12
+";
+    let mut viewer = viewer();
+    let summary = viewer
+        .load_file("cube-and-sheet.obj", obj.as_bytes(), MeshUnits::Metres)
+        .unwrap();
+    assert_eq!((summary.muscles, summary.surfaces), (1, 1), "{summary:?}");
+    let [_, _, distance, x, y, _] = summary.view;
+    assert!((x - 5.0).abs() < 0.1 && (y - 0.5).abs() < 0.1, "target {:?}", summary.view);
+    assert!(distance > 10.0, "distance {distance}");
+    viewer
+        .set_params(ViewParams {
+            cam: summary.view,
+            ..params()
+        })
+        .unwrap();
+    viewer.render();
+    let fb = viewer.renderer().framebuffer();
+    let background = fb.pixel(0, 0);
+    let (width, height) = (fb.width(), fb.height());
+    let drawn_in = |from: u32, to: u32| {
+        (from..to)
+            .flat_map(|x| (0..height).map(move |y| (x, y)))
+            .filter(|&(x, y)| fb.pixel(x, y) != background)
+            .count()
+    };
+    assert!(drawn_in(0, width / 3) > 20, "the cube, on the left");
+    assert!(drawn_in(2 * width / 3, width) > 20, "the sheet, on the right");
+}
