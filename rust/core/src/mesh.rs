@@ -9,6 +9,11 @@ use std::collections::HashMap;
 
 use glam::Vec3;
 
+/// A position's bits as a hash key, with −0 and +0 one key.
+pub fn position_key(p: Vec3) -> [u32; 3] {
+    p.to_array().map(|c| (c + 0.0).to_bits())
+}
+
 /// Deepest subdivision the product offers: 12·4^7 = 196,608 triangles per belly.
 pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
 
@@ -218,29 +223,54 @@ impl Mesh {
     /// Merges vertices at exactly the same position, so parts that were stored separately (OBJ
     /// groups, glTF seams) share their edges again; triangles that collapse are dropped.
     pub fn welded(&self) -> Mesh {
-        let mut index: HashMap<[u32; 3], u32> = HashMap::with_capacity(self.positions.len());
-        let mut positions = Vec::with_capacity(self.positions.len());
-        let remap: Vec<u32> = self
-            .positions
-            .iter()
-            .map(|p| {
-                let key = p.to_array().map(|c| (c + 0.0).to_bits());
-                *index.entry(key).or_insert_with(|| {
-                    positions.push(*p);
-                    (positions.len() - 1) as u32
-                })
-            })
-            .collect();
+        self.welded_by(|i| position_key(self.positions[i])).0
+    }
+
+    /// Merges vertices whose `key` is equal, keeping the first of each; returns the welded mesh
+    /// and, for each of its vertices, the index of the vertex it was kept from. Triangles that
+    /// collapse are dropped. Sorts indices rather than hashing keys: at the import limit (six
+    /// million vertices) that is three index arrays instead of a hash table several times larger.
+    pub fn welded_by<K: Ord>(&self, key: impl Fn(usize) -> K) -> (Mesh, Vec<usize>) {
+        let n = self.positions.len();
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        order.sort_unstable_by_key(|&i| (key(i as usize), i));
+        // Each vertex's representative: the first vertex with its key.
+        let mut first = vec![0u32; n];
+        let mut group = 0;
+        while group < n {
+            let representative = order[group];
+            let k = key(representative as usize);
+            let mut end = group + 1;
+            while end < n && key(order[end] as usize) == k {
+                end += 1;
+            }
+            for &i in &order[group..end] {
+                first[i as usize] = representative;
+            }
+            group = end;
+        }
+        // Kept vertices in file order; `order` is reused for their new indices.
+        let mut kept = Vec::new();
+        for i in 0..n {
+            if first[i] as usize == i {
+                order[i] = kept.len() as u32;
+                kept.push(i);
+            }
+        }
         let triangles = self
             .triangles
             .iter()
-            .map(|t| t.map(|i| remap[i as usize]))
+            .map(|t| t.map(|i| order[first[i as usize] as usize]))
             .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
             .collect();
-        Mesh {
-            positions,
-            triangles,
-        }
+        let positions = kept.iter().map(|&i| self.positions[i]).collect();
+        (
+            Mesh {
+                positions,
+                triangles,
+            },
+            kept,
+        )
     }
 
     /// Appends another mesh's triangles, re-indexed, so several parts can be drawn as one.

@@ -96,8 +96,9 @@ fn glb_nodes_instance_meshes_with_any_index_width_and_mirrors_stay_outward() {
         objects[0].closed && objects[1].closed,
         "indexed cubes share vertices"
     );
-    assert!(!objects[2].closed, "an unindexed cube shares no vertices");
-    assert_eq!(objects[2].mesh.positions.len(), 36);
+    // An unindexed cube stores each corner once per triangle: welded at import, it is closed.
+    assert!(objects[2].closed, "the unindexed cube, welded");
+    assert_eq!(objects[2].mesh.positions.len(), 8);
 }
 
 #[test]

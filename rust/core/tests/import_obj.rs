@@ -109,11 +109,15 @@ fn cornell_box_objects_with_faces_are_kept_and_relative_indices_resolve() {
             Vec3::new(343.0, 548.0, 332.0)
         )
     );
+    // short_block gives each of its five faces its own four vertices (relative indices); welded
+    // at import they are the block's 8 corners, and the block, without a bottom, stays open.
     assert_eq!(
         objects[6].mesh.positions.len(),
-        4 * 5,
-        "short_block keeps its 20 vertices"
+        8,
+        "short_block's corners, welded"
     );
+    assert_eq!(objects[6].mesh.triangles.len(), 5 * 2);
+    assert!(!objects[6].closed, "short_block has no bottom face");
 }
 
 #[test]

@@ -472,7 +472,11 @@ f 9 10 11 12
         .unwrap();
     assert_eq!((summary.muscles, summary.surfaces), (1, 1), "{summary:?}");
     let [_, _, distance, x, y, _] = summary.view;
-    assert!((x - 5.0).abs() < 0.1 && (y - 0.5).abs() < 0.1, "target {:?}", summary.view);
+    assert!(
+        (x - 5.0).abs() < 0.1 && (y - 0.5).abs() < 0.1,
+        "target {:?}",
+        summary.view
+    );
     assert!(distance > 10.0, "distance {distance}");
     viewer
         .set_params(ViewParams {
@@ -491,5 +495,42 @@ f 9 10 11 12
             .count()
     };
     assert!(drawn_in(0, width / 3) > 20, "the cube, on the left");
-    assert!(drawn_in(2 * width / 3, width) > 20, "the sheet, on the right");
+    assert!(
+        drawn_in(2 * width / 3, width) > 20,
+        "the sheet, on the right"
+    );
+}
+
+#[test]
+fn objects_stored_with_seams_are_each_a_muscle() {
+    // Two unit cubes, each face with its own four vertices, as exporters write meshes split
+    // along UV or normal seams. Each is closed once welded, so each is a muscle of its own.
+    let corners = |i: u32| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32];
+    let quads = [
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+    ];
+    let mut obj = String::new();
+    for (name, offset) in [("first", 0.0), ("second", 3.0)] {
+        obj += &format!("o {name}\n");
+        for quad in quads {
+            for corner in quad {
+                let [x, y, z] = corners(corner);
+                obj += &format!("v {} {y} {z}\n", x + offset);
+            }
+            obj += "f -4 -3 -2 -1\n";
+        }
+    }
+    let mut viewer = viewer();
+    let summary = viewer
+        .load_file("seams.obj", obj.as_bytes(), MeshUnits::Metres)
+        .unwrap();
+    assert_eq!((summary.muscles, summary.surfaces), (2, 0), "{summary:?}");
+    for readout in viewer.readouts() {
+        assert!((readout.relaxed_volume - 1.0).abs() < 1e-6, "{readout:?}");
+    }
 }

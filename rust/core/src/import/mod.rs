@@ -78,7 +78,26 @@ pub struct ImportedObject {
 }
 
 impl ImportedObject {
+    /// Welds vertices that a file stored more than once at the same place (and, with a morph
+    /// target, the same target place): glTF exporters split vertices along UV and normal seams,
+    /// and some OBJ writers give every face its own. Only positions are read, so nothing is
+    /// lost, and a seamed muscle is closed again.
     fn new(name: String, mesh: Mesh, contracted: Option<Vec<Vec3>>) -> ImportedObject {
+        let (mesh, contracted) = match contracted {
+            None => (mesh.welded(), None),
+            // The glTF reader checks the lengths; a mismatch is left as it is.
+            Some(target) if target.len() != mesh.positions.len() => (mesh, Some(target)),
+            Some(target) => {
+                let (welded, kept) = mesh.welded_by(|i| {
+                    (
+                        crate::mesh::position_key(mesh.positions[i]),
+                        crate::mesh::position_key(target[i]),
+                    )
+                });
+                let target = kept.iter().map(|&i| target[i]).collect();
+                (welded, Some(target))
+            }
+        };
         let closed = mesh.check_closed().is_ok();
         ImportedObject {
             name,
@@ -183,6 +202,57 @@ fn base_name(file_name: &str) -> &str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The unit cube with every triangle's corners stored apart (a triangle soup).
+    fn soup() -> Mesh {
+        let cube = Mesh::cube();
+        let positions: Vec<Vec3> = cube
+            .triangles
+            .iter()
+            .flat_map(|t| t.map(|i| cube.positions[i as usize]))
+            .collect();
+        let triangles = (0..cube.triangles.len() as u32)
+            .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+            .collect();
+        Mesh {
+            positions,
+            triangles,
+        }
+    }
+
+    #[test]
+    fn seams_are_welded_so_a_split_mesh_is_closed() {
+        let object = ImportedObject::new("soup".into(), soup(), None);
+        assert!(object.closed);
+        assert_eq!(
+            (object.mesh.positions.len(), object.mesh.triangles.len()),
+            (8, 12)
+        );
+        assert!((object.mesh.volume() - 8.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn welding_keeps_vertices_apart_whose_morph_targets_differ() {
+        let mesh = soup();
+        // Every copy of a corner moves alike, except those of the first triangle, which move up.
+        let target: Vec<Vec3> = mesh
+            .positions
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| if i < 3 { p + Vec3::Y } else { p * 2.0 })
+            .collect();
+        let object = ImportedObject::new("soup".into(), mesh, Some(target));
+        let contracted = object.contracted.as_ref().unwrap();
+        assert_eq!(object.mesh.positions.len(), 8 + 3);
+        assert_eq!(contracted.len(), object.mesh.positions.len());
+        for (p, q) in object.mesh.positions.iter().zip(contracted) {
+            assert!(*q == *p * 2.0 || *q == *p + Vec3::Y, "{p} → {q}");
+        }
+        assert!(
+            !object.closed,
+            "the first triangle is cut loose where its targets differ"
+        );
+    }
 
     #[test]
     fn content_outranks_the_extension() {
