@@ -16,7 +16,7 @@ pub const USAGE: &str = "usage:
   myomorph render [options]   write PNG frames of a contraction
       --preset ID              fusiform, biceps, bipennate or arm (default fusiform)
       --model FILE             a model file (Myomorph JSON, OBJ, glTF, GLB) instead of a preset
-      --units auto|m|cm|mm     the unit of a mesh file's coordinates (default auto: guessed from its size)
+      --units auto|m|cm|mm     the unit of a mesh file's coordinates (default auto: glTF in metres, OBJ guessed from its size)
       --width N --height N     frame size in pixels (default 640×480)
       --depth N                belly subdivision depth 0..=7 (default 5)
       --kind isotonic|isometric

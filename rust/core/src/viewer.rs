@@ -454,14 +454,15 @@ impl Viewer {
         bytes: &[u8],
         units: MeshUnits,
     ) -> Result<ModelSummary, LoadError> {
-        if import::detect(name, bytes) == Format::MyomorphJson {
+        let format = import::detect(name, bytes);
+        if format == Format::MyomorphJson {
             let text = std::str::from_utf8(bytes)
                 .map_err(|e| LoadError(format!("{name}: not UTF-8 text ({e})")))?;
             let model = Model::from_json(text).map_err(|e| LoadError(format!("{name}: {e}")))?;
             return self.show_model(model, Vec::new(), None);
         }
         let mut imported = import::load(name, bytes).map_err(|e| LoadError(e.to_string()))?;
-        let units = units.resolve(&imported);
+        let units = units.resolve(format, &imported);
         imported.scale(units.metres().unwrap_or(1.0));
         let mut muscles = Vec::new();
         let mut open = Mesh::default();

@@ -1,16 +1,18 @@
-//! The length unit of an uploaded mesh. Mesh files carry no unit (glTF says metres, but OBJ
-//! files from medical segmentation are usually in millimetres and CAD exports in centimetres),
-//! and everything downstream — the readouts' lengths and volumes, the muscles' forces — is in
-//! SI units, so the unit is the user's choice, or guessed from the model's size.
+//! The length unit of an uploaded mesh. OBJ files carry no unit (those from medical
+//! segmentation are usually in millimetres, CAD exports often in centimetres), glTF is metres by
+//! its specification, and everything downstream — the readouts' lengths and volumes, the
+//! muscles' forces — is in SI units, so the unit is the user's choice, or else the format's own
+//! or a guess from the model's size.
 
 use std::fmt;
 
-use super::Imported;
+use super::{Format, Imported};
 
 /// How an uploaded mesh's coordinates are read.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MeshUnits {
-    /// Guessed from the model's size: see [`MeshUnits::guess`].
+    /// The format's own unit (metres for glTF), else guessed from the model's size: see
+    /// [`MeshUnits::guess`].
     #[default]
     Auto,
     Metres,
@@ -73,10 +75,13 @@ impl MeshUnits {
         }
     }
 
-    /// This unit, or for `Auto` the one guessed from the size of everything in `imported`.
-    pub fn resolve(self, imported: &Imported) -> MeshUnits {
-        if self != MeshUnits::Auto {
-            return self;
+    /// This unit, or for `Auto` the unit of `format` where it has one (glTF and GLB: metres),
+    /// else the one guessed from the size of everything in `imported`.
+    pub fn resolve(self, format: Format, imported: &Imported) -> MeshUnits {
+        match (self, format) {
+            (MeshUnits::Auto, Format::Gltf | Format::Glb) => return MeshUnits::Metres,
+            (MeshUnits::Auto, _) => {}
+            (units, _) => return units,
         }
         let mut min = glam::Vec3::INFINITY;
         let mut max = glam::Vec3::NEG_INFINITY;
@@ -165,10 +170,26 @@ mod tests {
             ],
             None,
         );
-        assert_eq!(MeshUnits::Auto.resolve(&file), MeshUnits::Millimetres);
         assert_eq!(
-            MeshUnits::Centimetres.resolve(&file),
+            MeshUnits::Auto.resolve(Format::Obj, &file),
+            MeshUnits::Millimetres
+        );
+        assert_eq!(
+            MeshUnits::Centimetres.resolve(Format::Obj, &file),
             MeshUnits::Centimetres
+        );
+        // glTF is metres whatever its size, unless the user says otherwise.
+        assert_eq!(
+            MeshUnits::Auto.resolve(Format::Gltf, &file),
+            MeshUnits::Metres
+        );
+        assert_eq!(
+            MeshUnits::Auto.resolve(Format::Glb, &file),
+            MeshUnits::Metres
+        );
+        assert_eq!(
+            MeshUnits::Millimetres.resolve(Format::Glb, &file),
+            MeshUnits::Millimetres
         );
     }
 
