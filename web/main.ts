@@ -164,8 +164,8 @@ async function main(): Promise<void> {
   let modelName = t('presetFusiform');
 
   // The model: a preset, a model URL from the link, or a file the user opens. The renderer
-  // opens it (in the worker, off the main thread) while the status says so.
-  // The file the current model came from, for the status line when it is read in other units.
+  // opens it (in the worker, off the main thread) while the status says so. `openedFile` names
+  // the file the current model came from, for the status line when it is read in other units.
   let openedFile: string | null = null;
   const usePreset = async (id: string): Promise<void> => {
     const summary = await engine.usePreset(id);
@@ -175,7 +175,6 @@ async function main(): Promise<void> {
   };
   const showOpened = (name: string, summary: ModelSummary): void => {
     modelName = summary.name;
-    openedFile = name;
     panels.setModelLabel(t('uploadedModel', { file: name }));
     messages.clearAlert();
     const counts = { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() };
@@ -187,7 +186,9 @@ async function main(): Promise<void> {
   };
   const openBytes = async (name: string, bytes: Uint8Array, contracted = false): Promise<void> => {
     messages.status(t('opening', { file: name }));
-    showOpened(name, await engine.loadFile(name, bytes, contracted, store.state.units));
+    const summary = await engine.loadFile(name, bytes, contracted, store.state.units);
+    if (!contracted) openedFile = name;
+    showOpened(name, summary);
   };
   // Choosing other units reads the open mesh file again in them (the renderer kept its bytes).
   const rereadInUnits = async (units: MeshUnits): Promise<void> => {

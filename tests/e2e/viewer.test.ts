@@ -235,11 +235,30 @@ describe('opening files', () => {
     await page.context().close();
   });
 
-  it('takes a second OBJ as the contracted shape of the first', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'));
+  it('takes a second OBJ as the contracted shape of the first, and keeps it in other units', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1');
+    const folder = mkdtempSync(join(tmpdir(), 'myomorph-contracted-'));
+    // The torus squeezed along x and stretched along y, its volume kept: narrower on screen,
+    // where a mesh muscle without a contracted shape would shorten along its axis and bulge.
+    const torus = readFileSync(join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'), 'utf8');
+    const stretched = torus.replace(/^v (\S+) (\S+) (\S+)/gm, (_, x: string, y: string, z: string) => `v ${Number(x) / 1.25} ${Number(y) * 1.25} ${z}`);
+    writeFileSync(join(folder, 'torus-contracted.obj'), stretched);
     await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'));
-    await upload(page, join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'), '#upload-contracted');
+    await upload(page, join(folder, 'torus-contracted.obj'), '#upload-contracted');
     expect(await page.locator('#alert').isVisible()).toBe(false);
+    expect(await page.locator('#status').textContent()).toMatch(/^Opened torus-contracted\.obj: 1 muscle,/);
+    // Read again in centimetres, both files: the status names the model's own file.
+    await redrawAfter(page, () => page.selectOption('#units', 'cm'));
+    await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Opened catmark_torus_creases0\.obj: 1 muscle, .* read in centimetres\.$/);
+    expect(await page.locator('#alert').isVisible()).toBe(false);
+    // The last frame, shown, is still the squeezed shape: narrower than the first.
+    expect(await page.locator('#frame-number').textContent()).toBe('30 of 30');
+    const shown = await canvasPixels(page);
+    const background = pixel(shown, 1, 1);
+    const last = silhouette(shown, background);
+    await redrawAfter(page, () => page.locator('#scrub').fill('0'));
+    const first = silhouette(await canvasPixels(page), background);
+    expect(last.width / first.width, `widths ${first.width} → ${last.width}`).toBeLessThan(0.9);
     await page.context().close();
   });
 });
