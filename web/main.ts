@@ -11,7 +11,7 @@ import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
 import type { ModelSummary, MuscleReadout } from './render-protocol';
-import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoUnsupportedError } from './share';
+import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoUnsupportedError, type VideoFormat } from './share';
 import { PANELS, Store, defaultState, type MeshUnits, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
@@ -233,7 +233,7 @@ async function main(): Promise<void> {
         (error: unknown) => messages.alert(errorText(error)),
       );
     },
-    onExportVideo: () => void exportVideo(),
+    onExportVideo: (format) => void exportVideo(format),
   });
   const panelHost = element('panel', HTMLElement);
   panelHost.setAttribute('aria-label', t('controls'));
@@ -375,17 +375,19 @@ async function main(): Promise<void> {
     if (!recording) requestDraw();
   });
 
-  // Video export: every frame of the contraction, in order, at the playback speed.
+  // Video export: every frame of the contraction, in order, at the playback speed. One video at
+  // a time: both buttons wait while one is recorded.
   let recording = false;
-  const exportVideo = async (): Promise<void> => {
-    const videoButton = element('export-video', HTMLButtonElement);
-    if (videoButton.disabled) return;
-    videoButton.disabled = true;
+  const videoButtons = [element('export-video', HTMLButtonElement), element('export-mp4', HTMLButtonElement)];
+  const exportVideo = async (format: VideoFormat): Promise<void> => {
+    if (recording) return;
+    for (const b of videoButtons) b.disabled = true;
     const before = store.state;
     store.update({ play: false });
     recording = true;
     try {
       const blob = await recordVideo(
+        format,
         before.frames,
         Math.min(60, 30 * before.speed),
         (frame) => {
@@ -396,14 +398,16 @@ async function main(): Promise<void> {
         },
         (frame) => messages.status(t('exporting', { frame: frame + 1, frames: before.frames })),
       );
-      download(blob, 'myomorph-contraction.webm');
+      download(blob, `myomorph-contraction.${format}`);
       messages.status('');
     } catch (error) {
       messages.status('');
-      messages.alert(error instanceof VideoUnsupportedError ? t('videoUnsupported') : errorText(error));
+      messages.alert(
+        error instanceof VideoUnsupportedError ? t('videoUnsupported', { format: format === 'webm' ? 'WebM' : 'MP4' }) : errorText(error),
+      );
     } finally {
       recording = false;
-      videoButton.disabled = false;
+      for (const b of videoButtons) b.disabled = false;
       store.update({ frame: before.frame });
     }
   };

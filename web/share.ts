@@ -1,5 +1,5 @@
 // Sharing and export: the link, an iframe snippet for course pages, a PNG of the frame and a
-// WebM of the whole contraction.
+// video (WebM, or MP4 for slide software) of the whole contraction.
 
 import { serializeLink } from './link';
 import { PANELS, type Panel, type ViewState } from './state';
@@ -94,48 +94,63 @@ export function blobDataUrl(blob: Blob): Promise<string> {
   });
 }
 
-/** Thrown by `recordVideo` where the browser has no WebM video encoder (WebCodecs). */
+export type VideoFormat = 'webm' | 'mp4';
+
+/** Thrown by `recordVideo` where the browser has no encoder (WebCodecs) for the format's codecs. */
 export class VideoUnsupportedError extends Error {
-  constructor() {
-    super('this browser cannot encode WebM video');
+  readonly format: VideoFormat;
+  constructor(format: VideoFormat) {
+    super(`this browser cannot encode ${format === 'webm' ? 'WebM' : 'MP4'} video`);
     this.name = 'VideoUnsupportedError';
+    this.format = format;
   }
 }
 
-/** WebM's video codecs, best first. */
-const WEBM_CODECS: VideoCodec[] = ['vp9', 'vp8', 'av1'];
+/** Each format's video codecs, best first: WebM's open ones; H.264 first in MP4, which every
+ * slide program plays. */
+const CODECS: Record<VideoFormat, VideoCodec[]> = {
+  webm: ['vp9', 'vp8', 'av1'],
+  mp4: ['avc', 'hevc', 'av1'],
+};
 
 /**
- * Records every frame of the contraction as WebM. `renderFrame` returns each frame as a bitmap;
- * each is encoded by WebCodecs with its own timestamp (frame / fps) and muxed by Mediabunny, so the
- * video has every frame, each lasting 1 / fps, however fast the machine renders and encodes.
- * (A MediaRecorder on a canvas capture stream encodes in real time and drops frames when the
- * machine is busy.)
+ * Records every frame of the contraction as WebM or MP4. `renderFrame` returns each frame as a
+ * bitmap; each is encoded by WebCodecs with its own timestamp (frame / fps) and muxed by
+ * Mediabunny, so the video has every frame, each lasting 1 / fps, however fast the machine
+ * renders and encodes. (A MediaRecorder on a canvas capture stream encodes in real time and
+ * drops frames when the machine is busy.)
  */
 export async function recordVideo(
+  format: VideoFormat,
   frames: number,
   fps: number,
   renderFrame: (frame: number) => Promise<ImageBitmap>,
   onProgress: (frame: number) => void,
 ): Promise<Blob> {
-  if (typeof VideoEncoder === 'undefined' || typeof VideoFrame === 'undefined') throw new VideoUnsupportedError();
+  if (typeof VideoEncoder === 'undefined' || typeof VideoFrame === 'undefined') throw new VideoUnsupportedError(format);
   // The muxer is loaded on the first export: it is most of the page's script otherwise.
-  const { BufferTarget, getFirstEncodableVideoCodec, Output, Quality, VideoSample, VideoSampleSource, WebMOutputFormat } =
+  const { BufferTarget, getFirstEncodableVideoCodec, Mp4OutputFormat, Output, Quality, VideoSample, VideoSampleSource, WebMOutputFormat } =
     await import('mediabunny');
   let bitmap = await renderFrame(0);
   try {
-    const { width, height } = bitmap;
+    // H.264 and HEVC code whole 2×2 chroma blocks: an odd last row or column is cropped off.
+    const even = format === 'mp4';
+    const width = even ? bitmap.width & ~1 : bitmap.width;
+    const height = even ? bitmap.height & ~1 : bitmap.height;
     // Thin tendons and sharp silhouettes on a flat background. A variable bitrate of 0.6 bits per
     // pixel (8 Mbit/s for a 650-pixel square view at 30 fps) keeps them; the encoders' own
     // quantizer setting for 'very high' quality left ghosts of the tendons in later frames. The
     // flat background costs little: sixty frames are a few hundred kilobytes.
     const bitrate = Math.min(50e6, Math.max(4e6, 0.6 * width * height * fps));
     const quality = new Quality({ bitrate, bitrateMode: 'variable' });
-    const codec = await getFirstEncodableVideoCodec(WEBM_CODECS, { width, height, quality });
-    if (!codec) throw new VideoUnsupportedError();
+    const codec = await getFirstEncodableVideoCodec(CODECS[format], { width, height, quality });
+    if (!codec) throw new VideoUnsupportedError(format);
     const target = new BufferTarget();
-    const output = new Output({ format: new WebMOutputFormat(), target });
-    const source = new VideoSampleSource({ codec, quality });
+    // MP4's index goes before the frames, so players start without reading the whole file.
+    const container = format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' });
+    const output = new Output({ format: container, target });
+    const crop = { left: 0, top: 0, width, height };
+    const source = new VideoSampleSource({ codec, quality, transform: { crop } });
     output.addVideoTrack(source, { frameRate: fps });
     await output.start();
     try {
@@ -159,7 +174,7 @@ export async function recordVideo(
       throw error;
     }
     if (!target.buffer) throw new Error('the video encoder returned no data');
-    return new Blob([target.buffer], { type: 'video/webm' });
+    return new Blob([target.buffer], { type: container.mimeType });
   } finally {
     bitmap.close();
   }

@@ -67,16 +67,52 @@ function webmFrameTimes(file: Uint8Array): number[] {
 }
 
 /**
- * Plays a WebM file in a video element of the page, as a user's browser would, and returns the
- * picture shown at each of the given times (seconds) as pixels.
+ * The times in milliseconds of the frames of an MP4 file's first track: its sample durations
+ * (the `stts` box) in its media timescale (`mdhd`), read by walking the boxes on the way.
  */
-async function playWebm(page: Page, file: Uint8Array, times: number[]): Promise<Pixels[]> {
+function mp4FrameTimes(file: Uint8Array): number[] {
+  const view = new DataView(file.buffer, file.byteOffset, file.byteLength);
+  const CONTAINERS = ['moov', 'trak', 'mdia', 'minf', 'stbl'];
+  let timescale = 0;
+  const durations: number[] = [];
+  const walk = (from: number, to: number): void => {
+    for (let at = from; at + 8 <= to; ) {
+      const size = view.getUint32(at);
+      const type = String.fromCharCode(...file.subarray(at + 4, at + 8));
+      if (CONTAINERS.includes(type)) walk(at + 8, at + size);
+      // Version 0 of mdhd: flags, creation and modification times, then the timescale.
+      if (type === 'mdhd' && !timescale) timescale = view.getUint32(at + 20);
+      if (type === 'stts' && !durations.length) {
+        const entries = view.getUint32(at + 12);
+        for (let e = 0; e < entries; e++) {
+          const count = view.getUint32(at + 16 + 8 * e);
+          const delta = view.getUint32(at + 20 + 8 * e);
+          for (let i = 0; i < count; i++) durations.push(delta);
+        }
+      }
+      at += size;
+    }
+  };
+  walk(0, file.length);
+  let t = 0;
+  return durations.map((d) => {
+    const start = Math.round((1000 * t) / timescale);
+    t += d;
+    return start;
+  });
+}
+
+/**
+ * Plays a video file (`type` its MIME type) in a video element of the page, as a user's browser
+ * would, and returns the picture shown at each of the given times (seconds) as pixels.
+ */
+async function playVideo(page: Page, file: Uint8Array, type: string, times: number[]): Promise<Pixels[]> {
   const pngs = await page.evaluate(
-    async ({ base64, times }) => {
+    async ({ base64, type, times }) => {
       const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
       const video = document.createElement('video');
       video.muted = true;
-      video.src = URL.createObjectURL(new Blob([bytes], { type: 'video/webm' }));
+      video.src = URL.createObjectURL(new Blob([bytes], { type }));
       await new Promise((resolve, reject) => {
         video.onloadeddata = resolve;
         video.onerror = () => reject(new Error(`the video does not play: ${video.error?.message}`));
@@ -95,7 +131,7 @@ async function playWebm(page: Page, file: Uint8Array, times: number[]): Promise<
       URL.revokeObjectURL(video.src);
       return images;
     },
-    { base64: Buffer.from(file).toString('base64'), times },
+    { base64: Buffer.from(file).toString('base64'), type, times },
   );
   return pngs.map((base64) => {
     const png = PNG.sync.read(Buffer.from(base64, 'base64'));
@@ -347,39 +383,52 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
-  it('records the whole contraction as a WebM video with every frame shown', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&aa=0');
-    const last = await canvasPixels(page);
-    await redrawAfter(page, () => page.locator('#scrub').fill('0'));
-    const first = await canvasPixels(page);
-    const drawn = await page.evaluate(() => Number(document.body.dataset.frames));
-    const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.click('#export-video')]);
-    expect(download.suggestedFilename()).toBe('myomorph-contraction.webm');
-    const file = readFileSync((await download.path())!);
-    expect([...file.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
-    // Every frame, one every 1/30 s at speed 1 (the file keeps milliseconds).
-    expect(webmFrameTimes(file), 'frame times in the video').toEqual([0, 33, 67, 100, 133, 167]);
-    expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('1 of 6');
-    expect(await page.locator('#export-video').isDisabled(), 'the button is enabled again').toBe(false);
-    // The recorder's captures draw the frames on the view; the view itself draws once more, to
-    // show the frame it showed before.
-    await waitForFrames(page, drawn + 1);
-    expect(await page.evaluate(() => Number(document.body.dataset.frames)), 'frames the view drew itself').toBe(drawn + 1);
-
-    // Played back, the video's first and last frames show what the view showed at those frames.
-    const [played0, played5] = await playWebm(page, file, [0.01, 0.18]);
-    const background = pixel(first, 1, 1);
-    for (const [name, frame, shown] of [['first', played0!, first], ['last', played5!, last]] as const) {
-      expect([frame.width, frame.height], `${name} frame's size`).toEqual([shown.width, shown.height]);
-      const got = silhouette(frame, background);
-      const want = silhouette(shown, background);
-      for (const edge of ['minX', 'maxX', 'minY', 'maxY'] as const) {
-        expect(Math.abs(got[edge] - want[edge]), `${name} frame's ${edge}: ${got[edge]}, on screen ${want[edge]}`).toBeLessThanOrEqual(2);
+  for (const format of ['webm', 'mp4'] as const) {
+    it(`records the whole contraction as ${format === 'webm' ? 'WebM' : 'MP4'} with every frame shown`, async () => {
+      // The MP4 one on a view of odd size, which H.264 cannot code whole.
+      const viewport = format === 'webm' ? { width: 1000, height: 700 } : { width: 1001, height: 701 };
+      const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&aa=0', { viewport });
+      const last = await canvasPixels(page);
+      await redrawAfter(page, () => page.locator('#scrub').fill('0'));
+      const first = await canvasPixels(page);
+      if (format === 'mp4') expect(first.width % 2 === 1 || first.height % 2 === 1, `view ${first.width}×${first.height}`).toBe(true);
+      const drawn = await page.evaluate(() => Number(document.body.dataset.frames));
+      const button = format === 'webm' ? '#export-video' : '#export-mp4';
+      const [download] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.click(button)]);
+      expect(download.suggestedFilename()).toBe(`myomorph-contraction.${format}`);
+      const file = readFileSync((await download.path())!);
+      // Every frame, one every 1/30 s at speed 1 (to the millisecond).
+      const times = [0, 33, 67, 100, 133, 167];
+      if (format === 'webm') {
+        expect([...file.subarray(0, 4)], 'WebM files start with the EBML magic').toEqual([0x1a, 0x45, 0xdf, 0xa3]);
+        expect(webmFrameTimes(file), 'frame times in the video').toEqual(times);
+      } else {
+        expect(file.subarray(4, 8).toString(), 'MP4 files start with an ftyp box').toBe('ftyp');
+        expect(mp4FrameTimes(file), 'frame times in the video').toEqual(times);
       }
-    }
-    expect(silhouette(first, background).width - silhouette(last, background).width, 'the muscle shortens').toBeGreaterThan(10);
-    await page.context().close();
-  });
+      expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('1 of 6');
+      expect(await page.locator(button).isDisabled(), 'the button is enabled again').toBe(false);
+      // The recorder's captures draw the frames on the view; the view itself draws once more, to
+      // show the frame it showed before.
+      await waitForFrames(page, drawn + 1);
+      expect(await page.evaluate(() => Number(document.body.dataset.frames)), 'frames the view drew itself').toBe(drawn + 1);
+
+      // Played back, the video's first and last frames show what the view showed at those frames.
+      const [played0, played5] = await playVideo(page, file, `video/${format}`, [0.01, 0.18]);
+      const background = pixel(first, 1, 1);
+      for (const [name, frame, shown] of [['first', played0!, first], ['last', played5!, last]] as const) {
+        // MP4 (H.264) drops an odd last row or column.
+        expect(Math.abs(frame.width - shown.width) + Math.abs(frame.height - shown.height), `${name} frame's size`).toBeLessThanOrEqual(format === 'mp4' ? 2 : 0);
+        const got = silhouette(frame, background);
+        const want = silhouette(shown, background);
+        for (const edge of ['minX', 'maxX', 'minY', 'maxY'] as const) {
+          expect(Math.abs(got[edge] - want[edge]), `${name} frame's ${edge}: ${got[edge]}, on screen ${want[edge]}`).toBeLessThanOrEqual(2);
+        }
+      }
+      expect(silhouette(first, background).width - silhouette(last, background).width, 'the muscle shortens').toBeGreaterThan(10);
+      await page.context().close();
+    });
+  }
 
   it('says so where the browser cannot encode video, keeping the frame shown', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&frame=3', {
@@ -388,6 +437,10 @@ describe('lights, playback and export', () => {
     await page.click('#export-video');
     await expect.poll(() => page.locator('#alert').isVisible()).toBe(true);
     expect(await page.locator('#alert').textContent()).toContain('cannot record WebM video');
+    await page.click('#alert-dismiss');
+    await page.click('#export-mp4');
+    await expect.poll(() => page.locator('#alert').isVisible()).toBe(true);
+    expect(await page.locator('#alert').textContent()).toContain('cannot record MP4 video');
     expect(await page.locator('#frame-number').textContent(), 'the shown frame is kept').toBe('4 of 6');
     await page.context().close();
   });

@@ -3,6 +3,7 @@
 
 import { LIMITS, PRESETS, defaultState, type LightState, type Store, type ViewState } from '../state';
 import type { MessageKey, Translate } from '../i18n';
+import type { VideoFormat } from '../share';
 import { button, checkbox, h, icon, numberField, panel, range, select, type Control } from './dom';
 
 export interface PanelHooks {
@@ -14,7 +15,7 @@ export interface PanelHooks {
   onCopyLink(): void;
   onEmbed(): void;
   onExportPng(): void;
-  onExportVideo(): void;
+  onExportVideo(format: VideoFormat): void;
 }
 
 export interface Panels {
@@ -406,7 +407,8 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks): Pane
       button('copy-link', t('copyLink'), hooks.onCopyLink),
       button('embed', t('embed'), hooks.onEmbed),
       button('export-png', t('exportPng'), hooks.onExportPng),
-      button('export-video', t('exportVideo'), hooks.onExportVideo),
+      button('export-video', t('exportVideo'), () => hooks.onExportVideo('webm')),
+      button('export-mp4', t('exportMp4'), () => hooks.onExportVideo('mp4')),
     ),
   );
 
