@@ -245,9 +245,14 @@ async function main(): Promise<void> {
   miniScrub.addEventListener('input', () => store.update({ frame: Number(miniScrub.value), play: false }));
   const miniBar = h('div', { class: 'mini-bar', id: 'mini-bar' }, miniPlay, miniScrub, button('mini-reset', t('resetView'), () => store.update(defaultView())));
   stage.append(miniBar);
+  // The width at which the style sheet puts the panels below the view.
+  const narrow = window.matchMedia('(max-width: 720px)');
+  narrow.addEventListener('change', () => layout(store.state));
   const layout = (state: Readonly<ViewState>): void => {
     document.body.classList.toggle('embedded', state.embed);
-    miniBar.hidden = !state.embed;
+    // On a phone the panels lie below the view: the bar keeps play and the frame within reach.
+    miniBar.hidden = !(state.embed || narrow.matches);
+    document.body.classList.toggle('with-mini-bar', !miniBar.hidden);
     const shown = state.ui ?? (state.embed ? [] : PANELS);
     for (const section of panelHost.querySelectorAll<HTMLElement>('[data-panel]')) {
       section.hidden = !shown.includes(section.dataset.panel as (typeof PANELS)[number]);

@@ -535,6 +535,17 @@ describe('access', () => {
     const canvas = (await page.locator('#view').boundingBox())!;
     expect(canvas.width).toBeGreaterThan(350);
     expect(canvas.height).toBeGreaterThan(250);
+    // Play and the frame slider lie on the view, within the first screen, below it the panels.
+    const play = page.locator('#mini-play');
+    const bar = (await page.locator('#mini-bar').boundingBox())!;
+    expect(bar.y + bar.height, 'the bar within the first screen').toBeLessThanOrEqual(844);
+    await play.click();
+    expect(await play.getAttribute('aria-pressed')).toBe('true');
+    await expect.poll(() => page.locator('#frame-number').textContent()).not.toBe('30 of 30');
+    await play.click();
+    // Wider, the panels sit beside the view and the bar goes.
+    await page.setViewportSize({ width: 1000, height: 700 });
+    await expect.poll(() => page.locator('#mini-bar').isVisible()).toBe(false);
     await page.context().close();
   });
 });
