@@ -905,14 +905,28 @@ mod tests {
         assert!(buffers == again, "posing moved a part's buffers");
     }
 
-    /// Arc length of a Bézier by fine sampling, independent of the path's own table.
-    fn bezier_length(p: [glam::DVec3; 4]) -> f64 {
+    /// Arc length of a Bézier by fine sampling, independent of the path's own table; with a
+    /// wrap cylinder about z (as the arm's), each sample inside it moved out to its surface.
+    fn bezier_length(p: [glam::DVec3; 4], wrap: Option<&crate::muscle::path::WrapCylinder>) -> f64 {
         let at = |u: f64| {
             let v = 1.0 - u;
-            p[0] * (v * v * v)
+            let q = p[0] * (v * v * v)
                 + p[1] * (3.0 * v * v * u)
                 + p[2] * (3.0 * v * u * u)
-                + p[3] * (u * u * u)
+                + p[3] * (u * u * u);
+            match wrap {
+                Some(w) => {
+                    assert_eq!(w.axis, glam::DVec3::Z);
+                    let off = glam::DVec3::new(q.x - w.centre.x, q.y - w.centre.y, 0.0);
+                    let d = off.length();
+                    if d < w.radius {
+                        q + off * (w.radius / d - 1.0)
+                    } else {
+                        q
+                    }
+                }
+                None => q,
+            }
         };
         (1..=4000)
             .map(|i| (at(i as f64 / 4000.0) - at((i - 1) as f64 / 4000.0)).length())
@@ -959,21 +973,34 @@ mod tests {
                     }
                     MuscleShape::Bellies(b) => {
                         let [c1, c2] = b.path.controls.as_ref().unwrap();
-                        bezier_length([
-                            turn(&b.path.origin),
-                            turn(c1),
-                            turn(c2),
-                            turn(&b.path.insertion),
-                        ])
+                        bezier_length(
+                            [
+                                turn(&b.path.origin),
+                                turn(c1),
+                                turn(c2),
+                                turn(&b.path.insertion),
+                            ],
+                            b.path.wrap.as_ref(),
+                        )
                     }
                     MuscleShape::Cylinder(c) => {
                         let [c1, c2] = c.path.controls.as_ref().unwrap();
-                        bezier_length([
+                        let points = [
                             turn(&c.path.origin),
                             turn(c1),
                             turn(c2),
                             turn(&c.path.insertion),
-                        ])
+                        ];
+                        let wrapped = bezier_length(points, c.path.wrap.as_ref());
+                        // The triceps wrap the back of the elbow once it bends far enough.
+                        if c.path.wrap.is_some() && frame == frames - 1 {
+                            assert!(
+                                wrapped > bezier_length(points, None) + 1e-4,
+                                "{}: the path does not wrap the elbow at full flexion",
+                                muscle.name
+                            );
+                        }
+                        wrapped
                     }
                     MuscleShape::Mesh(_) => panic!("{}: the arm has no mesh muscles", muscle.name),
                 };
@@ -1001,6 +1028,41 @@ mod tests {
                 100.0 * change
             );
         }
+    }
+
+    #[test]
+    fn the_triceps_tendons_wrap_the_elbow_instead_of_cutting_through_it() {
+        let model = preset("arm");
+        let animation = Animation::new(
+            &model,
+            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2),
+        )
+        .unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(1, &mut scene).unwrap();
+        let mut checked = 0;
+        for muscle in &model.muscles {
+            let crate::muscle::MuscleShape::Cylinder(c) = &muscle.shape else {
+                continue;
+            };
+            let Some(wrap) = c.path.wrap else { continue };
+            let name = format!("{} (insertion tendon)", muscle.name);
+            let tendon = scene.parts.iter().find(|p| p.name == name).unwrap();
+            // Each ring of the tendon is centred on the path, which runs on the cylinder or
+            // outside it: no vertex is deeper inside than the tendon's radius.
+            let deepest = tendon
+                .positions
+                .iter()
+                .map(|p| wrap.distance(p.as_dvec3()))
+                .fold(f64::INFINITY, f64::min);
+            let limit = wrap.radius - c.path.tendons.radius - 1e-5;
+            assert!(
+                deepest > limit,
+                "{name}: a vertex {deepest:.4} m from the axis (at least {limit:.4})"
+            );
+            checked += 1;
+        }
+        assert_eq!(checked, 3, "the three heads of the triceps wrap");
     }
 
     #[test]

@@ -332,6 +332,57 @@ mod tests {
     }
 
     #[test]
+    fn wrap_cylinders_load_and_misplaced_ones_are_named() {
+        let wrap = |cylinder: &str| {
+            edited(
+                r#""kind": "ellipsoid", "origin": [0, 0, 0], "insertion": [0.1, 0, 0],
+              "belly": { "width": 0.02, "thickness": 0.01 } }
+        ]"#,
+                &format!(
+                    r#""kind": "cylinder", "origin": [0, 0, 0], "insertion": [0.1, 0, 0],
+              "belly": {{ "width": 0.02, "thickness": 0.01 }}, "wrap": {cylinder} }}
+        ]"#
+                ),
+            )
+        };
+        let model = Model::from_json(&wrap(
+            r#"{ "centre": [0.05, -0.01, 0], "axis": [0, 0, 2], "radius": 0.005 }"#,
+        ))
+        .unwrap();
+        let MuscleShape::Cylinder(c) = &model.muscles[2].shape else {
+            panic!("not a cylinder")
+        };
+        let w = c.path.wrap.unwrap();
+        assert_eq!(
+            (w.centre, w.axis, w.radius),
+            (DVec3::new(0.05, -0.01, 0.0), DVec3::Z, 0.005)
+        );
+        assert_eq!(
+            error_of(&wrap(r#"{ "centre": [0.1, 0.005, 0], "axis": [0, 0, 1], "radius": 0.01 }"#)),
+            "muscles[2].wrap: the insertion lies inside the cylinder (0.0050 m from its axis, radius 0.0100 m)"
+        );
+        assert_eq!(
+            error_of(&wrap(
+                r#"{ "centre": [0, 0, 0], "axis": [0, 0, 0], "radius": 0.01 }"#
+            )),
+            "muscles[2].wrap.axis: a direction must not be the zero vector"
+        );
+        assert!(
+            error_of(&wrap(r#"{ "centre": [0, 0, 0], "axis": [0, 0, 1] }"#))
+                .starts_with("muscles[2].wrap.radius: missing")
+        );
+        assert_eq!(
+            error_of(&edited(
+                r#""belly": { "width": 0.02, "thickness": 0.01 } }
+        ]"#,
+                r#""belly": { "width": 0.02, "thickness": 0.01 }, "wrap": { "centre": [0, 1, 0], "axis": [0, 0, 1], "radius": 0.1 } }
+        ]"#
+            )),
+            "muscles[2].wrap: an ellipsoid muscle cannot wrap: its belly lies on the straight line between its ends"
+        );
+    }
+
+    #[test]
     fn syntax_errors_give_line_and_column() {
         let text = "{\n  \"format\": \"myomorph\",\n  \"version\": 1,\n  \"muscles\": [,]\n}";
         let e = Model::from_json(text).unwrap_err();

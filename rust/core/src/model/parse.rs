@@ -12,7 +12,7 @@ use crate::muscle::bellies::Bellies;
 use crate::muscle::cylinder::Cylinder;
 use crate::muscle::ellipsoid::Ellipsoid;
 use crate::muscle::mesh::{check_muscle_mesh, MeshMuscle};
-use crate::muscle::path::{Attachment, BellySize, FixedEnd, MusclePath, Tendons};
+use crate::muscle::path::{Attachment, BellySize, FixedEnd, MusclePath, Tendons, WrapCylinder};
 use crate::muscle::MuscleShape;
 
 /// Larger files are refused before parsing: a model is muscles and a few small meshes, and the
@@ -376,6 +376,25 @@ fn muscle_path(
             }
         },
     };
+    let wrap = match o.optional("wrap") {
+        None => None,
+        Some(n) if !curved => return Err(n.error(
+            "an ellipsoid muscle cannot wrap: its belly lies on the straight line between its ends",
+        )),
+        Some(n) => {
+            let wrap = wrap_cylinder(&n, units)?;
+            for (end, at) in [("origin", &origin), ("insertion", &insertion)] {
+                let distance = wrap.distance(at.point);
+                if distance < wrap.radius {
+                    return Err(n.error(format!(
+                        "the {end} lies inside the cylinder ({distance:.4} m from its axis, radius {:.4} m)",
+                        wrap.radius
+                    )));
+                }
+            }
+            Some(wrap)
+        }
+    };
     let tendons = match o.optional("tendons") {
         None => Tendons {
             origin_length: 0.0,
@@ -409,6 +428,7 @@ fn muscle_path(
                 controls: controls.clone(),
                 fixed_end,
                 tendons: tendons.clone(),
+                wrap,
             };
             let total = path.relaxed().length();
             if path.tendon_total() >= total {
@@ -426,6 +446,20 @@ fn muscle_path(
         controls,
         fixed_end,
         tendons,
+        wrap,
+    })
+}
+
+fn wrap_cylinder(node: &Node, units: Units) -> Result<WrapCylinder, ModelError> {
+    let mut o = node.object()?;
+    let centre = point(&o.required("centre")?, units)?;
+    let axis = direction(&o.required("axis")?)?;
+    let radius = length(&o.required("radius")?, units)?;
+    o.finish()?;
+    Ok(WrapCylinder {
+        centre,
+        axis,
+        radius,
     })
 }
 

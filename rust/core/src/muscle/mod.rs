@@ -251,6 +251,17 @@ pub(crate) fn pose_tendons(
             continue;
         }
         let Some(part) = parts.next() else { return };
+        if path.wraps() {
+            pose_bent_tendon(
+                &templates.tendon.positions,
+                path,
+                (from, to),
+                tendons.radius,
+                width_axis,
+                part,
+            );
+            continue;
+        }
         let (a, b) = (path.point_at(from), path.point_at(to));
         let axis = (b - a).normalize_or(DVec3::X);
         let half = (0.5 * (b - a).length()).max(tendons.radius);
@@ -268,6 +279,28 @@ pub(crate) fn pose_tendons(
         );
         part.fibre_axis = axis.as_vec3();
     }
+}
+
+/// A tendon along a path that wraps its cylinder, from arc length `span.0` to `span.1`: the
+/// tendon template bent along the path, each ring of it centred on the path and square to it, so
+/// the tendon follows the cylinder rather than cutting through it. On a straight path this is
+/// the straight tendon exactly.
+fn pose_bent_tendon(
+    template: &[Vec3],
+    path: &PosedPath,
+    (from, to): (f64, f64),
+    radius: f64,
+    width_axis: DVec3,
+    part: &mut PosedPart,
+) {
+    for (p, &q) in part.positions.iter_mut().zip(template) {
+        let s = from + 0.5 * (f64::from(q.z) + 1.0) * (to - from);
+        let frame = belly_frame(path.tangent_at(s), width_axis);
+        let offset =
+            frame.x_axis * (f64::from(q.x) * radius) + frame.y_axis * (f64::from(q.y) * radius);
+        *p = (path.point_at(s) + offset).as_vec3();
+    }
+    part.fibre_axis = path.tangent_at(0.5 * (from + to)).as_vec3();
 }
 
 /// Moves every vertex from `positions[i]` to `positions[i] + κ·offsets[i]`, with κ chosen (from

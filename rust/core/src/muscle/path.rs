@@ -5,6 +5,10 @@
 //! relaxed and every contracted pose measure the same way. A muscle without control points is
 //! straight: its controls sit at a third and two thirds of the chord, which makes the Bézier's
 //! parameter proportional to arc length.
+//!
+//! A path may wrap a cylinder (the triceps over the back of the elbow): every point of the
+//! Bézier that falls inside it is moved straight out from its axis onto its surface, so the path
+//! runs along the cylinder where the Bézier would cut through it, and is longer by as much.
 
 use glam::{DMat3, DQuat, DVec3, Vec3};
 
@@ -53,6 +57,35 @@ pub struct MusclePath {
     pub controls: Option<[Attachment; 2]>,
     pub fixed_end: FixedEnd,
     pub tendons: Tendons,
+    /// A cylinder the path stays out of, fixed in the model (it does not turn with the hinge).
+    pub wrap: Option<WrapCylinder>,
+}
+
+/// An infinite cylinder: `axis` (unit) through `centre`, of `radius`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WrapCylinder {
+    pub centre: DVec3,
+    pub axis: DVec3,
+    pub radius: f64,
+}
+
+impl WrapCylinder {
+    /// How far `p` lies from the axis.
+    pub fn distance(&self, p: DVec3) -> f64 {
+        (p - self.centre).reject_from_normalized(self.axis).length()
+    }
+
+    /// `p` moved straight out from the axis onto the surface where it lies inside; as it is
+    /// elsewhere, and on the axis itself, where no direction is straight out.
+    pub fn push(&self, p: DVec3) -> DVec3 {
+        let off = (p - self.centre).reject_from_normalized(self.axis);
+        let d = off.length();
+        if d >= self.radius || d < 1e-12 {
+            p
+        } else {
+            p + off * ((self.radius - d) / d)
+        }
+    }
 }
 
 /// Where the hinge stands in one frame; it places attachments on the bones it moves.
@@ -82,24 +115,56 @@ impl Placement<'_> {
 
 const ARC_SAMPLES: usize = 64;
 
-/// The path in one frame: four Bézier points and their arc-length table.
+/// The path in one frame: four Bézier points, the cylinder it wraps if any, and the arc-length
+/// table of the two together.
 #[derive(Clone, Debug)]
 pub struct PosedPath {
     points: [DVec3; 4],
+    wrap: Option<WrapCylinder>,
     /// Arc length from the origin to sample i (Bézier parameter i / ARC_SAMPLES).
     arc: [f64; ARC_SAMPLES + 1],
 }
 
 impl PosedPath {
     pub fn new(points: [DVec3; 4]) -> PosedPath {
-        let mut arc = [0.0; ARC_SAMPLES + 1];
+        PosedPath::wrapping(points, None)
+    }
+
+    /// The Bézier through `points`, kept out of `wrap`.
+    pub fn wrapping(points: [DVec3; 4], wrap: Option<WrapCylinder>) -> PosedPath {
+        let mut path = PosedPath {
+            points,
+            wrap,
+            arc: [0.0; ARC_SAMPLES + 1],
+        };
+        // Around a cylinder the curve turns within a few samples: each interval is measured in
+        // finer steps there, so the length does not cut the corner.
+        let steps = if wrap.is_some() { 32 } else { 1 };
         let mut previous = points[0];
         for i in 1..=ARC_SAMPLES {
-            let p = bezier(&points, i as f64 / ARC_SAMPLES as f64);
-            arc[i] = arc[i - 1] + (p - previous).length();
-            previous = p;
+            let mut length = 0.0;
+            for j in 1..=steps {
+                let p = path.at(((i - 1) * steps + j) as f64 / (ARC_SAMPLES * steps) as f64);
+                length += (p - previous).length();
+                previous = p;
+            }
+            path.arc[i] = path.arc[i - 1] + length;
         }
-        PosedPath { points, arc }
+        path
+    }
+
+    /// The point at Bézier parameter `u`, pushed out of the wrap cylinder.
+    fn at(&self, u: f64) -> DVec3 {
+        let p = bezier(&self.points, u);
+        self.wrap.map_or(p, |w| w.push(p))
+    }
+
+    /// Whether any of the path lies on its wrap cylinder.
+    pub fn wraps(&self) -> bool {
+        self.wrap.is_some_and(|w| {
+            (1..ARC_SAMPLES)
+                .any(|i| w.distance(bezier(&self.points, i as f64 / ARC_SAMPLES as f64)) < w.radius)
+        })
     }
 
     pub fn length(&self) -> f64 {
@@ -124,12 +189,21 @@ impl PosedPath {
     }
 
     pub fn point_at(&self, s: f64) -> DVec3 {
-        bezier(&self.points, self.parameter_at(s))
+        self.at(self.parameter_at(s))
     }
 
     /// Unit tangent at arc length `s`; the chord's direction where the curve has none.
     pub fn tangent_at(&self, s: f64) -> DVec3 {
         let u = self.parameter_at(s);
+        if self.wrap.is_some() {
+            // On the cylinder the pushed curve has no closed-form derivative: a central
+            // difference over a thousandth of the curve stands in.
+            const H: f64 = 5e-4;
+            let (a, b) = ((u - H).max(0.0), (u + H).min(1.0));
+            if let Some(t) = (self.at(b) - self.at(a)).try_normalize() {
+                return t;
+            }
+        }
         let [p0, p1, p2, p3] = self.points;
         let v = 1.0 - u;
         let d = 3.0 * v * v * (p1 - p0) + 6.0 * v * u * (p2 - p1) + 3.0 * u * u * (p3 - p2);
@@ -184,7 +258,7 @@ impl MusclePath {
 
     /// The relaxed path: every attachment where the model put it.
     pub fn relaxed(&self) -> PosedPath {
-        PosedPath::new(self.placed(&Placement::RELAXED))
+        PosedPath::wrapping(self.placed(&Placement::RELAXED), self.wrap)
     }
 
     /// The path in one frame. With a hinge, the bones place the attachments and the belly takes
@@ -198,7 +272,7 @@ impl MusclePath {
         max_shortening: f64,
     ) -> Result<PosedPath, PathError> {
         let placed = self.placed(placement);
-        let path = PosedPath::new(placed);
+        let path = PosedPath::wrapping(placed, self.wrap);
         let belly = path.length() - self.tendon_total();
         if belly <= 0.0 {
             return Err(PathError::NoBelly {
@@ -219,10 +293,11 @@ impl MusclePath {
         };
         let chord = (placed[3] - placed[0]).normalize_or(DVec3::X);
         let squeezed = |mu: f64| {
-            PosedPath::new(placed.map(|p| {
+            let points = placed.map(|p| {
                 let along = (p - fixed).dot(chord);
                 p + chord * (along * (mu - 1.0))
-            }))
+            });
+            PosedPath::wrapping(points, self.wrap)
         };
         let belly_at = |mu: f64| squeezed(mu).length() - self.tendon_total();
         let shortest = belly_at(0.0);
@@ -269,6 +344,7 @@ mod tests {
                 radius: 0.002,
                 colour: Vec3::ONE,
             },
+            wrap: None,
         }
     }
 
@@ -310,6 +386,70 @@ mod tests {
                 assert_eq!(posed.points()[0], DVec3::ZERO, "the fixed origin moved");
             }
         }
+    }
+
+    const WRAP: WrapCylinder = WrapCylinder {
+        centre: DVec3::ZERO,
+        axis: DVec3::Z,
+        radius: 0.02,
+    };
+
+    #[test]
+    fn points_inside_the_wrap_cylinder_move_straight_out_onto_it() {
+        let inside = DVec3::new(0.006, -0.008, 0.3);
+        let pushed = WRAP.push(inside);
+        assert!((WRAP.distance(pushed) - 0.02).abs() < 1e-15, "{pushed}");
+        assert_eq!(pushed.z, 0.3, "moved along the axis");
+        let out = DVec3::new(pushed.x, pushed.y, 0.0).normalize();
+        assert!(
+            out.dot(DVec3::new(0.6, -0.8, 0.0)) > 1.0 - 1e-12,
+            "not straight out: {pushed}"
+        );
+        let outside = DVec3::new(0.03, 0.0, -1.0);
+        assert_eq!(WRAP.push(outside), outside);
+        assert_eq!(
+            WRAP.push(DVec3::new(0.0, 0.0, 0.5)),
+            DVec3::new(0.0, 0.0, 0.5),
+            "on the axis"
+        );
+    }
+
+    #[test]
+    fn a_wrapped_path_runs_along_the_cylinder_and_is_longer_by_the_arc() {
+        // A straight path 1 cm below the axis: the cylinder takes the 120° arc between the points
+        // where the line meets it, in place of the chord between them.
+        let line = |wrap| {
+            let (a, b) = (DVec3::new(-0.1, -0.01, 0.0), DVec3::new(0.1, -0.01, 0.0));
+            PosedPath::wrapping([a, a + (b - a) / 3.0, a + (b - a) * (2.0 / 3.0), b], wrap)
+        };
+        let half_chord = (0.02f64 * 0.02 - 0.01 * 0.01).sqrt();
+        let want = 2.0 * (0.1 - half_chord) + 0.02 * 2.0 * std::f64::consts::FRAC_PI_3;
+        let wrapped = line(Some(WRAP));
+        // Where the line meets the cylinder the path turns a corner, which the arc-length table
+        // cuts by a fraction of one of its steps (hundredths of a millimetre here).
+        assert!(
+            (wrapped.length() - want).abs() < 5e-5,
+            "{} m, want {want}",
+            wrapped.length()
+        );
+        assert!((line(None).length() - 0.2).abs() < 1e-12);
+        assert!(wrapped.wraps() && !line(None).wraps());
+        let steps = 400;
+        for i in 0..=steps {
+            let s = wrapped.length() * i as f64 / steps as f64;
+            let p = wrapped.point_at(s);
+            assert!(WRAP.distance(p) > 0.02 - 1e-12, "{p} at {s} m is inside");
+            let t = wrapped.tangent_at(s);
+            assert!(
+                (t.length() - 1.0).abs() < 1e-9 && t.x > 0.0,
+                "tangent {t} at {s} m"
+            );
+        }
+        // Under the axis, the path runs along the bottom of the cylinder.
+        assert!(
+            (wrapped.point_at(0.5 * wrapped.length()) - DVec3::new(0.0, -0.02, 0.0)).length()
+                < 1e-6
+        );
     }
 
     #[test]
