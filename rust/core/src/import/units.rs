@@ -170,27 +170,16 @@ mod tests {
             ],
             None,
         );
-        assert_eq!(
-            MeshUnits::Auto.resolve(Format::Obj, &file),
-            MeshUnits::Millimetres
-        );
-        assert_eq!(
-            MeshUnits::Centimetres.resolve(Format::Obj, &file),
-            MeshUnits::Centimetres
-        );
-        // glTF is metres whatever its size, unless the user says otherwise.
-        assert_eq!(
-            MeshUnits::Auto.resolve(Format::Gltf, &file),
-            MeshUnits::Metres
-        );
-        assert_eq!(
-            MeshUnits::Auto.resolve(Format::Glb, &file),
-            MeshUnits::Metres
-        );
-        assert_eq!(
-            MeshUnits::Millimetres.resolve(Format::Glb, &file),
-            MeshUnits::Millimetres
-        );
+        // An OBJ is guessed from its size; glTF is metres whatever its size; a choice stands.
+        for (units, format, read) in [
+            (MeshUnits::Auto, Format::Obj, MeshUnits::Millimetres),
+            (MeshUnits::Centimetres, Format::Obj, MeshUnits::Centimetres),
+            (MeshUnits::Auto, Format::Gltf, MeshUnits::Metres),
+            (MeshUnits::Auto, Format::Glb, MeshUnits::Metres),
+            (MeshUnits::Millimetres, Format::Glb, MeshUnits::Millimetres),
+        ] {
+            assert_eq!(units.resolve(format, &file), read, "{units} {format:?}");
+        }
     }
 
     #[test]
