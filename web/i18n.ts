@@ -121,6 +121,8 @@ const en = {
   exportPng: 'Save frame as PNG',
   exportVideo: 'Save contraction as WebM',
   exportMp4: 'Save contraction as MP4',
+  stopRecording: 'Stop recording',
+  recordingStopped: 'Recording stopped; nothing was saved.',
   exporting: 'Recording frame {frame} of {frames}…',
   videoUnsupported: 'This browser cannot record {format} video.',
   // Descriptions and messages
@@ -248,6 +250,8 @@ const ru: Table = {
   exportPng: 'Сохранить кадр в PNG',
   exportVideo: 'Сохранить сокращение в WebM',
   exportMp4: 'Сохранить сокращение в MP4',
+  stopRecording: 'Остановить запись',
+  recordingStopped: 'Запись остановлена, ничего не сохранено.',
   exporting: 'Запись кадра {frame} из {frames}…',
   videoUnsupported: 'Этот браузер не умеет записывать видео {format}.',
   describe: '{model}, {state}. Кадр {frame} из {frames}.',

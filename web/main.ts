@@ -11,7 +11,7 @@ import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
 import type { ModelSummary, MuscleReadout } from './render-protocol';
-import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoUnsupportedError, type VideoFormat } from './share';
+import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoStoppedError, VideoUnsupportedError, type VideoFormat } from './share';
 import { PANELS, Store, defaultState, type MeshUnits, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
@@ -381,12 +381,22 @@ async function main(): Promise<void> {
   });
 
   // Video export: every frame of the contraction, in order, at the playback speed. One video at
-  // a time: both buttons wait while one is recorded.
+  // a time: while one is recorded its button stops it and the other waits.
   let recording = false;
-  const videoButtons = [element('export-video', HTMLButtonElement), element('export-mp4', HTMLButtonElement)];
+  let stopRecording: AbortController | null = null;
+  const videoButtons = { webm: element('export-video', HTMLButtonElement), mp4: element('export-mp4', HTMLButtonElement) };
+  const videoLabels = { webm: t('exportVideo'), mp4: t('exportMp4') };
   const exportVideo = async (format: VideoFormat): Promise<void> => {
-    if (recording) return;
-    for (const b of videoButtons) b.disabled = true;
+    if (recording) {
+      stopRecording?.abort();
+      return;
+    }
+    const stop = new AbortController();
+    stopRecording = stop;
+    for (const [f, b] of Object.entries(videoButtons)) {
+      if (f === format) b.textContent = t('stopRecording');
+      else b.disabled = true;
+    }
     const before = store.state;
     store.update({ play: false });
     recording = true;
@@ -402,17 +412,25 @@ async function main(): Promise<void> {
           return engine.capture();
         },
         (frame) => messages.status(t('exporting', { frame: frame + 1, frames: before.frames })),
+        stop.signal,
       );
       download(blob, `myomorph-contraction.${format}`);
       messages.status('');
     } catch (error) {
-      messages.status('');
-      messages.alert(
-        error instanceof VideoUnsupportedError ? t('videoUnsupported', { format: format === 'webm' ? 'WebM' : 'MP4' }) : errorText(error),
-      );
+      if (error instanceof VideoStoppedError) {
+        messages.status(t('recordingStopped'));
+      } else {
+        messages.status('');
+        const unsupported = error instanceof VideoUnsupportedError;
+        messages.alert(unsupported ? t('videoUnsupported', { format: format === 'webm' ? 'WebM' : 'MP4' }) : errorText(error));
+      }
     } finally {
       recording = false;
-      for (const b of videoButtons) b.disabled = false;
+      stopRecording = null;
+      for (const [f, b] of Object.entries(videoButtons)) {
+        b.disabled = false;
+        b.textContent = videoLabels[f as VideoFormat];
+      }
       store.update({ frame: before.frame });
     }
   };

@@ -106,6 +106,14 @@ export class VideoUnsupportedError extends Error {
   }
 }
 
+/** Thrown by `recordVideo` when its signal asks it to stop. */
+export class VideoStoppedError extends Error {
+  constructor() {
+    super('the recording was stopped');
+    this.name = 'VideoStoppedError';
+  }
+}
+
 /** Each format's video codecs, best first: WebM's open ones; H.264 first in MP4, which every
  * slide program plays. */
 const CODECS: Record<VideoFormat, VideoCodec[]> = {
@@ -118,7 +126,7 @@ const CODECS: Record<VideoFormat, VideoCodec[]> = {
  * bitmap; each is encoded by WebCodecs with its own timestamp (frame / fps) and muxed by
  * Mediabunny, so the video has every frame, each lasting 1 / fps, however fast the machine
  * renders and encodes. (A MediaRecorder on a canvas capture stream encodes in real time and
- * drops frames when the machine is busy.)
+ * drops frames when the machine is busy.) `stop` ends it between frames, with nothing saved.
  */
 export async function recordVideo(
   format: VideoFormat,
@@ -126,6 +134,7 @@ export async function recordVideo(
   fps: number,
   renderFrame: (frame: number) => Promise<ImageBitmap>,
   onProgress: (frame: number) => void,
+  stop: AbortSignal,
 ): Promise<Blob> {
   if (typeof VideoEncoder === 'undefined' || typeof VideoFrame === 'undefined') throw new VideoUnsupportedError(format);
   // The muxer is loaded on the first export: it is most of the page's script otherwise.
@@ -155,6 +164,7 @@ export async function recordVideo(
     await output.start();
     try {
       for (let frame = 0; frame < frames; frame++) {
+        if (stop.aborted) throw new VideoStoppedError();
         if (frame > 0) {
           bitmap.close();
           bitmap = await renderFrame(frame);

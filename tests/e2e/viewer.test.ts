@@ -430,6 +430,26 @@ describe('lights, playback and export', () => {
     });
   }
 
+  it('stops a recording when its button is pressed again, saving nothing', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=240&frame=100');
+    let downloads = 0;
+    page.on('download', () => downloads++);
+    const button = page.locator('#export-video');
+    await button.click();
+    await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Recording frame \d+ of 240/);
+    expect(await button.textContent()).toBe('Stop recording');
+    expect(await page.locator('#export-mp4').isDisabled(), 'the other format waits').toBe(true);
+    await button.click();
+    await expect.poll(() => page.locator('#status').textContent()).toBe('Recording stopped; nothing was saved.');
+    expect(await button.textContent()).toBe('Save contraction as WebM');
+    expect(await page.locator('#export-mp4').isDisabled()).toBe(false);
+    expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('101 of 240');
+    await page.waitForTimeout(500);
+    expect(downloads, 'files saved').toBe(0);
+    expect(await page.locator('#alert').isVisible()).toBe(false);
+    await page.context().close();
+  });
+
   it('says so where the browser cannot encode video, keeping the frame shown', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=6&frame=3', {
       beforeLoad: () => delete (window as { VideoEncoder?: unknown }).VideoEncoder,
