@@ -11,7 +11,7 @@ import { canonical, parseLink, serializeLink, type Notice } from './link';
 import { Player } from './player';
 import { describeForcePlot, drawForcePlot, renderReadoutTable } from './readouts';
 import type { ModelSummary, MuscleReadout } from './render-protocol';
-import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VideoStoppedError, VideoUnsupportedError, type VideoFormat } from './share';
+import { blobDataUrl, copyText, currentLink, download, openEmbedDialog, recordVideo, VIDEO_FORMAT_NAMES, VideoStoppedError, VideoUnsupportedError, type VideoFormat } from './share';
 import { PANELS, Store, defaultState, type MeshUnits, type ViewState } from './state';
 import { button, h } from './ui/dom';
 import { buildPanels, defaultView } from './ui/panels';
@@ -381,25 +381,23 @@ async function main(): Promise<void> {
   });
 
   // Video export: every frame of the contraction, in order, at the playback speed. One video at
-  // a time: while one is recorded its button stops it and the other waits.
-  let recording = false;
-  let stopRecording: AbortController | null = null;
+  // a time: while one is recorded, `recording` can stop it, its button does so, and the other
+  // button waits.
+  let recording: AbortController | null = null;
   const videoButtons = { webm: element('export-video', HTMLButtonElement), mp4: element('export-mp4', HTMLButtonElement) };
-  const videoLabels = { webm: t('exportVideo'), mp4: t('exportMp4') };
   const exportVideo = async (format: VideoFormat): Promise<void> => {
     if (recording) {
-      stopRecording?.abort();
+      recording.abort();
       return;
     }
     const stop = new AbortController();
-    stopRecording = stop;
-    for (const [f, b] of Object.entries(videoButtons)) {
-      if (f === format) b.textContent = t('stopRecording');
-      else b.disabled = true;
-    }
+    recording = stop;
+    const button = videoButtons[format];
+    const label = button.textContent;
+    button.textContent = t('stopRecording');
+    for (const other of Object.values(videoButtons)) other.disabled = other !== button;
     const before = store.state;
     store.update({ play: false });
-    recording = true;
     try {
       const blob = await recordVideo(
         format,
@@ -422,15 +420,12 @@ async function main(): Promise<void> {
       } else {
         messages.status('');
         const unsupported = error instanceof VideoUnsupportedError;
-        messages.alert(unsupported ? t('videoUnsupported', { format: format === 'webm' ? 'WebM' : 'MP4' }) : errorText(error));
+        messages.alert(unsupported ? t('videoUnsupported', { format: VIDEO_FORMAT_NAMES[format] }) : errorText(error));
       }
     } finally {
-      recording = false;
-      stopRecording = null;
-      for (const [f, b] of Object.entries(videoButtons)) {
-        b.disabled = false;
-        b.textContent = videoLabels[f as VideoFormat];
-      }
+      recording = null;
+      button.textContent = label;
+      for (const other of Object.values(videoButtons)) other.disabled = false;
       store.update({ frame: before.frame });
     }
   };

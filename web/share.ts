@@ -95,14 +95,13 @@ export function blobDataUrl(blob: Blob): Promise<string> {
 }
 
 export type VideoFormat = 'webm' | 'mp4';
+export const VIDEO_FORMAT_NAMES: Record<VideoFormat, string> = { webm: 'WebM', mp4: 'MP4' };
 
 /** Thrown by `recordVideo` where the browser has no encoder (WebCodecs) for the format's codecs. */
 export class VideoUnsupportedError extends Error {
-  readonly format: VideoFormat;
   constructor(format: VideoFormat) {
-    super(`this browser cannot encode ${format === 'webm' ? 'WebM' : 'MP4'} video`);
+    super(`this browser cannot encode ${VIDEO_FORMAT_NAMES[format]} video`);
     this.name = 'VideoUnsupportedError';
-    this.format = format;
   }
 }
 
@@ -158,8 +157,10 @@ export async function recordVideo(
     // MP4's index goes before the frames, so players start without reading the whole file.
     const container = format === 'webm' ? new WebMOutputFormat() : new Mp4OutputFormat({ fastStart: 'in-memory' });
     const output = new Output({ format: container, target });
-    const crop = { left: 0, top: 0, width, height };
-    const source = new VideoSampleSource({ codec, quality, transform: { crop } });
+    // Cropping draws each frame through a canvas, so it is asked for only where it cuts.
+    const cropped = width !== bitmap.width || height !== bitmap.height;
+    const transform = cropped ? { crop: { left: 0, top: 0, width, height } } : {};
+    const source = new VideoSampleSource({ codec, quality, transform });
     output.addVideoTrack(source, { frameRate: fps });
     await output.start();
     try {

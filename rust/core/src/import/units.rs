@@ -83,14 +83,10 @@ impl MeshUnits {
             (MeshUnits::Auto, _) => {}
             (units, _) => return units,
         }
-        let mut min = glam::Vec3::INFINITY;
-        let mut max = glam::Vec3::NEG_INFINITY;
-        for object in &imported.objects {
-            for &p in &object.mesh.positions {
-                min = min.min(p);
-                max = max.max(p);
-            }
-        }
+        let (min, max) = imported.objects.iter().map(|o| o.mesh.bounds()).fold(
+            (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY),
+            |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+        );
         MeshUnits::guess((max - min).max_element())
     }
 }

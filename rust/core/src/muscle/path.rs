@@ -115,11 +115,13 @@ impl Placement<'_> {
 
 const ARC_SAMPLES: usize = 64;
 
-/// The path in one frame: four Bézier points, the cylinder it wraps if any, and the arc-length
-/// table of the two together.
+/// The path in one frame: four Bézier points, the cylinder it wraps in this frame if any, and
+/// the arc-length table of the two together.
 #[derive(Clone, Debug)]
 pub struct PosedPath {
     points: [DVec3; 4],
+    /// The wrap cylinder where the Bézier enters it in this frame; `None` where it stays clear,
+    /// and the path is the plain Bézier.
     wrap: Option<WrapCylinder>,
     /// Arc length from the origin to sample i (Bézier parameter i / ARC_SAMPLES).
     arc: [f64; ARC_SAMPLES + 1],
@@ -132,14 +134,19 @@ impl PosedPath {
 
     /// The Bézier through `points`, kept out of `wrap`.
     pub fn wrapping(points: [DVec3; 4], wrap: Option<WrapCylinder>) -> PosedPath {
+        // Around a cylinder the curve turns within a few samples: each interval is measured in
+        // finer steps there, so the length does not cut the corner.
+        const WRAP_STEPS: usize = 32;
+        let samples = ARC_SAMPLES * WRAP_STEPS;
+        let wrap = wrap.filter(|w| {
+            (1..samples).any(|k| w.distance(bezier(&points, k as f64 / samples as f64)) < w.radius)
+        });
         let mut path = PosedPath {
             points,
             wrap,
             arc: [0.0; ARC_SAMPLES + 1],
         };
-        // Around a cylinder the curve turns within a few samples: each interval is measured in
-        // finer steps there, so the length does not cut the corner.
-        let steps = if wrap.is_some() { 32 } else { 1 };
+        let steps = if wrap.is_some() { WRAP_STEPS } else { 1 };
         let mut previous = points[0];
         for i in 1..=ARC_SAMPLES {
             let mut length = 0.0;
@@ -159,12 +166,9 @@ impl PosedPath {
         self.wrap.map_or(p, |w| w.push(p))
     }
 
-    /// Whether any of the path lies on its wrap cylinder.
+    /// Whether any of the path lies on its wrap cylinder in this frame.
     pub fn wraps(&self) -> bool {
-        self.wrap.is_some_and(|w| {
-            (1..ARC_SAMPLES)
-                .any(|i| w.distance(bezier(&self.points, i as f64 / ARC_SAMPLES as f64)) < w.radius)
-        })
+        self.wrap.is_some()
     }
 
     pub fn length(&self) -> f64 {
