@@ -7,6 +7,7 @@
 
 pub mod bench_scenes;
 pub mod camera;
+pub mod curve;
 pub mod clip;
 pub mod contraction;
 pub mod fixed;
@@ -17,6 +18,7 @@ pub mod mesh;
 pub mod model;
 pub mod morph;
 pub mod muscle;
+pub mod posed;
 pub mod presets;
 pub mod raster;
 pub mod reference_scenes;

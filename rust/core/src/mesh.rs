@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// A position's bits as a hash key, with −0 and +0 one key.
 pub fn position_key(p: Vec3) -> [u32; 3] {
@@ -16,6 +16,23 @@ pub fn position_key(p: Vec3) -> [u32; 3] {
 
 /// Deepest subdivision the product offers: 12·4^7 = 196,608 triangles per belly.
 pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
+
+/// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64:
+/// exact for any closed, consistently wound mesh, whatever its shape or position. Measuring from
+/// the first vertex rather than the origin keeps the f64 products small.
+pub fn enclosed_volume(positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
+    let reference = positions.first().map_or(DVec3::ZERO, |p| p.as_dvec3());
+    triangles
+        .iter()
+        .map(|&[a, b, c]| {
+            let p = positions[a as usize].as_dvec3() - reference;
+            let q = positions[b as usize].as_dvec3() - reference;
+            let r = positions[c as usize].as_dvec3() - reference;
+            p.dot(q.cross(r))
+        })
+        .sum::<f64>()
+        / 6.0
+}
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
@@ -160,19 +177,9 @@ impl Mesh {
         ]
     }
 
-    /// Enclosed volume by the divergence theorem, accumulated in f64. Exact for any closed,
-    /// consistently wound mesh, whatever its shape or position.
+    /// Enclosed volume by the divergence theorem (see [`enclosed_volume`]).
     pub fn volume(&self) -> f64 {
-        self.triangles
-            .iter()
-            .map(|&[a, b, c]| {
-                let p = self.positions[a as usize].as_dvec3();
-                let q = self.positions[b as usize].as_dvec3();
-                let r = self.positions[c as usize].as_dvec3();
-                p.dot(q.cross(r))
-            })
-            .sum::<f64>()
-            / 6.0
+        enclosed_volume(&self.positions, &self.triangles)
     }
 
     /// Checks that the mesh is closed and consistently wound: every directed edge occurs exactly

@@ -346,7 +346,7 @@ fn search(nodes: &[(Vec3, u32)], depth: usize, p: Vec3, k: usize, best: &mut Vec
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A reproducible shuffle (a linear congruential generator), so the test needs no crate.
@@ -420,7 +420,7 @@ mod tests {
         );
     }
 
-    fn assert_matched_back(relaxed: &Mesh, contracted: &Mesh, seed: u64) {
+    pub(crate) fn assert_matched_back(relaxed: &Mesh, contracted: &Mesh, seed: u64) {
         let truth = Morph::between(relaxed, contracted).unwrap();
         let morph = Morph::between(relaxed, &shuffled(contracted, seed)).unwrap();
         assert_eq!(morph.correspondence, Correspondence::MatchedTriangles);
@@ -455,32 +455,6 @@ mod tests {
         let w = (1.0f32 / 0.7).sqrt();
         let contracted = Mesh::ellipsoid(4, 1.5 * w, w, 3.5);
         assert_matched_back(&relaxed, &contracted, 3);
-    }
-
-    #[test]
-    fn shuffled_triangles_of_a_partly_contracted_mesh_muscle_are_matched_back_exactly() {
-        use crate::model::{Model, Muscle};
-        use crate::scene::{Animation, PosedScene, Settings};
-        // A mesh muscle's contraction is not affine: it bulges in the middle only. At degree 0.3
-        // (9% shorter) every triangle is matched back; from about 0.5 the bulge carries some
-        // triangles past their neighbours and greedy matching pairs a few wrongly.
-        let relaxed = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
-        let model = Model::from_muscles(
-            "m",
-            vec![Muscle::from_mesh("m", relaxed.clone(), None).unwrap()],
-        );
-        let animation = Animation::new(
-            &model,
-            Settings {
-                frames: 2,
-                amount: 0.3,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(1, &mut scene).unwrap();
-        assert_matched_back(&relaxed, &scene.parts[0].to_mesh(), 11);
     }
 
     #[test]

@@ -13,7 +13,8 @@ use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::presets;
 use crate::render::{Drawable, RenderSettings, Renderer};
-use crate::scene::{Animation, PosedPart, PosedScene, Settings};
+use crate::posed::PosedPart;
+use crate::scene::{Animation, PosedScene, Settings};
 use crate::shade::{Light, Shading};
 
 /// Side of most reference frames, pixels.

@@ -27,7 +27,7 @@ use crate::mesh::Mesh;
 use crate::raster::{
     doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Shade, Target,
 };
-use crate::scene::PosedPart;
+use crate::posed::PosedPart;
 use crate::shade::{Irradiance, PreparedLights, Striation, SurfaceModel, Viewer, MAX_LIGHTS};
 pub use crate::shade::{Light, Material, Shading};
 use crate::simd::F32x4;

@@ -44,19 +44,13 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use glam::Vec3;
 
 use crate::contraction::{Contraction, ContractionKind};
+use crate::curve::belly_frame;
 use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
 use crate::model::{Bone, Model};
 use crate::muscle::cylinder::{Section, Tube};
 use crate::muscle::path::Placement;
-use crate::muscle::{profile_at, Frame, MuscleLengths, PartSpec, Rig, Templates};
-
-/// What a part of the scene is; the renderer colours and the page describes parts by it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PartKind {
-    Belly,
-    Tendon,
-    Bone,
-}
+use crate::muscle::{profile_at, Pose, Rig, Templates};
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
 /// How the frames between relaxed and final are made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -171,39 +165,6 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// One closed mesh of a posed frame, in world space.
-#[derive(Clone, Debug)]
-pub struct PosedPart {
-    pub kind: PartKind,
-    pub name: String,
-    /// Linear RGB in [0, 1].
-    pub colour: Vec3,
-    pub positions: Vec<Vec3>,
-    /// Counter-clockwise seen from outside; fixed for the animation's life.
-    pub triangles: Vec<[u32; 3]>,
-    /// Unit direction of the muscle fibres, for striation; zero for bones.
-    pub fibre_axis: Vec3,
-    /// Index into the model's muscles, for bellies and tendons.
-    pub muscle: Option<usize>,
-    /// Scratch space for rigs that scale vertices about fixed points.
-    pub(crate) offsets: Vec<Vec3>,
-}
-
-impl PosedPart {
-    /// Enclosed volume, by the divergence theorem.
-    pub fn volume(&self) -> f64 {
-        crate::muscle::enclosed_volume(&self.positions, &self.triangles)
-    }
-
-    /// A copy as a plain mesh.
-    pub fn to_mesh(&self) -> Mesh {
-        Mesh {
-            positions: self.positions.clone(),
-            triangles: self.triangles.clone(),
-        }
-    }
-}
-
 /// What the page shows about one muscle in the current frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MuscleReadout {
@@ -276,7 +237,7 @@ impl BoneRig {
     fn new(bone: &Bone, moving: bool, depth: u32) -> BoneRig {
         let tube = Tube::for_depth(depth);
         let axis = (bone.to - bone.from).normalize();
-        let frame = crate::muscle::path::belly_frame(axis, axis.any_orthonormal_vector());
+        let frame = belly_frame(axis, axis.any_orthonormal_vector());
         let last = (tube.sections - 1) as f64;
         let relaxed = tube.mesh(
             |j| {
@@ -438,16 +399,7 @@ impl Animation {
     fn scene_from(&self, specs: Vec<(PartSpec, Option<usize>)>) -> PosedScene {
         let parts = specs
             .into_iter()
-            .map(|(spec, muscle)| PosedPart {
-                kind: spec.kind,
-                name: spec.name,
-                colour: spec.colour,
-                positions: vec![Vec3::ZERO; spec.vertices],
-                triangles: spec.triangles,
-                fibre_axis: Vec3::ZERO,
-                muscle,
-                offsets: vec![Vec3::ZERO; spec.vertices],
-            })
+            .map(|(spec, muscle)| PosedPart::new(spec, muscle))
             .collect();
         let muscles = self
             .model
@@ -516,12 +468,12 @@ impl Animation {
                 amount,
                 bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge),
             };
-            let frame = Frame {
+            let pose = Pose {
                 placement,
                 contraction,
             };
             *out = rig
-                .pose(&frame, &self.templates, &mut parts[range.clone()])
+                .pose(&pose, &self.templates, &mut parts[range.clone()])
                 .map_err(|message| SceneError::Muscle {
                     muscle: muscle.name.clone(),
                     message,
@@ -907,7 +859,7 @@ mod tests {
 
     /// Arc length of a Bézier by fine sampling, independent of the path's own table; with a
     /// wrap cylinder about z (as the arm's), each sample inside it moved out to its surface.
-    fn bezier_length(p: [glam::DVec3; 4], wrap: Option<&crate::muscle::path::WrapCylinder>) -> f64 {
+    fn bezier_length(p: [glam::DVec3; 4], wrap: Option<&crate::curve::WrapCylinder>) -> f64 {
         let at = |u: f64| {
             let v = 1.0 - u;
             let q = p[0] * (v * v * v)
@@ -935,7 +887,7 @@ mod tests {
 
     #[test]
     fn arm_lengths_follow_the_attachments_as_the_elbow_turns() {
-        use crate::muscle::MuscleShape;
+        use crate::model::MuscleShape;
         let model = preset("arm");
         let hinge = model.hinge.clone().unwrap();
         let frames = 8;
@@ -955,7 +907,7 @@ mod tests {
                 scene.hinge_angle
             );
             // Turn the forearm's attachments by hand: about z through the pivot at the origin.
-            let turn = |a: &crate::muscle::path::Attachment| match a.bone.as_deref() {
+            let turn = |a: &crate::model::Attachment| match a.bone.as_deref() {
                 Some("ulna" | "radius") => {
                     let (s, c) = angle.sin_cos();
                     glam::DVec3::new(
@@ -1042,7 +994,7 @@ mod tests {
         animation.pose(1, &mut scene).unwrap();
         let mut checked = 0;
         for muscle in &model.muscles {
-            let crate::muscle::MuscleShape::Cylinder(c) = &muscle.shape else {
+            let crate::model::MuscleShape::Cylinder(c) = &muscle.shape else {
                 continue;
             };
             let Some(wrap) = c.path.wrap else { continue };
@@ -1298,5 +1250,26 @@ mod tests {
                 "{bad:?} was accepted"
             );
         }
+    }
+
+    #[test]
+    fn a_broken_mesh_placed_in_a_model_by_hand_is_an_error_not_a_panic() {
+        let mut bad = Mesh::cube();
+        bad.triangles[0][0] = 99;
+        let mut muscle = crate::model::Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
+        muscle.shape = crate::model::MuscleShape::Mesh(crate::model::MeshMuscle {
+            mesh: bad,
+            axis: None,
+            contracted: None,
+        });
+        let result = Animation::new(
+            &Model::from_muscles("test", vec![muscle]),
+            Settings::default(),
+        );
+        assert!(
+            matches!(&result, Err(SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
+            "{:?}",
+            result.err()
+        );
     }
 }

@@ -15,13 +15,14 @@ use crate::import::{self, Format, MeshUnits};
 use crate::mesh::Mesh;
 use crate::mesh::MAX_SUBDIVISION_DEPTH;
 use crate::model::{Model, Muscle};
-use crate::muscle::MuscleShape;
+use crate::model::MuscleShape;
+use crate::posed::{PartKind, PosedPart};
 use crate::presets;
 use crate::render::{
     Camera, Drawable, Light, Material, Projection, RenderSettings, Renderer, Shading,
 };
 use crate::scene::{
-    Animation, FrameMode, PartKind, PosedPart, PosedScene, SceneError, Settings, MAX_FRAMES,
+    Animation, FrameMode, PosedScene, SceneError, Settings, MAX_FRAMES,
     MIN_FRAMES,
 };
 

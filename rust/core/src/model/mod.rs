@@ -10,16 +10,19 @@
 //! A validated model is in SI units (metres, radians, newtons), whatever `units` the file used.
 
 mod parse;
+mod path;
 mod reader;
-#[cfg(test)]
-mod schema_check;
+mod shape;
 
 use glam::{DQuat, DVec3, Vec3};
 
 use crate::force::ForceParams;
 use crate::mesh::Mesh;
-use crate::muscle::mesh::{MeshError, MeshMuscle};
-use crate::muscle::MuscleShape;
+
+pub use path::{Attachment, FixedEnd, MusclePath, Tendons};
+pub use shape::{
+    check_muscle_mesh, BellySize, Bellies, Cylinder, Ellipsoid, MeshError, MeshMuscle, MuscleShape,
+};
 
 pub use parse::MAX_FILE_BYTES;
 

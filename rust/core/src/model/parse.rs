@@ -8,12 +8,12 @@ use super::reader::{Node, Object};
 use super::{Bone, ContractionParams, Hinge, Model, ModelError, Muscle, FORMAT, VERSION};
 use crate::force::ForceParams;
 use crate::mesh::Mesh;
-use crate::muscle::bellies::Bellies;
-use crate::muscle::cylinder::Cylinder;
-use crate::muscle::ellipsoid::Ellipsoid;
-use crate::muscle::mesh::{check_muscle_mesh, MeshMuscle};
-use crate::muscle::path::{Attachment, BellySize, FixedEnd, MusclePath, Tendons, WrapCylinder};
-use crate::muscle::MuscleShape;
+use crate::curve::WrapCylinder;
+
+use super::{
+    check_muscle_mesh, Attachment, BellySize, Bellies, Cylinder, Ellipsoid, FixedEnd, MeshMuscle,
+    MusclePath, MuscleShape, Tendons,
+};
 
 /// Larger files are refused before parsing: a model is muscles and a few small meshes, and the
 /// page should not freeze on a wrong upload.

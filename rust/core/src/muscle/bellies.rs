@@ -9,27 +9,14 @@
 use glam::DVec3;
 
 use crate::contraction::BellyShape;
-use crate::model::Muscle;
-use crate::scene::{PartKind, PosedPart};
+use crate::curve::{belly_frame, Curve};
+use crate::model::{Bellies, Muscle};
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
-use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
 use super::{
-    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, profile_at, tendon_parts, Frame,
-    MuscleLengths, PartSpec, PoseResult, Templates,
+    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, profile_at, tendon_parts, Pose,
+    PoseResult, Templates,
 };
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Bellies {
-    pub path: MusclePath,
-    /// Width and thickness where the profile is 1.
-    pub belly: BellySize,
-    pub count: usize,
-    /// Relative size at evenly spaced stations from origin to insertion; each belly takes the
-    /// value at its centre.
-    pub profile: Vec<f64>,
-    /// How much longer each belly is than its equal share of the span, in [1, count].
-    pub overlap: f64,
-}
 
 pub(crate) struct Rig {
     shape: Bellies,
@@ -51,13 +38,13 @@ fn belly_ends(shape: &Bellies, tendon: f64, length: f64, i: usize) -> (f64, f64)
     (tendon + centre - half, tendon + centre + half)
 }
 
-fn chord(path: &PosedPath, ends: (f64, f64)) -> (DVec3, DVec3) {
+fn chord(path: &Curve, ends: (f64, f64)) -> (DVec3, DVec3) {
     (path.point_at(ends.0), path.point_at(ends.1))
 }
 
 impl Rig {
     pub fn new(shape: &Bellies, muscle: &Muscle) -> PoseResult<Rig> {
-        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
+        let (path, belly) = pose_path(&shape.path, &Pose::RELAXED, 0.0)?;
         let tendon = shape.path.tendons.origin_length;
         let relaxed = (0..shape.count)
             .map(|i| {
@@ -98,11 +85,11 @@ impl Rig {
 
     pub fn pose(
         &self,
-        frame: &Frame,
+        pose: &Pose,
         templates: &Templates,
         parts: &mut [PosedPart],
     ) -> PoseResult<MuscleLengths> {
-        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
+        let (path, length) = pose_path(&self.shape.path, pose, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
         if parts.len() < self.shape.count {
             return Err(format!(
@@ -120,7 +107,7 @@ impl Rig {
             );
             let span = (b - a).length();
             let axis = (b - a).normalize_or(DVec3::X);
-            let belly = relaxed.contracted(span, &frame.contraction);
+            let belly = relaxed.contracted(span, &pose.contraction);
             let frame = belly_frame(axis, self.shape.belly.width_axis);
             pose_ellipsoid(
                 &templates.belly.positions,
@@ -153,26 +140,26 @@ impl Rig {
 mod tests {
     use crate::contraction::ContractionKind;
     use crate::model::Model;
-    use crate::scene::{Animation, FrameMode, PartKind, PosedScene, Settings};
+    use crate::muscle::testing::Rigged;
+    use crate::posed::PartKind;
+
+    fn biceps(depth: u32) -> Rigged {
+        Rigged::new(
+            &Model::from_json(crate::presets::get("biceps").unwrap()).unwrap(),
+            depth,
+        )
+    }
 
     #[test]
     fn each_belly_keeps_its_own_volume() {
-        let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
+        let mut rigged = biceps(3);
         for contraction in [ContractionKind::Isotonic, ContractionKind::Isometric] {
-            let settings = Settings {
-                contraction,
-                frames: 6,
-                depth: 3,
-                mode: FrameMode::Exact,
-                ..Settings::default()
-            };
-            let animation = Animation::new(&model, settings).unwrap();
-            let mut scene = PosedScene::default();
-            animation.pose(0, &mut scene).unwrap();
-            let relaxed: Vec<f64> = scene.parts.iter().map(|p| p.volume()).collect();
-            for frame in 1..6 {
-                animation.pose(frame, &mut scene).unwrap();
-                for (part, v0) in scene
+            rigged.pose(contraction, 0.0);
+            let relaxed: Vec<f64> = rigged.parts.iter().map(|p| p.volume()).collect();
+            for step in 1..6 {
+                let amount = step as f64 / 5.0;
+                rigged.pose(contraction, amount);
+                for (part, v0) in rigged
                     .parts
                     .iter()
                     .zip(&relaxed)
@@ -181,7 +168,7 @@ mod tests {
                     let drift = (part.volume() - v0).abs() / v0;
                     assert!(
                         drift < 1e-5,
-                        "{contraction:?} frame {frame} {}: drift {drift:.2e}",
+                        "{contraction:?} at {amount} {}: drift {drift:.2e}",
                         part.name
                     );
                 }
@@ -191,21 +178,11 @@ mod tests {
 
     #[test]
     fn bellies_follow_the_thickness_profile() {
-        let model = Model::from_json(crate::presets::get("biceps").unwrap()).unwrap();
-        let animation = Animation::new(
-            &model,
-            Settings {
-                frames: 2,
-                depth: 3,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(0, &mut scene).unwrap();
+        let mut rigged = biceps(3);
+        rigged.pose(ContractionKind::Isotonic, 0.0);
         // Long head, profile [0.4, 0.9, 1.0, 0.8, 0.4] read at the 4 belly centres 1/8, 3/8, 5/8, 7/8.
         let expected = [0.65, 0.975, 0.9, 0.6];
-        let volumes: Vec<f64> = scene.parts[..4].iter().map(|p| p.volume()).collect();
+        let volumes: Vec<f64> = rigged.parts[..4].iter().map(|p| p.volume()).collect();
         for i in 1..4 {
             let ratio = (volumes[i] / volumes[0]).sqrt();
             let want = expected[i] / expected[0];

@@ -14,24 +14,15 @@
 use glam::{DVec3, Vec3};
 
 use crate::contraction::section_scale;
+use crate::curve::{belly_frame, Curve};
 use crate::mesh::Mesh;
-use crate::model::Muscle;
-use crate::scene::{PartKind, PosedPart};
+use crate::model::{Cylinder, Muscle};
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
-use super::path::{belly_frame, BellySize, MusclePath, PosedPath};
 use super::{
     fibre_direction, pose_path, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts,
-    Frame, MuscleLengths, PartSpec, PoseResult, Templates,
+    Pose, PoseResult, Templates,
 };
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Cylinder {
-    pub path: MusclePath,
-    /// Width and thickness where the profile is 1.
-    pub belly: BellySize,
-    /// Relative section size at evenly spaced stations from origin to insertion.
-    pub profile: Vec<f64>,
-}
 
 /// The topology of a closed tube: `sections` rings of `around` vertices along the axis, each end
 /// rounded off by `cap_rings` shrinking rings and closed by a tip vertex.
@@ -196,7 +187,7 @@ pub(crate) struct Rig {
 impl Rig {
     pub fn new(shape: &Cylinder, muscle: &Muscle, depth: u32) -> PoseResult<Rig> {
         let tube = Tube::for_depth(depth);
-        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
+        let (path, belly) = pose_path(&shape.path, &Pose::RELAXED, 0.0)?;
         let relaxed_sections = (0..tube.sections)
             .map(|j| {
                 let size = profile_at(&shape.profile, j as f64 / (tube.sections - 1) as f64);
@@ -236,7 +227,7 @@ impl Rig {
     /// scaled by `across` and `through`.
     fn write_sections(
         &self,
-        path: &PosedPath,
+        path: &Curve,
         length: f64,
         across: f64,
         through: f64,
@@ -276,13 +267,13 @@ impl Rig {
 
     pub fn pose(
         &self,
-        frame: &Frame,
+        pose: &Pose,
         templates: &Templates,
         parts: &mut [PosedPart],
     ) -> PoseResult<MuscleLengths> {
-        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
+        let (path, length) = pose_path(&self.shape.path, pose, self.max_shortening)?;
         let scale = section_scale(self.relaxed_lengths.belly, length);
-        let ratio = frame.contraction.ratio_factor().sqrt();
+        let ratio = pose.contraction.ratio_factor().sqrt();
         let (first, rest) = parts.split_first_mut().ok_or("no belly part")?;
         let PosedPart {
             positions,
@@ -325,7 +316,7 @@ mod tests {
     use super::*;
     use crate::contraction::ContractionKind;
     use crate::model::Model;
-    use crate::scene::{Animation, FrameMode, PosedScene, Settings};
+    use crate::muscle::testing::Rigged;
 
     #[test]
     fn tube_triangle_count_follows_depth() {
@@ -351,31 +342,23 @@ mod tests {
         assert!(mesh.volume() > 0.0, "volume {}", mesh.volume());
     }
 
-    /// Width of the belly part at the frame, across y (its width axis).
+    /// How a contraction of kind `kind` changes the first muscle's belly: its width (across y,
+    /// its width axis), thickness (across z), belly length and volume, each relaxed to full.
     fn widths(text: &str, kind: ContractionKind) -> (f64, f64, f64, f64) {
-        let model = Model::from_json(text).unwrap();
-        let settings = Settings {
-            contraction: kind,
-            frames: 2,
-            depth: 4,
-            mode: FrameMode::Exact,
-            ..Settings::default()
-        };
-        let animation = Animation::new(&model, settings).unwrap();
-        let mut scene = PosedScene::default();
-        let width = |s: &PosedScene| {
-            let (lo, hi) = s.parts[0].to_mesh().bounds();
+        let mut rigged = Rigged::new(&Model::from_json(text).unwrap(), 4);
+        let width = |r: &Rigged| {
+            let (lo, hi) = r.parts[0].to_mesh().bounds();
             ((hi.y - lo.y) as f64, (hi.z - lo.z) as f64)
         };
-        animation.pose(0, &mut scene).unwrap();
-        let (w0, t0) = width(&scene);
-        animation.pose(1, &mut scene).unwrap();
-        let (w1, t1) = width(&scene);
+        let relaxed = rigged.pose(kind, 0.0)[0];
+        let (w0, t0, v0) = (width(&rigged).0, width(&rigged).1, rigged.belly_volume(0));
+        let contracted = rigged.pose(kind, 1.0)[0];
+        let (w1, t1) = width(&rigged);
         (
             w1 / w0,
             t1 / t0,
-            scene.muscles[0].belly_length / scene.muscles[0].relaxed_belly_length,
-            scene.muscles[0].volume / scene.muscles[0].relaxed_volume,
+            contracted.belly / relaxed.belly,
+            rigged.belly_volume(0) / v0,
         )
     }
 

@@ -9,20 +9,14 @@
 use glam::DVec3;
 
 use crate::contraction::BellyShape;
-use crate::model::Muscle;
-use crate::scene::{PartKind, PosedPart};
+use crate::curve::belly_frame;
+use crate::model::{Ellipsoid, Muscle};
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
-use super::path::{belly_frame, BellySize, MusclePath};
 use super::{
-    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Frame, MuscleLengths,
-    PartSpec, PoseResult, Templates,
+    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Pose, PoseResult,
+    Templates,
 };
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Ellipsoid {
-    pub path: MusclePath,
-    pub belly: BellySize,
-}
 
 pub(crate) struct Rig {
     shape: Ellipsoid,
@@ -34,7 +28,7 @@ pub(crate) struct Rig {
 
 impl Rig {
     pub fn new(shape: &Ellipsoid, muscle: &Muscle) -> PoseResult<Rig> {
-        let (path, belly) = pose_path(&shape.path, &Frame::RELAXED, 0.0)?;
+        let (path, belly) = pose_path(&shape.path, &Pose::RELAXED, 0.0)?;
         Ok(Rig {
             shape: shape.clone(),
             max_shortening: muscle.contraction.max_shortening,
@@ -65,13 +59,13 @@ impl Rig {
 
     pub fn pose(
         &self,
-        frame: &Frame,
+        pose: &Pose,
         templates: &Templates,
         parts: &mut [PosedPart],
     ) -> PoseResult<MuscleLengths> {
-        let (path, length) = pose_path(&self.shape.path, frame, self.max_shortening)?;
+        let (path, length) = pose_path(&self.shape.path, pose, self.max_shortening)?;
         let tendons = &self.shape.path.tendons;
-        let belly = self.relaxed.contracted(length, &frame.contraction);
+        let belly = self.relaxed.contracted(length, &pose.contraction);
         let [origin, .., insertion] = *path.points();
         let axis = (insertion - origin).normalize_or(DVec3::X);
         let centre = path.point_at(tendons.origin_length + 0.5 * length);

@@ -14,100 +14,12 @@
 
 use glam::{DMat3, DVec3, Vec3};
 
-use crate::mesh::{Mesh, TopologyError};
-use crate::model::Muscle;
-use crate::morph::{Morph, MorphError};
-use crate::scene::{PartKind, PosedPart};
+use crate::mesh::Mesh;
+use crate::model::{check_muscle_mesh, MeshMuscle, Muscle};
+use crate::morph::Morph;
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
-use super::{scale_offsets_to_volume, Frame, MuscleLengths, PartSpec, PoseResult};
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct MeshMuscle {
-    /// The relaxed mesh, closed and wound outward.
-    pub mesh: Mesh,
-    /// The contraction axis; the mesh's principal axis when `None`.
-    pub axis: Option<DVec3>,
-    /// For a morph-only muscle: the contracted mesh that the last frame shows.
-    pub contracted: Option<Mesh>,
-}
-
-/// Why a mesh cannot be a muscle.
-#[derive(Clone, Debug, PartialEq)]
-pub enum MeshError {
-    Topology(TopologyError),
-    TooFewTriangles(usize),
-    NonFinite {
-        vertex: usize,
-    },
-    /// The mesh encloses no volume or is wound inward.
-    NotPositive {
-        volume: f64,
-    },
-    ZeroAxis,
-    Morph(MorphError),
-}
-
-impl std::fmt::Display for MeshError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            MeshError::Topology(e) => e.fmt(f),
-            MeshError::TooFewTriangles(n) => write!(f, "a closed mesh needs at least 4 triangles, got {n}"),
-            MeshError::NonFinite { vertex } => write!(f, "vertex {vertex} has a coordinate that is not a finite number"),
-            MeshError::NotPositive { volume } => write!(
-                f,
-                "the mesh encloses a volume of {volume:e}; it must be positive (wound counter-clockwise seen from outside)"
-            ),
-            MeshError::ZeroAxis => write!(f, "the contraction axis must not be the zero vector"),
-            MeshError::Morph(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for MeshError {}
-
-/// Checks that a mesh can enclose a muscle: finite, closed, consistently and outward wound.
-pub fn check_muscle_mesh(mesh: &Mesh) -> Result<(), MeshError> {
-    if mesh.triangles.len() < 4 {
-        return Err(MeshError::TooFewTriangles(mesh.triangles.len()));
-    }
-    if let Some(vertex) = mesh.positions.iter().position(|p| !p.is_finite()) {
-        return Err(MeshError::NonFinite { vertex });
-    }
-    mesh.check_closed().map_err(MeshError::Topology)?;
-    let volume = mesh.volume();
-    if volume <= 0.0 {
-        return Err(MeshError::NotPositive { volume });
-    }
-    Ok(())
-}
-
-impl MeshMuscle {
-    /// A muscle from one closed mesh, contracted by the law above.
-    pub fn new(mesh: Mesh, axis: Option<Vec3>) -> Result<MeshMuscle, MeshError> {
-        check_muscle_mesh(&mesh)?;
-        let axis = match axis {
-            Some(a) => Some(a.as_dvec3().try_normalize().ok_or(MeshError::ZeroAxis)?),
-            None => None,
-        };
-        Ok(MeshMuscle {
-            mesh,
-            axis,
-            contracted: None,
-        })
-    }
-
-    /// A morph-only muscle from a relaxed and a contracted mesh (two OBJ files, or a glTF mesh
-    /// and its morph target).
-    pub fn pair(relaxed: Mesh, contracted: Mesh) -> Result<MeshMuscle, MeshError> {
-        check_muscle_mesh(&relaxed)?;
-        check_muscle_mesh(&contracted)?;
-        Ok(MeshMuscle {
-            mesh: relaxed,
-            axis: None,
-            contracted: Some(contracted),
-        })
-    }
-}
+use super::{scale_offsets_to_volume, Pose, PoseResult};
 
 /// Centroid and principal axes (columns, by decreasing spread) of a set of points.
 fn principal_axes(points: &[Vec3]) -> (DVec3, DMat3) {
@@ -234,8 +146,8 @@ impl Rig {
         }]
     }
 
-    pub fn pose(&self, frame: &Frame, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let c = &frame.contraction;
+    pub fn pose(&self, pose: &Pose, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        let c = &pose.contraction;
         let scale = 1.0 - self.max_shortening * c.degree().clamp(0.0, 1.0);
         let q = c.ratio_factor().sqrt();
         let part = parts.first_mut().ok_or("no belly part")?;
@@ -317,8 +229,8 @@ impl PairRig {
     }
 
     /// The blend at the frame's degree or tension.
-    pub fn pose(&self, frame: &Frame, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
-        let t = frame.contraction.amount.clamp(0.0, 1.0);
+    pub fn pose(&self, pose: &Pose, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
+        let t = pose.contraction.amount.clamp(0.0, 1.0);
         let part = parts.first_mut().ok_or("no belly part")?;
         self.morph.at(t as f32, &mut part.positions);
         part.fibre_axis = self.axis.as_vec3();
@@ -332,11 +244,14 @@ impl PairRig {
 
 #[cfg(test)]
 mod tests {
+    use glam::Quat;
+
     use super::*;
     use crate::contraction::ContractionKind;
-    use crate::model::Model;
-    use crate::scene::{Animation, FrameMode, PosedScene, Settings};
-    use glam::Quat;
+    use crate::mesh::TopologyError;
+    use crate::model::{MeshError, Model};
+    use crate::morph::tests::assert_matched_back;
+    use crate::muscle::testing::Rigged;
 
     /// A belly-like ellipsoid turned away from every coordinate axis.
     fn tilted_belly() -> (Mesh, Vec3) {
@@ -348,18 +263,8 @@ mod tests {
         (mesh, turn * Vec3::Z)
     }
 
-    fn animate(muscle: Muscle, kind: ContractionKind) -> (Animation, PosedScene) {
-        let model = Model::from_muscles("test", vec![muscle]);
-        let settings = Settings {
-            contraction: kind,
-            frames: 5,
-            mode: FrameMode::Exact,
-            ..Settings::default()
-        };
-        (
-            Animation::new(&model, settings).unwrap(),
-            PosedScene::default(),
-        )
+    fn rig(muscle: Muscle) -> Rigged {
+        Rigged::new(&Model::from_muscles("test", vec![muscle]), 4)
     }
 
     #[test]
@@ -382,21 +287,20 @@ mod tests {
     #[test]
     fn mesh_muscle_shortens_keeps_volume_and_its_origin_end() {
         let (mesh, long) = tilted_belly();
-        let (animation, mut scene) = animate(
-            Muscle::from_mesh("m", mesh.clone(), None).unwrap(),
-            ContractionKind::Isotonic,
-        );
+        let mut rigged = rig(Muscle::from_mesh("m", mesh.clone(), None).unwrap());
         let relaxed_volume = mesh.volume();
-        for frame in 0..5 {
-            animation.pose(frame, &mut scene).unwrap();
-            let drift = (scene.parts[0].volume() - relaxed_volume).abs() / relaxed_volume;
-            assert!(drift < 1e-5, "frame {frame}: volume drift {:.2e}", drift);
+        let relaxed = rigged.pose(ContractionKind::Isotonic, 0.0)[0];
+        let mut lengths = relaxed;
+        for step in 0..5 {
+            let degree = step as f64 / 4.0;
+            lengths = rigged.pose(ContractionKind::Isotonic, degree)[0];
+            let drift = (rigged.parts[0].volume() - relaxed_volume).abs() / relaxed_volume;
+            assert!(drift < 1e-5, "degree {degree}: volume drift {:.2e}", drift);
         }
-        let m = &scene.muscles[0];
         assert!(
-            (m.belly_length / m.relaxed_belly_length - 0.7).abs() < 1e-9,
+            (lengths.belly / relaxed.belly - 0.7).abs() < 1e-9,
             "length ratio {}",
-            m.belly_length / m.relaxed_belly_length
+            lengths.belly / relaxed.belly
         );
         // The origin end is the vertex of least axial coordinate (the ellipsoid's tip, along
         // −long or +long); it must not move. The middle must widen.
@@ -408,7 +312,7 @@ mod tests {
                     .total_cmp(&mesh.positions[b].dot(axis))
             })
             .unwrap();
-        let moved = scene.parts[0].positions[tip].distance(mesh.positions[tip]);
+        let moved = rigged.parts[0].positions[tip].distance(mesh.positions[tip]);
         assert!(moved < 1e-6, "the origin tip moved {moved} m");
         let centre = mesh.positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
         let girth = |points: &[Vec3], centre: Vec3| {
@@ -418,10 +322,10 @@ mod tests {
                 .fold(0.0, f32::max)
         };
         let posed_centre =
-            scene.parts[0].positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
+            rigged.parts[0].positions.iter().copied().sum::<Vec3>() / mesh.positions.len() as f32;
         let (before, after) = (
             girth(&mesh.positions, centre),
-            girth(&scene.parts[0].positions, posed_centre),
+            girth(&rigged.parts[0].positions, posed_centre),
         );
         assert!(
             after > before * 1.1,
@@ -432,14 +336,11 @@ mod tests {
     #[test]
     fn mesh_muscle_isometric_keeps_volume_and_length_and_changes_the_ratio() {
         let mesh = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
-        let (animation, mut scene) = animate(
-            Muscle::from_mesh("m", mesh.clone(), Some(Vec3::Z)).unwrap(),
-            ContractionKind::Isometric,
-        );
-        animation.pose(4, &mut scene).unwrap();
-        let drift = (scene.parts[0].volume() - mesh.volume()).abs() / mesh.volume();
+        let mut rigged = rig(Muscle::from_mesh("m", mesh.clone(), Some(Vec3::Z)).unwrap());
+        rigged.pose(ContractionKind::Isometric, 1.0);
+        let drift = (rigged.parts[0].volume() - mesh.volume()).abs() / mesh.volume();
         assert!(drift < 1e-5, "volume drift {drift:.2e}");
-        let (lo, hi) = scene.parts[0].to_mesh().bounds();
+        let (lo, hi) = rigged.parts[0].to_mesh().bounds();
         assert!(((hi.z - lo.z) - 0.1).abs() < 1e-6, "length {}", hi.z - lo.z);
         let ratio = (hi.x - lo.x) / (hi.y - lo.y);
         assert!(
@@ -469,34 +370,13 @@ mod tests {
     }
 
     #[test]
-    fn a_broken_mesh_placed_in_a_model_by_hand_is_an_error_not_a_panic() {
-        let mut bad = Mesh::cube();
-        bad.triangles[0][0] = 99;
-        let mut muscle = Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
-        muscle.shape = crate::muscle::MuscleShape::Mesh(MeshMuscle {
-            mesh: bad,
-            axis: None,
-            contracted: None,
-        });
-        let result = Animation::new(
-            &Model::from_muscles("test", vec![muscle]),
-            Settings::default(),
-        );
-        assert!(
-            matches!(&result, Err(crate::scene::SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
-            "{:?}",
-            result.err()
-        );
-    }
-
-    #[test]
     fn mesh_pair_frames_blend_from_relaxed_to_contracted() {
         let relaxed = Mesh::ellipsoid(3, 0.015, 0.010, 0.05);
         let contracted = Mesh::ellipsoid(3, 0.018, 0.012, 0.035);
         let muscle = Muscle::from_mesh_pair("pair", relaxed.clone(), contracted.clone()).unwrap();
-        let (animation, mut scene) = animate(muscle, ContractionKind::Isotonic);
-        animation.pose(4, &mut scene).unwrap();
-        let worst = scene.parts[0]
+        let mut rigged = rig(muscle);
+        rigged.pose(ContractionKind::Isotonic, 1.0);
+        let worst = rigged.parts[0]
             .positions
             .iter()
             .zip(&contracted.positions)
@@ -506,12 +386,11 @@ mod tests {
             worst < 1e-7,
             "last frame is {worst} m from the contracted mesh"
         );
-        animation.pose(2, &mut scene).unwrap();
-        let m = &scene.muscles[0];
+        let halfway = rigged.pose(ContractionKind::Isotonic, 0.5)[0];
         assert!(
-            (m.belly_length - 0.085).abs() < 1e-6,
+            (halfway.belly - 0.085).abs() < 1e-6,
             "halfway length {}",
-            m.belly_length
+            halfway.belly
         );
     }
 
@@ -527,7 +406,7 @@ mod tests {
         let all = "[0,4,6],[0,6,2],[1,3,7],[1,7,5],[0,1,5],[0,5,4],[2,6,7],[2,7,3],[0,2,3],[0,3,1],[4,5,7],[4,7,6]";
         let model = Model::from_json(&cube(all)).unwrap();
         assert!(
-            matches!(&model.muscles[0].shape, crate::muscle::MuscleShape::Mesh(m) if m.mesh.triangles.len() == 12)
+            matches!(&model.muscles[0].shape, crate::model::MuscleShape::Mesh(m) if m.mesh.triangles.len() == 12)
         );
         let open = all.rsplit_once(",[4,7,6]").unwrap().0;
         let e = Model::from_json(&cube(open)).unwrap_err().to_string();
@@ -543,5 +422,20 @@ mod tests {
             e,
             "muscles[0].mesh.triangles[11][2]: must be a whole number from 0 to 7, got 9"
         );
+    }
+
+    #[test]
+    fn shuffled_triangles_of_a_partly_contracted_mesh_muscle_are_matched_back_exactly() {
+        // A mesh muscle's contraction is not affine: it bulges in the middle only. At degree 0.3
+        // (9% shorter) every triangle is matched back; from about 0.5 the bulge carries some
+        // triangles past their neighbours and greedy matching pairs a few wrongly.
+        let relaxed = Mesh::ellipsoid(4, 0.015, 0.010, 0.05);
+        let model = Model::from_muscles(
+            "m",
+            vec![Muscle::from_mesh("m", relaxed.clone(), None).unwrap()],
+        );
+        let mut rigged = Rigged::new(&model, 4);
+        rigged.pose(ContractionKind::Isotonic, 0.3);
+        assert_matched_back(&relaxed, &rigged.parts[0].to_mesh(), 11);
     }
 }

@@ -1,5 +1,5 @@
-//! The kinds of muscle, each with its own geometry and its own contraction law, and the rigs that
-//! pose them frame by frame.
+//! The rigs: each kind of muscle (as `model::shape` describes it) posed frame by frame by its
+//! own contraction law.
 //!
 //! - [`ellipsoid`]: one ellipsoidal belly on a straight line (Scheepers et al. 1997).
 //! - [`bellies`]: several ellipsoidal bellies along a Bézier, each keeping its own volume.
@@ -7,44 +7,26 @@
 //!   Gelder 1997).
 //! - [`mesh`]: any closed mesh, shortened along an axis with a bulge that keeps its volume, or a
 //!   relaxed/contracted pair that is only ever morphed.
+//! - [`path`]: where a frame puts a path-based muscle's path.
 //!
 //! A rig is built once per model and subdivision depth: it fixes every part's triangles, and
-//! posing a frame only overwrites positions, so dragging a slider allocates nothing.
+//! posing a frame only overwrites positions, so dragging a slider allocates nothing. A rig needs
+//! only its muscle and a [`Pose`]: it can be built and posed without an animation.
 
-pub mod bellies;
-pub mod cylinder;
-pub mod ellipsoid;
-pub mod mesh;
-pub mod path;
+pub(crate) mod bellies;
+pub(crate) mod cylinder;
+pub(crate) mod ellipsoid;
+pub(crate) mod mesh;
+pub(crate) mod path;
 
 use glam::{DMat3, DVec3, Vec3};
 
-use crate::contraction::{BellyShape, Contraction};
+use crate::contraction::{BellyShape, Contraction, ContractionKind};
+use crate::curve::{belly_frame, Curve};
 use crate::mesh::Mesh;
-use crate::model::Muscle;
-use crate::scene::{PartKind, PosedPart};
-use path::{belly_frame, MusclePath, Placement, PosedPath, Tendons};
-
-/// The geometry of one muscle, by kind.
-#[derive(Clone, Debug, PartialEq)]
-pub enum MuscleShape {
-    Ellipsoid(ellipsoid::Ellipsoid),
-    Bellies(bellies::Bellies),
-    Cylinder(cylinder::Cylinder),
-    Mesh(mesh::MeshMuscle),
-}
-
-impl MuscleShape {
-    /// The kind's name as the model format spells it.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            MuscleShape::Ellipsoid(_) => "ellipsoid",
-            MuscleShape::Bellies(_) => "bellies",
-            MuscleShape::Cylinder(_) => "cylinder",
-            MuscleShape::Mesh(_) => "mesh",
-        }
-    }
-}
+use crate::model::{MuscleShape, Muscle, MusclePath, Tendons};
+use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
+use path::Placement;
 
 /// Unit spheres shared by every ellipsoidal part at one subdivision depth.
 pub(crate) struct Templates {
@@ -68,49 +50,32 @@ pub(crate) fn tendon_depth(depth: u32) -> u32 {
     depth.saturating_sub(2).max(1)
 }
 
-/// What a rig makes: one part's fixed description and topology.
-pub(crate) struct PartSpec {
-    pub kind: PartKind,
-    pub name: String,
-    pub colour: Vec3,
-    pub vertices: usize,
-    pub triangles: Vec<[u32; 3]>,
-}
-
-/// Lengths of one muscle in one frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct MuscleLengths {
-    /// Along the path from origin to insertion.
-    pub path: f64,
-    pub belly: f64,
-}
-
-/// What one frame asks of every muscle.
+/// What one frame asks of every muscle: where the hinge stands and how far the contraction has
+/// gone.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Frame<'a> {
+pub(crate) struct Pose<'a> {
     pub placement: Placement<'a>,
     pub contraction: Contraction,
 }
 
-impl Frame<'_> {
-    pub const RELAXED: Frame<'static> = Frame {
+impl Pose<'_> {
+    pub const RELAXED: Pose<'static> = Pose {
         placement: Placement::RELAXED,
         contraction: Contraction {
-            kind: crate::contraction::ContractionKind::Isotonic,
+            kind: ContractionKind::Isotonic,
             amount: 0.0,
             bulge: 1.0,
         },
     };
 }
 
-/// A path-based muscle's path in one frame, and its belly's length there.
+/// A path-based muscle's path in one pose, and its belly's length there.
 pub(crate) fn pose_path(
     path: &MusclePath,
-    frame: &Frame,
+    pose: &Pose,
     max_shortening: f64,
-) -> PoseResult<(PosedPath, f64)> {
-    let posed = path
-        .posed(&frame.placement, &frame.contraction, max_shortening)
+) -> PoseResult<(Curve, f64)> {
+    let posed = path::posed(path, &pose.placement, &pose.contraction, max_shortening)
         .map_err(|e| e.to_string())?;
     let belly = posed.length() - path.tendon_total();
     Ok((posed, belly))
@@ -166,16 +131,16 @@ impl Rig {
     /// Overwrites the positions of this muscle's parts (in the order `parts` gave them).
     pub fn pose(
         &self,
-        frame: &Frame,
+        pose: &Pose,
         templates: &Templates,
         parts: &mut [PosedPart],
     ) -> PoseResult<MuscleLengths> {
         match self {
-            Rig::Ellipsoid(rig) => rig.pose(frame, templates, parts),
-            Rig::Bellies(rig) => rig.pose(frame, templates, parts),
-            Rig::Cylinder(rig) => rig.pose(frame, templates, parts),
-            Rig::Mesh(rig) => rig.pose(frame, parts),
-            Rig::MeshPair(rig) => rig.pose(frame, parts),
+            Rig::Ellipsoid(rig) => rig.pose(pose, templates, parts),
+            Rig::Bellies(rig) => rig.pose(pose, templates, parts),
+            Rig::Cylinder(rig) => rig.pose(pose, templates, parts),
+            Rig::Mesh(rig) => rig.pose(pose, parts),
+            Rig::MeshPair(rig) => rig.pose(pose, parts),
         }
     }
 }
@@ -229,7 +194,7 @@ pub(crate) fn tendon_parts(
 /// Poses the tendons made by [`tendon_parts`]. Each reaches a little into the belly (`overlap`)
 /// so that no gap opens at the belly's narrow end; its visible length is the tendon's length.
 pub(crate) fn pose_tendons(
-    path: &PosedPath,
+    path: &Curve,
     tendons: &Tendons,
     width_axis: DVec3,
     overlap: f64,
@@ -287,7 +252,7 @@ pub(crate) fn pose_tendons(
 /// the straight tendon exactly.
 fn pose_bent_tendon(
     template: &[Vec3],
-    path: &PosedPath,
+    path: &Curve,
     (from, to): (f64, f64),
     radius: f64,
     width_axis: DVec3,
@@ -357,22 +322,6 @@ pub(crate) fn scale_offsets_to_volume(
     kappa
 }
 
-/// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64
-/// (as `Mesh::volume`, for positions that are not in a `Mesh`).
-pub fn enclosed_volume(positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
-    let reference = positions.first().map_or(DVec3::ZERO, |p| p.as_dvec3());
-    triangles
-        .iter()
-        .map(|&[a, b, c]| {
-            let p = positions[a as usize].as_dvec3() - reference;
-            let q = positions[b as usize].as_dvec3() - reference;
-            let r = positions[c as usize].as_dvec3() - reference;
-            p.dot(q.cross(r))
-        })
-        .sum::<f64>()
-        / 6.0
-}
-
 /// A profile (relative sizes at evenly spaced stations from origin to insertion) read at `u` in
 /// [0, 1] by linear interpolation.
 pub(crate) fn profile_at(profile: &[f64], u: f64) -> f64 {
@@ -383,6 +332,85 @@ pub(crate) fn profile_at(profile: &[f64], u: f64) -> f64 {
             let x = u.clamp(0.0, 1.0) * (n - 1) as f64;
             let i = (x.floor() as usize).min(n - 2);
             profile[i] + (profile[i + 1] - profile[i]) * (x - i as f64)
+        }
+    }
+}
+
+/// Kinds tested on their own: a model's muscles as rigs, posed with no animation around them.
+#[cfg(test)]
+pub(crate) mod testing {
+    use std::ops::Range;
+
+    use super::*;
+    use crate::model::Model;
+
+    /// Every muscle of a hingeless model rigged at one depth, and the parts they pose.
+    pub(crate) struct Rigged {
+        templates: Templates,
+        rigs: Vec<Rig>,
+        muscles: Vec<Muscle>,
+        /// Every muscle's parts, muscle by muscle, in the order their rigs make them.
+        pub parts: Vec<PosedPart>,
+        ranges: Vec<Range<usize>>,
+    }
+
+    impl Rigged {
+        pub fn new(model: &Model, depth: u32) -> Rigged {
+            assert!(model.hinge.is_none(), "posed without a hinge");
+            let templates = Templates::new(depth);
+            let rigs: Vec<Rig> = model
+                .muscles
+                .iter()
+                .map(|m| Rig::new(m, &templates).unwrap_or_else(|e| panic!("{}: {e}", m.name)))
+                .collect();
+            let (mut parts, mut ranges) = (Vec::new(), Vec::new());
+            for (i, (rig, muscle)) in rigs.iter().zip(&model.muscles).enumerate() {
+                let start = parts.len();
+                parts.extend(
+                    rig.parts(muscle, &templates)
+                        .into_iter()
+                        .map(|spec| PosedPart::new(spec, Some(i))),
+                );
+                ranges.push(start..parts.len());
+            }
+            Rigged {
+                templates,
+                rigs,
+                muscles: model.muscles.clone(),
+                parts,
+                ranges,
+            }
+        }
+
+        /// Poses every muscle at `amount` of a contraction of kind `kind`, each with its own
+        /// bulge control, as an animation's exact frames do; returns each muscle's lengths.
+        pub fn pose(&mut self, kind: ContractionKind, amount: f64) -> Vec<MuscleLengths> {
+            let mut lengths = Vec::new();
+            for ((rig, muscle), range) in self.rigs.iter().zip(&self.muscles).zip(&self.ranges) {
+                let pose = Pose {
+                    placement: Placement::RELAXED,
+                    contraction: Contraction {
+                        kind,
+                        amount,
+                        bulge: muscle.contraction.bulge,
+                    },
+                };
+                let parts = &mut self.parts[range.clone()];
+                lengths.push(
+                    rig.pose(&pose, &self.templates, parts)
+                        .unwrap_or_else(|e| panic!("{}: {e}", muscle.name)),
+                );
+            }
+            lengths
+        }
+
+        /// The volume muscle `muscle`'s bellies enclose in the last pose (m³).
+        pub fn belly_volume(&self, muscle: usize) -> f64 {
+            self.parts[self.ranges[muscle].clone()]
+                .iter()
+                .filter(|p| p.kind == PartKind::Belly)
+                .map(PosedPart::volume)
+                .sum()
         }
     }
 }

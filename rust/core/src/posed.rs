@@ -1,0 +1,85 @@
+//! Posed geometry: what a rig makes and what the renderer and readouts read. A leaf module, so
+//! that the rigs (`muscle`), the animation that drives them (`scene`) and their callers can all
+//! use it without importing each other.
+
+use glam::Vec3;
+
+use crate::mesh::{enclosed_volume, Mesh};
+
+/// What a part of the scene is; the renderer colours and the page describes parts by it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PartKind {
+    /// A muscle belly (or a whole mesh muscle).
+    Belly,
+    /// A tendon at one end of a path-based muscle.
+    Tendon,
+    /// A rigid bone.
+    Bone,
+}
+
+/// What a rig makes: one part's fixed description and topology.
+pub(crate) struct PartSpec {
+    pub kind: PartKind,
+    pub name: String,
+    pub colour: Vec3,
+    pub vertices: usize,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// One closed mesh of a posed frame, in world space.
+#[derive(Clone, Debug)]
+pub struct PosedPart {
+    /// Belly, tendon or bone.
+    pub kind: PartKind,
+    /// The muscle's or bone's name, with the part's role for tendons and extra bellies.
+    pub name: String,
+    /// Linear RGB in [0, 1].
+    pub colour: Vec3,
+    /// World-space vertex positions (m), overwritten by every pose.
+    pub positions: Vec<Vec3>,
+    /// Counter-clockwise seen from outside; fixed for the animation's life.
+    pub triangles: Vec<[u32; 3]>,
+    /// Unit direction of the muscle fibres, for striation; zero for bones.
+    pub fibre_axis: Vec3,
+    /// Index into the model's muscles, for bellies and tendons.
+    pub muscle: Option<usize>,
+    /// Scratch space for rigs that scale vertices about fixed points.
+    pub(crate) offsets: Vec<Vec3>,
+}
+
+impl PosedPart {
+    /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
+    pub(crate) fn new(spec: PartSpec, muscle: Option<usize>) -> PosedPart {
+        PosedPart {
+            kind: spec.kind,
+            name: spec.name,
+            colour: spec.colour,
+            positions: vec![Vec3::ZERO; spec.vertices],
+            triangles: spec.triangles,
+            fibre_axis: Vec3::ZERO,
+            muscle,
+            offsets: vec![Vec3::ZERO; spec.vertices],
+        }
+    }
+
+    /// Enclosed volume, by the divergence theorem (m³).
+    pub fn volume(&self) -> f64 {
+        enclosed_volume(&self.positions, &self.triangles)
+    }
+
+    /// A copy as a plain mesh.
+    pub fn to_mesh(&self) -> Mesh {
+        Mesh {
+            positions: self.positions.clone(),
+            triangles: self.triangles.clone(),
+        }
+    }
+}
+
+/// Lengths of one muscle in one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MuscleLengths {
+    /// Along the path from origin to insertion.
+    pub path: f64,
+    pub belly: f64,
+}
