@@ -231,7 +231,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
         match option.as_str() {
             "--preset" => {
                 let id = value("--preset")?;
-                if presets::get(id).is_none() {
+                if presets::preset_json(id).is_none() {
                     return Err(ArgError::BadValue {
                         option: "--preset",
                         value: id.into(),

@@ -9,12 +9,13 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::Camera;
-use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
+use crate::limits::MAX_DEPTH;
+use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::presets;
 use crate::render::{Drawable, RenderSettings};
 use crate::scene::{Animation, PosedScene, Settings};
-use crate::shade::{Light, Material, Shading};
+use crate::shade::{Light, Shading};
 
 /// One benchmark scenario: meshes, camera, settings and frame size.
 #[derive(Clone, Debug)]
@@ -29,14 +30,11 @@ pub struct BenchScene {
 }
 
 impl BenchScene {
-    pub fn drawables(&self) -> Vec<Drawable<'_>> {
+    /// What the scenario draws, made as the renderer draws it.
+    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> {
         self.meshes
             .iter()
-            .map(|(mesh, colour)| Drawable {
-                material: Material::default(),
-                ..Drawable::from_mesh(mesh, *colour)
-            })
-            .collect()
+            .map(|(mesh, colour)| Drawable::from_mesh(mesh, *colour))
     }
 
     pub fn triangles(&self) -> usize {
@@ -54,20 +52,20 @@ impl BenchScene {
 }
 
 /// Every scenario's name, in report order.
-pub fn scenario_names() -> Vec<String> {
-    (1..=MAX_SUBDIVISION_DEPTH)
+pub fn bench_scenarios() -> Vec<String> {
+    (1..=MAX_DEPTH)
         .map(|d| format!("report-depth-{d}"))
         .chain(["arm".to_string()])
         .collect()
 }
 
 /// Builds the named scenario; `None` for an unknown name.
-pub fn scenario(name: &str) -> Option<BenchScene> {
+pub fn bench_scenario(name: &str) -> Option<BenchScene> {
     if name == "arm" {
         return Some(arm());
     }
     let depth: u32 = name.strip_prefix("report-depth-")?.parse().ok()?;
-    (1..=MAX_SUBDIVISION_DEPTH)
+    (1..=MAX_DEPTH)
         .contains(&depth)
         .then(|| report(depth))
 }
@@ -99,7 +97,7 @@ fn report(depth: u32) -> BenchScene {
 /// The `arm` preset at subdivision depth 5 (about 196,000 triangles), half-way through its
 /// elbow flexion, seen from the front and above.
 fn arm() -> BenchScene {
-    let model = Model::from_json(presets::get("arm").expect("the arm preset exists"))
+    let model = Model::from_json(presets::preset_json("arm").expect("the arm preset exists"))
         .expect("the arm preset is valid");
     let settings = Settings {
         depth: 5,
@@ -150,8 +148,8 @@ mod tests {
 
     #[test]
     fn every_named_scenario_builds_with_its_advertised_size() {
-        for name in scenario_names() {
-            let scene = scenario(&name).unwrap_or_else(|| panic!("{name} does not build"));
+        for name in bench_scenarios() {
+            let scene = bench_scenario(&name).unwrap_or_else(|| panic!("{name} does not build"));
             assert_eq!(scene.name, name);
             if let Some(depth) = name.strip_prefix("report-depth-") {
                 let depth: u32 = depth.parse().unwrap();
@@ -173,6 +171,6 @@ mod tests {
                 assert_eq!(scene.settings.lights.len(), 3);
             }
         }
-        assert!(scenario("report-depth-8").is_none() && scenario("nope").is_none());
+        assert!(bench_scenario("report-depth-8").is_none() && bench_scenario("nope").is_none());
     }
 }

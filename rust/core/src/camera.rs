@@ -36,7 +36,22 @@ pub struct Camera {
 /// target is what matters, and a fixed ratio keeps depth precision the same at every zoom
 /// (far/near = 2500 leaves f32 depth steps far below a pixel's worth of depth at the target).
 pub const NEAR_FRACTION: f32 = 0.02;
+/// See [`NEAR_FRACTION`].
 pub const FAR_FRACTION: f32 = 50.0;
+
+/// Where normalised device coordinates land in a `width` × `height` image, in pixels: x from
+/// its left edge, y down from its top edge. The one place the mapping is written (the
+/// rasterizer's four-lane projection repeats it lane for lane, and a test holds them equal).
+#[inline]
+pub fn ndc_to_pixel(x: f32, y: f32, width: f32, height: f32) -> (f32, f32) {
+    ((x * 0.5 + 0.5) * width, (0.5 - y * 0.5) * height)
+}
+
+/// The inverse of [`ndc_to_pixel`].
+#[inline]
+pub fn pixel_to_ndc(x: f32, y: f32, width: f32, height: f32) -> (f32, f32) {
+    (x / width * 2.0 - 1.0, 1.0 - y / height * 2.0)
+}
 
 impl Default for Camera {
     /// Side-on view of the default fusiform muscle (about 0.14 m along x, centred near the

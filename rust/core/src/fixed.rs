@@ -51,12 +51,13 @@ impl FDot8 {
     }
 
     /// The sample column or row containing this coordinate.
-    #[inline]
+    #[cfg(test)]
     pub fn floor_px(self) -> i32 {
         self.0 >> SUBPIXEL_BITS
     }
 
-    #[inline]
+    /// The coordinate in samples.
+    #[cfg(test)]
     pub fn to_f32(self) -> f32 {
         self.0 as f32 / SUBPIXEL_ONE as f32
     }

@@ -2,31 +2,91 @@
 //! rasterizer. Plain Rust with no knowledge of the web; the wasm crate and the command-line tool
 //! are thin layers over it.
 //!
-//! The modules follow the pipeline: model → contraction → mesh → morph → camera → clip → raster
-//! → shade → framebuffer; `render` runs the rendering stages in order.
+//! The modules follow the pipeline, and each imports only modules before it:
+//!
+//! - the model: `limits` (every range and default), `mesh`, `curve` (a path's Bézier), `model`
+//!   (the file format and the kinds' parameters), `import` (OBJ and glTF), `presets`;
+//! - the laws: `contraction` (the belly's shape), `force` (Hill-type force);
+//! - posing: `posed` (posed geometry), `morph`, `muscle` (each kind's rig), `scene` (the
+//!   animation that drives the rigs frame by frame);
+//! - rendering: `camera` → `clip` → `raster` → `shade` → `framebuffer`, with `render` running
+//!   the stages in order;
+//! - the session: `params` (what the page and the command line send), `open` (a file into a
+//!   model) and `session` (one viewing session).
+//!
+//! The modules are private; what a caller may use is re-exported here. The benchmark and
+//! reference scenes are behind the `scenes` feature, which the shipped wasm builds leave out.
 
-pub mod bench_scenes;
-pub mod camera;
-pub mod curve;
-pub mod clip;
-pub mod contraction;
-pub mod fixed;
-pub mod force;
-pub mod framebuffer;
-pub mod import;
-pub mod mesh;
-pub mod model;
-pub mod morph;
-pub mod muscle;
-pub mod posed;
-pub mod presets;
-pub mod raster;
-pub mod reference_scenes;
-pub mod render;
-pub mod scene;
-pub mod shade;
-pub mod simd;
-pub mod viewer;
+#![warn(missing_docs)]
+
+mod camera;
+mod clip;
+mod contraction;
+mod curve;
+mod fixed;
+mod force;
+mod framebuffer;
+mod import;
+mod limits;
+mod mesh;
+mod model;
+mod morph;
+mod muscle;
+mod open;
+mod params;
+mod posed;
+mod presets;
+mod raster;
+mod render;
+mod scene;
+mod session;
+mod shade;
+mod simd;
+
+#[cfg(feature = "scenes")]
+mod bench_scenes;
+#[cfg(feature = "scenes")]
+mod reference_scenes;
+
+pub use camera::{ndc_to_pixel, pixel_to_ndc, Camera, Projection};
+pub use contraction::{BellyShape, Contraction, ContractionKind};
+pub use curve::{Curve, WrapCylinder};
+pub use force::{force_length_curves, CurvePoint, ForceParams};
+pub use framebuffer::{Framebuffer, Rect};
+pub use import::{
+    detect_format, import_meshes, Format, GltfError, GltfInvalid, ImportError, ImportErrorKind,
+    Imported, ImportedObject, MeshUnits, ObjError, MAX_FACE_CORNERS, MAX_VERTICES,
+};
+pub use limits::{
+    DefaultLight, Lights, Limits, Max, Range, Setting, AMBIENT, BULGE, DEFAULT_AMBIENT,
+    DEFAULT_BULGE, DEFAULT_DEGREE, DEFAULT_DEPTH, DEFAULT_FRAMES, DEFAULT_LIGHT, DEFAULT_SPEED,
+    DEGREE, DISTANCE, INTENSITY, MAX_DEPTH, MAX_DIMENSION, MAX_FILE_BYTES, MAX_FRAMES,
+    MAX_LIGHTS, MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
+};
+pub use mesh::{enclosed_volume, Mesh, TopologyError};
+pub use model::{
+    Attachment, BellySize, Bellies, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd,
+    Hinge, MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Tendons,
+};
+pub use morph::{Correspondence, Morph, MorphError};
+pub use open::LoadError;
+pub use params::{
+    rgb_to_linear, ContractionKindParam, LightParam, ModeParam, ParamError, ShadingParam,
+    ViewParams, FOV_Y_DEGREES,
+};
+pub use posed::{PartKind, PosedPart};
+pub use presets::{preset_json, PRESET_IDS};
+pub use render::{Drawable, RenderSettings, RenderStats, Renderer, SUPERSAMPLING};
+pub use scene::{Animation, FrameMode, MuscleReadout, PosedScene, SceneError, Settings};
+pub use session::{
+    fit_view, force_length_samples, part_drawable, ModelSummary, Session,
+};
+pub use shade::{Light, Material, Shading};
+
+#[cfg(feature = "scenes")]
+pub use bench_scenes::{bench_scenario, bench_scenarios, BenchScene};
+#[cfg(feature = "scenes")]
+pub use reference_scenes::{reference_scene, reference_scene_names, ReferenceScene};
 
 /// Re-exported so the wasm and command-line crates use the same vector types.
 pub use glam;

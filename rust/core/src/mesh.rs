@@ -14,8 +14,6 @@ pub fn position_key(p: Vec3) -> [u32; 3] {
     p.to_array().map(|c| (c + 0.0).to_bits())
 }
 
-/// Deepest subdivision the product offers: 12·4^7 = 196,608 triangles per belly.
-pub const MAX_SUBDIVISION_DEPTH: u32 = 7;
 
 /// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64:
 /// exact for any closed, consistently wound mesh, whatever its shape or position. Measuring from
@@ -299,7 +297,7 @@ mod tests {
 
     #[test]
     fn subdivided_cube_has_twelve_times_four_to_the_n_triangles() {
-        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+        for depth in 0..=crate::limits::MAX_DEPTH {
             let mesh = Mesh::unit_sphere(depth);
             let expected = 12 * 4usize.pow(depth);
             assert_eq!(mesh.triangles.len(), expected, "depth {depth}");
@@ -314,7 +312,7 @@ mod tests {
     #[test]
     fn ellipsoid_vertices_lie_on_the_surface() {
         let (a, b, c) = (1.5f32, 1.0f32, 5.0f32);
-        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+        for depth in 0..=crate::limits::MAX_DEPTH {
             let mesh = Mesh::ellipsoid(depth, a, b, c);
             let worst = mesh
                 .positions
@@ -335,7 +333,7 @@ mod tests {
 
     #[test]
     fn subdivided_meshes_are_closed_and_wound_outward() {
-        for depth in 0..=MAX_SUBDIVISION_DEPTH {
+        for depth in 0..=crate::limits::MAX_DEPTH {
             let mesh = Mesh::ellipsoid(depth, 1.5, 1.0, 5.0);
             mesh.check_closed()
                 .unwrap_or_else(|e| panic!("depth {depth}: {e}"));

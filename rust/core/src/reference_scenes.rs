@@ -50,30 +50,35 @@ pub struct ReferenceScene {
 }
 
 impl ReferenceScene {
-    pub fn drawables(&self) -> Vec<Drawable<'_>> {
-        let parts = self.parts.iter().map(Drawable::from_part);
+    /// What the scene draws: the parts in the default material, striated along their fibres
+    /// if they have any, then the open meshes.
+    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> {
+        let parts = self.parts.iter().map(|part| Drawable {
+            fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
+            ..Drawable::from_triangles(&part.positions, &part.triangles, part.colour)
+        });
         let open = self.open_meshes.iter().map(|(mesh, colour)| Drawable {
             closed: false,
             ..Drawable::from_mesh(mesh, *colour)
         });
-        parts.chain(open).collect()
+        parts.chain(open)
     }
 
     /// Renders the scene into a fresh renderer of its size.
     pub fn render(&self) -> Renderer {
         let mut renderer = Renderer::new(self.width, self.height);
-        renderer.render(&self.drawables(), &self.camera, &self.settings);
+        renderer.render(self.drawables(), &self.camera, &self.settings);
         renderer
     }
 }
 
 /// Every scene's name, in report order.
-pub fn names() -> Vec<&'static str> {
+pub fn reference_scene_names() -> Vec<&'static str> {
     NAMES.to_vec()
 }
 
 /// Builds the named scene; `None` for an unknown name.
-pub fn scene(name: &str) -> Option<ReferenceScene> {
+pub fn reference_scene(name: &str) -> Option<ReferenceScene> {
     let name = *NAMES.iter().find(|n| **n == name)?;
     let scene = |parts, camera, settings| ReferenceScene {
         name,
@@ -174,7 +179,7 @@ pub fn scene(name: &str) -> Option<ReferenceScene> {
 
 /// The default fusiform preset, relaxed, at subdivision depth `depth`.
 fn fusiform(depth: u32) -> Vec<PosedPart> {
-    let model = Model::from_json(presets::get("fusiform").expect("the fusiform preset exists"))
+    let model = Model::from_json(presets::preset_json("fusiform").expect("the fusiform preset exists"))
         .expect("the fusiform preset is valid");
     let animation = Animation::new(
         &model,

@@ -28,7 +28,7 @@
 //! use myomorph_core::presets;
 //! use myomorph_core::scene::{Animation, FrameMode, PosedScene, Settings};
 //!
-//! let model = Model::from_json(presets::get("arm").unwrap())?;
+//! let model = Model::from_json(presets::preset_json("arm").unwrap())?;
 //! let mut animation = Animation::new(&model, Settings { depth: 3, frames: 30, ..Settings::default() })?;
 //! let mut scene = PosedScene::default();
 //! animation.pose(29, &mut scene)?; // allocates the parts once
@@ -42,10 +42,12 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Vec3;
+use serde::Serialize;
 
 use crate::contraction::{Contraction, ContractionKind};
 use crate::curve::belly_frame;
-use crate::mesh::{Mesh, MAX_SUBDIVISION_DEPTH};
+use crate::limits::{MAX_DEPTH, MAX_FRAMES, MIN_FRAMES};
+use crate::mesh::Mesh;
 use crate::model::{Bone, Model};
 use crate::muscle::cylinder::{Section, Tube};
 use crate::muscle::path::Placement;
@@ -62,8 +64,6 @@ pub enum FrameMode {
     Morph,
 }
 
-pub const MIN_FRAMES: usize = 2;
-pub const MAX_FRAMES: usize = 240;
 
 /// Everything about an animation that is not the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,11 +116,11 @@ impl Settings {
                 ),
             );
         }
-        if self.depth > MAX_SUBDIVISION_DEPTH {
+        if self.depth > MAX_DEPTH {
             return setting(
                 "depth",
                 format!(
-                    "must be from 0 to {MAX_SUBDIVISION_DEPTH}, got {}",
+                    "must be from 0 to {MAX_DEPTH}, got {}",
                     self.depth
                 ),
             );
@@ -165,22 +165,34 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// What the page shows about one muscle in the current frame.
-#[derive(Clone, Debug, PartialEq)]
+/// What the page shows about one muscle in the current frame, in SI units; the page reads it
+/// as JSON with camel-case names.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
 pub struct MuscleReadout {
+    /// The muscle's name in the model.
     pub name: String,
     /// The muscle's kind as the model format names it (`ellipsoid`, `bellies`, ...).
     pub kind: &'static str,
     /// Length of the line of action from origin to insertion, tendons included (m).
     pub length: f64,
+    /// [`MuscleReadout::length`] in frame 0.
+    pub relaxed_length: f64,
+    /// The belly's length along the path (m).
     pub belly_length: f64,
+    /// The belly's length relaxed (m).
     pub relaxed_belly_length: f64,
     /// Enclosed by the muscle's bellies, measured on the meshes (m³).
     pub volume: f64,
+    /// [`MuscleReadout::volume`] in frame 0.
     pub relaxed_volume: f64,
     /// The Hill-type estimate (N).
     pub force: f64,
-    pub normalised_fibre_length: f64,
+    /// The force at full activation and optimal fibre length (N).
+    pub max_force: f64,
+    /// Fibre length over optimal fibre length.
+    pub fibre_length: f64,
+    /// In [0, 1].
     pub activation: f64,
 }
 
@@ -269,6 +281,8 @@ pub struct Animation {
     /// Each muscle's parts among the scene's (bones first, then each muscle's in turn).
     ranges: Vec<std::ops::Range<usize>>,
     triangle_count: usize,
+    /// Each muscle's path length and belly volume in frame 0.
+    relaxed_lengths: Vec<f64>,
     relaxed_volumes: Vec<f64>,
 }
 
@@ -309,6 +323,7 @@ impl Animation {
             bones,
             ranges: Vec::new(),
             triangle_count: 0,
+            relaxed_lengths: Vec::new(),
             relaxed_volumes: Vec::new(),
         };
         let specs = animation.part_specs();
@@ -325,6 +340,7 @@ impl Animation {
         }
         let mut relaxed = animation.scene_from(specs);
         animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
+        animation.relaxed_lengths = relaxed.lengths.iter().map(|l| l.path).collect();
         animation.relaxed_volumes = animation
             .ranges
             .iter()
@@ -412,9 +428,11 @@ impl Animation {
                 belly_length: 0.0,
                 relaxed_belly_length: 0.0,
                 volume: 0.0,
+                relaxed_length: 0.0,
                 relaxed_volume: 0.0,
+                max_force: m.force.max_force,
                 force: 0.0,
-                normalised_fibre_length: 0.0,
+                fibre_length: 0.0,
                 activation: 0.0,
             })
             .collect();
@@ -521,9 +539,11 @@ impl Animation {
                 belly_length: l.belly,
                 relaxed_belly_length: relaxed.belly,
                 volume: belly_volume(&scene.parts[range.clone()]),
+                relaxed_length: self.relaxed_lengths[i],
                 relaxed_volume: self.relaxed_volumes[i],
+                max_force: muscle.force.max_force,
                 force: muscle.force.force(activation, fibre),
-                normalised_fibre_length: fibre,
+                fibre_length: fibre,
                 activation,
             };
         }
@@ -591,7 +611,7 @@ mod tests {
     use crate::presets;
 
     fn preset(id: &str) -> Model {
-        Model::from_json(presets::get(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
+        Model::from_json(presets::preset_json(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
     }
 
     fn settings(
@@ -612,7 +632,7 @@ mod tests {
 
     #[test]
     fn exact_frames_keep_every_muscles_volume_in_every_preset() {
-        for id in presets::IDS {
+        for id in presets::PRESET_IDS {
             let model = preset(id);
             for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
                 let animation =
@@ -638,7 +658,7 @@ mod tests {
 
     #[test]
     fn every_preset_poses_closed_meshes_with_sane_bounds() {
-        for id in presets::IDS {
+        for id in presets::PRESET_IDS {
             let model = preset(id);
             let animation = Animation::new(
                 &model,
@@ -790,7 +810,7 @@ mod tests {
 
     #[test]
     fn posing_allocates_nothing_after_the_first_frame() {
-        for id in presets::IDS {
+        for id in presets::PRESET_IDS {
             let model = preset(id);
             for mode in [FrameMode::Exact, FrameMode::Morph] {
                 let mut animation =
@@ -1083,7 +1103,7 @@ mod tests {
     /// The largest relative volume drift of any muscle over every frame of every preset.
     fn largest_drift(mode: FrameMode) -> (f64, String) {
         let mut worst = (0.0, String::new());
-        for id in presets::IDS {
+        for id in presets::PRESET_IDS {
             let model = preset(id);
             for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
                 let animation = Animation::new(&model, settings(kind, mode, 3, 11)).unwrap();

@@ -15,10 +15,8 @@
 
 use glam::{Vec3, Vec3A};
 
+use crate::limits::MAX_LIGHTS;
 use crate::simd::F32x4;
-
-/// Most lights a scene may have; further lights are ignored.
-pub const MAX_LIGHTS: usize = 8;
 
 /// Distance at which a light with falloff has half its intensity, metres: about the length of
 /// the default muscle, so a light placed beside it lights it evenly end to end.
@@ -186,19 +184,19 @@ impl PreparedLights {
 
 /// Where the viewer is, for the specular term.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Viewer {
+pub enum Eye {
     /// A perspective eye at this world position.
     At(Vec3),
     /// An orthographic view; the unit vector points from the scene towards the viewer.
     Direction(Vec3),
 }
 
-impl Viewer {
+impl Eye {
     #[inline]
     pub fn towards(&self, p: Vec3) -> Vec3 {
         match *self {
-            Viewer::At(eye) => (eye - p).normalize_or_zero(),
-            Viewer::Direction(d) => d,
+            Eye::At(eye) => (eye - p).normalize_or_zero(),
+            Eye::Direction(d) => d,
         }
     }
 }
@@ -262,7 +260,7 @@ impl SurfaceModel {
     pub fn irradiance(
         &self,
         lights: &PreparedLights,
-        viewer: &Viewer,
+        viewer: &Eye,
         p: Vec3,
         n: Vec3,
     ) -> Irradiance {
@@ -327,7 +325,7 @@ impl SurfaceModel {
     pub fn phong4(
         &self,
         lights: &PreparedLights,
-        viewer: &Viewer,
+        viewer: &Eye,
         n: [Vec3A; 4],
         p: [Vec3A; 4],
         flip: [bool; 4],
@@ -351,12 +349,12 @@ impl SurfaceModel {
         let (nx, ny, nz) = (nx * sign, ny * sign, nz * sign);
         let highlights = self.ks > 0.0;
         let (vx, vy, vz) = match *viewer {
-            Viewer::At(eye) if highlights => normalize(
+            Eye::At(eye) if highlights => normalize(
                 F32x4::splat(eye.x) - px,
                 F32x4::splat(eye.y) - py,
                 F32x4::splat(eye.z) - pz,
             ),
-            Viewer::Direction(d) if highlights => {
+            Eye::Direction(d) if highlights => {
                 (F32x4::splat(d.x), F32x4::splat(d.y), F32x4::splat(d.z))
             }
             _ => (zero, zero, zero),
@@ -494,7 +492,7 @@ mod tests {
             0.0,
         );
         let lights = PreparedLights::new(&[Light::white(Vec3::new(0.0, 0.0, 10.0), 1.0)]);
-        let viewer = Viewer::Direction(Vec3::Z);
+        let viewer = Eye::Direction(Vec3::Z);
         let head_on = surface
             .irradiance(&lights, &viewer, Vec3::ZERO, Vec3::Z)
             .diffuse
@@ -522,7 +520,7 @@ mod tests {
         };
         let e = surface.irradiance(
             &PreparedLights::new(&[light]),
-            &Viewer::Direction(Vec3::Z),
+            &Eye::Direction(Vec3::Z),
             Vec3::ZERO,
             Vec3::Z,
         );
@@ -544,11 +542,11 @@ mod tests {
         let lights = PreparedLights::new(&[Light::white(Vec3::new(1.0, 0.0, 1.0) * 100.0, 1.0)]);
         let mirror = surface.irradiance(
             &lights,
-            &Viewer::Direction(Vec3::new(-1.0, 0.0, 1.0).normalize()),
+            &Eye::Direction(Vec3::new(-1.0, 0.0, 1.0).normalize()),
             Vec3::ZERO,
             Vec3::Z,
         );
-        let off = surface.irradiance(&lights, &Viewer::Direction(Vec3::Z), Vec3::ZERO, Vec3::Z);
+        let off = surface.irradiance(&lights, &Eye::Direction(Vec3::Z), Vec3::ZERO, Vec3::Z);
         assert!(
             mirror.specular.x > 0.99 && off.specular.x < 0.5,
             "mirror {} off {}",
@@ -562,7 +560,7 @@ mod tests {
     fn formula(
         m: &SurfaceModel,
         lights: &[Light],
-        viewer: &Viewer,
+        viewer: &Eye,
         p: Vec3,
         n: Vec3,
     ) -> Irradiance {
@@ -616,7 +614,7 @@ mod tests {
         case: usize,
         light_counts: usize,
         colour: Vec3,
-    ) -> (Vec<Light>, SurfaceModel, Viewer) {
+    ) -> (Vec<Light>, SurfaceModel, Eye) {
         let lights = (0..case % light_counts)
             .map(|_| Light {
                 position: Vec3::new(next(), next(), next()) * 0.4,
@@ -631,9 +629,9 @@ mod tests {
             ..Material::default()
         };
         let viewer = if case % 2 == 0 {
-            Viewer::At(Vec3::new(next(), next(), 1.0))
+            Eye::At(Vec3::new(next(), next(), 1.0))
         } else {
-            Viewer::Direction(Vec3::new(next(), next(), 1.0).normalize())
+            Eye::Direction(Vec3::new(next(), next(), 1.0).normalize())
         };
         (lights, SurfaceModel::new(colour, &material, 0.1), viewer)
     }

@@ -4,8 +4,8 @@
 //! when the build enables it, and plain arrays everywhere else — the wasm build for browsers
 //! without wasm SIMD among them. Every operation is a lane-wise IEEE operation (no fused
 //! multiply-add, no approximate reciprocal), so all three compute bit-identical results, and
-//! native and browser frames stay equal whichever build the page loads. The [`scalar`] back-end
-//! is compiled on every target so a test can hold the others to it.
+//! native and browser frames stay equal whichever build the page loads. The `scalar` back-end is
+//! compiled for the tests on every target, so that they can hold the others to it.
 //!
 //! glam's `Vec4` is SIMD too, but it has no lane-wise square root, which every lighting step
 //! needs.
@@ -13,19 +13,26 @@
 #[cfg(target_arch = "x86_64")]
 mod sse2;
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F32x4, I32x4, Mask4};
+pub use sse2::{F32x4, I32x4};
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod wasm;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-pub use wasm::{F32x4, I32x4, Mask4};
+pub use wasm::{F32x4, I32x4};
 
+#[cfg(any(
+    test,
+    not(any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    ))
+))]
 pub mod scalar;
 #[cfg(not(any(
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")
 )))]
-pub use scalar::{F32x4, I32x4, Mask4};
+pub use scalar::{F32x4, I32x4};
 
 /// Operations built from the back-ends' own, for the back-end in use and for the scalar one
 /// the tests hold it to.
@@ -43,9 +50,12 @@ macro_rules! derived {
 }
 
 derived!(F32x4);
-#[cfg(any(
-    target_arch = "x86_64",
-    all(target_arch = "wasm32", target_feature = "simd128")
+#[cfg(all(
+    test,
+    any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    )
 ))]
 derived!(scalar::F32x4);
 

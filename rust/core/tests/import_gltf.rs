@@ -304,7 +304,7 @@ fn square(mode: u32, order: [usize; 4]) -> Vec<u8> {
 fn strips_and_fans_become_triangles_wound_like_their_first() {
     // Strip (0,0) (1,0) (0,1) (1,1) and fan (0,0) (1,0) (1,1) (0,1): both cover the square.
     for (what, mode, order) in [("strip", 5, [0, 1, 2, 3]), ("fan", 6, [0, 1, 3, 2])] {
-        let objects = import::load("square.gltf", &square(mode, order))
+        let objects = import_meshes("square.gltf", &square(mode, order))
             .unwrap_or_else(|e| panic!("{what}: {e}"))
             .objects;
         let mesh = &objects[0].mesh;

@@ -1,4 +1,4 @@
-//! The no-panic guarantee of `import::load`, kept in the ordinary test suite: a few thousand
+//! The no-panic guarantee of `import_meshes`, kept in the ordinary test suite: a few thousand
 //! deterministic mutations of the fixtures (bit flips, truncations, insertions, numbers swapped
 //! for hostile ones) must each come back as `Ok` or `Err`, never as a panic. The cargo-fuzz
 //! targets in rust/core/fuzz search the same space without end; this is its fixed sample.
@@ -139,7 +139,7 @@ fn mutated_fixtures_never_panic_the_loader() {
             } else {
                 name.as_str()
             };
-            match catch_unwind(AssertUnwindSafe(|| import::load(file_name, &bytes))) {
+            match catch_unwind(AssertUnwindSafe(|| import_meshes(file_name, &bytes))) {
                 Ok(result) => outcomes[result.is_ok() as usize] += 1,
                 Err(_) => panics.push(format!(
                     "{name} case {case} as '{file_name}': {}",

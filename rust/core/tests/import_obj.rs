@@ -409,7 +409,7 @@ fn concave_faces_triangulate_inside_their_outline_with_its_area() {
         for i in 1..=outline.len() {
             text += &format!(" {i}");
         }
-        let objects = import::load("concave.obj", text.as_bytes())
+        let objects = import_meshes("concave.obj", text.as_bytes())
             .unwrap_or_else(|e| panic!("{name}: {e}"))
             .objects;
         let mesh = &objects[0].mesh;
@@ -534,7 +534,7 @@ fn myomorph_models_and_unknown_files_are_told_apart() {
 #[test]
 fn comments_after_whitespace_end_a_statement() {
     let text = b"v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3 # the only face\n";
-    let objects = import::load("commented.obj", text)
+    let objects = import_meshes("commented.obj", text)
         .unwrap_or_else(|e| panic!("{e}"))
         .objects;
     assert_eq!(

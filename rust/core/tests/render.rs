@@ -52,9 +52,9 @@ fn drawing_the_same_mesh_twice_gives_identical_depth_and_the_later_colour() {
     };
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
         let mut once = Renderer::new(96, 96);
-        once.render(&[blue], &camera, &settings(shading));
+        once.render([blue], &camera, &settings(shading));
         let mut twice = Renderer::new(96, 96);
-        twice.render(&[red, blue], &camera, &settings(shading));
+        twice.render([red, blue], &camera, &settings(shading));
         let (d1, d2) = (once.framebuffer().depth(), twice.framebuffer().depth());
         let depth_diffs = d1
             .iter()
@@ -103,7 +103,7 @@ fn after_the_first_frame_rendering_allocates_nothing() {
         show_lights: true,
         ..settings(Shading::Gouraud)
     };
-    renderer.render(&drawables, &Camera::default(), &all_on);
+    renderer.render(drawables.iter().copied(), &Camera::default(), &all_on);
     let (bytes, colour_ptr) = (
         renderer.allocated_bytes(),
         renderer.framebuffer().color().as_ptr(),
@@ -123,7 +123,7 @@ fn after_the_first_frame_rendering_allocates_nothing() {
             ..Camera::default()
         };
         renderer.render(
-            &drawables,
+            drawables.iter().copied(),
             &camera,
             &RenderSettings {
                 shading,
@@ -153,7 +153,7 @@ fn nothing_behind_the_camera_is_drawn() {
         ..settings(Shading::Flat)
     };
     renderer.render(
-        &[Drawable {
+        [Drawable {
             closed: false,
             ..Drawable::from_mesh(&mesh, Vec3::ONE)
         }],
@@ -179,7 +179,7 @@ fn a_mesh_through_the_near_plane_is_clipped_not_dropped() {
     };
     let mut renderer = Renderer::new(64, 64);
     renderer.render(
-        &[Drawable {
+        [Drawable {
             closed: false,
             ..Drawable::from_mesh(&mesh, Vec3::ONE)
         }],
@@ -204,13 +204,13 @@ fn closed_meshes_lose_their_back_faces_and_open_ones_keep_them() {
     let mesh = Mesh::ellipsoid(4, 0.03, 0.03, 0.03);
     let mut renderer = Renderer::new(64, 64);
     renderer.render(
-        &[Drawable::from_mesh(&mesh, Vec3::ONE)],
+        [Drawable::from_mesh(&mesh, Vec3::ONE)],
         &Camera::default(),
         &settings(Shading::Flat),
     );
     let closed = renderer.stats();
     renderer.render(
-        &[Drawable {
+        [Drawable {
             closed: false,
             ..Drawable::from_mesh(&mesh, Vec3::ONE)
         }],
@@ -262,7 +262,7 @@ fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
         ..Drawable::from_mesh(&belly, Vec3::new(0.58, 0.08, 0.07))
     };
     let mut renderer = Renderer::new(size, size);
-    renderer.render(&[drawable], &camera, &lit);
+    renderer.render([drawable], &camera, &lit);
     let fb = renderer.framebuffer();
 
     let px_per_m = size as f64 / height as f64;
@@ -341,7 +341,7 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
     };
     let mut fresh = Renderer::new(80, 60);
     fresh.render(
-        &[Drawable::from_mesh(&small, Vec3::ONE)],
+        [Drawable::from_mesh(&small, Vec3::ONE)],
         &Camera::default(),
         &settings(Shading::Gouraud),
     );
@@ -355,7 +355,7 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
         lights_on,
     ] {
         reused.render(
-            &[Drawable::from_mesh(&big, Vec3::ONE)],
+            [Drawable::from_mesh(&big, Vec3::ONE)],
             &Camera {
                 yaw: 0.5,
                 ..Camera::default()
@@ -363,7 +363,7 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
             &previous,
         );
         reused.render(
-            &[Drawable::from_mesh(&small, Vec3::ONE)],
+            [Drawable::from_mesh(&small, Vec3::ONE)],
             &Camera::default(),
             &settings(Shading::Gouraud),
         );
@@ -400,7 +400,7 @@ fn triangles_with_non_finite_vertices_are_dropped() {
         ..Drawable::from_mesh(&mesh, Vec3::ONE)
     };
     for shading in [Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        renderer.render(&[drawable], &Camera::default(), &settings(shading));
+        renderer.render([drawable], &Camera::default(), &settings(shading));
         let stats = renderer.stats();
         assert!(
             stats.triangles_drawn + using_broken <= stats.triangles_in,

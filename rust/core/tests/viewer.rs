@@ -72,7 +72,7 @@ fn drawn_pixels(viewer: &mut Viewer) -> usize {
 #[test]
 fn every_preset_opens_and_renders() {
     let mut viewer = viewer();
-    for id in myomorph_core::presets::IDS {
+    for id in myomorph_core::presets::PRESET_IDS {
         let summary = viewer
             .use_preset(id)
             .unwrap_or_else(|e| panic!("{id}: {e}"));

@@ -5,5 +5,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = myomorph_core::import::load("fuzz.obj", data);
+    let _ = myomorph_core::import_meshes("fuzz.obj", data);
 });

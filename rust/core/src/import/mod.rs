@@ -29,12 +29,9 @@ pub use units::MeshUnits;
 
 use crate::mesh::Mesh;
 
-/// Largest upload accepted: bigger than any muscle mesh the renderer can draw at frame rate.
-pub const MAX_FILE_BYTES: usize = 50 * 1024 * 1024;
-
-/// Most triangles in one file, all objects together; counted while parsing so that a file
-/// claiming more is refused before its triangles are stored.
-pub const MAX_TRIANGLES: usize = 2_000_000;
+// The triangle limit counts all objects together, while parsing, so that a file claiming more is
+// refused before its triangles are stored.
+pub use crate::limits::{MAX_FILE_BYTES, MAX_TRIANGLES};
 
 /// Most vertices one glTF accessor may declare; a triangle soup at the triangle limit needs this
 /// many, and an accessor without a buffer view could otherwise claim billions of zeros.
@@ -112,7 +109,7 @@ impl ImportedObject {
 /// (a Myomorph model if it says `"format": "myomorph"`, glTF if it has an `asset`), then OBJ
 /// statements. The extension decides only for content that is broken or ambiguous, so a
 /// damaged `model.gltf` still reaches the glTF reader and gets its precise error.
-pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
+pub fn detect_format(file_name: &str, bytes: &[u8]) -> Format {
     let extension = extension(file_name);
     if bytes.starts_with(b"glTF") {
         return Format::Glb;
@@ -150,7 +147,7 @@ pub fn detect(file_name: &str, bytes: &[u8]) -> Format {
 
 /// Reads an uploaded mesh file into named objects. `file_name` is used for format hints, for
 /// default object names, and at the front of every error message.
-pub fn load(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportError> {
+pub fn import_meshes(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportError> {
     let fail = |kind| ImportError {
         file_name: file_name.to_string(),
         kind,
@@ -159,7 +156,7 @@ pub fn load(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportError> {
         return Err(fail(ImportErrorKind::TooLarge { bytes: bytes.len() }));
     }
     let stem = stem(file_name);
-    let objects = match detect(file_name, bytes) {
+    let objects = match detect_format(file_name, bytes) {
         Format::Obj => obj::parse(bytes, &stem),
         Format::Gltf => gltf::parse_json(strip_bom(bytes), &stem),
         Format::Glb => gltf::parse_glb(bytes, &stem),
@@ -256,17 +253,17 @@ mod tests {
 
     #[test]
     fn content_outranks_the_extension() {
-        assert_eq!(detect("model.obj", b"glTF\x02\0\0\0"), Format::Glb);
+        assert_eq!(detect_format("model.obj", b"glTF\x02\0\0\0"), Format::Glb);
         assert_eq!(
-            detect("model.obj", br#"{"asset": {"version": "2.0"}}"#),
+            detect_format("model.obj", br#"{"asset": {"version": "2.0"}}"#),
             Format::Gltf
         );
         assert_eq!(
-            detect("m.gltf", br#"{"format": "myomorph", "asset": {}}"#),
+            detect_format("m.gltf", br#"{"format": "myomorph", "asset": {}}"#),
             Format::MyomorphJson
         );
         assert_eq!(
-            detect(
+            detect_format(
                 "upload",
                 b"# exported\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
             ),
@@ -276,11 +273,11 @@ mod tests {
 
     #[test]
     fn the_extension_decides_for_broken_content() {
-        assert_eq!(detect("broken.gltf", b"{\"asset\": "), Format::Gltf);
-        assert_eq!(detect("broken.json", b"{\"asset\": "), Format::Unknown);
-        assert_eq!(detect("empty.obj", b""), Format::Obj);
-        assert_eq!(detect("notes.txt", b"hello world"), Format::Unknown);
-        assert_eq!(detect("C:\\models\\ARM.OBJ", b"hello"), Format::Obj);
+        assert_eq!(detect_format("broken.gltf", b"{\"asset\": "), Format::Gltf);
+        assert_eq!(detect_format("broken.json", b"{\"asset\": "), Format::Unknown);
+        assert_eq!(detect_format("empty.obj", b""), Format::Obj);
+        assert_eq!(detect_format("notes.txt", b"hello world"), Format::Unknown);
+        assert_eq!(detect_format("C:\\models\\ARM.OBJ", b"hello"), Format::Obj);
     }
 
     #[test]

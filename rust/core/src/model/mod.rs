@@ -24,7 +24,6 @@ pub use shape::{
     check_muscle_mesh, BellySize, Bellies, Cylinder, Ellipsoid, MeshError, MeshMuscle, MuscleShape,
 };
 
-pub use parse::MAX_FILE_BYTES;
 
 /// The only value the `format` field may take.
 pub const FORMAT: &str = "myomorph";
@@ -405,12 +404,12 @@ mod tests {
 
     #[test]
     fn oversized_files_are_refused_before_parsing() {
-        let text = " ".repeat(MAX_FILE_BYTES + 1);
+        let text = " ".repeat(crate::limits::MAX_MODEL_BYTES + 1);
         assert_eq!(
             Model::from_json(&text),
             Err(ModelError::TooLarge {
-                bytes: MAX_FILE_BYTES + 1,
-                limit: MAX_FILE_BYTES
+                bytes: crate::limits::MAX_MODEL_BYTES + 1,
+                limit: crate::limits::MAX_MODEL_BYTES
             })
         );
     }

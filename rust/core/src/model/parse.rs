@@ -15,9 +15,8 @@ use super::{
     MusclePath, MuscleShape, Tendons,
 };
 
-/// Larger files are refused before parsing: a model is muscles and a few small meshes, and the
-/// page should not freeze on a wrong upload.
-pub const MAX_FILE_BYTES: usize = 32 << 20;
+use crate::limits::MAX_MODEL_BYTES;
+
 const MAX_MUSCLES: u64 = 64;
 const MAX_BONES: u64 = 64;
 const MAX_BELLIES: u64 = 16;
@@ -40,10 +39,10 @@ struct Units {
 }
 
 pub(super) fn model(text: &str) -> Result<Model, ModelError> {
-    if text.len() > MAX_FILE_BYTES {
+    if text.len() > MAX_MODEL_BYTES {
         return Err(ModelError::TooLarge {
             bytes: text.len(),
-            limit: MAX_FILE_BYTES,
+            limit: MAX_MODEL_BYTES,
         });
     }
     let value: Value = serde_json::from_str(text).map_err(|e| {

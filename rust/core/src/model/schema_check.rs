@@ -158,8 +158,8 @@ fn documented_examples() -> Vec<&'static str> {
 
 #[test]
 fn every_preset_satisfies_the_schema() {
-    for id in presets::IDS {
-        let found = check(presets::get(id).unwrap());
+    for id in presets::PRESET_IDS {
+        let found = check(presets::preset_json(id).unwrap());
         assert!(found.is_empty(), "{id}: {found:#?}");
     }
 }
@@ -193,7 +193,7 @@ fn documented_examples_satisfy_the_schema_and_load() {
 
 #[test]
 fn schema_and_loader_both_refuse_unknown_fields_and_bad_sizes() {
-    let fusiform = presets::get("fusiform").unwrap();
+    let fusiform = presets::preset_json("fusiform").unwrap();
     for (from, to) in [
         (r#""width": 0.03"#, r#""wdith": 0.03"#),
         (r#""width": 0.03"#, r#""width": -0.03"#),

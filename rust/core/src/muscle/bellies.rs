@@ -145,7 +145,7 @@ mod tests {
 
     fn biceps(depth: u32) -> Rigged {
         Rigged::new(
-            &Model::from_json(crate::presets::get("biceps").unwrap()).unwrap(),
+            &Model::from_json(crate::presets::preset_json("biceps").unwrap()).unwrap(),
             depth,
         )
     }

@@ -382,7 +382,7 @@ mod tests {
 
     #[test]
     fn curved_cylinder_keeps_volume_with_a_small_correction() {
-        let text = crate::presets::get("bipennate").unwrap();
+        let text = crate::presets::preset_json("bipennate").unwrap();
         let (width, _, length, volume) = widths(text, ContractionKind::Isotonic);
         let law = (1.0 / length).sqrt();
         assert!(

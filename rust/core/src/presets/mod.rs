@@ -2,10 +2,10 @@
 //! so that the page needs no network to show one.
 
 /// Every preset id, in the order the page lists them.
-pub const IDS: [&str; 4] = ["fusiform", "biceps", "bipennate", "arm"];
+pub const PRESET_IDS: [&str; 4] = ["fusiform", "biceps", "bipennate", "arm"];
 
 /// The preset's JSON text.
-pub fn get(id: &str) -> Option<&'static str> {
+pub fn preset_json(id: &str) -> Option<&'static str> {
     match id {
         "fusiform" => Some(include_str!("fusiform.json")),
         "biceps" => Some(include_str!("biceps.json")),

@@ -1,27 +1,10 @@
-//! Shared helpers of the integration tests: fixtures and their import, the reference-image
-//! comparison and a tiny RNG. Each test crate uses only some of them.
+//! Shared helpers of the integration tests: fixtures and their import, and the reference-image
+//! comparison. Each test crate uses only some of them.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
 
 use myomorph_core::framebuffer::Framebuffer;
-
-/// Deterministic xorshift64, enough for property tests without a dependency.
-pub struct XorShift(pub u64);
-
-impl XorShift {
-    pub fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-
-    /// Uniform in lo..hi.
-    pub fn range(&mut self, lo: i32, hi: i32) -> i32 {
-        lo + (self.next() % (hi - lo) as u64) as i32
-    }
-}
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -36,14 +19,14 @@ pub fn fixture(path: &str) -> Vec<u8> {
 /// The objects of a fixture that must import.
 pub fn import_fixture(path: &str) -> Vec<myomorph_core::import::ImportedObject> {
     let name = path.rsplit('/').next().unwrap_or(path);
-    myomorph_core::import::load(name, &fixture(path))
+    myomorph_core::import_meshes(name, &fixture(path))
         .unwrap_or_else(|e| panic!("{e}"))
         .objects
 }
 
 /// The message and kind of an import that must fail.
 pub fn import_error(name: &str, bytes: &[u8]) -> (String, myomorph_core::import::ImportErrorKind) {
-    match myomorph_core::import::load(name, bytes) {
+    match myomorph_core::import_meshes(name, bytes) {
         Ok(imported) => panic!(
             "{name} loaded {} objects but should fail",
             imported.objects.len()

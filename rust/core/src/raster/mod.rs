@@ -130,6 +130,9 @@ impl<F: FnMut(&Fragment) -> [u8; 4]> Shade for F {
 
 /// Fills a triangle whose [`doubled_area`] is positive (others are skipped), calling `shade`
 /// for each covered sample that passes the depth test. Returns the number of samples written.
+/// The triangle loop culls and bounds triangles itself and calls [`fill_bounded`]; the tests
+/// use this.
+#[cfg(test)]
 pub fn fill_triangle<S: Shade>(
     target: &mut Target,
     v: &[ScreenVertex; 3],
@@ -406,6 +409,9 @@ fn walk<E: Edges, S: Shade>(
     }
     written
 }
+
+#[cfg(test)]
+mod fill_rule;
 
 #[cfg(test)]
 mod tests {

@@ -1,14 +1,28 @@
 //! The top-left fill rule, proved by counting: triangles that share edges cover every sample of
 //! their union exactly once, whatever their sub-sample positions.
 
-mod common;
-
 use std::collections::HashMap;
 
-use common::XorShift;
-use myomorph_core::fixed::{FDot8, SUBPIXEL_ONE};
-use myomorph_core::framebuffer::Rect;
-use myomorph_core::raster::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
+use super::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
+use crate::fixed::{FDot8, SUBPIXEL_ONE};
+use crate::framebuffer::Rect;
+
+/// Deterministic xorshift64, enough for property tests without a dependency.
+struct XorShift(u64);
+
+impl XorShift {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+
+    /// Uniform in lo..hi.
+    fn range(&mut self, lo: i32, hi: i32) -> i32 {
+        lo + (self.next() % (hi - lo) as u64) as i32
+    }
+}
 
 /// The target's side: small triangles, whose edge values the rasterizer keeps in i32 lanes.
 const SIZE: u32 = 48;

@@ -1,0 +1,324 @@
+//! The frame pipeline: vertex stage → clip → raster → shade → resolve, one stage a file.
+//!
+//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the supersample buffer, the
+//! transformed vertices and normals, per-vertex lighting) and reuses them: once it has drawn a
+//! frame at a given size and mesh size, further frames allocate nothing, which the browser's
+//! frame loop depends on to keep garbage out of wasm memory.
+//!
+//! - `vertex`: each vertex transformed and projected once; the frame's shared constants.
+//! - `triangles`: the triangle loop every shading mode shares, and the sample sinks it feeds.
+//! - `flat_gouraud`: flat and Gouraud shading, each sample shaded as it comes.
+//! - `phong`: Phong shading, four samples at a time.
+//! - `overlay`: the wireframe and the lights' markers.
+//!
+//! Triangles inside every clip plane (near, far and the guard band) — almost all of them — go
+//! straight to the rasterizer; the rest are clipped in homogeneous space first. Antialiasing
+//! renders into a buffer twice the size in each direction (2×2 ordered grid supersampling) and
+//! averages it down in linear light.
+
+mod flat_gouraud;
+mod overlay;
+mod phong;
+mod triangles;
+mod vertex;
+
+use glam::{Mat4, Vec3, Vec3A, Vec4};
+
+use crate::camera::Camera;
+use crate::clip::Clipper;
+use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
+use crate::limits::MAX_DIMENSION;
+use crate::mesh::Mesh;
+use crate::raster::{ScreenVertex, Target};
+use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
+
+use phong::{ClippedVertex, PendingSample, CLIPPED_ROOM, PHONG_BATCH};
+use triangles::{Geometry, Stage};
+use vertex::{frame_constants, FrameConstants};
+
+
+/// Samples per pixel along each axis when antialiasing.
+pub const SUPERSAMPLING: u32 = 2;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub shading: Shading,
+    /// Ambient intensity I_a.
+    pub ambient: f32,
+    /// At most [`MAX_LIGHTS`](crate::MAX_LIGHTS); later ones are ignored.
+    pub lights: Vec<Light>,
+    pub antialias: bool,
+    pub wireframe: bool,
+    pub striation: bool,
+    pub show_lights: bool,
+    /// sRGB RGBA.
+    pub background: [u8; 4],
+    /// Applied to every drawable; lights stay in world space.
+    pub model: Mat4,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            shading: Shading::Phong,
+            ambient: 0.12,
+            lights: vec![Light::white(Vec3::new(0.15, 0.25, 0.35), 1.0)],
+            antialias: false,
+            wireframe: false,
+            striation: false,
+            show_lights: false,
+            background: [24, 26, 30, 255],
+            model: Mat4::IDENTITY,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drawable<'a> {
+    pub positions: &'a [Vec3],
+    pub triangles: &'a [[u32; 3]],
+    /// Linear RGB.
+    pub colour: Vec3,
+    pub material: Material,
+    /// Object-space fibre direction for striation; `None` draws no stripes.
+    pub fibre_axis: Option<Vec3>,
+    /// A closed mesh has its back faces culled; an open one is drawn and lit from both sides.
+    pub closed: bool,
+}
+
+impl<'a> Drawable<'a> {
+    /// A closed mesh in the default material, without stripes.
+    pub fn from_mesh(mesh: &'a Mesh, colour: Vec3) -> Drawable<'a> {
+        Drawable::from_triangles(&mesh.positions, &mesh.triangles, colour)
+    }
+
+    /// A closed triangle list in the default material, without stripes.
+    pub fn from_triangles(
+        positions: &'a [Vec3],
+        triangles: &'a [[u32; 3]],
+        colour: Vec3,
+    ) -> Drawable<'a> {
+        Drawable {
+            positions,
+            triangles,
+            colour,
+            material: Material::default(),
+            fibre_axis: None,
+            closed: true,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Triangles submitted in all drawables.
+    pub triangles_in: usize,
+    /// Triangles that survived rejection, clipping and culling and were rasterized.
+    pub triangles_drawn: usize,
+    /// Triangles that needed clipping against the near, far or guard-band planes.
+    pub triangles_clipped: usize,
+}
+
+/// Per-vertex buffers, reused across frames.
+#[derive(Debug, Default)]
+struct Scratch {
+    world: Vec<Vec3>,
+    /// Vec3A: SIMD lanes for the cross products and sums (bit-identical to Vec3's, lane for
+    /// lane, in the same order).
+    normals: Vec<Vec3A>,
+    clip: Vec<Vec4>,
+    codes: Vec<u8>,
+    screen: Vec<ScreenVertex>,
+    vertex_light: Vec<Irradiance>,
+    pending: Vec<PendingSample>,
+    clipped: Vec<ClippedVertex>,
+    clipper: Clipper,
+}
+
+impl Scratch {
+    fn bytes(&self) -> usize {
+        self.world.capacity() * 12
+            + self.normals.capacity() * std::mem::size_of::<Vec3A>()
+            + self.clip.capacity() * 16
+            + self.codes.capacity()
+            + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
+            + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
+            + self.pending.capacity() * std::mem::size_of::<PendingSample>()
+            + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
+    }
+}
+
+pub struct Renderer {
+    framebuffer: Framebuffer,
+    /// The supersampled target; empty until a frame asks for antialiasing.
+    samples: Framebuffer,
+    tables: SrgbTables,
+    scratch: Scratch,
+    stats: RenderStats,
+}
+
+impl Renderer {
+    pub fn new(width: u32, height: u32) -> Renderer {
+        let (width, height) = clamp_size(width, height);
+        Renderer {
+            framebuffer: Framebuffer::new(width, height),
+            samples: Framebuffer::new(0, 0),
+            tables: SrgbTables::new(),
+            scratch: Scratch::default(),
+            stats: RenderStats::default(),
+        }
+    }
+
+    /// Reallocates only when the size changes; sizes are clamped to 1..=[`MAX_DIMENSION`].
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let (width, height) = clamp_size(width, height);
+        self.framebuffer.resize(width, height);
+    }
+
+    pub fn framebuffer(&self) -> &Framebuffer {
+        &self.framebuffer
+    }
+
+    pub fn stats(&self) -> RenderStats {
+        self.stats
+    }
+
+    /// Bytes held by all buffers (capacity, not length): constant from frame to frame once the
+    /// size and meshes stop changing.
+    pub fn allocated_bytes(&self) -> usize {
+        self.framebuffer.color().len()
+            + self.framebuffer.depth().len() * 4
+            + self.samples.color().len()
+            + self.samples.depth().len() * 4
+            + self.scratch.bytes()
+    }
+
+    /// Draws `drawables` in order, seen by `camera`, into the framebuffer.
+    pub fn render<'a>(
+        &mut self,
+        drawables: impl IntoIterator<Item = Drawable<'a>>,
+        camera: &Camera,
+        settings: &RenderSettings,
+    ) {
+        let Renderer {
+            framebuffer,
+            samples,
+            tables,
+            scratch,
+            stats,
+        } = self;
+        *stats = RenderStats::default();
+        let factor = if settings.antialias { SUPERSAMPLING } else { 1 };
+        if settings.antialias {
+            samples.resize(framebuffer.width() * factor, framebuffer.height() * factor);
+        }
+        let target_fb = if settings.antialias {
+            &mut *samples
+        } else {
+            &mut *framebuffer
+        };
+        target_fb.clear(settings.background);
+
+        let frame = frame_constants(
+            camera,
+            settings,
+            target_fb.width(),
+            target_fb.height(),
+            factor,
+        );
+        let (width, height) = (target_fb.width(), target_fb.height());
+        // Room for a full batch of Phong samples plus the longest row, reserved whatever the
+        // shading so that switching modes allocates nothing either.
+        scratch.pending.reserve(PHONG_BATCH + width as usize);
+        scratch.clipped.reserve(CLIPPED_ROOM);
+        let (color, depth) = target_fb.buffers_mut();
+        let mut target = Target {
+            width,
+            height,
+            color,
+            depth,
+            written: Rect::EMPTY,
+        };
+        for d in drawables {
+            draw(
+                scratch,
+                &mut target,
+                &frame,
+                tables,
+                settings.shading,
+                &d,
+                stats,
+            );
+        }
+        if settings.show_lights {
+            overlay::draw_light_markers(&mut target, &frame, settings, tables, factor);
+        }
+        let written = target.written;
+        target_fb.mark_written(written);
+        if settings.antialias {
+            framebuffer.resolve_from(samples, factor, tables);
+        }
+    }
+}
+
+fn clamp_size(width: u32, height: u32) -> (u32, u32) {
+    (
+        width.clamp(1, MAX_DIMENSION),
+        height.clamp(1, MAX_DIMENSION),
+    )
+}
+
+/// Draws one drawable: its vertex stage, then the triangle loop of its shading mode.
+fn draw(
+    scratch: &mut Scratch,
+    target: &mut Target,
+    frame: &FrameConstants,
+    tables: &SrgbTables,
+    shading: Shading,
+    d: &Drawable,
+    stats: &mut RenderStats,
+) {
+    stats.triangles_in += d.triangles.len();
+    let Scratch {
+        world,
+        normals,
+        clip,
+        codes,
+        screen,
+        vertex_light,
+        pending,
+        clipped,
+        clipper,
+    } = scratch;
+    let world = vertex::world_positions(d.positions, frame, world);
+    vertex::vertex_stage(world, frame, clip, codes, screen);
+    if shading != Shading::Flat {
+        vertex::world_normals(d.positions, d.triangles, frame, normals);
+    }
+    let stage = Stage {
+        frame,
+        tables,
+        drawable: d,
+        world,
+        surface: SurfaceModel::new(d.colour, &d.material, frame.ambient),
+        striation: match frame.striation {
+            true => d.fibre_axis.and_then(Striation::new),
+            false => None,
+        },
+    };
+    let geometry = Geometry {
+        clip,
+        codes,
+        screen,
+        clipper,
+    };
+    match shading {
+        Shading::Flat => flat_gouraud::draw_flat(stage, geometry, target, stats),
+        Shading::Gouraud => {
+            flat_gouraud::draw_gouraud(stage, geometry, normals, vertex_light, target, stats)
+        }
+        Shading::Phong => {
+            phong::draw_phong(stage, geometry, normals, pending, clipped, target, stats)
+        }
+    }
+}

@@ -1,0 +1,278 @@
+//! The vertex stage: every vertex of a drawable transformed and projected once per frame (world
+//! position, clip position, outcodes, screen position and, for smooth shading, an area-weighted
+//! normal), and the constants every triangle of the frame shares.
+//!
+//! Vertices inside every clip plane, almost all of them, are projected here rather than once
+//! per triangle; the others are only ever used through the clipper. Four vertices go through at
+//! a time: when all four are inside, which is almost always, the outcodes' inside test and the
+//! projection run in SIMD lanes, with the same operations lane for lane as one vertex at a time,
+//! so the same bits.
+
+use glam::{Mat3, Mat4, Vec3, Vec3A, Vec4};
+
+use crate::camera::{ndc_to_pixel, Camera, Projection};
+use crate::clip::{outcodes, GUARD_BAND};
+use crate::fixed::FDot8;
+use crate::raster::ScreenVertex;
+use crate::shade::{Eye, PreparedLights};
+use crate::simd::F32x4;
+
+use super::overlay::WIRE_HALF_WIDTH_PX;
+use super::RenderSettings;
+
+/// What every triangle of a frame shares.
+pub(super) struct FrameConstants {
+    pub view_proj: Mat4,
+    pub model: Mat4,
+    pub model_is_identity: bool,
+    pub normal_matrix: Mat3,
+    pub mirrored: bool,
+    pub width: f32,
+    pub height: f32,
+    pub eye: Eye,
+    pub lights: PreparedLights,
+    pub ambient: f32,
+    pub wire_half_width: Option<f32>,
+    pub striation: bool,
+}
+
+impl FrameConstants {
+    pub fn lights(&self) -> &PreparedLights {
+        &self.lights
+    }
+
+    /// [`FrameConstants::project`] of four clip positions given by their x, y, z and w lanes: the same
+    /// operations lane for lane, so the same bits.
+    #[inline]
+    pub fn project4(&self, [x, y, z, w]: [F32x4; 4]) -> [ScreenVertex; 4] {
+        let half = F32x4::splat(0.5);
+        let inv_w = F32x4::splat(1.0) / w;
+        let sx = (x * inv_w * half + half) * F32x4::splat(self.width);
+        let sy = (half - y * inv_w * half) * F32x4::splat(self.height);
+        let fixed = |v: F32x4| F32x4::from_bits(FDot8::from_f32x4(v));
+        F32x4::transpose4([fixed(sx), fixed(sy), z * inv_w, inv_w]).map(|v| {
+            let [x, y, z, inv_w] = v.to_array();
+            ScreenVertex {
+                x: FDot8(x.to_bits() as i32),
+                y: FDot8(y.to_bits() as i32),
+                z,
+                inv_w,
+            }
+        })
+    }
+
+    #[inline]
+    pub fn project(&self, clip: Vec4) -> ScreenVertex {
+        let inv_w = 1.0 / clip.w;
+        let (x, y) = ndc_to_pixel(clip.x * inv_w, clip.y * inv_w, self.width, self.height);
+        ScreenVertex {
+            x: FDot8::from_f32(x),
+            y: FDot8::from_f32(y),
+            z: clip.z * inv_w,
+            inv_w,
+        }
+    }
+}
+
+pub(super) fn frame_constants(
+    camera: &Camera,
+    settings: &RenderSettings,
+    width: u32,
+    height: u32,
+    factor: u32,
+) -> FrameConstants {
+    let view_proj = camera.view_projection(width as f32 / height as f32);
+    let eye = match camera.projection {
+        Projection::Perspective => Eye::At(camera.eye()),
+        Projection::Orthographic { .. } => {
+            Eye::Direction((camera.eye() - camera.target).normalize_or(Vec3::Z))
+        }
+    };
+    let linear = Mat3::from_mat4(settings.model);
+    FrameConstants {
+        view_proj,
+        model: settings.model,
+        model_is_identity: settings.model == Mat4::IDENTITY,
+        normal_matrix: linear.inverse().transpose(),
+        mirrored: linear.determinant() < 0.0,
+        width: width as f32,
+        height: height as f32,
+        eye,
+        lights: PreparedLights::new(&settings.lights),
+        ambient: settings.ambient,
+        wire_half_width: settings
+            .wireframe
+            .then_some(WIRE_HALF_WIDTH_PX * factor as f32),
+        striation: settings.striation,
+    }
+}
+
+/// Clip position and outcodes of every vertex, and for vertices inside every clip plane the
+/// screen position, projected once here rather than once per triangle (the others are only
+/// ever used through the clipper). Four vertices at a time: when all four are inside, which is
+/// almost always, the outcodes' inside test and the projection run in lanes.
+pub(super) fn vertex_stage(
+    world: &[Vec3],
+    frame: &FrameConstants,
+    clip: &mut Vec<Vec4>,
+    codes: &mut Vec<u8>,
+    screen: &mut Vec<ScreenVertex>,
+) {
+    clip.clear();
+    codes.clear();
+    screen.clear();
+    let one_by_one = |c: Vec4, codes: &mut Vec<u8>, screen: &mut Vec<ScreenVertex>| {
+        let code = outcodes(c);
+        codes.push(code);
+        screen.push(if code == 0 {
+            frame.project(c)
+        } else {
+            ScreenVertex::default()
+        });
+    };
+    let mut quads = world.chunks_exact(4);
+    for quad in &mut quads {
+        let c = [0, 1, 2, 3].map(|k| frame.view_proj * quad[k].extend(1.0));
+        clip.extend_from_slice(&c);
+        let [x, y, z, w] = F32x4::transpose4(c.map(F32x4::from_vec4));
+        // `outcodes`' inside test, lane for lane.
+        let (zero, g) = (F32x4::ZERO, F32x4::splat(GUARD_BAND) * w);
+        let inside = z
+            .ge(zero)
+            .and((w - z).ge(zero))
+            .and((x + g).ge(zero))
+            .and((g - x).ge(zero))
+            .and((y + g).ge(zero))
+            .and((g - y).ge(zero))
+            .and(F32x4::splat(f32::INFINITY).gt(w));
+        if inside.bitmask() == 0b1111 {
+            codes.extend_from_slice(&[0; 4]);
+            screen.extend_from_slice(&frame.project4([x, y, z, w]));
+        } else {
+            for &c in &c {
+                one_by_one(c, codes, screen);
+            }
+        }
+    }
+    for w in quads.remainder() {
+        let c = frame.view_proj * w.extend(1.0);
+        clip.push(c);
+        one_by_one(c, codes, screen);
+    }
+}
+
+/// Area-weighted vertex normals: each triangle adds its unnormalised cross product (twice its
+/// area along its normal) to its three vertices.
+fn vertex_normals(positions: &[Vec3], triangles: &[[u32; 3]], normals: &mut Vec<Vec3A>) {
+    normals.clear();
+    normals.resize(positions.len(), Vec3A::ZERO);
+    for t in triangles {
+        let [a, b, c] = t.map(|i| i as usize);
+        if a.max(b).max(c) >= positions.len() {
+            continue;
+        }
+        let [pa, pb, pc] = [a, b, c].map(|i| Vec3A::from(positions[i]));
+        let n = (pb - pa).cross(pc - pa);
+        normals[a] += n;
+        normals[b] += n;
+        normals[c] += n;
+    }
+}
+
+/// The drawable's positions in world space: its own under the identity model transform (the
+/// usual case), else transformed into `world`.
+pub(super) fn world_positions<'a>(
+    positions: &'a [Vec3],
+    frame: &FrameConstants,
+    world: &'a mut Vec<Vec3>,
+) -> &'a [Vec3] {
+    if frame.model_is_identity {
+        return positions;
+    }
+    world.clear();
+    world.extend(positions.iter().map(|&p| frame.model.transform_point3(p)));
+    world
+}
+
+/// Unit world-space vertex normals for smooth shading, from the object-space mesh.
+pub(super) fn world_normals(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    frame: &FrameConstants,
+    normals: &mut Vec<Vec3A>,
+) {
+    vertex_normals(positions, triangles, normals);
+    for n in normals {
+        let world_normal = if frame.model_is_identity {
+            *n
+        } else {
+            frame.normal_matrix * *n
+        };
+        *n = world_normal.normalize_or_zero();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::Camera;
+
+    /// The four-at-a-time vertex stage gives every vertex the clip position, outcodes and screen
+    /// position the one-vertex operations give it, bit for bit, inside the frustum or not.
+    #[test]
+    fn vertex_stage_in_lanes_matches_one_vertex_at_a_time() {
+        let camera = Camera {
+            distance: 2.0,
+            ..Camera::default()
+        };
+        let frame = frame_constants(&camera, &RenderSettings::default(), 640, 360, 1);
+        let mut state = 0x2545_f491_u32;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state as f32 / u32::MAX as f32 - 0.5
+        };
+        // Quads of vertices in view (which take the lanes), beside it, behind the eye or
+        // beyond the far plane, a few that are not positions at all, and mixed quads; 4001 of
+        // them, so the last quad is short.
+        let mut world: Vec<Vec3> = (0..4001)
+            .map(|i| {
+                let spread = [1.0, 1.0, 1.0, 8.0, 500.0][(i / 4 + i / 1000) % 5];
+                Vec3::new(next(), next(), next()) * spread
+            })
+            .collect();
+        world[7] = Vec3::new(f32::NAN, 0.0, 0.0);
+        world[13] = Vec3::new(0.0, f32::INFINITY, 0.0);
+        let (mut clip, mut codes, mut screen) = (Vec::new(), Vec::new(), Vec::new());
+        vertex_stage(&world, &frame, &mut clip, &mut codes, &mut screen);
+        assert_eq!((clip.len(), codes.len(), screen.len()), (4001, 4001, 4001));
+        let bits = |v: &ScreenVertex| (v.x, v.y, v.z.to_bits(), v.inv_w.to_bits());
+        let mut inside = 0;
+        for (i, w) in world.iter().enumerate() {
+            let c = frame.view_proj * w.extend(1.0);
+            let code = outcodes(c);
+            assert_eq!(
+                clip[i].to_array().map(f32::to_bits),
+                c.to_array().map(f32::to_bits)
+            );
+            assert_eq!(codes[i], code, "vertex {i} at {w}");
+            let expected = if code == 0 {
+                inside += 1;
+                frame.project(c)
+            } else {
+                ScreenVertex::default()
+            };
+            assert_eq!(bits(&screen[i]), bits(&expected), "vertex {i} at {w}");
+        }
+        assert!(inside > 2000 && inside < 3900, "{inside} of 4001 inside");
+        // Both paths ran: quads wholly inside (lanes) and quads partly outside (one by one).
+        let quads = codes.chunks_exact(4);
+        let whole = quads.clone().filter(|q| q.iter().all(|&c| c == 0)).count();
+        let mixed = quads.filter(|q| q.contains(&0) && q.iter().any(|&c| c != 0));
+        assert!(
+            whole > 300 && mixed.count() > 10,
+            "{whole} quads wholly inside"
+        );
+    }
+}
