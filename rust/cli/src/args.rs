@@ -4,35 +4,55 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use myomorph_core::import::MeshUnits;
-use myomorph_core::mesh::MAX_SUBDIVISION_DEPTH;
-use myomorph_core::presets;
-use myomorph_core::viewer::{
-    ContractionKindParam as ContractionKind, LightParam as Light, ModeParam,
-    ShadingParam as Shading,
+use myomorph_core::{
+    preset_json, ContractionKindParam as ContractionKind, LightParam as Light, MeshUnits,
+    ModeParam, Range, ShadingParam as Shading, BULGE, DEGREE, DISTANCE, MAX_DEPTH, MAX_DIMENSION,
+    MAX_FRAMES, MIN_FRAMES, PRESET_IDS,
 };
 
-pub const USAGE: &str = "usage:
+/// What `myomorph help` prints; the ranges come from the core's limits.
+pub fn usage() -> String {
+    format!(
+        "usage:
   myomorph render [options]   write PNG frames of a contraction
-      --preset ID              fusiform, biceps, bipennate or arm (default fusiform)
+      --preset ID              {presets} (default fusiform)
       --model FILE             a model file (Myomorph JSON, OBJ, glTF, GLB) instead of a preset
       --units auto|m|cm|mm     the unit of a mesh file's coordinates (default auto: glTF in metres, OBJ guessed from its size)
-      --width N --height N     frame size in pixels (default 640×480)
-      --depth N                belly subdivision depth 0..=7 (default 5)
+      --width N --height N     frame size in pixels, 1..={MAX_DIMENSION} (default 640×480)
+      --depth N                belly subdivision depth 0..={MAX_DEPTH} (default 5)
       --kind isotonic|isometric
-      --degree X               isotonic degree or isometric tension, 0..=1 (default 1)
-      --k X                    isometric bulge control (default 1.5)
-      --frames N               frames in the contraction, 2..=240 (default 2: relaxed and final)
+      --degree X               isotonic degree or isometric tension, {degree} (default 1)
+      --k X                    isometric bulge control, {k} (default 1.5)
+      --frames N               frames in the contraction, {MIN_FRAMES}..={MAX_FRAMES} (default 2: relaxed and final)
       --mode exact|morph       how in-between frames are made (default exact)
       --frame-range A..B       only frames A to B−1 (A..=B includes B)
       --yaw DEG --pitch DEG    camera orbit (default 0, 0)
-      --distance M             camera distance (default: frame the model)
+      --distance M             camera distance, {distance} metres (default: frame the model)
       --light X,Y,Z,INTENSITY,RRGGBB       a point light (repeatable; default one white light)
       --shading flat|gouraud|phong         (default phong)
       --aa --wire --striation --show-lights
       --out DIR                output folder (default frames)
   myomorph bench [--scenario NAME]... [--frames N]
-      prints a JSON array of median frame times, one object per scenario";
+      prints a JSON array of median frame times, one object per scenario",
+        presets = preset_list(),
+        degree = span(DEGREE),
+        k = span(BULGE),
+        distance = span(DISTANCE),
+    )
+}
+
+/// A range as the messages write it: `0.1..=4`.
+fn span(range: Range) -> String {
+    format!("{}..={}", range.min, range.max)
+}
+
+/// The preset ids as a sentence: `fusiform, biceps, bipennate or arm`.
+fn preset_list() -> String {
+    match PRESET_IDS.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => PRESET_IDS.join(""),
+    }
+}
 
 #[derive(Debug, PartialEq)]
 pub enum ArgError {
@@ -43,7 +63,8 @@ pub enum ArgError {
     BadValue {
         option: &'static str,
         value: String,
-        expected: &'static str,
+        /// What the option takes, in words or as a range.
+        expected: String,
     },
 }
 
@@ -107,43 +128,48 @@ pub enum Command {
     Help,
 }
 
+fn bad_value(option: &'static str, value: &str, expected: impl Into<String>) -> ArgError {
+    ArgError::BadValue {
+        option,
+        value: value.to_string(),
+        expected: expected.into(),
+    }
+}
+
 fn number<T: std::str::FromStr>(
     option: &'static str,
     value: &str,
-    expected: &'static str,
+    expected: &str,
 ) -> Result<T, ArgError> {
-    value.parse().map_err(|_| ArgError::BadValue {
-        option,
-        value: value.to_string(),
-        expected,
-    })
+    value
+        .parse()
+        .map_err(|_| bad_value(option, value, expected))
 }
 
-fn in_range(
+/// A number in `range`, which the message names when it is not.
+fn number_in<T: std::str::FromStr + Into<f64> + Copy>(
     option: &'static str,
-    value: f64,
-    lo: f64,
-    hi: f64,
-    expected: &'static str,
-) -> Result<f64, ArgError> {
-    if value.is_finite() && (lo..=hi).contains(&value) {
-        Ok(value)
-    } else {
-        Err(ArgError::BadValue {
-            option,
-            value: value.to_string(),
-            expected,
-        })
+    value: &str,
+    range: Range,
+) -> Result<T, ArgError> {
+    let parsed: T = number(option, value, &span(range))?;
+    match range.contains(parsed.into()) {
+        true => Ok(parsed),
+        false => Err(bad_value(option, value, span(range))),
+    }
+}
+
+/// A count's range, for [`number_in`].
+fn counts(min: usize, max: usize) -> Range {
+    Range {
+        min: min as f64,
+        max: max as f64,
     }
 }
 
 /// `X,Y,Z,INTENSITY,RRGGBB`, as in the page's link; the colour is sRGB.
 fn light(value: &str) -> Result<Light, ArgError> {
-    let bad = || ArgError::BadValue {
-        option: "--light",
-        value: value.to_string(),
-        expected: "X,Y,Z,INTENSITY,RRGGBB",
-    };
+    let bad = || bad_value("--light", value, "X,Y,Z,INTENSITY,RRGGBB");
     let fields: Vec<&str> = value.split(',').collect();
     let [x, y, z, intensity, colour] = fields[..] else {
         return Err(bad());
@@ -167,11 +193,7 @@ fn light(value: &str) -> Result<Light, ArgError> {
 }
 
 fn frame_range(value: &str) -> Result<(u32, u32), ArgError> {
-    let bad = || ArgError::BadValue {
-        option: "--frame-range",
-        value: value.to_string(),
-        expected: "A..B or A..=B",
-    };
+    let bad = || bad_value("--frame-range", value, "A..B or A..=B");
     let (a, b, inclusive) = if let Some((a, b)) = value.split_once("..=") {
         (a, b, true)
     } else {
@@ -231,107 +253,47 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
         match option.as_str() {
             "--preset" => {
                 let id = value("--preset")?;
-                if presets::preset_json(id).is_none() {
-                    return Err(ArgError::BadValue {
-                        option: "--preset",
-                        value: id.into(),
-                        expected: "fusiform, biceps, bipennate or arm",
-                    });
+                if preset_json(id).is_none() {
+                    return Err(bad_value("--preset", id, preset_list()));
                 }
                 r.preset = id.into();
             }
             "--model" => r.model = Some(PathBuf::from(value("--model")?)),
             "--units" => {
                 let v = value("--units")?;
-                r.units = MeshUnits::parse(v).ok_or_else(|| ArgError::BadValue {
-                    option: "--units",
-                    value: v.into(),
-                    expected: "auto, m, cm or mm",
-                })?;
+                r.units = MeshUnits::parse(v)
+                    .ok_or_else(|| bad_value("--units", v, "auto, m, cm or mm"))?;
             }
             "--mode" => {
                 r.mode = match value("--mode")? {
                     "exact" => ModeParam::Exact,
                     "morph" => ModeParam::Morph,
-                    v => {
-                        return Err(ArgError::BadValue {
-                            option: "--mode",
-                            value: v.into(),
-                            expected: "exact or morph",
-                        })
-                    }
+                    v => return Err(bad_value("--mode", v, "exact or morph")),
                 }
             }
             "--width" => r.width = number("--width", value("--width")?, "a width in pixels")?,
             "--height" => r.height = number("--height", value("--height")?, "a height in pixels")?,
             "--depth" => {
-                r.depth = number("--depth", value("--depth")?, "0..=7")?;
-                in_range(
-                    "--depth",
-                    r.depth as f64,
-                    0.0,
-                    MAX_SUBDIVISION_DEPTH as f64,
-                    "0..=7",
-                )?;
+                r.depth = number_in("--depth", value("--depth")?, counts(0, MAX_DEPTH as usize))?
             }
             "--kind" => {
                 r.kind = match value("--kind")? {
                     "isotonic" => ContractionKind::Isotonic,
                     "isometric" => ContractionKind::Isometric,
-                    v => {
-                        return Err(ArgError::BadValue {
-                            option: "--kind",
-                            value: v.to_string(),
-                            expected: "isotonic or isometric",
-                        })
-                    }
+                    v => return Err(bad_value("--kind", v, "isotonic or isometric")),
                 }
             }
-            "--degree" => {
-                r.degree = in_range(
-                    "--degree",
-                    number("--degree", value("--degree")?, "0..=1")?,
-                    0.0,
-                    1.0,
-                    "0..=1",
-                )?
-            }
-            "--k" => {
-                r.k = in_range(
-                    "--k",
-                    number("--k", value("--k")?, "0.1..=4")?,
-                    0.1,
-                    4.0,
-                    "0.1..=4",
-                )?
-            }
+            "--degree" => r.degree = number_in("--degree", value("--degree")?, DEGREE)?,
+            "--k" => r.k = number_in("--k", value("--k")?, BULGE)?,
             "--frames" => {
-                r.frames = number(
-                    "--frames",
-                    value("--frames")?,
-                    "a frame count from 2 to 240",
-                )?;
-                in_range(
-                    "--frames",
-                    r.frames as f64,
-                    2.0,
-                    240.0,
-                    "a frame count from 2 to 240",
-                )?;
+                let frames = counts(MIN_FRAMES, MAX_FRAMES);
+                r.frames = number_in("--frames", value("--frames")?, frames)?;
             }
             "--frame-range" => r.range = frame_range(value("--frame-range")?)?,
             "--yaw" => r.yaw_deg = number("--yaw", value("--yaw")?, "degrees")?,
             "--pitch" => r.pitch_deg = number("--pitch", value("--pitch")?, "degrees")?,
             "--distance" => {
-                let distance: f32 = number("--distance", value("--distance")?, "metres")?;
-                in_range(
-                    "--distance",
-                    distance as f64,
-                    1e-2,
-                    100.0,
-                    "0.01..=100 metres",
-                )?;
-                r.distance = Some(distance);
+                r.distance = Some(number_in("--distance", value("--distance")?, DISTANCE)?)
             }
             "--light" => r.lights.push(light(value("--light")?)?),
             "--shading" => {
@@ -339,13 +301,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
                     "flat" => Shading::Flat,
                     "gouraud" => Shading::Gouraud,
                     "phong" => Shading::Phong,
-                    v => {
-                        return Err(ArgError::BadValue {
-                            option: "--shading",
-                            value: v.to_string(),
-                            expected: "flat, gouraud or phong",
-                        })
-                    }
+                    v => return Err(bad_value("--shading", v, "flat, gouraud or phong")),
                 }
             }
             "--aa" => r.aa = true,
@@ -356,12 +312,10 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
             other => return Err(ArgError::UnknownOption(other.to_string())),
         }
     }
-    if r.width == 0 || r.height == 0 || r.width > 4096 || r.height > 4096 {
-        return Err(ArgError::BadValue {
-            option: "--width/--height",
-            value: format!("{}×{}", r.width, r.height),
-            expected: "1..=4096 each",
-        });
+    if r.width == 0 || r.height == 0 || r.width > MAX_DIMENSION || r.height > MAX_DIMENSION {
+        let size = format!("{}×{}", r.width, r.height);
+        let expected = format!("1..={MAX_DIMENSION} each");
+        return Err(bad_value("--width/--height", &size, expected));
     }
     Ok(r)
 }
@@ -381,14 +335,7 @@ fn parse_bench(args: &[String]) -> Result<BenchArgs, ArgError> {
         match option.as_str() {
             "--scenario" => b.scenarios.push(value("--scenario")?.to_string()),
             "--frames" => {
-                b.frames = number("--frames", value("--frames")?, "a frame count ≥ 1")?;
-                in_range(
-                    "--frames",
-                    b.frames as f64,
-                    1.0,
-                    100_000.0,
-                    "a frame count ≥ 1",
-                )?;
+                b.frames = number_in("--frames", value("--frames")?, counts(1, 100_000))?;
             }
             other => return Err(ArgError::UnknownOption(other.to_string())),
         }

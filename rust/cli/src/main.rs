@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use args::{ArgError, BenchArgs, Command, RenderArgs, USAGE};
-use myomorph_core::bench_scenes::{scenario, scenario_names};
-use myomorph_core::render::Renderer;
-use myomorph_core::viewer::{LightParam, ViewParams, Viewer};
+use args::{usage, ArgError, BenchArgs, Command, RenderArgs};
+use myomorph_core::{
+    bench_scenario, bench_scenarios, LightParam, Renderer, Session, ViewParams, DEFAULT_AMBIENT,
+    DEFAULT_LIGHT,
+};
 use serde::Serialize;
 
 #[derive(Debug)]
@@ -33,7 +34,7 @@ enum CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Args(e) => write!(f, "{e}\n\n{USAGE}"),
+            CliError::Args(e) => write!(f, "{e}\n\n{}", usage()),
             CliError::Io { path, error } => write!(f, "{}: {error}", path.display()),
             CliError::Png { path, error } => write!(f, "{}: {error}", path.display()),
             CliError::Model(message) => f.write_str(message),
@@ -41,7 +42,7 @@ impl fmt::Display for CliError {
                 write!(
                     f,
                     "unknown scenario `{name}`; known: {}",
-                    scenario_names().join(", ")
+                    bench_scenarios().join(", ")
                 )
             }
         }
@@ -56,7 +57,7 @@ fn main() -> ExitCode {
             Command::Render(r) => render(&r),
             Command::Bench(b) => bench(&b),
             Command::Help => {
-                println!("{USAGE}");
+                println!("{}", usage());
                 Ok(())
             }
         });
@@ -114,12 +115,13 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
         ],
         pos: [0.0; 3],
         rot: [0.0; 3],
-        ambient: 0.15,
+        ambient: DEFAULT_AMBIENT as f32,
         lights: if r.lights.is_empty() {
+            let l = DEFAULT_LIGHT;
             vec![LightParam {
-                position: [0.12, 0.18, 0.3],
-                intensity: 0.9,
-                colour: 0xffffff,
+                position: [l.x as f32, l.y as f32, l.z as f32],
+                intensity: l.intensity as f32,
+                colour: l.rgb(),
             }]
         } else {
             r.lights.clone()
@@ -134,10 +136,10 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
         path: r.out.clone(),
         error,
     })?;
-    let mut viewer = Viewer::new(r.width, r.height);
-    viewer.set_light_markers(r.show_lights);
+    let mut session = Session::new(r.width, r.height);
+    session.set_light_markers(r.show_lights);
     let first = params(r, 0, [0.0, 0.0, 0.3, 0.0, 0.0, 0.0]);
-    viewer
+    session
         .set_params(first.clone())
         .map_err(|e| CliError::Model(e.to_string()))?;
     let summary = match &r.model {
@@ -150,19 +152,19 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
             );
-            viewer.load_file(&name, &bytes, r.units)
+            session.load_file(&name, &bytes, r.units)
         }
-        None => viewer.use_preset(&r.preset),
+        None => session.use_preset(&r.preset),
     }
     .map_err(|e| CliError::Model(e.to_string()))?;
     let frames = r.range.0..r.range.1.min(r.frames);
     let count = frames.len();
     for i in frames {
-        viewer
+        session
             .set_params(params(r, i, summary.view))
             .map_err(|e| CliError::Model(e.to_string()))?;
-        viewer.render();
-        let fb = viewer.renderer().framebuffer();
+        session.render();
+        let fb = session.renderer().framebuffer();
         write_png(
             &r.out.join(format!("frame_{i:04}.png")),
             fb.width(),
@@ -194,23 +196,22 @@ struct BenchResult {
 
 fn bench(b: &BenchArgs) -> Result<(), CliError> {
     let names = if b.scenarios.is_empty() {
-        scenario_names()
+        bench_scenarios()
     } else {
         b.scenarios.clone()
     };
     let mut results = Vec::new();
     for name in names {
-        let scene = scenario(&name).ok_or_else(|| CliError::UnknownScenario(name.clone()))?;
-        let drawables = scene.drawables();
+        let scene = bench_scenario(&name).ok_or_else(|| CliError::UnknownScenario(name.clone()))?;
         let mut renderer = Renderer::new(scene.width, scene.height);
         // Warm-up frames grow the scratch buffers and the caches; they are not timed.
         for _ in 0..3 {
-            renderer.render(&drawables, &scene.camera, &scene.settings);
+            renderer.render(scene.drawables(), &scene.camera, &scene.settings);
         }
         let mut times: Vec<f64> = (0..b.frames)
             .map(|_| {
                 let start = Instant::now();
-                renderer.render(&drawables, &scene.camera, &scene.settings);
+                renderer.render(scene.drawables(), &scene.camera, &scene.settings);
                 std::hint::black_box(renderer.framebuffer().color());
                 start.elapsed().as_secs_f64() * 1e3
             })

@@ -3,19 +3,16 @@
 //! the floor of any frame that has to clear everything.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use myomorph_core::bench_scenes::{scenario, scenario_names};
-use myomorph_core::framebuffer::Framebuffer;
-use myomorph_core::render::Renderer;
+use myomorph_core::{bench_scenario, bench_scenarios, Framebuffer, Renderer};
 
 fn scenarios(c: &mut Criterion) {
     let mut group = c.benchmark_group("render");
     group.sample_size(20);
-    for name in scenario_names() {
-        let scene = scenario(&name).expect("every listed scenario builds");
-        let drawables = scene.drawables();
+    for name in bench_scenarios() {
+        let scene = bench_scenario(&name).expect("every listed scenario builds");
         let mut renderer = Renderer::new(scene.width, scene.height);
         group.bench_function(&name, |b| {
-            b.iter(|| renderer.render(&drawables, &scene.camera, &scene.settings))
+            b.iter(|| renderer.render(scene.drawables(), &scene.camera, &scene.settings))
         });
     }
     group.finish();

@@ -20,12 +20,17 @@ use crate::shade::{Light, Shading};
 /// One benchmark scenario: meshes, camera, settings and frame size.
 #[derive(Clone, Debug)]
 pub struct BenchScene {
+    /// The scenario's name, as `myomorph bench --scenario` takes it.
     pub name: String,
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
     /// Meshes with their linear colours.
     pub meshes: Vec<(Mesh, Vec3)>,
+    /// Where the scenario is seen from.
     pub camera: Camera,
+    /// How it is drawn.
     pub settings: RenderSettings,
 }
 
@@ -37,6 +42,7 @@ impl BenchScene {
             .map(|(mesh, colour)| Drawable::from_mesh(mesh, *colour))
     }
 
+    /// Triangles in every frame.
     pub fn triangles(&self) -> usize {
         self.meshes.iter().map(|(m, _)| m.triangles.len()).sum()
     }
@@ -65,9 +71,7 @@ pub fn bench_scenario(name: &str) -> Option<BenchScene> {
         return Some(arm());
     }
     let depth: u32 = name.strip_prefix("report-depth-")?.parse().ok()?;
-    (1..=MAX_DEPTH)
-        .contains(&depth)
-        .then(|| report(depth))
+    (1..=MAX_DEPTH).contains(&depth).then(|| report(depth))
 }
 
 const MUSCLE_RED: Vec3 = Vec3::new(0.58, 0.08, 0.07);

@@ -12,23 +12,32 @@
 
 use glam::{Mat3, Mat4, Vec3};
 
+/// How the camera maps the view onto the image.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
+    /// Perspective projection with the camera's `fov_y`.
     Perspective,
     /// Parallel projection showing `height` world units from the bottom of the view to the top.
     Orthographic {
+        /// Height of the view, metres.
         height: f32,
     },
 }
 
+/// A camera orbiting a target point; see the module note for its orientation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// Turn about the world's y axis, radians; positive turns the view to the left.
     pub yaw: f32,
+    /// Tilt about the camera's own x axis, radians; positive lifts the view direction.
     pub pitch: f32,
+    /// Distance from the eye to `target`, metres.
     pub distance: f32,
+    /// The world point the camera orbits and looks at.
     pub target: Vec3,
     /// Vertical field of view of the perspective projection, radians.
     pub fov_y: f32,
+    /// Perspective or orthographic.
     pub projection: Projection,
 }
 
@@ -96,10 +105,12 @@ impl Camera {
         self.distance * NEAR_FRACTION
     }
 
+    /// Distance from the eye to the far clip plane.
     pub fn far(&self) -> f32 {
         self.distance * FAR_FRACTION
     }
 
+    /// The world-to-view matrix: the eye at the origin looking along −z, +y up.
     pub fn view(&self) -> Mat4 {
         let (_, up) = self.view_plane_axes();
         Mat4::look_at_rh(self.eye(), self.target, up)
@@ -118,6 +129,7 @@ impl Camera {
         }
     }
 
+    /// World to clip space for a view `aspect` = width / height: projection · view.
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
         self.projection_matrix(aspect) * self.view()
     }

@@ -22,8 +22,11 @@ pub enum ContractionKind {
 /// the isometric bulge control k.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contraction {
+    /// Isotonic or isometric.
     pub kind: ContractionKind,
+    /// The degree d (isotonic) or tension t (isometric), in [0, 1].
     pub amount: f64,
+    /// The isometric bulge control k.
     pub bulge: f64,
 }
 
@@ -60,12 +63,16 @@ pub fn section_scale(relaxed: f64, length: f64) -> f64 {
 /// Semi-axes of an ellipsoidal belly: `a` across (x), `b` through (y), `c` half the length (z).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BellyShape {
+    /// Semi-axis across (x).
     pub a: f64,
+    /// Semi-axis through (y).
     pub b: f64,
+    /// Semi-axis along (z), half the belly's length.
     pub c: f64,
 }
 
 impl BellyShape {
+    /// Volume of the ellipsoid, 4/3·π·a·b·c.
     pub fn volume(&self) -> f64 {
         4.0 / 3.0 * PI * self.a * self.b * self.c
     }

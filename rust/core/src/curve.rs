@@ -18,8 +18,11 @@ use glam::{DMat3, DVec3};
 /// An infinite cylinder: `axis` (unit) through `centre`, of `radius`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WrapCylinder {
+    /// A point on the axis.
     pub centre: DVec3,
+    /// Unit direction of the axis.
     pub axis: DVec3,
+    /// Radius, in the units of `centre` (metres in a model).
     pub radius: f64,
 }
 
@@ -57,6 +60,7 @@ pub struct Curve {
 }
 
 impl Curve {
+    /// The plain Bézier through `points`, with no wrap cylinder.
     pub fn new(points: [DVec3; 4]) -> Curve {
         Curve::wrapping(points, None)
     }
@@ -100,10 +104,12 @@ impl Curve {
         self.wrap.is_some()
     }
 
+    /// Arc length from origin to insertion, wrap included.
     pub fn length(&self) -> f64 {
         self.arc[ARC_SAMPLES]
     }
 
+    /// The four Bézier points, origin first, before any push out of the cylinder.
     pub fn points(&self) -> &[DVec3; 4] {
         &self.points
     }
@@ -121,6 +127,7 @@ impl Curve {
         (i as f64 - 1.0 + within) / ARC_SAMPLES as f64
     }
 
+    /// The point at arc length `s` from the origin, clamped to the path.
     pub fn point_at(&self, s: f64) -> DVec3 {
         self.at(self.parameter_at(s))
     }

@@ -78,8 +78,11 @@ impl ForceParams {
 /// One sample of the force-length curves, for plotting.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurvePoint {
+    /// l̃, the fibre length over the optimal fibre length.
     pub normalised_fibre_length: f64,
+    /// f_L(l̃), the active force-length multiplier.
     pub active: f64,
+    /// f_PE(l̃), the passive force-length multiplier.
     pub passive: f64,
 }
 

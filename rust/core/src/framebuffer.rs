@@ -23,13 +23,18 @@ pub const ENCODE_ENTRIES: usize = 4096;
 /// An inclusive rectangle of samples; empty when `x0 > x1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rect {
+    /// Leftmost column.
     pub x0: i32,
+    /// Top row.
     pub y0: i32,
+    /// Rightmost column, included.
     pub x1: i32,
+    /// Bottom row, included.
     pub y1: i32,
 }
 
 impl Rect {
+    /// The empty rectangle that [`Rect::include`] grows from.
     pub const EMPTY: Rect = Rect {
         x0: i32::MAX,
         y0: i32::MAX,
@@ -37,10 +42,12 @@ impl Rect {
         y1: i32::MIN,
     };
 
+    /// Whether the rectangle holds no sample.
     pub fn is_empty(&self) -> bool {
         self.x0 > self.x1 || self.y0 > self.y1
     }
 
+    /// Grows `self` to the smallest rectangle holding both it and `other`.
     #[inline]
     pub fn include(&mut self, other: Rect) {
         self.x0 = self.x0.min(other.x0);
@@ -50,6 +57,7 @@ impl Rect {
     }
 }
 
+/// A colour buffer (RGBA8 sRGB) and a depth buffer of `width` × `height` samples.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
@@ -66,6 +74,7 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
+    /// A `width` × `height` buffer of transparent black at the far depth.
     pub fn new(width: u32, height: u32) -> Framebuffer {
         let n = width as usize * height as usize;
         Framebuffer {
@@ -86,10 +95,12 @@ impl Framebuffer {
         }
     }
 
+    /// Width in samples: pixels, unless this is a supersample buffer.
     pub fn width(&self) -> u32 {
         self.width
     }
 
+    /// Height in samples: pixels, unless this is a supersample buffer.
     pub fn height(&self) -> u32 {
         self.height
     }
@@ -99,6 +110,7 @@ impl Framebuffer {
         &self.color
     }
 
+    /// z/w per sample in [0, 1], nearer is smaller, row-major, top row first.
     pub fn depth(&self) -> &[f32] {
         &self.depth
     }

@@ -60,13 +60,13 @@ pub use import::{
 pub use limits::{
     DefaultLight, Lights, Limits, Max, Range, Setting, AMBIENT, BULGE, DEFAULT_AMBIENT,
     DEFAULT_BULGE, DEFAULT_DEGREE, DEFAULT_DEPTH, DEFAULT_FRAMES, DEFAULT_LIGHT, DEFAULT_SPEED,
-    DEGREE, DISTANCE, INTENSITY, MAX_DEPTH, MAX_DIMENSION, MAX_FILE_BYTES, MAX_FRAMES,
-    MAX_LIGHTS, MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
+    DEGREE, DISTANCE, INTENSITY, MAX_DEPTH, MAX_DIMENSION, MAX_FILE_BYTES, MAX_FRAMES, MAX_LIGHTS,
+    MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
 };
 pub use mesh::{enclosed_volume, Mesh, TopologyError};
 pub use model::{
-    Attachment, BellySize, Bellies, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd,
-    Hinge, MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Tendons,
+    Attachment, Bellies, BellySize, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd, Hinge,
+    MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Tendons,
 };
 pub use morph::{Correspondence, Morph, MorphError};
 pub use open::LoadError;
@@ -78,9 +78,7 @@ pub use posed::{PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
 pub use render::{Drawable, RenderSettings, RenderStats, Renderer, SUPERSAMPLING};
 pub use scene::{Animation, FrameMode, MuscleReadout, PosedScene, SceneError, Settings};
-pub use session::{
-    fit_view, force_length_samples, part_drawable, ModelSummary, Session,
-};
+pub use session::{fit_view, force_length_samples, part_drawable, ModelSummary, Session};
 pub use shade::{Light, Material, Shading};
 
 #[cfg(feature = "scenes")]

@@ -14,7 +14,6 @@ pub fn position_key(p: Vec3) -> [u32; 3] {
     p.to_array().map(|c| (c + 0.0).to_bits())
 }
 
-
 /// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64:
 /// exact for any closed, consistently wound mesh, whatever its shape or position. Measuring from
 /// the first vertex rather than the origin keeps the f64 products small.
@@ -32,31 +31,44 @@ pub fn enclosed_volume(positions: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
         / 6.0
 }
 
+/// An indexed triangle mesh: positions, and triangles counter-clockwise seen from outside.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
+    /// Each triangle's three indices into `positions`.
     pub triangles: Vec<[u32; 3]>,
 }
 
 /// What is wrong with a mesh that should enclose a volume.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum TopologyError {
+    /// A triangle uses a vertex the mesh does not have.
     IndexOutOfRange {
+        /// The triangle's index.
         triangle: usize,
+        /// The vertex index it uses.
         index: u32,
+        /// Vertices in the mesh.
         vertices: usize,
     },
+    /// A triangle uses one vertex twice.
     DegenerateTriangle {
+        /// The triangle's index.
         triangle: usize,
     },
     /// A directed edge used by two triangles: neighbours disagree about winding.
     InconsistentWinding {
+        /// The vertex the directed edge leaves.
         from: u32,
+        /// The vertex it reaches.
         to: u32,
     },
     /// An edge with no triangle on its other side.
     OpenEdge {
+        /// The vertex the directed edge leaves.
         from: u32,
+        /// The vertex it reaches.
         to: u32,
     },
 }
@@ -166,6 +178,7 @@ impl Mesh {
         }
     }
 
+    /// The corner positions of triangle `t`, in winding order.
     pub fn triangle(&self, t: usize) -> [Vec3; 3] {
         let [a, b, c] = self.triangles[t];
         [

@@ -30,7 +30,9 @@ pub fn blend(from: &[Vec3], to: &[Vec3], t: f32, out: &mut [Vec3]) {
 /// How a morph's two meshes were put in correspondence.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Correspondence {
+    /// The meshes share topology: vertex i of one is vertex i of the other.
     ByIndex,
+    /// Triangles of one mesh were matched to triangles of the other.
     MatchedTriangles,
 }
 
@@ -43,14 +45,19 @@ pub struct TriangleMatch {
     pub rotation: u8,
 }
 
+/// Why two meshes cannot be morphed.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum MorphError {
+    /// A mesh has no triangles.
     EmptyMesh {
+        /// Which mesh: `"first"` or `"second"`.
         which: &'static str,
     },
     /// A triangle names a vertex the mesh does not have.
     BadIndex {
+        /// Which mesh: `"first"` or `"second"`.
         which: &'static str,
+        /// The triangle's index in that mesh.
         triangle: usize,
     },
 }
@@ -74,9 +81,13 @@ impl std::error::Error for MorphError {}
 /// Two meshes in vertex correspondence, ready to blend.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Morph {
+    /// Vertex positions at t = 0.
     pub from: Vec<Vec3>,
+    /// Vertex positions at t = 1, one for each of `from`.
     pub to: Vec<Vec3>,
+    /// Triangles over the morph's vertices, the same at every t.
     pub triangles: Vec<[u32; 3]>,
+    /// How the two meshes were put in correspondence.
     pub correspondence: Correspondence,
 }
 

@@ -128,7 +128,8 @@ impl Opened {
 
 /// The built-in preset `id`.
 pub(crate) fn preset(id: &str) -> Result<Model, LoadError> {
-    let text = presets::preset_json(id).ok_or_else(|| LoadError::UnknownPreset { id: id.into() })?;
+    let text =
+        presets::preset_json(id).ok_or_else(|| LoadError::UnknownPreset { id: id.into() })?;
     Model::from_json(text).map_err(|error| LoadError::Preset {
         id: id.into(),
         error,

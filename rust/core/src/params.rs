@@ -232,7 +232,11 @@ impl ViewParams {
         check_range("frames", self.frames as f64, frames)?;
         let frame = count_range(0, self.frames as usize - 1);
         check_range("frame", self.frame as f64, frame)?;
-        check_range("depth", self.depth as f64, count_range(0, MAX_DEPTH as usize))?;
+        check_range(
+            "depth",
+            self.depth as f64,
+            count_range(0, MAX_DEPTH as usize),
+        )?;
         check_range("ambient", self.ambient as f64, AMBIENT)?;
         check_finite("cam", &self.cam)?;
         check_range("cam", self.cam[2] as f64, DISTANCE)?;

@@ -11,9 +11,9 @@ use glam::{Mat4, Vec3};
 use crate::camera::{Camera, Projection};
 use crate::mesh::Mesh;
 use crate::model::Model;
+use crate::posed::PosedPart;
 use crate::presets;
 use crate::render::{Drawable, RenderSettings, Renderer};
-use crate::posed::PosedPart;
 use crate::scene::{Animation, PosedScene, Settings};
 use crate::shade::{Light, Shading};
 
@@ -38,14 +38,19 @@ const NAMES: [&str; 11] = [
 /// One reference scene: what to draw, from where, how, and at what size.
 #[derive(Clone, Debug)]
 pub struct ReferenceScene {
+    /// The scene's name, also its PNG's file stem.
     pub name: &'static str,
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
     /// Closed parts of the posed preset, striated along their fibres when striation is on.
     pub parts: Vec<PosedPart>,
     /// Open meshes, drawn after the parts and lit from both sides, with their linear colours.
     pub open_meshes: Vec<(Mesh, Vec3)>,
+    /// Where the scene is seen from.
     pub camera: Camera,
+    /// How it is drawn.
     pub settings: RenderSettings,
 }
 
@@ -179,8 +184,9 @@ pub fn reference_scene(name: &str) -> Option<ReferenceScene> {
 
 /// The default fusiform preset, relaxed, at subdivision depth `depth`.
 fn fusiform(depth: u32) -> Vec<PosedPart> {
-    let model = Model::from_json(presets::preset_json("fusiform").expect("the fusiform preset exists"))
-        .expect("the fusiform preset is valid");
+    let model =
+        Model::from_json(presets::preset_json("fusiform").expect("the fusiform preset exists"))
+            .expect("the fusiform preset is valid");
     let animation = Animation::new(
         &model,
         Settings {
@@ -267,11 +273,11 @@ mod tests {
 
     #[test]
     fn every_named_scene_builds_under_its_own_name() {
-        for name in names() {
-            let scene = scene(name).unwrap_or_else(|| panic!("{name} does not build"));
+        for name in reference_scene_names() {
+            let scene = reference_scene(name).unwrap_or_else(|| panic!("{name} does not build"));
             assert_eq!(scene.name, name);
             assert!(!scene.parts.is_empty(), "{name} has no parts");
         }
-        assert!(scene("nope").is_none());
+        assert!(reference_scene("nope").is_none());
     }
 }

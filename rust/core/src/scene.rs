@@ -24,11 +24,9 @@
 //! length, activation). `force::force_length_curves` gives the curves to plot them against.
 //!
 //! ```
-//! use myomorph_core::model::Model;
-//! use myomorph_core::presets;
-//! use myomorph_core::scene::{Animation, FrameMode, PosedScene, Settings};
+//! use myomorph_core::{preset_json, Animation, FrameMode, Model, PosedScene, Settings};
 //!
-//! let model = Model::from_json(presets::preset_json("arm").unwrap())?;
+//! let model = Model::from_json(preset_json("arm").unwrap())?;
 //! let mut animation = Animation::new(&model, Settings { depth: 3, frames: 30, ..Settings::default() })?;
 //! let mut scene = PosedScene::default();
 //! animation.pose(29, &mut scene)?; // allocates the parts once
@@ -64,10 +62,10 @@ pub enum FrameMode {
     Morph,
 }
 
-
 /// Everything about an animation that is not the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
+    /// Isotonic or isometric.
     pub contraction: ContractionKind,
     /// The final frame's degree (isotonic) or tension (isometric), in [0, 1].
     pub amount: f64,
@@ -75,6 +73,7 @@ pub struct Settings {
     pub bulge: Option<f64>,
     /// N, from 2 to 240.
     pub frames: usize,
+    /// How the frames between relaxed and final are made.
     pub mode: FrameMode,
     /// Subdivision depth, 0 to 7: a belly has 12·4^depth triangles.
     pub depth: u32,
@@ -94,6 +93,7 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// Checks every setting against its range, naming the first one out of it.
     pub fn validate(&self) -> Result<(), SceneError> {
         let setting = |name, message: String| Err(SceneError::Setting { name, message });
         if !(0.0..=1.0).contains(&self.amount) {
@@ -119,10 +119,7 @@ impl Settings {
         if self.depth > MAX_DEPTH {
             return setting(
                 "depth",
-                format!(
-                    "must be from 0 to {MAX_DEPTH}, got {}",
-                    self.depth
-                ),
+                format!("must be from 0 to {MAX_DEPTH}, got {}", self.depth),
             );
         }
         Ok(())
@@ -132,17 +129,25 @@ impl Settings {
 /// Why an animation cannot be built or posed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SceneError {
+    /// A setting is out of its range.
     Setting {
+        /// The setting's field name in [`Settings`].
         name: &'static str,
+        /// What its range is, and the value given.
         message: String,
     },
     /// A muscle cannot take the shape a frame asks of it.
     Muscle {
+        /// The muscle's name in the model.
         muscle: String,
+        /// What goes wrong with it.
         message: String,
     },
+    /// A frame past the animation's last.
     FrameOutOfRange {
+        /// The frame asked for.
         frame: usize,
+        /// Frames in the animation.
         frames: usize,
     },
 }
@@ -219,8 +224,11 @@ fn keep_positions(parts: &[PosedPart], into: &mut Vec<Vec<Vec3>>) {
 /// [`Animation::pose`] for every frame: the first call allocates, later ones only overwrite.
 #[derive(Clone, Debug, Default)]
 pub struct PosedScene {
+    /// Every part in scene order: the bones, then each muscle's parts in turn.
     pub parts: Vec<PosedPart>,
+    /// Each muscle's readouts in this frame, in model order.
     pub muscles: Vec<MuscleReadout>,
+    /// The frame posed, from 0.
     pub frame: usize,
     /// The hinge's angle in this frame (rad), where the model has a hinge.
     pub hinge_angle: Option<f64>,
@@ -231,6 +239,7 @@ pub struct PosedScene {
 }
 
 impl PosedScene {
+    /// Triangles in all parts.
     pub fn triangle_count(&self) -> usize {
         self.parts.iter().map(|p| p.triangles.len()).sum()
     }
@@ -287,6 +296,7 @@ pub struct Animation {
 }
 
 impl Animation {
+    /// Checks `settings`, builds the rigs of `model`'s muscles and bones, and measures frame 0.
     pub fn new(model: &Model, settings: Settings) -> Result<Animation, SceneError> {
         settings.validate()?;
         let templates = Templates::new(settings.depth);
@@ -375,10 +385,12 @@ impl Animation {
         bones.chain(muscles).collect()
     }
 
+    /// The model animated.
     pub fn model(&self) -> &Model {
         &self.model
     }
 
+    /// The settings in force.
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
@@ -394,6 +406,7 @@ impl Animation {
         Ok(())
     }
 
+    /// N, the number of frames.
     pub fn frame_count(&self) -> usize {
         self.settings.frames
     }

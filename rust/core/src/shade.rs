@@ -29,16 +29,21 @@ pub const STRIATION_PERIOD: f32 = 0.0025;
 /// How much of the diffuse term the darkest part of a stripe loses.
 pub const STRIATION_DEPTH: f32 = 0.35;
 
+/// A point light.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
+    /// World position, metres.
     pub position: Vec3,
     /// Linear RGB.
     pub colour: Vec3,
+    /// I_l, which scales `colour`.
     pub intensity: f32,
+    /// Whether the light dims with distance by att = 1 / (1 + d²/d0²).
     pub falloff: bool,
 }
 
 impl Light {
+    /// A white light at `position` without falloff.
     pub fn white(position: Vec3, intensity: f32) -> Light {
         Light {
             position,
@@ -49,6 +54,7 @@ impl Light {
     }
 }
 
+/// Where lighting is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shading {
     /// One colour per triangle, lit with its face normal at its centroid.
@@ -59,12 +65,16 @@ pub enum Shading {
     Phong,
 }
 
+/// A surface's coefficients in the lighting model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
+    /// k_a, the ambient coefficient.
     pub ka: f32,
+    /// k_d, the diffuse coefficient.
     pub kd: f32,
     /// 0 turns the Blinn-Phong highlight off.
     pub ks: f32,
+    /// The highlight exponent m, rounded to an integer in [1, 1024] when shading.
     pub shininess: f32,
 }
 
@@ -557,13 +567,7 @@ mod tests {
 
     /// The lighting formula one light at a time, as the module's doc states it: what the
     /// four-lane [`SurfaceModel::irradiance`] must reproduce bit for bit.
-    fn formula(
-        m: &SurfaceModel,
-        lights: &[Light],
-        viewer: &Eye,
-        p: Vec3,
-        n: Vec3,
-    ) -> Irradiance {
+    fn formula(m: &SurfaceModel, lights: &[Light], viewer: &Eye, p: Vec3, n: Vec3) -> Irradiance {
         let mut out = Irradiance::default();
         let v = if m.ks > 0.0 {
             viewer.towards(p)

@@ -2,8 +2,10 @@
 //! the cube [-1, 1]^3 (volume 8) wound outward.
 
 use glam::Vec3;
-use myomorph_core::import::{self, GltfError, GltfInvalid, ImportErrorKind, ImportedObject};
-use myomorph_core::mesh::Mesh;
+use myomorph_core::Mesh;
+use myomorph_core::{
+    import_meshes, GltfError, GltfInvalid, ImportErrorKind, ImportedObject, MAX_TRIANGLES,
+};
 
 mod common;
 
@@ -249,7 +251,7 @@ fn cyclic_node_hierarchies_are_errors_not_stack_overflows() {
 fn triangle_limit_is_checked_from_accessor_counts_before_reading() {
     // One primitive claiming 6,000,003 indices over a buffer of 12 bytes: refused by count.
     let mut json: serde_json::Value = serde_json::from_slice(&fixture("morph-cube.gltf")).unwrap();
-    json["accessors"][1]["count"] = (3 * import::MAX_TRIANGLES + 3).into();
+    json["accessors"][1]["count"] = (3 * MAX_TRIANGLES + 3).into();
     let (message, kind) = error("claims.gltf", json.to_string().as_bytes());
     assert_eq!(
         kind,

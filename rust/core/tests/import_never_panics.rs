@@ -5,7 +5,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use myomorph_core::import;
+use myomorph_core::import_meshes;
 
 const CASES_PER_SEED: usize = 300;
 

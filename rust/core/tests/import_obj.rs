@@ -2,10 +2,10 @@
 //! generated inputs.
 
 use glam::{DVec3, Vec3};
-use myomorph_core::import::{
-    self, ImportErrorKind, ImportedObject, ObjError, MAX_FACE_CORNERS, MAX_TRIANGLES,
+use myomorph_core::Mesh;
+use myomorph_core::{
+    import_meshes, ImportErrorKind, ImportedObject, ObjError, MAX_FACE_CORNERS, MAX_TRIANGLES,
 };
-use myomorph_core::mesh::Mesh;
 
 mod common;
 
@@ -505,12 +505,12 @@ fn triangle_limit_is_enforced_at_the_line_that_crosses_it() {
 
 #[test]
 fn files_over_the_size_limit_are_refused_before_parsing() {
-    let bytes = vec![b' '; import::MAX_FILE_BYTES + 1];
+    let bytes = vec![b' '; myomorph_core::MAX_FILE_BYTES + 1];
     let (message, kind) = error("big.obj", &bytes);
     assert_eq!(
         kind,
         ImportErrorKind::TooLarge {
-            bytes: import::MAX_FILE_BYTES + 1
+            bytes: myomorph_core::MAX_FILE_BYTES + 1
         }
     );
     assert_eq!(

@@ -8,14 +8,14 @@
 mod common;
 
 use common::compare_with_reference;
-use myomorph_core::reference_scenes;
+use myomorph_core::{reference_scene, reference_scene_names};
 
 #[test]
 fn every_reference_scene_matches_its_png() {
-    let failures: Vec<String> = reference_scenes::names()
+    let failures: Vec<String> = reference_scene_names()
         .into_iter()
         .filter_map(|name| {
-            let scene = reference_scenes::scene(name).expect("every named scene builds");
+            let scene = reference_scene(name).expect("every named scene builds");
             compare_with_reference(name, scene.render().framebuffer()).err()
         })
         .collect();
@@ -23,14 +23,14 @@ fn every_reference_scene_matches_its_png() {
         failures.is_empty(),
         "{} of {} reference scenes differ:\n{}",
         failures.len(),
-        reference_scenes::names().len(),
+        reference_scene_names().len(),
         failures.join("\n")
     );
 }
 
 #[test]
 fn every_reference_png_belongs_to_a_scene() {
-    let names = reference_scenes::names();
+    let names = reference_scene_names();
     let orphans: Vec<String> = common::reference_pngs()
         .into_iter()
         .filter(|stem| !names.contains(&stem.as_str()))
@@ -43,7 +43,7 @@ fn every_reference_png_belongs_to_a_scene() {
 
 #[test]
 fn near_plane_floor_crosses_a_clip_plane() {
-    let scene = reference_scenes::scene("near_plane_floor").unwrap();
+    let scene = reference_scene("near_plane_floor").unwrap();
     let stats = scene.render().stats();
     assert!(
         stats.triangles_clipped > 0,

@@ -2,11 +2,11 @@
 //! belly's silhouette and lighting against their analytic values.
 
 use glam::{Mat4, Vec3};
-use myomorph_core::camera::{Camera, Projection};
-use myomorph_core::contraction::BellyShape;
-use myomorph_core::mesh::Mesh;
-use myomorph_core::render::{Drawable, RenderSettings, Renderer};
-use myomorph_core::shade::{Light, Material, Shading};
+use myomorph_core::BellyShape;
+use myomorph_core::Mesh;
+use myomorph_core::{Camera, Projection};
+use myomorph_core::{Drawable, RenderSettings, Renderer};
+use myomorph_core::{Light, Material, Shading};
 
 const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
 

@@ -1,9 +1,9 @@
 //! The viewer session as the page drives it: parameters in, frames out, files opened or refused
 //! without losing what was shown.
 
-use myomorph_core::import::MeshUnits;
-use myomorph_core::viewer::{
-    ContractionKindParam, LightParam, ModeParam, ShadingParam, ViewParams, Viewer,
+use myomorph_core::MeshUnits;
+use myomorph_core::{
+    ContractionKindParam, LightParam, ModeParam, Session, ShadingParam, ViewParams,
 };
 
 mod common;
@@ -35,15 +35,15 @@ fn params() -> ViewParams {
     }
 }
 
-fn viewer() -> Viewer {
-    let mut viewer = Viewer::new(128, 96);
+fn viewer() -> Session {
+    let mut viewer = Session::new(128, 96);
     viewer.set_params(params()).unwrap();
     viewer.use_preset("fusiform").unwrap();
     viewer
 }
 
-fn assert_same_frame(fresh: &Viewer, travelled: &Viewer) {
-    let pixels = |v: &Viewer| {
+fn assert_same_frame(fresh: &Session, travelled: &Session) {
+    let pixels = |v: &Session| {
         v.renderer()
             .framebuffer()
             .color()
@@ -62,7 +62,7 @@ fn assert_same_frame(fresh: &Viewer, travelled: &Viewer) {
     );
 }
 
-fn drawn_pixels(viewer: &mut Viewer) -> usize {
+fn drawn_pixels(viewer: &mut Session) -> usize {
     viewer.render();
     let fb = viewer.renderer().framebuffer();
     let background = fb.pixel(0, 0);
@@ -72,7 +72,7 @@ fn drawn_pixels(viewer: &mut Viewer) -> usize {
 #[test]
 fn every_preset_opens_and_renders() {
     let mut viewer = viewer();
-    for id in myomorph_core::presets::PRESET_IDS {
+    for id in myomorph_core::PRESET_IDS {
         let summary = viewer
             .use_preset(id)
             .unwrap_or_else(|e| panic!("{id}: {e}"));
@@ -241,7 +241,7 @@ fn a_second_obj_gives_the_contracted_shape() {
 #[test]
 fn bad_parameters_are_refused_and_the_previous_ones_stay() {
     let mut viewer = viewer();
-    let before = viewer.readouts();
+    let before = viewer.readouts().to_vec();
     for bad in [
         ViewParams {
             degree: 1.5,
@@ -290,7 +290,7 @@ fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
         depth: 4,
         ..params()
     };
-    let mut fresh = Viewer::new(96, 64);
+    let mut fresh = Session::new(96, 64);
     fresh.set_params(target.clone()).unwrap();
     fresh.use_preset("fusiform").unwrap();
     fresh.render();

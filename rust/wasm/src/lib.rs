@@ -1,139 +1,137 @@
-//! The browser's door into myomorph-core. It only translates: parameters arrive as JSON, errors
-//! leave as strings, and the frame buffer is exposed as a pointer into wasm memory that the page
-//! wraps in an `ImageData` without copying. No geometry lives here.
+//! The browser's door into myomorph-core. It only translates: parameters arrive as JSON,
+//! errors leave as JavaScript `Error`s, and the frame buffer is exposed as a pointer into wasm
+//! memory that the page wraps in an `ImageData` without copying. No geometry lives here.
 //!
-//! Every entry point returns `Result<_, String>` (a thrown JS `Error`) instead of panicking: a
-//! panic would poison the module for the rest of the page's life.
+//! Every fallible entry point returns `Result<_, JsError>`, which wasm-bindgen throws as an
+//! `Error` carrying the core error's message, instead of panicking: a panic would poison the
+//! module for the rest of the page's life. The core's errors keep their shape up to here.
+//!
+//! The benchmark and reference scenes' classes exist only with the `scenes` feature, which the
+//! shipped builds leave out.
 
-use myomorph_core::bench_scenes;
 use myomorph_core::glam::Vec3;
-use myomorph_core::import::MeshUnits;
-use myomorph_core::render::Renderer;
-use myomorph_core::viewer::{self, ViewParams, Viewer as CoreViewer};
+use myomorph_core::{MeshUnits, Session, ViewParams, MAX_DIMENSION};
 use wasm_bindgen::prelude::*;
 
-/// Largest canvas side the viewer accepts, in pixels.
-const MAX_SIDE: u32 = 8192;
-
-fn check_size(width: u32, height: u32) -> Result<(), String> {
-    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-        return Err(format!(
-            "canvas size {width}×{height} must be between 1 and {MAX_SIDE} on each side"
-        ));
+fn check_size(width: u32, height: u32) -> Result<(), JsError> {
+    if width == 0 || height == 0 || width > MAX_DIMENSION || height > MAX_DIMENSION {
+        return Err(JsError::new(&format!(
+            "canvas size {width}×{height} must be between 1 and {MAX_DIMENSION} on each side"
+        )));
     }
     Ok(())
 }
 
+/// One viewing session as the page sees it (`myomorph_core::Session`).
 #[wasm_bindgen]
 pub struct Viewer {
-    inner: CoreViewer,
+    session: Session,
 }
 
 #[wasm_bindgen]
 impl Viewer {
+    /// A session of the given frame size, showing the default preset.
     #[wasm_bindgen(constructor)]
-    pub fn new(width: u32, height: u32) -> Result<Viewer, String> {
+    pub fn new(width: u32, height: u32) -> Result<Viewer, JsError> {
         check_size(width, height)?;
         Ok(Viewer {
-            inner: CoreViewer::new(width, height),
+            session: Session::new(width, height),
         })
     }
 
-    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), String> {
+    /// Resizes the frame; the buffer moves, so the page wraps it again.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), JsError> {
         check_size(width, height)?;
-        self.inner.resize(width, height);
+        self.session.resize(width, height);
         Ok(())
     }
 
     /// Replaces the view parameters; on error the previous ones stay in force.
     #[wasm_bindgen(js_name = setParams)]
-    pub fn set_params(&mut self, json: &str) -> Result<(), String> {
-        let params = ViewParams::from_json(json).map_err(|e| e.to_string())?;
-        self.inner.set_params(params).map_err(|e| e.to_string())
+    pub fn set_params(&mut self, json: &str) -> Result<(), JsError> {
+        let params = ViewParams::from_json(json)?;
+        Ok(self.session.set_params(params)?)
     }
 
+    /// Renders the current frame at full quality.
     pub fn render(&mut self) {
-        self.inner.render();
+        self.session.render();
     }
 
     /// A frame without antialiasing, for previews while the user interacts.
     #[wasm_bindgen(js_name = renderPreview)]
     pub fn render_preview(&mut self) {
-        self.inner.render_preview();
+        self.session.render_preview();
     }
 
+    /// The frame's width in pixels.
     pub fn width(&self) -> u32 {
-        self.inner.renderer().framebuffer().width()
+        self.session.renderer().framebuffer().width()
     }
 
+    /// The frame's height in pixels.
     pub fn height(&self) -> u32 {
-        self.inner.renderer().framebuffer().height()
+        self.session.renderer().framebuffer().height()
     }
 
     /// Byte offset of the RGBA frame in wasm memory. Valid until the next `resize`.
     #[wasm_bindgen(js_name = framePtr)]
     pub fn frame_ptr(&self) -> usize {
-        self.inner.renderer().framebuffer().color().as_ptr() as usize
+        self.session.renderer().framebuffer().color().as_ptr() as usize
     }
 
+    /// Length in bytes of the RGBA frame.
     #[wasm_bindgen(js_name = frameLen)]
     pub fn frame_len(&self) -> usize {
-        self.inner.renderer().framebuffer().color().len()
+        self.session.renderer().framebuffer().color().len()
     }
 
+    /// Triangles in every frame.
     #[wasm_bindgen(js_name = triangleCount)]
     pub fn triangle_count(&self) -> usize {
-        self.inner.triangle_count()
+        self.session.triangle_count()
     }
 
     /// Switches to a built-in preset; returns a JSON summary of the model.
     #[wasm_bindgen(js_name = usePreset)]
-    pub fn use_preset(&mut self, id: &str) -> Result<String, String> {
-        self.inner
-            .use_preset(id)
-            .map(|s| to_json(&s))
-            .map_err(|e| e.to_string())
+    pub fn use_preset(&mut self, id: &str) -> Result<String, JsError> {
+        Ok(to_json(&self.session.use_preset(id)?))
     }
 
     /// Opens a model file (Myomorph JSON, OBJ, glTF or GLB), a mesh's coordinates read in
     /// `units` (`auto`, `m`, `cm` or `mm`); the current model stays on error.
     #[wasm_bindgen(js_name = loadFile)]
-    pub fn load_file(&mut self, name: &str, bytes: &[u8], units: &str) -> Result<String, String> {
+    pub fn load_file(&mut self, name: &str, bytes: &[u8], units: &str) -> Result<String, JsError> {
         let units = MeshUnits::parse(units).ok_or_else(|| {
-            format!(
+            JsError::new(&format!(
                 "units: `{units}` is not one of {}",
                 MeshUnits::NAMES.join(", ")
-            )
+            ))
         })?;
-        self.inner
-            .load_file(name, bytes, units)
-            .map(|s| to_json(&s))
-            .map_err(|e| e.to_string())
+        Ok(to_json(&self.session.load_file(name, bytes, units)?))
     }
 
     /// Gives the current single-mesh model a contracted shape (an OBJ) to morph to.
     #[wasm_bindgen(js_name = loadContracted)]
-    pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<String, String> {
-        self.inner
-            .load_contracted(name, bytes)
-            .map(|s| to_json(&s))
-            .map_err(|e| e.to_string())
+    pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<String, JsError> {
+        Ok(to_json(&self.session.load_contracted(name, bytes)?))
     }
 
     /// Per-muscle readouts of the current frame as JSON.
     pub fn readouts(&self) -> String {
-        to_json(&self.inner.readouts())
+        to_json(&self.session.readouts())
     }
 
     /// Pixel x, y and depth of a world point; empty when it is behind the camera.
     pub fn project(&self, x: f32, y: f32, z: f32) -> Vec<f32> {
-        self.inner
+        self.session
             .project(Vec3::new(x, y, z))
             .map_or(Vec::new(), |p| p.to_array().to_vec())
     }
 
+    /// The world point at pixel x, y and a depth `project` gave; empty before any parameters.
     pub fn unproject(&self, x: f32, y: f32, depth: f32) -> Vec<f32> {
-        self.inner
+        self.session
             .unproject(x, y, depth)
             .map_or(Vec::new(), |p| p.to_array().to_vec())
     }
@@ -144,23 +142,23 @@ impl Viewer {
     /// a round trip. The inverse is taken in f64, so a pixel unprojects to within a micrometre.
     #[wasm_bindgen(js_name = viewProjection)]
     pub fn view_projection(&self) -> Vec<f64> {
-        self.inner.view_projection().map_or(Vec::new(), |m| {
+        self.session.view_projection().map_or(Vec::new(), |m| {
             let m = m.as_dmat4();
             [m.to_cols_array(), m.inverse().to_cols_array()].concat()
         })
     }
 
+    /// Renders frame `frame` of the contraction, small, into the thumbnail buffer.
     #[wasm_bindgen(js_name = renderThumbnail)]
-    pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), String> {
+    pub fn render_thumbnail(&mut self, frame: u32, width: u32, height: u32) -> Result<(), JsError> {
         check_size(width, height)?;
-        self.inner
-            .render_thumbnail(frame, width, height)
-            .map_err(|e| e.to_string())
+        Ok(self.session.render_thumbnail(frame, width, height)?)
     }
 
+    /// Byte offset of the last thumbnail's RGBA pixels in wasm memory.
     #[wasm_bindgen(js_name = thumbnailPtr)]
     pub fn thumbnail_ptr(&self) -> usize {
-        self.inner.thumbnail().framebuffer().color().as_ptr() as usize
+        self.session.thumbnail().framebuffer().color().as_ptr() as usize
     }
 }
 
@@ -168,7 +166,7 @@ impl Viewer {
 /// active force and passive force.
 #[wasm_bindgen(js_name = forceLengthCurve)]
 pub fn force_length_curve(samples: usize) -> Vec<f64> {
-    viewer::force_length_samples(samples.clamp(2, 10_000))
+    myomorph_core::force_length_samples(samples.clamp(2, 10_000))
 }
 
 fn to_json<T: serde::Serialize>(value: &T) -> String {
@@ -190,99 +188,7 @@ extern "C" {
     fn web_log(message: &str);
 }
 
-/// One benchmark scenario of `myomorph_core::bench_scenes`, rendered in wasm and timed by the
-/// page (wasm32 has no clock of its own).
-#[wasm_bindgen]
-pub struct BenchScene {
-    scene: bench_scenes::BenchScene,
-    renderer: Renderer,
-}
-
-#[wasm_bindgen]
-impl BenchScene {
-    #[wasm_bindgen(constructor)]
-    pub fn new(name: &str) -> Result<BenchScene, String> {
-        let scene =
-            bench_scenes::scenario(name).ok_or_else(|| format!("unknown scenario `{name}`"))?;
-        let renderer = Renderer::new(scene.width, scene.height);
-        Ok(BenchScene { scene, renderer })
-    }
-
-    #[wasm_bindgen(js_name = renderFrame)]
-    pub fn render_frame(&mut self) {
-        self.renderer.render(
-            &self.scene.drawables(),
-            &self.scene.camera,
-            &self.scene.settings,
-        );
-    }
-
-    pub fn triangles(&self) -> usize {
-        self.scene.triangles()
-    }
-
-    pub fn width(&self) -> u32 {
-        self.scene.width
-    }
-
-    pub fn height(&self) -> u32 {
-        self.scene.height
-    }
-
-    pub fn shading(&self) -> String {
-        self.scene.shading_name().to_string()
-    }
-}
-
-/// Every benchmark scenario's name, in report order.
-#[wasm_bindgen(js_name = benchScenarios)]
-pub fn bench_scenarios() -> Vec<String> {
-    bench_scenes::scenario_names()
-}
-
-/// One scene of `myomorph_core::reference_scenes`, rendered in wasm when it is built, so the
-/// browser test can compare the wasm frame with the reviewed PNG the native test uses.
-#[wasm_bindgen]
-pub struct ReferenceScene {
-    renderer: Renderer,
-}
-
-#[wasm_bindgen]
-impl ReferenceScene {
-    #[wasm_bindgen(constructor)]
-    pub fn new(name: &str) -> Result<ReferenceScene, String> {
-        let scene = myomorph_core::reference_scenes::scene(name)
-            .ok_or_else(|| format!("unknown reference scene `{name}`"))?;
-        Ok(ReferenceScene {
-            renderer: scene.render(),
-        })
-    }
-
-    pub fn width(&self) -> u32 {
-        self.renderer.framebuffer().width()
-    }
-
-    pub fn height(&self) -> u32 {
-        self.renderer.framebuffer().height()
-    }
-
-    /// Byte offset of the RGBA frame in wasm memory; valid while this scene lives.
-    #[wasm_bindgen(js_name = framePtr)]
-    pub fn frame_ptr(&self) -> usize {
-        self.renderer.framebuffer().color().as_ptr() as usize
-    }
-
-    #[wasm_bindgen(js_name = frameLen)]
-    pub fn frame_len(&self) -> usize {
-        self.renderer.framebuffer().color().len()
-    }
-}
-
-/// Every reference scene's name, which is also its PNG's file stem under `tests/reference/`.
-#[wasm_bindgen(js_name = referenceScenes)]
-pub fn reference_scenes() -> Vec<String> {
-    myomorph_core::reference_scenes::names()
-        .into_iter()
-        .map(String::from)
-        .collect()
-}
+#[cfg(feature = "scenes")]
+mod scenes;
+#[cfg(feature = "scenes")]
+pub use scenes::{bench_scenarios, reference_scenes, BenchScene, ReferenceScene};

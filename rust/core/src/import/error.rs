@@ -8,14 +8,20 @@ use super::{MAX_FACE_CORNERS, MAX_FILE_BYTES, MAX_TRIANGLES, MAX_VERTICES};
 /// Why a file could not be imported, and which file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImportError {
+    /// The name the file was imported under, as given to [`import_meshes`](crate::import_meshes).
     pub file_name: String,
+    /// What is wrong, and where in the file.
     pub kind: ImportErrorKind,
 }
 
+/// What is wrong with an imported file.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ImportErrorKind {
     /// The file is bigger than [`MAX_FILE_BYTES`].
-    TooLarge { bytes: usize },
+    TooLarge {
+        /// The file's size.
+        bytes: usize,
+    },
     /// Neither OBJ, glTF nor GLB.
     UnknownFormat,
     /// A Myomorph muscle model: the caller should open it with the model loader.
@@ -23,113 +29,175 @@ pub enum ImportErrorKind {
     /// The file parsed but holds no triangle.
     NoTriangles,
     /// `line` counts from 1.
-    Obj { line: usize, error: ObjError },
+    Obj {
+        /// The offending line.
+        line: usize,
+        /// What is wrong on it.
+        error: ObjError,
+    },
     /// `at` is the JSON path of the offending element, such as
     /// `meshes[0].primitives[1].indices`; empty for the file as a whole.
-    Gltf { at: String, error: GltfError },
+    Gltf {
+        /// Where, as a JSON path.
+        at: String,
+        /// What is wrong there.
+        error: GltfError,
+    },
 }
 
+/// What is wrong with one line of an OBJ file.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ObjError {
     /// OBJ counts vertices from 1 (and from -1 backwards), so 0 names nothing.
     IndexZero,
     /// `index` as written: positive counts from the first vertex, negative back from the last.
     IndexOutOfRange {
+        /// The index as written.
         index: i64,
+        /// Vertices defined above this line.
         vertices: usize,
     },
     /// A face corner that is not `v`, `v/vt`, `v//vn` or `v/vt/vn` with integer indices.
     MalformedCorner {
+        /// The corner as written.
         text: String,
     },
+    /// A vertex coordinate that does not parse as a number.
     MalformedNumber {
+        /// The coordinate as written.
         text: String,
     },
     /// `nan`, `inf`, or a number too large for 32-bit floats.
     NonFiniteNumber {
+        /// The coordinate as written.
         text: String,
     },
+    /// A vertex with fewer than three coordinates.
     TooFewCoordinates {
+        /// Coordinates on the line.
         found: usize,
     },
+    /// A face with fewer than three corners.
     TooFewCorners {
+        /// Corners on the line.
         found: usize,
     },
+    /// A face with more than [`MAX_FACE_CORNERS`] corners.
     TooManyCorners {
+        /// Corners read before reading stopped, one past the limit.
         found: usize,
     },
     /// Reading this line would pass [`MAX_TRIANGLES`].
     TooManyTriangles,
 }
 
+/// What is wrong with a glTF or GLB file, at the JSON path [`ImportErrorKind::Gltf`] gives.
 #[derive(Clone, Debug, PartialEq)]
 pub enum GltfError {
     /// The JSON itself is broken; the text comes from the JSON parser and gives line and column.
     Json(String),
     /// The JSON is well-formed but breaks the glTF schema.
     Invalid(GltfInvalid),
+    /// The GLB file ends before its header or a chunk does.
     GlbTruncated {
+        /// Bytes the header or chunk needs.
         needed: usize,
+        /// Bytes the file has.
         length: usize,
     },
+    /// The GLB header gives a version other than 2.
     GlbVersion(u32),
+    /// The GLB file's first chunk is not JSON.
     GlbNoJsonChunk,
     /// A buffer refers to the GLB binary chunk, but there is none (or this is a `.gltf`).
     MissingBinChunk,
+    /// A buffer stored outside the file: only embedded base64 and GLB buffers are read.
     ExternalBuffer {
+        /// The buffer's URI as written.
         uri: String,
     },
+    /// An embedded `data:` buffer is not valid base64.
     Base64,
+    /// A buffer holds fewer bytes than its `byteLength` declares.
     BufferTooShort {
+        /// Bytes the buffer declares.
         declared: usize,
+        /// Bytes it holds.
         actual: usize,
     },
     /// An accessor, or the buffer view under it, reaches past the bytes it reads from.
     OutOfBounds {
+        /// The byte offset the read would end at, exclusive.
         end: usize,
+        /// Bytes there are to read from.
         length: usize,
     },
     /// `expected` and `found` in glTF's terms, such as `FLOAT VEC3`.
     WrongAccessorType {
+        /// The type the reader needs.
         expected: &'static str,
+        /// The accessor's type.
         found: String,
     },
+    /// A triangle primitive has no POSITION attribute.
     MissingPositions,
+    /// An index names a vertex the primitive does not have.
     IndexOutOfRange {
+        /// The index as stored.
         index: u32,
+        /// Vertices in the primitive.
         vertices: usize,
     },
+    /// A sparse substitution names an element past the accessor's end.
     SparseIndexOutOfRange {
+        /// The sparse index as stored.
         index: u32,
+        /// Elements in the accessor.
         count: usize,
     },
+    /// A triangle list whose corner count is not a multiple of 3.
     IndexCountNotTriangles {
+        /// Indices, or vertices where the primitive has no indices.
         count: usize,
     },
+    /// A vertex placed by its node (and morph target) has a coordinate that is not finite.
     NonFinitePosition {
+        /// The vertex's index in the primitive.
         vertex: usize,
     },
+    /// The first morph target moves a different number of vertices than the primitive has.
     MorphTargetLength {
+        /// Displacements in the morph target.
         displacements: usize,
+        /// Vertices in the primitive.
         vertices: usize,
     },
     /// A node reached a second time while walking the scene: glTF nodes must form trees.
     NodeReachedTwice {
+        /// The node's index.
         node: usize,
     },
+    /// An accessor declares more than [`MAX_VERTICES`] elements.
     TooManyVertices {
+        /// Elements the accessor declares.
         count: usize,
     },
+    /// The file's triangles, all objects together, pass [`MAX_TRIANGLES`].
     TooManyTriangles,
 }
 
 /// The glTF crate's validation verdicts, in our own words.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GltfInvalid {
+    /// An index refers to an element that does not exist.
     IndexOutOfBounds,
+    /// A value glTF 2.0 does not allow.
     InvalidValue,
+    /// A property glTF 2.0 requires is missing.
     Missing,
+    /// A size or offset too large for this machine.
     Oversize,
+    /// The file requires a glTF extension Myomorph does not support.
     UnsupportedExtension,
 }
 

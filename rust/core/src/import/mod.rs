@@ -43,6 +43,7 @@ pub const MAX_FACE_CORNERS: usize = 1024;
 /// What a file holds, as far as import is concerned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// Wavefront OBJ.
     Obj,
     /// glTF 2.0 JSON (`.gltf`).
     Gltf,
@@ -50,18 +51,21 @@ pub enum Format {
     Glb,
     /// A Myomorph muscle model, read by the model loader rather than here.
     MyomorphJson,
+    /// None of these: the file cannot be imported.
     Unknown,
 }
 
 /// The meshes found in one file, in file order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Imported {
+    /// The objects; [`import_meshes`] returns at least one.
     pub objects: Vec<ImportedObject>,
 }
 
 /// One named mesh: an OBJ `o`/`g` group or a glTF mesh primitive placed by its node.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ImportedObject {
+    /// The name the file gives it, or one made from the file's name where it gives none.
     pub name: String,
     /// Positions in world space, triangles counter-clockwise seen from outside when the file
     /// follows that convention.
@@ -274,7 +278,10 @@ mod tests {
     #[test]
     fn the_extension_decides_for_broken_content() {
         assert_eq!(detect_format("broken.gltf", b"{\"asset\": "), Format::Gltf);
-        assert_eq!(detect_format("broken.json", b"{\"asset\": "), Format::Unknown);
+        assert_eq!(
+            detect_format("broken.json", b"{\"asset\": "),
+            Format::Unknown
+        );
         assert_eq!(detect_format("empty.obj", b""), Format::Obj);
         assert_eq!(detect_format("notes.txt", b"hello world"), Format::Unknown);
         assert_eq!(detect_format("C:\\models\\ARM.OBJ", b"hello"), Format::Obj);

@@ -15,8 +15,11 @@ pub enum MeshUnits {
     /// [`MeshUnits::guess`].
     #[default]
     Auto,
+    /// One file unit is a metre.
     Metres,
+    /// One file unit is a centimetre.
     Centimetres,
+    /// One file unit is a millimetre.
     Millimetres,
 }
 
@@ -31,6 +34,7 @@ impl MeshUnits {
     /// The names the link and the command line use: `auto`, `m`, `cm`, `mm`.
     pub const NAMES: [&'static str; 4] = ["auto", "m", "cm", "mm"];
 
+    /// The unit one of [`MeshUnits::NAMES`] names; `None` for any other name.
     pub fn parse(name: &str) -> Option<MeshUnits> {
         match name {
             "auto" => Some(MeshUnits::Auto),
@@ -41,6 +45,7 @@ impl MeshUnits {
         }
     }
 
+    /// This unit's name in [`MeshUnits::NAMES`].
     pub fn name(self) -> &'static str {
         match self {
             MeshUnits::Auto => "auto",

@@ -21,30 +21,39 @@ use crate::mesh::Mesh;
 
 pub use path::{Attachment, FixedEnd, MusclePath, Tendons};
 pub use shape::{
-    check_muscle_mesh, BellySize, Bellies, Cylinder, Ellipsoid, MeshError, MeshMuscle, MuscleShape,
+    check_muscle_mesh, Bellies, BellySize, Cylinder, Ellipsoid, MeshError, MeshMuscle, MuscleShape,
 };
-
 
 /// The only value the `format` field may take.
 pub const FORMAT: &str = "myomorph";
 /// The format version this code reads and writes.
 pub const VERSION: u64 = 1;
 
+/// A validated model, in SI units: its muscles, its bones and the hinge that may turn them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
+    /// The model's name; empty where the file gives none.
     pub name: String,
+    /// The muscles in file order, at least one.
     pub muscles: Vec<Muscle>,
+    /// The bones in file order; there may be none.
     pub bones: Vec<Bone>,
+    /// The hinge, where the model has one.
     pub hinge: Option<Hinge>,
 }
 
+/// One muscle: its name and colour, its shape, and how it contracts and pulls.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Muscle {
+    /// The muscle's name, unique among the model's muscles.
     pub name: String,
     /// Linear RGB in [0, 1].
     pub colour: Vec3,
+    /// Its kind and relaxed geometry.
     pub shape: MuscleShape,
+    /// How it contracts, beyond what its kind decides.
     pub contraction: ContractionParams,
+    /// Its force parameters.
     pub force: ForceParams,
 }
 
@@ -70,10 +79,15 @@ impl Default for ContractionParams {
 /// A rigid bone: a round tube from `from` to `to` whose radius follows `profile`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bone {
+    /// The bone's name, unique among the model's bones: hinges and attachments name it.
     pub name: String,
+    /// Linear RGB in [0, 1].
     pub colour: Vec3,
+    /// One end of the bone's axis, metres.
     pub from: DVec3,
+    /// The other end of the axis, metres.
     pub to: DVec3,
+    /// Radius before `profile` scales it, metres.
     pub radius: f64,
     /// Relative radius at evenly spaced stations from `from` to `to`.
     pub profile: Vec<f64>,
@@ -83,10 +97,13 @@ pub struct Bone {
 /// contraction of degree d turns it to d·max_angle; an isometric one holds it at `hold_angle`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hinge {
+    /// A point on the hinge's axis, metres.
     pub pivot: DVec3,
     /// Unit axis; positive angles turn by the right-hand rule.
     pub axis: DVec3,
+    /// Names of the bones the hinge turns.
     pub bones: Vec<String>,
+    /// The angle a full isotonic contraction turns it to, radians, in (0, π].
     pub max_angle: f64,
     /// Where an isometric contraction holds the hinge, in [0, max_angle].
     pub hold_angle: f64,
@@ -101,6 +118,7 @@ impl Hinge {
         }
     }
 
+    /// `point` turned about the hinge's axis by `angle` radians.
     pub fn rotate(&self, point: DVec3, angle: f64) -> DVec3 {
         self.pivot + DQuat::from_axis_angle(self.axis, angle) * (point - self.pivot)
     }
@@ -109,19 +127,27 @@ impl Hinge {
 /// Why a model file could not be loaded.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
+    /// The file is bigger than [`MAX_MODEL_BYTES`](crate::MAX_MODEL_BYTES).
     TooLarge {
+        /// The file's size.
         bytes: usize,
+        /// The most bytes a model may have.
         limit: usize,
     },
     /// The text is not JSON.
     Syntax {
+        /// The line of the error, from 1.
         line: usize,
+        /// The column of the error, from 1.
         column: usize,
+        /// The JSON parser's message, without its position.
         message: String,
     },
     /// The JSON is not a valid model: `path` names the field (`muscles[2].belly.width`).
     Invalid {
+        /// The field's JSON path.
         path: String,
+        /// What is wrong with it (`must be > 0, got -3`).
         message: String,
     },
 }

@@ -6,12 +6,12 @@ use serde_json::Value;
 
 use super::reader::{Node, Object};
 use super::{Bone, ContractionParams, Hinge, Model, ModelError, Muscle, FORMAT, VERSION};
+use crate::curve::WrapCylinder;
 use crate::force::ForceParams;
 use crate::mesh::Mesh;
-use crate::curve::WrapCylinder;
 
 use super::{
-    check_muscle_mesh, Attachment, BellySize, Bellies, Cylinder, Ellipsoid, FixedEnd, MeshMuscle,
+    check_muscle_mesh, Attachment, Bellies, BellySize, Cylinder, Ellipsoid, FixedEnd, MeshMuscle,
     MusclePath, MuscleShape, Tendons,
 };
 

@@ -24,7 +24,7 @@ use glam::{DMat3, DVec3, Vec3};
 use crate::contraction::{BellyShape, Contraction, ContractionKind};
 use crate::curve::{belly_frame, Curve};
 use crate::mesh::Mesh;
-use crate::model::{MuscleShape, Muscle, MusclePath, Tendons};
+use crate::model::{Muscle, MusclePath, MuscleShape, Tendons};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 use path::Placement;
 

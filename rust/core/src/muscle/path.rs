@@ -155,8 +155,7 @@ mod tests {
             let muscle = path(controls, (0.02, 0.03));
             let relaxed = muscle.relaxed().length() - 0.05;
             for degree in [0.25, 0.5, 1.0] {
-                let posed = posed(&muscle, &Placement::RELAXED, &isotonic(degree), 0.3)
-                    .unwrap();
+                let posed = posed(&muscle, &Placement::RELAXED, &isotonic(degree), 0.3).unwrap();
                 let belly = posed.length() - 0.05;
                 let want = relaxed * (1.0 - 0.3 * degree);
                 assert!(

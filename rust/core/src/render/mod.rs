@@ -36,20 +36,25 @@ use phong::{ClippedVertex, PendingSample, CLIPPED_ROOM, PHONG_BATCH};
 use triangles::{Geometry, Stage};
 use vertex::{frame_constants, FrameConstants};
 
-
 /// Samples per pixel along each axis when antialiasing.
 pub const SUPERSAMPLING: u32 = 2;
 
+/// How a frame is drawn: shading, lighting, overlays, background and the model transform.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// Where lighting is evaluated.
     pub shading: Shading,
     /// Ambient intensity I_a.
     pub ambient: f32,
     /// At most [`MAX_LIGHTS`](crate::MAX_LIGHTS); later ones are ignored.
     pub lights: Vec<Light>,
+    /// Render at [`SUPERSAMPLING`] samples per pixel along each axis and average down.
     pub antialias: bool,
+    /// Lay the triangles' edges over the shading.
     pub wireframe: bool,
+    /// Stripe drawables that have a `fibre_axis` along their fibres.
     pub striation: bool,
+    /// Draw a marker disc at each light.
     pub show_lights: bool,
     /// sRGB RGBA.
     pub background: [u8; 4],
@@ -73,12 +78,16 @@ impl Default for RenderSettings {
     }
 }
 
+/// One triangle list to draw, with its colour and material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Drawable<'a> {
+    /// Vertex positions in object space, metres; [`RenderSettings::model`] places them.
     pub positions: &'a [Vec3],
+    /// Three indices into `positions` for each triangle, counter-clockwise seen from outside.
     pub triangles: &'a [[u32; 3]],
     /// Linear RGB.
     pub colour: Vec3,
+    /// The surface's lighting coefficients.
     pub material: Material,
     /// Object-space fibre direction for striation; `None` draws no stripes.
     pub fibre_axis: Option<Vec3>,
@@ -109,6 +118,7 @@ impl<'a> Drawable<'a> {
     }
 }
 
+/// Triangle counts of the last frame drawn.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {
     /// Triangles submitted in all drawables.
@@ -148,6 +158,7 @@ impl Scratch {
     }
 }
 
+/// Draws frames into a framebuffer it owns, reusing every buffer from frame to frame.
 pub struct Renderer {
     framebuffer: Framebuffer,
     /// The supersampled target; empty until a frame asks for antialiasing.
@@ -158,6 +169,7 @@ pub struct Renderer {
 }
 
 impl Renderer {
+    /// A renderer for `width` × `height` pixel frames; sizes are clamped to 1..=[`MAX_DIMENSION`].
     pub fn new(width: u32, height: u32) -> Renderer {
         let (width, height) = clamp_size(width, height);
         Renderer {
@@ -175,10 +187,12 @@ impl Renderer {
         self.framebuffer.resize(width, height);
     }
 
+    /// The last frame drawn, one sample a pixel (resolved where antialiased).
     pub fn framebuffer(&self) -> &Framebuffer {
         &self.framebuffer
     }
 
+    /// Triangle counts of the last frame drawn.
     pub fn stats(&self) -> RenderStats {
         self.stats
     }

@@ -6,8 +6,8 @@ use glam::Vec3;
 use crate::camera::ndc_to_pixel;
 use crate::clip::{outcodes, NOT_FINITE};
 use crate::framebuffer::{Rect, SrgbTables};
-use crate::raster::Target;
 use crate::limits::MAX_LIGHTS;
+use crate::raster::Target;
 
 use super::vertex::FrameConstants;
 use super::RenderSettings;

@@ -11,7 +11,9 @@ use glam::Vec4;
 
 use crate::clip::{ClipVertex, Clipper, MAX_VARYINGS, NOT_FINITE};
 use crate::framebuffer::{Rect, SrgbTables};
-use crate::raster::{doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Shade, Target};
+use crate::raster::{
+    doubled_area, fill_bounded, sample_bounds, Fragment, ScreenVertex, Shade, Target,
+};
 use crate::shade::{Striation, SurfaceModel};
 
 use super::vertex::FrameConstants;
@@ -73,7 +75,12 @@ struct Oriented {
 /// sample centre lies in it (a fifth of the arm's triangles): such a triangle counts as drawn,
 /// but costs no rasterizer set-up.
 #[inline]
-fn orient(sv: [ScreenVertex; 3], target: &Target, frame: &FrameConstants, closed: bool) -> Option<Oriented> {
+fn orient(
+    sv: [ScreenVertex; 3],
+    target: &Target,
+    frame: &FrameConstants,
+    closed: bool,
+) -> Option<Oriented> {
     let area = doubled_area(&sv);
     if area == 0 {
         return None;
@@ -216,8 +223,18 @@ pub(super) fn triangles<V, K>(
             continue;
         }
         stats.triangles_clipped += 1;
-        stats.triangles_drawn +=
-            fill_clipped(&mut *g.clipper, g.clip, target, frame, d, t, c, n, vary, sink) as usize;
+        stats.triangles_drawn += fill_clipped(
+            &mut *g.clipper,
+            g.clip,
+            target,
+            frame,
+            d,
+            t,
+            c,
+            n,
+            vary,
+            sink,
+        ) as usize;
     }
 }
 

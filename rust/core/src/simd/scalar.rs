@@ -1,6 +1,16 @@
 //! The portable back-end: four plain lanes. Used where no SIMD instruction set is available,
 //! and in tests as the definition the other back-ends must match.
 
+// Where a SIMD back-end runs, this one exists for the tests, which need not call every
+// operation of it.
+#![cfg_attr(
+    any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    ),
+    allow(dead_code)
+)]
+
 use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Clone, Copy, Debug, PartialEq)]

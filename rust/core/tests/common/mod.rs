@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use myomorph_core::framebuffer::Framebuffer;
+use myomorph_core::Framebuffer;
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -17,7 +17,7 @@ pub fn fixture(path: &str) -> Vec<u8> {
 }
 
 /// The objects of a fixture that must import.
-pub fn import_fixture(path: &str) -> Vec<myomorph_core::import::ImportedObject> {
+pub fn import_fixture(path: &str) -> Vec<myomorph_core::ImportedObject> {
     let name = path.rsplit('/').next().unwrap_or(path);
     myomorph_core::import_meshes(name, &fixture(path))
         .unwrap_or_else(|e| panic!("{e}"))
@@ -25,7 +25,7 @@ pub fn import_fixture(path: &str) -> Vec<myomorph_core::import::ImportedObject> 
 }
 
 /// The message and kind of an import that must fail.
-pub fn import_error(name: &str, bytes: &[u8]) -> (String, myomorph_core::import::ImportErrorKind) {
+pub fn import_error(name: &str, bytes: &[u8]) -> (String, myomorph_core::ImportErrorKind) {
     match myomorph_core::import_meshes(name, bytes) {
         Ok(imported) => panic!(
             "{name} loaded {} objects but should fail",

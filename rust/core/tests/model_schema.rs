@@ -5,12 +5,10 @@
 
 use serde_json::Value;
 
-use crate::model::Model;
-use crate::presets;
-use crate::scene::{Animation, PosedScene, Settings};
+use myomorph_core::{preset_json, Animation, Model, PosedScene, Settings, PRESET_IDS};
 
-const SCHEMA: &str = include_str!("../../../../schema/myomorph-model.schema.json");
-const DOCS: &str = include_str!("../../../../README.md");
+const SCHEMA: &str = include_str!("../../../schema/myomorph-model.schema.json");
+const DOCS: &str = include_str!("../../../README.md");
 
 /// Keywords that only annotate.
 const ANNOTATIONS: [&str; 5] = ["$schema", "$id", "title", "description", "default"];
@@ -158,8 +156,8 @@ fn documented_examples() -> Vec<&'static str> {
 
 #[test]
 fn every_preset_satisfies_the_schema() {
-    for id in presets::PRESET_IDS {
-        let found = check(presets::preset_json(id).unwrap());
+    for id in PRESET_IDS {
+        let found = check(preset_json(id).unwrap());
         assert!(found.is_empty(), "{id}: {found:#?}");
     }
 }
@@ -193,7 +191,7 @@ fn documented_examples_satisfy_the_schema_and_load() {
 
 #[test]
 fn schema_and_loader_both_refuse_unknown_fields_and_bad_sizes() {
-    let fusiform = presets::preset_json("fusiform").unwrap();
+    let fusiform = preset_json("fusiform").unwrap();
     for (from, to) in [
         (r#""width": 0.03"#, r#""wdith": 0.03"#),
         (r#""width": 0.03"#, r#""width": -0.03"#),
