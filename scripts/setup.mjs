@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Brings a fresh machine (Node 20, npm, rustup with stable Rust) to a built Myomorph, installing
-// only what is missing, then builds each of the two wasm packages (simd128 and scalar) whose
-// sources or flags changed.
+// only what is missing, then builds each wasm package (simd128 and scalar, shipped and with the
+// test scenes) whose sources or flags changed.
 //
 //   node scripts/setup.mjs            set-up for `npm start`
 //   node scripts/setup.mjs --test     also makes sure a Chromium exists for the browser tests
@@ -21,23 +21,22 @@ const forTests = process.argv.includes('--test');
 const WASM_OPT_ARGS = ['-O3', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals'];
 
 /**
- * The two wasm packages, `web/pkg-<name>/`. Browsers with wasm SIMD load simd128; the rest (Safari
- * before 16.4, for one) load scalar (web/wasm-build.ts chooses). Each build has its own cargo
- * target directory, `target/wasm-<name>/`: their flags differ, and a shared one would recompile
- * every crate for each build on every set-up.
+ * The wasm packages. `web/pkg-<flavour>/` are the shipped ones: browsers with wasm SIMD load
+ * simd128, the rest (Safari before 16.4, for one) load scalar (web/wasm-build.ts chooses).
+ * `tests/pkg-<flavour>/` are the same code with the `scenes` feature, whose benchmark and
+ * reference scenes the browser tests and `npm run bench` render; the shipped builds leave them
+ * out. Each flavour has its own cargo target directory, `target/wasm-<flavour>/`: the flavours'
+ * flags differ, and a shared one would recompile every crate for each build on every set-up.
+ * A flavour's two builds share theirs, so only the two Myomorph crates build twice.
  */
-const WASM_BUILDS = [
-  {
-    name: 'simd128',
-    rustflags: '-C target-feature=+simd128',
-    wasmOpt: [...WASM_OPT_ARGS, '--enable-simd'],
-  },
-  {
-    name: 'scalar',
-    rustflags: '',
-    wasmOpt: WASM_OPT_ARGS,
-  },
+const FLAVOURS = [
+  { flavour: 'simd128', rustflags: '-C target-feature=+simd128', wasmOpt: [...WASM_OPT_ARGS, '--enable-simd'] },
+  { flavour: 'scalar', rustflags: '', wasmOpt: WASM_OPT_ARGS },
 ];
+const WASM_BUILDS = FLAVOURS.flatMap((f) => [
+  { ...f, dir: 'web', features: [] },
+  { ...f, dir: 'tests', features: ['scenes'] },
+]);
 
 // Progress goes to stderr, so that commands after the set-up (`npm run bench`) own stdout.
 function say(message) {
@@ -115,7 +114,7 @@ function wasmTools() {
 /** Hash of everything that goes into a wasm package, its flags included, so an unchanged build is skipped. */
 function wasmSourceHash(build) {
   const hash = createHash('sha256');
-  hash.update(JSON.stringify({ rustflags: build.rustflags, wasmOpt: build.wasmOpt }));
+  hash.update(JSON.stringify({ rustflags: build.rustflags, wasmOpt: build.wasmOpt, features: build.features }));
   const visit = (path) => {
     for (const entry of readdirSync(path, { withFileTypes: true }).sort((a, b) => a.name.localeCompare(b.name))) {
       const full = join(path, entry.name);
@@ -135,32 +134,34 @@ function wasmSourceHash(build) {
 }
 
 /**
- * Builds `web/pkg-<name>/myomorph_<name>.js` and its `_bg.wasm`. wasm-pack compiles and binds
- * (its own wasm-opt step is off in rust/wasm/Cargo.toml, since it would give both builds the same
- * flags); wasm-opt then runs here with the build's own.
+ * Builds `<dir>/pkg-<flavour>/myomorph_<flavour>.js` and its `_bg.wasm`. wasm-pack compiles and
+ * binds (its own wasm-opt step is off in rust/wasm/Cargo.toml, since it would give every build
+ * the same flags); wasm-opt then runs here with the build's own.
  */
 function wasmPackage(build) {
-  const pkgDir = join(root, 'web', `pkg-${build.name}`);
-  const outName = `myomorph_${build.name}`;
+  const name = `${build.dir}/pkg-${build.flavour}`;
+  const pkgDir = join(root, build.dir, `pkg-${build.flavour}`);
+  const outName = `myomorph_${build.flavour}`;
   const wasm = join(pkgDir, `${outName}_bg.wasm`);
   const stamp = join(pkgDir, '.source-hash');
   const hash = wasmSourceHash(build);
   if (existsSync(wasm) && existsSync(stamp) && readFileSync(stamp, 'utf8') === hash) {
-    say(`wasm package ${build.name} is up to date.`);
+    say(`wasm package ${name} is up to date.`);
     return;
   }
   // RUSTFLAGS set here, even empty, overrides any in the environment or a cargo config, so each
   // build gets exactly the flags its hash covers.
-  const env = { ...process.env, RUSTFLAGS: build.rustflags, CARGO_TARGET_DIR: join(root, 'target', `wasm-${build.name}`) };
+  const env = { ...process.env, RUSTFLAGS: build.rustflags, CARGO_TARGET_DIR: join(root, 'target', `wasm-${build.flavour}`) };
   delete env.CARGO_ENCODED_RUSTFLAGS;
+  const features = build.features.length > 0 ? ['--', '--features', build.features.join(',')] : [];
   run(
     'wasm-pack',
-    ['build', 'rust/wasm', '--release', '--target', 'web', '--out-dir', `../../web/pkg-${build.name}`, '--out-name', outName, '--no-pack'],
-    `Building the wasm package ${build.name} (release)…`,
+    ['build', 'rust/wasm', '--release', '--target', 'web', '--out-dir', `../../${build.dir}/pkg-${build.flavour}`, '--out-name', outName, '--no-pack', ...features],
+    `Building the wasm package ${name} (release${build.features.length > 0 ? `, features ${build.features.join(', ')}` : ''})…`,
     env,
   );
   const optimised = join(pkgDir, `${outName}_bg.opt.wasm`);
-  run('wasm-opt', [wasm, '-o', optimised, ...build.wasmOpt], `Optimising the wasm package ${build.name} (wasm-opt ${build.wasmOpt.join(' ')})…`);
+  run('wasm-opt', [wasm, '-o', optimised, ...build.wasmOpt], `Optimising the wasm package ${name} (wasm-opt ${build.wasmOpt.join(' ')})…`);
   renameSync(optimised, wasm);
   writeFileSync(stamp, hash);
 }

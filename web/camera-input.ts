@@ -57,140 +57,167 @@ export interface FrameProjector {
 
 export interface CameraInputOptions {
   store: Store;
-  /** The camera in use: the state's, or the one framing the model while the state has none. */
-  camera(): Cam;
+  /**
+   * The camera in use: the state's, or the one framing the model while the state has none; null
+   * before the first frame, when input waits.
+   */
+  camera(): Readonly<Cam> | null;
   canvas: HTMLCanvasElement;
   /** The frame shown; null before the first, when input waits. */
   view(): FrameProjector | null;
   onSelectLight(index: number): void;
 }
 
-export function attachCameraInput({ store, camera, canvas, view, onSelectLight }: CameraInputOptions): void {
-  const pointers = new Map<number, { x: number; y: number }>();
-  let mode: 'orbit' | 'pan' | { light: number; depth: number } | null = null;
+export function attachCameraInput(options: CameraInputOptions): void {
+  options.canvas.addEventListener('contextmenu', (event) => event.preventDefault());
+  attachPointers(options);
+  attachWheel(options);
+  attachKeys(options);
+}
+
+interface Point {
+  x: number;
+  y: number;
+}
+
+/** What a drag moves: the camera round its target, the target, or one light at a depth. */
+type Drag = 'orbit' | 'pan' | { light: number; depth: number };
+
+/** A pointer's position in the shown frame's pixels, which the canvas's CSS box scales. */
+function toFrame(canvas: HTMLCanvasElement, frame: FrameProjector, event: PointerEvent): Point {
+  const rect = canvas.getBoundingClientRect();
+  return {
+    x: ((event.clientX - rect.left) * frame.width) / rect.width,
+    y: ((event.clientY - rect.top) * frame.height) / rect.height,
+  };
+}
+
+/** The light whose marker lies nearest `at`, within reach of a finger, and its depth; or null. */
+function lightUnder(canvas: HTMLCanvasElement, store: Store, frame: FrameProjector, at: Point): { light: number; depth: number } | null {
+  const scale = frame.width / canvas.getBoundingClientRect().width || 1;
+  let best: { light: number; depth: number; distance: number } | null = null;
+  store.state.lights.forEach((l, light) => {
+    const p = frame.project(l.x, l.y, l.z);
+    if (!p) return;
+    const distance = Math.hypot(p.x - at.x, p.y - at.y);
+    if (distance <= MARKER_HIT_RADIUS * scale && (!best || distance < best.distance)) best = { light, depth: p.depth, distance };
+  });
+  return best;
+}
+
+/** Dragging: orbit, pan (right button, shift, or two fingers, which also pinch to zoom) and lights. */
+function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraInputOptions): void {
+  const pointers = new Map<number, Point>();
+  let drag: Drag | null = null;
   let pinchDistance = 0;
-
-  // Pointer positions are in the shown frame's pixels, which the canvas's CSS box scales.
-  const toFrame = (frame: FrameProjector, event: PointerEvent): { x: number; y: number } => {
-    const rect = canvas.getBoundingClientRect();
-    return {
-      x: ((event.clientX - rect.left) * frame.width) / rect.width,
-      y: ((event.clientY - rect.top) * frame.height) / rect.height,
-    };
-  };
-
-  const lightUnder = (frame: FrameProjector, at: { x: number; y: number }): { light: number; depth: number } | null => {
-    const scale = frame.width / canvas.getBoundingClientRect().width || 1;
-    let best: { light: number; depth: number; distance: number } | null = null;
-    store.state.lights.forEach((l, light) => {
-      const p = frame.project(l.x, l.y, l.z);
-      if (!p) return;
-      const distance = Math.hypot(p.x - at.x, p.y - at.y);
-      if (distance <= MARKER_HIT_RADIUS * scale && (!best || distance < best.distance)) best = { light, depth: p.depth, distance };
-    });
-    return best;
-  };
-
-  canvas.addEventListener('contextmenu', (event) => event.preventDefault());
 
   canvas.addEventListener('pointerdown', (event) => {
     const frame = view();
     if (!frame) return;
     canvas.focus();
     canvas.setPointerCapture(event.pointerId);
-    const at = toFrame(frame, event);
+    const at = toFrame(canvas, frame, event);
     pointers.set(event.pointerId, at);
     if (pointers.size === 2) {
-      const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
+      const [a, b] = [...pointers.values()] as [Point, Point];
       pinchDistance = Math.hypot(a.x - b.x, a.y - b.y);
-      mode = 'pan';
+      drag = 'pan';
       return;
     }
-    const hit = event.button === 0 && store.state.lights.length > 0 ? lightUnder(frame, at) : null;
+    const hit = event.button === 0 && store.state.lights.length > 0 ? lightUnder(canvas, store, frame, at) : null;
     if (hit) {
       onSelectLight(hit.light);
-      mode = hit;
+      drag = hit;
     } else {
-      mode = event.button === 2 || event.shiftKey ? 'pan' : 'orbit';
+      drag = event.button === 2 || event.shiftKey ? 'pan' : 'orbit';
     }
   });
 
   canvas.addEventListener('pointermove', (event) => {
     const previous = pointers.get(event.pointerId);
     const frame = view();
-    if (!previous || mode === null || !frame) return;
-    const at = toFrame(frame, event);
+    if (!previous || drag === null || !frame) return;
+    const at = toFrame(canvas, frame, event);
     pointers.set(event.pointerId, at);
     const cam = camera();
+    if (!cam) return;
     if (pointers.size === 2) {
-      const [a, b] = [...pointers.values()] as [{ x: number; y: number }, { x: number; y: number }];
+      const [a, b] = [...pointers.values()] as [Point, Point];
       const distance = Math.hypot(a.x - b.x, a.y - b.y);
       let next = pan(cam, (at.x - previous.x) / 2, (at.y - previous.y) / 2, frame.height);
       if (pinchDistance > 0 && distance > 0) next = zoom(next, pinchDistance / distance);
       pinchDistance = distance;
       store.update({ cam: next });
-    } else if (mode === 'orbit') {
+    } else if (drag === 'orbit') {
       store.update({ cam: orbit(cam, -(at.x - previous.x) * ORBIT_DEGREES_PER_PIXEL, -(at.y - previous.y) * ORBIT_DEGREES_PER_PIXEL) });
-    } else if (mode === 'pan') {
+    } else if (drag === 'pan') {
       store.update({ cam: pan(cam, at.x - previous.x, at.y - previous.y, frame.height) });
     } else {
-      const { light, depth } = mode;
-      const point = frame.unproject(at.x, at.y, depth);
-      if (!point) return;
-      const [x, y, z] = point.map(quantize) as [number, number, number];
-      store.update({ lights: store.state.lights.map((l, i) => (i === light ? { ...l, x, y, z } : l)) });
+      moveLight(store, frame, drag, at);
     }
   });
 
   const release = (event: PointerEvent): void => {
     pointers.delete(event.pointerId);
-    if (pointers.size === 0) mode = null;
+    if (pointers.size === 0) drag = null;
   };
   canvas.addEventListener('pointerup', release);
   canvas.addEventListener('pointercancel', release);
+}
 
+/** Moves a dragged light to the pixel `at`, keeping its depth: in the plane facing the camera. */
+function moveLight(store: Store, frame: FrameProjector, { light, depth }: { light: number; depth: number }, at: Point): void {
+  const point = frame.unproject(at.x, at.y, depth);
+  if (!point) return;
+  const [x, y, z] = point.map(quantize) as [number, number, number];
+  store.update({ lights: store.state.lights.map((l, i) => (i === light ? { ...l, x, y, z } : l)) });
+}
+
+function attachWheel({ store, camera, canvas }: CameraInputOptions): void {
   canvas.addEventListener(
     'wheel',
     (event) => {
       // Embedded in a course page, a plain wheel scrolls the page; ctrl (or a pinch) zooms.
       if (store.state.embed && !event.ctrlKey) return;
       event.preventDefault();
-      store.update({ cam: zoom(camera(), Math.exp(event.deltaY * 0.0015)) });
+      const cam = camera();
+      if (cam) store.update({ cam: zoom(cam, Math.exp(event.deltaY * 0.0015)) });
     },
     { passive: false },
   );
+}
 
+/** The camera a key moves `cam` to (arrows orbit, shift + arrows pan, + and − zoom); null for other keys. */
+function keyCamera(cam: Readonly<Cam>, key: string, shift: boolean, height: number): Cam | null {
+  const step = height / 20;
+  switch (key) {
+    case 'ArrowLeft':
+      return shift ? pan(cam, -step, 0, height) : orbit(cam, -KEY_ORBIT_DEGREES, 0);
+    case 'ArrowRight':
+      return shift ? pan(cam, step, 0, height) : orbit(cam, KEY_ORBIT_DEGREES, 0);
+    case 'ArrowUp':
+      return shift ? pan(cam, 0, -step, height) : orbit(cam, 0, -KEY_ORBIT_DEGREES);
+    case 'ArrowDown':
+      return shift ? pan(cam, 0, step, height) : orbit(cam, 0, KEY_ORBIT_DEGREES);
+    case '+':
+    case '=':
+      return zoom(cam, 1 / KEY_ZOOM);
+    case '-':
+    case '_':
+      return zoom(cam, KEY_ZOOM);
+    default:
+      return null;
+  }
+}
+
+function attachKeys({ store, camera, canvas, view }: CameraInputOptions): void {
   canvas.addEventListener('keydown', (event) => {
     const cam = camera();
+    if (!cam) return;
     // A key pans by a twentieth of the view's height, which is the same distance whatever the
     // height in pixels, so before the first frame the canvas's CSS height serves.
-    const height = view()?.height ?? canvas.clientHeight;
-    const step = height / 20;
-    let next: Cam | null = null;
-    switch (event.key) {
-      case 'ArrowLeft':
-        next = event.shiftKey ? pan(cam, -step, 0, height) : orbit(cam, -KEY_ORBIT_DEGREES, 0);
-        break;
-      case 'ArrowRight':
-        next = event.shiftKey ? pan(cam, step, 0, height) : orbit(cam, KEY_ORBIT_DEGREES, 0);
-        break;
-      case 'ArrowUp':
-        next = event.shiftKey ? pan(cam, 0, -step, height) : orbit(cam, 0, -KEY_ORBIT_DEGREES);
-        break;
-      case 'ArrowDown':
-        next = event.shiftKey ? pan(cam, 0, step, height) : orbit(cam, 0, KEY_ORBIT_DEGREES);
-        break;
-      case '+':
-      case '=':
-        next = zoom(cam, 1 / KEY_ZOOM);
-        break;
-      case '-':
-      case '_':
-        next = zoom(cam, KEY_ZOOM);
-        break;
-      default:
-        return;
-    }
+    const next = keyCamera(cam, event.key, event.shiftKey, view()?.height ?? canvas.clientHeight);
+    if (!next) return;
     event.preventDefault();
     store.update({ cam: next });
   });

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Engine, ViewerError, type RenderChannel } from './engine';
-import type { Args, FrameReport, Method, ModelSummary, Result } from './render-protocol';
+import type { Args, FrameReport, Method, ModelSummary, OpenedModel, Result } from './render-protocol';
 import { defaultState, type Camera } from './state';
 
 interface Sent {
@@ -9,13 +9,22 @@ interface Sent {
   transfer: Transferable[];
 }
 
-const FRAME: FrameReport = { ms: 1, triangles: 12, readouts: [], view: null };
-const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm' };
+const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm' };
+const OPENED: OpenedModel = { summary: SUMMARY, serial: 1 };
+const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 0));
+/** A frame of the opened model, framed by its camera. */
+const FRAME: FrameReport = {
+  ms: 1,
+  triangles: 12,
+  readouts: [],
+  view: { matrix: IDENTITY, inverse: IDENTITY, width: 100, height: 50, fit: SUMMARY.view },
+  model: 1,
+};
 
 /** A renderer that records what it is sent and answers from `answers`, or refuses with `refuse`. */
 function fakeRenderer(refuse: Partial<Record<Method, string>> = {}) {
   const sent: Sent[] = [];
-  const answers: Partial<Record<Method, unknown>> = { draw: FRAME, usePreset: SUMMARY, loadFile: SUMMARY };
+  const answers: Partial<Record<Method, unknown>> = { draw: FRAME, usePreset: OPENED, loadFile: OPENED };
   const channel: RenderChannel = {
     call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[]): Promise<Result<M>> {
       sent.push({ method, args: [...args], transfer });
@@ -45,13 +54,14 @@ describe('engine', () => {
     expect(sent[3]!.args).toEqual([true]);
   });
 
-  it('sends the state again after opening a model, whose framing camera it then uses', async () => {
+  it('sends the state again after opening a model, and moves the camera framing the model drawn', async () => {
     const { engine, methods } = fakeRenderer();
     const state = defaultState();
     engine.setState(state);
+    expect(engine.camera(state), 'no camera before the first frame').toBeNull();
     await engine.draw(false);
-    const summary = await engine.usePreset('arm');
-    expect(summary.name).toBe('torus');
+    const opened = await engine.usePreset('arm');
+    expect(opened.summary.name).toBe('torus');
     await engine.draw(false);
     expect(methods()).toEqual(['setState', 'draw', 'usePreset', 'setState', 'draw']);
     expect(engine.camera(state)).toEqual(SUMMARY.view);

@@ -4,10 +4,12 @@
 //
 // State and size changes are only noted here, and sent just before the next call that depends on
 // them (a frame, a thumbnail, opening a model), so a burst of changes while a frame renders
-// costs the renderer one update, not one per change.
+// costs the renderer one update, not one per change. The camera framing the model is the
+// renderer's; the engine only remembers the one the last frame was drawn with.
 
 import { Projection } from './projection';
-import { errorMessage, type Args, type ForceCurve, type FrameReport, type FromWorker, type Method, type ModelSummary, type Result, type ToWorker } from './render-protocol';
+import { errorMessage } from './errors';
+import type { Args, ForceCurve, FrameReport, FromWorker, Method, OpenedModel, Result, ToWorker } from './render-protocol';
 import type { Camera, MeshUnits, ViewState } from './state';
 import { chooseWasmBuild, type WasmBuild } from './wasm-build';
 
@@ -104,12 +106,12 @@ export class Engine {
   readonly build: WasmBuild;
   readonly #channel: RenderChannel;
   readonly #onRefused: (error: ViewerError) => void;
-  #fit: Camera = [0, 0, 0.3, 0, 0, 0];
   #state: Readonly<ViewState> | null = null;
   #sentState: Readonly<ViewState> | null = null;
   #size: [number, number];
   #sentSize: [number, number];
-  #view: Projection | null = null;
+  /** The frame last drawn: its projection, and the camera framing its model. */
+  #shown: { projection: Projection; fit: Readonly<Camera> } | null = null;
 
   /**
    * `channel` reaches a renderer already sized `width`×`height` and running `build`; `onRefused`
@@ -143,17 +145,21 @@ export class Engine {
     this.#size = [width, height];
   }
 
-  /** The camera in use for `state`: its own, or the one framing the current model. */
-  camera(state: Readonly<ViewState>): Camera {
-    return state.cam ?? [...this.#fit];
+  /**
+   * The camera `state` is shown with: its own, or the one framing the model of the frame last
+   * drawn; null before the first frame.
+   */
+  camera(state: Readonly<ViewState>): Readonly<Camera> | null {
+    return state.cam ?? this.#shown?.fit ?? null;
   }
 
   /** Projects points onto the frame last drawn; null before the first frame. */
   get view(): Projection | null {
-    return this.#view;
+    return this.#shown?.projection ?? null;
   }
 
-  usePreset(id: string): Promise<ModelSummary> {
+  /** Shows the built-in model `id`. */
+  usePreset(id: string): Promise<OpenedModel> {
     return this.#open(this.#call('usePreset', [id]));
   }
 
@@ -161,20 +167,20 @@ export class Engine {
    * Opens a model file (JSON, OBJ, glTF, GLB; a mesh's coordinates read in `units`), handing its
    * bytes over; the current model stays when it fails.
    */
-  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): Promise<ModelSummary> {
+  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): Promise<OpenedModel> {
     return this.#open(this.#call('loadFile', [name, bytes, contracted, units], [bytes.buffer]));
   }
 
   /** Reads the current mesh file again in `units`; null when the model is not from a mesh file. */
-  async rereadIn(units: MeshUnits): Promise<ModelSummary | null> {
-    const summary = await this.#call('rereadIn', [units]);
-    return summary && this.#open(Promise.resolve(summary));
+  async rereadIn(units: MeshUnits): Promise<OpenedModel | null> {
+    const opened = await this.#call('rereadIn', [units]);
+    return opened && this.#open(Promise.resolve(opened));
   }
 
   /** Renders the latest state and shows it. A preview skips antialiasing. */
   async draw(preview: boolean): Promise<FrameReport> {
     const report = await this.#call('draw', [preview]);
-    if (report.view) this.#view = new Projection(report.view);
+    if (report.view) this.#shown = { projection: new Projection(report.view), fit: report.view.fit };
     return report;
   }
 
@@ -198,12 +204,10 @@ export class Engine {
     return this.#call('forceCurve', [samples]);
   }
 
-  async #open(opened: Promise<ModelSummary>): Promise<ModelSummary> {
+  #open(opened: Promise<OpenedModel>): Promise<OpenedModel> {
     // The state goes again after the model, because the camera framing the new model may differ.
     this.#sentState = null;
-    const summary = await opened;
-    this.#fit = summary.view;
-    return summary;
+    return opened;
   }
 
   /** Sends what changed since the last call, ahead of a call that depends on it. */

@@ -1,4 +1,5 @@
 import { describe, expect, it } from 'vitest';
+import limits from './limits.json';
 import { canonical, parseLink, serializeLink } from './link';
 import { defaultState, type ViewState } from './state';
 
@@ -59,11 +60,11 @@ describe('links', () => {
 
   it('clamp out-of-range numbers and say so', () => {
     const { state, notices } = parseLink('?v=1&degree=7&frames=1000&frame=-4&depth=12&cam=0,120,50000,0,0,0');
-    expect(state.degree).toBe(1);
-    expect(state.frames).toBe(240);
+    expect(state.degree).toBe(limits.degree.max);
+    expect(state.frames).toBe(limits.frames.max);
     expect(state.frame).toBe(0);
-    expect(state.depth).toBe(7);
-    expect(state.cam).toEqual([0, 89, 10000, 0, 0, 0]);
+    expect(state.depth).toBe(limits.depth.max);
+    expect(state.cam).toEqual([0, limits.pitch.max, limits.distance.max, 0, 0, 0]);
     expect(notices.map((n) => `${n.param}:${n.action}`)).toEqual([
       'degree:clamped', 'frames:clamped', 'depth:clamped', 'cam:clamped', 'cam:clamped', 'frame:clamped',
     ]);
@@ -96,12 +97,42 @@ describe('links', () => {
     expect(parseLink('?model=https://cdn.example/m.glb', page).state.model).toBe('https://cdn.example/m.glb');
   });
 
-  it('keep at most eight lights and wrap angles', () => {
-    const lights = Array.from({ length: 10 }, () => '0,0,1,1,ffffff').join(';');
+  it('keep no more lights than limits.json allows, and wrap angles', () => {
+    const lights = Array.from({ length: limits.lights.max + 2 }, () => '0,0,1,1,ffffff').join(';');
     const { state } = parseLink(`?lights=${lights}&rot=370,-190,0&cam=540,0,1,0,0,0`);
-    expect(state.lights).toHaveLength(8);
+    expect(state.lights).toHaveLength(limits.lights.max);
     expect(state.rot).toEqual([10, 170, 0]);
     expect(state.cam?.[0]).toBe(-180);
+  });
+
+  it('clamp every number into the range limits.json gives it', () => {
+    const below = parseLink('?v=1&degree=-1&k=0&frames=1&depth=-1&speed=0&ambient=-1&lights=0,0,-1e9,-5,ffffff&cam=0,-120,0,-1e9,0,0&pos=-1e9,0,0').state;
+    const above = parseLink('?v=1&degree=2&k=99&frames=999&depth=99&speed=99&ambient=9&lights=0,0,1e9,99,ffffff&cam=0,120,1e9,1e9,0,0&pos=1e9,0,0').state;
+    const ranges = {
+      degree: [below.degree, above.degree],
+      k: [below.k, above.k],
+      frames: [below.frames, above.frames],
+      depth: [below.depth, above.depth],
+      speed: [below.speed, above.speed],
+      ambient: [below.ambient, above.ambient],
+      intensity: [below.lights[0]!.intensity, above.lights[0]!.intensity],
+      position: [below.lights[0]!.z, above.lights[0]!.z, below.cam![3], above.cam![3], below.pos[0], above.pos[0]],
+      pitch: [below.cam![1], above.cam![1]],
+      distance: [below.cam![2], above.cam![2]],
+    };
+    const p = limits.position;
+    expect(ranges).toEqual({
+      degree: [limits.degree.min, limits.degree.max],
+      k: [limits.k.min, limits.k.max],
+      frames: [limits.frames.min, limits.frames.max],
+      depth: [limits.depth.min, limits.depth.max],
+      speed: [limits.speed.min, limits.speed.max],
+      ambient: [limits.ambient.min, limits.ambient.max],
+      intensity: [limits.intensity.min, limits.intensity.max],
+      position: [p.min, p.max, p.min, p.max, p.min, p.max],
+      pitch: [limits.pitch.min, limits.pitch.max],
+      distance: [limits.distance.min, limits.distance.max],
+    });
   });
 
   it('canonical() rounds a state to what its link carries', () => {

@@ -3,19 +3,16 @@
 // Version 1 writes `v=1` first and then only the parameters that differ from the version-1
 // defaults, so links stay short; parsing starts from those defaults. A value the page cannot use
 // is clamped into range or ignored, and reported, so a tampered or truncated link always opens.
+// The ranges are the core crate's, read from limits.json like the state's defaults.
 
+import limits from './limits.json';
 import {
-  LIMITS,
   MESH_UNITS,
   PANELS,
   PRESETS,
   defaultState,
-  type Language,
   type LightState,
-  type FrameMode,
-  type LoopMode,
   type Panel,
-  type Shading,
   type ViewState,
 } from './state';
 
@@ -107,11 +104,11 @@ function clampInto(r: Reader, name: string, value: number, min: number, max: num
 function parseLights(r: Reader, raw: string): LightState[] | null {
   if (raw === '') return [];
   const entries = raw.split(';');
-  if (entries.length > LIMITS.maxLights) {
-    r.notices.push({ param: 'lights', action: 'clamped', detail: `${entries.length} lights given; keeping the first ${LIMITS.maxLights}` });
+  if (entries.length > limits.lights.max) {
+    r.notices.push({ param: 'lights', action: 'clamped', detail: `${entries.length} lights given; keeping the first ${limits.lights.max}` });
   }
   const lights: LightState[] = [];
-  entries.slice(0, LIMITS.maxLights).forEach((entry, index) => {
+  entries.slice(0, limits.lights.max).forEach((entry, index) => {
     const fields = entry.split(',');
     const numbers = fields.slice(0, 4).map((f) => (f.trim() === '' ? NaN : Number(f)));
     const colour = fields[4] ?? '';
@@ -120,12 +117,12 @@ function parseLights(r: Reader, raw: string): LightState[] | null {
       return;
     }
     const [x, y, z, intensity] = numbers as [number, number, number, number];
-    const p = LIMITS.position;
+    const p = limits.position;
     lights.push({
       x: clampInto(r, 'lights', x, p.min, p.max),
       y: clampInto(r, 'lights', y, p.min, p.max),
       z: clampInto(r, 'lights', z, p.min, p.max),
-      intensity: clampInto(r, 'lights', intensity, LIMITS.intensity.min, LIMITS.intensity.max),
+      intensity: clampInto(r, 'lights', intensity, limits.intensity.min, limits.intensity.max),
       colour: colour.toLowerCase(),
     });
   });
@@ -158,6 +155,101 @@ export function parseLink(search: string, pageUrl = 'https://localhost/'): { sta
   return { state: read.state, notices: [...notices, ...read.notices] };
 }
 
+/** Reads one parameter's raw value into `state`, noting what it could not take. */
+type ParamReader = (r: Reader, state: ViewState, raw: string, pageUrl: string) => void;
+
+function readNumber(key: 'degree' | 'k' | 'frames' | 'speed' | 'depth' | 'ambient', integer = false): ParamReader {
+  return (r, state, raw) => {
+    const v = parseNumber(r, key, raw, limits[key].min, limits[key].max, integer);
+    if (v !== null) state[key] = v;
+  };
+}
+
+function readFlag(key: 'play' | 'aa' | 'striation' | 'wire' | 'embed'): ParamReader {
+  return (r, state, raw) => {
+    const v = parseFlag(r, key, raw);
+    if (v !== null) state[key] = v;
+  };
+}
+
+type ChoiceKey = 'preset' | 'units' | 'type' | 'mode' | 'loop' | 'shading' | 'lang';
+
+function readChoice<K extends ChoiceKey>(key: K, choices: readonly (ViewState[K] & string)[]): ParamReader {
+  return (r, state, raw) => {
+    const v = parseChoice(r, key, raw, choices);
+    if (v) state[key] = v;
+  };
+}
+
+const readModel: ParamReader = (r, state, raw, pageUrl) => {
+  const url = acceptableModelUrl(raw, pageUrl);
+  if (url) state.model = url;
+  else r.notices.push({ param: 'model', action: 'ignored', detail: `"${raw}" is not an https or same-origin URL` });
+};
+
+const readCamera: ParamReader = (r, state, raw) => {
+  const v = parseList(r, 'cam', raw, 6);
+  if (!v) return;
+  const [yaw, pitch, distance, x, y, z] = v as [number, number, number, number, number, number];
+  const p = limits.position;
+  state.cam = [
+    wrapDegrees(yaw),
+    clampInto(r, 'cam', pitch, limits.pitch.min, limits.pitch.max),
+    clampInto(r, 'cam', distance, limits.distance.min, limits.distance.max),
+    clampInto(r, 'cam', x, p.min, p.max),
+    clampInto(r, 'cam', y, p.min, p.max),
+    clampInto(r, 'cam', z, p.min, p.max),
+  ];
+};
+
+const readPosition: ParamReader = (r, state, raw) => {
+  const v = parseList(r, 'pos', raw, 3);
+  if (v) state.pos = v.map((c) => clampInto(r, 'pos', c, limits.position.min, limits.position.max)) as [number, number, number];
+};
+
+const readRotation: ParamReader = (r, state, raw) => {
+  const v = parseList(r, 'rot', raw, 3);
+  if (v) state.rot = v.map(wrapDegrees) as [number, number, number];
+};
+
+const readPanels: ParamReader = (r, state, raw) => {
+  const names = raw.split(',').filter((n) => n !== '');
+  const unknown = names.filter((n) => !(PANELS as readonly string[]).includes(n));
+  if (unknown.length) r.notices.push({ param: 'ui', action: 'ignored', detail: `unknown panels: ${unknown.join(', ')}` });
+  state.ui = names.filter((n): n is Panel => (PANELS as readonly string[]).includes(n));
+};
+
+/** How each parameter but `frame` is read (`frame` depends on `frames`, so it is read last). */
+const READERS: Record<Exclude<ParamName, 'frame'>, ParamReader> = {
+  preset: readChoice('preset', PRESETS),
+  model: readModel,
+  units: readChoice('units', MESH_UNITS),
+  type: readChoice('type', ['isotonic', 'isometric']),
+  degree: readNumber('degree'),
+  k: readNumber('k'),
+  frames: readNumber('frames', true),
+  mode: readChoice('mode', ['exact', 'morph']),
+  play: readFlag('play'),
+  loop: readChoice('loop', ['loop', 'pingpong', 'once']),
+  speed: readNumber('speed'),
+  shading: readChoice('shading', ['flat', 'gouraud', 'phong']),
+  depth: readNumber('depth', true),
+  aa: readFlag('aa'),
+  striation: readFlag('striation'),
+  wire: readFlag('wire'),
+  cam: readCamera,
+  pos: readPosition,
+  rot: readRotation,
+  ambient: readNumber('ambient'),
+  lights: (r, state, raw) => {
+    const v = parseLights(r, raw);
+    if (v) state.lights = v;
+  },
+  lang: readChoice('lang', ['en', 'ru']),
+  embed: readFlag('embed'),
+  ui: readPanels,
+};
+
 /**
  * Applies parameters, named and written as in a link, on top of `base`; what it cannot use is
  * left as in `base` and reported. The link and the embedding API both come through here.
@@ -169,141 +261,11 @@ export function applyParams(
 ): { state: ViewState; notices: Notice[] } {
   const state: ViewState = structuredClone(base) as ViewState;
   const r: Reader = { notices: [] };
-  // `frame` depends on `frames`, so it is read after every other parameter.
   let frameRaw: string | null = null;
   for (const [name, raw] of entries) {
-    switch (name as ParamName) {
-      case 'preset': {
-        const v = parseChoice(r, name, raw, PRESETS);
-        if (v) state.preset = v;
-        break;
-      }
-      case 'model': {
-        const url = acceptableModelUrl(raw, pageUrl);
-        if (url) state.model = url;
-        else r.notices.push({ param: name, action: 'ignored', detail: `"${raw}" is not an https or same-origin URL` });
-        break;
-      }
-      case 'units': {
-        const v = parseChoice(r, name, raw, MESH_UNITS);
-        if (v) state.units = v;
-        break;
-      }
-      case 'type': {
-        const v = parseChoice(r, name, raw, ['isotonic', 'isometric'] as const);
-        if (v) state.type = v;
-        break;
-      }
-      case 'degree': {
-        const v = parseNumber(r, name, raw, LIMITS.degree.min, LIMITS.degree.max);
-        if (v !== null) state.degree = v;
-        break;
-      }
-      case 'k': {
-        const v = parseNumber(r, name, raw, LIMITS.k.min, LIMITS.k.max);
-        if (v !== null) state.k = v;
-        break;
-      }
-      case 'frames': {
-        const v = parseNumber(r, name, raw, LIMITS.frames.min, LIMITS.frames.max, true);
-        if (v !== null) state.frames = v;
-        break;
-      }
-      case 'frame':
-        frameRaw = raw;
-        break;
-      case 'mode': {
-        const v = parseChoice<FrameMode>(r, name, raw, ['exact', 'morph']);
-        if (v) state.mode = v;
-        break;
-      }
-      case 'play': {
-        const v = parseFlag(r, name, raw);
-        if (v !== null) state.play = v;
-        break;
-      }
-      case 'loop': {
-        const v = parseChoice<LoopMode>(r, name, raw, ['loop', 'pingpong', 'once']);
-        if (v) state.loop = v;
-        break;
-      }
-      case 'speed': {
-        const v = parseNumber(r, name, raw, LIMITS.speed.min, LIMITS.speed.max);
-        if (v !== null) state.speed = v;
-        break;
-      }
-      case 'shading': {
-        const v = parseChoice<Shading>(r, name, raw, ['flat', 'gouraud', 'phong']);
-        if (v) state.shading = v;
-        break;
-      }
-      case 'depth': {
-        const v = parseNumber(r, name, raw, LIMITS.depth.min, LIMITS.depth.max, true);
-        if (v !== null) state.depth = v;
-        break;
-      }
-      case 'aa':
-      case 'striation':
-      case 'wire': {
-        const v = parseFlag(r, name, raw);
-        if (v !== null) state[name as 'aa' | 'striation' | 'wire'] = v;
-        break;
-      }
-      case 'cam': {
-        const v = parseList(r, name, raw, 6);
-        if (!v) break;
-        const [yaw, pitch, distance, x, y, z] = v as [number, number, number, number, number, number];
-        const p = LIMITS.position;
-        state.cam = [
-          wrapDegrees(yaw),
-          clampInto(r, name, pitch, LIMITS.pitch.min, LIMITS.pitch.max),
-          clampInto(r, name, distance, LIMITS.distance.min, LIMITS.distance.max),
-          clampInto(r, name, x, p.min, p.max),
-          clampInto(r, name, y, p.min, p.max),
-          clampInto(r, name, z, p.min, p.max),
-        ];
-        break;
-      }
-      case 'pos': {
-        const v = parseList(r, name, raw, 3);
-        if (v) state.pos = v.map((c) => clampInto(r, name, c, LIMITS.position.min, LIMITS.position.max)) as [number, number, number];
-        break;
-      }
-      case 'rot': {
-        const v = parseList(r, name, raw, 3);
-        if (v) state.rot = v.map(wrapDegrees) as [number, number, number];
-        break;
-      }
-      case 'ambient': {
-        const v = parseNumber(r, name, raw, LIMITS.ambient.min, LIMITS.ambient.max);
-        if (v !== null) state.ambient = v;
-        break;
-      }
-      case 'lights': {
-        const v = parseLights(r, raw);
-        if (v) state.lights = v;
-        break;
-      }
-      case 'lang': {
-        const v = parseChoice<Language>(r, name, raw, ['en', 'ru']);
-        if (v) state.lang = v;
-        break;
-      }
-      case 'embed': {
-        const v = parseFlag(r, name, raw);
-        if (v !== null) state.embed = v;
-        break;
-      }
-      case 'ui': {
-        const names = raw.split(',').filter((n) => n !== '');
-        const unknown = names.filter((n) => !(PANELS as readonly string[]).includes(n));
-        if (unknown.length) r.notices.push({ param: name, action: 'ignored', detail: `unknown panels: ${unknown.join(', ')}` });
-        state.ui = names.filter((n): n is Panel => (PANELS as readonly string[]).includes(n));
-        break;
-      }
-      default:
-        r.notices.push({ param: name, action: 'ignored', detail: 'not a Myomorph parameter' });
-    }
+    if (name === 'frame') frameRaw = raw;
+    else if (Object.hasOwn(READERS, name)) READERS[name as keyof typeof READERS](r, state, raw, pageUrl);
+    else r.notices.push({ param: name, action: 'ignored', detail: 'not a Myomorph parameter' });
   }
   if (frameRaw !== null) {
     const v = parseNumber(r, 'frame', frameRaw, 0, state.frames - 1, true);

@@ -17,7 +17,7 @@ export class Projection {
   readonly #matrix: Mat4;
   readonly #inverse: Mat4;
 
-  constructor({ matrix, inverse, width, height }: FrameView) {
+  constructor({ matrix, inverse, width, height }: Pick<FrameView, 'matrix' | 'inverse' | 'width' | 'height'>) {
     this.width = width;
     this.height = height;
     this.#matrix = toMat4(matrix);

@@ -1,7 +1,11 @@
-// The renderer: the wasm viewer and the canvas it draws on. One implementation for both homes it
-// can have: a module worker drawing on an OffscreenCanvas (render-worker.ts), or, where the
-// browser cannot hand a canvas to a worker, the main thread drawing on the page's canvas. The page
-// talks to it only through `CallQueue`, so the two homes behave alike.
+// The renderer: the wasm viewer and the canvas it draws on, implementing the `Renderer` contract
+// of render-protocol.ts. One implementation for both homes it can have: a module worker drawing
+// on an OffscreenCanvas (render-worker.ts), or, where the browser cannot hand a canvas to a
+// worker, the main thread drawing on the page's canvas. The page talks to it only through
+// `CallQueue`, so the two homes behave alike.
+//
+// It alone keeps the camera that frames the current model (`#fit`): it applies it to a state
+// without a camera, and reports it with every frame, so the page moves the camera it sees.
 //
 // Rust owns the frame buffer, allocated once. This module wraps that wasm memory in an ImageData
 // once and re-wraps it only when the buffer moves (a resize, or memory growth detaching the old
@@ -9,7 +13,7 @@
 
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
-import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, Result, Thumbnail } from './render-protocol';
+import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 
@@ -20,13 +24,15 @@ function isOffscreen(canvas: Canvas): canvas is OffscreenCanvas {
   return typeof OffscreenCanvas !== 'undefined' && canvas instanceof OffscreenCanvas;
 }
 
-export class RenderCore {
+export class RenderCore implements Renderer {
   readonly #wasm: LoadedWasm;
   readonly #viewer: Viewer;
   readonly #canvas: Canvas;
   readonly #context: Context;
   #image: ImageData | null = null;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
+  /** The serial of the current model: how many models have been opened. */
+  #model = 0;
   /** The mesh file (and contracted shape) the current model was read from, to read again in other units. */
   #source: { file: [string, Uint8Array]; contracted: [string, Uint8Array] | null } | null = null;
 
@@ -48,7 +54,6 @@ export class RenderCore {
     return new RenderCore(wasm, viewer, canvas, context);
   }
 
-  /** Applies the state; throws with the viewer's message when it refuses a value. */
   setState(state: Readonly<ViewState>): void {
     this.#viewer.setParams(toViewParams(state, this.#fit));
   }
@@ -61,37 +66,28 @@ export class RenderCore {
     this.#image = null;
   }
 
-  usePreset(id: string): ModelSummary {
-    const summary = this.#opened(this.#viewer.usePreset(id));
+  usePreset(id: string): OpenedModel {
+    const opened = this.#opened(this.#viewer.usePreset(id));
     this.#source = null;
-    return summary;
+    return opened;
   }
 
-  /**
-   * Opens a model file (JSON, OBJ, glTF, GLB; a mesh's coordinates read in `units`), or with
-   * `contracted` gives the current single-mesh model a contracted shape to morph to; the current
-   * model stays when it fails.
-   */
-  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): ModelSummary {
+  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): OpenedModel {
     if (contracted) {
-      const summary = this.#opened(this.#viewer.loadContracted(name, bytes));
+      const opened = this.#opened(this.#viewer.loadContracted(name, bytes));
       if (this.#source) this.#source.contracted = [name, bytes];
-      return summary;
+      return opened;
     }
-    const summary = this.#opened(this.#viewer.loadFile(name, bytes, units));
-    this.#source = summary.units ? { file: [name, bytes], contracted: null } : null;
-    return summary;
+    const opened = this.#opened(this.#viewer.loadFile(name, bytes, units));
+    this.#source = opened.summary.units ? { file: [name, bytes], contracted: null } : null;
+    return opened;
   }
 
-  /**
-   * Reads the current model's mesh file, and its contracted shape, again in `units`; null when
-   * the model did not come from a mesh file.
-   */
-  rereadIn(units: MeshUnits): ModelSummary | null {
+  rereadIn(units: MeshUnits): OpenedModel | null {
     const source = this.#source;
     if (!source) return null;
-    const summary = this.#opened(this.#viewer.loadFile(...source.file, units));
-    if (!source.contracted) return summary;
+    const opened = this.#opened(this.#viewer.loadFile(...source.file, units));
+    if (!source.contracted) return opened;
     try {
       return this.#opened(this.#viewer.loadContracted(...source.contracted));
     } catch (error) {
@@ -100,13 +96,13 @@ export class RenderCore {
     }
   }
 
-  #opened(json: string): ModelSummary {
+  #opened(json: string): OpenedModel {
     const summary = JSON.parse(json) as ModelSummary;
     this.#fit = summary.view;
-    return summary;
+    this.#model++;
+    return { summary, serial: this.#model };
   }
 
-  /** Renders the current state and draws it. A preview skips antialiasing. */
   draw(preview: boolean): FrameReport {
     const started = performance.now();
     if (preview) this.#viewer.renderPreview();
@@ -118,17 +114,16 @@ export class RenderCore {
       triangles: this.#viewer.triangleCount(),
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
       view: this.#view(),
+      model: this.#model,
     };
   }
 
-  /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail {
     this.#viewer.renderThumbnail(frame, width, height);
     const view = new Uint8ClampedArray(this.#wasm.memory.buffer, this.#viewer.thumbnailPtr(), width * height * 4);
     return { width, height, pixels: view.slice().buffer };
   }
 
-  /** The frame last drawn, encoded (PNG unless `type` says otherwise). */
   snapshot(type: string): Promise<Blob> {
     const canvas = this.#canvas;
     if (isOffscreen(canvas)) return canvas.convertToBlob({ type });
@@ -137,7 +132,6 @@ export class RenderCore {
     );
   }
 
-  /** Draws the current state at full quality and returns the frame, for the video recorder. */
   capture(): Promise<ImageBitmap> {
     this.draw(false);
     return createImageBitmap(this.#canvas);
@@ -152,7 +146,7 @@ export class RenderCore {
   #view(): FrameView | null {
     const both = this.#viewer.viewProjection();
     if (both.length !== 32) return null;
-    return { matrix: both.slice(0, 16), inverse: both.slice(16), width: this.#viewer.width(), height: this.#viewer.height() };
+    return { matrix: both.slice(0, 16), inverse: both.slice(16), width: this.#viewer.width(), height: this.#viewer.height(), fit: this.#fit };
   }
 
   #frameImage(): ImageData {
@@ -172,10 +166,10 @@ export class RenderCore {
  * worker's messages would be: an asynchronous call (a snapshot) never overlaps the next.
  */
 export class CallQueue {
-  readonly #core: RenderCore;
+  readonly #core: Renderer;
   #tail: Promise<unknown> = Promise.resolve();
 
-  constructor(core: RenderCore) {
+  constructor(core: Renderer) {
     this.#core = core;
   }
 

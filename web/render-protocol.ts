@@ -1,9 +1,10 @@
-// What the page and its renderer say to each other. The renderer (`RenderCore`) runs in a module
-// worker when the browser can hand it the canvas, else on the main thread; either way the page
-// reaches it only through these messages' shapes, so both paths behave the same.
+// What the page and its renderer say to each other. The renderer runs in a module worker when the
+// browser can hand it the canvas, else on the main thread; either way the page reaches it only
+// through the `Renderer` contract declared here, so both paths behave the same. `render-core.ts`
+// implements the contract, and the calls the messages carry (`Method`, `Args`, `Result`) are
+// derived from this declaration, not from that implementation.
 
-import type { RenderCore } from './render-core';
-import type { Camera } from './state';
+import type { Camera, MeshUnits, ViewState } from './state';
 import type { WasmBuild } from './wasm-build';
 
 export interface MuscleReadout {
@@ -19,14 +20,30 @@ export interface MuscleReadout {
   activation: number;
 }
 
+/** What the core viewer says of the model it opened (`ModelSummary` in viewer.rs). */
 export interface ModelSummary {
   name: string;
   muscles: number;
+  /**
+   * Open meshes of an uploaded file, shown as they are: without a closed surface they have no
+   * volume to keep, so they do not contract.
+   */
+  surfaces: number;
   triangles: number;
   /** The camera that frames the relaxed model side-on. */
   view: Camera;
   /** The unit a mesh file was read in (a guess resolved); null for presets and Myomorph models. */
   units: 'm' | 'cm' | 'mm' | null;
+}
+
+/** A model the renderer has opened. */
+export interface OpenedModel {
+  summary: ModelSummary;
+  /**
+   * Its number: each model the renderer opens gets the next one, and every frame reports the
+   * number of the model it shows, so the page knows when a model it opened is on screen.
+   */
+  serial: number;
 }
 
 /** Samples of the normalised Hill force-length curves, for the plot. */
@@ -44,6 +61,11 @@ export interface FrameView {
   inverse: Float64Array;
   width: number;
   height: number;
+  /**
+   * The camera framing the model drawn, which a state without a camera of its own is shown with
+   * (the renderer keeps it; the page learns it here, with the frame it moves the camera in).
+   */
+  fit: Camera;
 }
 
 /** What drawing one frame reports back. */
@@ -54,6 +76,8 @@ export interface FrameReport {
   readouts: MuscleReadout[];
   /** Null until the viewer has parameters. */
   view: FrameView | null;
+  /** The serial of the model drawn (`OpenedModel.serial`); 0 before any. */
+  model: number;
 }
 
 /** RGBA pixels of a filmstrip thumbnail, in a buffer of its own so that it can be transferred. */
@@ -63,10 +87,48 @@ export interface Thumbnail {
   pixels: ArrayBuffer;
 }
 
-/** The renderer's calls: every public method of `RenderCore`. */
-export type Method = 'setState' | 'resize' | 'usePreset' | 'loadFile' | 'rereadIn' | 'draw' | 'thumbnail' | 'snapshot' | 'capture' | 'forceCurve';
-export type Args<M extends Method> = Parameters<RenderCore[M]>;
-export type Result<M extends Method> = Awaited<ReturnType<RenderCore[M]>>;
+/**
+ * The renderer: the wasm viewer and the canvas it draws on. Every call may throw (or reject) with
+ * the viewer's message; a call that fails leaves the renderer as it was, except where it says.
+ */
+export interface Renderer {
+  /**
+   * Applies the state; the camera framing the current model stands in for a state without one.
+   * Throws when the viewer refuses a value, keeping the state it had.
+   */
+  setState(state: Readonly<ViewState>): void;
+  /** Sizes the frame (and the canvas's bitmap) in pixels; does nothing when the size is the same. */
+  resize(width: number, height: number): void;
+  /** Shows the built-in model `id`. */
+  usePreset(id: string): OpenedModel;
+  /**
+   * Opens a model file (JSON, OBJ, glTF, GLB; a mesh's coordinates read in `units`), or with
+   * `contracted` gives the current single-mesh model a contracted shape to morph to; the current
+   * model stays when it fails.
+   */
+  loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): OpenedModel;
+  /**
+   * Reads the current model's mesh file, and its contracted shape, again in `units`; null when
+   * the model did not come from a mesh file. When the contracted shape fails in the new units, the
+   * mesh stays read in them without it.
+   */
+  rereadIn(units: MeshUnits): OpenedModel | null;
+  /** Renders the current state and draws it on the canvas. A preview skips antialiasing. */
+  draw(preview: boolean): FrameReport;
+  /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
+  thumbnail(frame: number, width: number, height: number): Thumbnail;
+  /** The frame last drawn, encoded as `type` (a MIME type such as image/png). */
+  snapshot(type: string): Promise<Blob>;
+  /** Draws the current state at full quality and returns the frame, for the video recorder. */
+  capture(): Promise<ImageBitmap>;
+  /** `samples` points (at least 2) of the normalised force-length curves, for the plot. */
+  forceCurve(samples: number): ForceCurve;
+}
+
+/** The renderer's calls, by name: every method of `Renderer`. */
+export type Method = keyof Renderer;
+export type Args<M extends Method> = Parameters<Renderer[M]>;
+export type Result<M extends Method> = Awaited<ReturnType<Renderer[M]>>;
 
 /**
  * Main thread to worker. `open` comes first and once, with the canvas the worker draws on and the
@@ -86,10 +148,6 @@ export type FromWorker =
   | { type: 'failed'; error: string }
   | { type: 'reply'; id: number; ok: true; value: unknown }
   | { type: 'reply'; id: number; ok: false; error: string };
-
-export function errorMessage(error: unknown): string {
-  return error instanceof Error ? error.message : String(error);
-}
 
 /** The buffers in a call's result that can move to the other thread instead of being copied. */
 export function transferables(value: unknown): Transferable[] {

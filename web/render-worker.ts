@@ -4,7 +4,8 @@
 // and sends calls, each answered by exactly one reply carrying the call's id.
 
 import { CallQueue, RenderCore } from './render-core';
-import { errorMessage, transferables, type Args, type FromWorker, type Method, type ToWorker } from './render-protocol';
+import { errorMessage } from './errors';
+import { transferables, type Args, type FromWorker, type Method, type ToWorker } from './render-protocol';
 
 /** The parts of a dedicated worker's global scope used here (the DOM typings describe a window). */
 interface WorkerScope {

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { Store, defaultState, toViewParams } from './state';
+import limits from './limits.json';
+import { LIMITS, Store, defaultState, toViewParams } from './state';
 
 describe('Store', () => {
   it('tells subscribers exactly which keys changed', () => {
@@ -34,5 +35,26 @@ describe('toViewParams', () => {
       ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'k', 'lights', 'mode', 'pos', 'rot', 'shading', 'striation', 'type', 'wire'].sort(),
     );
     expect(params.lights[0]).toEqual({ position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff });
+  });
+});
+
+describe('defaultState', () => {
+  it('takes every default that limits.json gives', () => {
+    const state = defaultState();
+    expect(state.degree).toBe(limits.degree.default);
+    expect(state.k).toBe(limits.k.default);
+    expect(state.frames).toBe(limits.frames.default);
+    expect(state.frame, 'the last frame').toBe(limits.frames.default - 1);
+    expect(state.depth).toBe(limits.depth.default);
+    expect(state.ambient).toBe(limits.ambient.default);
+    expect(state.speed).toBe(limits.speed.default);
+    expect(state.lights).toEqual(limits.lights.default);
+    expect(LIMITS.lights.max).toBe(limits.lights.max);
+  });
+
+  it('gives each state lights of its own', () => {
+    defaultState().lights[0]!.x = 99;
+    expect(defaultState().lights).toEqual(limits.lights.default);
+    expect(limits.lights.default[0]!.x).not.toBe(99);
   });
 });

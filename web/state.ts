@@ -1,5 +1,10 @@
 // The one state object of the page: every setting a link can carry. The controls, the link and
 // the renderer read and write this object through a Store, never each other.
+//
+// The ranges and defaults of its numbers are the core crate's: a Rust test writes them to
+// limits.json, so the page, the link and the renderer cannot drift apart.
+
+import limits from './limits.json';
 
 export type ContractionType = 'isotonic' | 'isometric';
 export type Shading = 'flat' | 'gouraud' | 'phong';
@@ -64,20 +69,12 @@ export interface ViewState {
   ui: Panel[] | null;
 }
 
-export const LIMITS = {
-  degree: { min: 0, max: 1 },
-  k: { min: 0.1, max: 4 },
-  frames: { min: 2, max: 240 },
-  speed: { min: 0.1, max: 4 },
-  pitch: { min: -89, max: 89 },
-  // A mesh read in metres that was drawn in millimetres is large.
-  position: { min: -100000, max: 100000 },
-  depth: { min: 0, max: 7 },
-  ambient: { min: 0, max: 1 },
-  intensity: { min: 0, max: 10 },
-  distance: { min: 0.01, max: 10000 },
-  maxLights: 8,
-} as const;
+/**
+ * Every limit the page shares with the core crate, as limits.json gives it: each number's `min`,
+ * `max` and (where it has one) `default`, the most `lights` and their default list, the largest
+ * frame side in pixels (`frameSize`), and the largest file a user may open (`fileBytes`).
+ */
+export const LIMITS = limits;
 
 export function defaultState(): ViewState {
   return {
@@ -85,24 +82,25 @@ export function defaultState(): ViewState {
     model: null,
     units: 'auto',
     type: 'isotonic',
-    degree: 0,
-    k: 1.5,
-    frames: 30,
-    frame: 29,
+    degree: LIMITS.degree.default,
+    k: LIMITS.k.default,
+    frames: LIMITS.frames.default,
+    frame: LIMITS.frames.default - 1,
     mode: 'exact',
     play: false,
     loop: 'pingpong',
-    speed: 1,
+    speed: LIMITS.speed.default,
     shading: 'flat',
-    depth: 5,
+    depth: LIMITS.depth.default,
     aa: true,
     striation: false,
     wire: false,
     cam: null,
     pos: [0, 0, 0],
     rot: [0, 0, 0],
-    ambient: 0.15,
-    lights: [{ x: 0.12, y: 0.18, z: 0.3, intensity: 0.9, colour: 'ffffff' }],
+    ambient: LIMITS.ambient.default,
+    // Copies, so that no state shares its lights with the limits or with another state.
+    lights: LIMITS.lights.default.map((light) => ({ ...light })),
     lang: null,
     embed: false,
     ui: null,
@@ -150,6 +148,12 @@ export class Store {
 
 function sameValue(a: unknown, b: unknown): boolean {
   return a === b || JSON.stringify(a) === JSON.stringify(b);
+}
+
+/** The camera and model placement a reset returns to: the model framed, unmoved. */
+export function defaultView(): Pick<ViewState, 'cam' | 'pos' | 'rot'> {
+  const { pos, rot } = defaultState();
+  return { cam: null, pos, rot };
 }
 
 /**

@@ -9,6 +9,14 @@ function builtWasm(build: 'simd128' | 'scalar'): Uint8Array {
   return new Uint8Array(readFileSync(join(import.meta.dirname, `pkg-${build}`, `myomorph_${build}_bg.wasm`)));
 }
 
+/** The names a package's module exports: the shipped ones from web/, the test builds from tests/. */
+function exportedNames(folder: string, build: 'simd128' | 'scalar'): string[] {
+  const module = binaryen.readBinary(new Uint8Array(readFileSync(join(folder, `pkg-${build}`, `myomorph_${build}_bg.wasm`))));
+  const names = Array.from({ length: module.getNumExports() }, (_, i) => binaryen.getExportInfo(module.getExportByIndex(i)).name);
+  module.dispose();
+  return names;
+}
+
 describe('choosing the wasm build', () => {
   it('chooses simd128 where the engine validates the SIMD probe, scalar where it does not', () => {
     expect(chooseWasmBuild(() => true)).toBe('simd128');
@@ -50,5 +58,16 @@ describe('the built wasm packages', () => {
     module.dispose();
     expect(declared & binaryen.Features.SIMD128, 'SIMD in the target_features section').toBe(0);
     expect(valid, 'the scalar build validates with SIMD disabled').toBe(1);
+  });
+
+  it('leaves the benchmark and reference scenes out of the shipped builds, and in the test builds', () => {
+    const scene = (name: string) => /^(benchscene|referencescene)_/.test(name);
+    for (const build of ['simd128', 'scalar'] as const) {
+      const shipped = exportedNames(import.meta.dirname, build);
+      const tests = exportedNames(join(import.meta.dirname, '..', 'tests'), build);
+      expect(shipped.filter(scene), `${build}: scene exports shipped`).toEqual([]);
+      expect(tests.filter(scene).length, `${build}: scene exports of the test build`).toBeGreaterThan(4);
+      expect(shipped.filter((name) => !scene(name)).every((name) => tests.includes(name)), `${build}: the test build has the shipped exports`).toBe(true);
+    }
   });
 });

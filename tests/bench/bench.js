@@ -18,7 +18,7 @@ async function run() {
   const query = new URLSearchParams(location.search);
   const build = query.get('build');
   if (!BUILDS.includes(build)) throw new Error(`?build= must be one of ${BUILDS.join(', ')}, got ${build}`);
-  const { default: init, BenchScene, benchScenarios } = await import(`../../web/pkg-${build}/myomorph_${build}.js`);
+  const { default: init, BenchScene, benchScenarios } = await import(`../pkg-${build}/myomorph_${build}.js`);
   await init();
   const only = query.get('scenario');
   const results = [];

@@ -11,6 +11,36 @@ export async function launch(): Promise<Browser> {
   return launchChromium();
 }
 
+// The page marks on its body what it has drawn: `data-frames` counts full-quality frames,
+// `data-models` is the serial of the model the last of them showed (each model opened gets the
+// next), and `data-draw-pending` is present while a full-quality frame of the latest state is
+// still to come. Tests wait on these for what they check, never on time.
+
+/** Waits until the page has drawn at least `count` frames since it loaded. */
+export async function waitForFrames(page: Page, count: number): Promise<void> {
+  await page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) >= n, count, { timeout: 30_000 });
+}
+
+/**
+ * Waits until the view shows the latest state at full quality, having drawn more than `frames`
+ * full-quality frames (and showing a model numbered above `models`), and returns the count.
+ */
+export async function settledView(page: Page, { frames = -1, models = -1 } = {}): Promise<number> {
+  await page.waitForFunction(
+    (after) => {
+      const body = document.body.dataset;
+      return Number(body.frames ?? 0) > after.frames && Number(body.models ?? 0) > after.models && !('drawPending' in body);
+    },
+    { frames, models },
+    { timeout: 30_000 },
+  );
+  return page.evaluate(() => Number(document.body.dataset.frames));
+}
+
+async function marks(page: Page): Promise<{ frames: number; models: number }> {
+  return page.evaluate(() => ({ frames: Number(document.body.dataset.frames ?? 0), models: Number(document.body.dataset.models ?? 0) }));
+}
+
 export interface AppPage {
   page: Page;
   /** URLs the page tried to fetch from any other host. */
@@ -24,15 +54,20 @@ export interface AppPage {
 export interface OpenOptions {
   viewport?: { width: number; height: number };
   deviceScaleFactor?: number;
-  /** Runs in the page before any of its scripts, to take browser features away. */
-  beforeLoad?: () => void;
+  /** Run in the page before any of its scripts, in order, to take browser features away. */
+  beforeLoad?: (() => void) | (() => void)[];
+  /**
+   * Whether to wait until the view shows the linked state at full quality (the default), or only
+   * for its first frame: a view that plays never settles.
+   */
+  settle?: boolean;
 }
 
 export async function openApp(
   browser: Browser,
   baseUrl: string,
   query = '',
-  { viewport = { width: 1000, height: 700 }, deviceScaleFactor = 1, beforeLoad }: OpenOptions = {},
+  { viewport = { width: 1000, height: 700 }, deviceScaleFactor = 1, beforeLoad, settle = true }: OpenOptions = {},
 ): Promise<AppPage> {
   const context = await browser.newContext({ viewport, deviceScaleFactor });
   const page = await context.newPage();
@@ -56,15 +91,11 @@ export async function openApp(
     (window as unknown as { cspViolations: string[] }).cspViolations = violations;
     document.addEventListener('securitypolicyviolation', (e) => violations.push(`${e.violatedDirective}: ${e.blockedURI}`));
   });
-  if (beforeLoad) await page.addInitScript(beforeLoad);
+  for (const script of beforeLoad ? [beforeLoad].flat() : []) await page.addInitScript(script);
   await page.goto(`${baseUrl}${query}`);
-  await waitForFrames(page, 1);
+  if (settle) await settledView(page, { frames: 0 });
+  else await waitForFrames(page, 1);
   return { page, foreignRequests, requests, errors };
-}
-
-/** Waits until the page has drawn at least `count` frames since it loaded. */
-export async function waitForFrames(page: Page, count: number): Promise<void> {
-  await page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) >= n, count, { timeout: 30_000 });
 }
 
 /** The page's link (its query) once it has caught up with the latest change. */
@@ -73,11 +104,37 @@ export async function settledLink(page: Page): Promise<string> {
   return page.evaluate(() => window.location.search);
 }
 
-/** Does `action` and waits until the page has drawn a frame after it. */
+/** Does `action`, which changes the state, and waits until the view shows the state it led to. */
 export async function redrawAfter(page: Page, action: () => Promise<unknown>): Promise<void> {
-  const before = await page.evaluate(() => Number(document.body.dataset.frames ?? 0));
+  const { frames } = await marks(page);
   await action();
-  await waitForFrames(page, before + 1);
+  await settledView(page, { frames });
+}
+
+/**
+ * Does `action`, which opens a model (a file, a preset, other units), and waits until the view
+ * shows that model at full quality; the status line and the readouts then describe it.
+ */
+export async function openModelBy(page: Page, action: () => Promise<unknown>): Promise<void> {
+  const { models } = await marks(page);
+  await action();
+  await settledView(page, { models });
+}
+
+/**
+ * Waits for `count` animation frames of the page: the beat playback advances on, so a player
+ * still running would have moved on by then (30 frames a second to the page's 60).
+ */
+export async function animationFrames(page: Page, count: number): Promise<void> {
+  await page.evaluate(
+    (n) =>
+      new Promise<void>((resolve) => {
+        let left = n;
+        const tick = () => (--left <= 0 ? resolve() : requestAnimationFrame(tick));
+        requestAnimationFrame(tick);
+      }),
+    count,
+  );
 }
 
 export interface Pixels {

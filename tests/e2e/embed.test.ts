@@ -1,35 +1,27 @@
 // A course page embeds the viewer in a sandboxed iframe and drives it with postMessage, using the
-// example host page in tests/host/.
+// example host page in tests/host/ and the message types the API publishes (web/api/messages.ts).
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Frame, Page } from 'playwright-core';
+import type { Command, FromViewer } from '../../web/api/messages';
 import { launch } from './browser';
-
-interface Reply {
-  myomorph: number;
-  type: string;
-  id?: number;
-  message?: string;
-  dataUrl?: string;
-  frame?: number;
-  state?: {
-    params: Record<string, string>;
-    frame: number;
-    frames: number;
-    playing: boolean;
-    muscles: { name: string; length: number; volume: number; force: number }[];
-  };
-}
 
 let browser: Browser;
 let page: Page;
 
-function send(command: Record<string, unknown>): Promise<Reply> {
-  return page.evaluate((c) => (window as unknown as { myomorph: { send(c: unknown): Promise<Reply> } }).myomorph.send(c), command);
+/** Sends a command (or, for testing refusals, anything else) and resolves with its reply. */
+function send(command: Command | { type: string; [field: string]: unknown }): Promise<FromViewer> {
+  return page.evaluate((c) => (window as unknown as { myomorph: { send(c: unknown): Promise<FromViewer> } }).myomorph.send(c), command);
 }
 
-function events(): Promise<Reply[]> {
-  return page.evaluate(() => (window as unknown as { myomorph: { events: Reply[] } }).myomorph.events);
+/** `message`, checked to be of `type`. */
+function as<T extends FromViewer['type']>(message: FromViewer, type: T): Extract<FromViewer, { type: T }> {
+  expect(message.type, JSON.stringify(message)).toBe(type);
+  return message as Extract<FromViewer, { type: T }>;
+}
+
+function events(): Promise<FromViewer[]> {
+  return page.evaluate(() => (window as unknown as { myomorph: { events: FromViewer[] } }).myomorph.events);
 }
 
 function viewerFrame(): Frame {
@@ -67,12 +59,11 @@ describe('the embedding API', () => {
   });
 
   it('answers getState with the parameters, frame and muscles in SI units', async () => {
-    const reply = await send({ type: 'getState' });
-    expect(reply.type).toBe('state');
+    const reply = as(await send({ type: 'getState' }), 'state');
     expect(reply.id).toBeTypeOf('number');
-    expect(reply.state!.frames).toBe(10);
-    expect(reply.state!.params.frames).toBe('10');
-    const [muscle] = reply.state!.muscles;
+    expect(reply.state.frames).toBe(10);
+    expect(reply.state.params.frames).toBe('10');
+    const [muscle] = reply.state.muscles;
     expect(muscle!.length).toBeGreaterThan(0.05);
     expect(muscle!.length).toBeLessThan(0.5);
     expect(muscle!.volume).toBeGreaterThan(1e-6);
@@ -80,52 +71,48 @@ describe('the embedding API', () => {
   });
 
   it('sets parameters with the link checks and replies with the drawn state', async () => {
-    const relaxed = await send({ type: 'seek', frame: 0 });
-    const reply = await send({ type: 'set', params: { degree: 1, frame: '9', shading: 'phong' } });
-    expect(reply.type).toBe('state');
-    expect(reply.state!.params.degree).toBe('1');
-    expect(reply.state!.params.shading).toBe('phong');
-    expect(reply.state!.frame).toBe(9);
-    expect(reply.state!.muscles[0]!.length).toBeLessThan(relaxed.state!.muscles[0]!.length);
+    const relaxed = as(await send({ type: 'seek', frame: 0 }), 'state');
+    const reply = as(await send({ type: 'set', params: { degree: 1, frame: '9', shading: 'phong' } }), 'state');
+    expect(reply.state.params.degree).toBe('1');
+    expect(reply.state.params.shading).toBe('phong');
+    expect(reply.state.frame).toBe(9);
+    expect(reply.state.muscles[0]!.length).toBeLessThan(relaxed.state.muscles[0]!.length);
     expect(await viewerFrame().inputValue('#shading')).toBe('phong');
   });
 
   it('refuses a bad parameter as an error that changes nothing', async () => {
-    const before = await send({ type: 'getState' });
-    const reply = await send({ type: 'set', params: { shading: 'glossy', degree: 0.2 } });
-    expect(reply.type).toBe('error');
+    const before = as(await send({ type: 'getState' }), 'state');
+    const reply = as(await send({ type: 'set', params: { shading: 'glossy', degree: 0.2 } }), 'error');
     expect(reply.message).toContain('shading');
-    const after = await send({ type: 'getState' });
-    expect(after.state!.params).toEqual(before.state!.params);
+    const after = as(await send({ type: 'getState' }), 'state');
+    expect(after.state.params).toEqual(before.state.params);
   });
 
   it('seeks, and sends a frame event when the shown frame changes', async () => {
-    const reply = await send({ type: 'seek', frame: 4 });
-    expect(reply.state!.frame).toBe(4);
+    const reply = as(await send({ type: 'seek', frame: 4 }), 'state');
+    expect(reply.state.frame).toBe(4);
     await expect.poll(async () => (await events()).some((e) => e.type === 'frame' && e.frame === 4)).toBe(true);
-    const bad = await send({ type: 'seek', frame: 99 });
-    expect(bad.type).toBe('error');
+    as(await send({ type: 'seek', frame: 99 }), 'error');
   });
 
   it('plays and pauses', async () => {
-    const playing = await send({ type: 'play' });
-    expect(playing.state!.playing).toBe(true);
+    const playing = as(await send({ type: 'play' }), 'state');
+    expect(playing.state.playing).toBe(true);
     const frameEvents = (await events()).filter((e) => e.type === 'frame').length;
     await expect.poll(async () => (await events()).filter((e) => e.type === 'frame').length).toBeGreaterThan(frameEvents + 2);
-    const paused = await send({ type: 'pause' });
-    expect(paused.state!.playing).toBe(false);
+    const paused = as(await send({ type: 'pause' }), 'state');
+    expect(paused.state.playing).toBe(false);
   });
 
   it('returns a PNG snapshot of the frame as shown', async () => {
-    const reply = await send({ type: 'snapshot' });
-    expect(reply.type).toBe('snapshot');
-    expect(reply.dataUrl!.startsWith('data:image/png;base64,')).toBe(true);
+    const reply = as(await send({ type: 'snapshot' }), 'snapshot');
+    expect(reply.dataUrl.startsWith('data:image/png;base64,')).toBe(true);
     const size = await page.evaluate(async (url) => {
       const image = new Image();
       image.src = url;
       await image.decode();
       return [image.naturalWidth, image.naturalHeight];
-    }, reply.dataUrl!);
+    }, reply.dataUrl);
     const canvasSize = await viewerFrame().evaluate(() => {
       const c = document.getElementById('view') as HTMLCanvasElement;
       return [c.width, c.height];
@@ -157,9 +144,7 @@ describe('the embedding API', () => {
   });
 
   it('answers unknown and malformed commands with an error', async () => {
-    const unknown = await send({ type: 'explode' });
-    expect(unknown.type).toBe('error');
-    const malformed = await send({ type: 'set', params: 'degree=1' });
-    expect(malformed.type).toBe('error');
+    as(await send({ type: 'explode' }), 'error');
+    as(await send({ type: 'set', params: 'degree=1' }), 'error');
   });
 });

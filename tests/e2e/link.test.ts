@@ -89,7 +89,7 @@ describe('links', () => {
 
   it('open the model file a link names', async () => {
     const { page } = await openApp(browser, `${inject('baseUrl')}?v=1&model=/tests/fixtures/obj/catmark_torus_creases0.obj`);
-    await expect.poll(() => page.locator('#status').textContent()).toContain('catmark_torus_creases0.obj');
+    await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Opened catmark_torus_creases0\.obj: /);
     expect(await page.locator('#alert').isVisible()).toBe(false);
     expect(await page.locator('#model-label').textContent()).toContain('catmark_torus_creases0.obj');
     expect(new URLSearchParams(await settledLink(page)).get('model')).toMatch(/\/tests\/fixtures\/obj\/catmark_torus_creases0\.obj$/);

@@ -58,7 +58,8 @@ async function renderScenes(origin: string, build: WasmBuild): Promise<Map<strin
 }
 
 beforeAll(async () => {
-  // The page imports ../../web/pkg-<build>/, so this server serves the repository root.
+  // The page imports ../pkg-<build>/ (tests/pkg-<build>/, the builds with the scenes), so this
+  // server serves the repository root.
   const server = await serveStatic(root, '/', root);
   closeServer = server.close;
   browser = await launch();

@@ -1,4 +1,4 @@
-// The renderer runs in a worker: the page keeps answering while the slowest preset plays with
+// The renderer runs in a worker: the main thread never runs it while the slowest preset plays with
 // antialiasing, the filmstrip comes from the worker, and a browser that cannot hand a canvas to
 // a worker gets the same renderer on the main thread.
 
@@ -14,6 +14,28 @@ afterAll(async () => {
   await browser?.close();
 });
 
+/**
+ * Runs in the page before its scripts: counts the wasm modules the main thread instantiates
+ * (init scripts do not reach workers, so the worker's own instance is not counted).
+ */
+function countWasmInstances(): void {
+  const counted = window as unknown as { wasmInstances: number };
+  counted.wasmInstances = 0;
+  for (const name of ['instantiate', 'instantiateStreaming'] as const) {
+    const original = WebAssembly[name] as (...args: unknown[]) => Promise<unknown>;
+    Object.defineProperty(WebAssembly, name, {
+      value: (...args: unknown[]) => {
+        counted.wasmInstances++;
+        return original.apply(WebAssembly, args);
+      },
+    });
+  }
+}
+
+function wasmInstances(page: Page): Promise<number> {
+  return page.evaluate(() => (window as unknown as { wasmInstances: number }).wasmInstances);
+}
+
 /** Who draws on the view: the page itself, or a worker it handed the canvas to. */
 function drawer(page: Page): Promise<'page' | 'worker'> {
   return page.evaluate(() => {
@@ -27,35 +49,37 @@ function drawer(page: Page): Promise<'page' | 'worker'> {
 }
 
 describe('rendering in a worker', () => {
-  it('keeps the main thread free while the arm plays with antialiasing', async () => {
-    // A large, sharp view (2096 pixels wide): each of the arm's frames then takes tens of
-    // milliseconds wherever it runs. Rendered on the main thread (the fallback), the 2-core test
-    // machine saw 25 to 30 tasks over 50 ms in 3 s, adding up to 1.6 to 1.9 s; in the worker, none.
+  it('keeps the wasm renderer off the main thread while the arm plays with antialiasing', async () => {
+    // What keeps the page answering is where the frames are made, not how long they take (which
+    // depends on the machine): the main thread must never instantiate the wasm module, while the
+    // playing view keeps showing new frames. Counted in the page, so the fallback below can be
+    // held to the same count.
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&play=1', {
       viewport: { width: 1400, height: 900 },
       deviceScaleFactor: 2,
+      settle: false,
+      beforeLoad: countWasmInstances,
     });
     expect(await drawer(page)).toBe('worker');
-    const run = await page.evaluate(async () => {
-      const tasks: number[] = [];
-      const longTasks = new PerformanceObserver((list) => tasks.push(...list.getEntries().map((e) => Math.round(e.duration))));
-      longTasks.observe({ type: 'longtask' });
-      // Each frame shown relabels the canvas with the frame it shows.
-      const canvas = document.getElementById('view')!;
-      const shown = new Set<string>();
-      const labels = new MutationObserver(() => shown.add(canvas.getAttribute('aria-label') ?? ''));
-      labels.observe(canvas, { attributes: true, attributeFilter: ['aria-label'] });
-      await new Promise((resolve) => setTimeout(resolve, 3000));
-      longTasks.disconnect();
-      labels.disconnect();
-      return { tasks, framesShown: shown.size, stats: document.getElementById('stats')!.textContent };
-    });
-    const summary = `long tasks ${JSON.stringify(run.tasks)} ms, ${run.framesShown} frames shown, last: ${run.stats}`;
-    expect(run.framesShown, summary).toBeGreaterThanOrEqual(5);
-    // A busy machine may stretch a short task past 50 ms now and then; rendering on the main
-    // thread stretches every frame.
-    expect(Math.max(0, ...run.tasks), summary).toBeLessThan(100);
-    expect(run.tasks.reduce((a, b) => a + b, 0), summary).toBeLessThan(300);
+    // Each frame shown relabels the canvas with the frame it shows; five different ones prove
+    // the worker plays on.
+    const shown = await page.evaluate(
+      () =>
+        new Promise<number>((resolve) => {
+          const canvas = document.getElementById('view')!;
+          const labels = new Set<string>();
+          const watch = new MutationObserver(() => {
+            labels.add(canvas.getAttribute('aria-label') ?? '');
+            if (labels.size >= 5) {
+              watch.disconnect();
+              resolve(labels.size);
+            }
+          });
+          watch.observe(canvas, { attributes: true, attributeFilter: ['aria-label'] });
+        }),
+    );
+    expect(shown).toBeGreaterThanOrEqual(5);
+    expect(await wasmInstances(page), 'wasm instances on the main thread').toBe(0);
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -79,11 +103,15 @@ describe('rendering in a worker', () => {
 
   it('renders on the main thread where the canvas cannot be handed to a worker', async () => {
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1', {
-      beforeLoad: () => {
-        delete (window as { OffscreenCanvas?: unknown }).OffscreenCanvas;
-      },
+      beforeLoad: [
+        () => {
+          delete (window as { OffscreenCanvas?: unknown }).OffscreenCanvas;
+        },
+        countWasmInstances,
+      ],
     });
     expect(await drawer(page)).toBe('page');
+    expect(await wasmInstances(page), 'wasm instances on the main thread').toBe(1);
     const contracted = await canvasPixels(page);
     const background = pixel(contracted, 1, 1);
     expect(silhouette(contracted, background).count, 'pixels of the muscle').toBeGreaterThan(1000);

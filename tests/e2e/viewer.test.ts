@@ -7,7 +7,8 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
-import { canvasPixels, launch, openApp, pixel, redrawAfter, sameColour, settledLink, silhouette, waitForFrames, type Pixels } from './browser';
+import limits from '../../web/limits.json';
+import { animationFrames, canvasPixels, launch, openApp, openModelBy, pixel, redrawAfter, sameColour, settledLink, settledView, silhouette, type Pixels } from './browser';
 
 const FIXTURES = join(import.meta.dirname, '..', 'fixtures');
 const INVALID_OBJ = ['issue-140-zero-face-idx.obj', 'invalid-relative-vertex-index.obj', 'invalid-relative-texture-index.obj', 'test-nan.obj'];
@@ -139,8 +140,9 @@ async function playVideo(page: Page, file: Uint8Array, type: string, times: numb
   });
 }
 
+/** Opens `file` with the file input `selector`, and waits until the view shows the model it opened. */
 async function upload(page: Page, file: string, selector = '#upload'): Promise<void> {
-  await redrawAfter(page, () => page.setInputFiles(selector, file));
+  await openModelBy(page, () => page.setInputFiles(selector, file));
 }
 
 /** Mean brightness of the muscle's pixels in a vertical band of the canvas (fractions of width). */
@@ -204,10 +206,10 @@ describe('opening files', () => {
     await page.context().close();
   });
 
-  it('opens a file dropped on the page and refuses one over 50 MB', async () => {
+  it('opens a file dropped on the page and refuses one over the size limit', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const text = readFileSync(join(FIXTURES, 'obj', 'catmark_torus_creases0.obj'), 'utf8');
-    await redrawAfter(page, () =>
+    await openModelBy(page, () =>
       page.evaluate((contents) => {
         const data = new DataTransfer();
         data.items.add(new File([contents], 'dropped-torus.obj', { type: 'text/plain' }));
@@ -215,12 +217,13 @@ describe('opening files', () => {
       }, text),
     );
     expect(await page.locator('#status').textContent()).toContain('dropped-torus.obj');
+    // One mebibyte over the limit, which the page names in (binary) megabytes: 50 MB.
     const huge = join(mkdtempSync(join(tmpdir(), 'myomorph-')), 'huge.obj');
-    writeFileSync(huge, Buffer.alloc(51 * 1024 * 1024, 32));
+    writeFileSync(huge, Buffer.alloc(limits.fileBytes.max + 2 ** 20, 32));
     await page.setInputFiles('#upload', huge);
     await expect.poll(() => page.locator('#alert').isVisible()).toBe(true);
     expect(await page.locator('#alert').textContent()).toContain('huge.obj');
-    expect(await page.locator('#alert').textContent()).toContain('50 MB');
+    expect(await page.locator('#alert').textContent()).toContain(`${limits.fileBytes.max / 2 ** 20} MB`);
     await page.context().close();
   });
 
@@ -251,16 +254,16 @@ describe('opening files', () => {
     const background = pixel(await canvasPixels(page), 1, 1);
     const inMetres = silhouette(await canvasPixels(page), background);
     // Picked: millimetres. The file is read again, 8 mm³ now, and framed as before.
-    await redrawAfter(page, () => page.selectOption('#units', 'mm'));
-    await expect.poll(() => status.textContent()).toMatch(/read in millimetres\.$/);
-    await expect.poll(volume).toBe('0.01 cm³');
+    await openModelBy(page, () => page.selectOption('#units', 'mm'));
+    expect(await status.textContent()).toMatch(/read in millimetres\.$/);
+    expect(await volume()).toBe('0.01 cm³');
     const inMillimetres = silhouette(await canvasPixels(page), background);
     for (const edge of ['minX', 'maxX', 'minY', 'maxY'] as const) {
       expect(Math.abs(inMillimetres[edge] - inMetres[edge]), `${edge}: ${inMillimetres[edge]} in mm, ${inMetres[edge]} in m`).toBeLessThanOrEqual(2);
     }
     expect(new URLSearchParams(await settledLink(page)).get('units')).toBe('mm');
     // Guessed: a 200-unit cube is millimetres, 0.2 m on a side.
-    await redrawAfter(page, () => page.selectOption('#units', 'auto'));
+    await openModelBy(page, () => page.selectOption('#units', 'auto'));
     const folder = mkdtempSync(join(tmpdir(), 'myomorph-units-'));
     const big = readFileSync(join(FIXTURES, 'obj', 'cube.obj'), 'utf8').replace(/^v (.*)$/gm, (_, xyz: string) => `v ${xyz.trim().split(/\s+/).map((c) => Number(c) * 100).join(' ')}`);
     writeFileSync(join(folder, 'segmented-muscle.obj'), big);
@@ -284,8 +287,8 @@ describe('opening files', () => {
     expect(await page.locator('#alert').isVisible()).toBe(false);
     expect(await page.locator('#status').textContent()).toMatch(/^Opened torus-contracted\.obj: 1 muscle,/);
     // Read again in centimetres, both files: the status names the model's own file.
-    await redrawAfter(page, () => page.selectOption('#units', 'cm'));
-    await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Opened catmark_torus_creases0\.obj: 1 muscle, .* read in centimetres\.$/);
+    await openModelBy(page, () => page.selectOption('#units', 'cm'));
+    expect(await page.locator('#status').textContent()).toMatch(/^Opened catmark_torus_creases0\.obj: 1 muscle, .* read in centimetres\.$/);
     expect(await page.locator('#alert').isVisible()).toBe(false);
     // The last frame, shown, is still the squeezed shape: narrower than the first.
     expect(await page.locator('#frame-number').textContent()).toBe('30 of 30');
@@ -364,7 +367,7 @@ describe('lights, playback and export', () => {
     await expect.poll(async () => (await page.locator('#frame-number').textContent()) !== '1 of 60').toBe(true);
     await page.click('#play');
     const paused = await page.locator('#frame-number').textContent();
-    await page.waitForTimeout(300);
+    await animationFrames(page, 20);
     expect(await page.locator('#frame-number').textContent()).toBe(paused);
     await page.context().close();
   });
@@ -410,8 +413,7 @@ describe('lights, playback and export', () => {
       expect(await page.locator(button).isDisabled(), 'the button is enabled again').toBe(false);
       // The recorder's captures draw the frames on the view; the view itself draws once more, to
       // show the frame it showed before.
-      await waitForFrames(page, drawn + 1);
-      expect(await page.evaluate(() => Number(document.body.dataset.frames)), 'frames the view drew itself').toBe(drawn + 1);
+      expect(await settledView(page, { frames: drawn }), 'frames the view drew itself').toBe(drawn + 1);
 
       // Played back, the video's first and last frames show what the view showed at those frames.
       const [played0, played5] = await playVideo(page, file, `video/${format}`, [0.01, 0.18]);
@@ -434,6 +436,14 @@ describe('lights, playback and export', () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=240&frame=100');
     let downloads = 0;
     page.on('download', () => downloads++);
+    // A save clicks a link with a download name; the page notes each as it happens.
+    await page.evaluate(() => {
+      const saved: string[] = [];
+      (window as unknown as { saved: string[] }).saved = saved;
+      new MutationObserver((records) => {
+        for (const node of records.flatMap((r) => [...r.addedNodes])) if (node instanceof HTMLAnchorElement && node.download) saved.push(node.download);
+      }).observe(document.body, { childList: true });
+    });
     const button = page.locator('#export-video');
     await button.click();
     await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Recording frame \d+ of 240/);
@@ -444,8 +454,8 @@ describe('lights, playback and export', () => {
     expect(await button.textContent()).toBe('Save contraction as WebM');
     expect(await page.locator('#export-mp4').isDisabled()).toBe(false);
     expect(await page.locator('#frame-number').textContent(), 'the shown frame is restored').toBe('101 of 240');
-    await page.waitForTimeout(500);
-    expect(downloads, 'files saved').toBe(0);
+    expect(await page.evaluate(() => (window as unknown as { saved: string[] }).saved), 'files saved').toEqual([]);
+    expect(downloads, 'files downloaded').toBe(0);
     expect(await page.locator('#alert').isVisible()).toBe(false);
     await page.context().close();
   });
@@ -542,7 +552,7 @@ describe('access', () => {
     const page = await context.newPage();
     await page.goto(`${inject('baseUrl')}?v=1&play=1&degree=1&frame=0`);
     await page.waitForFunction(() => Number(document.body.dataset.frames ?? 0) >= 1);
-    await page.waitForTimeout(400);
+    await animationFrames(page, 20);
     expect(await page.locator('#frame-number').textContent()).toBe('1 of 30');
     expect(await page.locator('#play').getAttribute('aria-pressed')).toBe('false');
     await context.close();

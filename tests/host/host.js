@@ -1,5 +1,9 @@
 // A course page driving an embedded Myomorph viewer. `window.myomorph` is what this page (and
-// the browser tests) use: send(command) resolves with the viewer's one reply to it.
+// the browser tests) use: send(command) resolves with the viewer's one reply to it. The messages
+// both ways are declared, with their fields, in web/api/messages.ts.
+
+/** @typedef {import('../../web/api/messages').Command} Command */
+/** @typedef {import('../../web/api/messages').FromViewer} FromViewer */
 
 const viewerUrl =
   new URLSearchParams(location.search).get('viewer') ??
@@ -35,7 +39,11 @@ window.addEventListener('message', (event) => {
   if (message.type === 'frame') document.getElementById('host-frame').value = message.frame;
 });
 
-/** Sends a command and resolves with its reply. */
+/**
+ * Sends a command and resolves with its reply.
+ * @param {Command} command
+ * @returns {Promise<FromViewer>}
+ */
 function send(command) {
   const id = nextId++;
   const message = { myomorph: 1, id, ...command };

@@ -15,7 +15,7 @@ function base64(bytes) {
 async function run() {
   const build = new URLSearchParams(location.search).get('build');
   if (!BUILDS.includes(build)) throw new Error(`?build= must be one of ${BUILDS.join(', ')}, got ${build}`);
-  const { default: init, ReferenceScene, referenceScenes } = await import(`../../web/pkg-${build}/myomorph_${build}.js`);
+  const { default: init, ReferenceScene, referenceScenes } = await import(`../pkg-${build}/myomorph_${build}.js`);
   const wasm = await init();
   const frames = [];
   for (const name of referenceScenes()) {

@@ -1,5 +1,6 @@
 // Small builders for labelled controls. Each control reads its value from the state in `sync`
-// and writes through the store in its event handler; controls never talk to each other.
+// and writes through the store in its event handler; controls never talk to each other. A panel,
+// or any element grouping controls, is a control too, syncing those it holds.
 
 import type { Store, ViewState } from '../state';
 import type { MessageKey, Translate } from '../i18n';
@@ -7,6 +8,13 @@ import type { MessageKey, Translate } from '../i18n';
 export interface Control {
   element: HTMLElement;
   sync(state: Readonly<ViewState>): void;
+}
+
+/** The page's element `#id`, which index.html (or a part built before) must have given it. */
+export function element<T extends HTMLElement>(id: string, type: new () => T): T {
+  const found = document.getElementById(id);
+  if (!(found instanceof type)) throw new Error(`The page is missing its #${id} element.`);
+  return found;
 }
 
 export function h<K extends keyof HTMLElementTagNameMap>(
@@ -121,10 +129,35 @@ export function button(id: string, text: string | Node, onClick: () => void, att
   return element;
 }
 
-/** A collapsible panel; `name` is the one the link's `ui` parameter uses. */
-export function panel(name: string, title: string, ...children: HTMLElement[]): HTMLDetailsElement {
-  return h('details', { class: 'section', 'data-panel': name, open: '' }, h('summary', {}, title), ...children);
+function isControl(child: Node | string | Control): child is Control {
+  return typeof child === 'object' && 'sync' in child;
 }
+
+/** An element holding controls among its other children, synced as one control. */
+export function group<K extends keyof HTMLElementTagNameMap>(
+  tag: K,
+  attributes: Record<string, string>,
+  ...children: (Node | string | Control)[]
+): { element: HTMLElementTagNameMap[K]; sync(state: Readonly<ViewState>): void } {
+  const controls = children.filter(isControl);
+  return {
+    element: h(tag, attributes, ...children.map((child) => (isControl(child) ? child.element : child))),
+    sync(state) {
+      for (const control of controls) control.sync(state);
+    },
+  };
+}
+
+/** A collapsible panel; `name` is the one the link's `ui` parameter uses. */
+export function panel(name: string, title: string, ...children: (Node | Control)[]): Control {
+  return group('details', { class: 'section', 'data-panel': name, open: '' }, h('summary', {}, title), ...children);
+}
+
+/** A range's value as a whole percentage. */
+export const percent = (v: number): string => `${Math.round(v * 100)}%`;
+
+/** A range's value with `digits` decimals. */
+export const fixed = (digits: number) => (v: number): string => v.toFixed(digits);
 
 const ICONS = {
   previous: 'M6 5h2v14H6zM20 5v14L9 12z',

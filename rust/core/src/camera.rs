@@ -139,6 +139,22 @@ impl Camera {
 mod tests {
     use super::*;
 
+    #[test]
+    fn ndc_corners_land_on_the_image_corners_and_map_back() {
+        let (w, h) = (640.0, 360.0);
+        assert_eq!(ndc_to_pixel(-1.0, 1.0, w, h), (0.0, 0.0), "top left");
+        assert_eq!(ndc_to_pixel(1.0, -1.0, w, h), (w, h), "bottom right");
+        assert_eq!(ndc_to_pixel(0.0, 0.0, w, h), (w / 2.0, h / 2.0), "centre");
+        for (x, y) in [(-0.75, 0.5), (0.3, -0.9), (1.0, 1.0)] {
+            let (px, py) = ndc_to_pixel(x, y, w, h);
+            let (bx, by) = pixel_to_ndc(px, py, w, h);
+            assert!(
+                (bx - x).abs() < 1e-6 && (by - y).abs() < 1e-6,
+                "({x}, {y}) → ({px}, {py}) → ({bx}, {by})"
+            );
+        }
+    }
+
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() < 1e-5
     }

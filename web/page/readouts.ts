@@ -1,9 +1,10 @@
 // Readouts that teach: each muscle's length, volume and force at the shown frame, and the Hill
-// force-length curve with the current operating point.
+// force-length curve with the current operating point. The drawing part shows each frame's
+// readouts here as the frame arrives; the readouts panel places the table and the plot.
 
-import type { ForceCurve, MuscleReadout } from './render-protocol';
-import type { Translate } from './i18n';
-import { h } from './ui/dom';
+import type { Translate } from '../i18n';
+import type { ForceCurve, MuscleReadout } from '../render-protocol';
+import { h } from '../ui/dom';
 
 function signedPercent(now: number, relaxed: number): string {
   if (relaxed === 0) return '—';
@@ -12,7 +13,7 @@ function signedPercent(now: number, relaxed: number): string {
   return `${rounded > 0 ? '+' : rounded < 0 ? '−' : '±'}${Math.abs(rounded).toFixed(1)}%`;
 }
 
-export function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], t: Translate): void {
+function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], t: Translate): void {
   const head = h(
     'thead',
     {},
@@ -37,7 +38,7 @@ export function renderReadoutTable(table: HTMLTableElement, muscles: readonly Mu
 }
 
 /** Draws the normalised active and passive force-length curves and each muscle's operating point. */
-export function drawForcePlot(canvas: HTMLCanvasElement, curve: ForceCurve, muscles: readonly MuscleReadout[], t: Translate): void {
+function drawForcePlot(canvas: HTMLCanvasElement, curve: ForceCurve, muscles: readonly MuscleReadout[], t: Translate): void {
   const context = canvas.getContext('2d');
   if (!context) return;
   const style = getComputedStyle(canvas);
@@ -95,8 +96,36 @@ export function drawForcePlot(canvas: HTMLCanvasElement, curve: ForceCurve, musc
 }
 
 /** A sentence describing the plot, for screen readers. */
-export function describeForcePlot(muscles: readonly MuscleReadout[]): string {
+function describeForcePlot(muscles: readonly MuscleReadout[]): string {
   return muscles
     .map((m) => `${m.name}: fibre length ${m.fibreLength.toFixed(2)} of optimal, ${m.force.toFixed(0)} N of ${m.maxForce.toFixed(0)} N`)
     .join('; ');
+}
+
+/** The readouts table and force plot, showing the readouts of the frame last drawn. */
+export class ReadoutsView {
+  readonly table = h('table', { id: 'readouts', class: 'readouts' });
+  readonly plot = h('canvas', { id: 'force-plot', class: 'force-plot', width: '320', height: '180', role: 'img' });
+  readonly #curve: ForceCurve;
+  readonly #t: Translate;
+  #shown: readonly MuscleReadout[] = [];
+
+  constructor(curve: ForceCurve, t: Translate) {
+    this.#curve = curve;
+    this.#t = t;
+  }
+
+  /** The readouts shown. */
+  get muscles(): readonly MuscleReadout[] {
+    return this.#shown;
+  }
+
+  /** Shows `muscles`, the readouts of a frame of the model named `modelName`. */
+  show(muscles: readonly MuscleReadout[], modelName: string): void {
+    const t = this.#t;
+    this.#shown = muscles;
+    renderReadoutTable(this.table, muscles, t);
+    drawForcePlot(this.plot, this.#curve, muscles, t);
+    this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(muscles)}`);
+  }
 }

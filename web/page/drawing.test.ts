@@ -1,0 +1,56 @@
+import { describe, expect, it } from 'vitest';
+import limits from '../limits.json';
+import { frameSize, ModelOnScreen, type OpeningModel } from './drawing';
+
+describe('frameSize', () => {
+  it('is the canvas size in device pixels, at most two to a CSS pixel', () => {
+    expect(frameSize(650, 400, 1)).toEqual([650, 400]);
+    expect(frameSize(650, 400, 1.5)).toEqual([975, 600]);
+    expect(frameSize(650, 400, 3)).toEqual([1300, 800]);
+    expect(frameSize(0, 0, 1), 'a canvas not laid out yet').toEqual([1, 1]);
+  });
+
+  it('never exceeds the largest frame side in limits.json, keeping the shape', () => {
+    const max = limits.frameSize.max;
+    const [width, height] = frameSize(max, max / 2, 2);
+    expect([width, height]).toEqual([max, max / 2]);
+    expect(frameSize(300, max * 3, 1), 'a tall narrow canvas').toEqual([100, max]);
+  });
+});
+
+describe('the model on screen', () => {
+  const shown: string[] = [];
+  const model = (serial: number, name: string): OpeningModel => ({ serial, name, onShown: () => shown.push(name) });
+
+  it('is a model opened from the first frame that shows it, not before', () => {
+    const screen = new ModelOnScreen();
+    expect(screen.opened(model(1, 'fusiform'))).toBe(false);
+    expect(screen.drawn(1).map((m) => m.name)).toEqual(['fusiform']);
+    expect(screen.opened(model(2, 'cube.obj'))).toBe(false);
+    // A frame that was drawn before the new model reached the renderer shows the old one.
+    expect(screen.drawn(1)).toEqual([]);
+    expect(screen.name).toBe('fusiform');
+    expect(screen.drawn(2).map((m) => m.name)).toEqual(['cube.obj']);
+    expect(screen.name).toBe('cube.obj');
+    expect(screen.drawn(2), 'each model is shown once').toEqual([]);
+  });
+
+  it('shows every model opened up to the one a frame shows, in order, and names the last', () => {
+    const screen = new ModelOnScreen();
+    screen.opened(model(1, 'a.obj'));
+    screen.opened(model(3, 'b.obj'));
+    screen.opened(model(4, 'c.obj'));
+    expect(screen.drawn(3).map((m) => m.name)).toEqual(['a.obj', 'b.obj']);
+    expect(screen.name).toBe('b.obj');
+    expect(screen.drawn(4).map((m) => m.name)).toEqual(['c.obj']);
+  });
+
+  it('says at once when a frame of the model opened has been drawn already', () => {
+    const screen = new ModelOnScreen();
+    screen.drawn(5);
+    expect(screen.opened(model(5, 'torus.obj'))).toBe(true);
+    expect(screen.name).toBe('torus.obj');
+    expect(screen.opened(model(4, 'older.obj')), 'an older model, long replaced').toBe(true);
+    expect(screen.name).toBe('torus.obj');
+  });
+});

@@ -1,0 +1,241 @@
+// Drawing the view: one frame at a time, started on an animation frame, showing the latest state
+// however many changes arrived while the previous one rendered. While the user drags or plays, a
+// slow antialiased frame is previewed without antialiasing and refined once the changes stop.
+//
+// Everything that describes a frame is written when that frame arrives, in one go: the stats
+// line, the canvas's description, the readouts, and what the page says of a model just opened
+// (`showModel`). So the words and the numbers on screen always describe the same model.
+//
+// For browser tests the body says what has been drawn: `data-frames` counts full-quality frames,
+// `data-models` is the serial of the model the last of them showed (it grows with every model
+// opened), and `data-draw-pending` is present while a full-quality frame of the latest state is
+// still to come.
+
+import type { Engine } from '../engine';
+import { FrameScheduler } from '../frame-scheduler';
+import type { Translate } from '../i18n';
+import type { FrameReport, OpenedModel } from '../render-protocol';
+import { LIMITS, type Store, type ViewState } from '../state';
+import { ReadoutsView } from './readouts';
+
+/** While changes keep coming this recently, slow antialiased frames are previewed without it. */
+const PREVIEW_MS = 200;
+/** A full frame slower than this is worth previewing while the user interacts. */
+const SLOW_FRAME_MS = 12;
+const MAX_DEVICE_PIXEL_RATIO = 2;
+const FORCE_CURVE_SAMPLES = 121;
+
+/**
+ * The frame size in pixels for a canvas of `width`×`height` CSS pixels: at most two pixels to a
+ * CSS pixel, and scaled down, keeping its shape, to the largest frame the core draws (which would
+ * otherwise clamp it, and be asked to resize again with every call).
+ */
+export function frameSize(width: number, height: number, devicePixelRatio: number): [number, number] {
+  const ratio = Math.min(devicePixelRatio || 1, MAX_DEVICE_PIXEL_RATIO);
+  const scale = Math.min(1, LIMITS.frameSize.max / Math.max(width * ratio, height * ratio));
+  return [Math.max(1, Math.round(width * ratio * scale)), Math.max(1, Math.round(height * ratio * scale))];
+}
+
+/** The frame size for `canvas` as laid out now. */
+export function canvasFrameSize(canvas: HTMLCanvasElement): [number, number] {
+  return frameSize(canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
+}
+
+/** The canvas's description for screen readers: the model, how contracted, and which frame. */
+function describe(state: Readonly<ViewState>, modelName: string, t: Translate): string {
+  const degree = Math.round(state.degree * (state.frame / (state.frames - 1)) * 100);
+  const contraction =
+    degree === 0
+      ? t('relaxed')
+      : state.type === 'isotonic'
+        ? t('contractedIsotonic', { degree })
+        : t('contractedIsometric', { degree });
+  return t('describe', { model: modelName, state: contraction, frame: state.frame + 1, frames: state.frames });
+}
+
+/** A model opened: its serial and name, and what to do when a frame first shows it. */
+export interface OpeningModel {
+  serial: number;
+  name: string;
+  onShown(): void;
+}
+
+/**
+ * Which model is on screen. Every frame reports the serial of the model it shows; a model the
+ * page opened is on screen from the first frame reporting its serial (or a later one), and not
+ * before, however its opening and the frames in flight interleave.
+ */
+export class ModelOnScreen {
+  /** The model the last frame showed: its serial, and the name of the latest opened up to it. */
+  #shown = { serial: 0, name: '' };
+  /** Models opened and not yet drawn, oldest first. */
+  #opening: OpeningModel[] = [];
+
+  /** The name of the model on screen. */
+  get name(): string {
+    return this.#shown.name;
+  }
+
+  /** Notes a model just opened; true when a frame has shown it already, false until one does. */
+  opened(model: OpeningModel): boolean {
+    if (this.#shown.serial < model.serial) {
+      this.#opening.push(model);
+      return false;
+    }
+    if (this.#shown.serial === model.serial) this.#shown = { ...this.#shown, name: model.name };
+    return true;
+  }
+
+  /** Notes a frame showing model `serial`; returns the opened models it shows for the first time. */
+  drawn(serial: number): OpeningModel[] {
+    const shown = this.#opening.filter((model) => model.serial <= serial);
+    this.#opening = this.#opening.filter((model) => model.serial > serial);
+    this.#shown = { serial, name: shown.at(-1)?.name ?? this.#shown.name };
+    return shown;
+  }
+}
+
+export interface DrawingOptions {
+  engine: Engine;
+  store: Store;
+  t: Translate;
+  canvas: HTMLCanvasElement;
+  /** The statistics line over the view. */
+  stats: HTMLElement;
+  /** The frame size the engine was created with. */
+  size: [number, number];
+  onError(error: unknown): void;
+}
+
+export class Drawing {
+  /** The readouts of the frame shown, for the readouts panel. */
+  readonly readouts: ReadoutsView;
+  readonly #engine: Engine;
+  readonly #store: Store;
+  readonly #t: Translate;
+  readonly #canvas: HTMLCanvasElement;
+  readonly #stats: HTMLElement;
+  readonly #buildName: string;
+  readonly #scheduler: FrameScheduler;
+  readonly #listeners: ((frame: number, preview: boolean) => void)[] = [];
+  #size: [number, number];
+  #suspended = false;
+  #lastChange = 0;
+  #lastFullMs = 0;
+  #refine = 0;
+  /** How many frames have been asked for, so a frame knows whether a later one is due. */
+  #requests = 0;
+  #fullFrames = 0;
+  readonly #model = new ModelOnScreen();
+
+  private constructor(o: DrawingOptions, readouts: ReadoutsView) {
+    this.readouts = readouts;
+    this.#engine = o.engine;
+    this.#store = o.store;
+    this.#t = o.t;
+    this.#canvas = o.canvas;
+    this.#stats = o.stats;
+    this.#size = o.size;
+    this.#buildName = o.t(o.engine.build === 'simd128' ? 'buildSimd128' : 'buildScalar');
+    this.#scheduler = new FrameScheduler(() => this.#draw(), o.onError);
+  }
+
+  /** Draws `store`'s state with `engine`, once `start` is called; fetches the force curve first. */
+  static async create(o: DrawingOptions): Promise<Drawing> {
+    const curve = await o.engine.forceCurve(FORCE_CURVE_SAMPLES);
+    return new Drawing(o, new ReadoutsView(curve, o.t));
+  }
+
+  /**
+   * Sends the state and asks for the first frame, then follows the state and the canvas's size.
+   * Called once the first model is open, so that no frame is asked for before the renderer has a
+   * state to show. It follows the state after every other part of the page, as they may open a
+   * model for the change (a preset), which the engine then sends the state after.
+   */
+  start(): void {
+    this.#engine.setState(this.#store.state);
+    this.#store.subscribe((state) => {
+      this.#lastChange = performance.now();
+      this.#engine.setState(state);
+      if (!this.#suspended) this.request();
+    });
+    new ResizeObserver(() => this.#fitCanvas()).observe(this.#canvas);
+    this.request();
+  }
+
+  /** Asks for a frame of the latest state; `after` runs once a frame started after this call is drawn. */
+  request(after?: () => void): void {
+    this.#requests++;
+    document.body.dataset.drawPending = '';
+    this.#scheduler.request(after);
+  }
+
+  /** Resolves when no frame is drawing or due, or after `timeoutMs` at the latest. */
+  whenIdle(timeoutMs: number): Promise<void> {
+    return this.#scheduler.whenIdle(timeoutMs);
+  }
+
+  /** Calls `listener` after every frame drawn, with the frame shown and whether it was a preview. */
+  onDraw(listener: (frame: number, preview: boolean) => void): void {
+    this.#listeners.push(listener);
+  }
+
+  /** Stops asking for frames when the state changes (a video's captures draw them) until `resume`. */
+  suspend(): void {
+    this.#suspended = true;
+  }
+
+  resume(): void {
+    this.#suspended = false;
+  }
+
+  /**
+   * Runs `onShown`, which says what the page opened, when the first frame of `opened` is drawn,
+   * together with that frame's readouts; at once if such a frame has been drawn already.
+   */
+  showModel(opened: OpenedModel, onShown: () => void): void {
+    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, onShown })) onShown();
+  }
+
+  async #draw(): Promise<void> {
+    const state = this.#store.state;
+    const requests = this.#requests;
+    const busy = state.play || performance.now() - this.#lastChange < PREVIEW_MS;
+    const preview = state.aa && busy && this.#lastFullMs > SLOW_FRAME_MS;
+    const frame = await this.#engine.draw(preview);
+    this.#describe(state, frame);
+    clearTimeout(this.#refine);
+    if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
+    else this.#markFull(frame, requests);
+    for (const listener of this.#listeners) listener(state.frame, preview);
+  }
+
+  /** Writes everything that describes the frame just drawn, and what the page says of its model. */
+  #describe(state: Readonly<ViewState>, frame: FrameReport): void {
+    const shown = this.#model.drawn(frame.model);
+    const t = this.#t;
+    const name = this.#model.name;
+    this.#stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1), build: this.#buildName });
+    this.#canvas.setAttribute('aria-label', describe(state, name, t));
+    this.readouts.show(frame.readouts, name);
+    for (const model of shown) model.onShown();
+  }
+
+  #markFull(frame: FrameReport, requests: number): void {
+    this.#lastFullMs = frame.ms;
+    this.#fullFrames++;
+    const marks = document.body.dataset;
+    marks.frames = String(this.#fullFrames);
+    marks.models = String(frame.model);
+    if (this.#requests === requests) delete marks.drawPending;
+  }
+
+  // The renderer sizes the canvas's bitmap (the page may no longer own it); this only says when.
+  #fitCanvas(): void {
+    const next = canvasFrameSize(this.#canvas);
+    if (next[0] === this.#size[0] && next[1] === this.#size[1]) return;
+    this.#size = next;
+    this.#engine.resize(...next);
+    this.request();
+  }
+}
