@@ -17,8 +17,8 @@ fn the_pages_limits_file_is_the_cores_limits() {
     if std::env::var_os("MYOMORPH_UPDATE_LIMITS").is_some() {
         std::fs::write(&path, &current).unwrap();
     }
-    let committed = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let committed =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert!(
         committed == current,
         "{} is stale; rewrite it with MYOMORPH_UPDATE_LIMITS=1 cargo test -p myomorph-core \
@@ -78,7 +78,10 @@ fn the_defaults_are_accepted_and_every_bound_is_where_the_limits_say() {
     let many = serde_json::Value::Array(vec![lights; MAX_LIGHTS + 1]);
     assert_eq!(
         check(&edit("lights", many)).unwrap_err(),
-        format!("lights: at most {MAX_LIGHTS} lights, got {}", MAX_LIGHTS + 1)
+        format!(
+            "lights: at most {MAX_LIGHTS} lights, got {}",
+            MAX_LIGHTS + 1
+        )
     );
     assert_eq!(limits.frame_size.max, MAX_DIMENSION as f64);
 }

@@ -70,9 +70,15 @@ fn params(frame: u32, shading: ShadingParam, yaw: f32) -> ViewParams {
 #[test]
 fn drawing_a_frame_allocates_nothing_after_the_first() {
     let mut session = Session::new(160, 120);
-    session.set_params(params(0, ShadingParam::Phong, 0.0)).unwrap();
+    session
+        .set_params(params(0, ShadingParam::Phong, 0.0))
+        .unwrap();
     session.use_preset("arm").unwrap();
-    for shading in [ShadingParam::Flat, ShadingParam::Gouraud, ShadingParam::Phong] {
+    for shading in [
+        ShadingParam::Flat,
+        ShadingParam::Gouraud,
+        ShadingParam::Phong,
+    ] {
         session.set_params(params(0, shading, 0.0)).unwrap();
         session.render();
     }

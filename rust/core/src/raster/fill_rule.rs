@@ -3,9 +3,9 @@
 
 use std::collections::HashMap;
 
-use super::{doubled_area, fill_triangle, Fragment, ScreenVertex, Target};
+use super::tests::coverage;
+use super::{doubled_area, ScreenVertex};
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
-use crate::framebuffer::Rect;
 
 /// Deterministic xorshift64, enough for property tests without a dependency.
 struct XorShift(u64);
@@ -65,22 +65,7 @@ fn check(triangles: &[[ScreenVertex; 3]], case: &str) {
 }
 
 fn check_on(size: u32, triangles: &[[ScreenVertex; 3]], case: &str) {
-    let mut color = vec![0u8; (size * size * 4) as usize];
-    let mut depth = vec![1.0f32; (size * size) as usize];
-    let mut count = vec![0u32; (size * size) as usize];
-    let mut target = Target {
-        width: size,
-        height: size,
-        color: &mut color,
-        depth: &mut depth,
-        written: Rect::EMPTY,
-    };
-    for t in triangles {
-        fill_triangle(&mut target, t, false, |f: &Fragment| {
-            count[(f.y * size + f.x) as usize] += 1;
-            [0; 4]
-        });
-    }
+    let count = coverage(size, size, triangles);
     let key = |v: &ScreenVertex| (v.x.0, v.y.0);
     let mut uses: HashMap<EdgeKey, u32> = HashMap::new();
     for t in triangles {

@@ -514,7 +514,8 @@ mod tests {
         assert!(!fits_i32_lanes(&wide));
     }
 
-    fn coverage(width: u32, height: u32, triangles: &[[ScreenVertex; 3]]) -> Vec<u8> {
+    /// How many times each sample of a `width` × `height` target the triangles cover.
+    pub(super) fn coverage(width: u32, height: u32, triangles: &[[ScreenVertex; 3]]) -> Vec<u8> {
         let mut color = vec![0u8; (width * height * 4) as usize];
         let mut depth = vec![1.0f32; (width * height) as usize];
         let mut count = vec![0u8; (width * height) as usize];
