@@ -126,6 +126,8 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
         } else {
             r.lights.clone()
         },
+        selection: None,
+        hidden: Vec::new(),
     }
 }
 

@@ -2,7 +2,8 @@
 //!
 //! Colour is RGBA8 in sRGB, row-major, top row first: the layout a canvas `ImageData` and a PNG
 //! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
-//! projection's z/w in [0, 1], nearer is smaller.
+//! projection's z/w in [0, 1], nearer is smaller. A third plane says which part covers each
+//! sample, so that a click picks exactly what the image shows.
 //!
 //! A clear only touches the rectangle drawn since the previous clear when the background is
 //! unchanged, because a full clear at 900×900 costs as much as drawing a simple frame.
@@ -15,6 +16,9 @@
 use glam::Vec3;
 
 use crate::simd::F32x4;
+
+/// The part plane's value where no part covers a sample.
+pub const NO_PART: u16 = u16::MAX;
 
 /// Entries of the linear → sRGB table; steps of 1/4095 change the sRGB code by under one even
 /// at the steep dark end of the curve.
@@ -57,13 +61,14 @@ impl Rect {
     }
 }
 
-/// A colour buffer (RGBA8 sRGB) and a depth buffer of `width` × `height` samples.
+/// A colour buffer (RGBA8 sRGB), a depth buffer and a part buffer of `width` × `height` samples.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
     height: u32,
     color: Vec<u8>,
     depth: Vec<f32>,
+    parts: Vec<u16>,
     /// When set, every sample outside `written` holds this background and the far depth, so
     /// the next clear to the same background only has to clear `written`: at 900×900 a full
     /// clear measured 0.35 ms, most of a simple frame.
@@ -82,6 +87,7 @@ impl Framebuffer {
             height,
             color: vec![0; n * 4],
             depth: vec![1.0; n],
+            parts: vec![NO_PART; n],
             cleared_to: None,
             written: Rect::EMPTY,
             background_row: vec![0; width as usize * 4],
@@ -115,8 +121,24 @@ impl Framebuffer {
         &self.depth
     }
 
-    pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32]) {
-        (&mut self.color, &mut self.depth)
+    /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first.
+    /// After a supersample resolve, each pixel's part is the one nearest the eye among its
+    /// samples.
+    pub fn parts(&self) -> &[u16] {
+        &self.parts
+    }
+
+    /// The part covering sample (x, y); `None` where none does or outside the buffer.
+    pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let part = self.parts[y as usize * self.width as usize + x as usize];
+        (part != NO_PART).then_some(part)
+    }
+
+    pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16]) {
+        (&mut self.color, &mut self.depth, &mut self.parts)
     }
 
     /// Records that samples inside `rect` were drawn since the last clear.
@@ -167,13 +189,15 @@ impl Framebuffer {
         let w = self.width as usize;
         for y in y0..y1 {
             self.depth[y * w + x0..y * w + x1].fill(1.0);
+            self.parts[y * w + x0..y * w + x1].fill(NO_PART);
             self.color[(y * w + x0) * 4..(y * w + x1) * 4]
                 .copy_from_slice(&self.background_row[x0 * 4..x1 * 4]);
         }
     }
 
     /// Averages each `factor`×`factor` block of `samples` in linear light into this buffer,
-    /// which must be `factor` times smaller in each direction. Depth is not resolved.
+    /// which must be `factor` times smaller in each direction. Each pixel takes the part of its
+    /// nearest sample; depth is not resolved.
     pub fn resolve_from(&mut self, samples: &Framebuffer, factor: u32, tables: &SrgbTables) {
         debug_assert_eq!(
             (samples.width, samples.height),
@@ -186,17 +210,23 @@ impl Framebuffer {
             for x in 0..self.width as usize {
                 let mut sum = [0.0f32; 3];
                 let mut alpha = 0u32;
+                let (mut nearest, mut part) = (f32::INFINITY, NO_PART);
                 for sy in 0..f {
                     let row = (y * f + sy) * sw;
                     for sx in 0..f {
-                        let i = (row + x * f + sx) * 4;
+                        let j = row + x * f + sx;
+                        let i = j * 4;
                         let s = &samples.color[i..i + 4];
                         for c in 0..3 {
                             sum[c] += tables.decode[s[c] as usize];
                         }
                         alpha += s[3] as u32;
+                        if samples.parts[j] != NO_PART && samples.depth[j] < nearest {
+                            (nearest, part) = (samples.depth[j], samples.parts[j]);
+                        }
                     }
                 }
+                self.parts[y * self.width as usize + x] = part;
                 let o = (y * self.width as usize + x) * 4;
                 let linear = Vec3::from_array(sum) * scale;
                 let rgb = tables.encode(linear);

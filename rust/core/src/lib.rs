@@ -34,6 +34,7 @@ mod morph;
 mod muscle;
 mod open;
 mod params;
+mod parts;
 mod posed;
 mod presets;
 mod raster;
@@ -52,7 +53,7 @@ pub use camera::{ndc_to_pixel, pixel_to_ndc, Camera, Projection};
 pub use contraction::{BellyShape, Contraction, ContractionKind};
 pub use curve::{Curve, WrapCylinder};
 pub use force::{force_length_curves, CurvePoint, ForceParams};
-pub use framebuffer::{Framebuffer, Rect};
+pub use framebuffer::{Framebuffer, Rect, NO_PART};
 pub use import::{
     detect_format, import_meshes, Format, GltfError, GltfInvalid, ImportError, ImportErrorKind,
     Imported, ImportedObject, MeshUnits, ObjError, MAX_FACE_CORNERS, MAX_VERTICES,
@@ -66,7 +67,8 @@ pub use limits::{
 pub use mesh::{enclosed_volume, Mesh, TopologyError};
 pub use model::{
     Attachment, Bellies, BellySize, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd, Hinge,
-    MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Tendons,
+    MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Notes, PartNotes,
+    Tendons,
 };
 pub use morph::{Correspondence, Morph, MorphError};
 pub use open::LoadError;
@@ -74,11 +76,12 @@ pub use params::{
     rgb_to_linear, ContractionKindParam, LightParam, ModeParam, ParamError, ShadingParam,
     ViewParams, FOV_Y_DEGREES,
 };
-pub use posed::{PartKind, PosedPart};
+pub use parts::{PartInfo, PartRole};
+pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
 pub use render::{Drawable, RenderSettings, RenderStats, Renderer, SUPERSAMPLING};
 pub use scene::{Animation, FrameMode, MuscleReadout, PosedScene, SceneError, Settings};
-pub use session::{fit_view, force_length_samples, part_drawable, ModelSummary, Session};
+pub use session::{fit_view, force_length_samples, ModelSummary, Session};
 pub use shade::{Light, Material, Shading};
 
 #[cfg(feature = "scenes")]

@@ -106,12 +106,20 @@ impl From<SceneError> for LoadError {
     }
 }
 
+/// An open mesh of an uploaded file, shown as it is.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Surface {
+    /// The object's name in the file.
+    pub name: String,
+    pub mesh: Mesh,
+}
+
 /// A model as a file opened it, with what showing it needs besides.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Opened {
     pub model: Model,
     /// Open meshes of an uploaded file, drawn double-sided and never contracted.
-    pub surfaces: Vec<Mesh>,
+    pub surfaces: Vec<Surface>,
     /// The unit a mesh file was read in; `None` for presets and Myomorph models.
     pub units: Option<MeshUnits>,
 }
@@ -162,7 +170,10 @@ pub(crate) fn open_file(name: &str, bytes: &[u8], units: MeshUnits) -> Result<Op
     for object in imported.objects {
         if !object.closed {
             open.append(&object.mesh);
-            open_objects.push(object.mesh);
+            open_objects.push(Surface {
+                name: object.name,
+                mesh: object.mesh,
+            });
             continue;
         }
         let muscle = match object.contracted {

@@ -103,6 +103,12 @@ pub struct ViewParams {
     pub ambient: f32,
     /// The point lights, at most [`MAX_LIGHTS`].
     pub lights: Vec<LightParam>,
+    /// The selected part, by name: drawn tinted.
+    #[serde(default)]
+    pub selection: Option<String>,
+    /// Parts not drawn (so not picked either), by name.
+    #[serde(default)]
+    pub hidden: Vec<String>,
 }
 
 /// A parameter the viewer cannot use, with the reason; the page shows it to the user.

@@ -17,6 +17,15 @@ pub enum PartKind {
     Bone,
 }
 
+/// Which muscle or bone of the model a posed part belongs to, by its index there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Owner {
+    /// A belly or tendon of the model's muscle of this index.
+    Muscle(usize),
+    /// The model's bone of this index.
+    Bone(usize),
+}
+
 /// What a rig makes: one part's fixed description and topology.
 pub(crate) struct PartSpec {
     pub kind: PartKind,
@@ -41,15 +50,15 @@ pub struct PosedPart {
     pub triangles: Vec<[u32; 3]>,
     /// Unit direction of the muscle fibres, for striation; zero for bones.
     pub fibre_axis: Vec3,
-    /// Index into the model's muscles, for bellies and tendons.
-    pub muscle: Option<usize>,
+    /// The muscle or bone it belongs to.
+    pub owner: Owner,
     /// Scratch space for rigs that scale vertices about fixed points.
     pub(crate) offsets: Vec<Vec3>,
 }
 
 impl PosedPart {
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
-    pub(crate) fn new(spec: PartSpec, muscle: Option<usize>) -> PosedPart {
+    pub(crate) fn new(spec: PartSpec, owner: Owner) -> PosedPart {
         PosedPart {
             kind: spec.kind,
             name: spec.name,
@@ -57,7 +66,7 @@ impl PosedPart {
             positions: vec![Vec3::ZERO; spec.vertices],
             triangles: spec.triangles,
             fibre_axis: Vec3::ZERO,
-            muscle,
+            owner,
             offsets: vec![Vec3::ZERO; spec.vertices],
         }
     }

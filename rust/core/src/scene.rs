@@ -50,7 +50,7 @@ use crate::model::{Bone, Model};
 use crate::muscle::cylinder::{Section, Tube};
 use crate::muscle::path::Placement;
 use crate::muscle::{profile_at, Pose, Rig, Templates};
-use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
+use crate::posed::{MuscleLengths, Owner, PartKind, PartSpec, PosedPart};
 
 /// How the frames between relaxed and final are made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -343,7 +343,7 @@ impl Animation {
             let end = start
                 + specs[start..]
                     .iter()
-                    .take_while(|(_, m)| *m == Some(i))
+                    .take_while(|(_, m)| *m == Owner::Muscle(i))
                     .count();
             animation.ranges.push(start..end);
             start = end;
@@ -359,10 +359,11 @@ impl Animation {
         Ok(animation)
     }
 
-    /// Every part in scene order (bones, then each muscle's parts) and its muscle. Made afresh
+    /// Every part in scene order (bones, then each muscle's parts) and its owner. Made afresh
     /// for each new [`PosedScene`], so that the triangles live in the scenes only.
-    fn part_specs(&self) -> Vec<(PartSpec, Option<usize>)> {
-        let bones = self.model.bones.iter().zip(&self.bones).map(|(bone, rig)| {
+    fn part_specs(&self) -> Vec<(PartSpec, Owner)> {
+        let bones = self.model.bones.iter().zip(&self.bones).enumerate();
+        let bones = bones.map(|(j, (bone, rig))| {
             let spec = PartSpec {
                 kind: PartKind::Bone,
                 name: bone.name.clone(),
@@ -370,7 +371,7 @@ impl Animation {
                 vertices: rig.relaxed.positions.len(),
                 triangles: rig.relaxed.triangles.clone(),
             };
-            (spec, None)
+            (spec, Owner::Bone(j))
         });
         let muscles = self
             .rigs
@@ -380,7 +381,7 @@ impl Animation {
             .flat_map(|(i, (rig, muscle))| {
                 rig.parts(muscle, &self.templates)
                     .into_iter()
-                    .map(move |spec| (spec, Some(i)))
+                    .map(move |spec| (spec, Owner::Muscle(i)))
             });
         bones.chain(muscles).collect()
     }
@@ -425,7 +426,7 @@ impl Animation {
         self.scene_from(self.part_specs())
     }
 
-    fn scene_from(&self, specs: Vec<(PartSpec, Option<usize>)>) -> PosedScene {
+    fn scene_from(&self, specs: Vec<(PartSpec, Owner)>) -> PosedScene {
         let parts = specs
             .into_iter()
             .map(|(spec, muscle)| PosedPart::new(spec, muscle))

@@ -11,10 +11,12 @@ use glam::{Mat4, Vec3};
 
 use crate::camera::{ndc_to_pixel, pixel_to_ndc};
 use crate::force;
+use crate::framebuffer::NO_PART;
 use crate::import::MeshUnits;
-use crate::mesh::Mesh;
-use crate::open::{self, LoadError, Opened};
+use crate::limits::PITCH;
+use crate::open::{self, LoadError, Opened, Surface};
 use crate::params::{ParamError, ViewParams, FOV_Y_DEGREES};
+use crate::parts::{self, PartInfo};
 use crate::posed::{PartKind, PosedPart};
 use crate::render::{Drawable, RenderSettings, Renderer};
 use crate::scene::{Animation, MuscleReadout, PosedScene, SceneError, Settings};
@@ -42,6 +44,12 @@ const BONE_MATERIAL: Material = Material {
 /// Colour of uploaded open surfaces: a neutral tissue grey.
 const SURFACE_COLOUR: Vec3 = Vec3::new(0.55, 0.52, 0.5);
 
+/// The selected part's colour is mixed this far towards [`HIGHLIGHT`]: enough to find it at a
+/// glance, little enough to keep its shading readable.
+const HIGHLIGHT_MIX: f32 = 0.45;
+/// A warm amber (linear RGB), far from the muscles' reds and the bones' greys.
+const HIGHLIGHT: Vec3 = Vec3::new(1.0, 0.62, 0.08);
+
 /// Thumbnails are small: subdivision beyond this depth adds nothing visible to them.
 const THUMBNAIL_MAX_DEPTH: u32 = 4;
 
@@ -62,12 +70,19 @@ pub struct ModelSummary {
     /// The unit a mesh file was read in (`m`, `cm` or `mm`; a guess resolved); `None` for presets
     /// and Myomorph models, which say their own units.
     pub units: Option<&'static str>,
+    /// Every part a user can name, pick and hide; a part's index here is its number.
+    pub parts: Vec<PartInfo>,
 }
 
-/// The camera that frames `(min, max)` side-on with some margin: looking along −z at the box's
-/// centre from 1.1 bounding-sphere radii beyond the field of view's edge. The distance is rounded
-/// to two significant digits and the target to a hundredth of the radius's order of magnitude,
-/// so the view, and the link that carries it, stay short and stable.
+/// A box counts as flat, and is looked at along its thinnest side, when that side is under this
+/// fraction of its longest: a planar polygon seen edge-on shows nothing at all.
+const FLAT: f64 = 0.05;
+
+/// The camera that frames `(min, max)` with some margin: looking at the box's centre from 1.1
+/// bounding-sphere radii beyond the field of view's edge, side-on (along −z), or along the
+/// box's thinnest side when the box is flat (from +x, or from above at the steepest pitch). The
+/// distance is rounded to two significant digits and the target to a hundredth of the radius's
+/// order of magnitude, so the view, and the link that carries it, stay short and stable.
 pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
     // In f64, then rounded once to f32, so a value like 0.21 is the f32 nearest 0.21 and
     // prints as "0.21" rather than carrying f32 arithmetic's last-digit error.
@@ -81,9 +96,16 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
     };
     let distance_exponent = distance.log10().floor() as i32 - 1;
     let target_exponent = radius.log10().floor() as i32 - 2;
+    let extent = max - min;
+    let longest = extent.max_element();
+    let (yaw, pitch) = match extent.to_array() {
+        [x, y, z] if x < FLAT * longest && x < y.min(z) => (90.0, 0.0),
+        [_, y, z] if y < FLAT * longest && y < z => (0.0, PITCH.min as f32),
+        _ => (0.0, 0.0),
+    };
     [
-        0.0,
-        0.0,
+        yaw,
+        pitch,
         digits(distance, distance_exponent),
         digits(centre.x, target_exponent),
         digits(centre.y, target_exponent),
@@ -100,13 +122,34 @@ pub fn force_length_samples(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// How the session shows the model's parts: which are hidden and which is selected, by number.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Looks {
+    hidden: Vec<bool>,
+    selected: Option<usize>,
+    muscles: usize,
+}
+
+impl Looks {
+    fn hidden(&self, number: usize) -> bool {
+        self.hidden.get(number).copied().unwrap_or(false)
+    }
+
+    fn colour(&self, number: usize, colour: Vec3) -> Vec3 {
+        match self.selected == Some(number) {
+            true => colour.lerp(HIGHLIGHT, HIGHLIGHT_MIX),
+            false => colour,
+        }
+    }
+}
+
 /// A posed part as the session draws it: in its kind's material, striated along its fibres if
-/// it has any.
-pub fn part_drawable(part: &PosedPart) -> Drawable<'_> {
+/// it has any, tinted when selected, recording its number in the part plane.
+fn part_drawable<'a>(part: &'a PosedPart, number: usize, looks: &Looks) -> Drawable<'a> {
     Drawable {
         positions: &part.positions,
         triangles: &part.triangles,
-        colour: part.colour,
+        colour: looks.colour(number, part.colour),
         material: match part.kind {
             PartKind::Belly => MUSCLE_MATERIAL,
             PartKind::Tendon => TENDON_MATERIAL,
@@ -114,27 +157,45 @@ pub fn part_drawable(part: &PosedPart) -> Drawable<'_> {
         },
         fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
         closed: true,
+        part: parts::plane_value(number),
     }
 }
 
-/// Every part and open surface of a frame as the renderer draws them, made as it draws them.
+/// Every shown part and open surface of a frame as the renderer draws them, made as it draws
+/// them. Surfaces are numbered after the model's muscles and bones.
 fn drawables<'a>(
-    parts: &'a [PosedPart],
-    surfaces: &'a [Mesh],
+    posed: &'a [PosedPart],
+    surfaces: &'a [Surface],
+    bones: usize,
+    looks: &'a Looks,
 ) -> impl Iterator<Item = Drawable<'a>> {
-    let surfaces = surfaces.iter().map(|mesh| Drawable {
-        material: BONE_MATERIAL,
-        closed: false,
-        ..Drawable::from_mesh(mesh, SURFACE_COLOUR)
+    let first_surface = looks.muscles + bones;
+    let surfaces = surfaces.iter().enumerate().map(move |(k, s)| {
+        let number = first_surface + k;
+        let drawable = Drawable {
+            material: BONE_MATERIAL,
+            closed: false,
+            part: parts::plane_value(number),
+            ..Drawable::from_mesh(&s.mesh, looks.colour(number, SURFACE_COLOUR))
+        };
+        (number, drawable)
     });
-    parts.iter().map(part_drawable).chain(surfaces)
+    posed
+        .iter()
+        .map(|p| {
+            let number = parts::number_of(p.owner, looks.muscles);
+            (number, part_drawable(p, number, looks))
+        })
+        .chain(surfaces)
+        .filter(|(number, _)| !looks.hidden(*number))
+        .map(|(_, drawable)| drawable)
 }
 
 /// Builds an animation and the view that frames its relaxed frame together with the file's
 /// open `surfaces`.
 fn build(
     model: &crate::model::Model,
-    surfaces: &[Mesh],
+    surfaces: &[Surface],
     settings: Settings,
 ) -> Result<(Animation, [f32; 6]), SceneError> {
     let animation = Animation::new(model, settings)?;
@@ -142,7 +203,7 @@ fn build(
     animation.pose(0, &mut frame)?;
     let parts = frame.parts.iter().flat_map(|p| p.positions.iter());
     let (min, max) = parts
-        .chain(surfaces.iter().flat_map(|s| s.positions.iter()))
+        .chain(surfaces.iter().flat_map(|s| s.mesh.positions.iter()))
         .fold(
             (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
             |(lo, hi), &p| (lo.min(p), hi.max(p)),
@@ -169,7 +230,7 @@ impl Posing {
     fn pose(
         &mut self,
         model: &crate::model::Model,
-        surfaces: &[Mesh],
+        surfaces: &[Surface],
         settings: Settings,
         frame: u32,
     ) -> Result<Option<[f32; 6]>, SceneError> {
@@ -202,6 +263,11 @@ pub struct Session {
     params: Option<ViewParams>,
     settings: RenderSettings,
     light_markers: bool,
+    /// Every part a user can name, as the summary lists them.
+    parts: Vec<PartInfo>,
+    looks: Looks,
+    /// Two numbers per part: where its label anchors in the last frame drawn, in pixels.
+    anchors: Vec<f32>,
 }
 
 impl Session {
@@ -222,6 +288,9 @@ impl Session {
             params: None,
             settings: RenderSettings::default(),
             light_markers: true,
+            parts: Vec::new(),
+            looks: Looks::default(),
+            anchors: Vec::new(),
         }
     }
 
@@ -287,7 +356,9 @@ impl Session {
             self.view = Posing::default();
         }
         self.thumbnail.animation = None;
+        self.parts = parts::parts(&opened.model, &opened.surfaces);
         self.opened = opened;
+        self.looks = self.looks_for(self.params.as_ref());
         Ok(self.summary())
     }
 
@@ -300,6 +371,66 @@ impl Session {
             triangles: self.triangle_count(),
             view: self.fit,
             units: self.opened.units.map(MeshUnits::name),
+            parts: self.parts.clone(),
+        }
+    }
+
+    /// Which parts `params` hide and select, by number; names the model lacks are passed over
+    /// (the page checks them against the summary's parts and tells the user).
+    fn looks_for(&self, params: Option<&ViewParams>) -> Looks {
+        let number = |name: &str| self.parts.iter().position(|p| p.name == name);
+        let mut hidden = vec![false; self.parts.len()];
+        for name in params.iter().flat_map(|p| &p.hidden) {
+            if let Some(i) = number(name) {
+                hidden[i] = true;
+            }
+        }
+        Looks {
+            hidden,
+            selected: params.and_then(|p| p.selection.as_deref()).and_then(number),
+            muscles: self.opened.model.muscles.len(),
+        }
+    }
+
+    /// The part drawn at pixel (`x`, `y`) of the last frame: its number in the summary's
+    /// parts, or `None` over the background, a light marker or outside the frame.
+    pub fn pick(&self, x: u32, y: u32) -> Option<usize> {
+        let part = self.renderer.framebuffer().part_at(x, y)?;
+        (part != NO_PART).then_some(part as usize)
+    }
+
+    /// Where each part's label anchors in the last frame drawn: x, y in pixels, two numbers per
+    /// part in the order of the summary's parts. A muscle's anchor is the point of its bellies
+    /// nearest their centre; bones, surfaces, hidden muscles and anchors off the frame or behind
+    /// the eye are NaN.
+    pub fn label_anchors(&self) -> &[f32] {
+        &self.anchors
+    }
+
+    fn place_anchors(&mut self) {
+        self.anchors.clear();
+        self.anchors.resize(2 * self.parts.len(), f32::NAN);
+        let Some(params) = &self.params else { return };
+        let model = params.model_transform();
+        let (w, h) = self.size();
+        for i in 0..self.looks.muscles {
+            if self.looks.hidden(i) {
+                continue;
+            }
+            let bellies =
+                self.view.posed.parts.iter().filter(|p| {
+                    p.kind == PartKind::Belly && p.owner == crate::posed::Owner::Muscle(i)
+                });
+            let Some(anchor) = anchor_on(bellies) else {
+                continue;
+            };
+            let Some(p) = self.project(model.transform_point3(anchor)) else {
+                continue;
+            };
+            if (0.0..w).contains(&p.x) && (0.0..h).contains(&p.y) {
+                self.anchors[2 * i] = p.x;
+                self.anchors[2 * i + 1] = p.y;
+            }
         }
     }
 
@@ -307,6 +438,7 @@ impl Session {
     /// parameters and pose stay.
     pub fn set_params(&mut self, params: ViewParams) -> Result<(), ParamError> {
         params.validate()?;
+        let looks = self.looks_for(Some(&params));
         let settings = params.animation_settings();
         let repose = match (&self.view.animation, &self.params) {
             (Some(animation), Some(old)) => {
@@ -324,17 +456,25 @@ impl Session {
         }
         self.settings = params.render_settings(self.light_markers);
         self.params = Some(params);
+        self.looks = looks;
         Ok(())
     }
 
     /// Renders the current frame at full quality.
     pub fn render(&mut self) {
         let Some(params) = &self.params else { return };
+        let bones = self.opened.model.bones.len();
         self.renderer.render(
-            drawables(&self.view.posed.parts, &self.opened.surfaces),
+            drawables(
+                &self.view.posed.parts,
+                &self.opened.surfaces,
+                bones,
+                &self.looks,
+            ),
             &params.camera(),
             &self.settings,
         );
+        self.place_anchors();
     }
 
     /// Renders without antialiasing whatever the parameters say: the page shows such a preview
@@ -376,8 +516,9 @@ impl Session {
             wireframe: false,
             ..self.settings.clone()
         };
+        let bones = model.bones.len();
         self.thumbnails.render(
-            drawables(&self.thumbnail.posed.parts, surfaces),
+            drawables(&self.thumbnail.posed.parts, surfaces, bones, &self.looks),
             &params.camera(),
             &render,
         );
@@ -441,7 +582,61 @@ impl Session {
                 .opened
                 .surfaces
                 .iter()
-                .map(|s| s.triangles.len())
+                .map(|s| s.mesh.triangles.len())
                 .sum::<usize>()
+    }
+}
+
+/// The vertex of `bellies` nearest their centre, from at most a few hundred vertices a belly: a
+/// point on the muscle's surface, however its bellies curve.
+fn anchor_on<'a>(bellies: impl Iterator<Item = &'a PosedPart> + Clone) -> Option<Vec3> {
+    let sample = |p: &'a PosedPart| {
+        let step = (p.positions.len() / 256).max(1);
+        p.positions.iter().step_by(step)
+    };
+    let (sum, n) = bellies
+        .clone()
+        .flat_map(sample)
+        .fold((Vec3::ZERO, 0usize), |(s, n), &v| (s + v, n + 1));
+    if n == 0 {
+        return None;
+    }
+    let centre = sum / n as f32;
+    bellies.flat_map(sample).copied().min_by(|a, b| {
+        a.distance_squared(centre)
+            .total_cmp(&b.distance_squared(centre))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_box_is_looked_at_along_its_thinnest_side() {
+        let view = |extent: Vec3| {
+            let [yaw, pitch, ..] = fit_view(Vec3::ZERO, extent);
+            (yaw, pitch)
+        };
+        assert_eq!(
+            view(Vec3::new(0.2, 0.05, 0.04)),
+            (0.0, 0.0),
+            "a muscle: side-on"
+        );
+        assert_eq!(
+            view(Vec3::new(1.0, 1.0, 0.0)),
+            (0.0, 0.0),
+            "flat in z: along z"
+        );
+        assert_eq!(
+            view(Vec3::new(0.0, 1.0, 1.0)),
+            (90.0, 0.0),
+            "flat in x: from +x"
+        );
+        assert_eq!(
+            view(Vec3::new(1.0, 0.001, 2.0)),
+            (0.0, PITCH.min as f32),
+            "flat in y: from above"
+        );
     }
 }

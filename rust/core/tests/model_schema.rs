@@ -70,6 +70,20 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
             {
                 fail(format!("is shorter than {rule}"))
             }
+            "maxLength"
+                if value
+                    .as_str()
+                    .is_some_and(|s| (s.chars().count() as u64) > rule.as_u64().unwrap()) =>
+            {
+                fail(format!("is longer than {rule}"))
+            }
+            "maxProperties"
+                if value
+                    .as_object()
+                    .is_some_and(|o| (o.len() as u64) > rule.as_u64().unwrap()) =>
+            {
+                fail(format!("has more than {rule} fields"))
+            }
             "minItems"
                 if value
                     .as_array()
@@ -85,7 +99,7 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
                 fail(format!("has more than {rule} items"))
             }
             "const" | "enum" | "minimum" | "maximum" | "exclusiveMinimum" | "minLength"
-            | "minItems" | "maxItems" => {}
+            | "maxLength" | "maxProperties" | "minItems" | "maxItems" => {}
             "items" => {
                 for (i, item) in value.as_array().into_iter().flatten().enumerate() {
                     out.extend(violations(root, rule, item, &format!("{path}[{i}]")));
@@ -109,17 +123,25 @@ fn violations(root: &Value, schema: &Value, value: &Value, path: &str) -> Vec<St
                 }
             }
             "additionalProperties" => {
-                assert_eq!(
-                    rule,
-                    &Value::Bool(false),
-                    "only additionalProperties: false is supported"
-                );
-                let known = schema["properties"].as_object().unwrap();
-                for key in value.as_object().into_iter().flat_map(|o| o.keys()) {
-                    if !known.contains_key(key) {
-                        fail(format!("has unknown field {key:?}"));
+                let known = schema["properties"].as_object();
+                let extra = value
+                    .as_object()
+                    .into_iter()
+                    .flatten()
+                    .filter(|(key, _)| known.map_or(true, |k| !k.contains_key(*key)));
+                let mut found = Vec::new();
+                for (key, v) in extra {
+                    match rule {
+                        Value::Bool(false) => {
+                            found.push(format!("{path}: has unknown field {key:?}"))
+                        }
+                        Value::Object(_) => {
+                            found.extend(violations(root, rule, v, &format!("{path}.{key}")))
+                        }
+                        _ => panic!("additionalProperties must be false or a schema"),
                     }
                 }
+                out.extend(found);
             }
             "oneOf" => {
                 let passing = rule
@@ -192,10 +214,16 @@ fn documented_examples_satisfy_the_schema_and_load() {
 #[test]
 fn schema_and_loader_both_refuse_unknown_fields_and_bad_sizes() {
     let fusiform = preset_json("fusiform").unwrap();
+    let about = r#""about": "A spindle-shaped belly"#;
+    let too_long = format!(r#""about": "{}"#, "x".repeat(301));
     for (from, to) in [
         (r#""width": 0.03"#, r#""wdith": 0.03"#),
         (r#""width": 0.03"#, r#""width": -0.03"#),
+        (r#""en": {"#, r#""en": {"title": "x", "#),
+        (r#""name": "Fusiform muscle""#, r#""name": """#),
+        (about, too_long.as_str()),
     ] {
+        assert!(fusiform.contains(from), "the fusiform preset lacks {from}");
         let bad = fusiform.replace(from, to);
         assert!(!check(&bad).is_empty(), "the schema accepts {to}");
         assert!(Model::from_json(&bad).is_err(), "the loader accepts {to}");

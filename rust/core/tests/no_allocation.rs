@@ -64,6 +64,8 @@ fn params(frame: u32, shading: ShadingParam, yaw: f32) -> ViewParams {
             intensity: 1.0,
             colour: 0xffffff,
         }],
+        selection: None,
+        hidden: Vec::new(),
     }
 }
 

@@ -32,6 +32,8 @@ fn params() -> ViewParams {
             intensity: 1.0,
             colour: 0xffffff,
         }],
+        selection: None,
+        hidden: Vec::new(),
     }
 }
 

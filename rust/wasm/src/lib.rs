@@ -117,6 +117,24 @@ impl Viewer {
         Ok(to_json(&self.session.load_contracted(name, bytes)?))
     }
 
+    /// The number (in the summary's `parts`) of the part drawn at device pixel (`x`, `y`) of the
+    /// last frame, or -1 where none is: the background, a light marker, outside the frame.
+    pub fn pick(&self, x: f32, y: f32) -> i32 {
+        if !(x >= 0.0 && y >= 0.0) {
+            return -1;
+        }
+        self.session
+            .pick(x as u32, y as u32)
+            .map_or(-1, |n| n as i32)
+    }
+
+    /// Where each part's label anchors in the last frame: x, y in device pixels, two numbers per
+    /// part in the order of the summary's `parts`; NaN for parts without a label there.
+    #[wasm_bindgen(js_name = labelAnchors)]
+    pub fn label_anchors(&self) -> Vec<f32> {
+        self.session.label_anchors().to_vec()
+    }
+
     /// Per-muscle readouts of the current frame as JSON.
     pub fn readouts(&self) -> String {
         to_json(&self.session.readouts())

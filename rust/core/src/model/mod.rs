@@ -9,6 +9,7 @@
 //!
 //! A validated model is in SI units (metres, radians, newtons), whatever `units` the file used.
 
+mod notes;
 mod parse;
 mod path;
 mod reader;
@@ -19,6 +20,7 @@ use glam::{DQuat, DVec3, Vec3};
 use crate::force::ForceParams;
 use crate::mesh::Mesh;
 
+pub use notes::{Notes, PartNotes};
 pub use path::{Attachment, FixedEnd, MusclePath, Tendons};
 pub use shape::{
     check_muscle_mesh, Bellies, BellySize, Cylinder, Ellipsoid, MeshError, MeshMuscle, MuscleShape,
@@ -55,6 +57,8 @@ pub struct Muscle {
     pub contraction: ContractionParams,
     /// Its force parameters.
     pub force: ForceParams,
+    /// What it is called and does, by language.
+    pub notes: Notes,
 }
 
 /// How a muscle contracts, beyond what its kind decides.
@@ -91,6 +95,8 @@ pub struct Bone {
     pub radius: f64,
     /// Relative radius at evenly spaced stations from `from` to `to`.
     pub profile: Vec<f64>,
+    /// What it is called, by language.
+    pub notes: Notes,
 }
 
 /// A hinge that turns some bones, and every attachment on them, about an axis. An isotonic
@@ -202,6 +208,7 @@ impl Muscle {
             shape,
             contraction: ContractionParams::default(),
             force: ForceParams::default(),
+            notes: Notes::new(),
         }
     }
 }

@@ -4,6 +4,7 @@
 use glam::{DVec3, Vec3};
 use serde_json::Value;
 
+use super::notes::{self, Notes};
 use super::reader::{Node, Object};
 use super::{Bone, ContractionParams, Hinge, Model, ModelError, Muscle, FORMAT, VERSION};
 use crate::curve::WrapCylinder;
@@ -320,6 +321,7 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
         Some(n) => force(&n, units)?,
         None => ForceParams::default(),
     };
+    let notes = optional_notes(&mut o)?;
     o.finish()?;
     Ok(Muscle {
         name,
@@ -327,6 +329,7 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
         shape,
         contraction,
         force,
+        notes,
     })
 }
 
@@ -560,6 +563,7 @@ fn bone(node: &Node, units: Units) -> Result<Bone, ModelError> {
         Some(n) => profile(&n)?,
         None => vec![1.0],
     };
+    let notes = optional_notes(&mut o)?;
     o.finish()?;
     Ok(Bone {
         name,
@@ -568,7 +572,15 @@ fn bone(node: &Node, units: Units) -> Result<Bone, ModelError> {
         to,
         radius,
         profile,
+        notes,
     })
+}
+
+fn optional_notes(o: &mut Object) -> Result<Notes, ModelError> {
+    match o.optional("notes") {
+        Some(n) => notes::notes(&n),
+        None => Ok(Notes::new()),
+    }
 }
 
 fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError> {

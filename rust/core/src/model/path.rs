@@ -76,6 +76,14 @@ impl MusclePath {
         }
     }
 
+    /// Every attachment: origin, the controls if any, insertion.
+    pub fn attachments(&self) -> impl Iterator<Item = &Attachment> {
+        let controls = self.controls.iter().flatten();
+        std::iter::once(&self.origin)
+            .chain(controls)
+            .chain(std::iter::once(&self.insertion))
+    }
+
     /// The relaxed path: every attachment where the model put it.
     pub fn relaxed(&self) -> Curve {
         Curve::wrapping(self.points(|a| a.point), self.wrap)

@@ -157,6 +157,22 @@ impl<'a> Object<'a> {
         })
     }
 
+    /// Every field, for an object whose keys are data (language codes) rather than a schema's.
+    pub fn entries(self) -> Vec<(&'a str, Node<'a>)> {
+        self.map
+            .iter()
+            .map(|(key, value)| {
+                (
+                    key.as_str(),
+                    Node {
+                        value,
+                        path: self.child(key),
+                    },
+                )
+            })
+            .collect()
+    }
+
     pub fn finish(self) -> Result<(), ModelError> {
         match self.map.keys().find(|k| !self.seen.contains(&k.as_str())) {
             None => Ok(()),

@@ -29,6 +29,16 @@ pub enum MuscleShape {
 }
 
 impl MuscleShape {
+    /// The line of action of a path-based kind; `None` for a mesh muscle.
+    pub fn path(&self) -> Option<&MusclePath> {
+        match self {
+            MuscleShape::Ellipsoid(e) => Some(&e.path),
+            MuscleShape::Bellies(b) => Some(&b.path),
+            MuscleShape::Cylinder(c) => Some(&c.path),
+            MuscleShape::Mesh(_) => None,
+        }
+    }
+
     /// The kind's name as the model format spells it.
     pub fn kind_name(&self) -> &'static str {
         match self {

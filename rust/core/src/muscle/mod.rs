@@ -343,6 +343,7 @@ pub(crate) mod testing {
 
     use super::*;
     use crate::model::Model;
+    use crate::posed::Owner;
 
     /// Every muscle of a hingeless model rigged at one depth, and the parts they pose.
     pub(crate) struct Rigged {
@@ -369,7 +370,7 @@ pub(crate) mod testing {
                 parts.extend(
                     rig.parts(muscle, &templates)
                         .into_iter()
-                        .map(|spec| PosedPart::new(spec, Some(i))),
+                        .map(|spec| PosedPart::new(spec, Owner::Muscle(i))),
                 );
                 ranges.push(start..parts.len());
             }

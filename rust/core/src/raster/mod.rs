@@ -55,12 +55,21 @@ impl Fragment {
     }
 }
 
-/// The colour and depth planes a triangle is drawn into.
+/// The colour, depth and part planes a triangle is drawn into.
 pub struct Target<'a> {
+    /// Width in samples.
     pub width: u32,
+    /// Height in samples.
     pub height: u32,
+    /// RGBA8 sRGB per sample.
     pub color: &'a mut [u8],
+    /// z/w per sample, nearer is smaller.
     pub depth: &'a mut [f32],
+    /// Which part covers each sample ([`NO_PART`](crate::framebuffer::NO_PART) where none does): written with the depth, so
+    /// picking is exact wherever the image is.
+    pub parts: &'a mut [u16],
+    /// The part the triangles now being drawn belong to.
+    pub part: u16,
     /// Grows to cover every sample a triangle may have written.
     pub written: Rect,
 }
@@ -347,6 +356,7 @@ fn walk<E: Edges, S: Shade>(
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let width = target.width as usize;
+    let part = target.part;
     let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
@@ -367,9 +377,11 @@ fn walk<E: Edges, S: Shade>(
         }
         let base = y as usize * width;
         let depth_row = &mut target.depth[base + start..base + x1u];
+        let part_row = &mut target.parts[base + start..base + x1u];
         let color_row = &mut target.color[(base + start) * 4..(base + x1u) * 4];
-        for (dx, (depth, color)) in depth_row
+        for (dx, ((depth, covering), color)) in depth_row
             .iter_mut()
+            .zip(part_row.iter_mut())
             .zip(color_row.chunks_exact_mut(4))
             .enumerate()
         {
@@ -399,6 +411,7 @@ fn walk<E: Edges, S: Shade>(
                     edge_distance,
                 };
                 *depth = z;
+                *covering = part;
                 shade.sample(&fragment, color);
                 written += 1;
             }
@@ -416,6 +429,7 @@ mod fill_rule;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::framebuffer::NO_PART;
     use glam::Vec3;
 
     fn vertex(x: f32, y: f32) -> ScreenVertex {
@@ -439,11 +453,14 @@ mod tests {
         };
         let mut color = vec![0u8; (size * size * 4) as usize];
         let mut depth = vec![f32::INFINITY; (size * size) as usize];
+        let mut parts = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: size,
             height: size,
             color: &mut color,
             depth: &mut depth,
+            parts: &mut parts,
+            part: 0,
             written: Rect::EMPTY,
         };
         let (edges, plane) = set_up(v, area, bounds, true);
@@ -519,11 +536,14 @@ mod tests {
         let mut color = vec![0u8; (width * height * 4) as usize];
         let mut depth = vec![1.0f32; (width * height) as usize];
         let mut count = vec![0u8; (width * height) as usize];
+        let mut parts = vec![NO_PART; depth.len()];
         let mut target = Target {
             width,
             height,
             color: &mut color,
             depth: &mut depth,
+            parts: &mut parts,
+            part: 0,
             written: Rect::EMPTY,
         };
         for t in triangles {
@@ -558,11 +578,14 @@ mod tests {
         let (a, b, c) = (vertex(1.0, 1.0), vertex(5.0, 1.0), vertex(5.0, 4.0));
         let mut color = vec![0u8; 64 * 4];
         let mut depth = vec![1.0f32; 64];
+        let mut parts = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: 8,
             height: 8,
             color: &mut color,
             depth: &mut depth,
+            parts: &mut parts,
+            part: 0,
             written: Rect::EMPTY,
         };
         assert_eq!(
@@ -602,11 +625,14 @@ mod tests {
         let (mut worst, mut worst_linear, mut samples) = (0.0f32, 0.0f32, 0);
         let mut color = vec![0u8; 64 * 64 * 4];
         let mut depth = vec![1.0f32; 64 * 64];
+        let mut parts = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: 64,
             height: 64,
             color: &mut color,
             depth: &mut depth,
+            parts: &mut parts,
+            part: 0,
             written: Rect::EMPTY,
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {

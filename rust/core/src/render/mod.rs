@@ -26,7 +26,7 @@ use glam::{Mat4, Vec3, Vec3A, Vec4};
 
 use crate::camera::Camera;
 use crate::clip::Clipper;
-use crate::framebuffer::{Framebuffer, Rect, SrgbTables};
+use crate::framebuffer::{Framebuffer, Rect, SrgbTables, NO_PART};
 use crate::limits::MAX_DIMENSION;
 use crate::mesh::Mesh;
 use crate::raster::{ScreenVertex, Target};
@@ -93,6 +93,8 @@ pub struct Drawable<'a> {
     pub fibre_axis: Option<Vec3>,
     /// A closed mesh has its back faces culled; an open one is drawn and lit from both sides.
     pub closed: bool,
+    /// What the part plane records where this drawable shows ([`NO_PART`] for nothing).
+    pub part: u16,
 }
 
 impl<'a> Drawable<'a> {
@@ -114,6 +116,7 @@ impl<'a> Drawable<'a> {
             material: Material::default(),
             fibre_axis: None,
             closed: true,
+            part: NO_PART,
         }
     }
 }
@@ -202,8 +205,10 @@ impl Renderer {
     pub fn allocated_bytes(&self) -> usize {
         self.framebuffer.color().len()
             + self.framebuffer.depth().len() * 4
+            + self.framebuffer.parts().len() * 2
             + self.samples.color().len()
             + self.samples.depth().len() * 4
+            + self.samples.parts().len() * 2
             + self.scratch.bytes()
     }
 
@@ -245,15 +250,18 @@ impl Renderer {
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
         scratch.clipped.reserve(CLIPPED_ROOM);
-        let (color, depth) = target_fb.buffers_mut();
+        let (color, depth, parts) = target_fb.buffers_mut();
         let mut target = Target {
             width,
             height,
             color,
             depth,
+            parts,
+            part: NO_PART,
             written: Rect::EMPTY,
         };
         for d in drawables {
+            target.part = d.part;
             draw(
                 scratch,
                 &mut target,

@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use crate::camera::ndc_to_pixel;
 use crate::clip::{outcodes, NOT_FINITE};
-use crate::framebuffer::{Rect, SrgbTables};
+use crate::framebuffer::{Rect, SrgbTables, NO_PART};
 use crate::limits::MAX_LIGHTS;
 use crate::raster::Target;
 
@@ -80,6 +80,7 @@ pub(super) fn draw_light_markers(
                     continue;
                 }
                 target.depth[i] = z;
+                target.parts[i] = NO_PART;
                 let c = if r > radius - factor as f32 {
                     rim
                 } else {
