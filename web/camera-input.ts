@@ -1,6 +1,8 @@
 // Turns pointer, wheel, touch and key input on the canvas into camera and light changes in the
 // store. Orbit: drag; zoom: wheel, pinch, + and −; pan: right-drag, two fingers, shift + arrows.
 // A drag that starts on a light's marker moves that light in the plane facing the camera.
+// A press of one pointer released within a few pixels of where it went down is a tap, which
+// picks the part under it (the few pixels it may have orbited meanwhile stay orbited).
 
 import { LIMITS, type Camera as Cam, type Store } from './state';
 import { quantize, wrapDegrees } from './link';
@@ -11,6 +13,8 @@ const ORBIT_DEGREES_PER_PIXEL = 0.4;
 const KEY_ORBIT_DEGREES = 5;
 const KEY_ZOOM = 1.1;
 const MARKER_HIT_RADIUS = 14;
+/** How far (CSS pixels) a pointer may wander between press and release and still be a tap. */
+const TAP_SLOP = 5;
 
 
 /** The camera's right and up directions in world space (orientation = Ry(yaw)·Rx(pitch)). */
@@ -66,6 +70,8 @@ export interface CameraInputOptions {
   /** The frame shown; null before the first, when input waits. */
   view(): FrameProjector | null;
   onSelectLight(index: number): void;
+  /** A tap (a click, or a touch) at (x, y) in the shown frame's pixels. */
+  onTap(x: number, y: number): void;
 }
 
 export function attachCameraInput(options: CameraInputOptions): void {
@@ -105,11 +111,13 @@ function lightUnder(canvas: HTMLCanvasElement, store: Store, frame: FrameProject
   return best;
 }
 
-/** Dragging: orbit, pan (right button, shift, or two fingers, which also pinch to zoom) and lights. */
-function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraInputOptions): void {
+/** Dragging: orbit, pan (right button, shift, or two fingers, which also pinch to zoom) and lights; and taps. */
+function attachPointers({ store, camera, canvas, view, onSelectLight, onTap }: CameraInputOptions): void {
   const pointers = new Map<number, Point>();
   let drag: Drag | null = null;
   let pinchDistance = 0;
+  /** Where the press that may become a tap went down (client pixels); null once it cannot. */
+  let tap: { x: number; y: number } | null = null;
 
   canvas.addEventListener('pointerdown', (event) => {
     const frame = view();
@@ -118,6 +126,7 @@ function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraIn
     canvas.setPointerCapture(event.pointerId);
     const at = toFrame(canvas, frame, event);
     pointers.set(event.pointerId, at);
+    tap = pointers.size === 1 && event.button === 0 ? { x: event.clientX, y: event.clientY } : null;
     if (pointers.size === 2) {
       const [a, b] = [...pointers.values()] as [Point, Point];
       pinchDistance = Math.hypot(a.x - b.x, a.y - b.y);
@@ -128,6 +137,7 @@ function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraIn
     if (hit) {
       onSelectLight(hit.light);
       drag = hit;
+      tap = null;
     } else {
       drag = event.button === 2 || event.shiftKey ? 'pan' : 'orbit';
     }
@@ -139,6 +149,7 @@ function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraIn
     if (!previous || drag === null || !frame) return;
     const at = toFrame(canvas, frame, event);
     pointers.set(event.pointerId, at);
+    if (tap && Math.hypot(event.clientX - tap.x, event.clientY - tap.y) > TAP_SLOP) tap = null;
     const cam = camera();
     if (!cam) return;
     if (pointers.size === 2) {
@@ -158,8 +169,11 @@ function attachPointers({ store, camera, canvas, view, onSelectLight }: CameraIn
   });
 
   const release = (event: PointerEvent): void => {
+    const at = pointers.get(event.pointerId);
     pointers.delete(event.pointerId);
     if (pointers.size === 0) drag = null;
+    if (event.type === 'pointerup' && tap && at) onTap(at.x, at.y);
+    tap = null;
   };
   canvas.addEventListener('pointerup', release);
   canvas.addEventListener('pointercancel', release);

@@ -9,7 +9,7 @@ interface Sent {
   transfer: Transferable[];
 }
 
-const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm' };
+const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm', parts: [] };
 const OPENED: OpenedModel = { summary: SUMMARY, serial: 1 };
 const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 0));
 /** A frame of the opened model, framed by its camera. */
@@ -19,12 +19,13 @@ const FRAME: FrameReport = {
   readouts: [],
   view: { matrix: IDENTITY, inverse: IDENTITY, width: 100, height: 50, fit: SUMMARY.view },
   model: 1,
+  anchors: new Float32Array(0),
 };
 
 /** A renderer that records what it is sent and answers from `answers`, or refuses with `refuse`. */
 function fakeRenderer(refuse: Partial<Record<Method, string>> = {}) {
   const sent: Sent[] = [];
-  const answers: Partial<Record<Method, unknown>> = { draw: FRAME, usePreset: OPENED, loadFile: OPENED };
+  const answers: Partial<Record<Method, unknown>> = { draw: FRAME, usePreset: OPENED, loadFile: OPENED, pick: 3 };
   const channel: RenderChannel = {
     call<M extends Method>(method: M, args: Args<M>, transfer: Transferable[]): Promise<Result<M>> {
       sent.push({ method, args: [...args], transfer });
@@ -67,6 +68,13 @@ describe('engine', () => {
     expect(engine.camera(state)).toEqual(SUMMARY.view);
     const own: Camera = [10, 0, 1, 0, 0, 0];
     expect(engine.camera({ ...state, cam: own })).toEqual(own);
+  });
+
+  it('asks the renderer which part lies under a pixel of the frame shown', async () => {
+    const { engine, sent } = fakeRenderer();
+    await engine.draw(false);
+    expect(await engine.pick(12.5, 40)).toBe(3);
+    expect(sent.at(-1)).toEqual({ method: 'pick', args: [12.5, 40], transfer: [] });
   });
 
   it('hands file bytes over instead of copying them', async () => {

@@ -190,6 +190,11 @@ export class Engine {
     return new ImageData(new Uint8ClampedArray(thumbnail.pixels), thumbnail.width, thumbnail.height);
   }
 
+  /** The id of the part drawn at pixel (x, y) of the frame last shown; -1 for none. */
+  pick(x: number, y: number): Promise<number> {
+    return this.#call('pick', [x, y]);
+  }
+
   /** The frame last shown, as a PNG. */
   snapshot(): Promise<Blob> {
     return this.#call('snapshot', ['image/png']);

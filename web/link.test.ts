@@ -31,6 +31,10 @@ function everyParameterSet(): ViewState {
       { x: 0.1, y: 0.2, z: 0.3, intensity: 1.2, colour: 'ff8800' },
       { x: -0.2, y: 0, z: 0.1, intensity: 0.5, colour: '00aaff' },
     ],
+    select: 'BIClong',
+    hide: ['humerus', 'head, short', 'мышца'],
+    isolate: 'TRIlong',
+    labels: true,
     lang: 'ru',
     embed: true,
     ui: ['playback', 'lights'],
@@ -80,6 +84,32 @@ describe('links', () => {
     expect(state.aa).toBe(defaults.aa);
     expect(state.ui).toEqual(['lights']);
     expect(notices.map((n) => n.param)).toEqual(['v', 'shading', 'degree', 'lights', 'pos', 'evil', 'aa', 'ui']);
+  });
+
+  it('write each name of a part list percent-encoded, so a comma within a name survives', () => {
+    const state = { ...defaultState(), hide: ['head, short', 'ulna', 'two words', 'мышца'] };
+    const link = serializeLink(state);
+    expect(link).toBe('?v=1&hide=head%2C%20short,ulna,two%20words,%D0%BC%D1%8B%D1%88%D1%86%D0%B0');
+    expect(parseLink(link).state.hide).toEqual(state.hide);
+    expect(parseLink('?v=1&hide=two+words,ulna,ulna').state.hide, 'a plus is a space; a name once').toEqual(['two words', 'ulna']);
+  });
+
+  it('name the selection and the isolated part, and say whether labels show', () => {
+    const { state, notices } = parseLink('?v=1&select=BIClong&isolate=head,%20short&labels=1');
+    expect(notices).toEqual([]);
+    expect([state.select, state.isolate, state.labels]).toEqual(['BIClong', 'head, short', true]);
+    expect(parseLink(serializeLink(state)).state).toEqual(state);
+    expect(parseLink('?v=1&select=').state.select, 'an empty name names none').toBeNull();
+  });
+
+  it('ignore a malformed name in a part list, keeping the others', () => {
+    const { state, notices } = parseLink('?v=1&hide=%E0%A4%A,ulna&labels=2');
+    expect(state.hide).toEqual(['ulna']);
+    expect(state.labels).toBe(false);
+    expect(notices).toEqual([
+      { param: 'hide', action: 'ignored', detail: 'malformed names: %E0%A4%A' },
+      { param: 'labels', action: 'ignored', detail: '"2" must be 0 or 1' },
+    ]);
   });
 
   it('carry the unit of a mesh file, and ignore one they do not know', () => {

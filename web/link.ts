@@ -4,6 +4,11 @@
 // defaults, so links stay short; parsing starts from those defaults. A value the page cannot use
 // is clamped into range or ignored, and reported, so a tampered or truncated link always opens.
 // The ranges are the core crate's, read from limits.json like the state's defaults.
+//
+// Part names (`select`, `hide`, `isolate`) are the model's, which opens after the link is read:
+// any name is taken here, and the page drops those its model lacks once the model's parts are
+// known (`keepKnownParts` in parts.ts). A list of names separates them with commas and writes
+// each name percent-encoded, so a comma within a name reads as `%2C`.
 
 import limits from './limits.json';
 import {
@@ -21,9 +26,17 @@ export const LINK_VERSION = '1';
 /** The parameters in the order a link writes them. */
 export const PARAM_NAMES = [
   'preset', 'model', 'units', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'play', 'loop', 'speed', 'shading',
-  'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'lang', 'embed', 'ui',
+  'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'hide', 'isolate', 'labels',
+  'lang', 'embed', 'ui',
 ] as const;
 export type ParamName = (typeof PARAM_NAMES)[number];
+
+/**
+ * Parameters whose value is a list of names, each percent-encoded on its own: the link keeps
+ * them as written (only `+` read as a space), since decoding the whole value would turn a comma
+ * within a name into a separator.
+ */
+const NAME_LISTS: ReadonlySet<string> = new Set<ParamName>(['hide']);
 
 /** Something in a link the page did not take as it stood. */
 export interface Notice {
@@ -140,18 +153,29 @@ export function acceptableModelUrl(raw: string, pageUrl: string): string | null 
   return null;
 }
 
+/** A query string's parameters, decoded as URLSearchParams decodes them, but name lists as written. */
+function queryEntries(search: string): [string, string][] {
+  const pairs = search.replace(/^\?/, '').split('&').filter((pair) => pair !== '');
+  return pairs.map((pair) => {
+    const [name = '', value = ''] = [...new URLSearchParams(pair)][0] ?? [];
+    if (!NAME_LISTS.has(name)) return [name, value];
+    const equals = pair.indexOf('=');
+    return [name, equals < 0 ? '' : pair.slice(equals + 1).replace(/\+/g, '%20')];
+  });
+}
+
 /** Reads a query string into a full state, starting from the defaults. */
 export function parseLink(search: string, pageUrl = 'https://localhost/'): { state: ViewState; notices: Notice[] } {
-  const params = new URLSearchParams(search);
+  const entries = queryEntries(search);
   const notices: Notice[] = [];
-  const version = params.get('v');
-  if (version !== null && version !== LINK_VERSION) {
+  const version = entries.find(([name]) => name === 'v')?.[1];
+  if (version !== undefined && version !== LINK_VERSION) {
     notices.push({ param: 'v', action: 'ignored', detail: `version "${version}" is unknown; reading the link as version ${LINK_VERSION}` });
   }
   const base = defaultState();
-  const read = applyParams(base, [...params].filter(([name]) => name !== 'v'), pageUrl);
+  const read = applyParams(base, entries.filter(([name]) => name !== 'v'), pageUrl);
   // A link without `frame` opens on the last frame, whatever the frame count.
-  if (!params.has('frame')) read.state.frame = read.state.frames - 1;
+  if (!entries.some(([name]) => name === 'frame')) read.state.frame = read.state.frames - 1;
   return { state: read.state, notices: [...notices, ...read.notices] };
 }
 
@@ -165,7 +189,7 @@ function readNumber(key: 'degree' | 'k' | 'frames' | 'speed' | 'depth' | 'ambien
   };
 }
 
-function readFlag(key: 'play' | 'aa' | 'striation' | 'wire' | 'embed'): ParamReader {
+function readFlag(key: 'play' | 'aa' | 'striation' | 'wire' | 'labels' | 'embed'): ParamReader {
   return (r, state, raw) => {
     const v = parseFlag(r, key, raw);
     if (v !== null) state[key] = v;
@@ -212,6 +236,30 @@ const readRotation: ParamReader = (r, state, raw) => {
   if (v) state.rot = v.map(wrapDegrees) as [number, number, number];
 };
 
+/** One part name; an empty value names none. */
+function readPartName(key: 'select' | 'isolate'): ParamReader {
+  return (_r, state, raw) => {
+    state[key] = raw === '' ? null : raw;
+  };
+}
+
+/** Percent-decodes one name of a name list; null when it is malformed. */
+function decodeName(encoded: string): string | null {
+  try {
+    return decodeURIComponent(encoded);
+  } catch {
+    return null;
+  }
+}
+
+const readHidden: ParamReader = (r, state, raw) => {
+  const names = raw.split(',').filter((n) => n !== '');
+  const decoded = names.map(decodeName);
+  const malformed = names.filter((_, i) => decoded[i] === null);
+  if (malformed.length) r.notices.push({ param: 'hide', action: 'ignored', detail: `malformed names: ${malformed.join(', ')}` });
+  state.hide = [...new Set(decoded.filter((n): n is string => n !== null))];
+};
+
 const readPanels: ParamReader = (r, state, raw) => {
   const names = raw.split(',').filter((n) => n !== '');
   const unknown = names.filter((n) => !(PANELS as readonly string[]).includes(n));
@@ -245,6 +293,10 @@ const READERS: Record<Exclude<ParamName, 'frame'>, ParamReader> = {
     const v = parseLights(r, raw);
     if (v) state.lights = v;
   },
+  select: readPartName('select'),
+  hide: readHidden,
+  isolate: readPartName('isolate'),
+  labels: readFlag('labels'),
   lang: readChoice('lang', ['en', 'ru']),
   embed: readFlag('embed'),
   ui: readPanels,
@@ -283,6 +335,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
     case 'aa':
     case 'striation':
     case 'wire':
+    case 'labels':
     case 'embed':
       return state[name] ? '1' : '0';
     case 'degree':
@@ -304,6 +357,11 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
         .join(';');
     case 'ui':
       return state.ui === null ? null : state.ui.join(',');
+    case 'select':
+    case 'isolate':
+      return state[name];
+    case 'hide':
+      return state.hide.map(encodeURIComponent).join(',');
     case 'lang':
       return state.lang;
     case 'preset':
@@ -335,7 +393,9 @@ export function serializeLink(state: Readonly<ViewState>): string {
     // A link without `frame` opens on the last frame, whatever the frame count.
     const implied = name === 'frame' ? formatNumber(state.frames - 1) : serializeParam(defaults, name);
     if (value === null || value === implied) continue;
-    parts.push(`${name}=${encodeURIComponent(value).replace(/%2C/g, ',').replace(/%3B/g, ';')}`);
+    // A name list is encoded already, name by name.
+    const encoded = NAME_LISTS.has(name) ? value : encodeURIComponent(value).replace(/%2C/g, ',').replace(/%3B/g, ';');
+    parts.push(`${name}=${encoded}`);
   }
   return `?${parts.join('&')}`;
 }

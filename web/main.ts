@@ -1,8 +1,9 @@
 // Boots the page: reads the link into the one Store, starts the Engine whose renderer draws it
 // (in a worker where the browser allows), and builds the page from its parts (web/page/), each
-// from what was built before it: what the page says (Status), what it draws (Drawing), the
-// embedding API, the filmstrip, opening models, video export, the panels, the layout, the link,
-// drag-and-drop and camera input. Only then does it open the first model and draw.
+// from what was built before it: what the page says (Status), the model's parts, what it draws
+// (Drawing), the labels, selecting parts, the embedding API, the filmstrip, opening models, video
+// export, the panels, the layout, the link, drag-and-drop and camera input. Only then does it
+// open the first model and draw.
 
 import { EmbedApi } from './api/embed-api';
 import { attachCameraInput } from './camera-input';
@@ -14,8 +15,11 @@ import { canvasFrameSize, Drawing } from './page/drawing';
 import { openDroppedFiles } from './page/drop';
 import { Layout } from './page/layout';
 import { Filmstrip } from './page/filmstrip';
+import { Labels } from './page/labels';
 import { syncLink } from './page/link-sync';
 import { Models } from './page/models';
+import { ModelParts } from './page/parts';
+import { Selection } from './page/selection';
 import { Status } from './page/status';
 import { VideoExport } from './page/video';
 import { Player } from './player';
@@ -24,8 +28,8 @@ import { Store, defaultView, type Language } from './state';
 import { element } from './ui/dom';
 import { buildPanels } from './ui/panels';
 
-/** The translator for the link's language (else the browser's), with the page's own words set in it. */
-function translatePage(lang: Language | null): Translate {
+/** The page's language (the link's, else the browser's) and its translator, with the page's own words set in it. */
+function translatePage(lang: Language | null): { language: Language; t: Translate } {
   const language = chooseLanguage(lang, navigator.languages ?? [navigator.language]);
   const t = translator(language);
   document.documentElement.lang = language;
@@ -33,35 +37,41 @@ function translatePage(lang: Language | null): Translate {
   element('tagline', HTMLParagraphElement).textContent = t('tagline');
   element('stage', HTMLElement).setAttribute('aria-label', t('view'));
   element('panel', HTMLElement).setAttribute('aria-label', t('controls'));
-  return t;
+  return { language, t };
 }
 
 async function main(): Promise<void> {
   const { state: linked, notices } = parseLink(window.location.search, window.location.href);
   if (window.matchMedia('(prefers-reduced-motion: reduce)').matches) linked.play = false;
-  const t = translatePage(linked.lang);
+  const { language, t } = translatePage(linked.lang);
   const status = new Status(t);
   status.notices(notices);
   const alert = (error: unknown): void => status.alert(errorMessage(error));
   const store = new Store(linked);
+  const parts = new ModelParts(store, status, language);
   const canvas = element('view', HTMLCanvasElement);
+  const stage = element('stage', HTMLElement);
   const size = canvasFrameSize(canvas);
   const engine = await Engine.create(canvas, ...size, alert);
   // Which wasm build renders, for tests.
   document.body.dataset.wasmBuild = engine.build;
   const player = new Player(store);
   const stats = element('stats', HTMLParagraphElement);
-  const drawing = await Drawing.create({ engine, store, t, canvas, stats, size, onError: alert });
+  const drawing = await Drawing.create({ engine, store, t, canvas, stats, size, parts, onError: alert });
+  new Labels({ store, parts, drawing, canvas, stage });
+  const selection = new Selection({ store, engine, parts, t, canvas, stage });
   new EmbedApi({
     store,
     afterDraw: (callback) => drawing.request(callback),
     onDraw: (listener) => drawing.onDraw(listener),
     muscles: () => drawing.readouts.muscles.map(({ name, length, volume, force }) => ({ name, length, volume, force })),
+    parts: () => parts.list,
+    onUserSelect: (listener) => selection.onUserSelect(listener),
     snapshot: async () => blobDataUrl(await engine.snapshot()),
     pageUrl: () => window.location.href,
   });
   const filmstrip = new Filmstrip({ store, engine, drawing, t, onError: alert });
-  const models = new Models({ engine, store, status, t, drawing, filmstrip });
+  const models = new Models({ engine, store, status, t, drawing, filmstrip, parts });
   const video = new VideoExport({ store, engine, drawing, status, t });
   const hooks = {
     onOpenFile: (file: File) => void models.openFile(file),
@@ -73,11 +83,17 @@ async function main(): Promise<void> {
     onEmbed: () => void openEmbedDialog(store.state, t),
     onExportPng: () => void engine.snapshot().then((blob) => download(blob, `myomorph-frame-${store.state.frame + 1}.png`), alert),
   };
-  const parts = { modelLabel: models.label, filmstrip: filmstrip.element, readouts: [drawing.readouts.table, drawing.readouts.plot], videoButtons: Object.values(video.buttons) };
-  const panels = buildPanels(store, t, hooks, parts);
+  const placed = {
+    modelLabel: models.label,
+    filmstrip: filmstrip.element,
+    readouts: [drawing.readouts.table, drawing.readouts.plot],
+    videoButtons: Object.values(video.buttons),
+    parts,
+  };
+  const panels = buildPanels(store, t, hooks, placed);
   const panelHost = element('panel', HTMLElement);
   panelHost.append(panels.element);
-  new Layout({ store, t, player, stage: element('stage', HTMLElement), panelHost });
+  new Layout({ store, t, player, stage, panelHost });
   syncLink(store);
   openDroppedFiles(t, (file) => void models.openFile(file));
   attachCameraInput({
@@ -86,6 +102,7 @@ async function main(): Promise<void> {
     canvas,
     view: () => engine.view,
     onSelectLight: (index) => panels.selectLight(index),
+    onTap: (x, y) => void selection.pickAt(x, y).catch(alert),
   });
 
   await models.openFirst();

@@ -12,7 +12,7 @@ beforeAll(() => {
 /** A viewer showing the default scene from `cam`, and the main thread's projection of its frame. */
 function viewerAndProjection(cam: Camera, width: number, height: number): { viewer: Viewer; projection: Projection } {
   const viewer = new Viewer(width, height);
-  viewer.setParams(toViewParams({ ...defaultState(), cam }, cam));
+  viewer.setParams(toViewParams({ ...defaultState(), cam }, cam, []));
   const both = viewer.viewProjection();
   return { viewer, projection: new Projection({ matrix: both.slice(0, 16), inverse: both.slice(16), width, height }) };
 }

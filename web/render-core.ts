@@ -5,7 +5,8 @@
 // `CallQueue`, so the two homes behave alike.
 //
 // It alone keeps the camera that frames the current model (`#fit`): it applies it to a state
-// without a camera, and reports it with every frame, so the page moves the camera it sees.
+// without a camera, and reports it with every frame, so the page moves the camera it sees. It
+// keeps the model's parts too, to send the viewer the parts hidden once isolation is expanded.
 //
 // Rust owns the frame buffer, allocated once. This module wraps that wasm memory in an ImageData
 // once and re-wraps it only when the buffer moves (a resize, or memory growth detaching the old
@@ -13,6 +14,7 @@
 
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
+import { effectiveHidden, type PartInfo } from './parts';
 import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
@@ -31,6 +33,7 @@ export class RenderCore implements Renderer {
   readonly #context: Context;
   #image: ImageData | null = null;
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
+  #parts: PartInfo[] = [];
   /** The serial of the current model: how many models have been opened. */
   #model = 0;
   /** The mesh file (and contracted shape) the current model was read from, to read again in other units. */
@@ -55,7 +58,7 @@ export class RenderCore implements Renderer {
   }
 
   setState(state: Readonly<ViewState>): void {
-    this.#viewer.setParams(toViewParams(state, this.#fit));
+    this.#viewer.setParams(toViewParams(state, this.#fit, effectiveHidden(state, this.#parts)));
   }
 
   resize(width: number, height: number): void {
@@ -99,6 +102,7 @@ export class RenderCore implements Renderer {
   #opened(json: string): OpenedModel {
     const summary = JSON.parse(json) as ModelSummary;
     this.#fit = summary.view;
+    this.#parts = summary.parts;
     this.#model++;
     return { summary, serial: this.#model };
   }
@@ -115,7 +119,12 @@ export class RenderCore implements Renderer {
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
       view: this.#view(),
       model: this.#model,
+      anchors: this.#viewer.labelAnchors(),
     };
+  }
+
+  pick(x: number, y: number): number {
+    return this.#viewer.pick(x, y);
   }
 
   thumbnail(frame: number, width: number, height: number): Thumbnail {

@@ -4,6 +4,7 @@
 // implements the contract, and the calls the messages carry (`Method`, `Args`, `Result`) are
 // derived from this declaration, not from that implementation.
 
+import type { PartInfo } from './parts';
 import type { Camera, MeshUnits, ViewState } from './state';
 import type { WasmBuild } from './wasm-build';
 
@@ -34,6 +35,8 @@ export interface ModelSummary {
   view: Camera;
   /** The unit a mesh file was read in (a guess resolved); null for presets and Myomorph models. */
   units: 'm' | 'cm' | 'mm' | null;
+  /** Muscles in model order, then bones, then surfaces; a part's index is its id in `pick` and `anchors`. */
+  parts: PartInfo[];
 }
 
 /** A model the renderer has opened. */
@@ -78,6 +81,11 @@ export interface FrameReport {
   view: FrameView | null;
   /** The serial of the model drawn (`OpenedModel.serial`); 0 before any. */
   model: number;
+  /**
+   * Where each part's label points, by part id: x, y in the frame's pixels, NaN, NaN for parts
+   * without a label there (bones, surfaces, hidden parts, anchors out of the frame).
+   */
+  anchors: Float32Array;
 }
 
 /** RGBA pixels of a filmstrip thumbnail, in a buffer of its own so that it can be transferred. */
@@ -117,6 +125,8 @@ export interface Renderer {
   draw(preview: boolean): FrameReport;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;
+  /** The id of the part drawn at pixel (x, y) of the frame last drawn; -1 for none. */
+  pick(x: number, y: number): number;
   /** The frame last drawn, encoded as `type` (a MIME type such as image/png). */
   snapshot(type: string): Promise<Blob>;
   /** Draws the current state at full quality and returns the frame, for the video recorder. */

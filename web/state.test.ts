@@ -30,11 +30,19 @@ describe('Store', () => {
 
 describe('toViewParams', () => {
   it('writes the JSON shape the core viewer parses, with lights as RGB integers', () => {
-    const params = JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0]));
+    const params = JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0], []));
     expect(Object.keys(params).sort()).toEqual(
-      ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'k', 'lights', 'mode', 'pos', 'rot', 'shading', 'striation', 'type', 'wire'].sort(),
+      ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'hidden', 'k', 'lights', 'mode', 'pos', 'rot', 'selection', 'shading', 'striation', 'type', 'wire'].sort(),
     );
     expect(params.lights[0]).toEqual({ position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff });
+  });
+
+  it('sends the selection by name and the hidden parts it is given, not the hide list of the state', () => {
+    const state = { ...defaultState(), select: 'BIClong', hide: ['ulna'], isolate: 'BIClong' };
+    const params = JSON.parse(toViewParams(state, [0, 0, 0.3, 0, 0, 0], ['ulna', 'TRIlong']));
+    expect(params.selection).toBe('BIClong');
+    expect(params.hidden).toEqual(['ulna', 'TRIlong']);
+    expect(JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0], [])).selection, 'no selection').toBeNull();
   });
 });
 

@@ -13,7 +13,7 @@ export type LoopMode = 'loop' | 'pingpong' | 'once';
 export type FrameMode = 'exact' | 'morph';
 export type Language = 'en' | 'ru';
 /** Panels of controls that can be shown, by the names `ui` takes in a link. */
-export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'readouts', 'share'] as const;
+export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'parts', 'readouts', 'share'] as const;
 export type Panel = (typeof PANELS)[number];
 export const PRESETS = ['fusiform', 'biceps', 'bipennate', 'arm'] as const;
 /** How a mesh file's coordinates are read: guessed from its size, or metres, cm or mm. */
@@ -62,6 +62,14 @@ export interface ViewState {
   rot: [number, number, number];
   ambient: number;
   lights: LightState[];
+  /** The selected part, by the model's name for it (the renderer tints it), or null. */
+  select: string | null;
+  /** Parts not drawn, by name. */
+  hide: string[];
+  /** A part shown with only the parts it attaches to, all others hidden; or null. */
+  isolate: string | null;
+  /** Whether every visible muscle's name is shown over the view. */
+  labels: boolean;
   /** null: the browser's language. */
   lang: Language | null;
   embed: boolean;
@@ -101,6 +109,10 @@ export function defaultState(): ViewState {
     ambient: LIMITS.ambient.default,
     // Copies, so that no state shares its lights with the limits or with another state.
     lights: LIMITS.lights.default.map((light) => ({ ...light })),
+    select: null,
+    hide: [],
+    isolate: null,
+    labels: false,
     lang: null,
     embed: false,
     ui: null,
@@ -158,9 +170,10 @@ export function defaultView(): Pick<ViewState, 'cam' | 'pos' | 'rot'> {
 
 /**
  * The parameters the wasm viewer takes, in the JSON shape of `ViewParams` in the core crate;
- * `fit` is the camera that frames the model, used while the state names none.
+ * `fit` is the camera that frames the model, used while the state names none, and `hidden` the
+ * names of the parts not drawn, isolation included (`effectiveHidden` in parts.ts).
  */
-export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>): string {
+export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>, hidden: readonly string[]): string {
   return JSON.stringify({
     type: state.type,
     degree: state.degree,
@@ -182,5 +195,7 @@ export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>):
       intensity: l.intensity,
       colour: parseInt(l.colour, 16),
     })),
+    selection: state.select,
+    hidden,
   });
 }

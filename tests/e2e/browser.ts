@@ -14,7 +14,8 @@ export async function launch(): Promise<Browser> {
 // The page marks on its body what it has drawn: `data-frames` counts full-quality frames,
 // `data-models` is the serial of the model the last of them showed (each model opened gets the
 // next), and `data-draw-pending` is present while a full-quality frame of the latest state is
-// still to come. Tests wait on these for what they check, never on time.
+// still to come; `data-pick-pending` while a tap on the view waits for the renderer to say what
+// it hit. Tests wait on these for what they check, never on time.
 
 /** Waits until the page has drawn at least `count` frames since it loaded. */
 export async function waitForFrames(page: Page, count: number): Promise<void> {
@@ -119,6 +120,18 @@ export async function openModelBy(page: Page, action: () => Promise<unknown>): P
   const { models } = await marks(page);
   await action();
   await settledView(page, { models });
+}
+
+/**
+ * Clicks the view at pixel (x, y) of its frame (CSS pixels at a device scale factor of 1), as a
+ * user picking a part does, and waits until the pick is done and the view shows what it led to.
+ */
+export async function pickAt(page: Page, x: number, y: number): Promise<void> {
+  const box = (await page.locator('#view').boundingBox())!;
+  await page.mouse.click(box.x + x, box.y + y);
+  // The pick is marked pending as the click lands; a selection it changes asks for a frame before
+  // the mark goes.
+  await page.waitForFunction(() => !('pickPending' in document.body.dataset) && !('drawPending' in document.body.dataset), undefined, { timeout: 30_000 });
 }
 
 /**

@@ -146,5 +146,57 @@ describe('the embedding API', () => {
   it('answers unknown and malformed commands with an error', async () => {
     as(await send({ type: 'explode' }), 'error');
     as(await send({ type: 'set', params: 'degree=1' }), 'error');
+    as(await send({ type: 'hide', parts: 'fusiform' }), 'error');
+  });
+
+  it('lists the parts, the selection, the hidden parts and the labels in its state', async () => {
+    const { state } = as(await send({ type: 'getState' }), 'state');
+    expect(state.parts).toEqual([{ name: 'fusiform', kind: 'muscle' }]);
+    expect([state.selection, state.hidden, state.labels]).toEqual([null, [], false]);
+  });
+
+  it('selects, labels, hides and shows parts, each replied to with the drawn state', async () => {
+    const selected = as(await send({ type: 'select', part: 'fusiform' }), 'state');
+    expect(selected.state.selection).toBe('fusiform');
+    expect(selected.state.params.select).toBe('fusiform');
+    const frame = viewerFrame();
+    expect(await frame.locator('#part-card').getAttribute('data-part')).toBe('fusiform');
+    expect(as(await send({ type: 'labels', on: true }), 'state').state.labels).toBe(true);
+    expect(await frame.locator('#view-labels g[data-part="fusiform"]').count()).toBe(1);
+    const hidden = as(await send({ type: 'hide', parts: ['fusiform'] }), 'state');
+    expect(hidden.state.hidden).toEqual(['fusiform']);
+    expect(hidden.state.selection, 'a hidden part is no longer selected').toBeNull();
+    expect(await frame.locator('#view-labels g').count(), 'no label for a hidden muscle').toBe(0);
+    expect(as(await send({ type: 'show', parts: ['fusiform'] }), 'state').state.hidden).toEqual([]);
+    as(await send({ type: 'labels', on: false }), 'state');
+  });
+
+  it('refuses a part the model lacks, changing nothing', async () => {
+    const before = as(await send({ type: 'getState' }), 'state');
+    for (const command of [{ type: 'select', part: 'BIClong' }, { type: 'hide', parts: ['fusiform', 'humerus'] }, { type: 'show', parts: ['humerus'] }] as const) {
+      const reply = as(await send(command), 'error');
+      expect(reply.message, command.type).toContain('unknown part');
+    }
+    expect(as(await send({ type: 'getState' }), 'state').state).toEqual(before.state);
+  });
+
+  it('tells the host when the user picks a part, and not when the host selects one', async () => {
+    as(await send({ type: 'select', part: null }), 'state');
+    const selects = async () => (await events()).filter((e) => e.type === 'select');
+    const before = (await selects()).length;
+    await viewerFrame().locator('#view').click();
+    await expect.poll(async () => (await selects()).slice(before)).toEqual([{ myomorph: 1, type: 'select', part: 'fusiform' }]);
+    expect(as(await send({ type: 'getState' }), 'state').state.selection).toBe('fusiform');
+    as(await send({ type: 'select', part: null }), 'state');
+    expect((await selects()).length, 'a host selecting raises no event').toBe(before + 1);
+  });
+
+  it('drives a lesson in the arm: select a muscle, play, pause at a frame', async () => {
+    as(await send({ type: 'set', params: { preset: 'arm' } }), 'state');
+    const paused = await page.evaluate(() => (window as unknown as { myomorph: { lesson(frame: number): Promise<FromViewer> } }).myomorph.lesson(6));
+    const { state } = as(paused, 'state');
+    expect([state.frame, state.playing, state.selection, state.labels]).toEqual([6, false, 'BIClong', true]);
+    expect(state.parts.filter((p) => p.kind === 'bone').map((p) => p.name)).toEqual(['humerus', 'ulna', 'radius']);
+    expect(await viewerFrame().locator('#part-card-name').textContent()).toBe('Biceps brachii, long head');
   });
 });

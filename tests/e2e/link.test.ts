@@ -47,6 +47,10 @@ describe('links', () => {
     await page.locator('#light-colour').fill('#3366ff');
     await page.locator('#pos-y').fill('0.01');
     await page.locator('#rot-z').fill('15');
+    await page.locator('#labels').check();
+    await page.focus('#view');
+    await page.keyboard.press(']');
+    await page.keyboard.press('Enter');
     await page.locator('#view').hover();
     await page.mouse.down();
     await redrawAfter(page, () => page.mouse.move(560, 330, { steps: 4 }));
@@ -54,7 +58,7 @@ describe('links', () => {
 
     const link = await settledLink(page);
     expect(link.startsWith('?v=1&')).toBe(true);
-    for (const name of ['type', 'degree', 'k', 'frames', 'frame', 'loop', 'speed', 'shading', 'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights']) {
+    for (const name of ['type', 'degree', 'k', 'frames', 'frame', 'loop', 'speed', 'shading', 'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'labels']) {
       expect(new URLSearchParams(link).has(name), `link ${link} lacks ${name}`).toBe(true);
     }
     const before = await canvasPixels(page);
@@ -70,6 +74,8 @@ describe('links', () => {
     for (const id of ['#type', '#shading', '#loop']) {
       expect(await reopened.page.inputValue(id)).toBe(await page.inputValue(id));
     }
+    expect(await reopened.page.locator('#part-card').getAttribute('data-part')).toBe('fusiform');
+    expect(await reopened.page.locator('#view-labels g').count()).toBe(1);
     expect(await reopened.page.locator('#frame-number').textContent()).toBe('8 of 12');
     await page.context().close();
     await reopened.page.context().close();
@@ -101,7 +107,7 @@ describe('links', () => {
     await expect.poll(() => page.locator('#status').textContent()).toMatch(/^Opened cube\.obj: .* read in centimetres\.$/);
     expect(await page.inputValue('#units')).toBe('cm');
     // A 2 cm cube: 8 cm³.
-    await expect.poll(() => page.locator('#readouts tbody tr td:nth-child(3)').first().textContent()).toBe('8.00 cm³');
+    await expect.poll(() => page.locator('#readouts tbody tr td:nth-child(3)').first().evaluate((cell) => cell.firstChild?.textContent)).toBe('8.00 cm³');
     await page.context().close();
   });
 

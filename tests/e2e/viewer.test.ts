@@ -246,7 +246,8 @@ describe('opening files', () => {
   it('reads a mesh in the unit its size suggests, or the one the user picks, and frames it alike', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const status = page.locator('#status');
-    const volume = () => page.locator('#readouts tbody tr td:nth-child(3)').first().textContent();
+    // The volume cell's figure, above the change from relaxed.
+    const volume = () => page.locator('#readouts tbody tr td:nth-child(3)').first().evaluate((cell) => cell.firstChild?.textContent);
     // cube.obj is 2 units on a side: metres, by its size.
     await upload(page, join(FIXTURES, 'obj', 'cube.obj'));
     expect(await status.textContent()).toMatch(/read in metres\.$/);
@@ -578,4 +579,36 @@ describe('access', () => {
     await expect.poll(() => page.locator('#mini-bar').isVisible()).toBe(false);
     await page.context().close();
   });
+});
+
+describe('layout', () => {
+  const SIZES = { desktop: { width: 1280, height: 800 }, phone: { width: 390, height: 844 } };
+
+  for (const [name, viewport] of Object.entries(SIZES)) {
+    it(`fits the readouts table in its panel, force column and all, on a ${name}`, async () => {
+      for (const lang of ['en', 'ru']) {
+        const { page } = await openApp(browser, inject('baseUrl'), `?v=1&preset=arm&degree=1&lang=${lang}`, { viewport });
+        const fit = await page.evaluate(() => {
+          const table = document.getElementById('readouts')!;
+          const box = table.parentElement!;
+          const last = table.querySelector('thead th:last-child')!.getBoundingClientRect();
+          return { scrollWidth: box.scrollWidth, clientWidth: box.clientWidth, lastRight: last.right, boxRight: box.getBoundingClientRect().right };
+        });
+        expect(fit.scrollWidth, `${lang}: the table's box scrolls sideways`).toBeLessThanOrEqual(fit.clientWidth);
+        expect(fit.lastRight, `${lang}: the force column ends outside its box`).toBeLessThanOrEqual(fit.boxRight + 0.5);
+        await page.context().close();
+      }
+    });
+
+    it(`keeps the status line off the page's title on a ${name}`, async () => {
+      // A link with much to adjust says so at length.
+      const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=9&shading=glossy&cam=a,b&frames=-3&bogus=1&select=nothing', { viewport });
+      const status = page.locator('#status');
+      await expect.poll(() => status.isVisible()).toBe(true);
+      const [a, b] = [(await status.boundingBox())!, (await page.locator('h1').boundingBox())!];
+      const overlap = a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+      expect(overlap, `status ${JSON.stringify(a)}, title ${JSON.stringify(b)}`).toBe(false);
+      await page.context().close();
+    });
+  }
 });

@@ -1,6 +1,7 @@
 // A course page driving an embedded Myomorph viewer. `window.myomorph` is what this page (and
-// the browser tests) use: send(command) resolves with the viewer's one reply to it. The messages
-// both ways are declared, with their fields, in web/api/messages.ts.
+// the browser tests) use: send(command) resolves with the viewer's one reply to it, and
+// lesson(frame) runs the lesson: select a muscle, play, pause at a frame. The messages both ways
+// are declared, with their fields, in web/api/messages.ts.
 
 /** @typedef {import('../../web/api/messages').Command} Command */
 /** @typedef {import('../../web/api/messages').FromViewer} FromViewer */
@@ -36,8 +37,22 @@ window.addEventListener('message', (event) => {
   }
   events.push(message);
   if (message.type === 'ready') readyResolve(message);
-  if (message.type === 'frame') document.getElementById('host-frame').value = message.frame;
+  if (message.type === 'frame') {
+    document.getElementById('host-frame').value = message.frame;
+    for (const waiter of frameWaiters.splice(0)) waiter(message.frame);
+  }
+  if (message.type === 'select') {
+    document.getElementById('host-selected').textContent = message.part ? `The student selected ${message.part}.` : 'Nothing selected.';
+  }
 });
+
+/** Those waiting for the next `frame` event. */
+const frameWaiters = [];
+
+/** Resolves with the next frame the viewer shows. */
+function nextFrame() {
+  return new Promise((resolve) => frameWaiters.push(resolve));
+}
 
 /**
  * Sends a command and resolves with its reply.
@@ -75,6 +90,29 @@ document.getElementById('host-seek').addEventListener('click', () =>
 document.getElementById('host-contract').addEventListener('click', () =>
   send({ type: 'set', params: { degree: 1, frame: 29 } }).then(showState),
 );
+/**
+ * The lesson: the long head of biceps selected and every muscle named, the contraction played
+ * from the start, and paused on `frame` once playback has reached it (seeking there shows
+ * exactly that frame, whatever frame playback had moved on to).
+ * @param {number} frame
+ * @returns {Promise<FromViewer>} the viewer's state at that frame
+ */
+async function lesson(frame) {
+  await send({ type: 'select', part: 'BIClong' });
+  await send({ type: 'labels', on: true });
+  await send({ type: 'seek', frame: 0 });
+  const playing = await send({ type: 'play' });
+  const target = Math.min(frame, playing.state.frames - 1);
+  while ((await nextFrame()) < target);
+  const paused = await send({ type: 'seek', frame: target });
+  showState(paused);
+  return paused;
+}
+
+const BONES = ['humerus', 'ulna', 'radius'];
+document.getElementById('host-lesson').addEventListener('click', () => lesson(Number(document.getElementById('host-lesson-frame').value)));
+document.getElementById('host-hide-bones').addEventListener('click', () => send({ type: 'hide', parts: BONES }).then(showState));
+document.getElementById('host-show-bones').addEventListener('click', () => send({ type: 'show', parts: BONES }).then(showState));
 document.getElementById('host-snapshot').addEventListener('click', async () => {
   const reply = await send({ type: 'snapshot' });
   const image = document.getElementById('host-image');
@@ -82,4 +120,4 @@ document.getElementById('host-snapshot').addEventListener('click', async () => {
   image.hidden = false;
 });
 
-window.myomorph = { send, sendRaw, ready, events };
+window.myomorph = { send, sendRaw, ready, events, lesson };

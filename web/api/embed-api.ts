@@ -4,10 +4,13 @@
 // Every command gets exactly one reply, sent to the sender's window and origin; `state` replies
 // wait until the frame they describe has been drawn. Parameters go through the same checks as the
 // link (`applyParams`): a value that would be ignored in a link makes the whole command an error
-// that changes nothing.
+// that changes nothing. Part names are checked against the model shown, which a link cannot do
+// (it is read before the model opens), except in a `set` that opens another model: that model
+// keeps the names it has, as it would from a link.
 
 import { errorMessage } from '../errors';
 import { allParams, applyParams } from '../link';
+import { effectiveHidden, hideParts, showParts, unknownParts, type PartInfo } from '../parts';
 import type { Store, ViewState } from '../state';
 import { PROTOCOL, type Command, type CommandId, type FromViewer, type MuscleState, type Params, type Reply, type StateReply, type ViewerEvent } from './messages';
 
@@ -18,6 +21,10 @@ export interface ApiHost {
   /** Calls `listener` after every frame drawn, with the frame shown and whether it was a preview. */
   onDraw(listener: (frame: number, preview: boolean) => void): void;
   muscles(): MuscleState[];
+  /** The parts of the model shown, by id. */
+  parts(): readonly PartInfo[];
+  /** Calls `listener` with each part the user selects (null: the selection cleared). */
+  onUserSelect(listener: (part: string | null) => void): void;
   /** The frame shown, as a PNG data URL. */
   snapshot(): Promise<string>;
   pageUrl(): string;
@@ -41,9 +48,20 @@ function announce(peer: Peer, event: ViewerEvent): void {
 
 export function stateReply(host: ApiHost): StateReply {
   const s = host.store.state;
+  const parts = host.parts();
   return {
     type: 'state',
-    state: { params: allParams(s), frame: s.frame, frames: s.frames, playing: s.play, muscles: host.muscles() },
+    state: {
+      params: allParams(s),
+      frame: s.frame,
+      frames: s.frames,
+      playing: s.play,
+      muscles: host.muscles(),
+      selection: s.select,
+      hidden: effectiveHidden(s, parts),
+      labels: s.labels,
+      parts: parts.map(({ name, kind }) => ({ name, kind })),
+    },
   };
 }
 
@@ -61,9 +79,14 @@ function readParams(params: unknown): Params | string {
   return params as Params;
 }
 
+function readPartList(type: 'hide' | 'show', parts: unknown): Command | string {
+  if (!Array.isArray(parts) || !parts.every((p): p is string => typeof p === 'string')) return `${type} needs \`parts\`, an array of part names`;
+  return { type, parts };
+}
+
 /**
  * Reads a message for the viewer as one of its commands; a string says why it is none. A seek is
- * checked against the `frames` shown.
+ * checked against the `frames` shown; part names are checked when the command runs.
  */
 export function readCommand(message: Readonly<Record<string, unknown>>, frames: number): Command | string {
   switch (message.type) {
@@ -83,8 +106,69 @@ export function readCommand(message: Readonly<Record<string, unknown>>, frames: 
       const params = readParams(message.params);
       return typeof params === 'string' ? params : { type: 'set', params };
     }
+    case 'select': {
+      const part = message.part;
+      return typeof part === 'string' || part === null ? { type: 'select', part } : 'select needs `part`, a part name or null';
+    }
+    case 'hide':
+    case 'show':
+      return readPartList(message.type, message.parts);
+    case 'labels':
+      return typeof message.on === 'boolean' ? { type: 'labels', on: message.on } : 'labels needs `on`, true or false';
     default:
-      return `unknown command ${JSON.stringify(message.type)}; expected set, play, pause, seek, getState or snapshot`;
+      return `unknown command ${JSON.stringify(message.type)}; expected set, play, pause, seek, select, hide, show, labels, getState or snapshot`;
+  }
+}
+
+/** Why `names` cannot be used with the model's `parts`, naming those it lacks; null when it has them all. */
+function unknownNames(names: readonly string[], parts: readonly PartInfo[]): string | null {
+  const unknown = unknownParts(names, parts);
+  if (unknown.length === 0) return null;
+  return `unknown part ${unknown.map((n) => JSON.stringify(n)).join(', ')}; the model's parts are ${parts.map((p) => p.name).join(', ')}`;
+}
+
+/**
+ * The state `set` leads to, with the same checks as a link, and the part names it gives checked
+ * against the model shown unless it opens another; or why it cannot be set.
+ */
+function setChange(params: Params, host: ApiHost): Partial<ViewState> | string {
+  const entries = Object.entries(params).map(([name, value]) => [name, String(value)] as const);
+  const { state, notices } = applyParams(host.store.state, entries, host.pageUrl());
+  const refused = notices.filter((n) => n.action === 'ignored');
+  if (refused.length) return refused.map((n) => `${n.param}: ${n.detail}`).join('; ');
+  if (Object.hasOwn(params, 'preset') || Object.hasOwn(params, 'model')) return state;
+  const named = [
+    ...(Object.hasOwn(params, 'select') && state.select !== null ? [state.select] : []),
+    ...(Object.hasOwn(params, 'isolate') && state.isolate !== null ? [state.isolate] : []),
+    ...(Object.hasOwn(params, 'hide') ? state.hide : []),
+  ];
+  return unknownNames(named, host.parts()) ?? state;
+}
+
+/** The change a command other than `snapshot` asks of the state (none, for `getState`), or why it cannot be made. */
+export function stateChange(command: Exclude<Command, { type: 'snapshot' }>, host: ApiHost): Partial<ViewState> | string {
+  const state = host.store.state;
+  const parts = host.parts();
+  switch (command.type) {
+    case 'getState':
+      return {};
+    case 'play':
+    case 'pause':
+      return { play: command.type === 'play' };
+    case 'seek':
+      return { frame: command.frame, play: false };
+    case 'set':
+      return setChange(command.params, host);
+    case 'select': {
+      const why = command.part === null ? null : unknownNames([command.part], parts);
+      return why ?? { select: command.part };
+    }
+    case 'hide':
+      return unknownNames(command.parts, parts) ?? hideParts(state, command.parts);
+    case 'show':
+      return unknownNames(command.parts, parts) ?? showParts(state, parts, command.parts);
+    case 'labels':
+      return { labels: command.on };
   }
 }
 
@@ -103,6 +187,9 @@ export class EmbedApi {
         this.#announceFrame(frame);
       }
       if (!preview) this.#announceReady();
+    });
+    host.onUserSelect((part) => {
+      for (const peer of this.#peers) announce(peer, { type: 'select', part });
     });
   }
 
@@ -133,39 +220,21 @@ export class EmbedApi {
 
   #run(command: Command, reply: (r: Reply) => void, fail: (why: string) => void): void {
     const host = this.#host;
-    const replyStateAfterDraw = (): void => host.afterDraw(() => reply(stateReply(host)));
-    switch (command.type) {
-      case 'getState':
-        replyStateAfterDraw();
-        return;
-      case 'play':
-      case 'pause':
-        host.store.update({ play: command.type === 'play' });
-        replyStateAfterDraw();
-        return;
-      case 'seek':
-        host.store.update({ frame: command.frame, play: false });
-        replyStateAfterDraw();
-        return;
-      case 'set': {
-        const entries = Object.entries(command.params).map(([name, value]) => [name, String(value)] as const);
-        const { state, notices } = applyParams(host.store.state, entries, host.pageUrl());
-        const refused = notices.filter((n) => n.action === 'ignored');
-        if (refused.length) {
-          fail(refused.map((n) => `${n.param}: ${n.detail}`).join('; '));
-          return;
-        }
-        host.store.update(state as Partial<ViewState>);
-        replyStateAfterDraw();
-        return;
-      }
-      case 'snapshot':
-        host.afterDraw(() => {
-          host.snapshot().then(
-            (dataUrl) => reply({ type: 'snapshot', dataUrl }),
-            (error: unknown) => fail(errorMessage(error)),
-          );
-        });
+    if (command.type === 'snapshot') {
+      host.afterDraw(() => {
+        host.snapshot().then(
+          (dataUrl) => reply({ type: 'snapshot', dataUrl }),
+          (error: unknown) => fail(errorMessage(error)),
+        );
+      });
+      return;
     }
+    const change = stateChange(command, host);
+    if (typeof change === 'string') {
+      fail(change);
+      return;
+    }
+    host.store.update(change);
+    host.afterDraw(() => reply(stateReply(host)));
   }
 }

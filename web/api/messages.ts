@@ -6,7 +6,11 @@
 // Every message is an object with `myomorph: 1` (PROTOCOL) and a `type`. A command may carry an
 // `id`; the viewer answers every command with exactly one reply, carrying the same `id`, sent to
 // the sender's window and origin. Events carry no `id`: `ready` goes to the parent window once,
-// `frame` to every window that has sent a command.
+// `frame` and `select` to every window that has sent a command.
+//
+// Parts (muscles, bones, the surfaces of an uploaded mesh) are named as the model names them:
+// `getState` lists them in `parts`. A command naming a part the model shown lacks is an `error`
+// that changes nothing.
 
 /** The protocol version: the `myomorph` field of every message, both ways. */
 export const PROTOCOL = 1;
@@ -54,13 +58,57 @@ export interface GetStateCommand {
   type: 'getState';
 }
 
+/**
+ * Selects the part named `part` (tinted in the view, named on the card, its readouts row
+ * marked), or clears the selection with null. Replied to with `state`, or `error` for a part the
+ * model lacks. A host selecting sends no `select` event; a user picking does.
+ */
+export interface SelectCommand {
+  type: 'select';
+  part: string | null;
+}
+
+/**
+ * Hides the parts named (they are not drawn, and cannot be picked); a selected part among them
+ * is no longer selected. Replied to with `state`, or `error` when any name is unknown.
+ */
+export interface HideCommand {
+  type: 'hide';
+  parts: string[];
+}
+
+/**
+ * Shows the parts named again. While a part is isolated, the others stay hidden, now by name.
+ * Replied to with `state`, or `error` when any name is unknown.
+ */
+export interface ShowCommand {
+  type: 'show';
+  parts: string[];
+}
+
+/** Shows (`on: true`) or hides every visible muscle's name over the view. Replied to with `state`. */
+export interface LabelsCommand {
+  type: 'labels';
+  on: boolean;
+}
+
 /** Asks for a PNG of the frame as shown. Replied to with `snapshot`. */
 export interface SnapshotCommand {
   type: 'snapshot';
 }
 
 /** Every command a host may send. Anything else carrying `myomorph: 1` is answered with `error`. */
-export type Command = SetCommand | PlayCommand | PauseCommand | SeekCommand | GetStateCommand | SnapshotCommand;
+export type Command =
+  | SetCommand
+  | PlayCommand
+  | PauseCommand
+  | SeekCommand
+  | SelectCommand
+  | HideCommand
+  | ShowCommand
+  | LabelsCommand
+  | GetStateCommand
+  | SnapshotCommand;
 
 /** A command as a host posts it. */
 export type ToViewer = Command & { myomorph: typeof PROTOCOL; id?: CommandId };
@@ -76,6 +124,14 @@ export interface MuscleState {
   force: number;
 }
 
+/** One part of the model shown. */
+export interface PartState {
+  /** The model's name for it, as commands and links name it. */
+  name: string;
+  /** `surface`: an open mesh of an uploaded file. */
+  kind: 'muscle' | 'bone' | 'surface';
+}
+
 /** The viewer's state, as a `state` reply describes the frame drawn. */
 export interface ViewerState {
   /** Every link parameter, by its link name, as the string a link would carry. */
@@ -84,9 +140,17 @@ export interface ViewerState {
   frames: number;
   playing: boolean;
   muscles: MuscleState[];
+  /** The selected part's name, or null. */
+  selection: string | null;
+  /** The names of the parts not drawn: those hidden, and with a part isolated every other. */
+  hidden: string[];
+  /** Whether muscle names are shown over the view. */
+  labels: boolean;
+  /** Every part of the model, muscles first (in model order), then bones, then surfaces. */
+  parts: PartState[];
 }
 
-/** The reply to `set`, `play`, `pause`, `seek` and `getState`. */
+/** The reply to `set`, `play`, `pause`, `seek`, `select`, `hide`, `show`, `labels` and `getState`. */
 export interface StateReply {
   type: 'state';
   state: ViewerState;
@@ -121,7 +185,16 @@ export interface FrameEvent {
   frames: number;
 }
 
-export type ViewerEvent = ReadyEvent | FrameEvent;
+/**
+ * Sent when the user selects a part by tapping the view or from the keyboard (`part` its name),
+ * or clears the selection (null), to every window that has sent a command.
+ */
+export interface SelectEvent {
+  type: 'select';
+  part: string | null;
+}
+
+export type ViewerEvent = ReadyEvent | FrameEvent | SelectEvent;
 
 /** A message as the viewer posts it: a reply (with its command's `id`, when that had one), or an event. */
 export type FromViewer =

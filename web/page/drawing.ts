@@ -3,8 +3,9 @@
 // slow antialiased frame is previewed without antialiasing and refined once the changes stop.
 //
 // Everything that describes a frame is written when that frame arrives, in one go: the stats
-// line, the canvas's description, the readouts, and what the page says of a model just opened
-// (`showModel`). So the words and the numbers on screen always describe the same model.
+// line, the canvas's description (naming the selection), the readouts, what the page says of a
+// model just opened (`showModel`), and then what listens for frames (the labels, the embedding
+// API). So the words and the numbers on screen always describe the same model.
 //
 // For browser tests the body says what has been drawn: `data-frames` counts full-quality frames,
 // `data-models` is the serial of the model the last of them showed (it grows with every model
@@ -16,6 +17,7 @@ import { FrameScheduler } from '../frame-scheduler';
 import type { Translate } from '../i18n';
 import type { FrameReport, OpenedModel } from '../render-protocol';
 import { LIMITS, type Store, type ViewState } from '../state';
+import type { ModelParts } from './parts';
 import { ReadoutsView } from './readouts';
 
 /** While changes keep coming this recently, slow antialiased frames are previewed without it. */
@@ -41,8 +43,8 @@ export function canvasFrameSize(canvas: HTMLCanvasElement): [number, number] {
   return frameSize(canvas.clientWidth, canvas.clientHeight, window.devicePixelRatio);
 }
 
-/** The canvas's description for screen readers: the model, how contracted, and which frame. */
-function describe(state: Readonly<ViewState>, modelName: string, t: Translate): string {
+/** The canvas's description for screen readers: the model, how contracted, which frame, and what is selected. */
+function describe(state: Readonly<ViewState>, modelName: string, parts: ModelParts, t: Translate): string {
   const degree = Math.round(state.degree * (state.frame / (state.frames - 1)) * 100);
   const contraction =
     degree === 0
@@ -50,7 +52,9 @@ function describe(state: Readonly<ViewState>, modelName: string, t: Translate): 
       : state.type === 'isotonic'
         ? t('contractedIsotonic', { degree })
         : t('contractedIsometric', { degree });
-  return t('describe', { model: modelName, state: contraction, frame: state.frame + 1, frames: state.frames });
+  const described = t('describe', { model: modelName, state: contraction, frame: state.frame + 1, frames: state.frames });
+  const selected = parts.byName(state.select);
+  return selected ? `${described} ${t('describeSelected', { part: parts.text(selected).name })}` : described;
 }
 
 /** A model opened: its serial and name, and what to do when a frame first shows it. */
@@ -104,8 +108,13 @@ export interface DrawingOptions {
   stats: HTMLElement;
   /** The frame size the engine was created with. */
   size: [number, number];
+  /** The parts of the model, to name the selection. */
+  parts: ModelParts;
   onError(error: unknown): void;
 }
+
+/** Hears of every frame drawn: the frame shown, whether it was a preview, and what the renderer reported. */
+export type DrawListener = (frame: number, preview: boolean, report: FrameReport) => void;
 
 export class Drawing {
   /** The readouts of the frame shown, for the readouts panel. */
@@ -117,7 +126,8 @@ export class Drawing {
   readonly #stats: HTMLElement;
   readonly #buildName: string;
   readonly #scheduler: FrameScheduler;
-  readonly #listeners: ((frame: number, preview: boolean) => void)[] = [];
+  readonly #parts: ModelParts;
+  readonly #listeners: DrawListener[] = [];
   #size: [number, number];
   #suspended = false;
   #lastChange = 0;
@@ -136,6 +146,7 @@ export class Drawing {
     this.#canvas = o.canvas;
     this.#stats = o.stats;
     this.#size = o.size;
+    this.#parts = o.parts;
     this.#buildName = o.t(o.engine.build === 'simd128' ? 'buildSimd128' : 'buildScalar');
     this.#scheduler = new FrameScheduler(() => this.#draw(), o.onError);
   }
@@ -175,8 +186,8 @@ export class Drawing {
     return this.#scheduler.whenIdle(timeoutMs);
   }
 
-  /** Calls `listener` after every frame drawn, with the frame shown and whether it was a preview. */
-  onDraw(listener: (frame: number, preview: boolean) => void): void {
+  /** Calls `listener` after every frame drawn. */
+  onDraw(listener: DrawListener): void {
     this.#listeners.push(listener);
   }
 
@@ -207,7 +218,7 @@ export class Drawing {
     clearTimeout(this.#refine);
     if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
     else this.#markFull(frame, requests);
-    for (const listener of this.#listeners) listener(state.frame, preview);
+    for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
 
   /** Writes everything that describes the frame just drawn, and what the page says of its model. */
@@ -216,8 +227,8 @@ export class Drawing {
     const t = this.#t;
     const name = this.#model.name;
     this.#stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1), build: this.#buildName });
-    this.#canvas.setAttribute('aria-label', describe(state, name, t));
-    this.readouts.show(frame.readouts, name);
+    this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));
+    this.readouts.show(frame.readouts, name, state.select);
     for (const model of shown) model.onShown();
   }
 

@@ -2,7 +2,8 @@
 // as a stream, within the file size limit, with progress), and the open mesh file read again in
 // other units. The renderer opens each (in the worker, off the main thread) while the status says
 // so; what the page says of the opened model (the status line and the model's label) is written
-// when the first frame of it is drawn, with its readouts.
+// when the first frame of it is drawn, with its readouts. The parts of each model opened go to
+// the page's list of parts as soon as it opens, which keeps the state's part names it has.
 
 import type { Engine } from '../engine';
 import { errorMessage } from '../errors';
@@ -12,6 +13,7 @@ import { LIMITS, defaultState, defaultView, type MeshUnits, type Store } from '.
 import { h } from '../ui/dom';
 import type { Drawing } from './drawing';
 import type { Filmstrip } from './filmstrip';
+import type { ModelParts } from './parts';
 import type { Status } from './status';
 
 /** The status line's name of each unit a mesh can be read in. */
@@ -79,6 +81,7 @@ export interface ModelsOptions {
   t: Translate;
   drawing: Drawing;
   filmstrip: Filmstrip;
+  parts: ModelParts;
 }
 
 export class Models {
@@ -97,16 +100,22 @@ export class Models {
     });
   }
 
-  /** The first model: the link's URL if it has one (falling back to the preset), else the preset. */
+  /**
+   * The first model: the link's URL if it has one (falling back to the preset), else the preset.
+   * The preset shown while the URL loads does not judge the part names the link gave.
+   */
   async openFirst(): Promise<void> {
     const { store } = this.#o;
-    await this.usePreset(store.state.preset);
-    if (store.state.model) await this.openUrl(store.state.model);
+    const url = store.state.model;
+    await this.usePreset(store.state.preset, url === null);
+    if (url) await this.openUrl(url);
   }
 
-  async usePreset(id: string): Promise<void> {
+  /** Shows preset `id`; with `ownParts` false its parts do not replace the page's list of parts. */
+  async usePreset(id: string, ownParts = true): Promise<void> {
     const opened = await this.#o.engine.usePreset(id);
     this.#openedFile = null;
+    if (ownParts) this.#o.parts.opened(opened);
     this.#o.drawing.showModel(opened, () => this.#setLabel(null));
   }
 
@@ -165,9 +174,10 @@ export class Models {
 
   /** Shows a model opened from the file `name`, framed, and says so when it is drawn. */
   #opened(name: string, opened: OpenedModel): void {
-    const { drawing, filmstrip, status, store, t } = this.#o;
+    const { drawing, filmstrip, parts, status, store, t } = this.#o;
     const { summary } = opened;
     status.clearAlert();
+    parts.opened(opened);
     const counts = { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() };
     const said = summary.units ? t('loadedMesh', { ...counts, units: t(UNIT_NAMES[summary.units]) }) : t('loaded', counts);
     drawing.showModel(opened, () => {

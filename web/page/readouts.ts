@@ -1,6 +1,8 @@
-// Readouts that teach: each muscle's length, volume and force at the shown frame, and the Hill
+// Readouts that teach: each muscle's length and volume (each with its change from relaxed, under
+// it, which keeps the table narrow enough for the panel) and force at the shown frame, and the Hill
 // force-length curve with the current operating point. The drawing part shows each frame's
-// readouts here as the frame arrives; the readouts panel places the table and the plot.
+// readouts here as the frame arrives; the readouts panel places the table and the plot. The
+// selected muscle's row is marked, and brought into view in the panel when the selection changes.
 
 import type { Translate } from '../i18n';
 import type { ForceCurve, MuscleReadout } from '../render-protocol';
@@ -13,11 +15,11 @@ function signedPercent(now: number, relaxed: number): string {
   return `${rounded > 0 ? '+' : rounded < 0 ? '−' : '±'}${Math.abs(rounded).toFixed(1)}%`;
 }
 
-function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], t: Translate): void {
+function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], selected: string | null, t: Translate): void {
   const head = h(
     'thead',
     {},
-    h('tr', {}, ...[t('muscle'), t('length'), t('volume'), t('change'), t('force')].map((label) => h('th', { scope: 'col' }, label))),
+    h('tr', {}, ...[t('muscle'), t('length'), t('volume'), t('force')].map((label) => h('th', { scope: 'col' }, label))),
   );
   const body = h(
     'tbody',
@@ -25,11 +27,10 @@ function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleRea
     ...muscles.map((m) =>
       h(
         'tr',
-        {},
+        m.name === selected ? { 'data-part': m.name, class: 'selected', 'aria-current': 'true' } : { 'data-part': m.name },
         h('th', { scope: 'row' }, m.name),
         h('td', {}, `${(m.length * 100).toFixed(2)} cm`, h('br'), h('small', {}, signedPercent(m.length, m.relaxedLength))),
-        h('td', {}, `${(m.volume * 1e6).toFixed(2)} cm³`),
-        h('td', {}, signedPercent(m.volume, m.relaxedVolume)),
+        h('td', {}, `${(m.volume * 1e6).toFixed(2)} cm³`, h('br'), h('small', {}, signedPercent(m.volume, m.relaxedVolume))),
         h('td', {}, `${m.force.toFixed(1)} N`),
       ),
     ),
@@ -102,6 +103,21 @@ function describeForcePlot(muscles: readonly MuscleReadout[]): string {
     .join('; ');
 }
 
+/**
+ * Scrolls the nearest scrolling box around `row` (the panel beside the view) just enough to show
+ * it. Not `scrollIntoView`, which would scroll the page too: on a phone, where the panels lie
+ * below the view, picking a muscle would carry the view off screen.
+ */
+function revealInScrollBox(row: HTMLElement): void {
+  let box = row.parentElement;
+  while (box && !(box.scrollHeight > box.clientHeight && /auto|scroll/.test(getComputedStyle(box).overflowY))) box = box.parentElement;
+  if (!box) return;
+  const rowBox = row.getBoundingClientRect();
+  const boxBox = box.getBoundingClientRect();
+  if (rowBox.top < boxBox.top) box.scrollTop -= boxBox.top - rowBox.top;
+  else if (rowBox.bottom > boxBox.bottom) box.scrollTop += rowBox.bottom - boxBox.bottom;
+}
+
 /** The readouts table and force plot, showing the readouts of the frame last drawn. */
 export class ReadoutsView {
   readonly table = h('table', { id: 'readouts', class: 'readouts' });
@@ -109,6 +125,8 @@ export class ReadoutsView {
   readonly #curve: ForceCurve;
   readonly #t: Translate;
   #shown: readonly MuscleReadout[] = [];
+  /** The muscle whose row was last brought into view, while it stays selected. */
+  #revealed: string | null = null;
 
   constructor(curve: ForceCurve, t: Translate) {
     this.#curve = curve;
@@ -120,11 +138,18 @@ export class ReadoutsView {
     return this.#shown;
   }
 
-  /** Shows `muscles`, the readouts of a frame of the model named `modelName`. */
-  show(muscles: readonly MuscleReadout[], modelName: string): void {
+  /** Shows `muscles`, the readouts of a frame of the model named `modelName`, marking the muscle `selected`. */
+  show(muscles: readonly MuscleReadout[], modelName: string, selected: string | null): void {
     const t = this.#t;
     this.#shown = muscles;
-    renderReadoutTable(this.table, muscles, t);
+    renderReadoutTable(this.table, muscles, selected, t);
+    // A row not laid out (the panel closed or hidden) is revealed once it is.
+    const row = this.table.querySelector<HTMLElement>('tr.selected');
+    if (!row || row.getClientRects().length === 0) this.#revealed = null;
+    else if (selected !== this.#revealed) {
+      revealInScrollBox(row);
+      this.#revealed = selected;
+    }
     drawForcePlot(this.plot, this.#curve, muscles, t);
     this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(muscles)}`);
   }

@@ -9,6 +9,7 @@ export class Status {
   readonly #alert = element('alert', HTMLDivElement);
   readonly #status = element('status', HTMLDivElement);
   readonly #t: Translate;
+  readonly #notices: Notice[] = [];
 
   constructor(t: Translate) {
     this.#t = t;
@@ -31,10 +32,14 @@ export class Status {
     this.#alert.hidden = true;
   }
 
-  /** Says what the link had that the page did not take as it stood. */
+  /**
+   * Says what the link had that the page did not take as it stood. Notices come in twice: those
+   * of reading the link, then the part names the first model lacks; the line names them all.
+   */
   notices(notices: readonly Notice[]): void {
     if (notices.length === 0) return;
-    const list = notices.map((n) => `${n.param} (${n.action}: ${n.detail})`).join('; ');
+    this.#notices.push(...notices);
+    const list = this.#notices.map((n) => `${n.param} (${n.action}: ${n.detail})`).join('; ');
     this.show(this.#t('noticeLink', { list }));
   }
 }

@@ -1,7 +1,8 @@
 // The control panels, assembled. Each panel is named as in the link's `ui` parameter and lives in
 // a file of its own; every control in it reads the state and writes the store, nothing else. The
 // few elements that other parts of the page fill (the model's label, the filmstrip, the readouts,
-// the video buttons) are made by those parts and only placed here.
+// the video buttons) are made by those parts and only placed here; the parts panel lists the
+// model's parts, which the page's list of them (page/parts.ts) gives it.
 
 import type { Translate } from '../../i18n';
 import type { Store } from '../../state';
@@ -11,6 +12,7 @@ import { framesPanel } from './frames';
 import { lightsPanel } from './lights';
 import { lookPanel } from './look';
 import { modelPanel, type ModelHooks } from './model';
+import { partsPanel, type PartsList } from './parts';
 import { playbackPanel, type PlaybackHooks } from './playback';
 import { readoutsPanel } from './readouts';
 import { sharePanel, type ShareHooks } from './share';
@@ -29,6 +31,8 @@ export interface PanelParts {
   readouts: readonly HTMLElement[];
   /** The buttons that record a video (page/video.ts). */
   videoButtons: readonly HTMLButtonElement[];
+  /** The model's parts, for the parts panel (page/parts.ts). */
+  parts: PartsList;
 }
 
 export interface Panels {
@@ -48,6 +52,7 @@ export function buildPanels(store: Store, t: Translate, hooks: PanelHooks, parts
     lights,
     viewPanel(store, t, hooks),
     lookPanel(store, t),
+    partsPanel(store, t, parts.parts),
     readoutsPanel(t, parts.readouts),
     sharePanel(t, hooks, parts.videoButtons),
   ];

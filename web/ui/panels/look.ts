@@ -1,4 +1,5 @@
-// The look panel: shading, subdivision depth, antialiasing, striation and wireframe.
+// The look panel: shading, subdivision depth, antialiasing, striation, wireframe, and the muscles'
+// names over the view.
 
 import type { Translate } from '../../i18n';
 import { LIMITS, type Store } from '../../state';
@@ -32,5 +33,6 @@ export function lookPanel(store: Store, t: Translate): Control {
     checkbox(store, t, { id: 'aa', label: 'antialias', get: (s) => s.aa, set: (aa) => ({ aa }) }),
     checkbox(store, t, { id: 'striation', label: 'striation', get: (s) => s.striation, set: (striation) => ({ striation }) }),
     checkbox(store, t, { id: 'wire', label: 'wireframe', get: (s) => s.wire, set: (wire) => ({ wire }) }),
+    checkbox(store, t, { id: 'labels', label: 'labels', get: (s) => s.labels, set: (labels) => ({ labels }) }),
   );
 }
