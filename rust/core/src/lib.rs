@@ -79,7 +79,7 @@ pub use params::{
 pub use parts::{PartInfo, PartRole};
 pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
-pub use render::{Drawable, RenderSettings, RenderStats, Renderer, SUPERSAMPLING};
+pub use render::{Drawable, RenderSettings, RenderStats, Renderer, Rows, SUPERSAMPLING};
 pub use scene::{Animation, FrameMode, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{fit_view, force_length_samples, ModelSummary, Session};
 pub use shade::{Light, Material, Shading};

@@ -78,6 +78,16 @@ impl Default for RenderSettings {
     }
 }
 
+/// Which rows of an image a framebuffer holds: rows `first` to `first` + its height of an image
+/// `of` rows tall (pixels, with the framebuffer's width).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rows {
+    /// The first row the framebuffer holds.
+    pub first: u32,
+    /// The whole image's height.
+    pub of: u32,
+}
+
 /// One triangle list to draw, with its colour and material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Drawable<'a> {
@@ -219,6 +229,23 @@ impl Renderer {
         camera: &Camera,
         settings: &RenderSettings,
     ) {
+        let rows = Rows {
+            first: 0,
+            of: self.framebuffer.height(),
+        };
+        self.render_rows(drawables, camera, settings, rows);
+    }
+
+    /// Draws `drawables` as [`Renderer::render`] does, into a framebuffer that holds the rows
+    /// `rows` of a taller image: several renderers, each with a band, draw the image together,
+    /// and each band's pixels are those of the same rows drawn whole.
+    pub fn render_rows<'a>(
+        &mut self,
+        drawables: impl IntoIterator<Item = Drawable<'a>>,
+        camera: &Camera,
+        settings: &RenderSettings,
+        rows: Rows,
+    ) {
         let Renderer {
             framebuffer,
             samples,
@@ -238,13 +265,7 @@ impl Renderer {
         };
         target_fb.clear(settings.background);
 
-        let frame = frame_constants(
-            camera,
-            settings,
-            target_fb.width(),
-            target_fb.height(),
-            factor,
-        );
+        let frame = frame_constants(camera, settings, target_fb.width(), rows, factor);
         let (width, height) = (target_fb.width(), target_fb.height());
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
         // shading so that switching modes allocates nothing either.

@@ -51,7 +51,9 @@ pub(super) fn draw_light_markers(
             continue;
         }
         let (inv_w, w, h) = (1.0 / clip.w, target.width as i32, target.height as i32);
+        // In the whole image's sample rows; a band's own row is `frame.first_row` less.
         let (cx, cy) = ndc_to_pixel(clip.x * inv_w, clip.y * inv_w, frame.width, frame.height);
+        let band = frame.first_row as i32;
         let z = clip.z * inv_w;
         let peak = light.colour.max_element();
         let fill = tables.encode_opaque(if peak > 0.0 {
@@ -65,15 +67,15 @@ pub(super) fn draw_light_markers(
             ((cx + radius).ceil() as i32).min(w - 1),
         );
         let (y0, y1) = (
-            ((cy - radius).floor() as i32).max(0),
-            ((cy + radius).ceil() as i32).min(h - 1),
+            ((cy - radius).floor() as i32 - band).max(0),
+            ((cy + radius).ceil() as i32 - band).min(h - 1),
         );
         if x0 <= x1 && y0 <= y1 {
             target.written.include(Rect { x0, y0, x1, y1 });
         }
         for y in y0..=y1 {
             for x in x0..=x1 {
-                let (dx, dy) = (x as f32 + 0.5 - cx, y as f32 + 0.5 - cy);
+                let (dx, dy) = (x as f32 + 0.5 - cx, (y + band) as f32 + 0.5 - cy);
                 let r = (dx * dx + dy * dy).sqrt();
                 let i = (y * w + x) as usize;
                 if r > radius || z > target.depth[i] {

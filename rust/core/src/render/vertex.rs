@@ -12,13 +12,13 @@ use glam::{Mat3, Mat4, Vec3, Vec3A, Vec4};
 
 use crate::camera::{ndc_to_pixel, Camera, Projection};
 use crate::clip::{outcodes, GUARD_BAND};
-use crate::fixed::FDot8;
+use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::raster::ScreenVertex;
 use crate::shade::{Eye, PreparedLights};
-use crate::simd::F32x4;
+use crate::simd::{F32x4, I32x4};
 
 use super::overlay::WIRE_HALF_WIDTH_PX;
-use super::RenderSettings;
+use super::{RenderSettings, Rows};
 
 /// What every triangle of a frame shares.
 pub(super) struct FrameConstants {
@@ -27,8 +27,15 @@ pub(super) struct FrameConstants {
     pub model_is_identity: bool,
     pub normal_matrix: Mat3,
     pub mirrored: bool,
+    /// The whole image's size in samples, which the projection maps onto.
     pub width: f32,
     pub height: f32,
+    /// The first sample row the target holds, as an FDot8 offset subtracted from every
+    /// projected y: a whole number of samples, so that coverage, depth and every interpolated
+    /// value in a band are those of the whole image's rows, bit for bit.
+    pub row_offset: i32,
+    /// The first sample row the target holds.
+    pub first_row: u32,
     pub eye: Eye,
     pub lights: PreparedLights,
     pub ambient: f32,
@@ -50,7 +57,9 @@ impl FrameConstants {
         let sx = (x * inv_w * half + half) * F32x4::splat(self.width);
         let sy = (half - y * inv_w * half) * F32x4::splat(self.height);
         let fixed = |v: F32x4| F32x4::from_bits(FDot8::from_f32x4(v));
-        F32x4::transpose4([fixed(sx), fixed(sy), z * inv_w, inv_w]).map(|v| {
+        let band = I32x4::from_array([self.row_offset.wrapping_neg(); 4]);
+        let fy = F32x4::from_bits(FDot8::from_f32x4(sy) + band);
+        F32x4::transpose4([fixed(sx), fy, z * inv_w, inv_w]).map(|v| {
             let [x, y, z, inv_w] = v.to_array();
             ScreenVertex {
                 x: FDot8(x.to_bits() as i32),
@@ -67,20 +76,24 @@ impl FrameConstants {
         let (x, y) = ndc_to_pixel(clip.x * inv_w, clip.y * inv_w, self.width, self.height);
         ScreenVertex {
             x: FDot8::from_f32(x),
-            y: FDot8::from_f32(y),
+            y: FDot8(FDot8::from_f32(y).0 - self.row_offset),
             z: clip.z * inv_w,
             inv_w,
         }
     }
 }
 
+/// What every triangle of a frame shares, for a target of `width` samples and the image's rows
+/// `rows` (in pixels; `factor` samples a pixel each way).
 pub(super) fn frame_constants(
     camera: &Camera,
     settings: &RenderSettings,
     width: u32,
-    height: u32,
+    rows: Rows,
     factor: u32,
 ) -> FrameConstants {
+    let height = rows.of * factor;
+    let first_row = rows.first * factor;
     let view_proj = camera.view_projection(width as f32 / height as f32);
     let eye = match camera.projection {
         Projection::Perspective => Eye::At(camera.eye()),
@@ -97,6 +110,8 @@ pub(super) fn frame_constants(
         mirrored: linear.determinant() < 0.0,
         width: width as f32,
         height: height as f32,
+        row_offset: first_row as i32 * SUBPIXEL_ONE,
+        first_row,
         eye,
         lights: PreparedLights::new(&settings.lights),
         ambient: settings.ambient,
@@ -225,7 +240,8 @@ mod tests {
             distance: 2.0,
             ..Camera::default()
         };
-        let frame = frame_constants(&camera, &RenderSettings::default(), 640, 360, 1);
+        let rows = Rows { first: 0, of: 360 };
+        let frame = frame_constants(&camera, &RenderSettings::default(), 640, rows, 1);
         let mut state = 0x2545_f491_u32;
         let mut next = || {
             state ^= state << 13;

@@ -1,0 +1,94 @@
+//! A frame drawn in bands (several renderers, each holding some of its rows, as the page's
+//! workers do) is the frame drawn whole, pixel for pixel: every reference scene and the arm, in
+//! uneven bands, with antialiasing, clipping, wireframe and light markers among them.
+
+use myomorph_core::{
+    bench_scenario, reference_scene, reference_scene_names, Camera, Drawable, RenderSettings,
+    Renderer, Rows,
+};
+
+/// The frame `draw` makes at `width` × `height`, whole and stitched from bands that start at
+/// `cuts`: (whole, stitched) RGBA and part planes.
+fn whole_and_banded<'a>(
+    width: u32,
+    height: u32,
+    cuts: &[u32],
+    drawables: impl Fn() -> Vec<Drawable<'a>>,
+    camera: &Camera,
+    settings: &RenderSettings,
+) -> [(Vec<u8>, Vec<u16>); 2] {
+    let mut whole = Renderer::new(width, height);
+    whole.render(drawables(), camera, settings);
+    let mut colour = Vec::new();
+    let mut parts = Vec::new();
+    let starts: Vec<u32> = std::iter::once(0).chain(cuts.iter().copied()).collect();
+    let ends: Vec<u32> = cuts.iter().copied().chain(std::iter::once(height)).collect();
+    for (&first, &end) in starts.iter().zip(&ends) {
+        let mut band = Renderer::new(width, end - first);
+        let rows = Rows { first, of: height };
+        band.render_rows(drawables(), camera, settings, rows);
+        colour.extend_from_slice(band.framebuffer().color());
+        parts.extend_from_slice(band.framebuffer().parts());
+    }
+    let fb = whole.framebuffer();
+    [(fb.color().to_vec(), fb.parts().to_vec()), (colour, parts)]
+}
+
+fn assert_same(name: &str, width: u32, [whole, banded]: [(Vec<u8>, Vec<u16>); 2]) {
+    let differing: Vec<(usize, usize)> = whole
+        .0
+        .chunks(4)
+        .zip(banded.0.chunks(4))
+        .enumerate()
+        .filter(|(_, (a, b))| a != b)
+        .map(|(i, _)| (i % width as usize, i / width as usize))
+        .collect();
+    assert!(
+        differing.is_empty(),
+        "{name}: {} pixels differ between the whole frame and its bands, first at {:?}",
+        differing.len(),
+        &differing[..differing.len().min(5)]
+    );
+    assert!(whole.1 == banded.1, "{name}: the part planes differ");
+}
+
+#[test]
+fn every_reference_scene_drawn_in_bands_is_the_scene_drawn_whole() {
+    for name in reference_scene_names() {
+        let scene = reference_scene(name).unwrap();
+        let h = scene.height;
+        let cuts = [h / 3, h / 3 + 1, h - 7];
+        let frames = whole_and_banded(
+            scene.width,
+            h,
+            &cuts,
+            || scene.drawables().collect(),
+            &scene.camera,
+            &scene.settings,
+        );
+        assert_same(name, scene.width, frames);
+    }
+}
+
+#[test]
+fn the_arm_drawn_in_bands_with_antialiasing_is_the_arm_drawn_whole() {
+    let scene = bench_scenario("arm").unwrap();
+    let (w, h) = (scene.width / 4, scene.height / 4);
+    for antialias in [false, true] {
+        let settings = RenderSettings {
+            antialias,
+            wireframe: antialias,
+            show_lights: true,
+            ..scene.settings.clone()
+        };
+        let frames = whole_and_banded(
+            w,
+            h,
+            &[h / 2 - 1, h / 2 + 17],
+            || scene.drawables().collect(),
+            &scene.camera,
+            &settings,
+        );
+        assert_same(&format!("arm, antialias {antialias}"), w, frames);
+    }
+}
