@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use myomorph_core::{
     preset_json, ContractionKindParam as ContractionKind, LightParam as Light, MeshUnits,
-    ModeParam, Range, ShadingParam as Shading, BULGE, DEGREE, DISTANCE, MAX_DEPTH, MAX_DIMENSION,
-    MAX_FRAMES, MIN_FRAMES, PRESET_IDS,
+    ModeParam, Range, ShadingParam as Shading, BULGE, DEFAULT_DURATION, DEGREE, DISTANCE, DURATION,
+    MAX_DEPTH, MAX_DIMENSION, MAX_FRAMES, MIN_FRAMES, PRESET_IDS,
 };
 
 /// What `myomorph help` prints; the ranges come from the core's limits.
@@ -25,6 +25,7 @@ pub fn usage() -> String {
       --k X                    isometric bulge control, {k} (default 1.5)
       --frames N               frames in the contraction, {MIN_FRAMES}..={MAX_FRAMES} (default 2: relaxed and final)
       --mode exact|morph       how in-between frames are made (default exact)
+      --duration S             seconds the contraction takes, {duration} (default {default_duration}; 0: quasi-static)
       --frame-range A..B       only frames A to B−1 (A..=B includes B)
       --yaw DEG --pitch DEG    camera orbit (default 0, 0)
       --distance M             camera distance, {distance} metres (default: frame the model)
@@ -38,6 +39,8 @@ pub fn usage() -> String {
         degree = span(DEGREE),
         k = span(BULGE),
         distance = span(DISTANCE),
+        duration = span(DURATION),
+        default_duration = DEFAULT_DURATION,
     )
 }
 
@@ -100,6 +103,8 @@ pub struct RenderArgs {
     pub degree: f64,
     pub k: f64,
     pub frames: u32,
+    /// Seconds the contraction takes; 0 is quasi-static.
+    pub duration: f64,
     /// Half-open range of frame indices to write.
     pub range: (u32, u32),
     pub yaw_deg: f32,
@@ -231,6 +236,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
         degree: 1.0,
         k: 1.5,
         frames: 2,
+        duration: DEFAULT_DURATION,
         range: (0, u32::MAX),
         yaw_deg: 0.0,
         pitch_deg: 0.0,
@@ -289,6 +295,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
                 let frames = counts(MIN_FRAMES, MAX_FRAMES);
                 r.frames = number_in("--frames", value("--frames")?, frames)?;
             }
+            "--duration" => r.duration = number_in("--duration", value("--duration")?, DURATION)?,
             "--frame-range" => r.range = frame_range(value("--frame-range")?)?,
             "--yaw" => r.yaw_deg = number("--yaw", value("--yaw")?, "degrees")?,
             "--pitch" => r.pitch_deg = number("--pitch", value("--pitch")?, "degrees")?,
@@ -376,6 +383,24 @@ mod tests {
         assert_eq!(
             (r.model, r.units),
             (Some(PathBuf::from("m.obj")), MeshUnits::Millimetres)
+        );
+    }
+
+    #[test]
+    fn duration_is_read_in_seconds_and_checked_against_its_range() {
+        let Command::Render(r) = parse(&args("render --duration 0.5")).unwrap() else {
+            panic!("not a render command")
+        };
+        assert_eq!(r.duration, 0.5);
+        let Command::Render(r) = parse(&args("render")).unwrap() else {
+            panic!("not a render command")
+        };
+        assert_eq!(r.duration, DEFAULT_DURATION);
+        assert_eq!(
+            parse(&args("render --duration 11"))
+                .unwrap_err()
+                .to_string(),
+            "--duration `11`: expected 0..=10"
         );
     }
 

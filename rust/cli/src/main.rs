@@ -128,6 +128,7 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
         },
         selection: None,
         hidden: Vec::new(),
+        duration: r.duration,
     }
 }
 

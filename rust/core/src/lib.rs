@@ -4,11 +4,14 @@
 //!
 //! The modules follow the pipeline, and each imports only modules before it:
 //!
-//! - the model: `limits` (every range and default), `mesh`, `curve` (a path's Bézier), `model`
-//!   (the file format and the kinds' parameters), `import` (OBJ and glTF), `presets`;
-//! - the laws: `contraction` (the belly's shape), `force` (Hill-type force);
-//! - posing: `posed` (posed geometry), `morph`, `muscle` (each kind's rig), `scene` (the
-//!   animation that drives the rigs frame by frame);
+//! - the model: `limits` (every range and default), `mesh`, `volume` (what several meshes
+//!   enclose together), `curve` (a path's Bézier and its wrap), `model` (the file format and the
+//!   kinds' parameters), `import` (OBJ and glTF), `presets`;
+//! - the laws: `contraction` (the belly's shape), `force` (Hill-type force, force-velocity,
+//!   activation dynamics), `arm26` (OpenSim's arm26, the arm's reference);
+//! - posing: `posed` (posed geometry), `morph`, `muscle` (each kind's rig), `mechanics` (what a
+//!   pose means for fibres, forces and moments), `scene` (the animation that drives the rigs
+//!   frame by frame, and its readouts);
 //! - rendering: `camera` → `clip` → `raster` → `shade` → `framebuffer`, with `render` running
 //!   the stages in order;
 //! - the session: `params` (what the page and the command line send), `open` (a file into a
@@ -19,6 +22,7 @@
 
 #![warn(missing_docs)]
 
+mod arm26;
 mod camera;
 mod clip;
 mod contraction;
@@ -28,6 +32,7 @@ mod force;
 mod framebuffer;
 mod import;
 mod limits;
+mod mechanics;
 mod mesh;
 mod model;
 mod morph;
@@ -43,16 +48,24 @@ mod scene;
 mod session;
 mod shade;
 mod simd;
+mod volume;
 
 #[cfg(feature = "scenes")]
 mod bench_scenes;
 #[cfg(feature = "scenes")]
 mod reference_scenes;
 
+pub use arm26::{
+    muscle as arm26_muscle, Body as Arm26Body, Muscle as Arm26Muscle,
+    ELBOW_RANGE as ARM26_ELBOW_RANGE, MUSCLES as ARM26_MUSCLES,
+};
 pub use camera::{ndc_to_pixel, pixel_to_ndc, Camera, Projection};
 pub use contraction::{BellyShape, Contraction, ContractionKind};
 pub use curve::{Curve, WrapCylinder};
-pub use force::{force_length_curves, CurvePoint, ForceParams};
+pub use force::{
+    activation_rate, force_length_curves, force_velocity, ramp_activation, CurvePoint, Fibres,
+    ForceParams, MuscleForce,
+};
 pub use framebuffer::{Framebuffer, Rect, NO_PART};
 pub use import::{
     detect_format, import_meshes, Format, GltfError, GltfInvalid, ImportError, ImportErrorKind,
@@ -60,10 +73,11 @@ pub use import::{
 };
 pub use limits::{
     DefaultLight, Lights, Limits, Max, Range, Setting, AMBIENT, BULGE, DEFAULT_AMBIENT,
-    DEFAULT_BULGE, DEFAULT_DEGREE, DEFAULT_DEPTH, DEFAULT_FRAMES, DEFAULT_LIGHT, DEFAULT_SPEED,
-    DEGREE, DISTANCE, INTENSITY, MAX_DEPTH, MAX_DIMENSION, MAX_FILE_BYTES, MAX_FRAMES, MAX_LIGHTS,
-    MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
+    DEFAULT_BULGE, DEFAULT_DEGREE, DEFAULT_DEPTH, DEFAULT_DURATION, DEFAULT_FRAMES, DEFAULT_LIGHT,
+    DEFAULT_SPEED, DEGREE, DISTANCE, DURATION, INTENSITY, MAX_DEPTH, MAX_DIMENSION, MAX_FILE_BYTES,
+    MAX_FRAMES, MAX_LIGHTS, MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
 };
+pub use mechanics::{MomentCurve, MomentCurves, ReferenceCurve};
 pub use mesh::{enclosed_volume, Mesh, TopologyError};
 pub use model::{
     Attachment, Bellies, BellySize, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd, Hinge,
@@ -80,7 +94,7 @@ pub use parts::{PartInfo, PartRole};
 pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
 pub use render::{Drawable, RenderSettings, RenderStats, Renderer, Rows, SUPERSAMPLING};
-pub use scene::{Animation, FrameMode, MuscleReadout, PosedScene, SceneError, Settings};
+pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{fit_view, force_length_samples, ModelSummary, Session};
 pub use shade::{Light, Material, Shading};
 

@@ -73,6 +73,12 @@ pub const POSITION: Range = Range {
 };
 /// Playback speed, 1 being 30 frames per second.
 pub const SPEED: Range = Range { min: 0.1, max: 4.0 };
+/// How long the whole contraction takes (s), from which fibre velocities and activation follow;
+/// 0 is quasi-static: no velocity, activation at once.
+pub const DURATION: Range = Range {
+    min: 0.0,
+    max: 10.0,
+};
 
 /// The page's default degree or tension.
 pub const DEFAULT_DEGREE: f64 = 0.0;
@@ -86,6 +92,8 @@ pub const DEFAULT_DEPTH: u32 = 5;
 pub const DEFAULT_AMBIENT: f64 = 0.15;
 /// The page's default playback speed.
 pub const DEFAULT_SPEED: f64 = 1.0;
+/// The page's default contraction duration (s): an elbow flexion in a second.
+pub const DEFAULT_DURATION: f64 = 1.0;
 /// The page's default light: white, above and in front of the default model.
 pub const DEFAULT_LIGHT: DefaultLight = DefaultLight {
     x: 0.12,
@@ -182,6 +190,8 @@ pub struct Limits {
     pub position: Range,
     /// See [`SPEED`].
     pub speed: Setting,
+    /// See [`DURATION`].
+    pub duration: Setting,
     /// See [`MAX_DIMENSION`].
     #[serde(rename = "frameSize")]
     pub frame_size: Max,
@@ -222,6 +232,7 @@ impl Limits {
             pitch: PITCH,
             position: POSITION,
             speed: Setting::new(SPEED, DEFAULT_SPEED),
+            duration: Setting::new(DURATION, DEFAULT_DURATION),
             frame_size: Max {
                 max: MAX_DIMENSION as f64,
             },

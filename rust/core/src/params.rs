@@ -12,8 +12,8 @@ use crate::camera::{Camera, Projection};
 use crate::contraction::ContractionKind;
 use crate::framebuffer::linear_from_srgb;
 use crate::limits::{
-    Range, AMBIENT, BULGE, DEGREE, DISTANCE, INTENSITY, MAX_DEPTH, MAX_FRAMES, MAX_LIGHTS,
-    MIN_FRAMES,
+    Range, AMBIENT, BULGE, DEFAULT_DURATION, DEGREE, DISTANCE, DURATION, INTENSITY, MAX_DEPTH,
+    MAX_FRAMES, MAX_LIGHTS, MIN_FRAMES,
 };
 use crate::render::RenderSettings;
 use crate::scene::{FrameMode, SceneError, Settings};
@@ -109,6 +109,14 @@ pub struct ViewParams {
     /// Parts not drawn (so not picked either), by name.
     #[serde(default)]
     pub hidden: Vec<String>,
+    /// Seconds the contraction takes from the first frame to the last, in [`DURATION`]; 0 is
+    /// quasi-static. Parameter sets from before it existed get the default.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+}
+
+fn default_duration() -> f64 {
+    DEFAULT_DURATION
 }
 
 /// A parameter the viewer cannot use, with the reason; the page shows it to the user.
@@ -244,6 +252,7 @@ impl ViewParams {
             count_range(0, MAX_DEPTH as usize),
         )?;
         check_range("ambient", self.ambient as f64, AMBIENT)?;
+        check_range("duration", self.duration, DURATION)?;
         check_finite("cam", &self.cam)?;
         check_range("cam", self.cam[2] as f64, DISTANCE)?;
         check_finite("pos", &self.pos)?;
@@ -281,6 +290,7 @@ impl ViewParams {
                 ModeParam::Morph => FrameMode::Morph,
             },
             depth: self.depth,
+            duration: self.duration,
         }
     }
 

@@ -2,7 +2,7 @@
 //! that the rigs (`muscle`), the animation that drives them (`scene`) and their callers can all
 //! use it without importing each other.
 
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 
 use crate::mesh::{enclosed_volume, Mesh};
 
@@ -54,6 +54,9 @@ pub struct PosedPart {
     pub owner: Owner,
     /// Scratch space for rigs that scale vertices about fixed points.
     pub(crate) offsets: Vec<Vec3>,
+    /// For a part posed as a linear image of the unit-sphere template, the centre and linear
+    /// map it was placed by: the same part can be meshed again more coarsely.
+    pub(crate) template_map: Option<(Vec3, Mat3)>,
 }
 
 impl PosedPart {
@@ -68,6 +71,7 @@ impl PosedPart {
             fibre_axis: Vec3::ZERO,
             owner,
             offsets: vec![Vec3::ZERO; spec.vertices],
+            template_map: None,
         }
     }
 

@@ -14,12 +14,13 @@ use crate::force;
 use crate::framebuffer::NO_PART;
 use crate::import::MeshUnits;
 use crate::limits::PITCH;
+use crate::mechanics::MomentCurves;
 use crate::open::{self, LoadError, Opened, Surface};
 use crate::params::{ParamError, ViewParams, FOV_Y_DEGREES};
 use crate::parts::{self, PartInfo};
 use crate::posed::{PartKind, PosedPart};
 use crate::render::{Drawable, RenderSettings, Renderer};
-use crate::scene::{Animation, MuscleReadout, PosedScene, SceneError, Settings};
+use crate::scene::{Animation, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 use crate::shade::Material;
 
 const MUSCLE_MATERIAL: Material = Material {
@@ -568,6 +569,39 @@ impl Session {
     /// Each muscle's readouts in the current frame.
     pub fn readouts(&self) -> &[MuscleReadout] {
         &self.view.posed.muscles
+    }
+
+    /// The model's joints in the current frame, by name, with their angles (rad): the hinge,
+    /// where the model has one.
+    pub fn joints(&self) -> &[Joint] {
+        self.view.posed.joint.as_slice()
+    }
+
+    /// The muscles' moments about the hinge in the current frame together (N·m, positive
+    /// flexing); `None` for a model without a hinge, or before the first frame.
+    pub fn net_moment(&self) -> Option<f64> {
+        self.view.posed.net_moment
+    }
+
+    /// Every muscle's force, moment arm and moment over the hinge's range every `step`
+    /// radians, at full activation and quasi-static, for the page's plot; with arm26's curve
+    /// beside each muscle that has one of arm26's names. `None` for a model without a hinge.
+    pub fn moment_curves(&self, step: f64) -> Result<Option<MomentCurves>, SceneError> {
+        if self.opened.model.hinge.is_none() {
+            return Ok(None);
+        }
+        match &self.view.animation {
+            Some(animation) => animation.moment_curves(step),
+            // Paths do not depend on the depth: the coarsest rigs give the same curves.
+            None => Animation::new(
+                &self.opened.model,
+                Settings {
+                    depth: 0,
+                    ..Settings::default()
+                },
+            )?
+            .moment_curves(step),
+        }
     }
 
     /// The renderer of the main view, whose framebuffer holds the last frame.

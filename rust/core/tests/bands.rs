@@ -22,7 +22,11 @@ fn whole_and_banded<'a>(
     let mut colour = Vec::new();
     let mut parts = Vec::new();
     let starts: Vec<u32> = std::iter::once(0).chain(cuts.iter().copied()).collect();
-    let ends: Vec<u32> = cuts.iter().copied().chain(std::iter::once(height)).collect();
+    let ends: Vec<u32> = cuts
+        .iter()
+        .copied()
+        .chain(std::iter::once(height))
+        .collect();
     for (&first, &end) in starts.iter().zip(&ends) {
         let mut band = Renderer::new(width, end - first);
         let rows = Rows { first, of: height };

@@ -66,6 +66,7 @@ fn params(frame: u32, shading: ShadingParam, yaw: f32) -> ViewParams {
         }],
         selection: None,
         hidden: Vec::new(),
+        duration: 1.0,
     }
 }
 

@@ -29,6 +29,7 @@ fn params(aa: bool) -> ViewParams {
         }],
         selection: None,
         hidden: Vec::new(),
+        duration: 1.0,
     }
 }
 

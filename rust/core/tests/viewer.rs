@@ -34,6 +34,7 @@ fn params() -> ViewParams {
         }],
         selection: None,
         hidden: Vec::new(),
+        duration: 1.0,
     }
 }
 
@@ -273,6 +274,30 @@ fn bad_parameters_are_refused_and_the_previous_ones_stay() {
     }
 }
 
+/// The parameters as the page sent them before contractions had a duration.
+const PAGE_JSON_WITHOUT_DURATION: &str = r#"{"type": "isotonic", "degree": 1, "k": 1.5,
+    "frames": 10, "frame": 9, "mode": "exact", "shading": "phong", "depth": 3, "aa": false,
+    "striation": false, "wire": false, "cam": [0, 0, 0.3, 0, 0, 0], "pos": [0, 0, 0],
+    "rot": [0, 0, 0], "ambient": 0.15,
+    "lights": [{"position": [0.1, 0.2, 0.3], "intensity": 1, "colour": 16777215}]}"#;
+
+#[test]
+fn parameters_from_before_the_duration_existed_open_with_its_default() {
+    let old = ViewParams::from_json(PAGE_JSON_WITHOUT_DURATION).unwrap();
+    assert_eq!(old.duration, myomorph_core::DEFAULT_DURATION);
+    assert_eq!(
+        old,
+        params(),
+        "the old parameters read as the current ones with duration 1 s"
+    );
+    let with = PAGE_JSON_WITHOUT_DURATION.replace(r#""depth": 3"#, r#""depth": 3, "duration": 0"#);
+    assert_eq!(ViewParams::from_json(&with).unwrap().duration, 0.0);
+    let too_long =
+        PAGE_JSON_WITHOUT_DURATION.replace(r#""depth": 3"#, r#""depth": 3, "duration": 11"#);
+    let error = ViewParams::from_json(&too_long).unwrap_err().to_string();
+    assert_eq!(error, "duration: must be in [0, 10], got 11");
+}
+
 #[test]
 fn json_params_name_unknown_fields() {
     let error = ViewParams::from_json(r#"{"degree": 0.5}"#)
@@ -332,6 +357,58 @@ fn a_frame_depends_only_on_its_parameters_not_on_the_path_to_them() {
     travelled.render();
     assert_eq!(fresh.readouts(), travelled.readouts());
     assert_same_frame(&fresh, &travelled);
+}
+
+#[test]
+fn arm_readouts_depend_only_on_the_parameters_not_on_the_frames_shown_before() {
+    // Velocities compare a frame with its neighbour and activation is integrated from the
+    // contraction's start: neither may remember the frames the viewer showed before.
+    for kind in [
+        ContractionKindParam::Isotonic,
+        ContractionKindParam::Isometric,
+    ] {
+        let target = ViewParams {
+            kind,
+            frames: 12,
+            frame: 7,
+            depth: 2,
+            duration: 0.8,
+            ..params()
+        };
+        let mut fresh = Session::new(96, 64);
+        fresh.set_params(target.clone()).unwrap();
+        fresh.use_preset("arm").unwrap();
+        let mut travelled = Session::new(96, 64);
+        travelled.set_params(params()).unwrap();
+        travelled.use_preset("arm").unwrap();
+        for step in [
+            ViewParams {
+                frame: 11,
+                ..target.clone()
+            },
+            ViewParams {
+                frame: 0,
+                ..target.clone()
+            },
+            ViewParams {
+                duration: 3.0,
+                ..target.clone()
+            },
+            ViewParams {
+                frames: 40,
+                frame: 30,
+                ..target.clone()
+            },
+            target.clone(),
+        ] {
+            travelled.set_params(step).unwrap();
+        }
+        assert_eq!(fresh.readouts(), travelled.readouts(), "{kind:?}");
+        assert_eq!(fresh.joints(), travelled.joints(), "{kind:?}");
+        assert_eq!(fresh.net_moment(), travelled.net_moment(), "{kind:?}");
+        let elbow = &fresh.joints()[0];
+        assert_eq!(elbow.name, "elbow");
+    }
 }
 
 #[test]

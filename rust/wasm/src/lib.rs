@@ -135,9 +135,39 @@ impl Viewer {
         self.session.label_anchors().to_vec()
     }
 
-    /// Per-muscle readouts of the current frame as JSON.
+    /// Per-muscle readouts of the current frame as JSON: an array of objects with `name`,
+    /// `kind`, `length` (the musculotendon length, m), `relaxedLength`, `bellyLength`,
+    /// `relaxedBellyLength`, `volume` (what the bellies enclose together, m³),
+    /// `relaxedVolume`, `fibreLength` (over the optimal fibre length), `pennation` (rad),
+    /// `velocity` (optimal fibre lengths per second), `excitation`, `activation`,
+    /// `activeForce`, `passiveForce`, `force`, `maxForce` (N), `momentArm` (m) and `moment`
+    /// (N·m; both null without a hinge).
     pub fn readouts(&self) -> String {
         to_json(&self.session.readouts())
+    }
+
+    /// The joints in the current frame as JSON: `[{"name": "elbow", "angle": 1.2}]` (radians),
+    /// empty for a model without a hinge.
+    pub fn joints(&self) -> String {
+        to_json(&self.session.joints())
+    }
+
+    /// The muscles' moments about the hinge together in the current frame (N·m, positive
+    /// flexing); NaN without a hinge.
+    #[wasm_bindgen(js_name = netMoment)]
+    pub fn net_moment(&self) -> f64 {
+        self.session.net_moment().unwrap_or(f64::NAN)
+    }
+
+    /// Force and moment against the hinge's angle, every `step_degrees` degrees over its
+    /// range, at full activation and quasi-static, as JSON: `{joint, angles (rad), muscles:
+    /// [{name, force, momentArm, moment, fibreLength, reference}], netMoment}`, each curve an
+    /// array over `angles`; `reference` holds OpenSim arm26's curves for a muscle of one of
+    /// its names (else null). `null` for a model without a hinge.
+    #[wasm_bindgen(js_name = momentCurves)]
+    pub fn moment_curves(&self, step_degrees: f64) -> Result<String, JsError> {
+        let step = step_degrees.clamp(0.1, 90.0).to_radians();
+        Ok(to_json(&self.session.moment_curves(step)?))
     }
 
     /// Pixel x, y and depth of a world point; empty when it is behind the camera.

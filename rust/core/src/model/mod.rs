@@ -103,6 +103,8 @@ pub struct Bone {
 /// contraction of degree d turns it to d·max_angle; an isometric one holds it at `hold_angle`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hinge {
+    /// What the joint is called (`"elbow"`); `"hinge"` where the model does not say.
+    pub name: String,
     /// A point on the hinge's axis, metres.
     pub pivot: DVec3,
     /// Unit axis; positive angles turn by the right-hand rule.
@@ -492,6 +494,36 @@ mod tests {
     }
 
     #[test]
+    fn a_tendon_slack_length_covers_the_drawn_tendons_and_replaces_the_relaxed_fibre_length() {
+        let with_force = |force: &str| {
+            edited(
+                r#""thickness": 0.01 } }
+        ]"#,
+                &format!(
+                    r#""thickness": 0.01 }}, "tendons": {{ "origin": 0.01, "insertion": 0.02 }}, "force": {force} }}
+        ]"#
+                ),
+            )
+        };
+        let model = Model::from_json(&with_force(r#"{ "tendon_slack_length": 0.05 }"#)).unwrap();
+        assert_eq!(model.muscles[2].force.tendon_slack_length, Some(0.05));
+        assert_eq!(
+            error_of(&with_force(r#"{ "tendon_slack_length": 0.02 }"#)),
+            "muscles[2].force.tendon_slack_length: the drawn tendons are 0.0300 m together, longer than the tendon (0.0200 m)"
+        );
+        assert!(error_of(&with_force(
+            r#"{ "tendon_slack_length": 0.05, "relaxed_fibre_length": 0.06 }"#
+        ))
+        .starts_with("muscles[2].force.tendon_slack_length: give either tendon_slack_length or relaxed_fibre_length"));
+        assert_eq!(
+            Model::from_json(MINIMAL).unwrap().muscles[0]
+                .force
+                .tendon_slack_length,
+            None
+        );
+    }
+
+    #[test]
     fn hinge_and_attachments_must_name_existing_bones() {
         let with_bones = |hinge_bone: &str, attached: &str| {
             MINIMAL
@@ -505,7 +537,13 @@ mod tests {
                 )
                 .replacen(r#""insertion": [0.1, 0, 0]"#, &format!(r#""insertion": {{ "point": [0.1, 0, 0], "bone": "{attached}" }}"#), 1)
         };
-        assert!(Model::from_json(&with_bones("ulna", "ulna")).is_ok());
+        let hinged = Model::from_json(&with_bones("ulna", "ulna")).unwrap();
+        assert_eq!(hinged.hinge.unwrap().name, "hinge", "an unnamed hinge");
+        let named = with_bones("ulna", "ulna").replace(r#""pivot""#, r#""name": "knee", "pivot""#);
+        assert_eq!(
+            Model::from_json(&named).unwrap().hinge.unwrap().name,
+            "knee"
+        );
         let held = with_bones("ulna", "ulna").replace(
             r#""max_angle": 2 }"#,
             r#""max_angle": 2, "hold_angle": 2.5 }"#,

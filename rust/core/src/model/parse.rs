@@ -318,7 +318,7 @@ fn muscle(node: &Node, units: Units, bones: &[&str]) -> Result<Muscle, ModelErro
         None => ContractionParams::default(),
     };
     let force = match o.optional("force") {
-        Some(n) => force(&n, units)?,
+        Some(n) => force(&n, units, shape.path())?,
         None => ForceParams::default(),
     };
     let notes = optional_notes(&mut o)?;
@@ -516,7 +516,9 @@ fn contraction(node: &Node) -> Result<ContractionParams, ModelError> {
     })
 }
 
-fn force(node: &Node, units: Units) -> Result<ForceParams, ModelError> {
+/// A muscle's `force`; a tendon slack length must cover the tendons `path` draws, the rest of
+/// it being tendon the model does not draw.
+fn force(node: &Node, units: Units, path: Option<&MusclePath>) -> Result<ForceParams, ModelError> {
     let mut o = node.object()?;
     let d = ForceParams::default();
     let max_force = o
@@ -532,9 +534,27 @@ fn force(node: &Node, units: Units) -> Result<ForceParams, ModelError> {
         }
         None => d.pennation,
     };
-    let relaxed_fibre_length = o
-        .optional("relaxed_fibre_length")
-        .map_or(Ok(optimal_fibre_length), |n| length(&n, units))?;
+    let relaxed = o.optional("relaxed_fibre_length");
+    let tendon_slack_length = match o.optional("tendon_slack_length") {
+        None => None,
+        Some(n) if relaxed.is_some() => {
+            return Err(n.error(
+                "give either tendon_slack_length or relaxed_fibre_length: with a rigid tendon the fibres take the rest of the path",
+            ))
+        }
+        Some(n) => {
+            let slack = length(&n, units)?;
+            let drawn = path.map_or(0.0, MusclePath::tendon_total);
+            // A rounding error's worth over is the same tendon.
+            if drawn - slack > 1e-9 {
+                return Err(n.error(format!(
+                    "the drawn tendons are {drawn:.4} m together, longer than the tendon ({slack:.4} m)"
+                )));
+            }
+            Some(slack)
+        }
+    };
+    let relaxed_fibre_length = relaxed.map_or(Ok(optimal_fibre_length), |n| length(&n, units))?;
     let isotonic_activation = o
         .optional("activation")
         .map_or(Ok(d.isotonic_activation), |n| n.fraction())?;
@@ -543,6 +563,7 @@ fn force(node: &Node, units: Units) -> Result<ForceParams, ModelError> {
         max_force,
         optimal_fibre_length,
         pennation,
+        tendon_slack_length,
         relaxed_fibre_length,
         isotonic_activation,
     })
@@ -583,8 +604,21 @@ fn optional_notes(o: &mut Object) -> Result<Notes, ModelError> {
     }
 }
 
+/// What a hinge is called where the model does not say.
+const DEFAULT_HINGE_NAME: &str = "hinge";
+
 fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError> {
     let mut o = node.object()?;
+    let name = match o.optional("name") {
+        Some(n) => {
+            let name = n.string()?;
+            if name.trim().is_empty() {
+                return Err(n.error("must not be empty"));
+            }
+            name.to_string()
+        }
+        None => DEFAULT_HINGE_NAME.to_string(),
+    };
     let pivot = point(&o.required("pivot")?, units)?;
     let axis = direction(&o.required("axis")?)?;
     let bones_node = o.required("bones")?;
@@ -617,6 +651,7 @@ fn hinge(node: &Node, units: Units, bones: &[&str]) -> Result<Hinge, ModelError>
     };
     o.finish()?;
     Ok(Hinge {
+        name,
         pivot,
         axis,
         bones: moving,

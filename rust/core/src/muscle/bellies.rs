@@ -14,8 +14,8 @@ use crate::model::{Bellies, Muscle};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
 use super::{
-    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, profile_at, tendon_parts, Pose,
-    PoseResult, Templates,
+    fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons, profile_at,
+    tendon_parts, Pose, PoseResult, Templates,
 };
 
 pub(crate) struct Rig {
@@ -69,6 +69,10 @@ impl Rig {
         })
     }
 
+    pub fn lengths(&self, pose: &Pose) -> PoseResult<MuscleLengths> {
+        path_lengths(&self.shape.path, pose, self.max_shortening)
+    }
+
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
         let mut parts: Vec<PartSpec> = (0..self.shape.count)
             .map(|i| PartSpec {
@@ -109,13 +113,13 @@ impl Rig {
             let axis = (b - a).normalize_or(DVec3::X);
             let belly = relaxed.contracted(span, &pose.contraction);
             let frame = belly_frame(axis, self.shape.belly.width_axis);
-            pose_ellipsoid(
+            part.template_map = Some(pose_ellipsoid(
                 &templates.belly.positions,
                 0.5 * (a + b),
                 frame,
                 &belly,
                 &mut part.positions,
-            );
+            ));
             part.fibre_axis = fibre_direction(frame, self.pennation);
             if i == 0 {
                 overlap = 0.25 * belly.c;

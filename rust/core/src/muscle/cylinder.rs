@@ -20,8 +20,8 @@ use crate::model::{Cylinder, Muscle};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
 use super::{
-    fibre_direction, pose_path, pose_tendons, profile_at, scale_offsets_to_volume, tendon_parts,
-    Pose, PoseResult, Templates,
+    fibre_direction, path_lengths, pose_path, pose_tendons, profile_at, scale_offsets_to_volume,
+    tendon_parts, Pose, PoseResult, Templates,
 };
 
 /// The topology of a closed tube: `sections` rings of `around` vertices along the axis, each end
@@ -251,6 +251,10 @@ impl Rig {
             positions,
             offsets,
         );
+    }
+
+    pub fn lengths(&self, pose: &Pose) -> PoseResult<MuscleLengths> {
+        path_lengths(&self.shape.path, pose, self.max_shortening)
     }
 
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {

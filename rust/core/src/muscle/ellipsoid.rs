@@ -14,8 +14,8 @@ use crate::model::{Ellipsoid, Muscle};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
 use super::{
-    fibre_direction, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Pose, PoseResult,
-    Templates,
+    fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Pose,
+    PoseResult, Templates,
 };
 
 pub(crate) struct Rig {
@@ -43,6 +43,10 @@ impl Rig {
                 belly,
             },
         })
+    }
+
+    pub fn lengths(&self, pose: &Pose) -> PoseResult<MuscleLengths> {
+        path_lengths(&self.shape.path, pose, self.max_shortening)
     }
 
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {

@@ -136,6 +136,16 @@ impl Rig {
         }
     }
 
+    /// The length along the axis in a pose: shortened by the isotonic degree.
+    pub fn lengths(&self, pose: &Pose) -> MuscleLengths {
+        let degree = pose.contraction.degree().clamp(0.0, 1.0);
+        let length = self.length * (1.0 - self.max_shortening * degree);
+        MuscleLengths {
+            path: length,
+            belly: length,
+        }
+    }
+
     pub fn parts(&self, muscle: &Muscle) -> Vec<PartSpec> {
         vec![PartSpec {
             kind: PartKind::Belly,
@@ -173,11 +183,7 @@ impl Rig {
             DMat3::from_cols(self.axes.y_axis, self.axes.z_axis, self.axes.x_axis),
             self.pennation,
         );
-        let length = self.length * scale;
-        Ok(MuscleLengths {
-            path: length,
-            belly: length,
-        })
+        Ok(self.lengths(pose))
     }
 }
 
@@ -228,17 +234,23 @@ impl PairRig {
         }]
     }
 
+    /// The lengths of the blend at the pose's degree or tension.
+    pub fn lengths(&self, pose: &Pose) -> MuscleLengths {
+        let t = pose.contraction.amount.clamp(0.0, 1.0);
+        let length = self.lengths.0 + (self.lengths.1 - self.lengths.0) * t;
+        MuscleLengths {
+            path: length,
+            belly: length,
+        }
+    }
+
     /// The blend at the frame's degree or tension.
     pub fn pose(&self, pose: &Pose, parts: &mut [PosedPart]) -> PoseResult<MuscleLengths> {
         let t = pose.contraction.amount.clamp(0.0, 1.0);
         let part = parts.first_mut().ok_or("no belly part")?;
         self.morph.at(t as f32, &mut part.positions);
         part.fibre_axis = self.axis.as_vec3();
-        let length = self.lengths.0 + (self.lengths.1 - self.lengths.0) * t;
-        Ok(MuscleLengths {
-            path: length,
-            belly: length,
-        })
+        Ok(self.lengths(pose))
     }
 }
 

@@ -19,7 +19,7 @@ pub(crate) mod ellipsoid;
 pub(crate) mod mesh;
 pub(crate) mod path;
 
-use glam::{DMat3, DVec3, Vec3};
+use glam::{DMat3, DVec3, Mat3, Vec3};
 
 use crate::contraction::{BellyShape, Contraction, ContractionKind};
 use crate::curve::{belly_frame, Curve};
@@ -33,7 +33,14 @@ pub(crate) struct Templates {
     pub depth: u32,
     pub belly: Mesh,
     pub tendon: Mesh,
+    /// A belly meshed at most [`PROXY_DEPTH`], for measuring what several enclose together.
+    pub proxy: Mesh,
 }
+
+/// The depth of the meshes several bellies are measured on together, frame by frame: 768
+/// triangles each follow the union's change to within 0.1% of the drawn meshes' (see
+/// `scene::readout`), at a sixteenth of the cost of depth 5's.
+pub(crate) const PROXY_DEPTH: u32 = 3;
 
 impl Templates {
     pub fn new(depth: u32) -> Templates {
@@ -41,6 +48,7 @@ impl Templates {
             depth,
             belly: Mesh::unit_sphere(depth),
             tendon: Mesh::unit_sphere(tendon_depth(depth)),
+            proxy: Mesh::unit_sphere(depth.min(PROXY_DEPTH)),
         }
     }
 }
@@ -79,6 +87,19 @@ pub(crate) fn pose_path(
         .map_err(|e| e.to_string())?;
     let belly = posed.length() - path.tendon_total();
     Ok((posed, belly))
+}
+
+/// A path-based muscle's lengths in one pose: along its path, and the belly's share of that.
+pub(crate) fn path_lengths(
+    path: &MusclePath,
+    pose: &Pose,
+    max_shortening: f64,
+) -> PoseResult<MuscleLengths> {
+    let (curve, belly) = pose_path(path, pose, max_shortening)?;
+    Ok(MuscleLengths {
+        path: curve.length(),
+        belly,
+    })
 }
 
 /// A posing error, with the muscle still to be named by the caller.
@@ -128,6 +149,18 @@ impl Rig {
         }
     }
 
+    /// The muscle's lengths in a pose, without posing its parts: what its path or mesh would
+    /// measure there.
+    pub fn lengths(&self, pose: &Pose) -> PoseResult<MuscleLengths> {
+        match self {
+            Rig::Ellipsoid(rig) => rig.lengths(pose),
+            Rig::Bellies(rig) => rig.lengths(pose),
+            Rig::Cylinder(rig) => rig.lengths(pose),
+            Rig::Mesh(rig) => Ok(rig.lengths(pose)),
+            Rig::MeshPair(rig) => Ok(rig.lengths(pose)),
+        }
+    }
+
     /// Overwrites the positions of this muscle's parts (in the order `parts` gave them).
     pub fn pose(
         &self,
@@ -146,19 +179,20 @@ impl Rig {
 }
 
 /// Places a unit-sphere template as the ellipsoid `shape` centred at `centre`, its long axis
-/// (c) along the frame's third column.
+/// (c) along the frame's third column; returns the centre and linear map it placed it by.
 pub(crate) fn pose_ellipsoid(
     template: &[Vec3],
     centre: DVec3,
     frame: DMat3,
     shape: &BellyShape,
     out: &mut [Vec3],
-) {
+) -> (Vec3, Mat3) {
     let m = (frame * DMat3::from_diagonal(DVec3::new(shape.a, shape.b, shape.c))).as_mat3();
     let centre = centre.as_vec3();
     for (p, &q) in out.iter_mut().zip(template) {
         *p = centre + m * q;
     }
+    (centre, m)
 }
 
 /// The fibres' direction in a belly whose frame is (across, through, along): the long axis

@@ -18,10 +18,15 @@
 //! at its hold angle. In a model without a hinge each muscle shortens by its own maximum
 //! shortening; so do `mesh` muscles, which have no attachments, in any model.
 //!
+//! Frames are spread evenly over the contraction's duration (`Settings::duration`), from which
+//! fibre velocities and activation follow (`mechanics`).
+//!
 //! Each [`PosedPart`] is one closed mesh (a belly, a tendon or a bone) with its kind, name,
 //! linear-RGB colour, fibre axis and muscle index; [`PosedScene::muscles`] holds each muscle's
-//! readouts for the frame (length, volume measured on the mesh, Hill force, normalised fibre
-//! length, activation). `force::force_length_curves` gives the curves to plot them against.
+//! readouts for the frame (`readout`: musculotendon length, what the bellies enclose together,
+//! fibres, velocity, activation, forces, moment about the hinge) and [`PosedScene::joint`] the
+//! hinge's angle. `force::force_length_curves` and [`Animation::moment_curves`] give the curves
+//! to plot them against.
 //!
 //! ```
 //! use myomorph_core::{preset_json, Animation, FrameMode, Model, PosedScene, Settings};
@@ -40,17 +45,23 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Vec3;
-use serde::Serialize;
 
-use crate::contraction::{Contraction, ContractionKind};
+use crate::contraction::ContractionKind;
 use crate::curve::belly_frame;
-use crate::limits::{MAX_DEPTH, MAX_FRAMES, MIN_FRAMES};
+use crate::limits::{DEFAULT_DURATION, DURATION, MAX_DEPTH, MAX_FRAMES, MIN_FRAMES};
+use crate::mechanics::{moment_curves, MomentCurves};
 use crate::mesh::Mesh;
 use crate::model::{Bone, Model};
 use crate::muscle::cylinder::{Section, Tube};
 use crate::muscle::path::Placement;
-use crate::muscle::{profile_at, Pose, Rig, Templates};
+use crate::muscle::{profile_at, Rig, Templates};
 use crate::posed::{MuscleLengths, Owner, PartKind, PartSpec, PosedPart};
+use crate::volume::UnionVolume;
+
+mod readout;
+
+use readout::{drawn_union, joint_of, rays_for, Rays};
+pub use readout::{Joint, MuscleReadout};
 
 /// How the frames between relaxed and final are made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -77,6 +88,9 @@ pub struct Settings {
     pub mode: FrameMode,
     /// Subdivision depth, 0 to 7: a belly has 12·4^depth triangles.
     pub depth: u32,
+    /// Seconds from the first frame to the last, over which fibre velocities and activation
+    /// are reckoned; 0 is quasi-static.
+    pub duration: f64,
 }
 
 impl Default for Settings {
@@ -88,6 +102,7 @@ impl Default for Settings {
             frames: 30,
             mode: FrameMode::Exact,
             depth: 4,
+            duration: DEFAULT_DURATION,
         }
     }
 }
@@ -113,6 +128,15 @@ impl Settings {
                 format!(
                     "must be from {MIN_FRAMES} to {MAX_FRAMES}, got {}",
                     self.frames
+                ),
+            );
+        }
+        if !DURATION.contains(self.duration) {
+            return setting(
+                "duration",
+                format!(
+                    "must be from {} to {} s, got {}",
+                    DURATION.min, DURATION.max, self.duration
                 ),
             );
         }
@@ -170,37 +194,6 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// What the page shows about one muscle in the current frame, in SI units; the page reads it
-/// as JSON with camel-case names.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
-pub struct MuscleReadout {
-    /// The muscle's name in the model.
-    pub name: String,
-    /// The muscle's kind as the model format names it (`ellipsoid`, `bellies`, ...).
-    pub kind: &'static str,
-    /// Length of the line of action from origin to insertion, tendons included (m).
-    pub length: f64,
-    /// [`MuscleReadout::length`] in frame 0.
-    pub relaxed_length: f64,
-    /// The belly's length along the path (m).
-    pub belly_length: f64,
-    /// The belly's length relaxed (m).
-    pub relaxed_belly_length: f64,
-    /// Enclosed by the muscle's bellies, measured on the meshes (m³).
-    pub volume: f64,
-    /// [`MuscleReadout::volume`] in frame 0.
-    pub relaxed_volume: f64,
-    /// The Hill-type estimate (N).
-    pub force: f64,
-    /// The force at full activation and optimal fibre length (N).
-    pub max_force: f64,
-    /// Fibre length over optimal fibre length.
-    pub fibre_length: f64,
-    /// In [0, 1].
-    pub activation: f64,
-}
-
 /// The relaxed and final positions that morph mode blends, kept while the settings that made
 /// them stand.
 #[derive(Clone, Debug, Default)]
@@ -230,9 +223,15 @@ pub struct PosedScene {
     pub muscles: Vec<MuscleReadout>,
     /// The frame posed, from 0.
     pub frame: usize,
-    /// The hinge's angle in this frame (rad), where the model has a hinge.
-    pub hinge_angle: Option<f64>,
+    /// The hinge's name and angle in this frame, where the model has a hinge.
+    pub joint: Option<Joint>,
+    /// The muscles' moments about the hinge together (N·m), where the model has one.
+    pub net_moment: Option<f64>,
     built: Option<u64>,
+    /// Measures the union of a muscle's bellies, keeping its buffers between frames.
+    union: UnionVolume,
+    /// Each belly of a muscle meshed again coarsely, to measure their union on.
+    proxies: Vec<Vec<Vec3>>,
     /// Each muscle's lengths in this frame, kept here so posing allocates nothing.
     lengths: Vec<MuscleLengths>,
     morph: MorphEnds,
@@ -290,9 +289,11 @@ pub struct Animation {
     /// Each muscle's parts among the scene's (bones first, then each muscle's in turn).
     ranges: Vec<std::ops::Range<usize>>,
     triangle_count: usize,
-    /// Each muscle's path length and belly volume in frame 0.
+    /// Each muscle's musculotendon length and belly volume in frame 0.
     relaxed_lengths: Vec<f64>,
     relaxed_volumes: Vec<f64>,
+    /// How a muscle's bellies are measured together, where it has several.
+    ray_axes: Vec<Option<Rays>>,
 }
 
 impl Animation {
@@ -335,6 +336,7 @@ impl Animation {
             triangle_count: 0,
             relaxed_lengths: Vec::new(),
             relaxed_volumes: Vec::new(),
+            ray_axes: Vec::new(),
         };
         let specs = animation.part_specs();
         animation.triangle_count = specs.iter().map(|(s, _)| s.triangles.len()).sum();
@@ -350,11 +352,29 @@ impl Animation {
         }
         let mut relaxed = animation.scene_from(specs);
         animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
-        animation.relaxed_lengths = relaxed.lengths.iter().map(|l| l.path).collect();
-        animation.relaxed_volumes = animation
-            .ranges
-            .iter()
-            .map(|r| belly_volume(&relaxed.parts[r.clone()]))
+        let proxy = &animation.templates.proxy;
+        animation.ray_axes = (animation.ranges.iter())
+            .map(|r| rays_for(&relaxed.parts[r.clone()], proxy, &mut relaxed.union))
+            .collect();
+        // Frame 0 is measured on the drawn meshes themselves, once.
+        animation.relaxed_volumes = (animation.ranges.iter().zip(&animation.ray_axes))
+            .map(|(r, rays)| {
+                let parts = &relaxed.parts[r.clone()];
+                match rays {
+                    Some(rays) => drawn_union(parts, rays.grid(), &mut relaxed.union),
+                    None => parts
+                        .iter()
+                        .filter(|p| p.kind == PartKind::Belly)
+                        .map(PosedPart::volume)
+                        .sum(),
+                }
+            })
+            .collect();
+        animation.relaxed_lengths = (animation.model.muscles.iter().zip(&relaxed.lengths))
+            .map(|(m, &l)| {
+                let tendons = m.shape.path().map_or(0.0, |p| p.tendon_total());
+                crate::mechanics::musculotendon_length(&m.force, tendons, l)
+            })
             .collect();
         Ok(animation)
     }
@@ -431,32 +451,17 @@ impl Animation {
             .into_iter()
             .map(|(spec, muscle)| PosedPart::new(spec, muscle))
             .collect();
-        let muscles = self
-            .model
-            .muscles
-            .iter()
-            .map(|m| MuscleReadout {
-                name: m.name.clone(),
-                kind: m.shape.kind_name(),
-                length: 0.0,
-                belly_length: 0.0,
-                relaxed_belly_length: 0.0,
-                volume: 0.0,
-                relaxed_length: 0.0,
-                relaxed_volume: 0.0,
-                max_force: m.force.max_force,
-                force: 0.0,
-                fibre_length: 0.0,
-                activation: 0.0,
-            })
-            .collect();
+        let muscles = self.model.muscles.iter().map(MuscleReadout::new).collect();
         let lengths = self.rigs.iter().map(Rig::relaxed_lengths).collect();
         PosedScene {
             parts,
             muscles,
             frame: 0,
-            hinge_angle: None,
+            joint: joint_of(&self.model),
+            net_moment: None,
             built: Some(self.build),
+            union: UnionVolume::default(),
+            proxies: Vec::new(),
             lengths,
             morph: MorphEnds::default(),
         }
@@ -495,17 +500,12 @@ impl Animation {
             .zip(&self.ranges)
             .zip(lengths)
         {
-            let contraction = Contraction {
-                kind,
-                amount,
-                bulge: self.settings.bulge.unwrap_or(muscle.contraction.bulge),
-            };
-            let pose = Pose {
-                placement,
-                contraction,
-            };
             *out = rig
-                .pose(&pose, &self.templates, &mut parts[range.clone()])
+                .pose(
+                    &self.pose_of(muscle, amount),
+                    &self.templates,
+                    &mut parts[range.clone()],
+                )
                 .map_err(|message| SceneError::Muscle {
                     muscle: muscle.name.clone(),
                     message,
@@ -531,39 +531,17 @@ impl Animation {
             FrameMode::Exact => self.pose_at(amount, &mut scene.parts, &mut scene.lengths)?,
             FrameMode::Morph => self.pose_morphed(frame, scene)?,
         }
-        let kind = self.settings.contraction;
-        for (i, ((readout, muscle), range)) in scene
-            .muscles
-            .iter_mut()
-            .zip(&self.model.muscles)
-            .zip(&self.ranges)
-            .enumerate()
-        {
-            let relaxed = self.rigs[i].relaxed_lengths();
-            let l = scene.lengths[i];
-            let fibre = muscle.force.normalised_fibre_length(l.belly, relaxed.belly);
-            let activation = match kind {
-                ContractionKind::Isotonic => muscle.force.isotonic_activation,
-                ContractionKind::Isometric => amount,
-            };
-            *readout = MuscleReadout {
-                name: std::mem::take(&mut readout.name),
-                kind: readout.kind,
-                length: l.path,
-                belly_length: l.belly,
-                relaxed_belly_length: relaxed.belly,
-                volume: belly_volume(&scene.parts[range.clone()]),
-                relaxed_length: self.relaxed_lengths[i],
-                relaxed_volume: self.relaxed_volumes[i],
-                max_force: muscle.force.max_force,
-                force: muscle.force.force(activation, fibre),
-                fibre_length: fibre,
-                activation,
-            };
-        }
+        self.read(frame, scene)?;
         scene.frame = frame;
-        scene.hinge_angle = self.model.hinge.as_ref().map(|h| h.angle(kind, amount));
         Ok(())
+    }
+
+    /// Every muscle's force, moment arm and moment over the hinge's range every `step`
+    /// radians, at full activation and quasi-static, with arm26's curve beside each muscle of
+    /// one of its names; `None` for a model without a hinge.
+    pub fn moment_curves(&self, step: f64) -> Result<Option<MomentCurves>, SceneError> {
+        moment_curves(&self.model, &self.rigs, step)
+            .map_err(|(muscle, message)| SceneError::Muscle { muscle, message })
     }
 
     /// Morph mode: blends the relaxed and final poses, computing them only when the
@@ -595,6 +573,8 @@ impl Animation {
             .zip(&ends.contracted)
         {
             crate::morph::blend(from, to, t as f32, &mut part.positions);
+            // A blend is no image of the template any more.
+            part.template_map = None;
         }
         for ((l, a), b) in scene
             .lengths
@@ -611,699 +591,5 @@ impl Animation {
     }
 }
 
-fn belly_volume(parts: &[PosedPart]) -> f64 {
-    parts
-        .iter()
-        .filter(|p| p.kind == PartKind::Belly)
-        .map(PosedPart::volume)
-        .sum()
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::presets;
-
-    fn preset(id: &str) -> Model {
-        Model::from_json(presets::preset_json(id).unwrap()).unwrap_or_else(|e| panic!("{id}: {e}"))
-    }
-
-    fn settings(
-        contraction: ContractionKind,
-        mode: FrameMode,
-        depth: u32,
-        frames: usize,
-    ) -> Settings {
-        Settings {
-            contraction,
-            amount: 1.0,
-            bulge: None,
-            frames,
-            mode,
-            depth,
-        }
-    }
-
-    #[test]
-    fn exact_frames_keep_every_muscles_volume_in_every_preset() {
-        for id in presets::PRESET_IDS {
-            let model = preset(id);
-            for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
-                let animation =
-                    Animation::new(&model, settings(kind, FrameMode::Exact, 3, 9)).unwrap();
-                let mut scene = PosedScene::default();
-                for frame in 0..animation.frame_count() {
-                    animation.pose(frame, &mut scene).unwrap();
-                    for m in &scene.muscles {
-                        let drift = (m.volume - m.relaxed_volume).abs() / m.relaxed_volume;
-                        assert!(
-                            drift < 1e-3,
-                            "{id} {kind:?} frame {frame} {}: volume {:e} vs relaxed {:e} (drift {:.4}%)",
-                            m.name,
-                            m.volume,
-                            m.relaxed_volume,
-                            100.0 * drift
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn every_preset_poses_closed_meshes_with_sane_bounds() {
-        for id in presets::PRESET_IDS {
-            let model = preset(id);
-            let animation = Animation::new(
-                &model,
-                settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 3),
-            )
-            .unwrap();
-            let mut scene = PosedScene::default();
-            for frame in [0, 2] {
-                animation.pose(frame, &mut scene).unwrap();
-                for part in &scene.parts {
-                    let mesh = part.to_mesh();
-                    mesh.check_closed()
-                        .unwrap_or_else(|e| panic!("{id} frame {frame} {}: {e}", part.name));
-                    let (lo, hi) = mesh.bounds();
-                    let size = hi - lo;
-                    assert!(
-                        lo.is_finite() && hi.is_finite() && lo.abs().max_element() < 1.0 && hi.abs().max_element() < 1.0,
-                        "{id} frame {frame} {}: bounds {lo} .. {hi} leave the metre around the origin",
-                        part.name
-                    );
-                    assert!(
-                        size.min_element() > 1e-3,
-                        "{id} frame {frame} {}: flat bounds {size}",
-                        part.name
-                    );
-                    assert!(
-                        part.volume() > 0.0,
-                        "{id} frame {frame} {}: volume {}",
-                        part.name,
-                        part.volume()
-                    );
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn fusiform_isotonic_shortens_the_belly_by_its_maximum_and_keeps_tendon_length() {
-        let model = preset("fusiform");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 5),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(0, &mut scene).unwrap();
-        let relaxed = scene.muscles[0].clone();
-        animation.pose(4, &mut scene).unwrap();
-        let full = &scene.muscles[0];
-        let shortening = relaxed.belly_length - full.belly_length;
-        assert!(
-            (shortening - 0.3 * 0.1).abs() < 1e-9,
-            "belly shortened by {shortening} m, want 0.03"
-        );
-        let tendons = (
-            relaxed.length - relaxed.belly_length,
-            full.length - full.belly_length,
-        );
-        assert!(
-            (tendons.0 - 0.04).abs() < 1e-9 && (tendons.1 - 0.04).abs() < 1e-9,
-            "tendons {tendons:?}"
-        );
-        // The belly's tip reaches the insertion tendon: the insertion moved by the shortening.
-        let belly_max_x = |s: &PosedScene| {
-            s.parts[0]
-                .positions
-                .iter()
-                .map(|p| p.x)
-                .fold(f32::MIN, f32::max)
-        };
-        animation.pose(0, &mut scene).unwrap();
-        let x0 = belly_max_x(&scene);
-        animation.pose(4, &mut scene).unwrap();
-        let moved = (x0 - belly_max_x(&scene)) as f64;
-        assert!(
-            (moved - 0.03).abs() < 1e-5,
-            "the belly's far tip moved {moved} m, want 0.03"
-        );
-    }
-
-    #[test]
-    fn isometric_contraction_keeps_length_and_widens_by_k() {
-        let model = preset("fusiform");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isometric, FrameMode::Exact, 3, 3),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(2, &mut scene).unwrap();
-        let m = &scene.muscles[0];
-        assert!(
-            (m.belly_length - 0.1).abs() < 1e-12,
-            "belly length {}",
-            m.belly_length
-        );
-        let (lo, hi) = scene.parts[0].to_mesh().bounds();
-        let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
-        assert!(
-            (ratio - 1.5 * 1.5).abs() < 1e-4,
-            "width/thickness {ratio}, want (1 − 1 + 1.5)·1.5 = 2.25"
-        );
-        assert_eq!(m.activation, 1.0);
-        let overridden = Settings {
-            bulge: Some(2.0),
-            ..*animation.settings()
-        };
-        let animation = Animation::new(&model, overridden).unwrap();
-        animation.pose(1, &mut scene).unwrap();
-        let (lo, hi) = scene.parts[0].to_mesh().bounds();
-        let ratio = ((hi.y - lo.y) / (hi.z - lo.z)) as f64;
-        assert!(
-            (ratio - 1.5 * 1.5).abs() < 1e-4,
-            "halfway with k = 2: width/thickness {ratio}, want (1 − 0.5 + 1)·1.5 = 2.25"
-        );
-    }
-
-    /// Counts this thread's allocations, so a test can show that posing allocates nothing.
-    mod counting {
-        use std::alloc::{GlobalAlloc, Layout, System};
-        use std::cell::Cell;
-
-        thread_local!(static ALLOCATIONS: Cell<usize> = const { Cell::new(0) });
-
-        pub struct Counting;
-
-        // SAFETY: every call is forwarded unchanged to the system allocator.
-        unsafe impl GlobalAlloc for Counting {
-            unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-                unsafe { System.alloc(layout) }
-            }
-            unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-                unsafe { System.dealloc(ptr, layout) }
-            }
-            unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
-                let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-                unsafe { System.realloc(ptr, layout, size) }
-            }
-        }
-
-        #[global_allocator]
-        static COUNTING: Counting = Counting;
-
-        pub fn allocations() -> usize {
-            ALLOCATIONS.with(Cell::get)
-        }
-    }
-
-    #[test]
-    fn posing_allocates_nothing_after_the_first_frame() {
-        for id in presets::PRESET_IDS {
-            let model = preset(id);
-            for mode in [FrameMode::Exact, FrameMode::Morph] {
-                let mut animation =
-                    Animation::new(&model, settings(ContractionKind::Isotonic, mode, 2, 10))
-                        .unwrap();
-                let mut scene = PosedScene::default();
-                animation.pose(0, &mut scene).unwrap();
-                // Morph mode keeps its end poses on the first change of contraction, too.
-                animation
-                    .set_settings(Settings {
-                        amount: 0.5,
-                        ..*animation.settings()
-                    })
-                    .unwrap();
-                animation.pose(1, &mut scene).unwrap();
-                let before = counting::allocations();
-                for (kind, amount) in [
-                    (ContractionKind::Isotonic, 0.8),
-                    (ContractionKind::Isometric, 0.3),
-                ] {
-                    animation
-                        .set_settings(Settings {
-                            contraction: kind,
-                            amount,
-                            ..*animation.settings()
-                        })
-                        .unwrap();
-                    for frame in 0..10 {
-                        animation.pose(frame, &mut scene).unwrap();
-                    }
-                }
-                let made = counting::allocations() - before;
-                assert_eq!(
-                    made, 0,
-                    "{id} {mode:?}: posing 20 frames made {made} allocations"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn posing_again_reuses_every_buffer() {
-        let model = preset("arm");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(0, &mut scene).unwrap();
-        let buffers: Vec<_> = scene
-            .parts
-            .iter()
-            .map(|p| (p.positions.as_ptr(), p.triangles.as_ptr()))
-            .collect();
-        for frame in 1..10 {
-            animation.pose(frame, &mut scene).unwrap();
-        }
-        let again: Vec<_> = scene
-            .parts
-            .iter()
-            .map(|p| (p.positions.as_ptr(), p.triangles.as_ptr()))
-            .collect();
-        assert!(buffers == again, "posing moved a part's buffers");
-    }
-
-    /// Arc length of a Bézier by fine sampling, independent of the path's own table; with a
-    /// wrap cylinder about z (as the arm's), each sample inside it moved out to its surface.
-    fn bezier_length(p: [glam::DVec3; 4], wrap: Option<&crate::curve::WrapCylinder>) -> f64 {
-        let at = |u: f64| {
-            let v = 1.0 - u;
-            let q = p[0] * (v * v * v)
-                + p[1] * (3.0 * v * v * u)
-                + p[2] * (3.0 * v * u * u)
-                + p[3] * (u * u * u);
-            match wrap {
-                Some(w) => {
-                    assert_eq!(w.axis, glam::DVec3::Z);
-                    let off = glam::DVec3::new(q.x - w.centre.x, q.y - w.centre.y, 0.0);
-                    let d = off.length();
-                    if d < w.radius {
-                        q + off * (w.radius / d - 1.0)
-                    } else {
-                        q
-                    }
-                }
-                None => q,
-            }
-        };
-        (1..=4000)
-            .map(|i| (at(i as f64 / 4000.0) - at((i - 1) as f64 / 4000.0)).length())
-            .sum()
-    }
-
-    #[test]
-    fn arm_lengths_follow_the_attachments_as_the_elbow_turns() {
-        use crate::model::MuscleShape;
-        let model = preset("arm");
-        let hinge = model.hinge.clone().unwrap();
-        let frames = 8;
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, frames),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        let mut relaxed = Vec::new();
-        for frame in 0..frames {
-            animation.pose(frame, &mut scene).unwrap();
-            let angle = 140f64.to_radians() * frame as f64 / (frames - 1) as f64;
-            assert!(
-                (scene.hinge_angle.unwrap() - angle).abs() < 1e-9,
-                "frame {frame}: angle {:?}",
-                scene.hinge_angle
-            );
-            // Turn the forearm's attachments by hand: about z through the pivot at the origin.
-            let turn = |a: &crate::model::Attachment| match a.bone.as_deref() {
-                Some("ulna" | "radius") => {
-                    let (s, c) = angle.sin_cos();
-                    glam::DVec3::new(
-                        c * a.point.x - s * a.point.y,
-                        s * a.point.x + c * a.point.y,
-                        a.point.z,
-                    )
-                }
-                _ => a.point,
-            };
-            for (muscle, readout) in model.muscles.iter().zip(&scene.muscles) {
-                let expected = match &muscle.shape {
-                    MuscleShape::Ellipsoid(e) => {
-                        turn(&e.path.insertion).distance(turn(&e.path.origin))
-                    }
-                    MuscleShape::Bellies(b) => {
-                        let [c1, c2] = b.path.controls.as_ref().unwrap();
-                        bezier_length(
-                            [
-                                turn(&b.path.origin),
-                                turn(c1),
-                                turn(c2),
-                                turn(&b.path.insertion),
-                            ],
-                            b.path.wrap.as_ref(),
-                        )
-                    }
-                    MuscleShape::Cylinder(c) => {
-                        let [c1, c2] = c.path.controls.as_ref().unwrap();
-                        let points = [
-                            turn(&c.path.origin),
-                            turn(c1),
-                            turn(c2),
-                            turn(&c.path.insertion),
-                        ];
-                        let wrapped = bezier_length(points, c.path.wrap.as_ref());
-                        // The triceps wrap the back of the elbow once it bends far enough.
-                        if c.path.wrap.is_some() && frame == frames - 1 {
-                            assert!(
-                                wrapped > bezier_length(points, None) + 1e-4,
-                                "{}: the path does not wrap the elbow at full flexion",
-                                muscle.name
-                            );
-                        }
-                        wrapped
-                    }
-                    MuscleShape::Mesh(_) => panic!("{}: the arm has no mesh muscles", muscle.name),
-                };
-                let error = (readout.length - expected).abs() / expected;
-                assert!(
-                    error < 2e-4,
-                    "frame {frame} ({:.0}°) {}: length {:.5} m, attachments give {expected:.5} m",
-                    angle.to_degrees(),
-                    readout.name,
-                    readout.length
-                );
-            }
-            if frame == 0 {
-                relaxed = scene.muscles.clone();
-            }
-        }
-        assert_eq!(hinge.bones, ["ulna", "radius"]);
-        for (before, after) in relaxed.iter().zip(&scene.muscles) {
-            let change = after.belly_length / before.belly_length - 1.0;
-            let flexor = !before.name.starts_with("TRI");
-            assert!(
-                if flexor { change < -0.1 } else { change > 0.05 },
-                "{}: belly length changed by {:+.1}% from 0° to 140°",
-                before.name,
-                100.0 * change
-            );
-        }
-    }
-
-    #[test]
-    fn the_triceps_tendons_wrap_the_elbow_instead_of_cutting_through_it() {
-        let model = preset("arm");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(1, &mut scene).unwrap();
-        let mut checked = 0;
-        for muscle in &model.muscles {
-            let crate::model::MuscleShape::Cylinder(c) = &muscle.shape else {
-                continue;
-            };
-            let Some(wrap) = c.path.wrap else { continue };
-            let name = format!("{} (insertion tendon)", muscle.name);
-            let tendon = scene.parts.iter().find(|p| p.name == name).unwrap();
-            // Each ring of the tendon is centred on the path, which runs on the cylinder or
-            // outside it: no vertex is deeper inside than the tendon's radius.
-            let deepest = tendon
-                .positions
-                .iter()
-                .map(|p| wrap.distance(p.as_dvec3()))
-                .fold(f64::INFINITY, f64::min);
-            let limit = wrap.radius - c.path.tendons.radius - 1e-5;
-            assert!(
-                deepest > limit,
-                "{name}: a vertex {deepest:.4} m from the axis (at least {limit:.4})"
-            );
-            checked += 1;
-        }
-        assert_eq!(checked, 3, "the three heads of the triceps wrap");
-    }
-
-    #[test]
-    fn arm_isometric_holds_the_elbow_and_raises_tension() {
-        let model = preset("arm");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isometric, FrameMode::Exact, 2, 5),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(0, &mut scene).unwrap();
-        let first = scene.muscles.clone();
-        animation.pose(4, &mut scene).unwrap();
-        assert!(
-            (scene.hinge_angle.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-12,
-            "angle {:?}",
-            scene.hinge_angle
-        );
-        for (a, b) in first.iter().zip(&scene.muscles) {
-            assert_eq!(
-                a.length, b.length,
-                "{}: length changed under isometric contraction",
-                a.name
-            );
-            assert_eq!(
-                (a.activation, b.activation),
-                (0.0, 1.0),
-                "{}: activation",
-                a.name
-            );
-            assert!(
-                b.force > a.force,
-                "{}: force {} N → {} N",
-                a.name,
-                a.force,
-                b.force
-            );
-        }
-    }
-
-    #[test]
-    fn arm_at_depth_five_has_about_two_hundred_thousand_triangles() {
-        let model = preset("arm");
-        let counts: Vec<usize> = (3..=5)
-            .map(|depth| {
-                Animation::new(
-                    &model,
-                    settings(ContractionKind::Isotonic, FrameMode::Exact, depth, 2),
-                )
-                .unwrap()
-                .triangle_count()
-            })
-            .collect();
-        assert!(
-            (180_000..=220_000).contains(&counts[2]),
-            "depth 5: {} triangles",
-            counts[2]
-        );
-        assert!(
-            counts[0] * 12 < counts[2] && counts[2] < counts[0] * 20,
-            "counts by depth 3..5: {counts:?}"
-        );
-    }
-
-    /// The largest relative volume drift of any muscle over every frame of every preset.
-    fn largest_drift(mode: FrameMode) -> (f64, String) {
-        let mut worst = (0.0, String::new());
-        for id in presets::PRESET_IDS {
-            let model = preset(id);
-            for kind in [ContractionKind::Isotonic, ContractionKind::Isometric] {
-                let animation = Animation::new(&model, settings(kind, mode, 3, 11)).unwrap();
-                let mut scene = PosedScene::default();
-                for frame in 0..animation.frame_count() {
-                    animation.pose(frame, &mut scene).unwrap();
-                    for m in &scene.muscles {
-                        let drift = (m.volume - m.relaxed_volume).abs() / m.relaxed_volume;
-                        if drift > worst.0 {
-                            worst = (drift, format!("{id} {kind:?} frame {frame} {}", m.name));
-                        }
-                    }
-                }
-            }
-        }
-        worst
-    }
-
-    /// Morph mode's largest drift over the presets is 2.98%, in the arm's brachialis halfway
-    /// through flexion, where blending the rotated ellipsoid's vertices along straight lines
-    /// cuts across its turn. Exact mode stays below 0.0001%.
-    #[test]
-    fn morph_mode_drifts_in_volume_by_up_to_three_percent() {
-        let (morph, at) = largest_drift(FrameMode::Morph);
-        let (exact, _) = largest_drift(FrameMode::Exact);
-        println!(
-            "largest volume drift: morph {:.3}% ({at}), exact {:.5}%",
-            100.0 * morph,
-            100.0 * exact
-        );
-        assert!(
-            (0.025..0.035).contains(&morph),
-            "morph mode's largest drift is {:.3}% ({at})",
-            100.0 * morph
-        );
-        assert!(
-            exact < 1e-3,
-            "exact mode's largest drift is {:.5}%",
-            100.0 * exact
-        );
-    }
-
-    #[test]
-    fn morph_mode_blends_the_end_frames_linearly() {
-        let model = preset("biceps");
-        let exact = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 5),
-        )
-        .unwrap();
-        let morph = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Morph, 2, 5),
-        )
-        .unwrap();
-        let (mut first, mut last, mut middle) = (
-            PosedScene::default(),
-            PosedScene::default(),
-            PosedScene::default(),
-        );
-        exact.pose(0, &mut first).unwrap();
-        exact.pose(4, &mut last).unwrap();
-        morph.pose(2, &mut middle).unwrap();
-        for (part, (a, b)) in middle.parts.iter().zip(first.parts.iter().zip(&last.parts)) {
-            let worst = part
-                .positions
-                .iter()
-                .zip(a.positions.iter().zip(&b.positions))
-                .map(|(p, (a, b))| p.distance((*a + *b) * 0.5))
-                .fold(0.0, f32::max);
-            assert!(
-                worst < 1e-7,
-                "{}: halfway frame is {worst} m from the midpoint of the end frames",
-                part.name
-            );
-        }
-        morph.pose(4, &mut middle).unwrap();
-        let end = middle.parts[0].positions[10].distance(last.parts[0].positions[10]);
-        assert!(
-            end < 1e-7,
-            "morph's last frame is {end} m from the exact last frame"
-        );
-    }
-
-    #[test]
-    fn bipennate_vanes_have_mirrored_fibres_at_the_pennation_angle() {
-        let model = preset("bipennate");
-        let animation = Animation::new(
-            &model,
-            settings(ContractionKind::Isotonic, FrameMode::Exact, 2, 2),
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        animation.pose(0, &mut scene).unwrap();
-        let vanes: Vec<Vec3> = scene
-            .parts
-            .iter()
-            .filter(|p| p.kind == PartKind::Belly)
-            .map(|p| p.fibre_axis)
-            .collect();
-        assert_eq!(vanes.len(), 2);
-        for fibre in &vanes {
-            let angle = fibre.angle_between(Vec3::X).to_degrees();
-            assert!(
-                (angle - 14.0).abs() < 1e-3,
-                "fibres at {angle}° to the line of action, want 14°"
-            );
-        }
-        assert!(
-            vanes[0].y * vanes[1].y < 0.0,
-            "fibres {} and {} lean the same way",
-            vanes[0],
-            vanes[1]
-        );
-    }
-
-    #[test]
-    fn frame_out_of_range_and_bad_settings_are_errors() {
-        let model = preset("fusiform");
-        let animation = Animation::new(
-            &model,
-            Settings {
-                frames: 4,
-                ..Settings::default()
-            },
-        )
-        .unwrap();
-        let mut scene = PosedScene::default();
-        assert_eq!(
-            animation.pose(4, &mut scene),
-            Err(SceneError::FrameOutOfRange {
-                frame: 4,
-                frames: 4
-            })
-        );
-        for bad in [
-            Settings {
-                frames: 1,
-                ..Settings::default()
-            },
-            Settings {
-                frames: 241,
-                ..Settings::default()
-            },
-            Settings {
-                amount: 1.5,
-                ..Settings::default()
-            },
-            Settings {
-                amount: f64::NAN,
-                ..Settings::default()
-            },
-            Settings {
-                bulge: Some(0.0),
-                ..Settings::default()
-            },
-            Settings {
-                depth: 8,
-                ..Settings::default()
-            },
-        ] {
-            assert!(
-                matches!(Animation::new(&model, bad), Err(SceneError::Setting { .. })),
-                "{bad:?} was accepted"
-            );
-        }
-    }
-
-    #[test]
-    fn a_broken_mesh_placed_in_a_model_by_hand_is_an_error_not_a_panic() {
-        let mut bad = Mesh::cube();
-        bad.triangles[0][0] = 99;
-        let mut muscle = crate::model::Muscle::from_mesh("m", Mesh::cube(), None).unwrap();
-        muscle.shape = crate::model::MuscleShape::Mesh(crate::model::MeshMuscle {
-            mesh: bad,
-            axis: None,
-            contracted: None,
-        });
-        let result = Animation::new(
-            &Model::from_muscles("test", vec![muscle]),
-            Settings::default(),
-        );
-        assert!(
-            matches!(&result, Err(SceneError::Muscle { message, .. }) if message.contains("vertex 99")),
-            "{:?}",
-            result.err()
-        );
-    }
-}
+mod tests;
