@@ -10,13 +10,15 @@ interface Sent {
 }
 
 const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm', parts: [] };
-const OPENED: OpenedModel = { summary: SUMMARY, serial: 1 };
+const OPENED: OpenedModel = { summary: SUMMARY, serial: 1, curves: null };
 const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 0));
 /** A frame of the opened model, framed by its camera. */
 const FRAME: FrameReport = {
   ms: 1,
   triangles: 12,
   readouts: [],
+  joints: [],
+  netMoment: null,
   view: { matrix: IDENTITY, inverse: IDENTITY, width: 100, height: 50, fit: SUMMARY.view },
   model: 1,
   anchors: new Float32Array(0),

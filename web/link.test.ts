@@ -12,6 +12,7 @@ function everyParameterSet(): ViewState {
     type: 'isometric',
     degree: 0.75,
     k: 2.25,
+    duration: 2.5,
     frames: 48,
     frame: 17,
     mode: 'morph',
@@ -136,11 +137,12 @@ describe('links', () => {
   });
 
   it('clamp every number into the range limits.json gives it', () => {
-    const below = parseLink('?v=1&degree=-1&k=0&frames=1&depth=-1&speed=0&ambient=-1&lights=0,0,-1e9,-5,ffffff&cam=0,-120,0,-1e9,0,0&pos=-1e9,0,0').state;
-    const above = parseLink('?v=1&degree=2&k=99&frames=999&depth=99&speed=99&ambient=9&lights=0,0,1e9,99,ffffff&cam=0,120,1e9,1e9,0,0&pos=1e9,0,0').state;
+    const below = parseLink('?v=1&degree=-1&k=0&duration=-1&frames=1&depth=-1&speed=0&ambient=-1&lights=0,0,-1e9,-5,ffffff&cam=0,-120,0,-1e9,0,0&pos=-1e9,0,0').state;
+    const above = parseLink('?v=1&degree=2&k=99&duration=99&frames=999&depth=99&speed=99&ambient=9&lights=0,0,1e9,99,ffffff&cam=0,120,1e9,1e9,0,0&pos=1e9,0,0').state;
     const ranges = {
       degree: [below.degree, above.degree],
       k: [below.k, above.k],
+      duration: [below.duration, above.duration],
       frames: [below.frames, above.frames],
       depth: [below.depth, above.depth],
       speed: [below.speed, above.speed],
@@ -154,6 +156,7 @@ describe('links', () => {
     expect(ranges).toEqual({
       degree: [limits.degree.min, limits.degree.max],
       k: [limits.k.min, limits.k.max],
+      duration: [limits.duration.min, limits.duration.max],
       frames: [limits.frames.min, limits.frames.max],
       depth: [limits.depth.min, limits.depth.max],
       speed: [limits.speed.min, limits.speed.max],
@@ -163,6 +166,25 @@ describe('links', () => {
       pitch: [limits.pitch.min, limits.pitch.max],
       distance: [limits.distance.min, limits.distance.max],
     });
+  });
+
+  it('carry the duration, quasi-static (0) included, and open links from before it with the default', () => {
+    const quasiStatic = { ...defaultState(), duration: 0 };
+    expect(serializeLink(quasiStatic)).toBe('?v=1&duration=0');
+    expect(parseLink('?v=1&duration=0').state).toEqual(quasiStatic);
+    const made = parseLink('?v=1&preset=arm&degree=1');
+    expect(made.notices).toEqual([]);
+    expect(made.state.duration).toBe(limits.duration.default);
+    expect(serializeLink(made.state), 'the default is left out').toBe('?v=1&preset=arm&degree=1');
+  });
+
+  it('clamp a duration out of range and say so, and ignore one that is not a number', () => {
+    const long = parseLink('?v=1&duration=60');
+    expect(long.state.duration).toBe(limits.duration.max);
+    expect(long.notices).toEqual([{ param: 'duration', action: 'clamped', detail: `60 is outside ${limits.duration.min}..${limits.duration.max}; using ${limits.duration.max}` }]);
+    const bad = parseLink('?v=1&duration=slow');
+    expect(bad.state.duration).toBe(limits.duration.default);
+    expect(bad.notices.map((n) => `${n.param}:${n.action}`)).toEqual(['duration:ignored']);
   });
 
   it('canonical() rounds a state to what its link carries', () => {

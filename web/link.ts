@@ -1,7 +1,8 @@
 // The link is the state: every setting that is not an uploaded file travels in the query string.
 //
 // Version 1 writes `v=1` first and then only the parameters that differ from the version-1
-// defaults, so links stay short; parsing starts from those defaults. A value the page cannot use
+// defaults, so links stay short; parsing starts from those defaults, so a link made before a
+// parameter existed (`duration`) opens with that parameter's default. A value the page cannot use
 // is clamped into range or ignored, and reported, so a tampered or truncated link always opens.
 // The ranges are the core crate's, read from limits.json like the state's defaults.
 //
@@ -25,7 +26,7 @@ export const LINK_VERSION = '1';
 
 /** The parameters in the order a link writes them. */
 export const PARAM_NAMES = [
-  'preset', 'model', 'units', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'play', 'loop', 'speed', 'shading',
+  'preset', 'model', 'units', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'duration', 'play', 'loop', 'speed', 'shading',
   'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'hide', 'isolate', 'labels',
   'lang', 'embed', 'ui',
 ] as const;
@@ -182,7 +183,7 @@ export function parseLink(search: string, pageUrl = 'https://localhost/'): { sta
 /** Reads one parameter's raw value into `state`, noting what it could not take. */
 type ParamReader = (r: Reader, state: ViewState, raw: string, pageUrl: string) => void;
 
-function readNumber(key: 'degree' | 'k' | 'frames' | 'speed' | 'depth' | 'ambient', integer = false): ParamReader {
+function readNumber(key: 'degree' | 'k' | 'duration' | 'frames' | 'speed' | 'depth' | 'ambient', integer = false): ParamReader {
   return (r, state, raw) => {
     const v = parseNumber(r, key, raw, limits[key].min, limits[key].max, integer);
     if (v !== null) state[key] = v;
@@ -277,6 +278,7 @@ const READERS: Record<Exclude<ParamName, 'frame'>, ParamReader> = {
   k: readNumber('k'),
   frames: readNumber('frames', true),
   mode: readChoice('mode', ['exact', 'morph']),
+  duration: readNumber('duration'),
   play: readFlag('play'),
   loop: readChoice('loop', ['loop', 'pingpong', 'once']),
   speed: readNumber('speed'),
@@ -340,6 +342,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
       return state[name] ? '1' : '0';
     case 'degree':
     case 'k':
+    case 'duration':
     case 'frames':
     case 'frame':
     case 'speed':

@@ -5,7 +5,7 @@
 // export, the panels, the layout, the link, drag-and-drop and camera input. Only then does it
 // open the first model and draw.
 
-import { EmbedApi } from './api/embed-api';
+import { EmbedApi, jointState, muscleState } from './api/embed-api';
 import { attachCameraInput } from './camera-input';
 import { Engine } from './engine';
 import { errorMessage } from './errors';
@@ -64,7 +64,8 @@ async function main(): Promise<void> {
     store,
     afterDraw: (callback) => drawing.request(callback),
     onDraw: (listener) => drawing.onDraw(listener),
-    muscles: () => drawing.readouts.muscles.map(({ name, length, volume, force }) => ({ name, length, volume, force })),
+    muscles: () => drawing.readouts.muscles.map(muscleState),
+    joints: () => drawing.readouts.joints.map(jointState),
     parts: () => parts.list,
     onUserSelect: (listener) => selection.onUserSelect(listener),
     snapshot: async () => blobDataUrl(await engine.snapshot()),
@@ -86,7 +87,7 @@ async function main(): Promise<void> {
   const placed = {
     modelLabel: models.label,
     filmstrip: filmstrip.element,
-    readouts: [drawing.readouts.table, drawing.readouts.plot],
+    readouts: drawing.readouts.elements,
     videoButtons: Object.values(video.buttons),
     parts,
   };

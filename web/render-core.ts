@@ -4,6 +4,10 @@
 // worker, the main thread drawing on the page's canvas. The page talks to it only through
 // `CallQueue`, so the two homes behave alike.
 //
+// Each model opened comes with its force and moment curves against the hinge's angle, read once
+// (they depend on the model, not on the frame), so the page gets them with the model they
+// describe. Each frame comes with its readouts, its joints' angles and the net moment.
+//
 // It alone keeps the camera that frames the current model (`#fit`): it applies it to a state
 // without a camera, and reports it with every frame, so the page moves the camera it sees. It
 // keeps the model's parts too, to send the viewer the parts hidden once isolation is expanded.
@@ -15,15 +19,24 @@
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { effectiveHidden, type PartInfo } from './parts';
-import type { Args, ForceCurve, FrameReport, FrameView, Method, ModelSummary, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
+import { readMomentCurves } from './moment-curves';
+import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSummary, MomentCurves, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
+
+/** The step, in degrees, of the force and moment curves against the hinge's angle. */
+const CURVE_STEP_DEGREES = 2;
 
 type Canvas = OffscreenCanvas | HTMLCanvasElement;
 type Context = OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D;
 
 function isOffscreen(canvas: Canvas): canvas is OffscreenCanvas {
   return typeof OffscreenCanvas !== 'undefined' && canvas instanceof OffscreenCanvas;
+}
+
+/** The viewer's NaN (for "none") as null, which says so in the page's types. */
+function finiteOrNull(value: number): number | null {
+  return Number.isFinite(value) ? value : null;
 }
 
 export class RenderCore implements Renderer {
@@ -104,7 +117,20 @@ export class RenderCore implements Renderer {
     this.#fit = summary.view;
     this.#parts = summary.parts;
     this.#model++;
-    return { summary, serial: this.#model };
+    return { summary, serial: this.#model, curves: this.#momentCurves() };
+  }
+
+  /**
+   * The current model's curves against its hinge's angle. The viewer has switched to the model
+   * by now, so curves it cannot compute (a muscle's path failing at some angle) leave the model
+   * open without the plot, rather than failing an open that has happened.
+   */
+  #momentCurves(): MomentCurves | null {
+    try {
+      return readMomentCurves(this.#viewer.momentCurves(CURVE_STEP_DEGREES));
+    } catch {
+      return null;
+    }
   }
 
   draw(preview: boolean): FrameReport {
@@ -117,6 +143,8 @@ export class RenderCore implements Renderer {
       ms,
       triangles: this.#viewer.triangleCount(),
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
+      joints: JSON.parse(this.#viewer.joints()) as Joint[],
+      netMoment: finiteOrNull(this.#viewer.netMoment()),
       view: this.#view(),
       model: this.#model,
       anchors: this.#viewer.labelAnchors(),

@@ -8,17 +8,79 @@ import type { PartInfo } from './parts';
 import type { Camera, MeshUnits, ViewState } from './state';
 import type { WasmBuild } from './wasm-build';
 
+/** One muscle in the frame drawn (`MuscleReadout` in the core's scene/readout.rs), in SI units. */
 export interface MuscleReadout {
   name: string;
-  /** Metres, cubic metres and newtons. */
+  /** The muscle's kind as the model format names it (`ellipsoid`, `bellies`, ...). */
+  kind: string;
+  /** The musculotendon length (m): origin to insertion, tendons included. */
   length: number;
   relaxedLength: number;
+  /** The belly's length along its path (m). */
+  bellyLength: number;
+  relaxedBellyLength: number;
+  /** What the bellies enclose together (m³), overlaps counted once. */
   volume: number;
   relaxedVolume: number;
-  force: number;
-  maxForce: number;
+  /** Fibre length over optimal fibre length. */
   fibreLength: number;
+  /** The angle between fibres and tendon (rad). */
+  pennation: number;
+  /** Fibre velocity in optimal fibre lengths per second, negative shortening; 0 quasi-static. */
+  velocity: number;
+  excitation: number;
   activation: number;
+  /** Newtons: the fibres' active and passive force along the tendon, and both together. */
+  activeForce: number;
+  passiveForce: number;
+  force: number;
+  /** The force at full activation and optimal fibre length (N). */
+  maxForce: number;
+  /** −dL/dθ about the hinge (m), positive flexing; null without a hinge. */
+  momentArm: number | null;
+  /** Force times moment arm (N·m), positive flexing; null without a hinge. */
+  moment: number | null;
+}
+
+/** A hinge in the frame drawn: its name in the model and its angle (rad). */
+export interface Joint {
+  name: string;
+  angle: number;
+}
+
+/** arm26's curves for one muscle, over `angles` (rad); a curve it lacks is empty. */
+export interface ReferenceCurve {
+  angles: number[];
+  /** Newtons, metres and newton-metres. */
+  force: number[];
+  momentArm: number[];
+  moment: number[];
+  /** Where the curves come from, as the core names it; null when it does not say. */
+  source: string | null;
+}
+
+/** One muscle over the hinge's range, at full activation and quasi-static; a curve it lacks is empty. */
+export interface MomentCurve {
+  name: string;
+  /** Newtons, metres and newton-metres, over `MomentCurves.angles`. */
+  force: number[];
+  momentArm: number[];
+  moment: number[];
+  /** Over optimal fibre length. */
+  fibreLength: number[];
+  /** OpenSim arm26's curves for a muscle of one of its names, else null. */
+  reference: ReferenceCurve | null;
+}
+
+/** Every muscle's force and moment against the hinge's angle (moment-curves.ts reads them). */
+export interface MomentCurves {
+  /** The hinge's name in the model. */
+  joint: string;
+  /** The angles sampled (rad), increasing, over the hinge's whole range. */
+  angles: number[];
+  muscles: MomentCurve[];
+  /** The muscles' moments together (N·m), over `angles`. */
+  netMoment: number[];
 }
 
 /** What the core viewer says of the model it opened (`ModelSummary` in viewer.rs). */
@@ -47,6 +109,8 @@ export interface OpenedModel {
    * number of the model it shows, so the page knows when a model it opened is on screen.
    */
   serial: number;
+  /** Force and moment against the hinge's angle; null for a model without a hinge. */
+  curves: MomentCurves | null;
 }
 
 /** Samples of the normalised Hill force-length curves, for the plot. */
@@ -77,6 +141,10 @@ export interface FrameReport {
   ms: number;
   triangles: number;
   readouts: MuscleReadout[];
+  /** The model's hinges (its elbow), empty without one. */
+  joints: Joint[];
+  /** The muscles' moments about the hinge together (N·m, positive flexing); null without a hinge. */
+  netMoment: number | null;
   /** Null until the viewer has parameters. */
   view: FrameView | null;
   /** The serial of the model drawn (`OpenedModel.serial`); 0 before any. */

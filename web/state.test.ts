@@ -32,9 +32,14 @@ describe('toViewParams', () => {
   it('writes the JSON shape the core viewer parses, with lights as RGB integers', () => {
     const params = JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0], []));
     expect(Object.keys(params).sort()).toEqual(
-      ['aa', 'ambient', 'cam', 'degree', 'depth', 'frame', 'frames', 'hidden', 'k', 'lights', 'mode', 'pos', 'rot', 'selection', 'shading', 'striation', 'type', 'wire'].sort(),
+      ['aa', 'ambient', 'cam', 'degree', 'depth', 'duration', 'frame', 'frames', 'hidden', 'k', 'lights', 'mode', 'pos', 'rot', 'selection', 'shading', 'striation', 'type', 'wire'].sort(),
     );
     expect(params.lights[0]).toEqual({ position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff });
+  });
+
+  it('sends the duration in seconds, 0 for quasi-static', () => {
+    expect(JSON.parse(toViewParams({ ...defaultState(), duration: 2.5 }, [0, 0, 0.3, 0, 0, 0], [])).duration).toBe(2.5);
+    expect(JSON.parse(toViewParams({ ...defaultState(), duration: 0 }, [0, 0, 0.3, 0, 0, 0], [])).duration).toBe(0);
   });
 
   it('sends the selection by name and the hidden parts it is given, not the hide list of the state', () => {
@@ -51,6 +56,7 @@ describe('defaultState', () => {
     const state = defaultState();
     expect(state.degree).toBe(limits.degree.default);
     expect(state.k).toBe(limits.k.default);
+    expect(state.duration).toBe(limits.duration.default);
     expect(state.frames).toBe(limits.frames.default);
     expect(state.frame, 'the last frame').toBe(limits.frames.default - 1);
     expect(state.depth).toBe(limits.depth.default);

@@ -43,6 +43,11 @@ export interface ViewState {
   degree: number;
   /** Isometric bulge control. */
   k: number;
+  /**
+   * Seconds the contraction takes from the first frame to the last, which fibre velocity and
+   * the activation's lag follow from; 0 is quasi-static (no velocity, no lag).
+   */
+  duration: number;
   frames: number;
   frame: number;
   mode: FrameMode;
@@ -92,6 +97,7 @@ export function defaultState(): ViewState {
     type: 'isotonic',
     degree: LIMITS.degree.default,
     k: LIMITS.k.default,
+    duration: LIMITS.duration.default,
     frames: LIMITS.frames.default,
     frame: LIMITS.frames.default - 1,
     mode: 'exact',
@@ -178,6 +184,7 @@ export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>, 
     type: state.type,
     degree: state.degree,
     k: state.k,
+    duration: state.duration,
     frames: state.frames,
     frame: state.frame,
     mode: state.mode,

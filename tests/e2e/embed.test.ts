@@ -199,4 +199,51 @@ describe('the embedding API', () => {
     expect(state.parts.filter((p) => p.kind === 'bone').map((p) => p.name)).toEqual(['humerus', 'ulna', 'radius']);
     expect(await viewerFrame().locator('#part-card-name').textContent()).toBe('Biceps brachii, long head');
   });
+
+  it('gives the elbow in degrees and each muscle’s mechanics, in getState and in frame events', async () => {
+    as(await send({ type: 'set', params: { preset: 'arm', degree: 1, duration: 1 } }), 'state');
+    const relaxed = as(await send({ type: 'seek', frame: 0 }), 'state').state;
+    const { state } = as(await send({ type: 'seek', frame: 5 }), 'state');
+    const [elbow] = state.joints;
+    expect(state.joints.map((j) => j.name)).toEqual(['elbow']);
+    // Degrees, not radians: the arm's range is 0° to 130°, and a full isotonic sweep flexes it.
+    expect(elbow!.angle).toBeGreaterThanOrEqual(0);
+    expect(elbow!.angle).toBeLessThanOrEqual(130);
+    expect(elbow!.angle - relaxed.joints[0]!.angle, `elbow ${relaxed.joints[0]!.angle}° → ${elbow!.angle}°`).toBeGreaterThan(10);
+    const shown = (await viewerFrame().locator('#net-moment').textContent()) ?? '';
+    expect(shown, 'the page says the same angle').toContain(`Elbow at ${elbow!.angle.toFixed(1)}°`);
+    for (const m of state.muscles) {
+      const fields = [m.length, m.volume, m.fibre_length, m.pennation, m.velocity, m.active_force, m.passive_force, m.force, m.moment_arm];
+      expect(fields.every((v) => typeof v === 'number' && Number.isFinite(v)), `${m.name}: ${JSON.stringify(m)}`).toBe(true);
+      expect(m.fibre_length, m.name).toBeGreaterThan(0.3);
+      expect(m.fibre_length, m.name).toBeLessThan(2);
+      expect(m.pennation, `${m.name}: pennation in degrees`).toBeLessThan(60);
+      expect(m.force, m.name).toBeCloseTo(m.active_force + m.passive_force, 6);
+    }
+    const byName = Object.fromEntries(state.muscles.map((m) => [m.name, m]));
+    expect(byName.BIClong!.moment_arm, 'biceps flexes (metres)').toBeGreaterThan(0.005);
+    expect(byName.BIClong!.moment_arm).toBeLessThan(0.1);
+    expect(byName.TRIlong!.moment_arm, 'triceps extends').toBeLessThan(0);
+    expect(byName.BIClong!.velocity, 'biceps shortens as the elbow flexes').toBeLessThan(0);
+    const lastFrame = async () => (await events()).filter((e) => e.type === 'frame').at(-1);
+    await expect.poll(async () => {
+      const e = await lastFrame();
+      return e?.type === 'frame' ? [e.frame, e.muscles.length] : null;
+    }).toEqual([5, state.muscles.length]);
+    const frame = await lastFrame();
+    if (frame?.type !== 'frame') throw new Error('no frame event');
+    expect(frame.muscles.map((m) => m.name)).toEqual(state.muscles.map((m) => m.name));
+    expect(Object.keys(frame.muscles[0]!).sort()).toEqual(Object.keys(state.muscles[0]!).sort());
+    expect(frame.joints).toEqual(state.joints);
+  });
+
+  it('takes a quasi-static duration, every velocity 0, and back', async () => {
+    const quasiStatic = as(await send({ type: 'set', params: { duration: 0 } }), 'state').state;
+    expect(quasiStatic.params.duration).toBe('0');
+    expect(quasiStatic.muscles.map((m) => Math.abs(m.velocity))).toEqual(quasiStatic.muscles.map(() => 0));
+    const timed = as(await send({ type: 'set', params: { duration: '2' } }), 'state').state;
+    expect(timed.params.duration).toBe('2');
+    expect(timed.muscles.some((m) => m.velocity !== 0)).toBe(true);
+    as(await send({ type: 'set', params: { duration: 'slow' } }), 'error');
+  });
 });

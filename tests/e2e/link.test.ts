@@ -32,6 +32,7 @@ describe('links', () => {
     await page.selectOption('#type', 'isometric');
     await page.locator('#degree').fill('0.8');
     await page.locator('#k').fill('2.5');
+    await page.locator('#duration').fill('3.5');
     await page.locator('#frames').fill('12');
     await page.locator('#scrub').fill('7');
     await page.selectOption('#loop', 'loop');
@@ -58,7 +59,7 @@ describe('links', () => {
 
     const link = await settledLink(page);
     expect(link.startsWith('?v=1&')).toBe(true);
-    for (const name of ['type', 'degree', 'k', 'frames', 'frame', 'loop', 'speed', 'shading', 'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'labels']) {
+    for (const name of ['type', 'degree', 'k', 'duration', 'frames', 'frame', 'loop', 'speed', 'shading', 'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'labels']) {
       expect(new URLSearchParams(link).has(name), `link ${link} lacks ${name}`).toBe(true);
     }
     const before = await canvasPixels(page);
@@ -77,6 +78,7 @@ describe('links', () => {
     expect(await reopened.page.locator('#part-card').getAttribute('data-part')).toBe('fusiform');
     expect(await reopened.page.locator('#view-labels g').count()).toBe(1);
     expect(await reopened.page.locator('#frame-number').textContent()).toBe('8 of 12');
+    expect(await reopened.page.locator('#duration-value').textContent()).toBe('3.5 s');
     await page.context().close();
     await reopened.page.context().close();
   });

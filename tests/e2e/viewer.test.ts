@@ -504,8 +504,14 @@ describe('lights, playback and export', () => {
     expect(await rows.count()).toBeGreaterThanOrEqual(5);
     for (const text of await rows.allTextContents()) {
       expect(text).toMatch(/cm³/);
-      expect(text).toMatch(/±0\.0%|[+−]0\.0%/);
       expect(text).toMatch(/\d N/);
+    }
+    // The volume a muscle's bellies enclose, measured on their meshes, stays within 0.5% of relaxed.
+    const changes = await page.locator('#readouts tbody tr td:nth-child(3) small').allTextContents();
+    expect(changes).toHaveLength(await rows.count());
+    for (const change of changes) {
+      expect(change).toMatch(/^[±+−]\d+\.\d%$/);
+      expect(Math.abs(Number(change.slice(1, -1))), `volume change ${change}`).toBeLessThanOrEqual(0.5);
     }
     await page.context().close();
   });

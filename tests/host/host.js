@@ -39,6 +39,7 @@ window.addEventListener('message', (event) => {
   if (message.type === 'ready') readyResolve(message);
   if (message.type === 'frame') {
     document.getElementById('host-frame').value = message.frame;
+    showReadout(message);
     for (const waiter of frameWaiters.splice(0)) waiter(message.frame);
   }
   if (message.type === 'select') {
@@ -74,12 +75,15 @@ function sendRaw(message) {
   frame.contentWindow.postMessage(message, viewerOrigin);
 }
 
+/** Writes a frame's joints and muscles, from a `state` reply's state or a `frame` event. */
+function showReadout({ frame, frames, muscles, joints }) {
+  const angles = joints.map((j) => `${j.name} ${j.angle.toFixed(0)}°`);
+  const forces = muscles.map((m) => `${m.name} ${(m.length * 100).toFixed(1)} cm, l/l0 ${m.fibre_length.toFixed(2)}, ${m.force.toFixed(0)} N`);
+  document.getElementById('host-readout').textContent = `Frame ${frame + 1}/${frames}: ${[...angles, ...forces].join(' · ')}`;
+}
+
 function showState(reply) {
-  if (reply.type !== 'state') return;
-  const muscles = reply.state.muscles
-    .map((m) => `${m.name} ${(m.length * 100).toFixed(1)} cm, ${m.force.toFixed(0)} N`)
-    .join(' · ');
-  document.getElementById('host-readout').textContent = `Frame ${reply.state.frame + 1}/${reply.state.frames}: ${muscles}`;
+  if (reply.type === 'state') showReadout(reply.state);
 }
 
 document.getElementById('host-play').addEventListener('click', () => send({ type: 'play' }).then(showState));

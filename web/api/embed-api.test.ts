@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import type { PartInfo } from '../parts';
 import { Store, defaultState } from '../state';
-import { readCommand, stateChange, type ApiHost } from './embed-api';
+import type { MuscleReadout } from '../render-protocol';
+import { jointState, muscleState, readCommand, stateChange, stateReply, type ApiHost } from './embed-api';
 
 const PARTS: PartInfo[] = [
   { name: 'BIClong', kind: 'muscle', attached: [1], notes: {} },
@@ -15,6 +16,7 @@ function host(store = new Store()): ApiHost {
     afterDraw: (callback) => callback(),
     onDraw: () => undefined,
     muscles: () => [],
+    joints: () => [],
     parts: () => PARTS,
     onUserSelect: () => undefined,
     snapshot: () => Promise.resolve(''),
@@ -73,5 +75,55 @@ describe('commands naming parts', () => {
   it('leave the names of a set that opens another model to that model', () => {
     const change = stateChange({ type: 'set', params: { preset: 'arm', select: 'TRIlong' } }, host());
     expect(change).toMatchObject({ preset: 'arm', select: 'TRIlong' });
+  });
+});
+
+/** A readout as the core gives it, every field distinct. */
+const BICEPS: MuscleReadout = {
+  name: 'BIClong',
+  kind: 'bellies',
+  length: 0.31,
+  relaxedLength: 0.36,
+  bellyLength: 0.13,
+  relaxedBellyLength: 0.16,
+  volume: 8.2e-5,
+  relaxedVolume: 8.3e-5,
+  fibreLength: 1.04,
+  pennation: 0.05,
+  velocity: -0.41,
+  excitation: 1,
+  activation: 0.98,
+  activeForce: 560,
+  passiveForce: 3,
+  force: 563,
+  maxForce: 624.3,
+  momentArm: 0.048,
+  moment: 27.3,
+};
+
+describe('the state a host reads', () => {
+  it('gives each muscle its mechanics under the API names, pennation in degrees', () => {
+    const m = muscleState(BICEPS);
+    expect(m).toEqual({
+      name: 'BIClong',
+      length: BICEPS.length,
+      volume: BICEPS.volume,
+      fibre_length: BICEPS.fibreLength,
+      pennation: expect.closeTo((0.05 * 180) / Math.PI, 12),
+      velocity: BICEPS.velocity,
+      active_force: BICEPS.activeForce,
+      passive_force: BICEPS.passiveForce,
+      force: BICEPS.force,
+      moment_arm: BICEPS.momentArm,
+    });
+    expect(muscleState({ ...BICEPS, momentArm: null }).moment_arm, 'no hinge').toBeNull();
+  });
+
+  it('gives the joints with their angles in degrees', () => {
+    expect(jointState({ name: 'elbow', angle: Math.PI / 2 })).toEqual({ name: 'elbow', angle: 90 });
+    const withJoints: ApiHost = { ...host(), muscles: () => [muscleState(BICEPS)], joints: () => [jointState({ name: 'elbow', angle: Math.PI })] };
+    const { state } = stateReply(withJoints);
+    expect(state.joints).toEqual([{ name: 'elbow', angle: 180 }]);
+    expect(state.muscles.map((m) => m.name)).toEqual(['BIClong']);
   });
 });

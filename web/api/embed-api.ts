@@ -11,8 +11,43 @@
 import { errorMessage } from '../errors';
 import { allParams, applyParams } from '../link';
 import { effectiveHidden, hideParts, showParts, unknownParts, type PartInfo } from '../parts';
+import type { Joint, MuscleReadout } from '../render-protocol';
 import type { Store, ViewState } from '../state';
-import { PROTOCOL, type Command, type CommandId, type FromViewer, type MuscleState, type Params, type Reply, type StateReply, type ViewerEvent } from './messages';
+import {
+  PROTOCOL,
+  type Command,
+  type CommandId,
+  type FromViewer,
+  type JointState,
+  type MuscleState,
+  type Params,
+  type Reply,
+  type StateReply,
+  type ViewerEvent,
+} from './messages';
+
+const DEGREES = 180 / Math.PI;
+
+/** A muscle's readout as the API gives it: named in snake case, pennation in degrees. */
+export function muscleState(m: Readonly<MuscleReadout>): MuscleState {
+  return {
+    name: m.name,
+    length: m.length,
+    volume: m.volume,
+    fibre_length: m.fibreLength,
+    pennation: m.pennation * DEGREES,
+    velocity: m.velocity,
+    active_force: m.activeForce,
+    passive_force: m.passiveForce,
+    force: m.force,
+    moment_arm: m.momentArm,
+  };
+}
+
+/** A joint as the API gives it, its angle in degrees. */
+export function jointState(joint: Readonly<Joint>): JointState {
+  return { name: joint.name, angle: joint.angle * DEGREES };
+}
 
 export interface ApiHost {
   store: Store;
@@ -20,7 +55,10 @@ export interface ApiHost {
   afterDraw(callback: () => void): void;
   /** Calls `listener` after every frame drawn, with the frame shown and whether it was a preview. */
   onDraw(listener: (frame: number, preview: boolean) => void): void;
+  /** The muscles of the frame shown. */
   muscles(): MuscleState[];
+  /** The joints of the frame shown. */
+  joints(): JointState[];
   /** The parts of the model shown, by id. */
   parts(): readonly PartInfo[];
   /** Calls `listener` with each part the user selects (null: the selection cleared). */
@@ -57,6 +95,7 @@ export function stateReply(host: ApiHost): StateReply {
       frames: s.frames,
       playing: s.play,
       muscles: host.muscles(),
+      joints: host.joints(),
       selection: s.select,
       hidden: effectiveHidden(s, parts),
       labels: s.labels,
@@ -200,9 +239,12 @@ export class EmbedApi {
     if (window.parent !== window) announce({ window: window.parent, origin: '*' }, { type: 'ready' });
   }
 
-  /** Tells every page that has spoken to the viewer which frame is now shown. */
+  /** Tells every page that has spoken to the viewer which frame is now shown, and its muscles and joints. */
   #announceFrame(frame: number): void {
-    for (const peer of this.#peers) announce(peer, { type: 'frame', frame, frames: this.#host.store.state.frames });
+    if (this.#peers.length === 0) return;
+    const host = this.#host;
+    const event: ViewerEvent = { type: 'frame', frame, frames: host.store.state.frames, muscles: host.muscles(), joints: host.joints() };
+    for (const peer of this.#peers) announce(peer, event);
   }
 
   #receive(event: MessageEvent): void {

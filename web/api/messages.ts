@@ -113,15 +113,38 @@ export type Command =
 /** A command as a host posts it. */
 export type ToViewer = Command & { myomorph: typeof PROTOCOL; id?: CommandId };
 
-/** One muscle at the shown frame, in SI units. */
+/**
+ * One muscle at the shown frame, in SI units but for angles (degrees) and what is normalised to
+ * the muscle's optimal fibre length l0.
+ */
 export interface MuscleState {
   name: string;
-  /** Metres. */
+  /** The musculotendon length, origin to insertion with the tendons (metres). */
   length: number;
-  /** Cubic metres. */
+  /** What the muscle's bellies enclose together (cubic metres). */
   volume: number;
-  /** Newtons. */
+  /** Fibre length over optimal fibre length. */
+  fibre_length: number;
+  /** The angle between the fibres and the tendon (degrees). */
+  pennation: number;
+  /** Fibre velocity in optimal fibre lengths per second, negative while shortening; 0 with `duration=0`. */
+  velocity: number;
+  /** The fibres' active force along the tendon (newtons). */
+  active_force: number;
+  /** The fibres' passive force along the tendon (newtons). */
+  passive_force: number;
+  /** Active and passive together (newtons). */
   force: number;
+  /** −dL/dθ about the hinge (metres), positive for a muscle that flexes it; null for a model without one. */
+  moment_arm: number | null;
+}
+
+/** A joint of the model at the shown frame: the elbow of the `arm` preset. */
+export interface JointState {
+  /** The model's name for it (`elbow`). */
+  name: string;
+  /** Its angle in degrees, 0 with the arm straight, growing as it flexes. */
+  angle: number;
 }
 
 /** One part of the model shown. */
@@ -140,6 +163,8 @@ export interface ViewerState {
   frames: number;
   playing: boolean;
   muscles: MuscleState[];
+  /** The model's joints; empty for a model without one. */
+  joints: JointState[];
   /** The selected part's name, or null. */
   selection: string | null;
   /** The names of the parts not drawn: those hidden, and with a part isolated every other. */
@@ -178,11 +203,16 @@ export interface ReadyEvent {
   type: 'ready';
 }
 
-/** Sent whenever the shown frame changes, to every window that has sent a command. */
+/**
+ * Sent whenever the shown frame changes, to every window that has sent a command, with the
+ * muscles and joints of that frame as `getState` gives them.
+ */
 export interface FrameEvent {
   type: 'frame';
   frame: number;
   frames: number;
+  muscles: MuscleState[];
+  joints: JointState[];
 }
 
 /**

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import limits from '../limits.json';
+import type { MomentCurves } from '../render-protocol';
 import { frameSize, ModelOnScreen, type OpeningModel } from './drawing';
 
 describe('frameSize', () => {
@@ -20,7 +21,7 @@ describe('frameSize', () => {
 
 describe('the model on screen', () => {
   const shown: string[] = [];
-  const model = (serial: number, name: string): OpeningModel => ({ serial, name, onShown: () => shown.push(name) });
+  const model = (serial: number, name: string): OpeningModel => ({ serial, name, curves: null, onShown: () => shown.push(name) });
 
   it('is a model opened from the first frame that shows it, not before', () => {
     const screen = new ModelOnScreen();
@@ -43,6 +44,19 @@ describe('the model on screen', () => {
     expect(screen.drawn(3).map((m) => m.name)).toEqual(['a.obj', 'b.obj']);
     expect(screen.name).toBe('b.obj');
     expect(screen.drawn(4).map((m) => m.name)).toEqual(['c.obj']);
+  });
+
+  it('gives the curves of the model a frame shows, not of one opened after it', () => {
+    const screen = new ModelOnScreen();
+    const curves: MomentCurves = { joint: 'elbow', angles: [0, 1], muscles: [], netMoment: [0, 0] };
+    screen.opened({ ...model(1, 'arm'), curves });
+    screen.drawn(1);
+    expect(screen.shown).toEqual({ name: 'arm', curves });
+    screen.opened(model(2, 'fusiform'));
+    screen.drawn(1);
+    expect(screen.shown.curves, 'the arm is still on screen').toBe(curves);
+    screen.drawn(2);
+    expect(screen.shown).toEqual({ name: 'fusiform', curves: null });
   });
 
   it('says at once when a frame of the model opened has been drawn already', () => {

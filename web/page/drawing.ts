@@ -15,10 +15,10 @@
 import type { Engine } from '../engine';
 import { FrameScheduler } from '../frame-scheduler';
 import type { Translate } from '../i18n';
-import type { FrameReport, OpenedModel } from '../render-protocol';
+import type { FrameReport, MomentCurves, OpenedModel } from '../render-protocol';
 import { LIMITS, type Store, type ViewState } from '../state';
 import type { ModelParts } from './parts';
-import { ReadoutsView } from './readouts';
+import { ReadoutsView, type ShownModel } from './readouts';
 
 /** While changes keep coming this recently, slow antialiased frames are previewed without it. */
 const PREVIEW_MS = 200;
@@ -57,10 +57,11 @@ function describe(state: Readonly<ViewState>, modelName: string, parts: ModelPar
   return selected ? `${described} ${t('describeSelected', { part: parts.text(selected).name })}` : described;
 }
 
-/** A model opened: its serial and name, and what to do when a frame first shows it. */
+/** A model opened: its serial, name and curves against its joint's angle, and what to do when a frame first shows it. */
 export interface OpeningModel {
   serial: number;
   name: string;
+  curves: MomentCurves | null;
   onShown(): void;
 }
 
@@ -70,8 +71,8 @@ export interface OpeningModel {
  * before, however its opening and the frames in flight interleave.
  */
 export class ModelOnScreen {
-  /** The model the last frame showed: its serial, and the name of the latest opened up to it. */
-  #shown = { serial: 0, name: '' };
+  /** The model the last frame showed: its serial, and the name and curves of the latest opened up to it. */
+  #shown: { serial: number } & ShownModel = { serial: 0, name: '', curves: null };
   /** Models opened and not yet drawn, oldest first. */
   #opening: OpeningModel[] = [];
 
@@ -80,13 +81,19 @@ export class ModelOnScreen {
     return this.#shown.name;
   }
 
+  /** The model on screen: its name and curves. */
+  get shown(): ShownModel {
+    const { name, curves } = this.#shown;
+    return { name, curves };
+  }
+
   /** Notes a model just opened; true when a frame has shown it already, false until one does. */
   opened(model: OpeningModel): boolean {
     if (this.#shown.serial < model.serial) {
       this.#opening.push(model);
       return false;
     }
-    if (this.#shown.serial === model.serial) this.#shown = { ...this.#shown, name: model.name };
+    if (this.#shown.serial === model.serial) this.#shown = { serial: model.serial, name: model.name, curves: model.curves };
     return true;
   }
 
@@ -94,7 +101,8 @@ export class ModelOnScreen {
   drawn(serial: number): OpeningModel[] {
     const shown = this.#opening.filter((model) => model.serial <= serial);
     this.#opening = this.#opening.filter((model) => model.serial > serial);
-    this.#shown = { serial, name: shown.at(-1)?.name ?? this.#shown.name };
+    const latest = shown.at(-1) ?? this.#shown;
+    this.#shown = { serial, name: latest.name, curves: latest.curves };
     return shown;
   }
 }
@@ -205,7 +213,7 @@ export class Drawing {
    * together with that frame's readouts; at once if such a frame has been drawn already.
    */
   showModel(opened: OpenedModel, onShown: () => void): void {
-    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, onShown })) onShown();
+    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, curves: opened.curves, onShown })) onShown();
   }
 
   async #draw(): Promise<void> {
@@ -228,7 +236,7 @@ export class Drawing {
     const name = this.#model.name;
     this.#stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1), build: this.#buildName });
     this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));
-    this.readouts.show(frame.readouts, name, state.select);
+    this.readouts.show(frame, this.#model.shown, state.select);
     for (const model of shown) model.onShown();
   }
 

@@ -1,12 +1,16 @@
 // Readouts that teach: each muscle's length and volume (each with its change from relaxed, under
 // it, which keeps the table narrow enough for the panel) and force at the shown frame, and the Hill
-// force-length curve with the current operating point. The drawing part shows each frame's
-// readouts here as the frame arrives; the readouts panel places the table and the plot. The
-// selected muscle's row is marked, and brought into view in the panel when the selection changes.
+// force-length curve with the current operating point; then the mechanics a lab would read
+// (mechanics.ts) and, for a model with a hinge, force and moment against its angle
+// (moment-plot.ts). The drawing part shows each frame's readouts here as the frame arrives; the
+// readouts panel places them. The selected muscle's row is marked, and brought into view in the
+// panel when the selection changes.
 
 import type { Translate } from '../i18n';
-import type { ForceCurve, MuscleReadout } from '../render-protocol';
+import type { ForceCurve, FrameReport, Joint, MomentCurves, MuscleReadout } from '../render-protocol';
 import { h } from '../ui/dom';
+import { MechanicsView } from './mechanics';
+import { MomentPlot } from './moment-plot';
 
 function signedPercent(now: number, relaxed: number): string {
   if (relaxed === 0) return '—';
@@ -97,9 +101,9 @@ function drawForcePlot(canvas: HTMLCanvasElement, curve: ForceCurve, muscles: re
 }
 
 /** A sentence describing the plot, for screen readers. */
-function describeForcePlot(muscles: readonly MuscleReadout[]): string {
+function describeForcePlot(muscles: readonly MuscleReadout[], t: Translate): string {
   return muscles
-    .map((m) => `${m.name}: fibre length ${m.fibreLength.toFixed(2)} of optimal, ${m.force.toFixed(0)} N of ${m.maxForce.toFixed(0)} N`)
+    .map((m) => t('describeForcePoint', { muscle: m.name, length: m.fibreLength.toFixed(2), force: m.force.toFixed(0), max: m.maxForce.toFixed(0) }))
     .join('; ');
 }
 
@@ -118,19 +122,35 @@ function revealInScrollBox(row: HTMLElement): void {
   else if (rowBox.bottom > boxBox.bottom) box.scrollTop += rowBox.bottom - boxBox.bottom;
 }
 
-/** The readouts table and force plot, showing the readouts of the frame last drawn. */
+/** The model a frame shows, as the readouts need it: its name and its curves against the joint's angle. */
+export interface ShownModel {
+  name: string;
+  curves: MomentCurves | null;
+}
+
+/** The readouts table and force plot, the mechanics table and the moment plot, showing the frame last drawn. */
 export class ReadoutsView {
   readonly table = h('table', { id: 'readouts', class: 'readouts' });
   readonly plot = h('canvas', { id: 'force-plot', class: 'force-plot', width: '320', height: '180', role: 'img' });
+  readonly #mechanics: MechanicsView;
+  readonly #moments: MomentPlot;
   readonly #curve: ForceCurve;
   readonly #t: Translate;
   #shown: readonly MuscleReadout[] = [];
+  #joints: readonly Joint[] = [];
   /** The muscle whose row was last brought into view, while it stays selected. */
   #revealed: string | null = null;
 
   constructor(curve: ForceCurve, t: Translate) {
     this.#curve = curve;
     this.#t = t;
+    this.#mechanics = new MechanicsView(t);
+    this.#moments = new MomentPlot(t);
+  }
+
+  /** Everything the readouts panel places, in order. */
+  get elements(): HTMLElement[] {
+    return [this.table, this.plot, this.#mechanics.element, this.#moments.element];
   }
 
   /** The readouts shown. */
@@ -138,10 +158,17 @@ export class ReadoutsView {
     return this.#shown;
   }
 
-  /** Shows `muscles`, the readouts of a frame of the model named `modelName`, marking the muscle `selected`. */
-  show(muscles: readonly MuscleReadout[], modelName: string, selected: string | null): void {
+  /** The joints of the frame shown (angles in radians). */
+  get joints(): readonly Joint[] {
+    return this.#joints;
+  }
+
+  /** Shows the readouts of `frame`, a frame of `model`, marking the muscle `selected`. */
+  show(frame: FrameReport, model: ShownModel, selected: string | null): void {
     const t = this.#t;
+    const muscles = frame.readouts;
     this.#shown = muscles;
+    this.#joints = frame.joints;
     renderReadoutTable(this.table, muscles, selected, t);
     // A row not laid out (the panel closed or hidden) is revealed once it is.
     const row = this.table.querySelector<HTMLElement>('tr.selected');
@@ -151,6 +178,8 @@ export class ReadoutsView {
       this.#revealed = selected;
     }
     drawForcePlot(this.plot, this.#curve, muscles, t);
-    this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: modelName })}. ${describeForcePlot(muscles)}`);
+    this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: model.name })}. ${describeForcePlot(muscles, t)}`);
+    this.#mechanics.show(muscles, frame.joints, frame.netMoment, selected);
+    this.#moments.show(model.curves, frame.joints, selected);
   }
 }

@@ -27,7 +27,7 @@ export interface PanelParts {
   modelLabel: HTMLElement;
   /** The filmstrip (page/filmstrip.ts). */
   filmstrip: HTMLElement;
-  /** The readouts table and force plot (page/readouts.ts). */
+  /** The readouts table and force plot, the mechanics table and the moment plot (page/readouts.ts). */
   readouts: readonly HTMLElement[];
   /** The buttons that record a video (page/video.ts). */
   videoButtons: readonly HTMLButtonElement[];

@@ -1,5 +1,6 @@
-// The readouts panel: each muscle's length, volume and force, and the force-length plot. The
-// drawing part (page/drawing.ts) fills them with every frame it draws; this panel only places them.
+// The readouts panel: each muscle's length, volume and force, the force-length plot, the
+// mechanics table and the plot of force and moment against the joint's angle. The drawing part
+// (page/drawing.ts) fills them with every frame it draws; this panel only places them.
 
 import type { Translate } from '../../i18n';
 import { panel, type Control } from '../dom';
