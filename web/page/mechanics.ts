@@ -10,7 +10,7 @@
 
 import type { MessageKey, Translate } from '../i18n';
 import type { Joint, MuscleReadout } from '../render-protocol';
-import { h } from '../ui/dom';
+import { h, partRowAttributes } from '../ui/dom';
 
 /** One column: its header, the field it shows (the embedding API's name for it), and how. */
 export interface MechanicsColumn {
@@ -81,7 +81,7 @@ function renderTable(table: HTMLTableElement, muscles: readonly MuscleReadout[],
     ...muscles.map((m) =>
       h(
         'tr',
-        m.name === selected ? { 'data-part': m.name, class: 'selected', 'aria-current': 'true' } : { 'data-part': m.name },
+        partRowAttributes(m.name, selected),
         h('th', { scope: 'row' }, m.name),
         ...columns.map((c) => h('td', { 'data-field': c.field }, formatReading(c.value(m), c.digits))),
       ),

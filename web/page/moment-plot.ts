@@ -13,7 +13,7 @@
 import type { Translate } from '../i18n';
 import { extent, niceTicks, valueAt } from '../moment-curves';
 import type { Joint, MomentCurve, MomentCurves } from '../render-protocol';
-import { h } from '../ui/dom';
+import { h, partRowAttributes } from '../ui/dom';
 import { formatReading, jointName } from './mechanics';
 
 const DEGREES = 180 / Math.PI;
@@ -246,7 +246,7 @@ function renderLegend(legend: HTMLElement, curves: MomentCurves, selected: strin
   const muscles = curves.muscles.map((m, i) =>
     h(
       'li',
-      m.name === selected ? { 'data-part': m.name, class: 'selected' } : { 'data-part': m.name },
+      partRowAttributes(m.name, selected, false),
       lineSample(muscleColour(i), []),
       ...(m.reference ? [referenceSample(muscleColour(i))] : []),
       m.name,

@@ -8,7 +8,7 @@
 
 import type { Translate } from '../i18n';
 import type { ForceCurve, FrameReport, Joint, MomentCurves, MuscleReadout } from '../render-protocol';
-import { h } from '../ui/dom';
+import { h, partRowAttributes } from '../ui/dom';
 import { MechanicsView } from './mechanics';
 import { MomentPlot } from './moment-plot';
 
@@ -31,7 +31,7 @@ function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleRea
     ...muscles.map((m) =>
       h(
         'tr',
-        m.name === selected ? { 'data-part': m.name, class: 'selected', 'aria-current': 'true' } : { 'data-part': m.name },
+        partRowAttributes(m.name, selected),
         h('th', { scope: 'row' }, m.name),
         h('td', {}, `${(m.length * 100).toFixed(2)} cm`, h('br'), h('small', {}, signedPercent(m.length, m.relaxedLength))),
         h('td', {}, `${(m.volume * 1e6).toFixed(2)} cm³`, h('br'), h('small', {}, signedPercent(m.volume, m.relaxedVolume))),

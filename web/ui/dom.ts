@@ -178,3 +178,12 @@ export function icon(name: keyof typeof ICONS): SVGSVGElement {
   svg.append(path);
   return svg;
 }
+
+/**
+ * Attributes of a row or list item that stands for one part: `data-part` names it, and the
+ * selected part's row is marked for styling and, where `current`, for assistive technology.
+ */
+export function partRowAttributes(name: string, selected: string | null, current = true): Record<string, string> {
+  if (name !== selected) return { 'data-part': name };
+  return current ? { 'data-part': name, class: 'selected', 'aria-current': 'true' } : { 'data-part': name, class: 'selected' };
+}

@@ -18,7 +18,7 @@ use glam::{DMat3, DQuat, DVec3};
 use crate::force::{Fibres, ForceParams, MuscleForce};
 
 /// The elbow's range in arm26 (`r_elbow_flex`), 0 to 2.26892803 rad (130°).
-pub const ELBOW_RANGE: f64 = 2.268_928_03;
+pub const ARM26_ELBOW_RANGE: f64 = 2.268_928_03;
 
 /// The humerus's origin (the shoulder) in the ground frame.
 const SHOULDER: DVec3 = DVec3::new(-0.017545, 0.993, 0.17);
@@ -33,7 +33,7 @@ const TRI_RADIUS: f64 = 0.016;
 
 /// The body a path point is fixed to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Body {
+pub enum Arm26Body {
     /// The ground (the scapula and clavicle in arm26).
     Ground,
     /// `r_humerus`.
@@ -44,7 +44,7 @@ pub enum Body {
 
 /// One of arm26's Thelen2003 muscles.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Muscle {
+pub struct Arm26Muscle {
     /// arm26's name for it.
     pub name: &'static str,
     /// `max_isometric_force` (N).
@@ -57,14 +57,14 @@ pub struct Muscle {
     pub pennation: f64,
     /// Whether its path wraps the `TRI` cylinder.
     pub wraps: bool,
-    points: &'static [(Body, [f64; 3])],
+    points: &'static [(Arm26Body, [f64; 3])],
 }
 
-use Body::{Forearm, Ground, Humerus};
+use Arm26Body::{Forearm, Ground, Humerus};
 
 /// The six muscles, in arm26's order.
-pub const MUSCLES: [Muscle; 6] = [
-    Muscle {
+pub const ARM26_MUSCLES: [Arm26Muscle; 6] = [
+    Arm26Muscle {
         name: "TRIlong",
         max_force: 798.52,
         optimal_fibre_length: 0.134,
@@ -79,7 +79,7 @@ pub const MUSCLES: [Muscle; 6] = [
             (Forearm, [-0.0219, 0.01046, -0.00078]),
         ],
     },
-    Muscle {
+    Arm26Muscle {
         name: "TRIlat",
         max_force: 624.3,
         optimal_fibre_length: 0.1138,
@@ -94,7 +94,7 @@ pub const MUSCLES: [Muscle; 6] = [
             (Forearm, [-0.0219, 0.01046, -0.00078]),
         ],
     },
-    Muscle {
+    Arm26Muscle {
         name: "TRImed",
         max_force: 624.3,
         optimal_fibre_length: 0.1138,
@@ -109,7 +109,7 @@ pub const MUSCLES: [Muscle; 6] = [
             (Forearm, [-0.0219, 0.01046, -0.00078]),
         ],
     },
-    Muscle {
+    Arm26Muscle {
         name: "BIClong",
         max_force: 624.3,
         optimal_fibre_length: 0.1157,
@@ -128,7 +128,7 @@ pub const MUSCLES: [Muscle; 6] = [
             (Forearm, [0.00751, -0.04839, 0.02179]),
         ],
     },
-    Muscle {
+    Arm26Muscle {
         name: "BICshort",
         max_force: 435.56,
         optimal_fibre_length: 0.1321,
@@ -144,7 +144,7 @@ pub const MUSCLES: [Muscle; 6] = [
             (Forearm, [0.00751, -0.04839, 0.02179]),
         ],
     },
-    Muscle {
+    Arm26Muscle {
         name: "BRA",
         max_force: 987.26,
         optimal_fibre_length: 0.0858,
@@ -159,12 +159,12 @@ pub const MUSCLES: [Muscle; 6] = [
 ];
 
 /// arm26's muscle of this name.
-pub fn muscle(name: &str) -> Option<&'static Muscle> {
-    MUSCLES.iter().find(|m| m.name == name)
+pub fn arm26_muscle(name: &str) -> Option<&'static Arm26Muscle> {
+    ARM26_MUSCLES.iter().find(|m| m.name == name)
 }
 
 /// A point of a body, in the humerus frame with the elbow at `elbow` radians.
-fn in_humerus(body: Body, point: DVec3, elbow: f64) -> DVec3 {
+fn in_humerus(body: Arm26Body, point: DVec3, elbow: f64) -> DVec3 {
     match body {
         Ground => point - SHOULDER,
         Humerus => point,
@@ -207,7 +207,7 @@ fn wrapped_segment(p: DVec3, q: DVec3) -> Option<f64> {
     Some((tangents + r * around).hypot(qz - pz))
 }
 
-impl Muscle {
+impl Arm26Muscle {
     /// The musculotendon length (m) with the elbow at `elbow` radians.
     pub fn length(&self, elbow: f64) -> f64 {
         let point = |i: usize| {
@@ -261,31 +261,32 @@ impl Muscle {
     }
 }
 
+/// arm26's reference values for each muscle, as issue 12 gives them (computed from arm26's path
+/// points, joint axes and the TRI cylinder, which this module reproduces):
+/// ΔL 0→90° and 0→130° (cm), the moment arm at 90° (cm), l_f/l0 at 0°, and the forces at
+/// 0°, 90° and 130° (N, rigid tendon, full activation).
+pub const ARM26_TABLE: [(&str, [f64; 4], [f64; 3]); 6] = [
+    ("TRIlong", [3.47, 4.85, -1.99, 1.03], [784.0, 754.0, 763.0]),
+    ("TRIlat", [3.47, 4.85, -1.99, 0.62], [455.0, 608.0, 619.0]),
+    ("TRImed", [3.47, 4.85, -1.99, 0.58], [422.0, 596.0, 617.0]),
+    ("BIClong", [-5.09, -8.39, 4.88, 1.29], [597.0, 596.0, 425.0]),
+    (
+        "BICshort",
+        [-5.09, -8.39, 4.88, 1.13],
+        [432.0, 383.0, 262.0],
+    ),
+    ("BRA", [-2.50, -4.14, 2.27, 1.09], [986.0, 913.0, 730.0]),
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The issue's table, computed from arm26's path points, joint axes and the TRI cylinder:
-    /// ΔL 0→90° and 0→130° (cm), the moment arm at 90° (cm), l_f/l0 at 0°, and the forces at
-    /// 0°, 90° and 130° (N, rigid tendon, full activation).
-    const TABLE: [(&str, [f64; 4], [f64; 3]); 6] = [
-        ("TRIlong", [3.47, 4.85, -1.99, 1.03], [784.0, 754.0, 763.0]),
-        ("TRIlat", [3.47, 4.85, -1.99, 0.62], [455.0, 608.0, 619.0]),
-        ("TRImed", [3.47, 4.85, -1.99, 0.58], [422.0, 596.0, 617.0]),
-        ("BIClong", [-5.09, -8.39, 4.88, 1.29], [597.0, 596.0, 425.0]),
-        (
-            "BICshort",
-            [-5.09, -8.39, 4.88, 1.13],
-            [432.0, 383.0, 262.0],
-        ),
-        ("BRA", [-2.50, -4.14, 2.27, 1.09], [986.0, 913.0, 730.0]),
-    ];
-
     #[test]
     fn this_computation_of_arm26_reproduces_the_issues_table() {
         let deg = |d: f64| d.to_radians();
-        for (name, [d90, d130, arm90, fibre0], forces) in TABLE {
-            let m = muscle(name).unwrap();
+        for (name, [d90, d130, arm90, fibre0], forces) in ARM26_TABLE {
+            let m = arm26_muscle(name).unwrap();
             let got = [
                 100.0 * (m.length(deg(90.0)) - m.length(0.0)),
                 100.0 * (m.length(deg(130.0)) - m.length(0.0)),
@@ -315,20 +316,24 @@ mod tests {
 
     #[test]
     fn the_triceps_wrap_the_cylinder_and_the_elbow_range_is_130_degrees() {
-        assert!((ELBOW_RANGE.to_degrees() - 130.0).abs() < 1e-6);
-        let tri = muscle("TRIlong").unwrap();
+        assert!((ARM26_ELBOW_RANGE.to_degrees() - 130.0).abs() < 1e-6);
+        let tri = arm26_muscle("TRIlong").unwrap();
         let straight: f64 = (1..tri.points.len())
             .map(|i| {
                 let at = |j: usize| {
-                    in_humerus(tri.points[j].0, DVec3::from(tri.points[j].1), ELBOW_RANGE)
+                    in_humerus(
+                        tri.points[j].0,
+                        DVec3::from(tri.points[j].1),
+                        ARM26_ELBOW_RANGE,
+                    )
                 };
                 at(i - 1).distance(at(i))
             })
             .sum();
         assert!(
-            tri.length(ELBOW_RANGE) > straight + 1e-3,
+            tri.length(ARM26_ELBOW_RANGE) > straight + 1e-3,
             "the flexed triceps does not wrap: {} m against {straight} m straight",
-            tri.length(ELBOW_RANGE)
+            tri.length(ARM26_ELBOW_RANGE)
         );
     }
 }

@@ -56,8 +56,7 @@ mod bench_scenes;
 mod reference_scenes;
 
 pub use arm26::{
-    muscle as arm26_muscle, Body as Arm26Body, Muscle as Arm26Muscle,
-    ELBOW_RANGE as ARM26_ELBOW_RANGE, MUSCLES as ARM26_MUSCLES,
+    arm26_muscle, Arm26Body, Arm26Muscle, ARM26_ELBOW_RANGE, ARM26_MUSCLES, ARM26_TABLE,
 };
 pub use camera::{ndc_to_pixel, pixel_to_ndc, Camera, Projection};
 pub use contraction::{BellyShape, Contraction, ContractionKind};

@@ -183,7 +183,7 @@ pub(crate) fn moment_curves(
             moment_arm: Vec::new(),
             moment: Vec::new(),
             fibre_length: Vec::new(),
-            reference: arm26::muscle(&muscle.name).map(|m| reference(m, &angles)),
+            reference: arm26::arm26_muscle(&muscle.name).map(|m| reference(m, &angles)),
         };
         let failed = |message: String| (muscle.name.clone(), message);
         for &angle in &angles {
@@ -210,7 +210,7 @@ pub(crate) fn moment_curves(
 }
 
 /// arm26's curve for `muscle` at `angles`.
-fn reference(muscle: &arm26::Muscle, angles: &[f64]) -> ReferenceCurve {
+fn reference(muscle: &arm26::Arm26Muscle, angles: &[f64]) -> ReferenceCurve {
     let mut curve = ReferenceCurve {
         source: "OpenSim arm26 (opensim-models, Models/Arm26/arm26.osim), rigid tendon",
         force: Vec::new(),

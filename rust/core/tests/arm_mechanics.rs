@@ -7,23 +7,8 @@
 
 use myomorph_core::{
     arm26_muscle, preset_json, Animation, ContractionKind, FrameMode, Model, MuscleReadout,
-    PosedScene, Settings, ARM26_ELBOW_RANGE,
+    PosedScene, Settings, ARM26_ELBOW_RANGE, ARM26_TABLE,
 };
-
-/// ΔL 0→90° and 0→130° (cm), the moment arm at 90° (cm), l_f/l0 at 0°, and the force at 0°,
-/// 90° and 130° (N): the table.
-const TABLE: [(&str, [f64; 4], [f64; 3]); 6] = [
-    ("TRIlong", [3.47, 4.85, -1.99, 1.03], [784.0, 754.0, 763.0]),
-    ("TRIlat", [3.47, 4.85, -1.99, 0.62], [455.0, 608.0, 619.0]),
-    ("TRImed", [3.47, 4.85, -1.99, 0.58], [422.0, 596.0, 617.0]),
-    ("BIClong", [-5.09, -8.39, 4.88, 1.29], [597.0, 596.0, 425.0]),
-    (
-        "BICshort",
-        [-5.09, -8.39, 4.88, 1.13],
-        [432.0, 383.0, 262.0],
-    ),
-    ("BRA", [-2.50, -4.14, 2.27, 1.09], [986.0, 913.0, 730.0]),
-];
 
 /// The arm's readouts every 10° from 0° to 130°, quasi-static at full activation.
 fn sweep() -> Vec<Vec<MuscleReadout>> {
@@ -85,7 +70,7 @@ fn the_elbow_ranges_over_arm26s_130_degrees() {
 fn length_changes_moment_arms_and_fibre_lengths_match_arm26_within_ten_percent() {
     let frames = sweep();
     let mut wrong = Vec::new();
-    for (name, [d90, d130, arm90, fibre0], _) in TABLE {
+    for (name, [d90, d130, arm90, fibre0], _) in ARM26_TABLE {
         let at = |frame| readout(&frames, frame, name);
         let checks = [
             ("ΔL 0→90° (cm)", 100.0 * (at(9).length - at(0).length), d90),
@@ -114,7 +99,7 @@ fn length_changes_moment_arms_and_fibre_lengths_match_arm26_within_ten_percent()
 fn forces_at_0_90_and_130_degrees_match_arm26_within_ten_percent() {
     let frames = sweep();
     let mut wrong = Vec::new();
-    for (name, _, forces) in TABLE {
+    for (name, _, forces) in ARM26_TABLE {
         for (frame, want) in [0, 9, 13].into_iter().zip(forces) {
             let got = readout(&frames, frame, name).force;
             wrong.extend(within(
@@ -134,7 +119,7 @@ fn moment_arms_follow_arm26s_over_the_whole_range() {
     // arm26's cylinder near 40°, where the fitted path turns a little later.
     let frames = sweep();
     let mut wrong = Vec::new();
-    for (name, ..) in TABLE {
+    for (name, ..) in ARM26_TABLE {
         let reference = arm26_muscle(name).unwrap();
         for frame in 0..14 {
             let angle = (10.0 * frame as f64).to_radians();

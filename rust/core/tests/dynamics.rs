@@ -2,26 +2,14 @@
 //! Thelen's force-velocity curve, and activation follows an isometric ramp of tension with
 //! Thelen's first-order lag. A duration of 0 is quasi-static.
 
-use myomorph_core::{
-    force_velocity, preset_json, Animation, ContractionKind, FrameMode, Model, MuscleReadout,
-    PosedScene, Settings,
-};
+use myomorph_core::{force_velocity, ContractionKind, MuscleReadout, PosedScene};
+
+mod common;
+
+use common::arm_animation;
 
 fn frames(kind: ContractionKind, frames: usize, duration: f64) -> Vec<Vec<MuscleReadout>> {
-    let model = Model::from_json(preset_json("arm").unwrap()).unwrap();
-    let animation = Animation::new(
-        &model,
-        Settings {
-            contraction: kind,
-            amount: 1.0,
-            bulge: None,
-            frames,
-            mode: FrameMode::Exact,
-            depth: 1,
-            duration,
-        },
-    )
-    .unwrap();
+    let animation = arm_animation(kind, frames, 1, duration);
     let mut scene = PosedScene::default();
     (0..frames)
         .map(|frame| {

@@ -5,9 +5,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use myomorph_core::{
-    ContractionKindParam, LightParam, ModeParam, Session, ShadingParam, ViewParams,
-};
+use myomorph_core::{Session, ShadingParam, ViewParams};
+
+mod common;
+
+use common::view_params;
 
 struct Counting;
 
@@ -44,29 +46,14 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 
 fn params(frame: u32, shading: ShadingParam, yaw: f32) -> ViewParams {
     ViewParams {
-        kind: ContractionKindParam::Isotonic,
-        degree: 1.0,
-        k: 1.5,
-        frames: 8,
         frame,
-        mode: ModeParam::Exact,
         shading,
-        depth: 3,
         aa: true,
         striation: true,
         wire: true,
         cam: [yaw, 10.0, 0.6, 0.0, 0.05, 0.0],
-        pos: [0.0; 3],
         rot: [0.0, 0.0, 5.0],
-        ambient: 0.15,
-        lights: vec![LightParam {
-            position: [0.1, 0.2, 0.3],
-            intensity: 1.0,
-            colour: 0xffffff,
-        }],
-        selection: None,
-        hidden: Vec::new(),
-        duration: 1.0,
+        ..view_params(8, 3)
     }
 }
 

@@ -1,35 +1,17 @@
 //! A course points at one part: the session says which part each pixel shows, draws the selected
 //! one tinted, leaves hidden ones out, and anchors each muscle's label on its belly.
 
-use myomorph_core::{
-    ContractionKindParam, LightParam, ModeParam, PartRole, Session, ShadingParam, ViewParams,
-};
+use myomorph_core::{PartRole, Session, ViewParams};
+
+mod common;
+
+use common::view_params;
 
 fn params(aa: bool) -> ViewParams {
     ViewParams {
-        kind: ContractionKindParam::Isotonic,
-        degree: 1.0,
-        k: 1.5,
-        frames: 10,
         frame: 4,
-        mode: ModeParam::Exact,
-        shading: ShadingParam::Phong,
-        depth: 3,
         aa,
-        striation: false,
-        wire: false,
-        cam: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        pos: [0.0; 3],
-        rot: [0.0; 3],
-        ambient: 0.15,
-        lights: vec![LightParam {
-            position: [0.1, 0.2, 0.3],
-            intensity: 1.0,
-            colour: 0xffffff,
-        }],
-        selection: None,
-        hidden: Vec::new(),
-        duration: 1.0,
+        ..view_params(10, 3)
     }
 }
 

@@ -3,26 +3,14 @@
 //! arm's whole flexion.
 
 use myomorph_core::glam::{DVec3, Vec3};
-use myomorph_core::{
-    preset_json, Animation, ContractionKind, FrameMode, Model, Owner, PartKind, PosedPart,
-    PosedScene, Settings,
-};
+use myomorph_core::{Animation, ContractionKind, Owner, PartKind, PosedPart, PosedScene};
+
+mod common;
+
+use common::arm_animation;
 
 fn arm(depth: u32, frames: usize, kind: ContractionKind) -> Animation {
-    let model = Model::from_json(preset_json("arm").unwrap()).unwrap();
-    Animation::new(
-        &model,
-        Settings {
-            contraction: kind,
-            amount: 1.0,
-            bulge: None,
-            frames,
-            mode: FrameMode::Exact,
-            depth,
-            duration: 0.0,
-        },
-    )
-    .unwrap()
+    arm_animation(kind, frames, depth, 0.0)
 }
 
 fn bellies(scene: &PosedScene, muscle: usize) -> Vec<&PosedPart> {

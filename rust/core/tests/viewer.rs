@@ -2,40 +2,14 @@
 //! without losing what was shown.
 
 use myomorph_core::MeshUnits;
-use myomorph_core::{
-    ContractionKindParam, LightParam, ModeParam, Session, ShadingParam, ViewParams,
-};
+use myomorph_core::{ContractionKindParam, Session, ViewParams};
 
 mod common;
 
-use common::fixture;
+use common::{fixture, view_params};
 
 fn params() -> ViewParams {
-    ViewParams {
-        kind: ContractionKindParam::Isotonic,
-        degree: 1.0,
-        k: 1.5,
-        frames: 10,
-        frame: 9,
-        mode: ModeParam::Exact,
-        shading: ShadingParam::Phong,
-        depth: 3,
-        aa: false,
-        striation: false,
-        wire: false,
-        cam: [0.0, 0.0, 0.3, 0.0, 0.0, 0.0],
-        pos: [0.0; 3],
-        rot: [0.0; 3],
-        ambient: 0.15,
-        lights: vec![LightParam {
-            position: [0.1, 0.2, 0.3],
-            intensity: 1.0,
-            colour: 0xffffff,
-        }],
-        selection: None,
-        hidden: Vec::new(),
-        duration: 1.0,
-    }
+    view_params(10, 3)
 }
 
 fn viewer() -> Session {

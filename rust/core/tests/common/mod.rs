@@ -4,7 +4,10 @@
 
 use std::path::PathBuf;
 
-use myomorph_core::Framebuffer;
+use myomorph_core::{
+    preset_json, Animation, ContractionKind, ContractionKindParam, FrameMode, Framebuffer,
+    LightParam, ModeParam, Model, Settings, ShadingParam, ViewParams,
+};
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -134,4 +137,51 @@ pub fn compare_with_reference(name: &str, fb: &Framebuffer) -> Result<(), String
         max.1,
         first.join(", ")
     ))
+}
+
+/// View parameters as the page sends them: an isotonic contraction to degree 1 over `frames`
+/// frames at `depth`, Phong-shaded and seen from 0.3 m, one white light; tests change what they
+/// are about.
+pub fn view_params(frames: u32, depth: u32) -> ViewParams {
+    ViewParams {
+        kind: ContractionKindParam::Isotonic,
+        degree: 1.0,
+        k: 1.5,
+        frames,
+        frame: frames - 1,
+        mode: ModeParam::Exact,
+        shading: ShadingParam::Phong,
+        depth,
+        aa: false,
+        striation: false,
+        wire: false,
+        cam: [0.0, 0.0, 0.3, 0.0, 0.0, 0.0],
+        pos: [0.0; 3],
+        rot: [0.0; 3],
+        ambient: 0.15,
+        lights: vec![LightParam {
+            position: [0.1, 0.2, 0.3],
+            intensity: 1.0,
+            colour: 0xffffff,
+        }],
+        selection: None,
+        hidden: Vec::new(),
+        duration: 1.0,
+    }
+}
+
+/// The `arm` preset's animation: a contraction of kind `kind` to full degree or tension over
+/// `frames` frames of a contraction lasting `duration` seconds, at `depth`.
+pub fn arm_animation(kind: ContractionKind, frames: usize, depth: u32, duration: f64) -> Animation {
+    let model = Model::from_json(preset_json("arm").unwrap()).unwrap();
+    let settings = Settings {
+        contraction: kind,
+        amount: 1.0,
+        bulge: None,
+        frames,
+        mode: FrameMode::Exact,
+        depth,
+        duration,
+    };
+    Animation::new(&model, settings).unwrap()
 }
