@@ -5,6 +5,9 @@
 //!   subdivision depth 1–7, seen in three-quarter view at 900×900, flat shaded, one light.
 //! - `arm`: the `arm` preset at depth 5, about 200,000 triangles, at 1280×720, Phong shaded,
 //!   three lights.
+//! - `arm-retina`: the same at 1856×1520, the canvas of a laptop with a device pixel ratio of
+//!   2, as the page draws it while the view moves (no antialiasing); `arm-retina-still`: the
+//!   antialiased still the page draws once the input stops.
 
 use glam::{Mat4, Vec3};
 
@@ -61,14 +64,22 @@ impl BenchScene {
 pub fn bench_scenarios() -> Vec<String> {
     (1..=MAX_DEPTH)
         .map(|d| format!("report-depth-{d}"))
-        .chain(["arm".to_string()])
+        .chain(["arm", "arm-retina", "arm-retina-still"].map(String::from))
         .collect()
 }
 
 /// Builds the named scenario; `None` for an unknown name.
 pub fn bench_scenario(name: &str) -> Option<BenchScene> {
-    if name == "arm" {
-        return Some(arm());
+    match name {
+        "arm" => return Some(arm()),
+        "arm-retina" | "arm-retina-still" => {
+            let mut scene = arm();
+            scene.name = name.to_string();
+            (scene.width, scene.height) = (1856, 1520);
+            scene.settings.antialias = name == "arm-retina-still";
+            return Some(scene);
+        }
+        _ => {}
     }
     let depth: u32 = name.strip_prefix("report-depth-")?.parse().ok()?;
     (1..=MAX_DEPTH).contains(&depth).then(|| report(depth))
@@ -168,11 +179,16 @@ mod tests {
                     "arm has {} triangles",
                     scene.triangles()
                 );
+                let size = match name.as_str() {
+                    "arm" => (1280, 720),
+                    _ => (1856, 1520),
+                };
                 assert_eq!(
                     (scene.width, scene.height, scene.shading_name()),
-                    (1280, 720, "phong")
+                    (size.0, size.1, "phong")
                 );
                 assert_eq!(scene.settings.lights.len(), 3);
+                assert_eq!(scene.settings.antialias, name == "arm-retina-still");
             }
         }
         assert!(bench_scenario("report-depth-8").is_none() && bench_scenario("nope").is_none());

@@ -1,4 +1,4 @@
-//! Colour and depth buffers, sRGB encoding, and the supersample resolve.
+//! Colour and depth buffers, sRGB encoding, and the multisample resolve.
 //!
 //! Colour is RGBA8 in sRGB, row-major, top row first: the layout a canvas `ImageData` and a PNG
 //! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
@@ -101,12 +101,13 @@ impl Framebuffer {
         }
     }
 
-    /// Width in samples: pixels, unless this is a supersample buffer.
+    /// Width in samples: pixels, unless this is a multisample buffer (four samples a pixel,
+    /// side by side).
     pub fn width(&self) -> u32 {
         self.width
     }
 
-    /// Height in samples: pixels, unless this is a supersample buffer.
+    /// Height in rows: pixels, a multisample buffer's too.
     pub fn height(&self) -> u32 {
         self.height
     }
@@ -122,7 +123,7 @@ impl Framebuffer {
     }
 
     /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first.
-    /// After a supersample resolve, each pixel's part is the one nearest the eye among its
+    /// After a multisample resolve, each pixel's part is the one nearest the eye among its
     /// samples.
     pub fn parts(&self) -> &[u16] {
         &self.parts
@@ -195,44 +196,47 @@ impl Framebuffer {
         }
     }
 
-    /// Averages each `factor`×`factor` block of `samples` in linear light into this buffer,
-    /// which must be `factor` times smaller in each direction. Each pixel takes the part of its
-    /// nearest sample; depth is not resolved.
-    pub fn resolve_from(&mut self, samples: &Framebuffer, factor: u32, tables: &SrgbTables) {
+    /// Averages a multisampled frame down into this one, in linear light: `samples` holds each
+    /// pixel's four samples side by side (it is four times as wide, as tall). The part of a
+    /// pixel is the nearest of its samples' parts. Where the four samples agree, as inside every
+    /// triangle when each is shaded once a pixel, the pixel is theirs and nothing is decoded.
+    pub fn resolve_from(&mut self, samples: &Framebuffer, tables: &SrgbTables) {
         debug_assert_eq!(
             (samples.width, samples.height),
-            (self.width * factor, self.height * factor)
+            (self.width * 4, self.height)
         );
         self.cleared_to = None;
-        let (f, sw) = (factor as usize, samples.width as usize);
-        let scale = 1.0 / (f * f) as f32;
-        for y in 0..self.height as usize {
-            for x in 0..self.width as usize {
-                let mut sum = [0.0f32; 3];
-                let mut alpha = 0u32;
-                let (mut nearest, mut part) = (f32::INFINITY, NO_PART);
-                for sy in 0..f {
-                    let row = (y * f + sy) * sw;
-                    for sx in 0..f {
-                        let j = row + x * f + sx;
-                        let i = j * 4;
-                        let s = &samples.color[i..i + 4];
-                        for c in 0..3 {
-                            sum[c] += tables.decode[s[c] as usize];
-                        }
-                        alpha += s[3] as u32;
-                        if samples.parts[j] != NO_PART && samples.depth[j] < nearest {
-                            (nearest, part) = (samples.depth[j], samples.parts[j]);
-                        }
+        let colours = samples.color.chunks_exact(16);
+        let depths = samples.depth.chunks_exact(4);
+        let parts = samples.parts.chunks_exact(4);
+        let out = self.color.chunks_exact_mut(4).zip(self.parts.iter_mut());
+        for (((c, d), p), (o, part)) in colours.zip(depths).zip(parts).zip(out) {
+            *part = if p[0] == p[1] && p[0] == p[2] && p[0] == p[3] {
+                p[0]
+            } else {
+                let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
+                for k in 0..4 {
+                    if p[k] != NO_PART && d[k] < nearest {
+                        (nearest, found) = (d[k], p[k]);
                     }
                 }
-                self.parts[y * self.width as usize + x] = part;
-                let o = (y * self.width as usize + x) * 4;
-                let linear = Vec3::from_array(sum) * scale;
-                let rgb = tables.encode(linear);
-                self.color[o..o + 3].copy_from_slice(&rgb);
-                self.color[o + 3] = ((alpha + (f * f / 2) as u32) / (f * f) as u32) as u8;
+                found
+            };
+            if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
+                o.copy_from_slice(&c[0..4]);
+                continue;
             }
+            let mut sum = [0.0f32; 3];
+            let mut alpha = 0u32;
+            for s in c.chunks_exact(4) {
+                for k in 0..3 {
+                    sum[k] += tables.decode[s[k] as usize];
+                }
+                alpha += s[3] as u32;
+            }
+            let rgb = tables.encode(Vec3::from_array(sum) * 0.25);
+            o[..3].copy_from_slice(&rgb);
+            o[3] = ((alpha + 2) / 4) as u8;
         }
     }
 }
@@ -439,13 +443,23 @@ mod tests {
     #[test]
     fn resolve_averages_in_linear_light() {
         let tables = SrgbTables::new();
-        let mut samples = Framebuffer::new(2, 2);
+        // Two pixels, their four samples side by side.
+        let mut samples = Framebuffer::new(8, 1);
         samples.clear([0, 0, 0, 255]);
         samples.color[0..4].copy_from_slice(&[255, 255, 255, 255]);
         samples.color[4..8].copy_from_slice(&[255, 255, 255, 255]);
-        let mut out = Framebuffer::new(1, 1);
-        out.resolve_from(&samples, 2, &tables);
+        samples.color[16..32].copy_from_slice(&[7, 8, 9, 255].repeat(4));
+        samples.parts[..4].copy_from_slice(&[3, 3, NO_PART, NO_PART]);
+        samples.depth[..4].copy_from_slice(&[0.5, 0.5, 1.0, 1.0]);
+        samples.parts[4..].copy_from_slice(&[5, 6, 6, 5]);
+        samples.depth[4..].copy_from_slice(&[0.4, 0.3, 0.35, 0.6]);
+        let mut out = Framebuffer::new(2, 1);
+        out.resolve_from(&samples, &tables);
         // Half white, half black is linear 0.5, which is sRGB 188, not 128.
         assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
+        // Four equal samples are the pixel, whatever the tables would round them to.
+        assert_eq!(out.pixel(1, 0), [7, 8, 9, 255]);
+        // A pixel's part is its nearest sample's, never the background's.
+        assert_eq!(out.parts(), [3, 6]);
     }
 }

@@ -31,8 +31,8 @@ pub const MAX_FRAMES: usize = 240;
 pub const MAX_DEPTH: u32 = 7;
 /// Most point lights in a scene.
 pub const MAX_LIGHTS: usize = 8;
-/// Largest output width or height in pixels. With 2×2 supersampling the sample buffer stays
-/// within the rasterizer's fixed-point range.
+/// Largest output width or height in pixels. With 2×2 multisampling the samples' coordinates
+/// stay within the rasterizer's fixed-point range.
 pub const MAX_DIMENSION: u32 = 4096;
 /// Largest mesh file (OBJ, glTF, GLB) Myomorph reads: the page refuses bigger ones before
 /// reading them.

@@ -412,3 +412,98 @@ fn triangles_with_non_finite_vertices_are_dropped() {
         );
     }
 }
+
+/// A belly seen three-quarter on, perspective, filling much of a `width` × `height` frame.
+fn three_quarter_frame(
+    renderer: &mut Renderer,
+    mesh: &Mesh,
+    shading: Shading,
+    antialias: bool,
+) -> Vec<u8> {
+    let camera = Camera {
+        yaw: 0.6,
+        pitch: -0.4,
+        distance: 0.16,
+        ..Camera::default()
+    };
+    let settings = RenderSettings {
+        antialias,
+        model: Mat4::from_rotation_z(0.3),
+        ..settings(shading)
+    };
+    let drawable = Drawable::from_mesh(mesh, Vec3::new(0.58, 0.08, 0.07));
+    renderer.render([drawable], &camera, &settings);
+    renderer.framebuffer().color().to_vec()
+}
+
+/// Each pixel of a frame twice as large averaged 2×2 in linear light, as supersampling does.
+fn averaged(large: &[u8], width: usize, height: usize) -> Vec<u8> {
+    let linear = |s: u8| {
+        let s = s as f64 / 255.0;
+        if s <= 0.040_45 {
+            s / 12.92
+        } else {
+            ((s + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let mut out = vec![0; width * height * 4];
+    for y in 0..height {
+        for x in 0..width {
+            for c in 0..4 {
+                let mut sum = 0.0;
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let s = large[((2 * y + dy) * width * 2 + 2 * x + dx) * 4 + c];
+                    sum += if c == 3 { s as f64 / 255.0 } else { linear(s) };
+                }
+                let mean = sum / 4.0;
+                let encoded = if c == 3 {
+                    mean
+                } else {
+                    if mean <= 0.003_130_8 {
+                        12.92 * mean
+                    } else {
+                        1.055 * mean.powf(1.0 / 2.4) - 0.055
+                    }
+                };
+                out[(y * width + x) * 4 + c] = (encoded * 255.0).round() as u8;
+            }
+        }
+    }
+    out
+}
+
+/// Multisampling decides coverage and depth at the samples supersampling would shade, so a
+/// flat-shaded antialiased frame (one colour a triangle) is the 2×2 average of the same frame
+/// drawn twice as large, to the rounding of the sRGB tables; with Phong shading, which is
+/// evaluated once a pixel instead of once a sample, it stays close.
+#[test]
+fn multisampled_frames_resolve_what_supersampling_would() {
+    let mesh = belly_mesh(4);
+    let (width, height) = (160usize, 120usize);
+    let mut small = Renderer::new(width as u32, height as u32);
+    let mut large = Renderer::new(2 * width as u32, 2 * height as u32);
+    // Phong: a channel in a hundred is off by more than a level, at most by a sixteenth (at the
+    // highlight and the silhouette, where the light changes fastest within a pixel).
+    for (shading, tolerance, share) in [(Shading::Flat, 1, 0), (Shading::Phong, 16, 100)] {
+        let multisampled = three_quarter_frame(&mut small, &mesh, shading, true);
+        let supersampled = averaged(
+            &three_quarter_frame(&mut large, &mesh, shading, false),
+            width,
+            height,
+        );
+        let (mut worst, mut differing) = (0, 0);
+        for (a, b) in multisampled.iter().zip(&supersampled) {
+            let d = a.abs_diff(*b);
+            worst = worst.max(d);
+            differing += (d > 1) as usize;
+        }
+        assert!(
+            worst <= tolerance,
+            "{shading:?}: a channel differs by {worst} from the supersampled frame"
+        );
+        assert!(
+            differing * 10_000 <= multisampled.len() * share,
+            "{shading:?}: {differing} channels differ by more than a level"
+        );
+    }
+}

@@ -16,7 +16,7 @@
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::Rect;
-use crate::simd::I32x4;
+use crate::simd::{F32x4, I32x4};
 
 /// A vertex after the perspective divide and viewport transform.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -72,6 +72,11 @@ pub struct Target<'a> {
     pub part: u16,
     /// Grows to cover every sample a triangle may have written.
     pub written: Rect,
+    /// The samples are 2×2 a pixel (width and height even), each pixel's four side by side in
+    /// the planes ([`Target::sample_index`]), and each triangle is shaded once a pixel
+    /// ([`Shade::pixel`]), as multisampling does; otherwise the planes are rows of samples and
+    /// every sample is shaded.
+    pub multisample: bool,
 }
 
 /// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
@@ -123,10 +128,47 @@ pub trait Shade {
     /// Colours a covered sample that passed the depth test; `color` is its RGBA8.
     fn sample(&mut self, fragment: &Fragment, color: &mut [u8]);
 
+    /// Colours the samples of one pixel of a multisampled target that a triangle covers and
+    /// that passed the depth test, shaded once at `fragment` (one of them). The pixel's samples
+    /// are the four from index `first` of the planes, in the order of [`PIXEL_SAMPLES`]; `mask`
+    /// says which to colour; `color` is the whole colour plane. By default each is shaded as
+    /// [`Shade::sample`] shades it, from the same fragment.
+    #[inline]
+    fn pixel(&mut self, fragment: &Fragment, first: usize, mask: u8, color: &mut [u8]) {
+        for i in masked_samples(first, mask) {
+            self.sample(fragment, &mut color[i * 4..i * 4 + 4]);
+        }
+    }
+
     /// Called after each row with the whole colour plane, so that a shader which batches its
     /// samples can write the colours it holds before its batch overflows.
     #[inline]
     fn row_done(&mut self, _color: &mut [u8]) {}
+}
+
+/// The offsets (column, row) within its pixel of each sample of a multisampled target, in the
+/// order the planes hold them and a coverage mask's bits name them: 2×2, an ordered grid.
+pub const PIXEL_SAMPLES: [(u32, u32); 4] = [(0, 0), (1, 0), (0, 1), (1, 1)];
+
+/// The indices of the samples `mask` names of the pixel whose samples start at `first`.
+#[inline]
+pub fn masked_samples(first: usize, mask: u8) -> impl Iterator<Item = usize> {
+    (0..4)
+        .filter(move |k| mask & (1 << k) != 0)
+        .map(move |k| first + k)
+}
+
+impl Target<'_> {
+    /// The index in the planes of the sample at column `x`, row `y` (in samples).
+    #[inline]
+    pub fn sample_index(&self, x: u32, y: u32) -> usize {
+        if self.multisample {
+            let pixel = (y / 2) as usize * (self.width / 2) as usize + (x / 2) as usize;
+            pixel * 4 + ((y & 1) * 2 + (x & 1)) as usize
+        } else {
+            y as usize * self.width as usize + x as usize
+        }
+    }
 }
 
 /// A closure from fragment to colour shades each sample as it comes.
@@ -176,10 +218,27 @@ pub fn fill_bounded<S: Shade>(
         doubled_area(v)
     );
     debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
-    target.written.include(bounds);
-    let (edges, plane) = set_up(v, area, bounds, want_edge_distance);
     // The edge distance is asked for by the wireframe overlay only.
     let wire = want_edge_distance;
+    if target.multisample {
+        // Whole pixels: the box grows to even rows and columns, at most a sample each way,
+        // which keeps the lanes' edge values in range (see `I32_LANES_EXTENT`).
+        let pixels = Rect {
+            x0: bounds.x0 & !1,
+            y0: bounds.y0 & !1,
+            x1: bounds.x1 | 1,
+            y1: bounds.y1 | 1,
+        };
+        target.written.include(pixels);
+        let (edges, plane) = set_up(v, area, pixels, want_edge_distance);
+        return if fits_i32_lanes(v) {
+            walk_pixel_lanes(target, pixels, edges, &plane, wire, &mut shade)
+        } else {
+            walk_pixels(target, pixels, edges, &plane, wire, &mut shade)
+        };
+    }
+    target.written.include(bounds);
+    let (edges, plane) = set_up(v, area, bounds, want_edge_distance);
     if fits_i32_lanes(v) {
         walk(target, bounds, edges.map(lanes), &plane, wire, &mut shade)
     } else {
@@ -423,6 +482,224 @@ fn walk<E: Edges, S: Shade>(
     written
 }
 
+/// Where the covered samples of one row of a triangle's box run: from the first covered one to
+/// the first after it that is not (exclusive), one run as the triangle is convex.
+#[inline(always)]
+fn run<E: Edges>(mut e: E, step_x: E, x0: usize, x1: usize) -> (usize, usize) {
+    let mut start = x0;
+    while start < x1 && !e.covers() {
+        e = e.step(step_x);
+        start += 1;
+    }
+    let mut end = start;
+    while end < x1 && e.covers() {
+        e = e.step(step_x);
+        end += 1;
+    }
+    (start, end)
+}
+
+/// `e` stepped `n` times by `by`.
+#[inline(always)]
+fn advance<E: Edges>(mut e: E, by: E, n: usize) -> E {
+    for _ in 0..n {
+        e = e.step(by);
+    }
+    e
+}
+
+/// Walks a multisampled triangle's box pixel by pixel: each covered sample is depth-tested and
+/// written with the values [`walk`] would give it, and each pixel with a sample that passed is
+/// shaded once, at the first such sample, for all of them ([`Shade::pixel`]). `bounds` starts and
+/// ends on whole pixels.
+#[inline(always)]
+fn walk_pixels<E: Edges, S: Shade>(
+    target: &mut Target,
+    bounds: Rect,
+    edges: EdgeSteps<E>,
+    plane: &Plane,
+    want_edge_distance: bool,
+    shade: &mut S,
+) -> u32 {
+    let Rect { x0, y0, x1, y1 } = bounds;
+    // Four samples a pixel, a pixel row's samples in one row of the planes.
+    let row_len = target.width as usize * 2;
+    let part = target.part;
+    let mut written = 0;
+    let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
+    let EdgeSteps {
+        top_left: mut row,
+        step_x,
+        step_y,
+    } = edges;
+    let step_2x = step_x.step(step_x);
+    let mut y = y0 as usize;
+    while y < y1 as usize {
+        let below = row.step(step_y);
+        let (a, b) = (run(row, step_x, x0u, x1u), run(below, step_x, x0u, x1u));
+        let first = a.0.min(b.0) & !1;
+        let last = a.1.max(b.1);
+        if first < last {
+            let mut top = advance(row, step_x, first - x0u);
+            let base = y / 2 * row_len;
+            let (depth, parts) = (
+                &mut target.depth[base..base + row_len],
+                &mut target.parts[base..base + row_len],
+            );
+            let mut px = first;
+            while px < last {
+                let bottom = top.step(step_y);
+                let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
+                let at = px * 2;
+                let mut mask = 0u8;
+                let mut shading: Option<Fragment> = None;
+                for (k, e) in samples.iter().enumerate() {
+                    if !e.covers() {
+                        continue;
+                    }
+                    let f = e.floats();
+                    let w1 = f[1] * plane.inv_area;
+                    let w2 = f[2] * plane.inv_area;
+                    let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
+                    if z > depth[at + k] {
+                        continue;
+                    }
+                    depth[at + k] = z;
+                    parts[at + k] = part;
+                    mask |= 1 << k;
+                    written += 1;
+                    if shading.is_none() {
+                        let edge_distance = if want_edge_distance {
+                            let inv_len = plane.inv_len;
+                            (f[0] * inv_len[0])
+                                .min(f[1] * inv_len[1])
+                                .min(f[2] * inv_len[2])
+                        } else {
+                            f32::INFINITY
+                        };
+                        let (dx, dy) = PIXEL_SAMPLES[k];
+                        shading = Some(Fragment {
+                            x: px as u32 + dx,
+                            y: y as u32 + dy,
+                            w1,
+                            w2,
+                            inv_w: plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2,
+                            edge_distance,
+                        });
+                    }
+                }
+                if let Some(f) = shading {
+                    shade.pixel(&f, base + at, mask, target.color);
+                }
+                top = top.step(step_2x);
+                px += 2;
+            }
+        }
+        shade.row_done(target.color);
+        row = below.step(step_y);
+        y += 2;
+    }
+    written
+}
+
+/// One edge's values at a pixel's four samples ([`PIXEL_SAMPLES`]), in the lanes of a vector.
+#[inline(always)]
+fn pixel_lanes(at: i64, step_x: i64, step_y: i64) -> I32x4 {
+    let (at, sx, sy) = (at as i32, step_x as i32, step_y as i32);
+    I32x4::from_array([at, at + sx, at + sy, at + sx + sy])
+}
+
+/// [`walk_pixels`] for a triangle that [`fits_i32_lanes`], a pixel's four samples in the lanes
+/// of a vector: each edge's values at the four step together, their signs give the pixel's
+/// coverage at once, and the four depths are interpolated and tested together, lane by lane
+/// with the operations [`walk`] does one sample at a time, so the samples get the same values.
+#[inline(always)]
+fn walk_pixel_lanes<S: Shade>(
+    target: &mut Target,
+    bounds: Rect,
+    edges: EdgeSteps<[i64; 3]>,
+    plane: &Plane,
+    want_edge_distance: bool,
+    shade: &mut S,
+) -> u32 {
+    let Rect { x0, y0, x1, y1 } = bounds;
+    let row_len = target.width as usize * 2;
+    let part = target.part;
+    let mut written = 0;
+    let EdgeSteps {
+        top_left,
+        step_x,
+        step_y,
+    } = edges;
+    let mut row = [0, 1, 2].map(|k| pixel_lanes(top_left[k], step_x[k], step_y[k]));
+    let pixel_x = step_x.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
+    let pixel_y = step_y.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
+    let inv_area = F32x4::splat(plane.inv_area);
+    let (z0, dz1, dz2) = (
+        F32x4::splat(plane.z0),
+        F32x4::splat(plane.dz1),
+        F32x4::splat(plane.dz2),
+    );
+    let mut y = y0 as usize;
+    while y < y1 as usize {
+        let base = y / 2 * row_len;
+        let (depth, parts) = (
+            &mut target.depth[base..base + row_len],
+            &mut target.parts[base..base + row_len],
+        );
+        let mut e = row;
+        let mut px = x0 as usize;
+        while px < x1 as usize {
+            let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
+            if outside != 0b1111 {
+                let covered = !outside & 0b1111;
+                let w1 = e[1].to_f32() * inv_area;
+                let w2 = e[2].to_f32() * inv_area;
+                let z = z0 + w1 * dz1 + w2 * dz2;
+                let at = px * 2;
+                let stored =
+                    F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
+                let mask = (stored.ge(z).bitmask() & covered) as u8;
+                if mask != 0 {
+                    let zs = z.to_array();
+                    for k in masked_samples(at, mask) {
+                        depth[k] = zs[k - at];
+                        parts[k] = part;
+                    }
+                    written += mask.count_ones();
+                    let k = mask.trailing_zeros() as usize;
+                    let (w1, w2) = (w1.to_array()[k], w2.to_array()[k]);
+                    let edge_distance = if want_edge_distance {
+                        let inv_len = plane.inv_len;
+                        let f = e.map(|v| v.to_f32().to_array()[k]);
+                        (f[0] * inv_len[0])
+                            .min(f[1] * inv_len[1])
+                            .min(f[2] * inv_len[2])
+                    } else {
+                        f32::INFINITY
+                    };
+                    let (dx, dy) = PIXEL_SAMPLES[k];
+                    let fragment = Fragment {
+                        x: px as u32 + dx,
+                        y: y as u32 + dy,
+                        w1,
+                        w2,
+                        inv_w: plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2,
+                        edge_distance,
+                    };
+                    shade.pixel(&fragment, base + at, mask, target.color);
+                }
+            }
+            e = [0, 1, 2].map(|k| e[k] + pixel_x[k]);
+            px += 2;
+        }
+        shade.row_done(target.color);
+        row = [0, 1, 2].map(|k| row[k] + pixel_y[k]);
+        y += 2;
+    }
+    written
+}
+
 #[cfg(test)]
 mod fill_rule;
 
@@ -462,6 +739,7 @@ mod tests {
             parts: &mut parts,
             part: 0,
             written: Rect::EMPTY,
+            multisample: false,
         };
         let (edges, plane) = set_up(v, area, bounds, true);
         let mut out = Vec::new();
@@ -545,6 +823,7 @@ mod tests {
             parts: &mut parts,
             part: 0,
             written: Rect::EMPTY,
+            multisample: false,
         };
         for t in triangles {
             fill_triangle(&mut target, t, false, |f: &Fragment| {
@@ -587,6 +866,7 @@ mod tests {
             parts: &mut parts,
             part: 0,
             written: Rect::EMPTY,
+            multisample: false,
         };
         assert_eq!(
             fill_triangle(&mut target, &[a, b, c], false, |_: &Fragment| [1; 4]),
@@ -634,6 +914,7 @@ mod tests {
             parts: &mut parts,
             part: 0,
             written: Rect::EMPTY,
+            multisample: false,
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {
             let (b1, b2) = frag.perspective(&sv);

@@ -5,7 +5,7 @@
 use glam::{Vec3, Vec3A};
 
 use crate::clip::{ClipVertex, MAX_VARYINGS};
-use crate::raster::{Fragment, ScreenVertex, Target};
+use crate::raster::{masked_samples, Fragment, ScreenVertex, Target};
 use crate::shade::Irradiance;
 
 use super::overlay::wire_over;
@@ -68,6 +68,23 @@ where
             c = wire_over(c, f.edge_distance, self.half);
         }
         color.copy_from_slice(&c);
+    }
+
+    #[inline]
+    fn pixel(
+        &mut self,
+        face: &Self::Face,
+        f: &Fragment,
+        sv: &[ScreenVertex; 3],
+        first: usize,
+        mask: u8,
+        color: &mut [u8],
+    ) {
+        let mut c = [0; 4];
+        self.sample(face, f, sv, &mut c);
+        for i in masked_samples(first, mask) {
+            color[i * 4..i * 4 + 4].copy_from_slice(&c);
+        }
     }
 }
 

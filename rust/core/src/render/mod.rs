@@ -13,8 +13,9 @@
 //!
 //! Triangles inside every clip plane (near, far and the guard band) — almost all of them — go
 //! straight to the rasterizer; the rest are clipped in homogeneous space first. Antialiasing
-//! renders into a buffer twice the size in each direction (2×2 ordered grid supersampling) and
-//! averages it down in linear light.
+//! multisamples: coverage and depth are decided at 2×2 samples a pixel (an ordered grid), each
+//! triangle is shaded once a pixel for all the samples it wins, and the samples are averaged
+//! down in linear light.
 
 mod flat_gouraud;
 mod overlay;
@@ -48,7 +49,8 @@ pub struct RenderSettings {
     pub ambient: f32,
     /// At most [`MAX_LIGHTS`](crate::MAX_LIGHTS); later ones are ignored.
     pub lights: Vec<Light>,
-    /// Render at [`SUPERSAMPLING`] samples per pixel along each axis and average down.
+    /// Multisample at [`SUPERSAMPLING`] samples a pixel along each axis, shading each triangle
+    /// once a pixel, and average down.
     pub antialias: bool,
     /// Lay the triangles' edges over the shading.
     pub wireframe: bool,
@@ -255,8 +257,15 @@ impl Renderer {
         } = self;
         *stats = RenderStats::default();
         let factor = if settings.antialias { SUPERSAMPLING } else { 1 };
+        // The target's size in samples.
+        let (width, height) = (framebuffer.width() * factor, framebuffer.height() * factor);
         if settings.antialias {
-            samples.resize(framebuffer.width() * factor, framebuffer.height() * factor);
+            // A pixel's four samples side by side: a row of the planes is a row of pixels.
+            let samples_per_pixel = SUPERSAMPLING * SUPERSAMPLING;
+            samples.resize(
+                framebuffer.width() * samples_per_pixel,
+                framebuffer.height(),
+            );
         }
         let target_fb = if settings.antialias {
             &mut *samples
@@ -265,8 +274,7 @@ impl Renderer {
         };
         target_fb.clear(settings.background);
 
-        let frame = frame_constants(camera, settings, target_fb.width(), rows, factor);
-        let (width, height) = (target_fb.width(), target_fb.height());
+        let frame = frame_constants(camera, settings, width, rows, factor);
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
@@ -280,6 +288,7 @@ impl Renderer {
             parts,
             part: NO_PART,
             written: Rect::EMPTY,
+            multisample: settings.antialias,
         };
         for d in drawables {
             target.part = d.part;
@@ -297,10 +306,27 @@ impl Renderer {
             overlay::draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
         let written = target.written;
-        target_fb.mark_written(written);
         if settings.antialias {
-            framebuffer.resolve_from(samples, factor, tables);
+            samples.mark_written(pixel_rows(written));
+            framebuffer.resolve_from(samples, tables);
+        } else {
+            framebuffer.mark_written(written);
         }
+    }
+}
+
+/// The rectangle of a multisampled target's planes (a pixel's four samples side by side in a
+/// row of pixels) that holds the samples of `samples`, a rectangle in samples.
+fn pixel_rows(samples: Rect) -> Rect {
+    if samples.is_empty() {
+        return samples;
+    }
+    let n = (SUPERSAMPLING * SUPERSAMPLING) as i32;
+    Rect {
+        x0: samples.x0.div_euclid(2) * n,
+        y0: samples.y0.div_euclid(2),
+        x1: samples.x1.div_euclid(2) * n + n - 1,
+        y1: samples.y1.div_euclid(2),
     }
 }
 

@@ -5,7 +5,7 @@ use glam::{Vec3, Vec3A};
 
 use crate::clip::{ClipVertex, MAX_CLIPPED, MAX_VARYINGS};
 use crate::framebuffer::SrgbTables;
-use crate::raster::{Fragment, ScreenVertex, Target};
+use crate::raster::{masked_samples, Fragment, ScreenVertex, Target};
 use crate::shade::{Eye, PreparedLights, Striation, SurfaceModel};
 
 use super::overlay::wire_over;
@@ -19,8 +19,10 @@ pub(super) const PHONG_BATCH: usize = 64;
 /// weights to interpolate its normal and position from.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct PendingSample {
-    /// Index of the sample in the target.
+    /// Index of the sample in the target; in a multisampled target, of its pixel's first sample.
     index: u32,
+    /// Which of the pixel's samples it colours ([`masked_samples`]); 1 for a single sample.
+    mask: u8,
     /// The triangle's vertices in rasterized order: indices into the drawable's vertices, or
     /// from the drawable's vertex count on, into [`PhongBatch::clipped`].
     vertices: [u32; 3],
@@ -128,8 +130,14 @@ impl PhongBatch<'_> {
                 if let Some(half) = self.wire {
                     c = wire_over(c, s.edge_distance, half);
                 }
-                let i = s.index as usize * 4;
-                color[i..i + 4].copy_from_slice(&c);
+                let i = s.index as usize;
+                if s.mask == 1 {
+                    color[i * 4..i * 4 + 4].copy_from_slice(&c);
+                    continue;
+                }
+                for j in masked_samples(i, s.mask) {
+                    color[j * 4..j * 4 + 4].copy_from_slice(&c);
+                }
             }
         }
         self.queue.clear();
@@ -164,6 +172,27 @@ impl SampleSink for PhongBatch<'_> {
     fn sample(&mut self, face: &PhongFace, f: &Fragment, sv: &[ScreenVertex; 3], _: &mut [u8]) {
         self.queue.push(PendingSample {
             index: f.y * self.width + f.x,
+            mask: 1,
+            vertices: face.vertices,
+            weights: f.perspective(sv),
+            edge_distance: f.edge_distance,
+            flip: face.flip,
+        });
+    }
+
+    #[inline]
+    fn pixel(
+        &mut self,
+        face: &PhongFace,
+        f: &Fragment,
+        sv: &[ScreenVertex; 3],
+        first: usize,
+        mask: u8,
+        _: &mut [u8],
+    ) {
+        self.queue.push(PendingSample {
+            index: first as u32,
+            mask,
             vertices: face.vertices,
             weights: f.perspective(sv),
             edge_distance: f.edge_distance,

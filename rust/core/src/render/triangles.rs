@@ -115,6 +115,18 @@ pub(super) trait SampleSink {
 
     fn sample(&mut self, face: &Self::Face, f: &Fragment, sv: &[ScreenVertex; 3], color: &mut [u8]);
 
+    /// Colours the samples `mask` names of the pixel whose samples start at `first`, shaded
+    /// once at `f`, in the whole colour plane (see [`Shade::pixel`]).
+    fn pixel(
+        &mut self,
+        face: &Self::Face,
+        f: &Fragment,
+        sv: &[ScreenVertex; 3],
+        first: usize,
+        mask: u8,
+        color: &mut [u8],
+    );
+
     /// After each rasterized row, with the whole colour plane (see [`Shade::row_done`]).
     #[inline]
     fn row_done(&mut self, _color: &mut [u8]) {}
@@ -152,6 +164,16 @@ impl<K: SampleSink> Shade for Lazy<'_, K> {
         }
         if let Pending::Made(face) = &self.face {
             self.sink.sample(face, f, self.sv, color);
+        }
+    }
+
+    #[inline]
+    fn pixel(&mut self, f: &Fragment, first: usize, mask: u8, color: &mut [u8]) {
+        if let Pending::Mesh { t, swapped, back } = self.face {
+            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back));
+        }
+        if let Pending::Made(face) = &self.face {
+            self.sink.pixel(face, f, self.sv, first, mask, color);
         }
     }
 
