@@ -19,7 +19,7 @@ use crate::open::{self, LoadError, Opened, Surface};
 use crate::params::{ParamError, ViewParams, FOV_Y_DEGREES};
 use crate::parts::{self, PartInfo};
 use crate::posed::{PartKind, PosedPart};
-use crate::render::{Drawable, RenderSettings, Renderer};
+use crate::render::{Drawable, RenderSettings, Renderer, Rows};
 use crate::scene::{Animation, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 use crate::shade::Material;
 
@@ -252,7 +252,13 @@ impl Posing {
 
 /// One viewing session: a model, its animation at the page's parameters, and the renderers.
 pub struct Session {
+    /// Draws the session's band of the image: every row unless [`Session::set_band`] said
+    /// otherwise.
     renderer: Renderer,
+    /// The whole image's size in pixels, which the camera and the label anchors are for.
+    image: (u32, u32),
+    /// The rows of the image this session draws.
+    band: Rows,
     /// Draws the filmstrip's thumbnails; separate buffers, so a thumbnail never disturbs the
     /// frame on screen.
     thumbnails: Renderer,
@@ -275,8 +281,15 @@ impl Session {
     /// A session showing the default preset; nothing is drawn until parameters arrive.
     pub fn new(width: u32, height: u32) -> Session {
         let model = open::preset("fusiform").expect("the fusiform preset is valid");
+        let renderer = Renderer::new(width, height);
+        let (width, height) = (renderer.framebuffer().width(), renderer.framebuffer().height());
         Session {
-            renderer: Renderer::new(width, height),
+            renderer,
+            image: (width, height),
+            band: Rows {
+                first: 0,
+                of: height,
+            },
             thumbnails: Renderer::new(1, 1),
             opened: Opened {
                 model,
@@ -295,9 +308,38 @@ impl Session {
         }
     }
 
-    /// Sizes the frame, clamped to [`crate::MAX_DIMENSION`] on each side.
+    /// Sizes the image, clamped to [`crate::MAX_DIMENSION`] on each side; the session draws
+    /// all of it until [`Session::set_band`] gives it a band.
     pub fn resize(&mut self, width: u32, height: u32) {
         self.renderer.resize(width, height);
+        let fb = self.renderer.framebuffer();
+        self.image = (fb.width(), fb.height());
+        self.band = Rows {
+            first: 0,
+            of: fb.height(),
+        };
+    }
+
+    /// Draws only `rows` rows of the image from row `first` (clamped to the image, at least
+    /// one): the framebuffer holds those rows, and several sessions with the same parameters,
+    /// each with a band, draw the image together, each band's pixels those of the same rows
+    /// drawn whole. Picking takes the image's coordinates and finds parts in the band only.
+    pub fn set_band(&mut self, first: u32, rows: u32) {
+        let (width, height) = self.image;
+        let first = first.min(height - 1);
+        let rows = rows.clamp(1, height - first);
+        self.renderer.resize(width, rows);
+        self.band = Rows { first, of: height };
+    }
+
+    /// The whole image's width and height in pixels.
+    pub fn image_size(&self) -> (u32, u32) {
+        self.image
+    }
+
+    /// The rows of the image this session draws: the first, and how many.
+    pub fn band(&self) -> (u32, u32) {
+        (self.band.first, self.renderer.framebuffer().height())
     }
 
     /// Whether lights are drawn as small markers (the page shows them so they can be dragged).
@@ -396,7 +438,10 @@ impl Session {
     /// The part drawn at pixel (`x`, `y`) of the last frame: its number in the summary's
     /// parts, or `None` over the background, a light marker or outside the frame.
     pub fn pick(&self, x: u32, y: u32) -> Option<usize> {
-        let part = self.renderer.framebuffer().part_at(x, y)?;
+        let part = self
+            .renderer
+            .framebuffer()
+            .part_at(x, y.checked_sub(self.band.first)?)?;
         (part != NO_PART).then_some(part as usize)
     }
 
@@ -465,7 +510,7 @@ impl Session {
     pub fn render(&mut self) {
         let Some(params) = &self.params else { return };
         let bones = self.opened.model.bones.len();
-        self.renderer.render(
+        self.renderer.render_rows(
             drawables(
                 &self.view.posed.parts,
                 &self.opened.surfaces,
@@ -474,6 +519,7 @@ impl Session {
             ),
             &params.camera(),
             &self.settings,
+            self.band,
         );
         self.place_anchors();
     }
@@ -562,8 +608,7 @@ impl Session {
     }
 
     fn size(&self) -> (f32, f32) {
-        let fb = self.renderer.framebuffer();
-        (fb.width() as f32, fb.height() as f32)
+        (self.image.0 as f32, self.image.1 as f32)
     }
 
     /// Each muscle's readouts in the current frame.

@@ -2,9 +2,11 @@
 //! workers do) is the frame drawn whole, pixel for pixel: every reference scene and the arm, in
 //! uneven bands, with antialiasing, clipping, wireframe and light markers among them.
 
+mod common;
+
 use myomorph_core::{
     bench_scenario, reference_scene, reference_scene_names, Camera, Drawable, RenderSettings,
-    Renderer, Rows,
+    Renderer, Rows, Session, ViewParams,
 };
 
 /// The frame `draw` makes at `width` × `height`, whole and stitched from bands that start at
@@ -95,4 +97,59 @@ fn the_arm_drawn_in_bands_with_antialiasing_is_the_arm_drawn_whole() {
         );
         assert_same(&format!("arm, antialias {antialias}"), w, frames);
     }
+}
+
+/// Sessions given bands of the image draw, together, the image one session draws whole: the
+/// arm antialiased, its pixels and parts, and each band picks the parts of its own rows in the
+/// image's coordinates.
+#[test]
+fn sessions_in_bands_draw_the_whole_session_image() {
+    let (width, height) = (96, 70);
+    let params = ViewParams {
+        aa: true,
+        cam: [0.35, -0.3, 0.75, 0.0, 0.0, 0.0],
+        ..common::view_params(3, 3)
+    };
+    let session = |band: Option<(u32, u32)>| {
+        let mut s = Session::new(width, height);
+        s.use_preset("arm").expect("the arm opens");
+        s.set_params(params.clone()).expect("the parameters are valid");
+        if let Some((first, rows)) = band {
+            s.set_band(first, rows);
+        }
+        s.render();
+        s
+    };
+    let whole = session(None);
+    let fb = whole.renderer().framebuffer();
+    assert_eq!(whole.band(), (0, height));
+    let cuts = [(0, 23), (23, 24), (47, 23)];
+    let bands: Vec<Session> = cuts.iter().map(|&c| session(Some(c))).collect();
+    let mut colour = Vec::new();
+    for (band, &(first, rows)) in bands.iter().zip(&cuts) {
+        assert_eq!(band.band(), (first, rows));
+        assert_eq!(band.image_size(), (width, height));
+        colour.extend_from_slice(band.renderer().framebuffer().color());
+        for y in 0..height {
+            for x in 0..width {
+                let mine = (first..first + rows).contains(&y);
+                let expected = if mine { whole.pick(x, y) } else { None };
+                assert_eq!(band.pick(x, y), expected, "({x}, {y}) in band {first}+{rows}");
+            }
+        }
+        // The anchors are the image's, whichever rows a session draws.
+        assert_eq!(
+            band.label_anchors().iter().map(|a| a.to_bits()).collect::<Vec<_>>(),
+            whole.label_anchors().iter().map(|a| a.to_bits()).collect::<Vec<_>>()
+        );
+    }
+    assert!(colour == fb.color(), "the bands' pixels differ from the whole image's");
+    assert!(
+        fb.parts().iter().filter(|&&p| p != myomorph_core::NO_PART).count() > 500,
+        "the arm hardly shows: the test would prove little"
+    );
+    // A band past the image is clamped to its last row.
+    let mut last = session(None);
+    last.set_band(500, 9);
+    assert_eq!(last.band(), (height - 1, 1));
 }

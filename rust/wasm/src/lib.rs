@@ -64,17 +64,38 @@ impl Viewer {
         self.session.render_preview();
     }
 
-    /// The frame's width in pixels.
+    /// The image's width in pixels.
     pub fn width(&self) -> u32 {
-        self.session.renderer().framebuffer().width()
+        self.session.image_size().0
     }
 
-    /// The frame's height in pixels.
+    /// The image's height in pixels.
     pub fn height(&self) -> u32 {
-        self.session.renderer().framebuffer().height()
+        self.session.image_size().1
     }
 
-    /// Byte offset of the RGBA frame in wasm memory. Valid until the next `resize`.
+    /// Draws only `rows` rows of the image from row `first` (clamped to the image): the frame
+    /// buffer holds those rows (see `Session::set_band`). The buffer moves, so the page wraps it
+    /// again; `resize` draws the whole image again.
+    #[wasm_bindgen(js_name = setBand)]
+    pub fn set_band(&mut self, first: u32, rows: u32) {
+        self.session.set_band(first, rows);
+    }
+
+    /// The first row of the image the frame buffer holds.
+    #[wasm_bindgen(js_name = bandFirst)]
+    pub fn band_first(&self) -> u32 {
+        self.session.band().0
+    }
+
+    /// How many rows of the image the frame buffer holds.
+    #[wasm_bindgen(js_name = bandRows)]
+    pub fn band_rows(&self) -> u32 {
+        self.session.band().1
+    }
+
+    /// Byte offset of the RGBA frame (the band's rows) in wasm memory. Valid until the next
+    /// `resize` or `setBand`.
     #[wasm_bindgen(js_name = framePtr)]
     pub fn frame_ptr(&self) -> usize {
         self.session.renderer().framebuffer().color().as_ptr() as usize
