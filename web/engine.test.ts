@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { Engine, ViewerError, type RenderChannel } from './engine';
+import { Engine, ViewerError, workerCount, type RenderChannel } from './engine';
+import { splitRows } from './bands';
 import type { Args, FrameReport, Method, ModelSummary, OpenedModel, Result } from './render-protocol';
 import { defaultState, type Camera } from './state';
 
@@ -15,6 +16,7 @@ const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 
 /** A frame of the opened model, framed by its camera. */
 const FRAME: FrameReport = {
   ms: 1,
+  workers: 1,
   triangles: 12,
   readouts: [],
   joints: [],
@@ -101,5 +103,42 @@ describe('engine', () => {
     const failed = engine.loadFile('bad.obj', new Uint8Array(4), false, 'auto');
     await expect(failed).rejects.toBeInstanceOf(ViewerError);
     await expect(failed).rejects.toThrow('bad.obj: line 3: face index 0');
+  });
+});
+
+describe('workerCount', () => {
+  it('follows a link that asks for 1 to 8 workers', () => {
+    expect(workerCount('1', 4)).toEqual({ count: 1, refused: null });
+    expect(workerCount('8', 2)).toEqual({ count: 8, refused: null });
+  });
+
+  it('draws with one worker a core, up to 8, when the link does not ask', () => {
+    expect(workerCount(null, 2)).toEqual({ count: 2, refused: null });
+    expect(workerCount(null, 64)).toEqual({ count: 8, refused: null });
+    expect(workerCount(null, undefined)).toEqual({ count: 1, refused: null });
+    expect(workerCount(null, 0)).toEqual({ count: 1, refused: null });
+  });
+
+  it('says why it ignores a count it cannot follow', () => {
+    for (const asked of ['0', '9', '2.5', 'many', '', ' ']) {
+      const { count, refused } = workerCount(asked, 4);
+      expect(count, asked).toBe(4);
+      expect(refused, asked).toMatch(/not a whole number from 1 to 8; drawing with 4$/);
+    }
+  });
+});
+
+describe('splitRows', () => {
+  it('cuts an image into bands that cover every row once, in order', () => {
+    expect(splitRows(10, 3)).toEqual([
+      [0, 3],
+      [3, 3],
+      [6, 4],
+    ]);
+    expect(splitRows(2, 5)).toEqual([
+      [0, 1],
+      [1, 1],
+    ]);
+    expect(splitRows(7, 1)).toEqual([[0, 7]]);
   });
 });

@@ -61,9 +61,45 @@ function canRenderInWorker(): boolean {
  * browser without module workers fails to load it). Only then may the canvas be handed over,
  * since a canvas whose control was transferred can never be drawn on by the page again.
  */
-async function bootWorker(): Promise<Worker | null> {
-  if (!canRenderInWorker()) return null;
-  const worker = new Worker(new URL('./render-worker.ts', import.meta.url), { type: 'module' });
+function bootWorker(): Promise<Worker | null> {
+  if (!canRenderInWorker()) return Promise.resolve(null);
+  return booted(new Worker(new URL('./render-worker.ts', import.meta.url), { type: 'module' }));
+}
+
+/** Most workers that draw a frame together. */
+export const MAX_WORKERS = 8;
+
+/**
+ * How many workers should draw: `asked` (a link's `workers=`) when it is a whole number from 1 to
+ * MAX_WORKERS, else one for each core the browser reports, up to MAX_WORKERS; with what to tell
+ * the user when `asked` was given but could not be followed.
+ */
+export function workerCount(asked: string | null, cores: number | undefined): { count: number; refused: string | null } {
+  const fallback = Math.max(1, Math.min(MAX_WORKERS, Math.floor(cores ?? 1) || 1));
+  if (asked === null) return { count: fallback, refused: null };
+  const n = Number(asked);
+  if (asked.trim() !== '' && Number.isInteger(n) && n >= 1 && n <= MAX_WORKERS) return { count: n, refused: null };
+  return { count: fallback, refused: `"${asked}" is not a whole number from 1 to ${MAX_WORKERS}; drawing with ${fallback}` };
+}
+
+/**
+ * Starts `count` band workers (band-worker.ts) and gives each one end of a channel; the other ends
+ * are for the render worker. Band workers that do not start are left out.
+ */
+async function bootBandWorkers(count: number): Promise<MessagePort[]> {
+  const workers = await Promise.all(
+    Array.from({ length: count }, () => booted(new Worker(new URL('./band-worker.ts', import.meta.url), { type: 'module' }))),
+  );
+  return workers.flatMap((worker) => {
+    if (!worker) return [];
+    const channel = new MessageChannel();
+    worker.postMessage(channel.port1, [channel.port1]);
+    return [channel.port2];
+  });
+}
+
+/** Waits until `worker`'s module has loaded and said `booted`; null (and the worker ended) if it fails to. */
+async function booted(worker: Worker): Promise<Worker | null> {
   const booted = await new Promise<boolean>((resolve) => {
     worker.addEventListener('message', ({ data }: MessageEvent<FromWorker>) => resolve(data.type === 'booted'), { once: true });
     worker.addEventListener(
@@ -80,7 +116,7 @@ async function bootWorker(): Promise<Worker | null> {
   return null;
 }
 
-function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild): Promise<RenderChannel> {
+function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild, bands: MessagePort[]): Promise<RenderChannel> {
   const offscreen = canvas.transferControlToOffscreen();
   return new Promise((resolve, reject) => {
     const listen = ({ data }: MessageEvent<FromWorker>): void => {
@@ -90,8 +126,8 @@ function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, he
       else reject(new Error(data.error));
     };
     worker.addEventListener('message', listen);
-    const message: ToWorker = { type: 'open', canvas: offscreen, width, height, build };
-    worker.postMessage(message, [offscreen]);
+    const message: ToWorker = { type: 'open', canvas: offscreen, width, height, build, bands };
+    worker.postMessage(message, [offscreen, ...bands]);
   });
 }
 
@@ -126,12 +162,13 @@ export class Engine {
 
   /**
    * Starts the renderer, in a worker when the browser allows, with the wasm build this browser
-   * can run, and sizes it `width`×`height`.
+   * can run, and sizes it `width`×`height`. In a worker it draws with `workers` − 1 band workers.
    */
-  static async create(canvas: HTMLCanvasElement, width: number, height: number, onRefused: (error: ViewerError) => void): Promise<Engine> {
+  static async create(canvas: HTMLCanvasElement, width: number, height: number, workers: number, onRefused: (error: ViewerError) => void): Promise<Engine> {
     const build = chooseWasmBuild();
     const worker = await bootWorker();
-    const channel = worker ? await openWorker(worker, canvas, width, height, build) : await openOnMainThread(canvas, width, height, build);
+    const bands = worker ? await bootBandWorkers(workers - 1) : [];
+    const channel = worker ? await openWorker(worker, canvas, width, height, build, bands) : await openOnMainThread(canvas, width, height, build);
     return new Engine(channel, build, width, height, onRefused);
   }
 

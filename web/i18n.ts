@@ -159,7 +159,7 @@ const en = {
   describeMomentPlot: '{joint} from {from}° to {to}°; solid lines: this model, dashed: OpenSim arm26. At {angle}°, the frame shown: {muscles}; net moment {net} N·m.',
   describeMomentMuscle: '{muscle} {force} N, {moment} N·m',
   describeMomentReference: '{muscle} {force} N, {moment} N·m (arm26: {refForce} N, {refMoment} N·m)',
-  trianglesMs: '{triangles} triangles · {ms} ms per frame · {build}',
+  trianglesMs: '{triangles} triangles · {ms} ms per frame · {workers|# worker|# workers} · {build}',
   buildSimd128: 'WebAssembly SIMD',
   buildScalar: 'WebAssembly without SIMD',
   // Share
@@ -339,7 +339,7 @@ const ru: Table = {
   describeMomentPlot: '{joint}: от {from}° до {to}°; сплошные линии — эта модель, штриховые — OpenSim arm26. При {angle}°, в показанном кадре: {muscles}; суммарный момент {net} Н·м.',
   describeMomentMuscle: '{muscle} {force} Н, {moment} Н·м',
   describeMomentReference: '{muscle} {force} Н, {moment} Н·м (arm26: {refForce} Н, {refMoment} Н·м)',
-  trianglesMs: 'Треугольников: {triangles} · {ms} мс на кадр · {build}',
+  trianglesMs: 'Треугольников: {triangles} · {ms} мс на кадр · потоков: {workers} · {build}',
   buildSimd128: 'WebAssembly SIMD',
   buildScalar: 'WebAssembly без SIMD',
   copyLink: 'Копировать ссылку',

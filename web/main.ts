@@ -7,7 +7,7 @@
 
 import { EmbedApi, jointState, muscleState } from './api/embed-api';
 import { attachCameraInput } from './camera-input';
-import { Engine } from './engine';
+import { Engine, workerCount } from './engine';
 import { errorMessage } from './errors';
 import { chooseLanguage, translator, type Translate } from './i18n';
 import { canonical, parseLink } from './link';
@@ -52,7 +52,9 @@ async function main(): Promise<void> {
   const canvas = element('view', HTMLCanvasElement);
   const stage = element('stage', HTMLElement);
   const size = canvasFrameSize(canvas);
-  const engine = await Engine.create(canvas, ...size, alert);
+  const workers = workerCount(new URLSearchParams(window.location.search).get('workers'), navigator.hardwareConcurrency);
+  if (workers.refused) status.notices([{ param: 'workers', action: 'ignored', detail: workers.refused }]);
+  const engine = await Engine.create(canvas, ...size, workers.count, alert);
   // Which wasm build renders, for tests.
   document.body.dataset.wasmBuild = engine.build;
   const player = new Player(store);

@@ -15,11 +15,18 @@
 // Rust owns the frame buffer, allocated once. This module wraps that wasm memory in an ImageData
 // once and re-wraps it only when the buffer moves (a resize, or memory growth detaching the old
 // ArrayBuffer), so drawing a frame costs no allocation or copy beyond putImageData.
+//
+// In the render worker it may have band workers (bands.ts): then it draws the first band of each
+// frame itself while they draw the others, and puts theirs on the canvas as they land. Every
+// change to its viewer that succeeds is repeated to theirs, so all draw the same image. Each band
+// worker's pixels cross over in a buffer of their own (one copy a band, the price of needing no
+// cross-origin isolation), which goes back to it with the next frame.
 
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { effectiveHidden, type PartInfo } from './parts';
 import { readMomentCurves } from './moment-curves';
+import { BandWorkers } from './bands';
 import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSummary, MomentCurves, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
@@ -51,32 +58,42 @@ export class RenderCore implements Renderer {
   #model = 0;
   /** The mesh file (and contracted shape) the current model was read from, to read again in other units. */
   #source: { file: [string, Uint8Array]; contracted: [string, Uint8Array] | null } | null = null;
+  /** The band workers drawing with this one; null where it draws alone. */
+  readonly #bands: BandWorkers | null;
 
-  private constructor(wasm: LoadedWasm, viewer: Viewer, canvas: Canvas, context: Context) {
+  private constructor(wasm: LoadedWasm, viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null) {
     this.#wasm = wasm;
     this.#viewer = viewer;
     this.#canvas = canvas;
     this.#context = context;
+    this.#bands = bands;
   }
 
-  /** Streams and compiles the wasm `build`, then creates a viewer of the given size. */
-  static async create(canvas: Canvas, width: number, height: number, build: WasmBuild): Promise<RenderCore> {
+  /**
+   * Streams and compiles the wasm `build`, then creates a viewer of the given size, and one in each
+   * band worker reached through `bandPorts` (those that fail to start are left out).
+   */
+  static async create(canvas: Canvas, width: number, height: number, build: WasmBuild, bandPorts: readonly MessagePort[] = []): Promise<RenderCore> {
+    const bands = bandPorts.length ? BandWorkers.start(bandPorts, build, width, height) : null;
     const wasm = await loadWasm(build);
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
     const viewer = new wasm.glue.Viewer(width, height);
     canvas.width = width;
     canvas.height = height;
-    return new RenderCore(wasm, viewer, canvas, context);
+    return new RenderCore(wasm, viewer, canvas, context, await bands);
   }
 
   setState(state: Readonly<ViewState>): void {
-    this.#viewer.setParams(toViewParams(state, this.#fit, effectiveHidden(state, this.#parts)));
+    const json = toViewParams(state, this.#fit, effectiveHidden(state, this.#parts));
+    this.#viewer.setParams(json);
+    this.#bands?.mirror({ op: 'params', json });
   }
 
   resize(width: number, height: number): void {
     if (width === this.#viewer.width() && height === this.#viewer.height()) return;
     this.#viewer.resize(width, height);
+    this.#bands?.mirror({ op: 'resize', width, height });
     this.#canvas.width = width;
     this.#canvas.height = height;
     this.#image = null;
@@ -84,6 +101,7 @@ export class RenderCore implements Renderer {
 
   usePreset(id: string): OpenedModel {
     const opened = this.#opened(this.#viewer.usePreset(id));
+    this.#bands?.mirror({ op: 'preset', preset: id });
     this.#source = null;
     return opened;
   }
@@ -91,10 +109,12 @@ export class RenderCore implements Renderer {
   loadFile(name: string, bytes: Uint8Array, contracted: boolean, units: MeshUnits): OpenedModel {
     if (contracted) {
       const opened = this.#opened(this.#viewer.loadContracted(name, bytes));
+      this.#bands?.mirror({ op: 'contracted', name, bytes });
       if (this.#source) this.#source.contracted = [name, bytes];
       return opened;
     }
     const opened = this.#opened(this.#viewer.loadFile(name, bytes, units));
+    this.#bands?.mirror({ op: 'file', name, bytes, units });
     this.#source = opened.summary.units ? { file: [name, bytes], contracted: null } : null;
     return opened;
   }
@@ -103,9 +123,13 @@ export class RenderCore implements Renderer {
     const source = this.#source;
     if (!source) return null;
     const opened = this.#opened(this.#viewer.loadFile(...source.file, units));
+    this.#bands?.mirror({ op: 'file', name: source.file[0], bytes: source.file[1], units });
     if (!source.contracted) return opened;
     try {
-      return this.#opened(this.#viewer.loadContracted(...source.contracted));
+      const [name, bytes] = source.contracted;
+      const withContracted = this.#opened(this.#viewer.loadContracted(name, bytes));
+      this.#bands?.mirror({ op: 'contracted', name, bytes });
+      return withContracted;
     } catch (error) {
       source.contracted = null;
       throw error;
@@ -133,14 +157,26 @@ export class RenderCore implements Renderer {
     }
   }
 
-  draw(preview: boolean): FrameReport {
+  async draw(preview: boolean): Promise<FrameReport> {
     const started = performance.now();
-    if (preview) this.#viewer.renderPreview();
-    else this.#viewer.render();
+    const viewer = this.#viewer;
+    const bands = this.#bands && this.#bands.count > 1 ? this.#bands.request(preview, viewer.height()) : null;
+    const [first, rows] = bands?.own ?? [0, viewer.height()];
+    if (viewer.bandFirst() !== first || viewer.bandRows() !== rows) {
+      viewer.setBand(first, rows);
+      this.#image = null;
+    }
+    if (preview) viewer.renderPreview();
+    else viewer.render();
+    this.#context.putImageData(this.#frameImage(), 0, first);
+    for (const landed of bands ? await Promise.all(bands.others) : []) {
+      this.#context.putImageData(new ImageData(landed.pixels, viewer.width(), landed.rows), 0, landed.first);
+      this.#bands?.recycle(landed);
+    }
     const ms = performance.now() - started;
-    this.#context.putImageData(this.#frameImage(), 0, 0);
     return {
       ms,
+      workers: bands ? bands.others.length + 1 : 1,
       triangles: this.#viewer.triangleCount(),
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
       joints: JSON.parse(this.#viewer.joints()) as Joint[],
@@ -151,8 +187,8 @@ export class RenderCore implements Renderer {
     };
   }
 
-  pick(x: number, y: number): number {
-    return this.#viewer.pick(x, y);
+  async pick(x: number, y: number): Promise<number> {
+    return (await this.#bands?.pick(x, Math.floor(y))) ?? this.#viewer.pick(x, y);
   }
 
   thumbnail(frame: number, width: number, height: number): Thumbnail {
@@ -169,8 +205,8 @@ export class RenderCore implements Renderer {
     );
   }
 
-  capture(): Promise<ImageBitmap> {
-    this.draw(false);
+  async capture(): Promise<ImageBitmap> {
+    await this.draw(false);
     return createImageBitmap(this.#canvas);
   }
 
@@ -188,7 +224,7 @@ export class RenderCore implements Renderer {
 
   #frameImage(): ImageData {
     const width = this.#viewer.width();
-    const height = this.#viewer.height();
+    const height = this.#viewer.bandRows();
     const ptr = this.#viewer.framePtr();
     const image = this.#image;
     if (image && image.data.buffer === this.#wasm.memory.buffer && image.data.byteOffset === ptr) return image;

@@ -137,8 +137,13 @@ export interface FrameView {
 
 /** What drawing one frame reports back. */
 export interface FrameReport {
-  /** How long the render took, in milliseconds, not counting the hand-over. */
+  /**
+   * How long the frame took, in milliseconds: from the call to every band on the canvas, with the
+   * band workers' hand-over, not counting the reply to the page.
+   */
   ms: number;
+  /** How many workers drew the frame: the render worker and its band workers, or 1. */
+  workers: number;
   triangles: number;
   readouts: MuscleReadout[];
   /** The model's hinges (its elbow), empty without one. */
@@ -190,11 +195,11 @@ export interface Renderer {
    */
   rereadIn(units: MeshUnits): OpenedModel | null;
   /** Renders the current state and draws it on the canvas. A preview skips antialiasing. */
-  draw(preview: boolean): FrameReport;
+  draw(preview: boolean): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;
   /** The id of the part drawn at pixel (x, y) of the frame last drawn; -1 for none. */
-  pick(x: number, y: number): number;
+  pick(x: number, y: number): Promise<number>;
   /** The frame last drawn, encoded as `type` (a MIME type such as image/png). */
   snapshot(type: string): Promise<Blob>;
   /** Draws the current state at full quality and returns the frame, for the video recorder. */
@@ -209,11 +214,12 @@ export type Args<M extends Method> = Parameters<Renderer[M]>;
 export type Result<M extends Method> = Awaited<ReturnType<Renderer[M]>>;
 
 /**
- * Main thread to worker. `open` comes first and once, with the canvas the worker draws on and the
- * wasm build the page chose for this browser.
+ * Main thread to worker. `open` comes first and once, with the canvas the worker draws on, the
+ * wasm build the page chose for this browser, and a port to each band worker the page started
+ * (band-protocol.ts).
  */
 export type ToWorker =
-  | { type: 'open'; canvas: OffscreenCanvas; width: number; height: number; build: WasmBuild }
+  | { type: 'open'; canvas: OffscreenCanvas; width: number; height: number; build: WasmBuild; bands: MessagePort[] }
   | { type: 'call'; id: number; method: Method; args: unknown[] };
 
 /**

@@ -18,7 +18,7 @@ let queue: Promise<CallQueue> | null = null;
 
 scope.addEventListener('message', ({ data }) => {
   if (data.type === 'open') {
-    queue = RenderCore.create(data.canvas, data.width, data.height, data.build).then((core) => new CallQueue(core));
+    queue = RenderCore.create(data.canvas, data.width, data.height, data.build, data.bands).then((core) => new CallQueue(core));
     queue.then(
       () => scope.postMessage({ type: 'opened' }),
       (error: unknown) => scope.postMessage({ type: 'failed', error: errorMessage(error) }),

@@ -1,10 +1,11 @@
 // The renderer runs in a worker: the main thread never runs it while the slowest preset plays with
 // antialiasing, the filmstrip comes from the worker, and a browser that cannot hand a canvas to
-// a worker gets the same renderer on the main thread.
+// a worker gets the same renderer on the main thread. Several workers draw a frame in bands, and
+// the image is the one a single worker draws.
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
-import { canvasPixels, launch, openApp, pixel, redrawAfter, silhouette } from './browser';
+import { canvasPixels, launch, openApp, pickAt, pixel, redrawAfter, sameColour, settledLink, silhouette } from './browser';
 
 let browser: Browser;
 beforeAll(async () => {
@@ -121,5 +122,40 @@ describe('rendering in a worker', () => {
     expect(await page.locator('#stats').textContent()).toMatch(/triangles · [\d.]+ ms/);
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+});
+
+describe('drawing with several workers', () => {
+  it('stitches their bands into the image one worker draws, says how many drew, and picks in every band', async () => {
+    const open = (workers: number) => openApp(browser, inject('baseUrl'), `?v=1&preset=arm&aa=1&workers=${workers}`, { viewport: { width: 1000, height: 700 } });
+    const [one, three] = [await open(1), await open(3)];
+    expect(await one.page.locator('#stats').textContent()).toMatch(/ · 1 worker · /);
+    expect(await three.page.locator('#stats').textContent()).toMatch(/ · 3 workers · /);
+    const [alone, banded] = [await canvasPixels(one.page), await canvasPixels(three.page)];
+    expect([banded.width, banded.height]).toEqual([alone.width, alone.height]);
+    const differing = alone.data.reduce((n, v, i) => n + (v === banded.data[i] ? 0 : 1), 0);
+    expect(differing, 'channels that differ between one worker and three').toBe(0);
+    // The middle of the longest run of the arm across the rows below the first band, which band
+    // workers drew: a muscle or a bone, not a light's small marker.
+    const background = pixel(alone, 1, 1);
+    let [best, x, y] = [0, 0, 0];
+    for (let row = Math.ceil(alone.height / 3) + 2; row < alone.height; row++) {
+      let run = 0;
+      for (let column = 0; column < alone.width; column++) {
+        run = sameColour(pixel(alone, column, row), background, 8) ? 0 : run + 1;
+        if (run > best) [best, x, y] = [run, column - Math.floor(run / 2), row];
+      }
+    }
+    expect(best, 'pixels of the arm across a row below the first band').toBeGreaterThan(10);
+    const selected: (string | null)[] = [];
+    for (const { page } of [one, three]) {
+      await pickAt(page, x, y);
+      selected.push(new URLSearchParams(await settledLink(page)).get('select'));
+    }
+    expect(selected[0], 'what a click on the arm selects').not.toBeNull();
+    expect(selected[1], 'the same click with three workers').toBe(selected[0]);
+    expect([...one.errors, ...three.errors]).toEqual([]);
+    await one.page.context().close();
+    await three.page.context().close();
   });
 });

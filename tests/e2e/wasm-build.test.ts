@@ -47,8 +47,9 @@ describe('the wasm build the page loads', () => {
   it('is simd128 in Chromium, which has wasm SIMD, and only that one is downloaded', async () => {
     const { page, errors, wasmFiles } = await open();
     expect(await page.evaluate(() => document.body.dataset.wasmBuild)).toBe('simd128');
-    expect(wasmFiles).toEqual([expect.stringMatching(/^myomorph_simd128_bg-[\w-]+\.wasm$/)]);
-    expect(await page.locator('#stats').textContent()).toMatch(/ms per frame · WebAssembly SIMD$/);
+    // Every worker loads the build the page chose, and no other.
+    expect([...new Set(wasmFiles)]).toEqual([expect.stringMatching(/^myomorph_simd128_bg-[\w-]+\.wasm$/)]);
+    expect(await page.locator('#stats').textContent()).toMatch(/ms per frame · \d+ workers? · WebAssembly SIMD$/);
     await expectDrawsTheMuscle(page);
     expect(errors).toEqual([]);
     await page.context().close();
@@ -57,8 +58,8 @@ describe('the wasm build the page loads', () => {
   it('is scalar where the browser lacks wasm SIMD, and draws the very pixels simd128 draws', async () => {
     const { page, errors, wasmFiles } = await open({ beforeLoad: withoutSimd });
     expect(await page.evaluate(() => document.body.dataset.wasmBuild)).toBe('scalar');
-    expect(wasmFiles).toEqual([expect.stringMatching(/^myomorph_scalar_bg-[\w-]+\.wasm$/)]);
-    expect(await page.locator('#stats').textContent()).toMatch(/ms per frame · WebAssembly without SIMD$/);
+    expect([...new Set(wasmFiles)]).toEqual([expect.stringMatching(/^myomorph_scalar_bg-[\w-]+\.wasm$/)]);
+    expect(await page.locator('#stats').textContent()).toMatch(/ms per frame · \d+ workers? · WebAssembly without SIMD$/);
     const scalar = await expectDrawsTheMuscle(page);
     expect(errors).toEqual([]);
     await page.context().close();
@@ -75,7 +76,7 @@ describe('the wasm build the page loads', () => {
     // A canvas handed to a worker would refuse the page a context.
     expect(await page.evaluate(() => (document.getElementById('view') as HTMLCanvasElement).getContext('2d') !== null)).toBe(true);
     expect(await page.evaluate(() => document.body.dataset.wasmBuild)).toBe('scalar');
-    expect(wasmFiles).toEqual([expect.stringMatching(/^myomorph_scalar_bg-[\w-]+\.wasm$/)]);
+    expect([...new Set(wasmFiles)]).toEqual([expect.stringMatching(/^myomorph_scalar_bg-[\w-]+\.wasm$/)]);
     await expectDrawsTheMuscle(page);
     expect(errors).toEqual([]);
     await page.context().close();

@@ -234,7 +234,12 @@ export class Drawing {
     const shown = this.#model.drawn(frame.model);
     const t = this.#t;
     const name = this.#model.name;
-    this.#stats.textContent = t('trianglesMs', { triangles: frame.triangles.toLocaleString(), ms: frame.ms.toFixed(1), build: this.#buildName });
+    this.#stats.textContent = t('trianglesMs', {
+      triangles: frame.triangles.toLocaleString(),
+      ms: frame.ms.toFixed(1),
+      workers: frame.workers,
+      build: this.#buildName,
+    });
     this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));
     this.readouts.show(frame, this.#model.shown, state.select);
     for (const model of shown) model.onShown();

@@ -1,0 +1,36 @@
+// What the render worker says to its band workers, and what they answer. The render worker draws
+// the first band of each frame itself and asks each band worker for one of the others; every band
+// worker keeps a viewer with the same model, state and size as the render worker's, because the
+// render worker sends it every change that succeeded there, in order, over a MessagePort of its
+// own. The same wasm viewer given the same inputs draws the same pixels, so the stitched image is
+// the one a single worker would draw.
+
+import type { MeshUnits } from './state';
+import type { WasmBuild } from './wasm-build';
+
+/**
+ * Render worker to band worker. `create` comes first and once. `draw` and `pick` carry an id that
+ * their answer repeats; the others change the viewer and are answered only when they fail (which
+ * the same change did not do in the render worker, so it means the two have drifted).
+ */
+export type ToBand =
+  | { op: 'create'; build: WasmBuild; width: number; height: number }
+  | { op: 'resize'; width: number; height: number }
+  | { op: 'params'; json: string }
+  | { op: 'preset'; preset: string }
+  | { op: 'file'; name: string; bytes: Uint8Array; units: MeshUnits }
+  | { op: 'contracted'; name: string; bytes: Uint8Array }
+  /**
+   * Draw rows `first` to `first + rows` of the image. `pixels` hands back the buffer of this worker's
+   * previous band, for it to draw into again, so that steady drawing allocates nothing.
+   */
+  | { op: 'draw'; id: number; preview: boolean; first: number; rows: number; pixels: ArrayBuffer | null }
+  | { op: 'pick'; id: number; x: number; y: number };
+
+/** Band worker to render worker. */
+export type FromBand =
+  | { op: 'ready' }
+  | { op: 'failed'; error: string }
+  | { op: 'drawn'; id: number; first: number; rows: number; pixels: ArrayBuffer }
+  | { op: 'picked'; id: number; part: number }
+  | { op: 'error'; id: number | null; error: string };

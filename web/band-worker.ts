@@ -1,0 +1,100 @@
+// A band worker: a wasm viewer kept equal to the render worker's, which draws the rows of the
+// image it is asked for (band-protocol.ts). The page starts it and hands it one end of a
+// MessageChannel whose other end goes to the render worker (once this module has loaded and said
+// `booted`); from then on it hears only the render worker.
+
+import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
+import { errorMessage } from './errors';
+import type { FromBand, ToBand } from './band-protocol';
+import type { FromWorker } from './render-protocol';
+import { loadWasm, type LoadedWasm } from './wasm-build';
+
+interface WorkerScope {
+  postMessage(message: FromWorker): void;
+  addEventListener(type: 'message', listener: (event: MessageEvent<MessagePort>) => void, options?: { once: boolean }): void;
+}
+
+class Band {
+  readonly #wasm: LoadedWasm;
+  readonly #viewer: Viewer;
+  readonly #port: MessagePort;
+
+  constructor(wasm: LoadedWasm, viewer: Viewer, port: MessagePort) {
+    this.#wasm = wasm;
+    this.#viewer = viewer;
+    this.#port = port;
+  }
+
+  handle(message: ToBand): void {
+    const viewer = this.#viewer;
+    switch (message.op) {
+      case 'create':
+        return;
+      case 'resize':
+        return viewer.resize(message.width, message.height);
+      case 'params':
+        return viewer.setParams(message.json);
+      case 'preset':
+        viewer.usePreset(message.preset);
+        return;
+      case 'file':
+        viewer.loadFile(message.name, message.bytes, message.units);
+        return;
+      case 'contracted':
+        viewer.loadContracted(message.name, message.bytes);
+        return;
+      case 'draw':
+        return this.#draw(message);
+      case 'pick':
+        return this.#post({ op: 'picked', id: message.id, part: viewer.pick(message.x, message.y) });
+    }
+  }
+
+  #draw({ id, preview, first, rows, pixels }: Extract<ToBand, { op: 'draw' }>): void {
+    const viewer = this.#viewer;
+    if (viewer.bandFirst() !== first || viewer.bandRows() !== rows) viewer.setBand(first, rows);
+    if (preview) viewer.renderPreview();
+    else viewer.render();
+    const frame = new Uint8Array(this.#wasm.memory.buffer, viewer.framePtr(), viewer.frameLen());
+    const out = pixels && pixels.byteLength === frame.length ? pixels : new ArrayBuffer(frame.length);
+    new Uint8Array(out).set(frame);
+    this.#post({ op: 'drawn', id, first: viewer.bandFirst(), rows: viewer.bandRows(), pixels: out }, [out]);
+  }
+
+  #post(message: FromBand, transfer: Transferable[] = []): void {
+    this.#port.postMessage(message, transfer);
+  }
+}
+
+const scope = self as unknown as WorkerScope;
+scope.addEventListener(
+  'message',
+  ({ data: port }) => {
+    let band: Promise<Band> | null = null;
+    const post = (message: FromBand): void => port.postMessage(message);
+    port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
+      if (data.op === 'create') {
+        band = loadWasm(data.build).then((wasm) => new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port));
+        band.then(
+          () => post({ op: 'ready' }),
+          (error: unknown) => post({ op: 'failed', error: errorMessage(error) }),
+        );
+        return;
+      }
+      // Messages are handled in the order they came, each once the viewer exists.
+      band = (band ?? Promise.reject(new Error('a band worker was used before it was created'))).then((b) => {
+        try {
+          b.handle(data);
+        } catch (error) {
+          post({ op: 'error', id: 'id' in data ? data.id : null, error: errorMessage(error) });
+        }
+        return b;
+      });
+    });
+    port.start();
+  },
+  { once: true },
+);
+
+// The page waits for this before it hands over the port.
+scope.postMessage({ type: 'booted' });

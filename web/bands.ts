@@ -1,0 +1,145 @@
+// The render worker's side of its band workers (band-protocol.ts): it keeps their viewers equal
+// to its own, splits each frame into bands of rows (the first is its own), and draws the others'
+// pixels on the canvas as they land. A band worker that fails to start is left out; the frame is
+// split among those that started.
+
+import type { FromBand, ToBand } from './band-protocol';
+import type { WasmBuild } from './wasm-build';
+
+/** The bands of an image `height` rows tall split `count` ways: [first, rows] each, in order. */
+export function splitRows(height: number, count: number): [number, number][] {
+  const n = Math.max(1, Math.min(count, height));
+  const bands: [number, number][] = [];
+  for (let i = 0; i < n; i++) {
+    const first = Math.floor((i * height) / n);
+    bands.push([first, Math.floor(((i + 1) * height) / n) - first]);
+  }
+  return bands;
+}
+
+/** A band worker's pixels, landed. */
+export interface BandPixels {
+  first: number;
+  rows: number;
+  pixels: Uint8ClampedArray<ArrayBuffer>;
+}
+
+class BandWorker {
+  readonly #port: MessagePort;
+  readonly #waiting = new Map<number, { resolve(value: FromBand): void; reject(error: Error): void }>();
+  /** The buffer of the last band drawn, handed back with the next request. */
+  #spare: ArrayBuffer | null = null;
+  #nextId = 1;
+  /** A change that failed here, which leaves this worker's viewer unlike the render worker's. */
+  drifted: string | null = null;
+
+  constructor(port: MessagePort) {
+    this.#port = port;
+    port.addEventListener('message', ({ data }: MessageEvent<FromBand>) => {
+      if (!('id' in data)) return;
+      const id = data.id;
+      if (id === null) {
+        if (data.op === 'error') this.drifted = data.error;
+        return;
+      }
+      const waiting = this.#waiting.get(id);
+      this.#waiting.delete(id);
+      if (data.op === 'error') waiting?.reject(new Error(data.error));
+      else waiting?.resolve(data);
+    });
+    port.start();
+  }
+
+  /** Creates the worker's viewer; false when it could not. */
+  start(build: WasmBuild, width: number, height: number): Promise<boolean> {
+    return new Promise((resolve) => {
+      const listen = ({ data }: MessageEvent<FromBand>): void => {
+        if (data.op !== 'ready' && data.op !== 'failed') return;
+        this.#port.removeEventListener('message', listen);
+        resolve(data.op === 'ready');
+      };
+      this.#port.addEventListener('message', listen);
+      this.send({ op: 'create', build, width, height });
+    });
+  }
+
+  send(message: ToBand, transfer: Transferable[] = []): void {
+    this.#port.postMessage(message, transfer);
+  }
+
+  async draw(preview: boolean, first: number, rows: number): Promise<BandPixels> {
+    const pixels = this.#spare;
+    this.#spare = null;
+    const reply = await this.#ask({ op: 'draw', id: this.#nextId++, preview, first, rows, pixels }, pixels ? [pixels] : []);
+    if (reply.op !== 'drawn') throw new Error('a band worker answered a frame with something else');
+    return { first: reply.first, rows: reply.rows, pixels: new Uint8ClampedArray(reply.pixels) };
+  }
+
+  /** Takes back a band's buffer once its pixels are on the canvas. */
+  recycle(band: BandPixels): void {
+    this.#spare = band.pixels.buffer;
+  }
+
+  async pick(x: number, y: number): Promise<number> {
+    const reply = await this.#ask({ op: 'pick', id: this.#nextId++, x, y });
+    return reply.op === 'picked' ? reply.part : -1;
+  }
+
+  #ask(message: Extract<ToBand, { id: number }>, transfer: Transferable[] = []): Promise<FromBand> {
+    return new Promise((resolve, reject) => {
+      this.#waiting.set(message.id, { resolve, reject });
+      this.send(message, transfer);
+    });
+  }
+}
+
+/** The band workers of one render worker. */
+export class BandWorkers {
+  readonly #workers: BandWorker[];
+  /** Which worker drew which band of the last frame: [first, rows, worker] (the render worker's own is absent). */
+  #last: [number, number, BandWorker][] = [];
+
+  private constructor(workers: BandWorker[]) {
+    this.#workers = workers;
+  }
+
+  /** Starts a viewer in each port's band worker; those that fail to are left out. */
+  static async start(ports: readonly MessagePort[], build: WasmBuild, width: number, height: number): Promise<BandWorkers> {
+    const workers = ports.map((port) => new BandWorker(port));
+    const started = await Promise.all(workers.map((w) => w.start(build, width, height)));
+    return new BandWorkers(workers.filter((_, i) => started[i]));
+  }
+
+  /** How many workers draw a frame: the band workers and the render worker. */
+  get count(): number {
+    return this.#workers.filter((w) => !w.drifted).length + 1;
+  }
+
+  /** Repeats a change that succeeded in the render worker's viewer. */
+  mirror(message: ToBand): void {
+    for (const w of this.#workers) w.send(message);
+  }
+
+  /**
+   * Asks the band workers for every band of an image `height` rows tall but the first, which is
+   * returned for the render worker to draw itself meanwhile.
+   */
+  request(preview: boolean, height: number): { own: [number, number]; others: Promise<BandPixels>[] } {
+    const ready = this.#workers.filter((w) => !w.drifted);
+    const bands = splitRows(height, ready.length + 1);
+    const own = bands[0]!;
+    this.#last = bands.slice(1).map(([first, rows], i) => [first, rows, ready[i]!]);
+    return { own, others: this.#last.map(([first, rows, w]) => w.draw(preview, first, rows)) };
+  }
+
+  /** Hands a band's buffer back to the worker that drew it. */
+  recycle(band: BandPixels): void {
+    this.#last.find(([first]) => first === band.first)?.[2].recycle(band);
+  }
+
+  /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */
+  pick(x: number, y: number): Promise<number> | null {
+    const owner = this.#last.find(([first, rows]) => y >= first && y < first + rows);
+    return owner ? owner[2].pick(x, y) : null;
+  }
+}
