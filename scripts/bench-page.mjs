@@ -1,0 +1,92 @@
+#!/usr/bin/env node
+// Times the arm as the page draws it on a laptop with a device pixel ratio of 2 (issue 13's
+// `arm-retina`): the built site in headless Chromium, the arm preset with Phong shading and three
+// lights, its camera orbited and its frame stepped, and the stats line's own figure read after each step (from
+// the call to every band on the canvas). Once with antialiasing (the still the page shows once
+// the input stops) and once without (what it previews while the view moves), each with one worker
+// and with one per core. Prints JSON rows in the shape of `myomorph bench` (engine "page").
+//
+//   node scripts/bench-page.mjs            (after `npm run setup`; builds the site into dist/)
+
+import { spawnSync } from 'node:child_process';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { serveStatic } from './static-server.mjs';
+import { launchChromium } from './chromium.mjs';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+/** The three lights of the `arm` benchmark scenario, as a link writes them. */
+const LIGHTS = '-0.3,0.5,0.6,0.9,ffffff;0.7,0.2,0.4,0.6,ffd9b3;0.1,-0.5,-0.3,0.4,99b3ff';
+const STEPS = 9;
+
+/**
+ * How the view changes between the frames timed: the camera orbits (an arrow key on the view, as
+ * while dragging), or the contraction steps to another frame (as while playing, which poses the
+ * arm again in every worker before it draws).
+ */
+const CHANGES = {
+  orbit: async (page) => {
+    await page.locator('#view').focus();
+    await page.keyboard.press('ArrowLeft');
+  },
+  frame: (page, i) => page.locator('#scrub').fill(String(3 + i * 3)),
+};
+
+/** The median of the stats line's figure over `STEPS` changes of the view, at full quality. */
+async function time(browser, origin, query, step) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
+  const page = await context.newPage();
+  await page.goto(`${origin}/?${query}`);
+  const settled = (after) =>
+    page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) > n && !('drawPending' in document.body.dataset), after, { timeout: 60_000 });
+  await settled(0);
+  const times = [];
+  for (let i = 0; i < STEPS; i++) {
+    const frames = await page.evaluate(() => Number(document.body.dataset.frames));
+    await step(page, i);
+    await settled(frames);
+    const stats = await page.locator('#stats').textContent();
+    times.push(Number(/([\d.]+) ms per frame/.exec(stats)[1]));
+  }
+  const size = await page.evaluate(() => {
+    const canvas = document.getElementById('view');
+    const box = canvas.getBoundingClientRect();
+    return [Math.round(box.width * devicePixelRatio), Math.round(box.height * devicePixelRatio)];
+  });
+  const drew = /· (\d+) workers? ·/.exec(await page.locator('#stats').textContent());
+  const workers = drew ? Number(drew[1]) : 1;
+  await context.close();
+  times.sort((a, b) => a - b);
+  return { ms: times[Math.floor(times.length / 2)], size, workers };
+}
+
+const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
+if (build.status !== 0) throw new Error(`vite build failed (exit code ${build.status})`);
+const server = await serveStatic(join(root, 'dist'), '/', root);
+const browser = await launchChromium();
+try {
+  const rows = [];
+  const cores = await (await browser.newPage()).evaluate(() => navigator.hardwareConcurrency);
+  const configurations = Object.entries(CHANGES).flatMap(([change, step]) =>
+    [...new Set([1, Math.min(cores, 8)])].flatMap((workers) => [0, 1].map((aa) => ({ change, step, workers, aa }))),
+  );
+  for (const { change, step, workers, aa } of configurations) {
+    const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=${aa}&lights=${LIGHTS}&workers=${workers}`;
+    const { ms, size, workers: drew } = await time(browser, server.origin, query, step);
+    rows.push({
+      scenario: aa ? 'arm-retina-still' : 'arm-retina',
+      change,
+      engine: 'page',
+      width: size[0],
+      height: size[1],
+      shading: 'phong',
+      workers: drew,
+      ms_per_frame: ms,
+      frames_timed: STEPS,
+    });
+  }
+  console.log(JSON.stringify(rows, null, 2));
+} finally {
+  await browser.close();
+  await server.close();
+}
