@@ -282,7 +282,10 @@ impl Session {
     pub fn new(width: u32, height: u32) -> Session {
         let model = open::preset("fusiform").expect("the fusiform preset is valid");
         let renderer = Renderer::new(width, height);
-        let (width, height) = (renderer.framebuffer().width(), renderer.framebuffer().height());
+        let (width, height) = (
+            renderer.framebuffer().width(),
+            renderer.framebuffer().height(),
+        );
         Session {
             renderer,
             image: (width, height),

@@ -113,7 +113,8 @@ fn sessions_in_bands_draw_the_whole_session_image() {
     let session = |band: Option<(u32, u32)>| {
         let mut s = Session::new(width, height);
         s.use_preset("arm").expect("the arm opens");
-        s.set_params(params.clone()).expect("the parameters are valid");
+        s.set_params(params.clone())
+            .expect("the parameters are valid");
         if let Some((first, rows)) = band {
             s.set_band(first, rows);
         }
@@ -134,18 +135,36 @@ fn sessions_in_bands_draw_the_whole_session_image() {
             for x in 0..width {
                 let mine = (first..first + rows).contains(&y);
                 let expected = if mine { whole.pick(x, y) } else { None };
-                assert_eq!(band.pick(x, y), expected, "({x}, {y}) in band {first}+{rows}");
+                assert_eq!(
+                    band.pick(x, y),
+                    expected,
+                    "({x}, {y}) in band {first}+{rows}"
+                );
             }
         }
         // The anchors are the image's, whichever rows a session draws.
         assert_eq!(
-            band.label_anchors().iter().map(|a| a.to_bits()).collect::<Vec<_>>(),
-            whole.label_anchors().iter().map(|a| a.to_bits()).collect::<Vec<_>>()
+            band.label_anchors()
+                .iter()
+                .map(|a| a.to_bits())
+                .collect::<Vec<_>>(),
+            whole
+                .label_anchors()
+                .iter()
+                .map(|a| a.to_bits())
+                .collect::<Vec<_>>()
         );
     }
-    assert!(colour == fb.color(), "the bands' pixels differ from the whole image's");
     assert!(
-        fb.parts().iter().filter(|&&p| p != myomorph_core::NO_PART).count() > 500,
+        colour == fb.color(),
+        "the bands' pixels differ from the whole image's"
+    );
+    assert!(
+        fb.parts()
+            .iter()
+            .filter(|&&p| p != myomorph_core::NO_PART)
+            .count()
+            > 500,
         "the arm hardly shows: the test would prove little"
     );
     // A band past the image is clamped to its last row.

@@ -326,6 +326,38 @@ struct Plane {
     inv_len: [f32; 3],
 }
 
+impl Plane {
+    /// The fragment of sample `k` ([`PIXEL_SAMPLES`]) of the pixel whose top-left sample is at
+    /// column `x`, row `y`, from its screen-space weights and (for the edge distance, when it is
+    /// wanted) its three edge values as f32.
+    #[inline(always)]
+    fn pixel_fragment(
+        &self,
+        (x, y, k): (u32, u32, usize),
+        (w1, w2): (f32, f32),
+        f: [f32; 3],
+        want_edge_distance: bool,
+    ) -> Fragment {
+        let edge_distance = if want_edge_distance {
+            let inv_len = self.inv_len;
+            (f[0] * inv_len[0])
+                .min(f[1] * inv_len[1])
+                .min(f[2] * inv_len[2])
+        } else {
+            f32::INFINITY
+        };
+        let (dx, dy) = PIXEL_SAMPLES[k];
+        Fragment {
+            x: x + dx,
+            y: y + dy,
+            w1,
+            w2,
+            inv_w: self.iw0 + w1 * self.diw1 + w2 * self.diw2,
+            edge_distance,
+        }
+    }
+}
+
 /// Largest extent, in [`FDot8`] units along either axis, of a triangle whose edge values the
 /// walk keeps in i32 lanes. At every sample centre inside its box, an edge value is a sum of two
 /// products of coordinate differences no larger than the extent, so it stays under
@@ -569,23 +601,8 @@ fn walk_pixels<E: Edges, S: Shade>(
                     mask |= 1 << k;
                     written += 1;
                     if shading.is_none() {
-                        let edge_distance = if want_edge_distance {
-                            let inv_len = plane.inv_len;
-                            (f[0] * inv_len[0])
-                                .min(f[1] * inv_len[1])
-                                .min(f[2] * inv_len[2])
-                        } else {
-                            f32::INFINITY
-                        };
-                        let (dx, dy) = PIXEL_SAMPLES[k];
-                        shading = Some(Fragment {
-                            x: px as u32 + dx,
-                            y: y as u32 + dy,
-                            w1,
-                            w2,
-                            inv_w: plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2,
-                            edge_distance,
-                        });
+                        let at = (px as u32, y as u32, k);
+                        shading = Some(plane.pixel_fragment(at, (w1, w2), f, want_edge_distance));
                     }
                 }
                 if let Some(f) = shading {
@@ -668,25 +685,13 @@ fn walk_pixel_lanes<S: Shade>(
                     }
                     written += mask.count_ones();
                     let k = mask.trailing_zeros() as usize;
-                    let (w1, w2) = (w1.to_array()[k], w2.to_array()[k]);
-                    let edge_distance = if want_edge_distance {
-                        let inv_len = plane.inv_len;
-                        let f = e.map(|v| v.to_f32().to_array()[k]);
-                        (f[0] * inv_len[0])
-                            .min(f[1] * inv_len[1])
-                            .min(f[2] * inv_len[2])
-                    } else {
-                        f32::INFINITY
+                    let weights = (w1.to_array()[k], w2.to_array()[k]);
+                    let f = match want_edge_distance {
+                        true => e.map(|v| v.to_f32().to_array()[k]),
+                        false => [0.0; 3],
                     };
-                    let (dx, dy) = PIXEL_SAMPLES[k];
-                    let fragment = Fragment {
-                        x: px as u32 + dx,
-                        y: y as u32 + dy,
-                        w1,
-                        w2,
-                        inv_w: plane.iw0 + w1 * plane.diw1 + w2 * plane.diw2,
-                        edge_distance,
-                    };
+                    let pixel = (px as u32, y as u32, k);
+                    let fragment = plane.pixel_fragment(pixel, weights, f, want_edge_distance);
                     shade.pixel(&fragment, base + at, mask, target.color);
                 }
             }
