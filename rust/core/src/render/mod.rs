@@ -330,6 +330,44 @@ fn pixel_rows(samples: Rect) -> Rect {
     }
 }
 
+/// Whether a drawable lies wholly above or below the rows a target of `rows` sample rows holds,
+/// when that is a band of a taller image: its bounding box is in front of the eye and projects
+/// outside them. Then nothing of it can show there, and the band skips its vertices and
+/// triangles, which are most of the work in a frame of small triangles. Conservative by a sample,
+/// so a band still draws every pixel of its rows that the whole image has.
+fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
+    let (top, bottom) = (frame.first_row as f32, (frame.first_row + rows) as f32);
+    if top <= 0.0 && bottom >= frame.height {
+        return false;
+    }
+    let Some(&first) = positions.first() else {
+        return false;
+    };
+    let (lo, hi) = positions
+        .iter()
+        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return false;
+    }
+    let to_clip = frame.view_proj * frame.model;
+    let (mut min_y, mut max_y) = (f32::INFINITY, f32::NEG_INFINITY);
+    for corner in 0..8 {
+        let pick = |bit: u32, a: f32, b: f32| if corner & bit == 0 { a } else { b };
+        let p = Vec3::new(
+            pick(1, lo.x, hi.x),
+            pick(2, lo.y, hi.y),
+            pick(4, lo.z, hi.z),
+        );
+        let clip = to_clip * p.extend(1.0);
+        if !(clip.w > 1e-6) {
+            return false;
+        }
+        let y = (0.5 - 0.5 * clip.y / clip.w) * frame.height;
+        (min_y, max_y) = (min_y.min(y), max_y.max(y));
+    }
+    max_y < top - 1.0 || min_y > bottom + 1.0
+}
+
 fn clamp_size(width: u32, height: u32) -> (u32, u32) {
     (
         width.clamp(1, MAX_DIMENSION),
@@ -348,6 +386,9 @@ fn draw(
     stats: &mut RenderStats,
 ) {
     stats.triangles_in += d.triangles.len();
+    if misses_band(d.positions, frame, target.height) {
+        return;
+    }
     let Scratch {
         world,
         normals,
