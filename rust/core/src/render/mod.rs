@@ -359,7 +359,8 @@ fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
             pick(4, lo.z, hi.z),
         );
         let clip = to_clip * p.extend(1.0);
-        if !(clip.w > 1e-6) {
+        // Behind or beside the eye, or not finite: the box may reach any row.
+        if clip.w.is_nan() || clip.w <= 1e-6 {
             return false;
         }
         let y = (0.5 - 0.5 * clip.y / clip.w) * frame.height;
