@@ -31,6 +31,7 @@ export type ToBand =
 export type FromBand =
   | { op: 'ready' }
   | { op: 'failed'; error: string }
-  | { op: 'drawn'; id: number; first: number; rows: number; pixels: ArrayBuffer }
+  /** `ms`: how long the viewer took to draw the band, for balancing the next frame's bands. */
+  | { op: 'drawn'; id: number; first: number; rows: number; pixels: ArrayBuffer; ms: number }
   | { op: 'picked'; id: number; part: number }
   | { op: 'error'; id: number | null; error: string };

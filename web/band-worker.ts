@@ -53,12 +53,14 @@ class Band {
   #draw({ id, preview, first, rows, pixels }: Extract<ToBand, { op: 'draw' }>): void {
     const viewer = this.#viewer;
     if (viewer.bandFirst() !== first || viewer.bandRows() !== rows) viewer.setBand(first, rows);
+    const started = performance.now();
     if (preview) viewer.renderPreview();
     else viewer.render();
+    const ms = performance.now() - started;
     const frame = new Uint8Array(this.#wasm.memory.buffer, viewer.framePtr(), viewer.frameLen());
     const out = pixels && pixels.byteLength === frame.length ? pixels : new ArrayBuffer(frame.length);
     new Uint8Array(out).set(frame);
-    this.#post({ op: 'drawn', id, first: viewer.bandFirst(), rows: viewer.bandRows(), pixels: out }, [out]);
+    this.#post({ op: 'drawn', id, first: viewer.bandFirst(), rows: viewer.bandRows(), pixels: out, ms }, [out]);
   }
 
   #post(message: FromBand, transfer: Transferable[] = []): void {

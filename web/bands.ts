@@ -17,11 +17,51 @@ export function splitRows(height: number, count: number): [number, number][] {
   return bands;
 }
 
+/** Fewest rows a band gets, however cheap its rows have been. */
+export const MIN_BAND_ROWS = 16;
+
+/**
+ * Bands for the next frame, balanced by the last one's: each band's time spread evenly over its
+ * rows gives a cost per row, and the new cuts give every band an equal share of the total cost
+ * (at least `minRows` rows each), half-way from the old cuts so that they settle rather than
+ * swing. Where the drawing lies in a few rows, those rows go to several workers. The image is the
+ * same wherever the cuts fall, so balancing by time changes only how soon it is ready.
+ */
+export function balanceRows(bands: readonly [number, number][], ms: readonly number[], minRows = MIN_BAND_ROWS): [number, number][] {
+  const height = bands.reduce((sum, [, rows]) => sum + rows, 0);
+  const n = bands.length;
+  const floor = Math.min(minRows, Math.floor(height / n));
+  const cost = bands.map(([, rows], i) => Math.max(ms[i] ?? 0, 1e-3) / rows);
+  const total = bands.reduce((sum, [, rows], i) => sum + rows * cost[i]!, 0);
+  // The row at which the running cost reaches `share` of the total.
+  const rowAt = (share: number): number => {
+    let left = share * total;
+    for (let i = 0; i < n; i++) {
+      const [first, rows] = bands[i]!;
+      const here = rows * cost[i]!;
+      if (left <= here) return first + left / cost[i]!;
+      left -= here;
+    }
+    return height;
+  };
+  const cuts = [0];
+  for (let i = 1; i < n; i++) {
+    const wanted = Math.round((rowAt(i / n) + bands[i]![0]) / 2);
+    const lowest = cuts[i - 1]! + floor;
+    const highest = height - (n - i) * floor;
+    cuts.push(Math.min(Math.max(wanted, lowest), highest));
+  }
+  cuts.push(height);
+  return cuts.slice(0, n).map((first, i) => [first, cuts[i + 1]! - first]);
+}
+
 /** A band worker's pixels, landed. */
 export interface BandPixels {
   first: number;
   rows: number;
   pixels: Uint8ClampedArray<ArrayBuffer>;
+  /** How long the band worker took to draw them (ms). */
+  ms: number;
 }
 
 class BandWorker {
@@ -72,7 +112,7 @@ class BandWorker {
     this.#spare = null;
     const reply = await this.#ask({ op: 'draw', id: this.#nextId++, preview, first, rows, pixels }, pixels ? [pixels] : []);
     if (reply.op !== 'drawn') throw new Error('a band worker answered a frame with something else');
-    return { first: reply.first, rows: reply.rows, pixels: new Uint8ClampedArray(reply.pixels) };
+    return { first: reply.first, rows: reply.rows, pixels: new Uint8ClampedArray(reply.pixels), ms: reply.ms };
   }
 
   /** Takes back a band's buffer once its pixels are on the canvas. */
@@ -98,6 +138,8 @@ export class BandWorkers {
   readonly #workers: BandWorker[];
   /** Which worker drew which band of the last frame: [first, rows, worker] (the render worker's own is absent). */
   #last: [number, number, BandWorker][] = [];
+  /** The bands of the next frame, the render worker's first, balanced by the frames before. */
+  #bands: [number, number][] = [];
 
   private constructor(workers: BandWorker[]) {
     this.#workers = workers;
@@ -126,7 +168,11 @@ export class BandWorkers {
    */
   request(preview: boolean, height: number): { own: [number, number]; others: Promise<BandPixels>[] } {
     const ready = this.#workers.filter((w) => !w.drifted);
-    const bands = splitRows(height, ready.length + 1);
+    const count = Math.min(ready.length + 1, height);
+    const planned = this.#bands;
+    const fits = planned.length === count && planned.reduce((sum, [, rows]) => sum + rows, 0) === height;
+    const bands = fits ? planned : splitRows(height, count);
+    this.#bands = bands;
     const own = bands[0]!;
     this.#last = bands.slice(1).map(([first, rows], i) => [first, rows, ready[i]!]);
     return { own, others: this.#last.map(([first, rows, w]) => w.draw(preview, first, rows)) };
@@ -135,6 +181,15 @@ export class BandWorkers {
   /** Hands a band's buffer back to the worker that drew it. */
   recycle(band: BandPixels): void {
     this.#last.find(([first]) => first === band.first)?.[2].recycle(band);
+  }
+
+  /**
+   * Balances the next frame's bands by how long each band of this one took: `own` the render
+   * worker's, `landed` the band workers' in band order.
+   */
+  balance(own: number, landed: readonly BandPixels[]): void {
+    if (landed.length + 1 !== this.#bands.length) return;
+    this.#bands = balanceRows(this.#bands, [own, ...landed.map((band) => band.ms)]);
   }
 
   /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */

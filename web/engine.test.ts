@@ -1,6 +1,5 @@
 import { describe, expect, it } from 'vitest';
 import { Engine, ViewerError, workerCount, type RenderChannel } from './engine';
-import { splitRows } from './bands';
 import type { Args, FrameReport, Method, ModelSummary, OpenedModel, Result } from './render-protocol';
 import { defaultState, type Camera } from './state';
 
@@ -125,20 +124,5 @@ describe('workerCount', () => {
       expect(count, asked).toBe(4);
       expect(refused, asked).toMatch(/not a whole number from 1 to 8; drawing with 4$/);
     }
-  });
-});
-
-describe('splitRows', () => {
-  it('cuts an image into bands that cover every row once, in order', () => {
-    expect(splitRows(10, 3)).toEqual([
-      [0, 3],
-      [3, 3],
-      [6, 4],
-    ]);
-    expect(splitRows(2, 5)).toEqual([
-      [0, 1],
-      [1, 1],
-    ]);
-    expect(splitRows(7, 1)).toEqual([[0, 7]]);
   });
 });

@@ -166,13 +166,17 @@ export class RenderCore implements Renderer {
       viewer.setBand(first, rows);
       this.#image = null;
     }
+    const renderStarted = performance.now();
     if (preview) viewer.renderPreview();
     else viewer.render();
+    const ownMs = performance.now() - renderStarted;
     this.#context.putImageData(this.#frameImage(), 0, first);
-    for (const landed of bands ? await Promise.all(bands.others) : []) {
-      this.#context.putImageData(new ImageData(landed.pixels, viewer.width(), landed.rows), 0, landed.first);
-      this.#bands?.recycle(landed);
+    const landed = bands ? await Promise.all(bands.others) : [];
+    for (const band of landed) {
+      this.#context.putImageData(new ImageData(band.pixels, viewer.width(), band.rows), 0, band.first);
+      this.#bands?.recycle(band);
     }
+    this.#bands?.balance(ownMs, landed);
     const ms = performance.now() - started;
     return {
       ms,
