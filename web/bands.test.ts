@@ -38,11 +38,17 @@ describe('balanceRows', () => {
   });
 
   it('moves a cut half-way towards the row that would share the cost evenly', () => {
-    // The top band took three times as long: evenly shared, the cut would be at row 33.
+    // The top band took three times as long: evenly shared, the cut would be at row 33; half-way
+    // there is 41.7, and cuts move in steps of 8 rows.
     expect(balanceRows(splitRows(100, 2), [3, 1])).toEqual([
-      [0, 42],
-      [42, 58],
+      [0, 40],
+      [40, 60],
     ]);
+  });
+
+  it('leaves bands alone that took within 15% of each other', () => {
+    const bands = splitRows(100, 2);
+    expect(balanceRows(bands, [1.14, 1])).toEqual(bands);
   });
 
   it('settles where every band takes about as long, when the drawing fills a few rows', () => {

@@ -19,19 +19,26 @@ export function splitRows(height: number, count: number): [number, number][] {
 
 /** Fewest rows a band gets, however cheap its rows have been. */
 export const MIN_BAND_ROWS = 16;
+/** Cuts move in steps of this many rows, so that small changes in timing leave them be. */
+export const BAND_STEP = 8;
+/** Bands are left as they are while the slowest takes at most this much longer than the fastest. */
+export const BALANCED = 1.15;
 
 /**
  * Bands for the next frame, balanced by the last one's: each band's time spread evenly over its
  * rows gives a cost per row, and the new cuts give every band an equal share of the total cost
- * (at least `minRows` rows each), half-way from the old cuts so that they settle rather than
- * swing. Where the drawing lies in a few rows, those rows go to several workers. The image is the
- * same wherever the cuts fall, so balancing by time changes only how soon it is ready.
+ * (at least `minRows` rows each), half-way from the old cuts and on whole steps of BAND_STEP rows,
+ * so that they settle rather than swing; bands within BALANCED of each other stay. Where the
+ * drawing lies in a few rows, those rows go to several workers. The image is the same wherever the
+ * cuts fall, so balancing by time changes only how soon it is ready.
  */
 export function balanceRows(bands: readonly [number, number][], ms: readonly number[], minRows = MIN_BAND_ROWS): [number, number][] {
   const height = bands.reduce((sum, [, rows]) => sum + rows, 0);
   const n = bands.length;
+  const spent = bands.map((_, i) => Math.max(ms[i] ?? 0, 1e-3));
+  if (Math.max(...spent) <= BALANCED * Math.min(...spent)) return bands.map(([first, rows]) => [first, rows]);
   const floor = Math.min(minRows, Math.floor(height / n));
-  const cost = bands.map(([, rows], i) => Math.max(ms[i] ?? 0, 1e-3) / rows);
+  const cost = bands.map(([, rows], i) => spent[i]! / rows);
   const total = bands.reduce((sum, [, rows], i) => sum + rows * cost[i]!, 0);
   // The row at which the running cost reaches `share` of the total.
   const rowAt = (share: number): number => {
@@ -46,7 +53,7 @@ export function balanceRows(bands: readonly [number, number][], ms: readonly num
   };
   const cuts = [0];
   for (let i = 1; i < n; i++) {
-    const wanted = Math.round((rowAt(i / n) + bands[i]![0]) / 2);
+    const wanted = Math.round((rowAt(i / n) + bands[i]![0]) / 2 / BAND_STEP) * BAND_STEP;
     const lowest = cuts[i - 1]! + floor;
     const highest = height - (n - i) * floor;
     cuts.push(Math.min(Math.max(wanted, lowest), highest));
@@ -138,8 +145,13 @@ export class BandWorkers {
   readonly #workers: BandWorker[];
   /** Which worker drew which band of the last frame: [first, rows, worker] (the render worker's own is absent). */
   #last: [number, number, BandWorker][] = [];
-  /** The bands of the next frame, the render worker's first, balanced by the frames before. */
-  #bands: [number, number][] = [];
+  /**
+   * The bands of the next preview and of the next full frame, the render worker's first, each
+   * balanced by the frames of its kind before: antialiasing moves the cost from the triangles to
+   * the samples, so the two split differently.
+   */
+  #bands = { preview: [] as [number, number][], full: [] as [number, number][] };
+  #kind: 'preview' | 'full' = 'full';
 
   private constructor(workers: BandWorker[]) {
     this.#workers = workers;
@@ -169,10 +181,11 @@ export class BandWorkers {
   request(preview: boolean, height: number): { own: [number, number]; others: Promise<BandPixels>[] } {
     const ready = this.#workers.filter((w) => !w.drifted);
     const count = Math.min(ready.length + 1, height);
-    const planned = this.#bands;
+    this.#kind = preview ? 'preview' : 'full';
+    const planned = this.#bands[this.#kind];
     const fits = planned.length === count && planned.reduce((sum, [, rows]) => sum + rows, 0) === height;
     const bands = fits ? planned : splitRows(height, count);
-    this.#bands = bands;
+    this.#bands[this.#kind] = bands;
     const own = bands[0]!;
     this.#last = bands.slice(1).map(([first, rows], i) => [first, rows, ready[i]!]);
     return { own, others: this.#last.map(([first, rows, w]) => w.draw(preview, first, rows)) };
@@ -188,8 +201,9 @@ export class BandWorkers {
    * worker's, `landed` the band workers' in band order.
    */
   balance(own: number, landed: readonly BandPixels[]): void {
-    if (landed.length + 1 !== this.#bands.length) return;
-    this.#bands = balanceRows(this.#bands, [own, ...landed.map((band) => band.ms)]);
+    const bands = this.#bands[this.#kind];
+    if (landed.length + 1 !== bands.length) return;
+    this.#bands[this.#kind] = balanceRows(bands, [own, ...landed.map((band) => band.ms)]);
   }
 
   /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */

@@ -94,11 +94,22 @@ impl Framebuffer {
         }
     }
 
-    /// Reallocates only when the size changes.
+    /// Changes the size, reallocating only when the buffers are too small for it: a band whose
+    /// rows move from frame to frame, as the page's workers balance their work, settles into
+    /// buffers it keeps. What a resized buffer holds is unspecified until the next clear, which
+    /// then clears all of it.
     pub fn resize(&mut self, width: u32, height: u32) {
-        if (width, height) != (self.width, self.height) {
-            *self = Framebuffer::new(width, height);
+        if (width, height) == (self.width, self.height) {
+            return;
         }
+        let n = width as usize * height as usize;
+        self.color.resize(n * 4, 0);
+        self.depth.resize(n, 1.0);
+        self.parts.resize(n, NO_PART);
+        self.background_row.resize(width as usize * 4, 0);
+        (self.width, self.height) = (width, height);
+        self.cleared_to = None;
+        self.written = Rect::EMPTY;
     }
 
     /// Width in samples: pixels, unless this is a multisample buffer (four samples a pixel,
@@ -438,6 +449,37 @@ mod tests {
         assert_eq!(ptr, fb.color().as_ptr());
         fb.resize(9, 8);
         assert_eq!(fb.color().len(), 9 * 8 * 4);
+    }
+
+    #[test]
+    fn a_band_that_shrinks_and_grows_back_keeps_its_buffers_and_clears_them_whole() {
+        let mut fb = Framebuffer::new(8, 8);
+        fb.clear([9, 9, 9, 255]);
+        fb.color[..4].copy_from_slice(&[1, 2, 3, 4]);
+        fb.depth[5] = 0.25;
+        let ptrs = (
+            fb.color().as_ptr(),
+            fb.depth().as_ptr(),
+            fb.parts().as_ptr(),
+        );
+        fb.resize(8, 3);
+        assert_eq!(
+            (fb.width(), fb.height(), fb.color().len()),
+            (8, 3, 8 * 3 * 4)
+        );
+        fb.resize(8, 8);
+        assert_eq!(
+            ptrs,
+            (
+                fb.color().as_ptr(),
+                fb.depth().as_ptr(),
+                fb.parts().as_ptr()
+            )
+        );
+        // The same background as before the resizes: the clear must not trust what it wrote then.
+        fb.clear([9, 9, 9, 255]);
+        assert!(fb.color().chunks(4).all(|p| p == [9, 9, 9, 255]));
+        assert!(fb.depth().iter().all(|&d| d == 1.0));
     }
 
     #[test]
