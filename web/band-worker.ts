@@ -33,7 +33,14 @@ class Band {
       case 'resize':
         return viewer.resize(message.width, message.height);
       case 'params':
-        return viewer.setParams(message.json);
+        // Sent before the render worker tried them: a refusal there is what the page hears, and
+        // here, as there, the viewer keeps the parameters it had.
+        try {
+          viewer.setParams(message.json);
+        } catch {
+          // The same refusal as the render worker's.
+        }
+        return;
       case 'preset':
         viewer.usePreset(message.preset);
         return;

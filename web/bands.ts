@@ -21,45 +21,72 @@ export function splitRows(height: number, count: number): [number, number][] {
 export const MIN_BAND_ROWS = 16;
 /** Cuts move in steps of this many rows, so that small changes in timing leave them be. */
 export const BAND_STEP = 8;
-/** Bands are left as they are while the slowest takes at most this much longer than the fastest. */
-export const BALANCED = 1.15;
+/**
+ * Bands are left as they are while the slowest takes at most this much longer than the fastest:
+ * a frame's time moves by a tenth from one frame to the next on a busy machine, and a preview's
+ * cost is not spread over rows the way the model of RowCosts assumes (a part outside a band costs
+ * that band nothing, wherever its rows are), so cutting again for less would chase noise.
+ */
+export const BALANCED = 1.25;
 
 /**
- * Bands for the next frame, balanced by the last one's: each band's time spread evenly over its
- * rows gives a cost per row, and the new cuts give every band an equal share of the total cost
- * (at least `minRows` rows each), half-way from the old cuts and on whole steps of BAND_STEP rows,
- * so that they settle rather than swing; bands within BALANCED of each other stay. Where the
- * drawing lies in a few rows, those rows go to several workers. The image is the same wherever the
+ * What each row of the image costs to draw, learnt from the bands' times frame by frame: a band's
+ * time is shared among its rows in proportion to what they were thought to cost, so that frames
+ * cut in different places refine the estimate where the drawing is (a uniform share per band
+ * would keep sending the cuts past the busy rows and back). The image is the same wherever the
  * cuts fall, so balancing by time changes only how soon it is ready.
  */
-export function balanceRows(bands: readonly [number, number][], ms: readonly number[], minRows = MIN_BAND_ROWS): [number, number][] {
-  const height = bands.reduce((sum, [, rows]) => sum + rows, 0);
-  const n = bands.length;
+export class RowCosts {
+  readonly #cost: Float64Array;
+
+  constructor(height: number) {
+    this.#cost = new Float64Array(height).fill(1);
+  }
+
+  get height(): number {
+    return this.#cost.length;
+  }
+
+  /** Learns from one frame: `bands` ([first, rows], covering the image in order) took `ms`. */
+  learn(bands: readonly [number, number][], ms: readonly number[]): void {
+    bands.forEach(([first, rows], i) => {
+      const row = this.#cost.subarray(first, first + rows);
+      const thought = row.reduce((sum, c) => sum + c, 0);
+      const took = Math.max(ms[i] ?? 0, 1e-3);
+      if (thought > 0) for (let y = 0; y < row.length; y++) row[y] = (row[y]! * took) / thought;
+    });
+  }
+
+  /**
+   * `count` bands that share the estimated cost evenly, cut on whole steps of BAND_STEP rows, each
+   * at least `minRows` rows (fewer only where the image has too few rows for that).
+   */
+  split(count: number, minRows = MIN_BAND_ROWS): [number, number][] {
+    const height = this.height;
+    const n = Math.max(1, Math.min(count, height));
+    const floor = Math.min(minRows, Math.floor(height / n));
+    const total = this.#cost.reduce((sum, c) => sum + c, 0);
+    const cuts = [0];
+    let [y, running] = [0, 0];
+    for (let i = 1; i < n; i++) {
+      while (y < height && running + this.#cost[y]! <= (total * i) / n) running += this.#cost[y++]!;
+      const wanted = Math.round(y / BAND_STEP) * BAND_STEP;
+      cuts.push(Math.min(Math.max(wanted, cuts[i - 1]! + floor), height - (n - i) * floor));
+    }
+    cuts.push(height);
+    return cuts.slice(0, n).map((first, i) => [first, cuts[i + 1]! - first]);
+  }
+}
+
+/**
+ * The bands to draw next: `bands` as they are while their times `ms` are within BALANCED of each
+ * other, else a new split of what `costs` has learnt from them.
+ */
+export function balanceRows(costs: RowCosts, bands: readonly [number, number][], ms: readonly number[]): [number, number][] {
+  costs.learn(bands, ms);
   const spent = bands.map((_, i) => Math.max(ms[i] ?? 0, 1e-3));
   if (Math.max(...spent) <= BALANCED * Math.min(...spent)) return bands.map(([first, rows]) => [first, rows]);
-  const floor = Math.min(minRows, Math.floor(height / n));
-  const cost = bands.map(([, rows], i) => spent[i]! / rows);
-  const total = bands.reduce((sum, [, rows], i) => sum + rows * cost[i]!, 0);
-  // The row at which the running cost reaches `share` of the total.
-  const rowAt = (share: number): number => {
-    let left = share * total;
-    for (let i = 0; i < n; i++) {
-      const [first, rows] = bands[i]!;
-      const here = rows * cost[i]!;
-      if (left <= here) return first + left / cost[i]!;
-      left -= here;
-    }
-    return height;
-  };
-  const cuts = [0];
-  for (let i = 1; i < n; i++) {
-    const wanted = Math.round((rowAt(i / n) + bands[i]![0]) / 2 / BAND_STEP) * BAND_STEP;
-    const lowest = cuts[i - 1]! + floor;
-    const highest = height - (n - i) * floor;
-    cuts.push(Math.min(Math.max(wanted, lowest), highest));
-  }
-  cuts.push(height);
-  return cuts.slice(0, n).map((first, i) => [first, cuts[i + 1]! - first]);
+  return costs.split(bands.length);
 }
 
 /** A band worker's pixels, landed. */
@@ -151,6 +178,13 @@ export class BandWorkers {
    * the samples, so the two split differently.
    */
   #bands = { preview: [] as [number, number][], full: [] as [number, number][] };
+  /** What each row has cost to draw, for previews and for full frames. */
+  #costs = { preview: new RowCosts(0), full: new RowCosts(0) };
+  /**
+   * Whether a frame of the kind has been drawn at this size: the first takes far longer than the
+   * rest (buffers grow, the code warms up) and says nothing of where the drawing is.
+   */
+  #warm = { preview: false, full: false };
   #kind: 'preview' | 'full' = 'full';
 
   private constructor(workers: BandWorker[]) {
@@ -184,6 +218,10 @@ export class BandWorkers {
     this.#kind = preview ? 'preview' : 'full';
     const planned = this.#bands[this.#kind];
     const fits = planned.length === count && planned.reduce((sum, [, rows]) => sum + rows, 0) === height;
+    if (this.#costs[this.#kind].height !== height) {
+      this.#costs[this.#kind] = new RowCosts(height);
+      this.#warm[this.#kind] = false;
+    }
     const bands = fits ? planned : splitRows(height, count);
     this.#bands[this.#kind] = bands;
     const own = bands[0]!;
@@ -203,7 +241,11 @@ export class BandWorkers {
   balance(own: number, landed: readonly BandPixels[]): void {
     const bands = this.#bands[this.#kind];
     if (landed.length + 1 !== bands.length) return;
-    this.#bands[this.#kind] = balanceRows(bands, [own, ...landed.map((band) => band.ms)]);
+    if (!this.#warm[this.#kind]) {
+      this.#warm[this.#kind] = true;
+      return;
+    }
+    this.#bands[this.#kind] = balanceRows(this.#costs[this.#kind], bands, [own, ...landed.map((band) => band.ms)]);
   }
 
   /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */

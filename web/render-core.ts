@@ -86,8 +86,10 @@ export class RenderCore implements Renderer {
 
   setState(state: Readonly<ViewState>): void {
     const json = toViewParams(state, this.#fit, effectiveHidden(state, this.#parts));
-    this.#viewer.setParams(json);
+    // Sent first, so that the band workers pose the new frame while this one does, not after it.
+    // A value this viewer refuses, theirs refuse too, and all keep the parameters they had.
     this.#bands?.mirror({ op: 'params', json });
+    this.#viewer.setParams(json);
   }
 
   resize(width: number, height: number): void {
