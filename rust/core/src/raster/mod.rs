@@ -195,7 +195,12 @@ pub fn fill_triangle<S: Shade>(
         return 0;
     }
     match sample_bounds(v, target.width, target.height) {
-        Some(bounds) => fill_bounded(target, v, area, bounds, want_edge_distance, shade),
+        Some(bounds) if target.multisample => {
+            fill_bounded::<true, S>(target, v, area, bounds, want_edge_distance, shade)
+        }
+        Some(bounds) => {
+            fill_bounded::<false, S>(target, v, area, bounds, want_edge_distance, shade)
+        }
         None => 0,
     }
 }
@@ -203,8 +208,12 @@ pub fn fill_triangle<S: Shade>(
 /// [`fill_triangle`] for a caller that has already computed the triangle's positive `area`
 /// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
 /// with them; computing them twice measured a tenth of the per-triangle cost.
+///
+/// `MULTISAMPLE` must be the target's [`Target::multisample`]: a constant, so that the triangle
+/// loops of frames without antialiasing carry none of the pixel walk (inlined beside the sample
+/// walk, it made them up to 9% slower).
 #[inline(always)]
-pub fn fill_bounded<S: Shade>(
+pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
     target: &mut Target,
     v: &[ScreenVertex; 3],
     area: i64,
@@ -220,7 +229,8 @@ pub fn fill_bounded<S: Shade>(
     debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
     // The edge distance is asked for by the wireframe overlay only.
     let wire = want_edge_distance;
-    if target.multisample {
+    debug_assert_eq!(MULTISAMPLE, target.multisample);
+    if MULTISAMPLE {
         // Whole pixels: the box grows to even rows and columns, at most a sample each way,
         // which keeps the lanes' edge values in range (see `I32_LANES_EXTENT`).
         let pixels = Rect {

@@ -68,6 +68,8 @@ struct PhongBatch<'a> {
     tables: &'a SrgbTables,
     striation: Option<Striation>,
     wire: Option<f32>,
+    /// The target multisamples: a sample may colour several of its pixel's samples.
+    multisample: bool,
 }
 
 impl PhongBatch<'_> {
@@ -89,15 +91,17 @@ impl PhongBatch<'_> {
     }
 
     fn flush(&mut self, color: &mut [u8]) {
-        if self.striation.is_some() {
-            self.flush_with::<true>(color)
-        } else {
-            self.flush_with::<false>(color)
+        match (self.striation.is_some(), self.multisample) {
+            (true, true) => self.flush_with::<true, true>(color),
+            (true, false) => self.flush_with::<true, false>(color),
+            (false, true) => self.flush_with::<false, true>(color),
+            (false, false) => self.flush_with::<false, false>(color),
         }
     }
 
-    /// Lights and writes the queue; object positions are fetched only for `STRIPES`.
-    fn flush_with<const STRIPES: bool>(&mut self, color: &mut [u8]) {
+    /// Lights and writes the queue; object positions are fetched only for `STRIPES`, and
+    /// samples' masks read only for `MULTISAMPLE` (a test per sample measured 3% of the arm).
+    fn flush_with<const STRIPES: bool, const MULTISAMPLE: bool>(&mut self, color: &mut [u8]) {
         for chunk in self.queue.chunks(4) {
             // A short last chunk repeats its first sample in the spare lanes.
             let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
@@ -131,7 +135,7 @@ impl PhongBatch<'_> {
                     c = wire_over(c, s.edge_distance, half);
                 }
                 let i = s.index as usize;
-                if s.mask == 1 {
+                if !MULTISAMPLE {
                     color[i * 4..i * 4 + 4].copy_from_slice(&c);
                     continue;
                 }
@@ -260,6 +264,7 @@ pub(super) fn draw_phong(
         tables,
         striation,
         wire: frame.wire_half_width,
+        multisample: target.multisample,
     };
     triangles(g, target, frame, d, n, &vary, &mut batch, stats);
     batch.flush(target.color);

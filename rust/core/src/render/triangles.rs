@@ -183,9 +183,9 @@ impl<K: SampleSink> Shade for Lazy<'_, K> {
     }
 }
 
-/// Rasterizes one oriented triangle into `sink` (see [`Lazy`]).
+/// Rasterizes one oriented triangle into `sink` (see [`Lazy`]); `MS`: the target multisamples.
 #[inline]
-fn fill_lazy<K: SampleSink>(
+fn fill_lazy<const MS: bool, K: SampleSink>(
     target: &mut Target,
     o: &Oriented,
     wire: bool,
@@ -200,14 +200,36 @@ fn fill_lazy<K: SampleSink>(
         face,
         sink,
     };
-    fill_bounded(target, &o.sv, o.area, bounds, wire, lazy);
+    fill_bounded::<MS, _>(target, &o.sv, o.area, bounds, wire, lazy);
 }
 
 /// The triangle loop shared by the shading modes: reject, clip, project, cull, rasterize.
 /// `vary` writes a vertex's `n` varyings for the clipper to interpolate; `sink` makes each
-/// triangle's face data and colours its samples.
+/// triangle's face data and colours its samples. One loop is made for multisampled targets and
+/// one for the others.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn triangles<V, K>(
+    g: Geometry,
+    target: &mut Target,
+    frame: &FrameConstants,
+    d: &Drawable,
+    n: usize,
+    vary: &V,
+    sink: &mut K,
+    stats: &mut RenderStats,
+) where
+    V: Fn(usize, &mut [f32; MAX_VARYINGS]),
+    K: SampleSink,
+{
+    if target.multisample {
+        triangle_loop::<true, V, K>(g, target, frame, d, n, vary, sink, stats);
+    } else {
+        triangle_loop::<false, V, K>(g, target, frame, d, n, vary, sink, stats);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn triangle_loop<const MS: bool, V, K>(
     g: Geometry,
     target: &mut Target,
     frame: &FrameConstants,
@@ -240,12 +262,12 @@ pub(super) fn triangles<V, K>(
                 swapped: o.swapped,
                 back: o.back,
             };
-            fill_lazy(target, &o, wire, sink, face);
+            fill_lazy::<MS, K>(target, &o, wire, sink, face);
             stats.triangles_drawn += 1;
             continue;
         }
         stats.triangles_clipped += 1;
-        stats.triangles_drawn += fill_clipped(
+        stats.triangles_drawn += fill_clipped::<MS, V, K>(
             &mut *g.clipper,
             g.clip,
             target,
@@ -263,7 +285,7 @@ pub(super) fn triangles<V, K>(
 /// Clips mesh triangle `t` (outcodes `c`) in homogeneous space and rasterizes the fan of its
 /// clipped polygon; whether any of it was drawn.
 #[allow(clippy::too_many_arguments)]
-fn fill_clipped<V, K>(
+fn fill_clipped<const MS: bool, V, K>(
     clipper: &mut Clipper,
     clip: &[Vec4],
     target: &mut Target,
@@ -306,7 +328,7 @@ where
         };
         let back = *back.get_or_insert(o.back);
         let face = Pending::Made(sink.clipped_face(t, order, back));
-        fill_lazy(target, &o, wire, sink, face);
+        fill_lazy::<MS, K>(target, &o, wire, sink, face);
     }
     back.is_some()
 }
