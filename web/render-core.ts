@@ -18,7 +18,8 @@
 //
 // In the render worker it may have band workers (bands.ts): then it draws the first band of each
 // frame itself while they draw the others, and puts theirs on the canvas as they land. Every
-// change to its viewer that succeeds is repeated to theirs, so all draw the same image. Each band
+// change to its viewer that succeeds is repeated to theirs, so all draw the same image (new
+// parameters are sent to them first, so that all pose the new frame at once). Each band
 // worker's pixels cross over in a buffer of their own (one copy a band, the price of needing no
 // cross-origin isolation), which goes back to it with the next frame.
 

@@ -824,6 +824,88 @@ mod tests {
         assert!(!fits_i32_lanes(&wide));
     }
 
+    /// What a multisampled walk of `v` leaves in a `size` × `size` pixel target (depth test
+    /// always passing): the depth and part planes and every coloured sample's fragment, as bits.
+    fn pixel_walk(
+        v: &[ScreenVertex; 3],
+        size: u32,
+        lanes_walk: bool,
+    ) -> (Vec<u32>, Vec<u16>, Vec<[u32; 6]>) {
+        let samples = (size * size * 4) as usize;
+        let mut color = vec![0u8; samples * 4];
+        let mut depth = vec![f32::INFINITY; samples];
+        let mut parts = vec![NO_PART; samples];
+        let mut target = Target {
+            width: 2 * size,
+            height: 2 * size,
+            color: &mut color,
+            depth: &mut depth,
+            parts: &mut parts,
+            part: 7,
+            written: Rect::EMPTY,
+            multisample: true,
+        };
+        let mut out = Vec::new();
+        if let Some(b) = sample_bounds(v, 2 * size, 2 * size) {
+            let pixels = Rect {
+                x0: b.x0 & !1,
+                y0: b.y0 & !1,
+                x1: b.x1 | 1,
+                y1: b.y1 | 1,
+            };
+            let (edges, plane) = set_up(v, doubled_area(v), pixels, true);
+            let mut record = |f: &Fragment| {
+                let bits = [f.w1, f.w2, f.inv_w, f.edge_distance].map(f32::to_bits);
+                out.push([f.x, f.y, bits[0], bits[1], bits[2], bits[3]]);
+                [0; 4]
+            };
+            if lanes_walk {
+                walk_pixel_lanes(&mut target, pixels, edges, &plane, true, &mut record);
+            } else {
+                walk_pixels(&mut target, pixels, edges, &plane, true, &mut record);
+            }
+        }
+        (depth.iter().map(|d| d.to_bits()).collect(), parts, out)
+    }
+
+    /// The pixel walk in lanes, which every triangle small enough takes, leaves exactly what the
+    /// pixel walk for large triangles would: the same depths and parts at every sample, and each
+    /// pixel shaded once at the same fragment for the same samples.
+    #[test]
+    fn pixel_lane_walk_matches_the_wide_pixel_walk() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = |n: i32| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as i32
+        };
+        let size = 48;
+        let (mut compared, mut shaded) = (0, 0);
+        while compared < 1500 {
+            let extent = [96, 1024, I32_LANES_EXTENT - 1][next(3) as usize];
+            let room = 2 * size as i32 * 256 - extent;
+            let (ox, oy) = (next(room), next(room));
+            let mut v = [0; 3].map(|_| ScreenVertex {
+                x: FDot8(ox + next(extent)),
+                y: FDot8(oy + next(extent)),
+                z: next(1000) as f32 / 1000.0,
+                inv_w: 1.0 + next(1000) as f32 / 100.0,
+            });
+            if doubled_area(&v) < 0 {
+                v.swap(1, 2);
+            }
+            if doubled_area(&v) == 0 || !fits_i32_lanes(&v) {
+                continue;
+            }
+            let wide = pixel_walk(&v, size, false);
+            assert_eq!(pixel_walk(&v, size, true), wide, "triangle {v:?}");
+            shaded += wide.2.len();
+            compared += 1;
+        }
+        assert!(shaded > 10_000, "only {shaded} samples coloured");
+    }
+
     /// How many times each sample of a `width` × `height` target the triangles cover.
     pub(super) fn coverage(width: u32, height: u32, triangles: &[[ScreenVertex; 3]]) -> Vec<u8> {
         let mut color = vec![0u8; (width * height * 4) as usize];

@@ -38,7 +38,7 @@ use triangles::{Geometry, Stage};
 use vertex::{frame_constants, FrameConstants};
 
 /// Samples per pixel along each axis when antialiasing.
-pub const SUPERSAMPLING: u32 = 2;
+pub const AA_SAMPLES_PER_AXIS: u32 = 2;
 
 /// How a frame is drawn: shading, lighting, overlays, background and the model transform.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,7 +49,7 @@ pub struct RenderSettings {
     pub ambient: f32,
     /// At most [`MAX_LIGHTS`](crate::MAX_LIGHTS); later ones are ignored.
     pub lights: Vec<Light>,
-    /// Multisample at [`SUPERSAMPLING`] samples a pixel along each axis, shading each triangle
+    /// Multisample at [`AA_SAMPLES_PER_AXIS`] samples a pixel along each axis, shading each triangle
     /// once a pixel, and average down.
     pub antialias: bool,
     /// Lay the triangles' edges over the shading.
@@ -256,12 +256,16 @@ impl Renderer {
             stats,
         } = self;
         *stats = RenderStats::default();
-        let factor = if settings.antialias { SUPERSAMPLING } else { 1 };
+        let factor = if settings.antialias {
+            AA_SAMPLES_PER_AXIS
+        } else {
+            1
+        };
         // The target's size in samples.
         let (width, height) = (framebuffer.width() * factor, framebuffer.height() * factor);
         if settings.antialias {
             // A pixel's four samples side by side: a row of the planes is a row of pixels.
-            let samples_per_pixel = SUPERSAMPLING * SUPERSAMPLING;
+            let samples_per_pixel = AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS;
             samples.resize(
                 framebuffer.width() * samples_per_pixel,
                 framebuffer.height(),
@@ -321,7 +325,7 @@ fn pixel_rows(samples: Rect) -> Rect {
     if samples.is_empty() {
         return samples;
     }
-    let n = (SUPERSAMPLING * SUPERSAMPLING) as i32;
+    let n = (AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS) as i32;
     Rect {
         x0: samples.x0.div_euclid(2) * n,
         y0: samples.y0.div_euclid(2),
