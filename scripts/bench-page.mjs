@@ -4,7 +4,10 @@
 // lights, its camera orbited and its frame stepped, and the stats line's own figure read after each step (from
 // the call to every band on the canvas). Once with antialiasing (the still the page shows once
 // the input stops) and once without (what it previews while the view moves), each with one worker
-// and with one per core. Prints JSON rows in the shape of `myomorph bench` (engine "page").
+// and with one per core. Then the first frame a new visitor sees (`arm-retina-first`): a fresh
+// browser context per visit, timed by the page itself from the wasm module being ready to the
+// first image on the canvas (the stats line's tooltip, `data-first-frame-ms`). Prints JSON rows in
+// the shape of `myomorph bench` (engine "page").
 //
 //   node scripts/bench-page.mjs            (after `npm run setup`; builds the site into dist/)
 
@@ -18,6 +21,8 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 /** The three lights of the `arm` benchmark scenario, as a link writes them. */
 const LIGHTS = '-0.3,0.5,0.6,0.9,ffffff;0.7,0.2,0.4,0.6,ffd9b3;0.1,-0.5,-0.3,0.4,99b3ff';
 const STEPS = 9;
+/** New visitors timed for the first frame. */
+const VISITS = 5;
 
 /**
  * How the view changes between the frames timed: the camera orbits (an arrow key on the view, as
@@ -60,6 +65,24 @@ async function time(browser, origin, query, step) {
   return { ms: times[Math.floor(times.length / 2)], size, workers };
 }
 
+/** The median over `VISITS` fresh contexts of the first frame's time after the module was ready. */
+async function firstFrame(browser, origin, query) {
+  const times = [];
+  let workers = 1;
+  for (let i = 0; i < VISITS; i++) {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
+    const page = await context.newPage();
+    await page.goto(`${origin}/?${query}`);
+    await page.waitForFunction(() => 'firstFrameMs' in document.body.dataset, null, { timeout: 60_000 });
+    times.push(Number(await page.evaluate(() => document.body.dataset.firstFrameMs)));
+    const drew = /· (\d+) workers? ·/.exec(await page.locator('#stats').textContent());
+    workers = drew ? Number(drew[1]) : 1;
+    await context.close();
+  }
+  times.sort((a, b) => a - b);
+  return { ms: times[Math.floor(times.length / 2)], workers };
+}
+
 const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
 if (build.status !== 0) throw new Error(`vite build failed (exit code ${build.status})`);
 const server = await serveStatic(join(root, 'dist'), '/', root);
@@ -84,6 +107,12 @@ try {
       ms_per_frame: ms,
       frames_timed: STEPS,
     });
+  }
+  for (const workers of new Set([1, Math.min(cores, 8)])) {
+    const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=1&lights=${LIGHTS}&workers=${workers}`;
+    const { ms, workers: drew } = await firstFrame(browser, server.origin, query);
+    const { width, height } = rows[0];
+    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', workers: drew, ms_per_frame: ms, frames_timed: VISITS });
   }
   console.log(JSON.stringify(rows, null, 2));
 } finally {

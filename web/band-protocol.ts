@@ -15,7 +15,8 @@ import type { WasmBuild } from './wasm-build';
  * alone comes before the render worker applies it, so both pose at once; a refusal is silent here.
  */
 export type ToBand =
-  | { op: 'create'; build: WasmBuild; width: number; height: number }
+  /** `module`: the build, compiled once by the render worker for all (a module is shared, not copied). */
+  | { op: 'create'; build: WasmBuild; module: WebAssembly.Module; width: number; height: number }
   | { op: 'resize'; width: number; height: number }
   | { op: 'params'; json: string }
   | { op: 'preset'; preset: string }

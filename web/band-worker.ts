@@ -83,7 +83,7 @@ scope.addEventListener(
     const post = (message: FromBand): void => port.postMessage(message);
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
       if (data.op === 'create') {
-        band = loadWasm(data.build).then((wasm) => new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port));
+        band = loadWasm(data.build, data.module).then((wasm) => new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port));
         band.then(
           () => post({ op: 'ready' }),
           (error: unknown) => post({ op: 'failed', error: errorMessage(error) }),

@@ -124,8 +124,8 @@ class BandWorker {
     port.start();
   }
 
-  /** Creates the worker's viewer; false when it could not. */
-  start(build: WasmBuild, width: number, height: number): Promise<boolean> {
+  /** Creates the worker's viewer from `module`, a compiled `build`; false when it could not. */
+  start(build: WasmBuild, module: WebAssembly.Module, width: number, height: number): Promise<boolean> {
     return new Promise((resolve) => {
       const listen = ({ data }: MessageEvent<FromBand>): void => {
         if (data.op !== 'ready' && data.op !== 'failed') return;
@@ -133,7 +133,7 @@ class BandWorker {
         resolve(data.op === 'ready');
       };
       this.#port.addEventListener('message', listen);
-      this.send({ op: 'create', build, width, height });
+      this.send({ op: 'create', build, module, width, height });
     });
   }
 
@@ -191,10 +191,10 @@ export class BandWorkers {
     this.#workers = workers;
   }
 
-  /** Starts a viewer in each port's band worker; those that fail to are left out. */
-  static async start(ports: readonly MessagePort[], build: WasmBuild, width: number, height: number): Promise<BandWorkers> {
+  /** Starts a viewer of `module` (a compiled `build`) in each port's band worker; those that fail to are left out. */
+  static async start(ports: readonly MessagePort[], build: WasmBuild, module: WebAssembly.Module, width: number, height: number): Promise<BandWorkers> {
     const workers = ports.map((port) => new BandWorker(port));
-    const started = await Promise.all(workers.map((w) => w.start(build, width, height)));
+    const started = await Promise.all(workers.map((w) => w.start(build, module, width, height)));
     return new BandWorkers(workers.filter((_, i) => started[i]));
   }
 

@@ -3,7 +3,7 @@
 // from what was built before it: what the page says (Status), the model's parts, what it draws
 // (Drawing), the labels, selecting parts, the embedding API, the filmstrip, opening models, video
 // export, the panels, the layout, the link, drag-and-drop and camera input. Only then does it
-// open the first model and draw.
+// show the first model and draw; the renderer opens that model while the page is being built.
 
 import { EmbedApi, jointState, muscleState } from './api/embed-api';
 import { attachCameraInput } from './camera-input';
@@ -59,7 +59,15 @@ async function main(): Promise<void> {
   document.body.dataset.wasmBuild = engine.build;
   const player = new Player(store);
   const stats = element('stats', HTMLParagraphElement);
-  const drawing = await Drawing.create({ engine, store, t, canvas, stats, size, parts, onError: alert });
+  const drawingReady = Drawing.create({ engine, store, t, canvas, stats, size, parts, onError: alert });
+  // The renderer opens the first model and poses it at the link's settings while the page is
+  // built, after the force curve the drawing waits for, so that the frame is ready to draw when
+  // the page asks for it. The model opens before the state is sent, so it is built once.
+  const opening = engine.usePreset(store.state.preset);
+  opening.catch(() => undefined);
+  engine.setState(store.state);
+  engine.sendState();
+  const drawing = await drawingReady;
   new Labels({ store, parts, drawing, canvas, stage });
   const selection = new Selection({ store, engine, parts, t, canvas, stage });
   new EmbedApi({
@@ -108,7 +116,7 @@ async function main(): Promise<void> {
     onTap: (x, y) => void selection.pickAt(x, y).catch(alert),
   });
 
-  await models.openFirst();
+  await models.openFirst(opening);
   store.update(canonical(store.state, window.location.href));
   drawing.start();
   // After the first frame is asked for, so that the filmstrip waits for it.

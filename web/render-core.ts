@@ -61,9 +61,12 @@ export class RenderCore implements Renderer {
   #source: { file: [string, Uint8Array]; contracted: [string, Uint8Array] | null } | null = null;
   /** The band workers drawing with this one; null where it draws alone. */
   readonly #bands: BandWorkers | null;
+  /** When the wasm module was ready (performance.now()), until the first frame is drawn. */
+  #readyAt: number | null;
 
-  private constructor(wasm: LoadedWasm, viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null) {
+  private constructor(wasm: LoadedWasm, readyAt: number, viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null) {
     this.#wasm = wasm;
+    this.#readyAt = readyAt;
     this.#viewer = viewer;
     this.#canvas = canvas;
     this.#context = context;
@@ -72,17 +75,19 @@ export class RenderCore implements Renderer {
 
   /**
    * Streams and compiles the wasm `build`, then creates a viewer of the given size, and one in each
-   * band worker reached through `bandPorts` (those that fail to start are left out).
+   * band worker reached through `bandPorts` from the same compiled module (those that fail to
+   * start are left out).
    */
   static async create(canvas: Canvas, width: number, height: number, build: WasmBuild, bandPorts: readonly MessagePort[] = []): Promise<RenderCore> {
-    const bands = bandPorts.length ? BandWorkers.start(bandPorts, build, width, height) : null;
     const wasm = await loadWasm(build);
+    const readyAt = performance.now();
+    const bands = bandPorts.length ? BandWorkers.start(bandPorts, build, wasm.module, width, height) : null;
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
     const viewer = new wasm.glue.Viewer(width, height);
     canvas.width = width;
     canvas.height = height;
-    return new RenderCore(wasm, viewer, canvas, context, await bands);
+    return new RenderCore(wasm, readyAt, viewer, canvas, context, await bands);
   }
 
   setState(state: Readonly<ViewState>): void {
@@ -180,10 +185,13 @@ export class RenderCore implements Renderer {
       this.#bands?.recycle(band);
     }
     this.#bands?.balance(ownMs, landed);
-    const ms = performance.now() - started;
+    const drawn = performance.now();
+    const startupMs = this.#readyAt === null ? null : drawn - this.#readyAt;
+    this.#readyAt = null;
     return {
-      ms,
+      ms: drawn - started,
       workers: bands ? bands.others.length + 1 : 1,
+      startupMs,
       triangles: this.#viewer.triangleCount(),
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
       joints: JSON.parse(this.#viewer.joints()) as Joint[],

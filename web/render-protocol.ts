@@ -144,6 +144,11 @@ export interface FrameReport {
   ms: number;
   /** How many workers drew the frame: the render worker and its band workers, or 1. */
   workers: number;
+  /**
+   * For the first frame the renderer draws, the milliseconds from its wasm module being ready
+   * (compiled and instantiated) to that frame on the canvas; null for every later frame.
+   */
+  startupMs: number | null;
   triangles: number;
   readouts: MuscleReadout[];
   /** The model's hinges (its elbow), empty without one. */

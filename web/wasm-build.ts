@@ -25,16 +25,41 @@ export function chooseWasmBuild(validate: (bytes: BufferSource) => boolean = (by
   return validate(SIMD_PROBE) ? 'simd128' : 'scalar';
 }
 
-/** A loaded build: its wasm-bindgen glue, and the wasm memory that frame buffers live in. */
+/** A loaded build: its wasm-bindgen glue, the wasm memory that frame buffers live in, and its compiled module. */
 export interface LoadedWasm {
   glue: typeof Glue;
   memory: WebAssembly.Memory;
+  /**
+   * The compiled module, for the band workers to instantiate: one compilation for every worker,
+   * whose code (optimised as it runs hot) they all share.
+   */
+  module: WebAssembly.Module;
 }
 
-/** Fetches, compiles and starts `build` (streaming compilation), and returns its glue. */
-export async function loadWasm(build: WasmBuild): Promise<LoadedWasm> {
+/** Each build's .wasm, as a URL the bundler emits it under. */
+function wasmUrl(build: WasmBuild): URL {
+  return build === 'simd128'
+    ? new URL('./pkg-simd128/myomorph_simd128_bg.wasm', import.meta.url)
+    : new URL('./pkg-scalar/myomorph_scalar_bg.wasm', import.meta.url);
+}
+
+/**
+ * Fetches and compiles `build`: streaming, where the host serves it as application/wasm (it
+ * compiles while it downloads), else from its bytes once they have all arrived.
+ */
+async function compileWasm(build: WasmBuild): Promise<WebAssembly.Module> {
+  const url = wasmUrl(build);
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`could not fetch ${url.pathname}: ${response.status} ${response.statusText}`);
+  if (response.headers.get('Content-Type')?.split(';')[0]?.trim() === 'application/wasm') return WebAssembly.compileStreaming(response);
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+/** Starts `build` from `module` when given (compiled by another worker), else fetches and compiles it first. */
+export async function loadWasm(build: WasmBuild, module?: WebAssembly.Module): Promise<LoadedWasm> {
   // Two literal imports, so the bundler emits each build as a chunk of its own with its .wasm.
   const glue = build === 'simd128' ? await import('./pkg-simd128/myomorph_simd128.js') : await import('./pkg-scalar/myomorph_scalar.js');
-  const exports = await glue.default();
-  return { glue, memory: exports.memory };
+  const compiled = module ?? (await compileWasm(build));
+  const exports = await glue.default({ module_or_path: compiled });
+  return { glue, memory: exports.memory, module: compiled };
 }

@@ -131,6 +131,13 @@ describe('drawing with several workers', () => {
     const [one, three] = [await open(1), await open(3)];
     expect(await one.page.locator('#stats').textContent()).toMatch(/ · 1 worker · /);
     expect(await three.page.locator('#stats').textContent()).toMatch(/ · 3 workers · /);
+    // The first frame, a preview refined at once (the page opened only once a full frame came),
+    // says how long after the renderer was ready it came.
+    for (const { page } of [one, three]) {
+      const ms = await page.evaluate(() => document.body.dataset.firstFrameMs);
+      expect(Number(ms), 'ms from the module ready to the first frame').toBeGreaterThan(0);
+      expect(await page.locator('#stats').getAttribute('title')).toBe(`The first frame came ${ms} ms after the renderer was ready.`);
+    }
     const [alone, banded] = [await canvasPixels(one.page), await canvasPixels(three.page)];
     expect([banded.width, banded.height]).toEqual([alone.width, alone.height]);
     const differing = alone.data.reduce((n, v, i) => n + (v === banded.data[i] ? 0 : 1), 0);

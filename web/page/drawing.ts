@@ -7,6 +7,11 @@
 // model just opened (`showModel`), and then what listens for frames (the labels, the embedding
 // API). So the words and the numbers on screen always describe the same model.
 //
+// The page's first frame is a preview when antialiasing is on, refined at once: a new visitor
+// sees the model as soon as it can be drawn, and the antialiased still follows (its buffers are
+// allocated then, not before the first image). The stats line's tooltip, and `data-first-frame-ms`,
+// say how long after the wasm module was ready that first image came.
+//
 // For browser tests the body says what has been drawn: `data-frames` counts full-quality frames,
 // `data-models` is the serial of the model the last of them showed (it grows with every model
 // opened), and `data-draw-pending` is present while a full-quality frame of the latest state is
@@ -144,6 +149,8 @@ export class Drawing {
   /** How many frames have been asked for, so a frame knows whether a later one is due. */
   #requests = 0;
   #fullFrames = 0;
+  /** Frames of any kind asked of the engine. */
+  #frames = 0;
   readonly #model = new ModelOnScreen();
 
   private constructor(o: DrawingOptions, readouts: ReadoutsView) {
@@ -219,13 +226,15 @@ export class Drawing {
   async #draw(): Promise<void> {
     const state = this.#store.state;
     const requests = this.#requests;
+    const first = this.#frames++ === 0;
     const busy = state.play || performance.now() - this.#lastChange < PREVIEW_MS;
-    const preview = state.aa && busy && this.#lastFullMs > SLOW_FRAME_MS;
+    const preview = state.aa && (first || (busy && this.#lastFullMs > SLOW_FRAME_MS));
     const frame = await this.#engine.draw(preview);
     this.#describe(state, frame);
     clearTimeout(this.#refine);
-    if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
-    else this.#markFull(frame, requests);
+    if (first) this.request();
+    else if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
+    if (!preview) this.#markFull(frame, requests);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
 
@@ -240,6 +249,11 @@ export class Drawing {
       workers: frame.workers,
       build: this.#buildName,
     });
+    if (frame.startupMs !== null) {
+      const ms = frame.startupMs.toFixed(0);
+      this.#stats.title = t('firstFrame', { ms });
+      document.body.dataset.firstFrameMs = ms;
+    }
     this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));
     this.readouts.show(frame, this.#model.shown, state.select);
     for (const model of shown) model.onShown();

@@ -104,16 +104,19 @@ export class Models {
    * The first model: the link's URL if it has one (falling back to the preset), else the preset.
    * The preset shown while the URL loads does not judge the part names the link gave.
    */
-  async openFirst(): Promise<void> {
+  async openFirst(opening?: Promise<OpenedModel>): Promise<void> {
     const { store } = this.#o;
     const url = store.state.model;
-    await this.usePreset(store.state.preset, url === null);
+    await this.usePreset(store.state.preset, url === null, opening);
     if (url) await this.openUrl(url);
   }
 
-  /** Shows preset `id`; with `ownParts` false its parts do not replace the page's list of parts. */
-  async usePreset(id: string, ownParts = true): Promise<void> {
-    const opened = await this.#o.engine.usePreset(id);
+  /**
+   * Shows preset `id`; with `ownParts` false its parts do not replace the page's list of parts.
+   * `opening` is the engine already opening it, when the page asked before it was built.
+   */
+  async usePreset(id: string, ownParts = true, opening = this.#o.engine.usePreset(id)): Promise<void> {
+    const opened = await opening;
     this.#openedFile = null;
     if (ownParts) this.#o.parts.opened(opened);
     this.#o.drawing.showModel(opened, () => this.#setLabel(null));
