@@ -21,6 +21,7 @@ function everyParameterSet(): ViewState {
     speed: 1.5,
     shading: 'phong',
     depth: 6,
+    detail: 'fixed',
     aa: false,
     striation: true,
     wire: true,
@@ -118,6 +119,14 @@ describe('links', () => {
     const { state, notices } = parseLink('?v=1&units=inch');
     expect(state.units).toBe('auto');
     expect(notices).toEqual([{ param: 'units', action: 'ignored', detail: '"inch" is not one of auto, m, cm, mm' }]);
+  });
+
+  it('carry whether detail follows the screen (by default it does), and ignore what is neither', () => {
+    expect(parseLink('?v=1').state.detail).toBe('auto');
+    expect(parseLink('?v=1&detail=fixed').state.detail).toBe('fixed');
+    const { state, notices } = parseLink('?v=1&detail=high');
+    expect(state.detail).toBe('auto');
+    expect(notices).toEqual([{ param: 'detail', action: 'ignored', detail: '"high" is not one of auto, fixed' }]);
   });
 
   it('refuse model URLs that are neither https nor same-origin', () => {

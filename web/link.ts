@@ -27,7 +27,7 @@ export const LINK_VERSION = '1';
 /** The parameters in the order a link writes them. */
 export const PARAM_NAMES = [
   'preset', 'model', 'units', 'type', 'degree', 'k', 'frames', 'frame', 'mode', 'duration', 'play', 'loop', 'speed', 'shading',
-  'depth', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'hide', 'isolate', 'labels',
+  'depth', 'detail', 'aa', 'striation', 'wire', 'cam', 'pos', 'rot', 'ambient', 'lights', 'select', 'hide', 'isolate', 'labels',
   'lang', 'embed', 'ui',
 ] as const;
 export type ParamName = (typeof PARAM_NAMES)[number];
@@ -197,7 +197,7 @@ function readFlag(key: 'play' | 'aa' | 'striation' | 'wire' | 'labels' | 'embed'
   };
 }
 
-type ChoiceKey = 'preset' | 'units' | 'type' | 'mode' | 'loop' | 'shading' | 'lang';
+type ChoiceKey = 'preset' | 'units' | 'type' | 'mode' | 'loop' | 'shading' | 'detail' | 'lang';
 
 function readChoice<K extends ChoiceKey>(key: K, choices: readonly (ViewState[K] & string)[]): ParamReader {
   return (r, state, raw) => {
@@ -284,6 +284,7 @@ const READERS: Record<Exclude<ParamName, 'frame'>, ParamReader> = {
   speed: readNumber('speed'),
   shading: readChoice('shading', ['flat', 'gouraud', 'phong']),
   depth: readNumber('depth', true),
+  detail: readChoice('detail', ['auto', 'fixed']),
   aa: readFlag('aa'),
   striation: readFlag('striation'),
   wire: readFlag('wire'),
@@ -373,6 +374,7 @@ function serializeParam(state: Readonly<ViewState>, name: ParamName): string | n
     case 'mode':
     case 'loop':
     case 'shading':
+    case 'detail':
       return state[name];
   }
 }

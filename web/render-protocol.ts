@@ -149,6 +149,7 @@ export interface FrameReport {
    * (compiled and instantiated) to that frame on the canvas; null for every later frame.
    */
   startupMs: number | null;
+  /** Triangles drawn: each part at the level of detail its size on screen gave it, hidden parts left out. */
   triangles: number;
   readouts: MuscleReadout[];
   /** The model's hinges (its elbow), empty without one. */

@@ -32,7 +32,7 @@ describe('toViewParams', () => {
   it('writes the JSON shape the core viewer parses, with lights as RGB integers', () => {
     const params = JSON.parse(toViewParams(defaultState(), [0, 0, 0.3, 0, 0, 0], []));
     expect(Object.keys(params).sort()).toEqual(
-      ['aa', 'ambient', 'cam', 'degree', 'depth', 'duration', 'frame', 'frames', 'hidden', 'k', 'lights', 'mode', 'pos', 'rot', 'selection', 'shading', 'striation', 'type', 'wire'].sort(),
+      ['aa', 'ambient', 'cam', 'degree', 'depth', 'detail', 'duration', 'frame', 'frames', 'hidden', 'k', 'lights', 'mode', 'pos', 'rot', 'selection', 'shading', 'striation', 'type', 'wire'].sort(),
     );
     expect(params.lights[0]).toEqual({ position: [0.12, 0.18, 0.3], intensity: 0.9, colour: 0xffffff });
   });

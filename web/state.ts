@@ -11,6 +11,8 @@ export type Shading = 'flat' | 'gouraud' | 'phong';
 export type LoopMode = 'loop' | 'pingpong' | 'once';
 /** exact: every frame from the contraction law; morph: a linear blend of relaxed and final. */
 export type FrameMode = 'exact' | 'morph';
+/** `auto`: each part as deep as its size on screen needs, up to `depth`; `fixed`: every part at `depth`. */
+export type Detail = 'auto' | 'fixed';
 export type Language = 'en' | 'ru';
 /** Panels of controls that can be shown, by the names `ui` takes in a link. */
 export const PANELS = ['model', 'contraction', 'playback', 'frames', 'lights', 'view', 'look', 'parts', 'readouts', 'share'] as const;
@@ -56,7 +58,9 @@ export interface ViewState {
   /** Playback speed, 1 = 30 frames per second. */
   speed: number;
   shading: Shading;
+  /** Subdivision depth: the deepest a part is drawn at, or the depth of every part with `detail` fixed. */
   depth: number;
+  detail: Detail;
   aa: boolean;
   striation: boolean;
   wire: boolean;
@@ -106,6 +110,7 @@ export function defaultState(): ViewState {
     speed: LIMITS.speed.default,
     shading: 'flat',
     depth: LIMITS.depth.default,
+    detail: 'auto',
     aa: true,
     striation: false,
     wire: false,
@@ -190,6 +195,7 @@ export function toViewParams(state: Readonly<ViewState>, fit: Readonly<Camera>, 
     mode: state.mode,
     shading: state.shading,
     depth: state.depth,
+    detail: state.detail,
     aa: state.aa,
     striation: state.striation,
     wire: state.wire,

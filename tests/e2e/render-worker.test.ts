@@ -1,7 +1,7 @@
 // The renderer runs in a worker: the main thread never runs it while the slowest preset plays with
 // antialiasing, the filmstrip comes from the worker, and a browser that cannot hand a canvas to
 // a worker gets the same renderer on the main thread. Several workers draw a frame in bands, and
-// the image is the one a single worker draws.
+// the image is the one a single worker draws. Far parts are drawn with fewer triangles.
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
@@ -122,6 +122,24 @@ describe('rendering in a worker', () => {
     expect(await page.locator('#stats').textContent()).toMatch(/triangles · [\d.]+ ms/);
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+});
+
+describe('detail that follows the screen', () => {
+  it('draws a far arm with fewer triangles than its depth, and all of them once detail is fixed', async () => {
+    const far = '?v=1&preset=arm&depth=5&cam=0,0,6,0,0.3,0';
+    const drawn = async (page: Page) => Number(/^([\d,]+) triangles/.exec((await page.locator('#stats').textContent()) ?? '')![1]!.replaceAll(',', ''));
+    const fixed = await openApp(browser, inject('baseUrl'), `${far}&detail=fixed`);
+    const all = await drawn(fixed.page);
+    expect(all, 'triangles of the arm at depth 5').toBeGreaterThan(200_000);
+    const auto = await openApp(browser, inject('baseUrl'), far);
+    expect(await drawn(auto.page), 'triangles drawn far away').toBeLessThan(all / 3);
+    await redrawAfter(auto.page, () => auto.page.locator('#detail').uncheck());
+    expect(await drawn(auto.page), 'triangles drawn with detail fixed').toBe(all);
+    expect(new URLSearchParams(await settledLink(auto.page)).get('detail')).toBe('fixed');
+    expect([...fixed.errors, ...auto.errors]).toEqual([]);
+    await fixed.page.context().close();
+    await auto.page.context().close();
   });
 });
 

@@ -5,7 +5,7 @@ use std::fmt;
 use std::path::PathBuf;
 
 use myomorph_core::{
-    preset_json, ContractionKindParam as ContractionKind, LightParam as Light, MeshUnits,
+    preset_json, ContractionKindParam as ContractionKind, Detail, LightParam as Light, MeshUnits,
     ModeParam, Range, ShadingParam as Shading, BULGE, DEFAULT_DURATION, DEGREE, DISTANCE, DURATION,
     MAX_DEPTH, MAX_DIMENSION, MAX_FRAMES, MIN_FRAMES, PRESET_IDS,
 };
@@ -20,6 +20,7 @@ pub fn usage() -> String {
       --units auto|m|cm|mm     the unit of a mesh file's coordinates (default auto: glTF in metres, OBJ guessed from its size)
       --width N --height N     frame size in pixels, 1..={MAX_DIMENSION} (default 640×480)
       --depth N                belly subdivision depth 0..={MAX_DEPTH} (default 5)
+      --detail auto|fixed      auto: each part as deep as its size on screen needs, up to the depth; fixed: all at the depth (default auto)
       --kind isotonic|isometric
       --degree X               isotonic degree or isometric tension, {degree} (default 1)
       --k X                    isometric bulge control, {k} (default 1.5)
@@ -99,6 +100,7 @@ pub struct RenderArgs {
     pub width: u32,
     pub height: u32,
     pub depth: u32,
+    pub detail: Detail,
     pub kind: ContractionKind,
     pub degree: f64,
     pub k: f64,
@@ -232,6 +234,7 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
         width: 640,
         height: 480,
         depth: 5,
+        detail: Detail::Auto,
         kind: ContractionKind::Isotonic,
         degree: 1.0,
         k: 1.5,
@@ -281,6 +284,13 @@ fn parse_render(args: &[String]) -> Result<RenderArgs, ArgError> {
             "--height" => r.height = number("--height", value("--height")?, "a height in pixels")?,
             "--depth" => {
                 r.depth = number_in("--depth", value("--depth")?, counts(0, MAX_DEPTH as usize))?
+            }
+            "--detail" => {
+                r.detail = match value("--detail")? {
+                    "auto" => Detail::Auto,
+                    "fixed" => Detail::Fixed,
+                    v => return Err(bad_value("--detail", v, "auto or fixed")),
+                }
             }
             "--kind" => {
                 r.kind = match value("--kind")? {

@@ -102,6 +102,7 @@ fn params(r: &RenderArgs, frame: u32, view: [f32; 6]) -> ViewParams {
         mode: r.mode,
         shading: r.shading,
         depth: r.depth,
+        detail: r.detail,
         aa: r.aa,
         striation: r.striation,
         wire: r.wire,

@@ -131,14 +131,24 @@ impl Mesh {
     /// edge midpoints), every vertex pushed onto the unit sphere. Has 12·4^depth triangles and
     /// 6·4^depth + 2 vertices.
     pub fn unit_sphere(depth: u32) -> Mesh {
+        Mesh::unit_sphere_levels(depth).0
+    }
+
+    /// [`Mesh::unit_sphere`] of `depth`, with the triangles of every shallower depth (0 first):
+    /// subdividing keeps a mesh's vertices first and in order, so depth d's triangles index the
+    /// same points of the deeper sphere, and draw the sphere of depth d from its vertices.
+    pub fn unit_sphere_levels(depth: u32) -> (Mesh, Vec<Vec<[u32; 3]>>) {
         let mut mesh = Mesh::cube();
+        let mut coarser = Vec::with_capacity(depth as usize);
         for _ in 0..depth {
-            mesh = mesh.subdivided();
+            let finer = mesh.subdivided();
+            coarser.push(std::mem::take(&mut mesh.triangles));
+            mesh = finer;
         }
         for p in &mut mesh.positions {
             *p = p.normalize();
         }
-        mesh
+        (mesh, coarser)
     }
 
     /// An ellipsoid with semi-axes `a` (x), `b` (y) and `c` (z, the muscle's long axis).
@@ -318,6 +328,23 @@ mod tests {
                 mesh.positions.len(),
                 6 * 4usize.pow(depth) + 2,
                 "depth {depth}: vertices"
+            );
+        }
+    }
+
+    #[test]
+    fn shallower_spheres_are_drawn_from_the_deepest_ones_vertices() {
+        let depth = crate::limits::MAX_DEPTH;
+        let (mesh, coarser) = Mesh::unit_sphere_levels(depth);
+        assert_eq!(mesh, Mesh::unit_sphere(depth));
+        assert_eq!(coarser.len(), depth as usize);
+        for (d, triangles) in coarser.iter().enumerate() {
+            let shallow = Mesh::unit_sphere(d as u32);
+            assert_eq!(triangles, &shallow.triangles, "depth {d}: triangles");
+            assert_eq!(
+                shallow.positions[..],
+                mesh.positions[..shallow.positions.len()],
+                "depth {d}: its vertices come first in the deepest sphere"
             );
         }
     }

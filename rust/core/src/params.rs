@@ -10,6 +10,7 @@ use serde::Deserialize;
 
 use crate::camera::{Camera, Projection};
 use crate::contraction::ContractionKind;
+use crate::detail::Detail;
 use crate::framebuffer::linear_from_srgb;
 use crate::limits::{
     Range, AMBIENT, BULGE, DEFAULT_DURATION, DEGREE, DISTANCE, DURATION, INTENSITY, MAX_DEPTH,
@@ -85,8 +86,12 @@ pub struct ViewParams {
     pub mode: ModeParam,
     /// The shading mode.
     pub shading: ShadingParam,
-    /// Subdivision depth of the bellies.
+    /// Subdivision depth of the bellies: with `detail` auto, the deepest a part is drawn at.
     pub depth: u32,
+    /// Whether each part's depth follows its size on screen (auto) or is `depth` (fixed);
+    /// parameter sets from before it existed get auto.
+    #[serde(default)]
+    pub detail: Detail,
     /// Antialiasing.
     pub aa: bool,
     /// Stripes along the fibres.

@@ -33,6 +33,9 @@ pub(crate) struct PartSpec {
     pub colour: Vec3,
     pub vertices: usize,
     pub triangles: Vec<[u32; 3]>,
+    /// The same surface's triangles at every shallower level over the same vertices, level 0
+    /// first (`detail`); empty for a mesh, which has one level.
+    pub coarser: Vec<Vec<[u32; 3]>>,
 }
 
 /// One closed mesh of a posed frame, in world space.
@@ -52,6 +55,9 @@ pub struct PosedPart {
     pub fibre_axis: Vec3,
     /// The muscle or bone it belongs to.
     pub owner: Owner,
+    /// The triangles of each shallower level over the same vertices, level 0 first: what
+    /// `detail=auto` draws where the part is small on screen.
+    pub(crate) coarser: Vec<Vec<[u32; 3]>>,
     /// Scratch space for rigs that scale vertices about fixed points.
     pub(crate) offsets: Vec<Vec3>,
     /// For a part posed as a linear image of the unit-sphere template, the centre and linear
@@ -68,11 +74,22 @@ impl PosedPart {
             colour: spec.colour,
             positions: vec![Vec3::ZERO; spec.vertices],
             triangles: spec.triangles,
+            coarser: spec.coarser,
             fibre_axis: Vec3::ZERO,
             owner,
             offsets: vec![Vec3::ZERO; spec.vertices],
             template_map: None,
         }
+    }
+
+    /// The finest level of detail: the depth the part was built at (0 for a mesh).
+    pub fn finest_level(&self) -> u32 {
+        self.coarser.len() as u32
+    }
+
+    /// The triangles of level `level` (the finest beyond it), over [`PosedPart::positions`].
+    pub fn triangles_at(&self, level: u32) -> &[[u32; 3]] {
+        self.coarser.get(level as usize).unwrap_or(&self.triangles)
     }
 
     /// Enclosed volume, by the divergence theorem (m³).

@@ -10,6 +10,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::{ndc_to_pixel, pixel_to_ndc};
+use crate::detail::{Detail, ScreenScale};
 use crate::force;
 use crate::framebuffer::NO_PART;
 use crate::import::MeshUnits;
@@ -146,10 +147,18 @@ impl Looks {
 
 /// A posed part as the session draws it: in its kind's material, striated along its fibres if
 /// it has any, tinted when selected, recording its number in the part plane.
-fn part_drawable<'a>(part: &'a PosedPart, number: usize, looks: &Looks) -> Drawable<'a> {
+fn part_drawable<'a>(
+    part: &'a PosedPart,
+    number: usize,
+    looks: &Looks,
+    scale: Option<&ScreenScale>,
+) -> Drawable<'a> {
+    let level = scale.map_or(part.finest_level(), |s| {
+        s.level(&part.positions, part.finest_level())
+    });
     Drawable {
         positions: &part.positions,
-        triangles: &part.triangles,
+        triangles: part.triangles_at(level),
         colour: looks.colour(number, part.colour),
         material: match part.kind {
             PartKind::Belly => MUSCLE_MATERIAL,
@@ -162,13 +171,23 @@ fn part_drawable<'a>(part: &'a PosedPart, number: usize, looks: &Looks) -> Drawa
     }
 }
 
+/// How large the parts look in an image `height` pixels tall, where `params` ask for detail that
+/// follows the screen; `None` where they fix it.
+fn screen_scale(params: &ViewParams, height: u32) -> Option<ScreenScale> {
+    (params.detail == Detail::Auto)
+        .then(|| ScreenScale::new(&params.camera(), params.model_transform(), height as f32))
+}
+
 /// Every shown part and open surface of a frame as the renderer draws them, made as it draws
-/// them. Surfaces are numbered after the model's muscles and bones.
+/// them. Surfaces are numbered after the model's muscles and bones. With a `scale`, each part
+/// is drawn at the level of detail its size on screen asks for (`detail`); without, at its
+/// finest.
 fn drawables<'a>(
     posed: &'a [PosedPart],
     surfaces: &'a [Surface],
     bones: usize,
     looks: &'a Looks,
+    scale: Option<ScreenScale>,
 ) -> impl Iterator<Item = Drawable<'a>> {
     let first_surface = looks.muscles + bones;
     let surfaces = surfaces.iter().enumerate().map(move |(k, s)| {
@@ -183,10 +202,9 @@ fn drawables<'a>(
     });
     posed
         .iter()
-        .map(|p| {
-            let number = parts::number_of(p.owner, looks.muscles);
-            (number, part_drawable(p, number, looks))
-        })
+        .map(move |p| (parts::number_of(p.owner, looks.muscles), p))
+        .filter(|(number, _)| !looks.hidden(*number))
+        .map(move |(number, p)| (number, part_drawable(p, number, looks, scale.as_ref())))
         .chain(surfaces)
         .filter(|(number, _)| !looks.hidden(*number))
         .map(|(_, drawable)| drawable)
@@ -519,6 +537,7 @@ impl Session {
                 &self.opened.surfaces,
                 bones,
                 &self.looks,
+                screen_scale(params, self.image.1),
             ),
             &params.camera(),
             &self.settings,
@@ -568,7 +587,13 @@ impl Session {
         };
         let bones = model.bones.len();
         self.thumbnails.render(
-            drawables(&self.thumbnail.posed.parts, surfaces, bones, &self.looks),
+            drawables(
+                &self.thumbnail.posed.parts,
+                surfaces,
+                bones,
+                &self.looks,
+                screen_scale(params, height),
+            ),
             &params.camera(),
             &render,
         );
@@ -658,6 +683,13 @@ impl Session {
     }
 
     /// Triangles in every frame, open surfaces included.
+    /// Triangles handed to the renderer in the last frame drawn (at each part's level of
+    /// detail, without the hidden parts); 0 before the first.
+    pub fn triangles_drawn(&self) -> usize {
+        self.renderer.stats().triangles_in
+    }
+
+    /// Triangles of the model's parts at their finest, and of its surfaces.
     pub fn triangle_count(&self) -> usize {
         self.view.posed.triangle_count()
             + self

@@ -107,10 +107,17 @@ impl Viewer {
         self.session.renderer().framebuffer().color().len()
     }
 
-    /// Triangles in every frame.
+    /// Triangles in every frame, each part at its finest.
     #[wasm_bindgen(js_name = triangleCount)]
     pub fn triangle_count(&self) -> usize {
         self.session.triangle_count()
+    }
+
+    /// Triangles drawn in the last frame: each part at the level of detail it was drawn at,
+    /// hidden parts left out.
+    #[wasm_bindgen(js_name = trianglesDrawn)]
+    pub fn triangles_drawn(&self) -> usize {
+        self.session.triangles_drawn()
     }
 
     /// Switches to a built-in preset; returns a JSON summary of the model.

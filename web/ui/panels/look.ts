@@ -1,4 +1,4 @@
-// The look panel: shading, subdivision depth, antialiasing, striation, wireframe, and the muscles'
+// The look panel: shading, subdivision depth and whether detail follows the screen, antialiasing, striation, wireframe, and the muscles'
 // names over the view.
 
 import type { Translate } from '../../i18n';
@@ -29,6 +29,12 @@ export function lookPanel(store: Store, t: Translate): Control {
       get: (s) => s.depth,
       set: (depth) => ({ depth }),
       format: (d) => `${d} · ${(12 * 4 ** d).toLocaleString()} ▲`,
+    }),
+    checkbox(store, t, {
+      id: 'detail',
+      label: 'detailAuto',
+      get: (s) => s.detail === 'auto',
+      set: (auto) => ({ detail: auto ? 'auto' : 'fixed' }),
     }),
     checkbox(store, t, { id: 'aa', label: 'antialias', get: (s) => s.aa, set: (aa) => ({ aa }) }),
     checkbox(store, t, { id: 'striation', label: 'striation', get: (s) => s.striation, set: (striation) => ({ striation }) }),

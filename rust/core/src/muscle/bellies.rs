@@ -81,6 +81,7 @@ impl Rig {
                 colour: muscle.colour,
                 vertices: templates.belly.positions.len(),
                 triangles: templates.belly.triangles.clone(),
+                coarser: templates.belly_coarser.clone(),
             })
             .collect();
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));

@@ -75,12 +75,19 @@ impl Tube {
     /// Rings are joined by quads split into two triangles; each tip is a fan. Wound so that
     /// normals point out, given sections whose (across, through, axis) frames are right-handed.
     pub fn triangles(&self) -> Vec<[u32; 3]> {
-        let m = self.around as u32;
-        let rings = self.rings();
-        let ring = |j: usize, k: u32| (j as u32) * m + k % m;
-        let mut triangles = Vec::with_capacity(2 * self.around * rings);
-        for j in 0..rings - 1 {
-            for k in 0..m {
+        self.triangles_over(&(0..self.rings()).collect::<Vec<_>>(), 1)
+    }
+
+    /// The tube of `rings` (ring numbers, in order from the start tip) joined through every
+    /// `stride`-th vertex of each, and the two tips: a closed mesh over some of this tube's
+    /// vertices.
+    fn triangles_over(&self, rings: &[usize], stride: usize) -> Vec<[u32; 3]> {
+        let m = self.around;
+        let around = (m / stride) as u32;
+        let ring = |j: usize, k: u32| (rings[j] * m + (k as usize * stride) % m) as u32;
+        let mut triangles = Vec::with_capacity(2 * around as usize * rings.len());
+        for j in 0..rings.len() - 1 {
+            for k in 0..around {
                 let (a, b, c, d) = (
                     ring(j, k),
                     ring(j, k + 1),
@@ -91,12 +98,40 @@ impl Tube {
                 triangles.push([b, c, d]);
             }
         }
-        let (start, end) = ((rings as u32) * m, (rings as u32) * m + 1);
-        for k in 0..m {
+        let tips = (self.rings() * m) as u32;
+        let (start, end, last) = (tips, tips + 1, rings.len() - 1);
+        for k in 0..around {
             triangles.push([start, ring(0, k + 1), ring(0, k)]);
-            triangles.push([end, ring(rings - 1, k), ring(rings - 1, k + 1)]);
+            triangles.push([end, ring(last, k), ring(last, k + 1)]);
         }
         triangles
+    }
+
+    /// For the tube of [`Tube::for_depth`] `depth`, the triangles of each shallower depth (0
+    /// first) over its own vertices: every 2^(depth − d)-th section and vertex around, and of
+    /// each end's rings those nearest the shallower tube's, so that depth d has that tube's
+    /// triangle count and shape.
+    pub fn coarser(&self, depth: u32) -> Vec<Vec<[u32; 3]>> {
+        let cap = self.cap_rings;
+        (0..depth)
+            .map(|d| {
+                let stride = 1usize << (depth - d);
+                let shallow = Tube::for_depth(d);
+                // The shallower tube's cap rings, i of cap_rings, sit at angle i/(cap_rings + 1)
+                // of the dome; each takes this tube's ring at the nearest angle.
+                let caps: Vec<usize> = (1..=shallow.cap_rings)
+                    .map(|i| {
+                        let at = i as f64 * (cap + 1) as f64 / (shallow.cap_rings + 1) as f64;
+                        (at.round() as usize).clamp(1, cap)
+                    })
+                    .collect();
+                let rings: Vec<usize> = (caps.iter().rev().map(|&i| cap - i))
+                    .chain((0..shallow.sections).map(|j| cap + j * stride))
+                    .chain(caps.iter().map(|&i| cap + self.sections - 1 + i))
+                    .collect();
+                self.triangles_over(&rings, stride)
+            })
+            .collect()
     }
 
     /// Writes each vertex as a fixed point (`positions`: its section's centre) and an offset from
@@ -264,6 +299,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.tube.vertex_count(),
             triangles: self.tube.triangles(),
+            coarser: self.tube.coarser(templates.depth),
         }];
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
         parts
@@ -328,6 +364,45 @@ mod tests {
             let tube = Tube::for_depth(depth);
             let n = 12 * (1usize << depth) * ((1usize << depth) + 1 + 2 * tube.cap_rings);
             assert_eq!(tube.triangles().len(), n, "depth {depth}");
+        }
+    }
+
+    #[test]
+    fn shallower_tubes_are_drawn_from_the_deepest_ones_vertices() {
+        let section = |sections: usize| {
+            move |j: usize| {
+                let u = j as f64 / (sections - 1) as f64;
+                Section {
+                    centre: DVec3::new(0.0, 0.02 * (u * 3.0).sin(), u),
+                    across: DVec3::X * (0.1 + 0.05 * (u * 3.0).sin()),
+                    through: DVec3::Y * 0.08,
+                }
+            }
+        };
+        for depth in 0..=6 {
+            let tube = Tube::for_depth(depth);
+            let deep = tube.mesh(section(tube.sections), 0.5);
+            let coarser = tube.coarser(depth);
+            assert_eq!(coarser.len(), depth as usize);
+            for (d, triangles) in coarser.into_iter().enumerate() {
+                let shallow = Tube::for_depth(d as u32);
+                let own = shallow.mesh(section(shallow.sections), 0.5);
+                assert_eq!(triangles.len(), own.triangles.len(), "{depth} → {d}: count");
+                let drawn = Mesh {
+                    positions: deep.positions.clone(),
+                    triangles,
+                };
+                drawn
+                    .check_closed()
+                    .unwrap_or_else(|e| panic!("{depth} → {d}: {e}"));
+                // The same shape as the shallower tube: the same sections, and caps within a
+                // ring's step of its own.
+                let (v, w) = (drawn.volume(), own.volume());
+                assert!(
+                    (v - w).abs() < 0.02 * w,
+                    "{depth} → {d}: volume {v} against the shallower tube's {w}"
+                );
+            }
         }
     }
 

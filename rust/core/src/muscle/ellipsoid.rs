@@ -56,6 +56,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: templates.belly.positions.len(),
             triangles: templates.belly.triangles.clone(),
+            coarser: templates.belly_coarser.clone(),
         }];
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
         parts

@@ -153,6 +153,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.stations.len(),
             triangles: self.triangles.clone(),
+            coarser: Vec::new(),
         }]
     }
 
@@ -231,6 +232,7 @@ impl PairRig {
             colour: muscle.colour,
             vertices: self.morph.from.len(),
             triangles: self.morph.triangles.clone(),
+            coarser: Vec::new(),
         }]
     }
 

@@ -32,7 +32,10 @@ use path::Placement;
 pub(crate) struct Templates {
     pub depth: u32,
     pub belly: Mesh,
+    /// The belly sphere's triangles at each shallower depth, over its vertices.
+    pub belly_coarser: Vec<Vec<[u32; 3]>>,
     pub tendon: Mesh,
+    pub tendon_coarser: Vec<Vec<[u32; 3]>>,
     /// A belly meshed at most [`PROXY_DEPTH`], for measuring what several enclose together.
     pub proxy: Mesh,
 }
@@ -44,10 +47,14 @@ pub(crate) const PROXY_DEPTH: u32 = 3;
 
 impl Templates {
     pub fn new(depth: u32) -> Templates {
+        let (belly, belly_coarser) = Mesh::unit_sphere_levels(depth);
+        let (tendon, tendon_coarser) = Mesh::unit_sphere_levels(tendon_depth(depth));
         Templates {
             depth,
-            belly: Mesh::unit_sphere(depth),
-            tendon: Mesh::unit_sphere(tendon_depth(depth)),
+            belly,
+            belly_coarser,
+            tendon,
+            tendon_coarser,
             proxy: Mesh::unit_sphere(depth.min(PROXY_DEPTH)),
         }
     }
@@ -221,6 +228,7 @@ pub(crate) fn tendon_parts(
         colour: tendons.colour,
         vertices: templates.tendon.positions.len(),
         triangles: templates.tendon.triangles.clone(),
+        coarser: templates.tendon_coarser.clone(),
     })
     .collect()
 }

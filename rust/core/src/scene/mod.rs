@@ -247,6 +247,8 @@ impl PosedScene {
 /// A rigid bone, posed once relaxed and then only turned by the hinge.
 struct BoneRig {
     relaxed: Mesh,
+    /// The bone's triangles at each shallower depth, over the same vertices.
+    coarser: Vec<Vec<[u32; 3]>>,
     moving: bool,
 }
 
@@ -271,7 +273,11 @@ impl BoneRig {
             },
             Self::DOME,
         );
-        BoneRig { relaxed, moving }
+        BoneRig {
+            relaxed,
+            coarser: tube.coarser(depth),
+            moving,
+        }
     }
 }
 
@@ -390,6 +396,7 @@ impl Animation {
                 colour: bone.colour,
                 vertices: rig.relaxed.positions.len(),
                 triangles: rig.relaxed.triangles.clone(),
+                coarser: rig.coarser.clone(),
             };
             (spec, Owner::Bone(j))
         });

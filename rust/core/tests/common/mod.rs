@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use myomorph_core::{
-    preset_json, Animation, ContractionKind, ContractionKindParam, FrameMode, Framebuffer,
+    preset_json, Animation, ContractionKind, ContractionKindParam, Detail, FrameMode, Framebuffer,
     LightParam, ModeParam, Model, Settings, ShadingParam, ViewParams,
 };
 
@@ -152,6 +152,7 @@ pub fn view_params(frames: u32, depth: u32) -> ViewParams {
         mode: ModeParam::Exact,
         shading: ShadingParam::Phong,
         depth,
+        detail: Detail::Auto,
         aa: false,
         striation: false,
         wire: false,
