@@ -192,7 +192,7 @@ export class RenderCore implements Renderer {
       ms: drawn - started,
       workers: bands ? bands.others.length + 1 : 1,
       startupMs,
-      triangles: this.#viewer.trianglesDrawn(),
+      triangles: this.#viewer.trianglesInFrame(),
       readouts: JSON.parse(this.#viewer.readouts()) as MuscleReadout[],
       joints: JSON.parse(this.#viewer.joints()) as Joint[],
       netMoment: finiteOrNull(this.#viewer.netMoment()),

@@ -685,7 +685,7 @@ impl Session {
     /// Triangles in every frame, open surfaces included.
     /// Triangles handed to the renderer in the last frame drawn (at each part's level of
     /// detail, without the hidden parts); 0 before the first.
-    pub fn triangles_drawn(&self) -> usize {
+    pub fn triangles_in_frame(&self) -> usize {
         self.renderer.stats().triangles_in
     }
 

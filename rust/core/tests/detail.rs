@@ -67,7 +67,7 @@ fn arm(detail: Detail, distance: f32) -> (Vec<u8>, usize) {
     session.set_params(params).unwrap();
     session.render();
     let pixels = session.renderer().framebuffer().color().to_vec();
-    (pixels, session.triangles_drawn())
+    (pixels, session.triangles_in_frame())
 }
 
 #[test]

@@ -115,9 +115,9 @@ impl Viewer {
 
     /// Triangles drawn in the last frame: each part at the level of detail it was drawn at,
     /// hidden parts left out.
-    #[wasm_bindgen(js_name = trianglesDrawn)]
-    pub fn triangles_drawn(&self) -> usize {
-        self.session.triangles_drawn()
+    #[wasm_bindgen(js_name = trianglesInFrame)]
+    pub fn triangles_in_frame(&self) -> usize {
+        self.session.triangles_in_frame()
     }
 
     /// Switches to a built-in preset; returns a JSON summary of the model.
