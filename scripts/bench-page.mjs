@@ -65,22 +65,22 @@ async function time(browser, origin, query, step) {
   return { ms: times[Math.floor(times.length / 2)], size, workers };
 }
 
-/** The median over `VISITS` fresh contexts of the first frame's time after the module was ready. */
+/**
+ * The median over `VISITS` fresh contexts of the first frame's time after the module was ready.
+ * The render worker draws that frame alone, a draft; the band workers join for the next.
+ */
 async function firstFrame(browser, origin, query) {
   const times = [];
-  let workers = 1;
   for (let i = 0; i < VISITS; i++) {
     const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
     const page = await context.newPage();
     await page.goto(`${origin}/?${query}`);
     await page.waitForFunction(() => 'firstFrameMs' in document.body.dataset, null, { timeout: 60_000 });
     times.push(Number(await page.evaluate(() => document.body.dataset.firstFrameMs)));
-    const drew = /· (\d+) workers? ·/.exec(await page.locator('#stats').textContent());
-    workers = drew ? Number(drew[1]) : 1;
     await context.close();
   }
   times.sort((a, b) => a - b);
-  return { ms: times[Math.floor(times.length / 2)], workers };
+  return times[Math.floor(times.length / 2)];
 }
 
 const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
@@ -110,9 +110,9 @@ try {
   }
   for (const workers of new Set([1, Math.min(cores, 8)])) {
     const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=1&lights=${LIGHTS}&workers=${workers}`;
-    const { ms, workers: drew } = await firstFrame(browser, server.origin, query);
+    const ms = await firstFrame(browser, server.origin, query);
     const { width, height } = rows[0];
-    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', workers: drew, ms_per_frame: ms, frames_timed: VISITS });
+    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', workers, ms_per_frame: ms, frames_timed: VISITS });
   }
   console.log(JSON.stringify(rows, null, 2));
 } finally {

@@ -7,6 +7,7 @@ import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { errorMessage } from './errors';
 import type { FromBand, ToBand } from './band-protocol';
 import type { FromWorker } from './render-protocol';
+import { defaultState, toViewParams, type Camera } from './state';
 import { loadWasm, type LoadedWasm } from './wasm-build';
 
 interface WorkerScope {
@@ -23,6 +24,28 @@ class Band {
     this.#wasm = wasm;
     this.#viewer = viewer;
     this.#port = port;
+  }
+
+  /**
+   * Draws a tiny frame in every shading mode, with and without antialiasing, while the render
+   * worker opens the first model: the engine compiles a module's functions when they are first
+   * called, and the module is shared, so the render worker's first frames find the drawing code
+   * compiled. A failure here is harmless and left unsaid.
+   */
+  warmUp(): void {
+    const viewer = new this.#wasm.glue.Viewer(32, 24);
+    try {
+      const summary = JSON.parse(viewer.usePreset('fusiform')) as { view: Camera };
+      for (const shading of ['flat', 'gouraud', 'phong'] as const) {
+        viewer.setParams(toViewParams({ ...defaultState(), depth: 1, shading, aa: true, striation: shading === 'phong' }, summary.view, []));
+        viewer.render();
+        viewer.renderPreview();
+      }
+    } catch {
+      // Only the warm-up is lost.
+    } finally {
+      viewer.free();
+    }
   }
 
   handle(message: ToBand): void {
@@ -84,9 +107,18 @@ scope.addEventListener(
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
       if (data.op === 'create') {
         band = loadWasm(data.build, data.module).then((wasm) => new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port));
-        band.then(
-          () => post({ op: 'ready' }),
-          (error: unknown) => post({ op: 'failed', error: errorMessage(error) }),
+        // Ready first, so that the render worker need not wait for the warm-up; the changes it
+        // sends meanwhile are handled after it, in order.
+        band = band.then(
+          (b) => {
+            post({ op: 'ready' });
+            b.warmUp();
+            return b;
+          },
+          (error: unknown) => {
+            post({ op: 'failed', error: errorMessage(error) });
+            throw error;
+          },
         );
         return;
       }

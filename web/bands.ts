@@ -1,7 +1,8 @@
 // The render worker's side of its band workers (band-protocol.ts): it keeps their viewers equal
 // to its own, splits each frame into bands of rows (the first is its own), and draws the others'
-// pixels on the canvas as they land. A band worker that fails to start is left out; the frame is
-// split among those that started.
+// pixels on the canvas as they land. Band workers join once their viewer is ready (the render
+// worker draws alone until then, so their start-up is not the first frame's); one that fails to
+// start is left out, and the frame is split among those that started.
 
 import type { FromBand, ToBand } from './band-protocol';
 import type { WasmBuild } from './wasm-build';
@@ -106,6 +107,10 @@ class BandWorker {
   #nextId = 1;
   /** A change that failed here, which leaves this worker's viewer unlike the render worker's. */
   drifted: string | null = null;
+  /** Whether its viewer exists: until then it only queues the changes it is sent. */
+  ready = false;
+  /** Why its viewer could not be made; it is left out for good. */
+  failed: string | null = null;
 
   constructor(port: MessagePort) {
     this.#port = port;
@@ -124,17 +129,21 @@ class BandWorker {
     port.start();
   }
 
-  /** Creates the worker's viewer from `module`, a compiled `build`; false when it could not. */
-  start(build: WasmBuild, module: WebAssembly.Module, width: number, height: number): Promise<boolean> {
-    return new Promise((resolve) => {
-      const listen = ({ data }: MessageEvent<FromBand>): void => {
-        if (data.op !== 'ready' && data.op !== 'failed') return;
-        this.#port.removeEventListener('message', listen);
-        resolve(data.op === 'ready');
-      };
-      this.#port.addEventListener('message', listen);
-      this.send({ op: 'create', build, module, width, height });
-    });
+  /** Asks the worker to create its viewer from `module`, a compiled `build`; it is `ready` once it has. */
+  start(build: WasmBuild, module: WebAssembly.Module, width: number, height: number): void {
+    const listen = ({ data }: MessageEvent<FromBand>): void => {
+      if (data.op !== 'ready' && data.op !== 'failed') return;
+      this.#port.removeEventListener('message', listen);
+      if (data.op === 'ready') this.ready = true;
+      else this.failed = data.error;
+    };
+    this.#port.addEventListener('message', listen);
+    this.send({ op: 'create', build, module, width, height });
+  }
+
+  /** Whether it draws bands: ready, and its viewer still the render worker's. */
+  get draws(): boolean {
+    return this.ready && !this.drifted;
   }
 
   send(message: ToBand, transfer: Transferable[] = []): void {
@@ -191,21 +200,24 @@ export class BandWorkers {
     this.#workers = workers;
   }
 
-  /** Starts a viewer of `module` (a compiled `build`) in each port's band worker; those that fail to are left out. */
-  static async start(ports: readonly MessagePort[], build: WasmBuild, module: WebAssembly.Module, width: number, height: number): Promise<BandWorkers> {
+  /**
+   * Starts a viewer of `module` (a compiled `build`) in each port's band worker, without waiting:
+   * each joins the drawing once it is ready, and those that fail to start are left out.
+   */
+  static start(ports: readonly MessagePort[], build: WasmBuild, module: WebAssembly.Module, width: number, height: number): BandWorkers {
     const workers = ports.map((port) => new BandWorker(port));
-    const started = await Promise.all(workers.map((w) => w.start(build, module, width, height)));
-    return new BandWorkers(workers.filter((_, i) => started[i]));
+    for (const w of workers) w.start(build, module, width, height);
+    return new BandWorkers(workers);
   }
 
-  /** How many workers draw a frame: the band workers and the render worker. */
+  /** How many workers would draw a frame now: the band workers that are ready and the render worker. */
   get count(): number {
-    return this.#workers.filter((w) => !w.drifted).length + 1;
+    return this.#workers.filter((w) => w.draws).length + 1;
   }
 
-  /** Repeats a change that succeeded in the render worker's viewer. */
+  /** Repeats a change that succeeded in the render worker's viewer (a worker not yet ready takes it once it is). */
   mirror(message: ToBand): void {
-    for (const w of this.#workers) w.send(message);
+    for (const w of this.#workers) if (!w.failed) w.send(message);
   }
 
   /**
@@ -213,7 +225,7 @@ export class BandWorkers {
    * returned for the render worker to draw itself meanwhile.
    */
   request(preview: boolean, height: number): { own: [number, number]; others: Promise<BandPixels>[] } {
-    const ready = this.#workers.filter((w) => !w.drifted);
+    const ready = this.#workers.filter((w) => w.draws);
     const count = Math.min(ready.length + 1, height);
     this.#kind = preview ? 'preview' : 'full';
     const planned = this.#bands[this.#kind];

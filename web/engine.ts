@@ -177,11 +177,6 @@ export class Engine {
     this.#state = state;
   }
 
-  /** Sends the state (and size) noted now rather than with the next call, for the renderer to pose it meanwhile. */
-  sendState(): void {
-    this.#flush();
-  }
-
   /** Notes the frame size in pixels; it reaches the renderer with the next call that needs it. */
   resize(width: number, height: number): void {
     this.#size = [width, height];

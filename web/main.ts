@@ -61,12 +61,15 @@ async function main(): Promise<void> {
   const stats = element('stats', HTMLParagraphElement);
   const drawingReady = Drawing.create({ engine, store, t, canvas, stats, size, parts, onError: alert });
   // The renderer opens the first model and poses it at the link's settings while the page is
-  // built, after the force curve the drawing waits for, so that the frame is ready to draw when
-  // the page asks for it. The model opens before the state is sent, so it is built once.
+  // built, after the force curve the drawing waits for. The model opens before the state is
+  // sent, so it is built once.
   const opening = engine.usePreset(store.state.preset);
   opening.catch(() => undefined);
   engine.setState(store.state);
-  engine.sendState();
+  // The first frame too, a preview, drawn as soon as the model is posed; the drawing shows it
+  // once the page is built, and asks for the full frame then.
+  const firstFrame = engine.draw(true);
+  firstFrame.catch(() => undefined);
   const drawing = await drawingReady;
   new Labels({ store, parts, drawing, canvas, stage });
   const selection = new Selection({ store, engine, parts, t, canvas, stage });
@@ -118,7 +121,7 @@ async function main(): Promise<void> {
 
   await models.openFirst(opening);
   store.update(canonical(store.state, window.location.href));
-  drawing.start();
+  drawing.start(firstFrame);
   // After the first frame is asked for, so that the filmstrip waits for it.
   filmstrip.invalidate();
 }

@@ -34,6 +34,13 @@ import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 
 /** The step, in degrees, of the force and moment curves against the hinge's angle. */
 const CURVE_STEP_DEGREES = 2;
+/**
+ * The first frame is drawn with the bellies no deeper than this, and the frame after it at the
+ * state's depth: building and drawing a sixteenth of the triangles puts the model on screen
+ * sooner, while the wasm engine still runs its first, unoptimised code. The page treats its
+ * first frame as a preview and asks for the next at once.
+ */
+const FIRST_FRAME_DEPTH = 3;
 
 type Canvas = OffscreenCanvas | HTMLCanvasElement;
 type Context = OffscreenCanvasRenderingContext2D | CanvasRenderingContext2D;
@@ -63,6 +70,8 @@ export class RenderCore implements Renderer {
   readonly #bands: BandWorkers | null;
   /** When the wasm module was ready (performance.now()), until the first frame is drawn. */
   #readyAt: number | null;
+  /** The parameters of the state, held back while the first frame is drawn shallower. */
+  #deferred: string | null = null;
 
   private constructor(wasm: LoadedWasm, readyAt: number, viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null) {
     this.#wasm = wasm;
@@ -74,9 +83,9 @@ export class RenderCore implements Renderer {
   }
 
   /**
-   * Streams and compiles the wasm `build`, then creates a viewer of the given size, and one in each
-   * band worker reached through `bandPorts` from the same compiled module (those that fail to
-   * start are left out).
+   * Streams and compiles the wasm `build`, then creates a viewer of the given size; each band
+   * worker reached through `bandPorts` makes one from the same compiled module and joins the
+   * drawing once it has (those that fail to start are left out).
    */
   static async create(canvas: Canvas, width: number, height: number, build: WasmBuild, bandPorts: readonly MessagePort[] = []): Promise<RenderCore> {
     const wasm = await loadWasm(build);
@@ -87,11 +96,18 @@ export class RenderCore implements Renderer {
     const viewer = new wasm.glue.Viewer(width, height);
     canvas.width = width;
     canvas.height = height;
-    return new RenderCore(wasm, readyAt, viewer, canvas, context, await bands);
+    return new RenderCore(wasm, readyAt, viewer, canvas, context, bands);
   }
 
   setState(state: Readonly<ViewState>): void {
-    const json = toViewParams(state, this.#fit, effectiveHidden(state, this.#parts));
+    const hidden = effectiveHidden(state, this.#parts);
+    const json = toViewParams(state, this.#fit, hidden);
+    const draft = this.#readyAt !== null && state.depth > FIRST_FRAME_DEPTH;
+    this.#setParams(draft ? toViewParams({ ...state, depth: FIRST_FRAME_DEPTH }, this.#fit, hidden) : json);
+    this.#deferred = draft ? json : null;
+  }
+
+  #setParams(json: string): void {
     // Sent first, so that the band workers pose the new frame while this one does, not after it.
     // A value this viewer refuses, theirs refuse too, and all keep the parameters they had.
     this.#bands?.mirror({ op: 'params', json });
@@ -166,9 +182,17 @@ export class RenderCore implements Renderer {
   }
 
   async draw(preview: boolean): Promise<FrameReport> {
+    if (this.#deferred !== null && this.#readyAt === null) {
+      // The frame after the first, in a task of its own, so that the first is on screen meanwhile.
+      const json = this.#deferred;
+      this.#deferred = null;
+      this.#setParams(json);
+    }
     const started = performance.now();
     const viewer = this.#viewer;
-    const bands = this.#bands && this.#bands.count > 1 ? this.#bands.request(preview, viewer.height()) : null;
+    // The first frame, a draft, is the render worker's alone: at start-up the band workers are
+    // still posing what they were sent, and the cores have the page to build.
+    const bands = this.#bands && this.#bands.count > 1 && this.#readyAt === null ? this.#bands.request(preview, viewer.height()) : null;
     const [first, rows] = bands?.own ?? [0, viewer.height()];
     if (viewer.bandFirst() !== first || viewer.bandRows() !== rows) {
       viewer.setBand(first, rows);

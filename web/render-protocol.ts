@@ -200,7 +200,10 @@ export interface Renderer {
    * mesh stays read in them without it.
    */
   rereadIn(units: MeshUnits): OpenedModel | null;
-  /** Renders the current state and draws it on the canvas. A preview skips antialiasing. */
+  /**
+   * Renders the current state and draws it on the canvas. A preview skips antialiasing. The
+   * first frame is a draft, its bellies at most 3 deep (the page previews it and asks again).
+   */
   draw(preview: boolean): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;

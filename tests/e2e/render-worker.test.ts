@@ -147,8 +147,16 @@ describe('drawing with several workers', () => {
   it('stitches their bands into the image one worker draws, says how many drew, and picks in every band', async () => {
     const open = (workers: number) => openApp(browser, inject('baseUrl'), `?v=1&preset=arm&aa=1&workers=${workers}`, { viewport: { width: 1000, height: 700 } });
     const [one, three] = [await open(1), await open(3)];
-    expect(await one.page.locator('#stats').textContent()).toMatch(/ · 1 worker · /);
-    expect(await three.page.locator('#stats').textContent()).toMatch(/ · 3 workers · /);
+    const stats = (page: Page) => page.locator('#stats').textContent();
+    // Band workers join once their viewers are ready, which may be after the first frames: step
+    // the frame until all three draw one, then show the same frame with one worker.
+    const frames = [12, 13];
+    for (let i = 0; !/ · 3 workers · /.test((await stats(three.page)) ?? ''); i++) {
+      await redrawAfter(three.page, () => three.page.locator('#scrub').fill(String(frames[i % 2])));
+    }
+    const frame = await three.page.locator('#scrub').inputValue();
+    if ((await one.page.locator('#scrub').inputValue()) !== frame) await redrawAfter(one.page, () => one.page.locator('#scrub').fill(frame));
+    expect(await stats(one.page)).toMatch(/ · 1 worker · /);
     // The first frame, a preview refined at once (the page opened only once a full frame came),
     // says how long after the renderer was ready it came.
     for (const { page } of [one, three]) {

@@ -7,9 +7,9 @@
 // model just opened (`showModel`), and then what listens for frames (the labels, the embedding
 // API). So the words and the numbers on screen always describe the same model.
 //
-// The page's first frame is a preview when antialiasing is on, refined at once: a new visitor
-// sees the model as soon as it can be drawn, and the antialiased still follows (its buffers are
-// allocated then, not before the first image). The stats line's tooltip, and `data-first-frame-ms`,
+// The page's first frame is a preview, refined at once: a new visitor sees the model as soon as
+// it can be drawn (without antialiasing, and the renderer draws it with shallower bellies), and
+// the full frame follows. The stats line's tooltip, and `data-first-frame-ms`,
 // say how long after the wasm module was ready that first image came.
 //
 // For browser tests the body says what has been drawn: `data-frames` counts full-quality frames,
@@ -151,6 +151,8 @@ export class Drawing {
   #fullFrames = 0;
   /** Frames of any kind asked of the engine. */
   #frames = 0;
+  /** The first frame, asked for before the drawing started; null once shown. */
+  #firstFrame: Promise<FrameReport> | null = null;
   readonly #model = new ModelOnScreen();
 
   private constructor(o: DrawingOptions, readouts: ReadoutsView) {
@@ -174,11 +176,13 @@ export class Drawing {
 
   /**
    * Sends the state and asks for the first frame, then follows the state and the canvas's size.
+   * `firstFrame`, a preview the page asked for before it was built, is shown as the first frame.
    * Called once the first model is open, so that no frame is asked for before the renderer has a
    * state to show. It follows the state after every other part of the page, as they may open a
    * model for the change (a preset), which the engine then sends the state after.
    */
-  start(): void {
+  start(firstFrame?: Promise<FrameReport>): void {
+    this.#firstFrame = firstFrame ?? null;
     this.#engine.setState(this.#store.state);
     this.#store.subscribe((state) => {
       this.#lastChange = performance.now();
@@ -228,8 +232,10 @@ export class Drawing {
     const requests = this.#requests;
     const first = this.#frames++ === 0;
     const busy = state.play || performance.now() - this.#lastChange < PREVIEW_MS;
-    const preview = state.aa && (first || (busy && this.#lastFullMs > SLOW_FRAME_MS));
-    const frame = await this.#engine.draw(preview);
+    const preview = first || (state.aa && busy && this.#lastFullMs > SLOW_FRAME_MS);
+    const primed = first ? this.#firstFrame : null;
+    this.#firstFrame = null;
+    const frame = await (primed ?? this.#engine.draw(preview));
     this.#describe(state, frame);
     clearTimeout(this.#refine);
     if (first) this.request();
