@@ -9,7 +9,7 @@
 
 import { Projection } from './projection';
 import { errorMessage } from './errors';
-import type { Args, ForceCurve, FrameReport, FromWorker, Method, OpenedModel, Result, ToWorker } from './render-protocol';
+import type { Args, ForceCurve, FrameReport, FromWorker, Method, MomentCurves, OpenedModel, Result, ToWorker } from './render-protocol';
 import type { Camera, MeshUnits, ViewState } from './state';
 import { chooseWasmBuild, type WasmBuild } from './wasm-build';
 
@@ -240,6 +240,11 @@ export class Engine {
   /** Renders the latest state at full quality, shows it, and returns it for a video. */
   capture(): Promise<ImageBitmap> {
     return this.#call('capture', []);
+  }
+
+  /** The force and moment curves of model `serial` (null: none, or no longer open). */
+  momentCurves(serial: number): Promise<MomentCurves | null> {
+    return this.#call('momentCurves', [serial]);
   }
 
   forceCurve(samples: number): Promise<ForceCurve> {

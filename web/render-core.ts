@@ -4,9 +4,9 @@
 // worker, the main thread drawing on the page's canvas. The page talks to it only through
 // `CallQueue`, so the two homes behave alike.
 //
-// Each model opened comes with its force and moment curves against the hinge's angle, read once
-// (they depend on the model, not on the frame), so the page gets them with the model they
-// describe. Each frame comes with its readouts, its joints' angles and the net moment.
+// Each model opened has force and moment curves against the hinge's angle, read once (they depend
+// on the model, not on the frame) when the page asks for them after opening it, so that its first
+// frame comes first. Each frame comes with its readouts, its joints' angles and the net moment.
 //
 // It alone keeps the camera that frames the current model (`#fit`): it applies it to a state
 // without a camera, and reports it with every frame, so the page moves the camera it sees. It
@@ -165,15 +165,16 @@ export class RenderCore implements Renderer {
     this.#fit = summary.view;
     this.#parts = summary.parts;
     this.#model++;
-    return { summary, serial: this.#model, curves: this.#momentCurves() };
+    return { summary, serial: this.#model };
   }
 
   /**
-   * The current model's curves against its hinge's angle. The viewer has switched to the model
-   * by now, so curves it cannot compute (a muscle's path failing at some angle) leave the model
-   * open without the plot, rather than failing an open that has happened.
+   * The curves of model `serial` against its hinge's angle, if it is still open. Curves the
+   * viewer cannot compute (a muscle's path failing at some angle) leave the model open without
+   * the plot, rather than failing an open that has happened.
    */
-  #momentCurves(): MomentCurves | null {
+  momentCurves(serial: number): MomentCurves | null {
+    if (serial !== this.#model) return null;
     try {
       return readMomentCurves(this.#viewer.momentCurves(CURVE_STEP_DEGREES));
     } catch {

@@ -109,8 +109,6 @@ export interface OpenedModel {
    * number of the model it shows, so the page knows when a model it opened is on screen.
    */
   serial: number;
-  /** Force and moment against the hinge's angle; null for a model without a hinge. */
-  curves: MomentCurves | null;
 }
 
 /** Samples of the normalised Hill force-length curves, for the plot. */
@@ -213,6 +211,12 @@ export interface Renderer {
   snapshot(type: string): Promise<Blob>;
   /** Draws the current state at full quality and returns the frame, for the video recorder. */
   capture(): Promise<ImageBitmap>;
+  /**
+   * Force and moment against the hinge's angle of model `serial`, asked for apart from opening
+   * it so that its first frame need not wait for them; null for a model without a hinge, for one
+   * whose curves cannot be computed, and for one no longer open.
+   */
+  momentCurves(serial: number): MomentCurves | null;
   /** `samples` points (at least 2) of the normalised force-length curves, for the plot. */
   forceCurve(samples: number): ForceCurve;
 }

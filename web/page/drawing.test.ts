@@ -59,6 +59,22 @@ describe('the model on screen', () => {
     expect(screen.shown).toEqual({ name: 'fusiform', curves: null });
   });
 
+  it('takes curves that come after their model, whether or not a frame has shown it yet', () => {
+    const screen = new ModelOnScreen();
+    const curves: MomentCurves = { joint: 'elbow', angles: [0, 1], muscles: [], netMoment: [0, 0] };
+    screen.opened(model(1, 'arm'));
+    screen.drawn(1);
+    expect(screen.curvesCame(1, curves), 'the arm is on screen').toBe(true);
+    expect(screen.shown).toEqual({ name: 'arm', curves });
+    screen.opened(model(2, 'arm again'));
+    expect(screen.curvesCame(2, curves), 'not drawn yet').toBe(false);
+    expect(screen.shown.name).toBe('arm');
+    screen.drawn(2);
+    expect(screen.shown).toEqual({ name: 'arm again', curves });
+    expect(screen.curvesCame(1, { ...curves, joint: 'old' }), 'a model replaced').toBe(false);
+    expect(screen.shown.curves).toBe(curves);
+  });
+
   it('says at once when a frame of the model opened has been drawn already', () => {
     const screen = new ModelOnScreen();
     screen.drawn(5);

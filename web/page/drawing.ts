@@ -102,6 +102,14 @@ export class ModelOnScreen {
     return true;
   }
 
+  /** Gives model `serial` its curves; true when it is the one on screen. */
+  curvesCame(serial: number, curves: MomentCurves): boolean {
+    for (const model of this.#opening) if (model.serial === serial) model.curves = curves;
+    if (this.#shown.serial !== serial) return false;
+    this.#shown = { ...this.#shown, curves };
+    return true;
+  }
+
   /** Notes a frame showing model `serial`; returns the opened models it shows for the first time. */
   drawn(serial: number): OpeningModel[] {
     const shown = this.#opening.filter((model) => model.serial <= serial);
@@ -151,6 +159,8 @@ export class Drawing {
   #fullFrames = 0;
   /** Frames of any kind asked of the engine. */
   #frames = 0;
+  /** The last frame described, to show its readouts again when curves come. */
+  #lastFrame: FrameReport | null = null;
   /** The first frame, asked for before the drawing started; null once shown. */
   #firstFrame: Promise<FrameReport> | null = null;
   readonly #model = new ModelOnScreen();
@@ -224,7 +234,16 @@ export class Drawing {
    * together with that frame's readouts; at once if such a frame has been drawn already.
    */
   showModel(opened: OpenedModel, onShown: () => void): void {
-    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, curves: opened.curves, onShown })) onShown();
+    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, curves: null, onShown })) onShown();
+    // Asked for after the frame the model was opened for, and shown when they come.
+    this.#engine.momentCurves(opened.serial).then(
+      (curves) => {
+        if (curves && this.#model.curvesCame(opened.serial, curves) && this.#lastFrame) {
+          this.readouts.show(this.#lastFrame, this.#model.shown, this.#store.state.select);
+        }
+      },
+      () => undefined,
+    );
   }
 
   async #draw(): Promise<void> {
@@ -262,6 +281,7 @@ export class Drawing {
     }
     this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));
     this.readouts.show(frame, this.#model.shown, state.select);
+    this.#lastFrame = frame;
     for (const model of shown) model.onShown();
   }
 
