@@ -127,15 +127,7 @@ impl ScreenScale {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::Mesh;
-
-    fn longest_edge(positions: &[Vec3], triangles: &[[u32; 3]]) -> f32 {
-        triangles
-            .iter()
-            .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
-            .map(|(a, b)| positions[a as usize].distance(positions[b as usize]))
-            .fold(0.0, f32::max)
-    }
+    use crate::mesh::{longest_edge, Mesh};
 
     #[test]
     fn a_spheres_edges_keep_within_the_bound_at_every_level() {

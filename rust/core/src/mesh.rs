@@ -14,6 +14,15 @@ pub fn position_key(p: Vec3) -> [u32; 3] {
     p.to_array().map(|c| (c + 0.0).to_bits())
 }
 
+/// The longest edge of a triangle list (0 for none): what `detail` bounds level by level.
+pub fn longest_edge(positions: &[Vec3], triangles: &[[u32; 3]]) -> f32 {
+    triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .map(|(a, b)| positions[a as usize].distance(positions[b as usize]))
+        .fold(0.0, f32::max)
+}
+
 /// Volume enclosed by a closed, outward-wound triangle list, by the divergence theorem in f64:
 /// exact for any closed, consistently wound mesh, whatever its shape or position. Measuring from
 /// the first vertex rather than the origin keeps the f64 products small.

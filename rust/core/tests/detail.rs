@@ -5,19 +5,11 @@
 mod common;
 
 use myomorph_core::{
-    edge_bound, preset_json, Animation, Detail, Model, PosedScene, Session, Settings, ViewParams,
-    PRESET_IDS,
+    edge_bound, longest_edge, preset_json, Animation, Detail, Model, PosedScene, Session, Settings,
+    ViewParams, PRESET_IDS,
 };
 
 use common::view_params;
-
-fn longest_edge(positions: &[glam::Vec3], triangles: &[[u32; 3]]) -> f32 {
-    triangles
-        .iter()
-        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
-        .map(|(a, b)| positions[a as usize].distance(positions[b as usize]))
-        .fold(0.0, f32::max)
-}
 
 #[test]
 fn every_parts_edges_keep_within_the_bound_at_every_level() {
