@@ -26,28 +26,6 @@ class Band {
     this.#port = port;
   }
 
-  /**
-   * Draws a tiny frame in every shading mode, with and without antialiasing, while the render
-   * worker opens the first model: the engine compiles a module's functions when they are first
-   * called, and the module is shared, so the render worker's first frames find the drawing code
-   * compiled. A failure here is harmless and left unsaid.
-   */
-  warmUp(): void {
-    const viewer = new this.#wasm.glue.Viewer(32, 24);
-    try {
-      const summary = JSON.parse(viewer.usePreset('fusiform')) as { view: Camera };
-      for (const shading of ['flat', 'gouraud', 'phong'] as const) {
-        viewer.setParams(toViewParams({ ...defaultState(), depth: 1, shading, aa: true, striation: shading === 'phong' }, summary.view, []));
-        viewer.render();
-        viewer.renderPreview();
-      }
-    } catch {
-      // Only the warm-up is lost.
-    } finally {
-      viewer.free();
-    }
-  }
-
   handle(message: ToBand): void {
     const viewer = this.#viewer;
     switch (message.op) {
@@ -98,6 +76,29 @@ class Band {
   }
 }
 
+/**
+ * Draws a tiny frame in every shading mode, with and without antialiasing, while the render
+ * worker opens the first model: the engine compiles a module's functions when they are first
+ * called, and the module is shared, so the render worker's first frames find the drawing code
+ * compiled. A failure here is harmless and left unsaid.
+ */
+function warmUp(wasm: LoadedWasm): void {
+  const viewer = new wasm.glue.Viewer(32, 24);
+  try {
+    const summary = JSON.parse(viewer.usePreset('fusiform')) as { view: Camera };
+    for (const shading of ['flat', 'gouraud', 'phong'] as const) {
+      viewer.setParams(toViewParams({ ...defaultState(), depth: 1, shading, aa: true, striation: shading === 'phong' }, summary.view, []));
+      viewer.render();
+      viewer.renderPreview();
+    }
+  } catch {
+    // Only the warm-up is lost.
+  } finally {
+    viewer.free();
+  }
+}
+
+
 const scope = self as unknown as WorkerScope;
 scope.addEventListener(
   'message',
@@ -106,19 +107,16 @@ scope.addEventListener(
     const post = (message: FromBand): void => port.postMessage(message);
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
       if (data.op === 'create') {
-        band = loadWasm(data.build, data.module).then((wasm) => new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port));
-        // Ready first, so that the render worker need not wait for the warm-up; the changes it
-        // sends meanwhile are handled after it, in order.
-        band = band.then(
-          (b) => {
-            post({ op: 'ready' });
-            b.warmUp();
-            return b;
-          },
-          (error: unknown) => {
-            post({ op: 'failed', error: errorMessage(error) });
-            throw error;
-          },
+        // The warm-up first, as soon as the module is instantiated, so that it is over before the
+        // render worker draws its first frame; the changes the render worker sends meanwhile are
+        // handled after it, in order, and this worker joins the drawing once it says it is ready.
+        band = loadWasm(data.build, data.module).then((wasm) => {
+          warmUp(wasm);
+          return new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port);
+        });
+        band.then(
+          () => post({ op: 'ready' }),
+          (error: unknown) => post({ op: 'failed', error: errorMessage(error) }),
         );
         return;
       }
