@@ -783,24 +783,26 @@ mod tests {
     /// The i32-lane walk that small triangles take emits exactly the fragments of the i64 walk,
     /// up to the largest extent it is used for. (Edge values are relative to a vertex, so where
     /// on the target the triangle lies does not matter.)
-    #[test]
-    fn lane_walk_matches_the_wide_walk() {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    /// `count` random counter-clockwise triangles small enough for the i32 lanes, in a square
+    /// `room` samples a side: extents from `smallest` (in FDot8 units) up to the lanes' limit,
+    /// placed anywhere, with random depths and 1/w.
+    fn lane_sized_triangles(
+        seed: u64,
+        count: usize,
+        room: i32,
+        smallest: i32,
+    ) -> Vec<[ScreenVertex; 3]> {
+        let mut state = seed;
         let mut next = |n: i32| {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             (state % n as u64) as i32
         };
-        let size = 160;
-        let (mut compared, mut covered) = (0, 0);
-        while compared < 3000 {
-            // Extents from a fraction of a sample up to the lane walk's limit, placed anywhere.
-            let extent = [64, 1024, I32_LANES_EXTENT - 1][next(3) as usize];
-            let (ox, oy) = (
-                next(size as i32 * 256 - extent),
-                next(size as i32 * 256 - extent),
-            );
+        let mut triangles = Vec::with_capacity(count);
+        while triangles.len() < count {
+            let extent = [smallest, 1024, I32_LANES_EXTENT - 1][next(3) as usize];
+            let (ox, oy) = (next(room * 256 - extent), next(room * 256 - extent));
             let mut v = [0; 3].map(|_| ScreenVertex {
                 x: FDot8(ox + next(extent)),
                 y: FDot8(oy + next(extent)),
@@ -810,13 +812,21 @@ mod tests {
             if doubled_area(&v) < 0 {
                 v.swap(1, 2);
             }
-            if doubled_area(&v) == 0 || !fits_i32_lanes(&v) {
-                continue;
+            if doubled_area(&v) != 0 && fits_i32_lanes(&v) {
+                triangles.push(v);
             }
+        }
+        triangles
+    }
+
+    #[test]
+    fn lane_walk_matches_the_wide_walk() {
+        let size = 160;
+        let mut covered = 0;
+        for v in lane_sized_triangles(0x2545_f491_4f6c_dd1d, 3000, size as i32, 64) {
             let wide = fragments(&v, size, |e| e);
             assert_eq!(fragments(&v, size, lanes), wide, "triangle {v:?}");
             covered += wide.len();
-            compared += 1;
         }
         assert!(covered > 10_000, "only {covered} fragments compared");
         // A triangle one sample past the limit takes the i64 walk.
@@ -873,35 +883,12 @@ mod tests {
     /// pixel shaded once at the same fragment for the same samples.
     #[test]
     fn pixel_lane_walk_matches_the_wide_pixel_walk() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = |n: i32| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % n as u64) as i32
-        };
         let size = 48;
-        let (mut compared, mut shaded) = (0, 0);
-        while compared < 1500 {
-            let extent = [96, 1024, I32_LANES_EXTENT - 1][next(3) as usize];
-            let room = 2 * size as i32 * 256 - extent;
-            let (ox, oy) = (next(room), next(room));
-            let mut v = [0; 3].map(|_| ScreenVertex {
-                x: FDot8(ox + next(extent)),
-                y: FDot8(oy + next(extent)),
-                z: next(1000) as f32 / 1000.0,
-                inv_w: 1.0 + next(1000) as f32 / 100.0,
-            });
-            if doubled_area(&v) < 0 {
-                v.swap(1, 2);
-            }
-            if doubled_area(&v) == 0 || !fits_i32_lanes(&v) {
-                continue;
-            }
+        let mut shaded = 0;
+        for v in lane_sized_triangles(0x9e37_79b9_7f4a_7c15, 1500, 2 * size as i32, 96) {
             let wide = pixel_walk(&v, size, false);
             assert_eq!(pixel_walk(&v, size, true), wide, "triangle {v:?}");
             shaded += wide.2.len();
-            compared += 1;
         }
         assert!(shaded > 10_000, "only {shaded} samples coloured");
     }
