@@ -98,7 +98,6 @@ function warmUp(wasm: LoadedWasm): void {
   }
 }
 
-
 const scope = self as unknown as WorkerScope;
 scope.addEventListener(
   'message',

@@ -18,6 +18,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::{Camera, Projection};
+use crate::mesh::bounds_of;
 
 /// The longest an edge of a part may span on screen, in pixels of the image, before a finer
 /// level is drawn: a few pixels, where Gouraud's highlights and the silhouette are as smooth as
@@ -52,10 +53,7 @@ pub fn level_for(radius_px: f32, finest: u32) -> u32 {
 /// The centre and radius of the sphere about the bounding box of `positions`; `None` for none
 /// or for positions that are not finite.
 pub fn bounding_sphere(positions: &[Vec3]) -> Option<(Vec3, f32)> {
-    let &first = positions.first()?;
-    let (lo, hi) = positions
-        .iter()
-        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    let (lo, hi) = bounds_of(positions)?;
     let (centre, radius) = ((lo + hi) * 0.5, (hi - lo).length() * 0.5);
     (centre.is_finite() && radius.is_finite()).then_some((centre, radius))
 }

@@ -79,7 +79,7 @@ pub use limits::{
     MAX_FRAMES, MAX_LIGHTS, MAX_MODEL_BYTES, MAX_TRIANGLES, MIN_FRAMES, PITCH, POSITION, SPEED,
 };
 pub use mechanics::{MomentCurve, MomentCurves, ReferenceCurve};
-pub use mesh::{enclosed_volume, longest_edge, Mesh, TopologyError};
+pub use mesh::{bounds_of, enclosed_volume, longest_edge, Mesh, TopologyError};
 pub use model::{
     Attachment, Bellies, BellySize, Bone, ContractionParams, Cylinder, Ellipsoid, FixedEnd, Hinge,
     MeshError, MeshMuscle, Model, ModelError, Muscle, MusclePath, MuscleShape, Notes, PartNotes,

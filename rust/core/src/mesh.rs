@@ -14,6 +14,16 @@ pub fn position_key(p: Vec3) -> [u32; 3] {
     p.to_array().map(|c| (c + 0.0).to_bits())
 }
 
+/// The axis-aligned bounds (min, max) of `positions`; `None` for none.
+pub fn bounds_of(positions: &[Vec3]) -> Option<(Vec3, Vec3)> {
+    let &first = positions.first()?;
+    Some(
+        positions
+            .iter()
+            .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))),
+    )
+}
+
 /// The longest edge of a triangle list (0 for none): what `detail` bounds level by level.
 pub fn longest_edge(positions: &[Vec3], triangles: &[[u32; 3]]) -> f32 {
     triangles
@@ -248,13 +258,7 @@ impl Mesh {
 
     /// Axis-aligned bounds (min, max); both zero for an empty mesh.
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        if self.positions.is_empty() {
-            return (Vec3::ZERO, Vec3::ZERO);
-        }
-        self.positions.iter().fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), &p| (lo.min(p), hi.max(p)),
-        )
+        bounds_of(&self.positions).unwrap_or((Vec3::ZERO, Vec3::ZERO))
     }
 
     /// Merges vertices at exactly the same position, so parts that were stored separately (OBJ

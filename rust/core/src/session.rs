@@ -190,24 +190,22 @@ fn drawables<'a>(
     scale: Option<ScreenScale>,
 ) -> impl Iterator<Item = Drawable<'a>> {
     let first_surface = looks.muscles + bones;
-    let surfaces = surfaces.iter().enumerate().map(move |(k, s)| {
-        let number = first_surface + k;
-        let drawable = Drawable {
+    let surfaces = (surfaces.iter().enumerate())
+        .map(move |(k, s)| (first_surface + k, s))
+        .filter(|(number, _)| !looks.hidden(*number))
+        .map(move |(number, s)| Drawable {
             material: BONE_MATERIAL,
             closed: false,
             part: parts::plane_value(number),
             ..Drawable::from_mesh(&s.mesh, looks.colour(number, SURFACE_COLOUR))
-        };
-        (number, drawable)
-    });
+        });
+    // Hidden parts are left out before their level of detail is reckoned.
     posed
         .iter()
         .map(move |p| (parts::number_of(p.owner, looks.muscles), p))
         .filter(|(number, _)| !looks.hidden(*number))
-        .map(move |(number, p)| (number, part_drawable(p, number, looks, scale.as_ref())))
+        .map(move |(number, p)| part_drawable(p, number, looks, scale.as_ref()))
         .chain(surfaces)
-        .filter(|(number, _)| !looks.hidden(*number))
-        .map(|(_, drawable)| drawable)
 }
 
 /// Builds an animation and the view that frames its relaxed frame together with the file's
@@ -682,7 +680,6 @@ impl Session {
         &self.renderer
     }
 
-    /// Triangles in every frame, open surfaces included.
     /// Triangles handed to the renderer in the last frame drawn (at each part's level of
     /// detail, without the hidden parts); 0 before the first.
     pub fn triangles_in_frame(&self) -> usize {

@@ -5,8 +5,8 @@
 mod common;
 
 use myomorph_core::{
-    edge_bound, longest_edge, preset_json, Animation, Detail, Model, PosedScene, Session, Settings,
-    ViewParams, PRESET_IDS,
+    bounds_of, edge_bound, longest_edge, preset_json, Animation, Detail, Model, PosedScene,
+    Session, Settings, ViewParams, PRESET_IDS,
 };
 
 use common::view_params;
@@ -25,10 +25,7 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
         for frame in [0, 2] {
             animation.pose(frame, &mut scene).unwrap();
             for part in &scene.parts {
-                let (lo, hi) = part.positions.iter().fold(
-                    (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN)),
-                    |(lo, hi), &p| (lo.min(p), hi.max(p)),
-                );
+                let (lo, hi) = bounds_of(&part.positions).unwrap();
                 let radius = (hi - lo).length() * 0.5;
                 for level in 0..=part.finest_level() {
                     let longest = longest_edge(&part.positions, part.triangles_at(level));

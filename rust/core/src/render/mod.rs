@@ -29,7 +29,7 @@ use crate::camera::Camera;
 use crate::clip::Clipper;
 use crate::framebuffer::{Framebuffer, Rect, SrgbTables, NO_PART};
 use crate::limits::MAX_DIMENSION;
-use crate::mesh::Mesh;
+use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
 
@@ -344,12 +344,9 @@ fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
     if top <= 0.0 && bottom >= frame.height {
         return false;
     }
-    let Some(&first) = positions.first() else {
+    let Some((lo, hi)) = bounds_of(positions) else {
         return false;
     };
-    let (lo, hi) = positions
-        .iter()
-        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     if !(lo.is_finite() && hi.is_finite()) {
         return false;
     }
