@@ -86,16 +86,17 @@ export function workerCount(asked: string | null, cores: number | undefined): { 
  * Starts `count` band workers (band-worker.ts) and gives each one end of a channel; the other ends
  * are for the render worker. Band workers that do not start are left out.
  */
-async function bootBandWorkers(count: number): Promise<MessagePort[]> {
-  const workers = await Promise.all(
+async function bootBandWorkers(count: number): Promise<{ workers: Worker[]; ports: MessagePort[] }> {
+  const booting = await Promise.all(
     Array.from({ length: count }, () => booted(new Worker(new URL('./band-worker.ts', import.meta.url), { type: 'module' }))),
   );
-  return workers.flatMap((worker) => {
-    if (!worker) return [];
+  const workers = booting.filter((worker) => worker !== null);
+  const ports = workers.map((worker) => {
     const channel = new MessageChannel();
     worker.postMessage(channel.port1, [channel.port1]);
-    return [channel.port2];
+    return channel.port2;
   });
+  return { workers, ports };
 }
 
 /** Waits until `worker`'s module has loaded and said `booted`; null (and the worker ended) if it fails to. */
@@ -166,9 +167,10 @@ export class Engine {
    */
   static async create(canvas: HTMLCanvasElement, width: number, height: number, workers: number, onRefused: (error: ViewerError) => void): Promise<Engine> {
     const build = chooseWasmBuild();
-    const worker = await bootWorker();
-    const bands = worker ? await bootBandWorkers(workers - 1) : [];
-    const channel = worker ? await openWorker(worker, canvas, width, height, build, bands) : await openOnMainThread(canvas, width, height, build);
+    // The band workers load beside the render worker; they are ended if it cannot start.
+    const [worker, bands] = await Promise.all([bootWorker(), canRenderInWorker() ? bootBandWorkers(workers - 1) : null]);
+    if (!worker) for (const band of bands?.workers ?? []) band.terminate();
+    const channel = worker ? await openWorker(worker, canvas, width, height, build, bands?.ports ?? []) : await openOnMainThread(canvas, width, height, build);
     return new Engine(channel, build, width, height, onRefused);
   }
 
