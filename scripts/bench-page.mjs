@@ -37,11 +37,17 @@ const CHANGES = {
   frame: (page, i) => page.locator('#scrub').fill(String(3 + i * 3)),
 };
 
-/** The median of the stats line's figure over `STEPS` changes of the view, at full quality. */
-async function time(browser, origin, query, step) {
+/** The page at `origin/?query` in a fresh context: a 1280×800 laptop window at a device pixel ratio of 2. */
+async function openRetina(browser, origin, query) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
   const page = await context.newPage();
   await page.goto(`${origin}/?${query}`);
+  return { context, page };
+}
+
+/** The median of the stats line's figure over `STEPS` changes of the view, at full quality. */
+async function time(browser, origin, query, step) {
+  const { context, page } = await openRetina(browser, origin, query);
   const settled = (after) =>
     page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) > n && !('drawPending' in document.body.dataset), after, { timeout: 60_000 });
   await settled(0);
@@ -72,9 +78,7 @@ async function time(browser, origin, query, step) {
 async function firstFrame(browser, origin, query) {
   const times = [];
   for (let i = 0; i < VISITS; i++) {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
-    const page = await context.newPage();
-    await page.goto(`${origin}/?${query}`);
+    const { context, page } = await openRetina(browser, origin, query);
     await page.waitForFunction(() => 'firstFrameMs' in document.body.dataset, null, { timeout: 60_000 });
     times.push(Number(await page.evaluate(() => document.body.dataset.firstFrameMs)));
     await context.close();

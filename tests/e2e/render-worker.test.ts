@@ -144,7 +144,7 @@ describe('detail that follows the screen', () => {
 });
 
 describe('drawing with several workers', () => {
-  it('stitches their bands into the image one worker draws, says how many drew, and picks in every band', async () => {
+  it('stitches their bands into the image one worker draws, says how many drew and when the first frame came, and picks in every band', async () => {
     const open = (workers: number) => openApp(browser, inject('baseUrl'), `?v=1&preset=arm&aa=1&workers=${workers}`, { viewport: { width: 1000, height: 700 } });
     const [one, three] = [await open(1), await open(3)];
     const stats = (page: Page) => page.locator('#stats').textContent();
