@@ -1,35 +1,55 @@
 //! Detail that follows the screen (`detail=auto`, the default): every ellipsoid, tendon and tube
-//! (cylinder bellies, bones) is drawn at the coarsest of its tessellations whose edges span at
-//! most [`EDGE_PIXELS`] pixels of the image, up to the depth it was built at, so a far or small
-//! part does not cost 12·4^7 triangles smaller than a pixel.
+//! (cylinder bellies, bones) is drawn at the coarsest of its tessellations that still looks like
+//! its finest one at its size on screen, up to the depth it was built at, so a far or small part
+//! does not cost 12·4^7 triangles smaller than a pixel.
 //!
 //! A part built at depth D keeps, beside its triangles, those of every shallower depth over the
 //! same vertices (`Mesh::unit_sphere_levels`, `Tube::coarser`): the rig poses it once, at D,
-//! and choosing a level costs only a pass over its positions for their bounding box. A level-d
-//! unit sphere or tube has no edge longer than 2√2·2^−d times the radius of its bounding
-//! sphere (the diagonal of a quad at a cube face's centre; the tests hold spheres and every part
-//! of the presets to it, relaxed and contracted), so the bound, seen from the sphere's nearest
-//! point, keeps every edge within [`EDGE_PIXELS`]. A belly up close stays at the chosen depth:
-//! at depth 5, any part whose bounding sphere is more than 45 pixels in radius, so close-up
-//! silhouettes are today's.
+//! and choosing a level costs only a pass over its positions for their bounding box. What "looks
+//! like" means depends on the shading:
+//!
+//! - **Phong** lights every pixel from an interpolated normal, so a coarser level changes the
+//!   image only where its surface lies elsewhere: at the silhouette and where parts cross. Each
+//!   level carries a bound on how far its surface lies from the part's finest surface
+//!   ([`LevelErrors`]: for an ellipsoid, from the true ellipsoid; for a tube, computed from its
+//!   rings as it is posed), and the coarsest level whose bound spans at most [`ERROR_PIXELS`]
+//!   seen from the part's nearest point is drawn. Silhouettes then stay within half a pixel of
+//!   the finest level's, as at depth 5 close up (a belly 400 pixels long lies 0.4 pixel from
+//!   its ellipsoid there).
+//! - **Flat and Gouraud** shading light a face or a vertex, so the size of the triangles on
+//!   screen is what shows: the coarsest level whose edges span at most [`EDGE_PIXELS`] is
+//!   drawn. A level-d unit sphere or tube has no edge longer than 2√2·2^−d times the radius of
+//!   its bounding sphere (the diagonal of a quad at a cube face's centre; the tests hold spheres
+//!   and every part of the presets to it, relaxed and contracted), so the bound, seen from the
+//!   sphere's nearest point, keeps every edge within [`EDGE_PIXELS`].
+//!
+//! The difference is large for long bellies: one 90 pixels long at depth 5 has edges of up to
+//! 8 pixels along it and 2 around, and lies 0.09 pixel from its ellipsoid; Phong draws it at
+//! depth 4, a quarter of the triangles, 0.35 pixel from it.
 //!
 //! With `detail=fixed` every part is drawn at its depth, as the benchmark scenarios are.
+
+use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
 
 use crate::camera::{Camera, Projection};
 use crate::mesh::bounds_of;
 
-/// The longest an edge of a part may span on screen, in pixels of the image, before a finer
-/// level is drawn: a few pixels, where Gouraud's highlights and the silhouette are as smooth as
-/// at any finer level.
+/// The farthest a Phong-shaded part's drawn surface may lie from its finest surface, in pixels
+/// of the image, before a finer level is drawn.
+pub const ERROR_PIXELS: f32 = 0.5;
+
+/// The longest an edge of a flat- or Gouraud-shaded part may span on screen, in pixels of the
+/// image, before a finer level is drawn: a few pixels, where Gouraud's highlights and the
+/// silhouette are as smooth as at any finer level.
 pub const EDGE_PIXELS: f32 = 4.0;
 
 /// How deep the bellies are tessellated, as the link names it (`detail=auto` or `fixed`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Detail {
-    /// Each part at the coarsest level whose edges span at most [`EDGE_PIXELS`], up to the depth.
+    /// Each part at the coarsest level that looks like its finest one on screen, up to the depth.
     #[default]
     Auto,
     /// Every part at the depth.
@@ -58,6 +78,134 @@ pub fn bounding_sphere(positions: &[Vec3]) -> Option<(Vec3, f32)> {
     (centre.is_finite() && radius.is_finite()).then_some((centre, radius))
 }
 
+/// How far the surface of each of a part's levels may lie from the part's finest surface: what
+/// Phong shading chooses a level by.
+#[derive(Debug, Default, PartialEq)]
+pub enum LevelErrors {
+    /// Not known (a mesh has one level): levels are chosen by their edges.
+    #[default]
+    Unknown,
+    /// Level by level, as a multiple of the radius of the part's bounding sphere: a linear image
+    /// of the unit sphere (ellipsoid bellies, tendons), whose levels' errors are
+    /// [`sphere_errors`].
+    Relative(Arc<[f32]>),
+    /// Level by level, in metres: a tube, whose errors come from its posed rings.
+    Absolute(Vec<f32>),
+}
+
+impl LevelErrors {
+    /// The bound for `level` of a part whose bounding sphere has radius `radius`; `None` where
+    /// it is not known.
+    pub fn at(&self, level: u32, radius: f32) -> Option<f32> {
+        match self {
+            LevelErrors::Unknown => None,
+            LevelErrors::Relative(e) => e.get(level as usize).map(|e| e * radius),
+            LevelErrors::Absolute(e) => e.get(level as usize).copied(),
+        }
+    }
+
+    /// Level by level the larger of this and `other`'s bounds, in place: the bound of any
+    /// blend of the two parts (a blend of two tubes' rings is the blend of their rings, and
+    /// each bound is convex in them; two linear images of the sphere blend into one). `Unknown`
+    /// unless both are of one kind and length.
+    pub fn keep_larger(&mut self, other: &LevelErrors) {
+        match (&mut *self, other) {
+            (LevelErrors::Absolute(a), LevelErrors::Absolute(b)) if a.len() == b.len() => {
+                for (x, y) in a.iter_mut().zip(b) {
+                    *x = x.max(*y);
+                }
+            }
+            // One template's errors.
+            (LevelErrors::Relative(a), LevelErrors::Relative(b)) if a == b => {}
+            _ => *self = LevelErrors::Unknown,
+        }
+    }
+}
+
+impl Clone for LevelErrors {
+    fn clone(&self) -> LevelErrors {
+        match self {
+            LevelErrors::Unknown => LevelErrors::Unknown,
+            LevelErrors::Relative(e) => LevelErrors::Relative(e.clone()),
+            LevelErrors::Absolute(e) => LevelErrors::Absolute(e.clone()),
+        }
+    }
+
+    /// Reuses the buffer of a tube's errors: posing allocates nothing after the first frame.
+    fn clone_from(&mut self, source: &LevelErrors) {
+        match (&mut *self, source) {
+            (LevelErrors::Absolute(a), LevelErrors::Absolute(b)) => a.clone_from(b),
+            _ => *self = source.clone(),
+        }
+    }
+}
+
+/// For a unit sphere meshed at each level (`levels`, over `positions` on the sphere), how far
+/// the level's surface lies from the sphere at most: one less the distance from the centre to
+/// its nearest triangle. A linear image of the sphere by a map that stretches no length more
+/// than `s` lies within `s` times that of the image of the sphere, and for the bellies' and
+/// tendons' maps (a rotation of the semi-axes) `s` is the longest semi-axis, which the radius
+/// of the bounding sphere bounds (the mesh has a vertex at each end of each axis).
+pub fn sphere_errors<'a>(
+    positions: &[Vec3],
+    levels: impl IntoIterator<Item = &'a [[u32; 3]]>,
+) -> Arc<[f32]> {
+    levels
+        .into_iter()
+        .map(|triangles| {
+            let nearest = triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| positions[i as usize]);
+                    closest_on_triangle(Vec3::ZERO, a, b, c).length()
+                })
+                .fold(1.0, f32::min);
+            1.0 - nearest
+        })
+        .collect()
+}
+
+/// The point of triangle `a b c` nearest `p` (Ericson, *Real-Time Collision Detection*, 5.1.5).
+pub fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return a;
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// The coarsest level up to `finest` whose error bound (`error(level)`, in pixels) is at most
+/// [`ERROR_PIXELS`]; `finest` where none is, or where the bound is not finite.
+pub fn level_for_error(finest: u32, error: impl Fn(u32) -> Option<f32>) -> u32 {
+    (0..finest)
+        .find(|&d| error(d).is_some_and(|e| e <= ERROR_PIXELS))
+        .unwrap_or(finest)
+}
+
 /// How large object-space lengths look in an image: the camera, the model transform and the
 /// image's height in pixels.
 #[derive(Clone, Copy, Debug)]
@@ -70,11 +218,15 @@ pub struct ScreenScale {
     pixels: f32,
     /// The nearest a point can be and still be drawn, for a perspective view.
     near: Option<f32>,
+    /// Levels are chosen by their error bounds where the parts have them (Phong shading),
+    /// otherwise by their edges.
+    by_error: bool,
 }
 
 impl ScreenScale {
-    /// The scale of `camera`'s view of a model placed by `model`, in an image `image_height` pixels tall.
-    pub fn new(camera: &Camera, model: Mat4, image_height: f32) -> ScreenScale {
+    /// The scale of `camera`'s view of a model placed by `model`, in an image `image_height`
+    /// pixels tall, choosing levels by their error bounds where `by_error` (Phong shading).
+    pub fn new(camera: &Camera, model: Mat4, image_height: f32, by_error: bool) -> ScreenScale {
         let stretch = [model.x_axis, model.y_axis, model.z_axis]
             .iter()
             .map(|axis| axis.truncate().length())
@@ -91,6 +243,7 @@ impl ScreenScale {
             stretch,
             pixels,
             near,
+            by_error,
         }
     }
 
@@ -111,14 +264,19 @@ impl ScreenScale {
         }
     }
 
-    /// The level to draw a part of `finest` levels whose vertices are `positions`.
-    pub fn level(&self, positions: &[Vec3], finest: u32) -> u32 {
-        match bounding_sphere(positions) {
-            Some((centre, radius)) if finest > 0 => {
-                level_for(self.radius_px(centre, radius), finest)
-            }
-            _ => finest,
+    /// The level to draw a part of `finest` levels whose vertices are `positions` and whose
+    /// levels lie within `errors` of its finest surface.
+    pub fn level(&self, positions: &[Vec3], finest: u32, errors: &LevelErrors) -> u32 {
+        let Some((centre, radius)) = bounding_sphere(positions).filter(|_| finest > 0) else {
+            return finest;
+        };
+        let radius_px = self.radius_px(centre, radius);
+        if !self.by_error || *errors == LevelErrors::Unknown || radius <= 0.0 {
+            return level_for(radius_px, finest);
         }
+        // Pixels a metre at the sphere's nearest point.
+        let scale = radius_px / radius;
+        level_for_error(finest, |d| errors.at(d, radius).map(|e| e * scale))
     }
 }
 
@@ -144,6 +302,77 @@ mod tests {
                 "depth {d}: {longest} is well within {bound}"
             );
         }
+    }
+
+    #[test]
+    fn a_spheres_level_d_lies_within_4_to_the_minus_d_of_it() {
+        let (mesh, coarser) = Mesh::unit_sphere_levels(crate::limits::MAX_DEPTH);
+        let levels = coarser.iter().map(Vec::as_slice);
+        let errors = sphere_errors(&mesh.positions, levels.chain([mesh.triangles.as_slice()]));
+        assert_eq!(errors.len() as u32, crate::limits::MAX_DEPTH + 1);
+        for (d, &e) in errors.iter().enumerate() {
+            // A level-d triangle's circumradius is at most half its longest edge, 2√2·2^−d, so
+            // the sagitta is about (√2·2^−d)²/2 = 4^−d.
+            let quarter = 0.25f32.powi(d as i32);
+            // Within f32 rounding of it, and tight from depth 3 on.
+            assert!(
+                e > 0.0 && e <= 1.002 * quarter,
+                "depth {d}: {e} against {quarter}"
+            );
+            assert!(
+                d < 3 || e > 0.9 * quarter,
+                "depth {d}: {e} well within {quarter}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_nearest_point_of_a_triangle_is_found_in_every_region() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        let near = |p: Vec3| closest_on_triangle(p, a, b, c);
+        // Over the face, off each vertex, off each edge.
+        assert_eq!(near(Vec3::new(0.25, 0.25, 3.0)), Vec3::new(0.25, 0.25, 0.0));
+        assert_eq!(near(Vec3::new(-1.0, -1.0, 1.0)), a);
+        assert_eq!(near(Vec3::new(2.0, -0.5, 0.0)), b);
+        assert_eq!(near(Vec3::new(-0.5, 2.0, 0.0)), c);
+        assert_eq!(near(Vec3::new(0.5, -1.0, 0.0)), Vec3::new(0.5, 0.0, 0.0));
+        assert_eq!(near(Vec3::new(-1.0, 0.5, 0.0)), Vec3::new(0.0, 0.5, 0.0));
+        assert!((near(Vec3::new(1.0, 1.0, -2.0)) - Vec3::new(0.5, 0.5, 0.0)).length() < 1e-6);
+    }
+
+    #[test]
+    fn the_level_by_error_is_the_coarsest_within_half_a_pixel() {
+        let errors = |d: u32| Some(4f32.powi(-(d as i32)) * 100.0);
+        // 100·4^−d ≤ 0.5 from d = 4 (0.39).
+        assert_eq!(level_for_error(7, errors), 4);
+        assert_eq!(level_for_error(3, errors), 3);
+        assert_eq!(level_for_error(7, |_| None), 7);
+        assert_eq!(level_for_error(7, |_| Some(f32::NAN)), 7);
+        assert_eq!(level_for_error(7, |_| Some(0.0)), 0);
+    }
+
+    #[test]
+    fn level_errors_scale_with_the_part_and_blend_to_the_larger() {
+        let relative = LevelErrors::Relative(vec![0.5, 0.1, 0.0].into());
+        assert_eq!(relative.at(1, 2.0), Some(0.2));
+        assert_eq!(relative.at(3, 2.0), None);
+        assert_eq!(LevelErrors::Unknown.at(0, 1.0), None);
+        let larger = |a: &LevelErrors, b: &LevelErrors| {
+            let mut a = a.clone();
+            a.keep_larger(b);
+            a
+        };
+        let (a, b) = (
+            LevelErrors::Absolute(vec![0.3, 0.1, 0.0]),
+            LevelErrors::Absolute(vec![0.2, 0.2, 0.0]),
+        );
+        assert_eq!(larger(&a, &b), LevelErrors::Absolute(vec![0.3, 0.2, 0.0]));
+        assert_eq!(larger(&relative, &relative), relative);
+        assert_eq!(larger(&a, &relative), LevelErrors::Unknown);
+        assert_eq!(
+            larger(&a, &LevelErrors::Absolute(vec![0.0])),
+            LevelErrors::Unknown
+        );
     }
 
     #[test]
@@ -178,7 +407,7 @@ mod tests {
             ..Camera::default()
         };
         // 1080 rows over a field of view of 90°: 540 pixels a metre at 1 m.
-        let scale = ScreenScale::new(&camera, Mat4::IDENTITY, 1080.0);
+        let scale = ScreenScale::new(&camera, Mat4::IDENTITY, 1080.0, false);
         let r = scale.radius_px(Vec3::ZERO, 0.1);
         assert!((r - 0.1 * 540.0 / 0.9).abs() < 1e-2, "{r}");
         // Twice as far, about half as large; moved and turned by the model, the same.
@@ -188,7 +417,7 @@ mod tests {
             glam::Quat::from_rotation_y(1.0),
             Vec3::new(0.0, 0.0, -1.0),
         );
-        let moved = ScreenScale::new(&camera, turned, 1080.0).radius_px(Vec3::ZERO, 0.1);
+        let moved = ScreenScale::new(&camera, turned, 1080.0, false).radius_px(Vec3::ZERO, 0.1);
         assert!((moved - far).abs() < 1e-2, "{moved} against {far}");
         // Reaching the near plane, or the eye: as fine as the part goes.
         assert_eq!(scale.radius_px(Vec3::ZERO, 0.99), f32::INFINITY);
@@ -196,7 +425,7 @@ mod tests {
             projection: Projection::Orthographic { height: 2.0 },
             ..camera
         };
-        let flat = ScreenScale::new(&ortho, Mat4::IDENTITY, 1080.0);
+        let flat = ScreenScale::new(&ortho, Mat4::IDENTITY, 1080.0, false);
         assert!((flat.radius_px(Vec3::new(0.0, 0.0, -5.0), 0.1) - 54.0).abs() < 1e-3);
     }
 }

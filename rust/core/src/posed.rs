@@ -4,6 +4,7 @@
 
 use glam::{Mat3, Vec3};
 
+use crate::detail::LevelErrors;
 use crate::mesh::{enclosed_volume, Mesh};
 
 /// What a part of the scene is; the renderer colours and the page describes parts by it.
@@ -36,6 +37,8 @@ pub(crate) struct PartSpec {
     /// The same surface's triangles at every shallower level over the same vertices, level 0
     /// first (`detail`); empty for a mesh, which has one level.
     pub coarser: Vec<Vec<[u32; 3]>>,
+    /// How far each level lies from the finest (`detail`), where the rig knows before posing.
+    pub errors: LevelErrors,
 }
 
 /// One closed mesh of a posed frame, in world space.
@@ -58,6 +61,9 @@ pub struct PosedPart {
     /// The triangles of each shallower level over the same vertices, level 0 first: what
     /// `detail=auto` draws where the part is small on screen.
     pub(crate) coarser: Vec<Vec<[u32; 3]>>,
+    /// How far each level's surface may lie from the finest level's, for choosing one: set
+    /// when built, or by the rig as it poses the part.
+    pub(crate) errors: LevelErrors,
     /// Scratch space for rigs that scale vertices about fixed points.
     pub(crate) offsets: Vec<Vec3>,
     /// For a part posed as a linear image of the unit-sphere template, the centre and linear
@@ -75,6 +81,7 @@ impl PosedPart {
             positions: vec![Vec3::ZERO; spec.vertices],
             triangles: spec.triangles,
             coarser: spec.coarser,
+            errors: spec.errors,
             fibre_axis: Vec3::ZERO,
             owner,
             offsets: vec![Vec3::ZERO; spec.vertices],
@@ -85,6 +92,13 @@ impl PosedPart {
     /// The finest level of detail: the depth the part was built at (0 for a mesh).
     pub fn finest_level(&self) -> u32 {
         self.coarser.len() as u32
+    }
+
+    /// How far level `level`'s surface may lie from the finest level's, in metres (`detail`);
+    /// `None` where it is not known.
+    pub fn level_error(&self, level: u32) -> Option<f32> {
+        let radius = crate::detail::bounding_sphere(&self.positions)?.1;
+        self.errors.at(level, radius)
     }
 
     /// The triangles of level `level` (the finest beyond it), over [`PosedPart::positions`].

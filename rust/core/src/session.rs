@@ -17,7 +17,7 @@ use crate::import::MeshUnits;
 use crate::limits::PITCH;
 use crate::mechanics::MomentCurves;
 use crate::open::{self, LoadError, Opened, Surface};
-use crate::params::{ParamError, ViewParams, FOV_Y_DEGREES};
+use crate::params::{ParamError, ShadingParam, ViewParams, FOV_Y_DEGREES};
 use crate::parts::{self, PartInfo};
 use crate::posed::{PartKind, PosedPart};
 use crate::render::{Drawable, RenderSettings, Renderer, Rows};
@@ -154,7 +154,7 @@ fn part_drawable<'a>(
     scale: Option<&ScreenScale>,
 ) -> Drawable<'a> {
     let level = scale.map_or(part.finest_level(), |s| {
-        s.level(&part.positions, part.finest_level())
+        s.level(&part.positions, part.finest_level(), &part.errors)
     });
     Drawable {
         positions: &part.positions,
@@ -172,10 +172,14 @@ fn part_drawable<'a>(
 }
 
 /// How large the parts look in an image `height` pixels tall, where `params` ask for detail that
-/// follows the screen; `None` where they fix it.
+/// follows the screen; `None` where they fix it. Phong-shaded parts are drawn by their error
+/// bounds, the others by their edges (`detail`).
 fn screen_scale(params: &ViewParams, height: u32) -> Option<ScreenScale> {
-    (params.detail == Detail::Auto)
-        .then(|| ScreenScale::new(&params.camera(), params.model_transform(), height as f32))
+    let by_error = params.shading == ShadingParam::Phong;
+    (params.detail == Detail::Auto).then(|| {
+        let (camera, model) = (params.camera(), params.model_transform());
+        ScreenScale::new(&camera, model, height as f32, by_error)
+    })
 }
 
 /// Every shown part and open surface of a frame as the renderer draws them, made as it draws

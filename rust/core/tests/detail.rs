@@ -1,12 +1,15 @@
 //! Detail that follows the screen (`detail=auto`): every part of every preset keeps its edges
-//! within the bound the level choice relies on, a close-up frame is the fixed-depth frame pixel
-//! for pixel, and a far one draws a fraction of the triangles for nearly the same image.
+//! and its surface within the bounds the level choice relies on, a Gouraud close-up is the
+//! fixed-depth frame pixel for pixel, a Phong frame on a retina canvas draws two fifths of the
+//! triangles for the same image, and a far one a fraction of them for nearly the same image.
 
 mod common;
 
+use myomorph_core::glam::Vec3;
 use myomorph_core::{
-    bounds_of, edge_bound, longest_edge, preset_json, Animation, Detail, Model, PosedScene,
-    Session, Settings, ViewParams, PRESET_IDS,
+    bounds_of, closest_on_triangle, edge_bound, longest_edge, preset_json, Animation, Detail,
+    FrameMode, Model, PosedPart, PosedScene, Session, Settings, ShadingParam, ViewParams,
+    PRESET_IDS,
 };
 
 use common::view_params;
@@ -41,16 +44,73 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
     }
 }
 
-/// The arm drawn at `detail` from `distance` times the distance that frames it: its pixels and
-/// the triangles drawn.
-fn arm(detail: Detail, distance: f32) -> (Vec<u8>, usize) {
-    let mut session = Session::new(928, 760);
+/// The farthest any vertex of `part` lies from the surface of its level `level`.
+fn farthest_from_level(part: &PosedPart, level: u32) -> f32 {
+    let triangles = part.triangles_at(level);
+    let corners: Vec<[Vec3; 3]> = (triangles.iter())
+        .map(|t| t.map(|i| part.positions[i as usize]))
+        .collect();
+    (part.positions.iter())
+        .map(|&p| {
+            (corners.iter())
+                .map(|&[a, b, c]| (closest_on_triangle(p, a, b, c) - p).length_squared())
+                .fold(f32::INFINITY, f32::min)
+                .sqrt()
+        })
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn every_parts_levels_lie_within_their_error_bounds() {
+    for id in PRESET_IDS {
+        let model = Model::from_json(preset_json(id).unwrap()).unwrap();
+        for mode in [FrameMode::Exact, FrameMode::Morph] {
+            let settings = Settings {
+                depth: 3,
+                frames: 3,
+                mode,
+                ..Settings::default()
+            };
+            let animation = Animation::new(&model, settings).unwrap();
+            let mut scene = PosedScene::default();
+            for frame in [0, 1, 2] {
+                animation.pose(frame, &mut scene).unwrap();
+                for part in &scene.parts {
+                    for level in 0..=part.finest_level() {
+                        // A tendon bent round a wrapping surface has none: its levels go by
+                        // their edges.
+                        let Some(bound) = part.level_error(level) else {
+                            assert!(
+                                part.name.contains("tendon"),
+                                "{id}: {} has no bound",
+                                part.name
+                            );
+                            continue;
+                        };
+                        let farthest = farthest_from_level(part, level);
+                        assert!(
+                            farthest <= bound * 1.001 + 1e-7,
+                            "{id}, {mode:?} frame {frame}, {}: a vertex {farthest} m from level {level}, bound {bound} m",
+                            part.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The arm drawn at `detail` and `shading` in an image `size` pixels, from `distance` times the
+/// distance that frames it: its pixels and the triangles drawn.
+fn arm(detail: Detail, shading: ShadingParam, size: (u32, u32), distance: f32) -> (Vec<u8>, usize) {
+    let mut session = Session::new(size.0, size.1);
     let summary = session.use_preset("arm").unwrap();
     let mut cam = summary.view;
     cam[2] *= distance;
     let params = ViewParams {
         cam,
         detail,
+        shading,
         ..view_params(2, 5)
     };
     session.set_params(params).unwrap();
@@ -59,10 +119,25 @@ fn arm(detail: Detail, distance: f32) -> (Vec<u8>, usize) {
     (pixels, session.triangles_in_frame())
 }
 
+/// How many of `fixed`'s pixels the model covers, and how many of them `auto` has differing
+/// by more than `levels` in a channel.
+fn differing(fixed: &[u8], auto: &[u8], levels: u8) -> (usize, usize) {
+    let background = &fixed[..4];
+    let covered = fixed.chunks(4).filter(|p| *p != background).count();
+    let differing = (fixed.chunks(4).zip(auto.chunks(4)))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > levels))
+        .count();
+    (covered, differing)
+}
+
+const PAGE: (u32, u32) = (928, 760);
+const RETINA: (u32, u32) = (1856, 1520);
+
 #[test]
-fn a_close_up_is_the_fixed_depths_frame() {
-    let (fixed, all) = arm(Detail::Fixed, 0.5);
-    let (auto, drawn) = arm(Detail::Auto, 0.5);
+fn a_gouraud_close_up_is_the_fixed_depths_frame() {
+    // Flat and Gouraud shading go by edges: up close, every part at its depth.
+    let (fixed, all) = arm(Detail::Fixed, ShadingParam::Gouraud, PAGE, 0.5);
+    let (auto, drawn) = arm(Detail::Auto, ShadingParam::Gouraud, PAGE, 0.5);
     assert_eq!(drawn, all, "triangles drawn up close");
     assert!(
         fixed == auto,
@@ -71,19 +146,35 @@ fn a_close_up_is_the_fixed_depths_frame() {
 }
 
 #[test]
-fn a_far_model_draws_few_triangles_for_nearly_the_same_image() {
-    let (fixed, all) = arm(Detail::Fixed, 8.0);
-    let (auto, drawn) = arm(Detail::Auto, 8.0);
-    // The bones' along-edges keep them fine longest: a tube's level is one for both directions.
-    assert!(drawn * 3 < all, "{drawn} of {all} triangles drawn far away");
-    let background = &fixed[..4];
-    let covered = fixed.chunks(4).filter(|p| *p != background).count();
-    let differing = (fixed.chunks(4).zip(auto.chunks(4)))
-        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 24))
-        .count();
-    assert!(covered > 400, "the far arm covers {covered} pixels");
+fn a_phong_retina_frame_draws_two_fifths_of_the_triangles_for_the_same_image() {
+    // A laptop's canvas at a device pixel ratio of 2, the arm framed: every part lies within
+    // half a pixel of its finest surface, so only pixels where the silhouettes and crossings
+    // moved by a fraction of a pixel change.
+    let (fixed, all) = arm(Detail::Fixed, ShadingParam::Phong, RETINA, 1.0);
+    let (auto, drawn) = arm(Detail::Auto, ShadingParam::Phong, RETINA, 1.0);
+    assert!(drawn * 5 < all * 2, "{drawn} of {all} triangles drawn");
+    let (covered, moved) = differing(&fixed, &auto, 24);
+    assert!(covered > 100_000, "the arm covers {covered} pixels");
     assert!(
-        differing * 20 < covered,
-        "{differing} of the arm's {covered} pixels differ by more than 24 levels"
+        moved * 400 < covered,
+        "{moved} of the arm's {covered} pixels differ by more than 24 levels"
     );
+}
+
+#[test]
+fn a_far_model_draws_few_triangles_for_nearly_the_same_image() {
+    for shading in [ShadingParam::Gouraud, ShadingParam::Phong] {
+        let (fixed, all) = arm(Detail::Fixed, shading, PAGE, 8.0);
+        let (auto, drawn) = arm(Detail::Auto, shading, PAGE, 8.0);
+        assert!(
+            drawn * 3 < all,
+            "{shading:?}: {drawn} of {all} triangles drawn far away"
+        );
+        let (covered, moved) = differing(&fixed, &auto, 24);
+        assert!(covered > 400, "the far arm covers {covered} pixels");
+        assert!(
+            moved * 20 < covered,
+            "{shading:?}: {moved} of the arm's {covered} pixels differ by more than 24 levels"
+        );
+    }
 }

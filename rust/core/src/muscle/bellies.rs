@@ -82,6 +82,7 @@ impl Rig {
                 vertices: templates.belly.positions.len(),
                 triangles: templates.belly.triangles.clone(),
                 coarser: templates.belly_coarser.clone(),
+                errors: templates.belly_errors.clone(),
             })
             .collect();
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));

@@ -15,6 +15,7 @@ use glam::{DVec3, Vec3};
 
 use crate::contraction::section_scale;
 use crate::curve::{belly_frame, Curve};
+use crate::detail::LevelErrors;
 use crate::mesh::Mesh;
 use crate::model::{Cylinder, Muscle};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
@@ -33,6 +34,30 @@ pub(crate) struct Tube {
     pub cap_rings: usize,
     /// cos and sin of each ring vertex's angle.
     angles: Vec<(f64, f64)>,
+}
+
+/// One of a tube's shallower levels over its vertices: the rings it keeps (numbers into the
+/// tube's, in order from the start tip) and every how many vertices around each it joins.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TubeLevel {
+    pub rings: Vec<usize>,
+    pub stride: usize,
+}
+
+/// A posed ring, `centre + a·cos φ + b·sin φ` at its vertices' angles φ; a tip has no size.
+#[derive(Clone, Copy, Debug)]
+struct Ring {
+    centre: Vec3,
+    a: Vec3,
+    b: Vec3,
+}
+
+/// The most `a·cos φ + b·sin φ` reaches over every angle φ: the larger singular value of the
+/// matrix with columns a and b.
+fn reach(a: Vec3, b: Vec3) -> f32 {
+    let (p, q, r) = (a.length_squared(), a.dot(b), b.length_squared());
+    let half = 0.5 * (p - r);
+    (0.5 * (p + r) + (half * half + q * q).sqrt()).sqrt()
 }
 
 /// One cross-section: its centre and the two semi-axis vectors (across and through).
@@ -108,30 +133,107 @@ impl Tube {
     }
 
     /// For the tube of [`Tube::for_depth`] `depth`, the triangles of each shallower depth (0
-    /// first) over its own vertices: every 2^(depth − d)-th section and vertex around, and of
-    /// each end's rings those nearest the shallower tube's, so that depth d has that tube's
-    /// triangle count and shape.
+    /// first) over its own vertices: every 2^(depth − d)-th section and vertex around, and every
+    /// ring of its ends' domes, so that depth d has that tube's sections and rings around and
+    /// this tube's domes. (The shallower tube's own domes have fewer rings: a bone's end would
+    /// lie pixels from this one's where its sections and rings are as good as this one's.)
     pub fn coarser(&self, depth: u32) -> Vec<Vec<[u32; 3]>> {
+        (self.levels(depth).iter())
+            .map(|level| self.triangles_over(&level.rings, level.stride))
+            .collect()
+    }
+
+    /// The rings and stride of each of [`Tube::coarser`]'s levels.
+    pub fn levels(&self, depth: u32) -> Vec<TubeLevel> {
         let cap = self.cap_rings;
         (0..depth)
             .map(|d| {
                 let stride = 1usize << (depth - d);
-                let shallow = Tube::for_depth(d);
-                // The shallower tube's cap rings, i of cap_rings, sit at angle i/(cap_rings + 1)
-                // of the dome; each takes this tube's ring at the nearest angle.
-                let caps: Vec<usize> = (1..=shallow.cap_rings)
-                    .map(|i| {
-                        let at = i as f64 * (cap + 1) as f64 / (shallow.cap_rings + 1) as f64;
-                        (at.round() as usize).clamp(1, cap)
-                    })
+                let sections = (0..Tube::for_depth(d).sections).map(|j| cap + j * stride);
+                let rings = (0..cap)
+                    .chain(sections)
+                    .chain(cap + self.sections..self.rings())
                     .collect();
-                let rings: Vec<usize> = (caps.iter().rev().map(|&i| cap - i))
-                    .chain((0..shallow.sections).map(|j| cap + j * stride))
-                    .chain(caps.iter().map(|&i| cap + self.sections - 1 + i))
-                    .collect();
-                self.triangles_over(&rings, stride)
+                TubeLevel { rings, stride }
             })
             .collect()
+    }
+
+    /// Ring `r` of a posed tube, from its vertices: the mean and the first Fourier terms of
+    /// `positions` around it, exact for a ring that [`Tube::write`] wrote (and then moved
+    /// rigidly or scaled about its centre).
+    fn ring(&self, r: usize, positions: &[Vec3]) -> Ring {
+        let m = self.around;
+        let ring = &positions[r * m..(r + 1) * m];
+        let (mut centre, mut a, mut b) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        for (&p, &(cos, sin)) in ring.iter().zip(&self.angles) {
+            centre += p;
+            a += p * cos as f32;
+            b += p * sin as f32;
+        }
+        let n = m as f32;
+        Ring {
+            centre: centre / n,
+            a: a * (2.0 / n),
+            b: b * (2.0 / n),
+        }
+    }
+
+    /// For a posed tube (`positions`), a bound on how far each of `levels`' surfaces lies from
+    /// every vertex of the tube, and 0 for the tube itself: into `out`, in metres.
+    ///
+    /// With `R(a, b)` the most `a·cos φ + b·sin φ` reaches ([`reach`]): a vertex of a ring left
+    /// out between kept rings p and q, at angle φ, lies within `|c − c_t| + R(a − a_t, b − b_t)`
+    /// of the point at t between p's and q's points at φ (`c_t` the centres' blend at t, and so
+    /// on; t projects the ring's centre on theirs). That point lies within the blend of p's and
+    /// q's chord errors of the bilinear patch over the four vertices about it, `R(a, b)·h²/8`
+    /// for a ring turned by h between vertices (its second derivative reaches `R(a, b)`); and
+    /// the patch lies within a quarter of its twist, at most `R(a_p − a_q, b_p − b_q)·h`, of
+    /// its two triangles. A tip's fan is flat.
+    /// Allocates nothing beyond `out`: the rigs call it for every frame.
+    pub fn level_errors(&self, levels: &[TubeLevel], positions: &[Vec3], out: &mut Vec<f32>) {
+        let count = self.rings();
+        // Ring k − 1 for k in 1..=count, and the tips on either side of them.
+        let node = |k: usize| match k == 0 || k == count + 1 {
+            true => Ring {
+                centre: positions[count * self.around + k.min(1)],
+                a: Vec3::ZERO,
+                b: Vec3::ZERO,
+            },
+            false => self.ring(k - 1, positions),
+        };
+        out.clear();
+        for level in levels {
+            let h = std::f32::consts::TAU * level.stride as f32 / self.around as f32;
+            let chord = |r: &Ring| reach(r.a, r.b) * h * h / 8.0;
+            let mut worst = 0f32;
+            let ends = level.rings.iter().map(|&r| r + 1).chain([count + 1]);
+            let mut from = 0;
+            for to in ends {
+                let (p, q) = (node(from), node(to));
+                let (chord_p, chord_q) = (chord(&p), chord(&q));
+                let twist = match from == 0 || to == count + 1 {
+                    true => 0.0,
+                    false => reach(p.a - q.a, p.b - q.b) * h / 4.0,
+                };
+                worst = worst.max(chord_p).max(chord_q);
+                let axis = q.centre - p.centre;
+                for r in (from + 1..to).map(node) {
+                    let t = match axis.length_squared() > 0.0 {
+                        true => ((r.centre - p.centre).dot(axis) / axis.length_squared())
+                            .clamp(0.0, 1.0),
+                        false => 0.5,
+                    };
+                    let along = (r.centre - p.centre.lerp(q.centre, t)).length()
+                        + reach(r.a - p.a.lerp(q.a, t), r.b - p.b.lerp(q.b, t));
+                    let chords = chord_p + (chord_q - chord_p) * t;
+                    worst = worst.max(along + chords + twist);
+                }
+                from = to;
+            }
+            out.push(worst);
+        }
+        out.push(0.0);
     }
 
     /// Writes each vertex as a fixed point (`positions`: its section's centre) and an offset from
@@ -211,6 +313,8 @@ const MUSCLE_DOME: f64 = 0.5;
 pub(crate) struct Rig {
     shape: Cylinder,
     tube: Tube,
+    /// The tube's shallower levels, for detail that follows the screen.
+    levels: Vec<TubeLevel>,
     max_shortening: f64,
     pennation: f64,
     /// Relaxed semi-axes (across, through) of each section.
@@ -234,6 +338,7 @@ impl Rig {
             .collect();
         let mut rig = Rig {
             shape: shape.clone(),
+            levels: tube.levels(depth),
             tube,
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
@@ -299,7 +404,11 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.tube.vertex_count(),
             triangles: self.tube.triangles(),
-            coarser: self.tube.coarser(templates.depth),
+            coarser: (self.levels.iter())
+                .map(|level| self.tube.triangles_over(&level.rings, level.stride))
+                .collect(),
+            // Known once posed.
+            errors: LevelErrors::Unknown,
         }];
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
         parts
@@ -319,6 +428,7 @@ impl Rig {
             positions,
             offsets,
             triangles,
+            errors,
             ..
         } = first;
         self.write_sections(
@@ -330,6 +440,12 @@ impl Rig {
             offsets,
         );
         scale_offsets_to_volume(positions, offsets, triangles, self.relaxed_volume, 1.0);
+        let mut bounds = match std::mem::take(errors) {
+            LevelErrors::Absolute(kept) => kept,
+            _ => Vec::new(),
+        };
+        self.tube.level_errors(&self.levels, positions, &mut bounds);
+        *errors = LevelErrors::Absolute(bounds);
         let [origin, .., insertion] = *path.points();
         let chord = (insertion - origin).normalize_or(DVec3::X);
         first.fibre_axis = fibre_direction(
@@ -385,7 +501,9 @@ mod tests {
             let coarser = tube.coarser(depth);
             assert_eq!(coarser.len(), depth as usize);
             for (d, triangles) in coarser.into_iter().enumerate() {
+                // The shallower tube with this one's domes.
                 let shallow = Tube::for_depth(d as u32);
+                let shallow = Tube::new(shallow.sections, shallow.around, tube.cap_rings);
                 let own = shallow.mesh(section(shallow.sections), 0.5);
                 assert_eq!(triangles.len(), own.triangles.len(), "{depth} → {d}: count");
                 let drawn = Mesh {
@@ -395,11 +513,10 @@ mod tests {
                 drawn
                     .check_closed()
                     .unwrap_or_else(|e| panic!("{depth} → {d}: {e}"));
-                // The same shape as the shallower tube: the same sections, and caps within a
-                // ring's step of its own.
+                // The same shape as the shallower tube: the same sections and domes.
                 let (v, w) = (drawn.volume(), own.volume());
                 assert!(
-                    (v - w).abs() < 0.02 * w,
+                    (v - w).abs() < 1e-6 * w,
                     "{depth} → {d}: volume {v} against the shallower tube's {w}"
                 );
             }

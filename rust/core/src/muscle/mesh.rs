@@ -14,6 +14,7 @@
 
 use glam::{DMat3, DVec3, Vec3};
 
+use crate::detail::LevelErrors;
 use crate::mesh::Mesh;
 use crate::model::{check_muscle_mesh, MeshMuscle, Muscle};
 use crate::morph::Morph;
@@ -154,6 +155,7 @@ impl Rig {
             vertices: self.stations.len(),
             triangles: self.triangles.clone(),
             coarser: Vec::new(),
+            errors: LevelErrors::Unknown,
         }]
     }
 
@@ -233,6 +235,7 @@ impl PairRig {
             vertices: self.morph.from.len(),
             triangles: self.morph.triangles.clone(),
             coarser: Vec::new(),
+            errors: LevelErrors::Unknown,
         }]
     }
 

@@ -23,6 +23,7 @@ use glam::{DMat3, DVec3, Mat3, Vec3};
 
 use crate::contraction::{BellyShape, Contraction, ContractionKind};
 use crate::curve::{belly_frame, Curve};
+use crate::detail::{sphere_errors, LevelErrors};
 use crate::mesh::Mesh;
 use crate::model::{Muscle, MusclePath, MuscleShape, Tendons};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
@@ -36,6 +37,9 @@ pub(crate) struct Templates {
     pub belly_coarser: Vec<Vec<[u32; 3]>>,
     pub tendon: Mesh,
     pub tendon_coarser: Vec<Vec<[u32; 3]>>,
+    /// Each level's error bound, relative to the part's bounding radius ([`sphere_errors`]).
+    pub belly_errors: LevelErrors,
+    pub tendon_errors: LevelErrors,
     /// A belly meshed at most [`PROXY_DEPTH`], for measuring what several enclose together.
     pub proxy: Mesh,
 }
@@ -49,8 +53,17 @@ impl Templates {
     pub fn new(depth: u32) -> Templates {
         let (belly, belly_coarser) = Mesh::unit_sphere_levels(depth);
         let (tendon, tendon_coarser) = Mesh::unit_sphere_levels(tendon_depth(depth));
+        let errors = |mesh: &Mesh, coarser: &[Vec<[u32; 3]>]| {
+            let levels = coarser.iter().map(Vec::as_slice);
+            LevelErrors::Relative(sphere_errors(
+                &mesh.positions,
+                levels.chain([mesh.triangles.as_slice()]),
+            ))
+        };
         Templates {
             depth,
+            belly_errors: errors(&belly, &belly_coarser),
+            tendon_errors: errors(&tendon, &tendon_coarser),
             belly,
             belly_coarser,
             tendon,
@@ -229,6 +242,7 @@ pub(crate) fn tendon_parts(
         vertices: templates.tendon.positions.len(),
         triangles: templates.tendon.triangles.clone(),
         coarser: templates.tendon_coarser.clone(),
+        errors: templates.tendon_errors.clone(),
     })
     .collect()
 }
@@ -259,6 +273,8 @@ pub(crate) fn pose_tendons(
         }
         let Some(part) = parts.next() else { return };
         if path.wraps() {
+            // Bent along the path, no linear image of the sphere: its levels go by their edges.
+            part.errors = LevelErrors::Unknown;
             pose_bent_tendon(
                 &templates.tendon.positions,
                 path,
@@ -269,6 +285,7 @@ pub(crate) fn pose_tendons(
             );
             continue;
         }
+        part.errors = templates.tendon_errors.clone();
         let (a, b) = (path.point_at(from), path.point_at(to));
         let axis = (b - a).normalize_or(DVec3::X);
         let half = (0.5 * (b - a).length()).max(tendons.radius);

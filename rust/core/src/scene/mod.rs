@@ -48,6 +48,7 @@ use glam::Vec3;
 
 use crate::contraction::ContractionKind;
 use crate::curve::belly_frame;
+use crate::detail::LevelErrors;
 use crate::limits::{DEFAULT_DURATION, DURATION, MAX_DEPTH, MAX_FRAMES, MIN_FRAMES};
 use crate::mechanics::{moment_curves, MomentCurves};
 use crate::mesh::Mesh;
@@ -203,6 +204,8 @@ struct MorphEnds {
     contracted: Vec<Vec<Vec3>>,
     relaxed_lengths: Vec<MuscleLengths>,
     contracted_lengths: Vec<MuscleLengths>,
+    /// The relaxed pose's level errors (`detail`), merged into the contracted pose's.
+    relaxed_errors: Vec<LevelErrors>,
 }
 
 /// Copies every part's positions into `into`, reusing its buffers when they fit.
@@ -249,6 +252,8 @@ struct BoneRig {
     relaxed: Mesh,
     /// The bone's triangles at each shallower depth, over the same vertices.
     coarser: Vec<Vec<[u32; 3]>>,
+    /// How far each level lies from the finest, in metres: the bone is rigid, so posing keeps it.
+    errors: Vec<f32>,
     moving: bool,
 }
 
@@ -273,9 +278,13 @@ impl BoneRig {
             },
             Self::DOME,
         );
+        let levels = tube.levels(depth);
+        let mut errors = Vec::new();
+        tube.level_errors(&levels, &relaxed.positions, &mut errors);
         BoneRig {
-            relaxed,
             coarser: tube.coarser(depth),
+            relaxed,
+            errors,
             moving,
         }
     }
@@ -397,6 +406,7 @@ impl Animation {
                 vertices: rig.relaxed.positions.len(),
                 triangles: rig.relaxed.triangles.clone(),
                 coarser: rig.coarser.clone(),
+                errors: LevelErrors::Absolute(rig.errors.clone()),
             };
             (spec, Owner::Bone(j))
         });
@@ -567,9 +577,18 @@ impl Animation {
             self.pose_at(0.0, &mut scene.parts, &mut scene.lengths)?;
             keep_positions(&scene.parts, &mut ends.relaxed);
             ends.relaxed_lengths.clone_from(&scene.lengths);
+            ends.relaxed_errors
+                .resize_with(scene.parts.len(), Default::default);
+            for (kept, part) in ends.relaxed_errors.iter_mut().zip(&scene.parts) {
+                kept.clone_from(&part.errors);
+            }
             self.pose_at(s.amount, &mut scene.parts, &mut scene.lengths)?;
             keep_positions(&scene.parts, &mut ends.contracted);
             ends.contracted_lengths.clone_from(&scene.lengths);
+            // Every blend lies within the larger of the two ends' bounds.
+            for (part, relaxed) in scene.parts.iter_mut().zip(&ends.relaxed_errors) {
+                part.errors.keep_larger(relaxed);
+            }
             ends.key = Some(key);
         }
         let t = frame as f64 / (s.frames - 1) as f64;
