@@ -4,7 +4,8 @@
 // lights, its camera orbited and its frame stepped, and the stats line's own figure read after each step (from
 // the call to every band on the canvas). Once with antialiasing (the still the page shows once
 // the input stops) and once without (what it previews while the view moves), each with one worker
-// and with one per core. Then the first frame a new visitor sees (`arm-retina-first`): a fresh
+// and with one per core at the page's own detail (auto), and with one worker at depth 5 throughout
+// (detail=fixed, as the native scenarios draw). Then the first frame a new visitor sees (`arm-retina-first`): a fresh
 // browser context per visit, timed by the page itself from the wasm module being ready to the
 // first image on the canvas (the stats line's tooltip, `data-first-frame-ms`). Prints JSON rows in
 // the shape of `myomorph bench` (engine "page").
@@ -94,11 +95,16 @@ const browser = await launchChromium();
 try {
   const rows = [];
   const cores = await (await browser.newPage()).evaluate(() => navigator.hardwareConcurrency);
+  // The page's own detail (auto) with one worker and one per core, and every part at depth 5
+  // (fixed, as the native scenario draws it) with one worker.
   const configurations = Object.entries(CHANGES).flatMap(([change, step]) =>
-    [...new Set([1, Math.min(cores, 8)])].flatMap((workers) => [0, 1].map((aa) => ({ change, step, workers, aa }))),
+    [...new Set([1, Math.min(cores, 8)])]
+      .map((workers) => ({ workers, detail: 'auto' }))
+      .concat([{ workers: 1, detail: 'fixed' }])
+      .flatMap(({ workers, detail }) => [0, 1].map((aa) => ({ change, step, workers, detail, aa }))),
   );
-  for (const { change, step, workers, aa } of configurations) {
-    const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=${aa}&lights=${LIGHTS}&workers=${workers}`;
+  for (const { change, step, workers, detail, aa } of configurations) {
+    const query = `v=1&preset=arm&shading=phong&depth=5&detail=${detail}&frames=30&aa=${aa}&lights=${LIGHTS}&workers=${workers}`;
     const { ms, size, workers: drew } = await time(browser, server.origin, query, step);
     rows.push({
       scenario: aa ? 'arm-retina-still' : 'arm-retina',
@@ -107,6 +113,7 @@ try {
       width: size[0],
       height: size[1],
       shading: 'phong',
+      detail,
       workers: drew,
       ms_per_frame: ms,
       frames_timed: STEPS,
@@ -116,7 +123,7 @@ try {
     const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=1&lights=${LIGHTS}&workers=${workers}`;
     const ms = await firstFrame(browser, server.origin, query);
     const { width, height } = rows[0];
-    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', workers, ms_per_frame: ms, frames_timed: VISITS });
+    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', detail: 'auto', workers, ms_per_frame: ms, frames_timed: VISITS });
   }
   console.log(JSON.stringify(rows, null, 2));
 } finally {

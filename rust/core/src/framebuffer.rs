@@ -208,47 +208,135 @@ impl Framebuffer {
     }
 
     /// Averages a multisampled frame down into this one, in linear light: `samples` holds each
-    /// pixel's four samples side by side (it is four times as wide, as tall). The part of a
-    /// pixel is the nearest of its samples' parts. Where the four samples agree, as inside every
-    /// triangle when each is shaded once a pixel, the pixel is theirs and nothing is decoded.
-    pub fn resolve_from(&mut self, samples: &Framebuffer, tables: &SrgbTables) {
+    /// pixel's four samples side by side (it is four times as wide, as tall), cleared to
+    /// `background` outside `drawn` (a rectangle of pixels). The part of a pixel is the nearest
+    /// of its samples' parts. Where the four samples agree, as inside every triangle when each
+    /// is shaded once a pixel, the pixel is theirs and nothing is decoded. Outside `drawn` this
+    /// frame is cleared to `background` (only what it drew since its last clear, as
+    /// [`Framebuffer::clear`] does), not resolved: most of a frame is often background. Depth
+    /// within `drawn` is left as it was.
+    pub fn resolve_from(
+        &mut self,
+        samples: &Framebuffer,
+        tables: &SrgbTables,
+        background: [u8; 4],
+        drawn: Rect,
+    ) {
         debug_assert_eq!(
             (samples.width, samples.height),
             (self.width * 4, self.height)
         );
-        self.cleared_to = None;
-        let colours = samples.color.chunks_exact(16);
-        let depths = samples.depth.chunks_exact(4);
-        let parts = samples.parts.chunks_exact(4);
-        let out = self.color.chunks_exact_mut(4).zip(self.parts.iter_mut());
-        for (((c, d), p), (o, part)) in colours.zip(depths).zip(parts).zip(out) {
-            *part = if p[0] == p[1] && p[0] == p[2] && p[0] == p[3] {
-                p[0]
-            } else {
-                let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
-                for k in 0..4 {
-                    if p[k] != NO_PART && d[k] < nearest {
-                        (nearest, found) = (d[k], p[k]);
-                    }
-                }
-                found
-            };
-            if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
-                o.copy_from_slice(&c[0..4]);
-                continue;
-            }
-            let mut sum = [0.0f32; 3];
-            let mut alpha = 0u32;
-            for s in c.chunks_exact(4) {
-                for k in 0..3 {
-                    sum[k] += tables.decode[s[k] as usize];
-                }
-                alpha += s[3] as u32;
-            }
-            let rgb = tables.encode(Vec3::from_array(sum) * 0.25);
-            o[..3].copy_from_slice(&rgb);
-            o[3] = ((alpha + 2) / 4) as u8;
+        self.clear_outside(background, drawn);
+        let (x0, x1) = (
+            drawn.x0.max(0) as usize,
+            (drawn.x1 + 1).min(self.width as i32),
+        );
+        let (y0, y1) = (
+            drawn.y0.max(0) as usize,
+            (drawn.y1 + 1).min(self.height as i32),
+        );
+        if drawn.is_empty() || x1 <= x0 as i32 || y1 <= y0 as i32 {
+            return;
         }
+        let (x1, y1, w) = (x1 as usize, y1 as usize, self.width as usize);
+        self.mark_written(drawn);
+        for y in y0..y1 {
+            let (from, to) = (y * w + x0, y * w + x1);
+            let colours = samples.color[from * 16..to * 16].chunks_exact(16);
+            let depths = samples.depth[from * 4..to * 4].chunks_exact(4);
+            let parts = samples.parts[from * 4..to * 4].chunks_exact(4);
+            let out =
+                (self.color[from * 4..to * 4].chunks_exact_mut(4)).zip(&mut self.parts[from..to]);
+            resolve_row(colours.zip(depths).zip(parts).zip(out), tables);
+        }
+    }
+
+    /// Clears to `background` and the far depth where this frame drew since its last clear and
+    /// `drawn` does not reach, a frame about to be overwritten within `drawn` (all of it after a
+    /// clear to another background), so that a later [`Framebuffer::clear`] need only clear
+    /// what is marked written.
+    fn clear_outside(&mut self, background: [u8; 4], drawn: Rect) {
+        let w = self.width as usize;
+        let full = Rect {
+            x0: 0,
+            y0: 0,
+            x1: self.width as i32 - 1,
+            y1: self.height as i32 - 1,
+        };
+        let stale = if self.cleared_to == Some(background) {
+            self.written
+        } else {
+            for px in self.background_row.chunks_exact_mut(4) {
+                px.copy_from_slice(&background);
+            }
+            full
+        };
+        self.cleared_to = Some(background);
+        self.written = Rect::EMPTY;
+        if stale.is_empty() {
+            return;
+        }
+        let clamp = |v: i32, hi: i32| v.clamp(0, hi) as usize;
+        for y in clamp(stale.y0, full.y1)..=clamp(stale.y1, full.y1) {
+            let (x0, x1) = (clamp(stale.x0, full.x1), clamp(stale.x1, full.x1) + 1);
+            let inside = !drawn.is_empty() && (drawn.y0..=drawn.y1).contains(&(y as i32));
+            // The columns of the row left of `drawn` and right of it.
+            let spans = match inside {
+                true => [
+                    (x0, x1.min(clamp(drawn.x0, full.x1 + 1))),
+                    (x0.max(clamp(drawn.x1 + 1, full.x1 + 1)), x1),
+                ],
+                false => [(x0, x1), (x1, x1)],
+            };
+            for (a, b) in spans.into_iter().filter(|(a, b)| a < b) {
+                self.depth[y * w + a..y * w + b].fill(1.0);
+                self.parts[y * w + a..y * w + b].fill(NO_PART);
+                self.color[(y * w + a) * 4..(y * w + b) * 4]
+                    .copy_from_slice(&self.background_row[a * 4..b * 4]);
+            }
+        }
+    }
+}
+
+/// Resolves one row's pixels: their four samples' colours, depths and parts, into their colour
+/// and part (see [`Framebuffer::resolve_from`]).
+#[inline]
+fn resolve_row<'a>(
+    pixels: impl Iterator<
+        Item = (
+            ((&'a [u8], &'a [f32]), &'a [u16]),
+            (&'a mut [u8], &'a mut u16),
+        ),
+    >,
+    tables: &SrgbTables,
+) {
+    for (((c, d), p), (o, part)) in pixels {
+        *part = if p[0] == p[1] && p[0] == p[2] && p[0] == p[3] {
+            p[0]
+        } else {
+            let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
+            for k in 0..4 {
+                if p[k] != NO_PART && d[k] < nearest {
+                    (nearest, found) = (d[k], p[k]);
+                }
+            }
+            found
+        };
+        if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
+            o.copy_from_slice(&c[0..4]);
+            continue;
+        }
+        let mut sum = [0.0f32; 3];
+        let mut alpha = 0u32;
+        for s in c.chunks_exact(4) {
+            for k in 0..3 {
+                sum[k] += tables.decode[s[k] as usize];
+            }
+            alpha += s[3] as u32;
+        }
+        let rgb = tables.encode(Vec3::from_array(sum) * 0.25);
+        o[..3].copy_from_slice(&rgb);
+        o[3] = ((alpha + 2) / 4) as u8;
     }
 }
 
@@ -483,6 +571,73 @@ mod tests {
     }
 
     #[test]
+    fn resolving_only_what_was_drawn_gives_the_whole_frames_resolve() {
+        let tables = SrgbTables::new();
+        let background = [20, 30, 40, 255];
+        let (w, h) = (9u32, 7u32);
+        let whole = Rect {
+            x0: 0,
+            y0: 0,
+            x1: w as i32 - 1,
+            y1: h as i32 - 1,
+        };
+        // Frames drawn in turn, each in a rectangle of pixels (its samples cleared elsewhere).
+        let frames = [
+            Rect {
+                x0: 1,
+                y0: 1,
+                x1: 7,
+                y1: 5,
+            },
+            Rect {
+                x0: 3,
+                y0: 0,
+                x1: 4,
+                y1: 6,
+            },
+            Rect::EMPTY,
+            Rect {
+                x0: 0,
+                y0: 2,
+                x1: 8,
+                y1: 3,
+            },
+        ];
+        let mut samples = Framebuffer::new(w * 4, h);
+        let (mut partial, mut full) = (Framebuffer::new(w, h), Framebuffer::new(w, h));
+        for (n, drawn) in frames.into_iter().enumerate() {
+            samples.clear(background);
+            for y in drawn.y0.max(0)..=drawn.y1 {
+                for x in drawn.x0.max(0)..=drawn.x1 {
+                    let i = (y as u32 * w + x as u32) as usize * 4;
+                    for k in 0..4 {
+                        let v = (n * 50 + x as usize * 7 + y as usize * 3 + k * 11) as u8;
+                        samples.color[(i + k) * 4..(i + k) * 4 + 4].copy_from_slice(&[
+                            v,
+                            v / 2,
+                            255 - v,
+                            255,
+                        ]);
+                        samples.parts[i + k] = (x + y) as u16 % 3;
+                        samples.depth[i + k] = 0.5;
+                    }
+                }
+            }
+            if !drawn.is_empty() {
+                samples.mark_written(Rect {
+                    x0: drawn.x0 * 4,
+                    x1: drawn.x1 * 4 + 3,
+                    ..drawn
+                });
+            }
+            partial.resolve_from(&samples, &tables, background, drawn);
+            full.resolve_from(&samples, &tables, background, whole);
+            assert_eq!(partial.color(), full.color(), "frame {n}: colours");
+            assert_eq!(partial.parts(), full.parts(), "frame {n}: parts");
+        }
+    }
+
+    #[test]
     fn resolve_averages_in_linear_light() {
         let tables = SrgbTables::new();
         // Two pixels, their four samples side by side.
@@ -496,7 +651,13 @@ mod tests {
         samples.parts[4..].copy_from_slice(&[5, 6, 6, 5]);
         samples.depth[4..].copy_from_slice(&[0.4, 0.3, 0.35, 0.6]);
         let mut out = Framebuffer::new(2, 1);
-        out.resolve_from(&samples, &tables);
+        let both = Rect {
+            x0: 0,
+            y0: 0,
+            x1: 1,
+            y1: 0,
+        };
+        out.resolve_from(&samples, &tables, [0, 0, 0, 255], both);
         // Half white, half black is linear 0.5, which is sRGB 188, not 128.
         assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
         // Four equal samples are the pixel, whatever the tables would round them to.

@@ -587,3 +587,41 @@ fn objects_stored_with_seams_are_each_a_muscle() {
         assert!((readout.relaxed_volume - 1.0).abs() < 1e-6, "{readout:?}");
     }
 }
+
+#[test]
+fn a_viewer_that_turned_antialiasing_on_and_off_while_the_view_moved_draws_a_fresh_ones_frames() {
+    // Each frame clears and resolves only what it and the last one drew: nothing stale may
+    // stay behind, in colour, depth or parts.
+    let mut travelled = viewer();
+    let views = [
+        (false, 0.0, 1.0),
+        (true, 0.0, 1.0),
+        (true, 0.6, 0.7),
+        (false, 0.6, 0.7),
+        (true, -0.4, 1.6),
+        (false, 1.2, 0.5),
+        (true, 1.2, 0.5),
+        // Close, far and antialiased (a smaller rectangle drawn), close again from elsewhere.
+        (false, 0.0, 0.5),
+        (true, 0.0, 1.6),
+        (false, 0.8, 0.5),
+        (false, 2.5, 0.6),
+    ];
+    for (aa, yaw, zoom) in views {
+        let mut p = params();
+        p.aa = aa;
+        p.cam[0] = yaw;
+        p.cam[2] *= zoom;
+        travelled.set_params(p.clone()).unwrap();
+        travelled.render();
+        let mut fresh = viewer();
+        fresh.set_params(p).unwrap();
+        fresh.render();
+        assert_same_frame(&fresh, &travelled);
+        assert_eq!(
+            fresh.renderer().framebuffer().parts(),
+            travelled.renderer().framebuffer().parts(),
+            "parts differ with aa {aa}, yaw {yaw}, zoom {zoom}"
+        );
+    }
+}

@@ -312,7 +312,7 @@ impl Renderer {
         let written = target.written;
         if settings.antialias {
             samples.mark_written(pixel_rows(written));
-            framebuffer.resolve_from(samples, tables);
+            framebuffer.resolve_from(samples, tables, settings.background, pixels_of(written));
         } else {
             framebuffer.mark_written(written);
         }
@@ -330,6 +330,20 @@ fn pixel_rows(samples: Rect) -> Rect {
         x0: samples.x0.div_euclid(2) * n,
         y0: samples.y0.div_euclid(2),
         x1: samples.x1.div_euclid(2) * n + n - 1,
+        y1: samples.y1.div_euclid(2),
+    }
+}
+
+/// The pixels of a multisampled target that hold the samples of `samples`, a rectangle in
+/// samples.
+fn pixels_of(samples: Rect) -> Rect {
+    if samples.is_empty() {
+        return samples;
+    }
+    Rect {
+        x0: samples.x0.div_euclid(2),
+        y0: samples.y0.div_euclid(2),
+        x1: samples.x1.div_euclid(2),
         y1: samples.y1.div_euclid(2),
     }
 }
