@@ -22,6 +22,12 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 /** The three lights of the `arm` benchmark scenario, as a link writes them. */
 const LIGHTS = '-0.3,0.5,0.6,0.9,ffffff;0.7,0.2,0.4,0.6,ffd9b3;0.1,-0.5,-0.3,0.4,99b3ff';
 const STEPS = 9;
+/**
+ * Changes made and not timed before the timed ones: the engine first runs each wasm function as
+ * its baseline compiler made it and swaps in optimised code once the function has run hot, over
+ * the first few frames, as the native benchmark's warm-up frames stand for.
+ */
+const WARM_UP = 4;
 /** New visitors timed for the first frame. */
 const VISITS = 5;
 
@@ -35,7 +41,7 @@ const CHANGES = {
     await page.locator('#view').focus();
     await page.keyboard.press('ArrowLeft');
   },
-  frame: (page, i) => page.locator('#scrub').fill(String(3 + i * 3)),
+  frame: (page, i) => page.locator('#scrub').fill(String(3 + i * 2)),
 };
 
 /** The page at `origin/?query` in a fresh context: a 1280×800 laptop window at a device pixel ratio of 2. */
@@ -53,12 +59,12 @@ async function time(browser, origin, query, step) {
     page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) > n && !('drawPending' in document.body.dataset), after, { timeout: 60_000 });
   await settled(0);
   const times = [];
-  for (let i = 0; i < STEPS; i++) {
+  for (let i = 0; i < WARM_UP + STEPS; i++) {
     const frames = await page.evaluate(() => Number(document.body.dataset.frames));
     await step(page, i);
     await settled(frames);
     const stats = await page.locator('#stats').textContent();
-    times.push(Number(/([\d.]+) ms per frame/.exec(stats)[1]));
+    if (i >= WARM_UP) times.push(Number(/([\d.]+) ms per frame/.exec(stats)[1]));
   }
   const size = await page.evaluate(() => {
     const canvas = document.getElementById('view');
