@@ -61,6 +61,48 @@ impl Rect {
     }
 }
 
+/// Rows of a frame that share one [`Span`] of columns drawn: one span a row would cost the
+/// triangle loop an update for every row of every triangle, 3% of a frame of small triangles.
+pub const SPAN_ROWS: usize = 8;
+
+/// How many spans of [`SPAN_ROWS`] rows a frame `height` rows tall has.
+pub fn span_count(height: u32) -> usize {
+    (height as usize).div_ceil(SPAN_ROWS)
+}
+
+/// The columns of [`SPAN_ROWS`] rows drawn since the last clear, inclusive; empty when `x0 > x1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Span {
+    pub x0: i32,
+    pub x1: i32,
+}
+
+impl Span {
+    /// The empty span that [`Span::include`] grows from.
+    pub const EMPTY: Span = Span {
+        x0: i32::MAX,
+        x1: i32::MIN,
+    };
+
+    pub fn is_empty(&self) -> bool {
+        self.x0 > self.x1
+    }
+
+    /// Grows `self` to hold columns `x0` to `x1` too.
+    #[inline]
+    pub fn include(&mut self, x0: i32, x1: i32) {
+        self.x0 = self.x0.min(x0);
+        self.x1 = self.x1.max(x1);
+    }
+
+    /// The columns of `self` clamped to `0..width`, as a range; empty where none are.
+    fn columns(&self, width: usize) -> std::ops::Range<usize> {
+        let x0 = self.x0.clamp(0, width as i32) as usize;
+        let x1 = (self.x1.saturating_add(1)).clamp(0, width as i32) as usize;
+        x0..x1.max(x0)
+    }
+}
+
 /// A colour buffer (RGBA8 sRGB), a depth buffer and a part buffer of `width` × `height` samples.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
@@ -74,6 +116,10 @@ pub struct Framebuffer {
     /// clear measured 0.35 ms, most of a simple frame.
     cleared_to: Option<[u8; 4]>,
     written: Rect,
+    /// Within `written`, the columns of each [`SPAN_ROWS`] rows drawn since the last clear: a
+    /// model's silhouette covers a fraction of its bounding box, and the clear and the resolve
+    /// touch only these.
+    rows: Vec<Span>,
     /// One row of the background, the source of the clear's row copies.
     background_row: Vec<u8>,
 }
@@ -90,6 +136,7 @@ impl Framebuffer {
             parts: vec![NO_PART; n],
             cleared_to: None,
             written: Rect::EMPTY,
+            rows: vec![Span::EMPTY; span_count(height)],
             background_row: vec![0; width as usize * 4],
         }
     }
@@ -107,6 +154,7 @@ impl Framebuffer {
         self.depth.resize(n, 1.0);
         self.parts.resize(n, NO_PART);
         self.background_row.resize(width as usize * 4, 0);
+        self.rows.resize(span_count(height), Span::EMPTY);
         (self.width, self.height) = (width, height);
         self.cleared_to = None;
         self.written = Rect::EMPTY;
@@ -154,8 +202,42 @@ impl Framebuffer {
     }
 
     /// Records that samples inside `rect` were drawn since the last clear.
+    #[cfg(test)]
     pub(crate) fn mark_written(&mut self, rect: Rect) {
+        if rect.is_empty() {
+            return;
+        }
         self.written.include(rect);
+        let spans = rect.y0.max(0) as usize / SPAN_ROWS..=rect.y1.max(0) as usize / SPAN_ROWS;
+        for span in self
+            .rows
+            .iter_mut()
+            .take(*spans.end() + 1)
+            .skip(*spans.start())
+        {
+            span.include(rect.x0, rect.x1);
+        }
+    }
+
+    /// Records that in each [`SPAN_ROWS`] rows the columns of `drawn` (one span each, in
+    /// pixels) were drawn since the last clear, a pixel being `per_pixel` columns of this buffer
+    /// (4 for the samples of a multisampled frame, side by side).
+    pub(crate) fn mark_rows(&mut self, drawn: &[Span], per_pixel: i32) {
+        let last_row = self.height as i32 - 1;
+        for (k, (span, d)) in self.rows.iter_mut().zip(drawn).enumerate() {
+            if d.is_empty() {
+                continue;
+            }
+            let (x0, x1) = (d.x0 * per_pixel, d.x1 * per_pixel + per_pixel - 1);
+            span.include(x0, x1);
+            let y0 = (k * SPAN_ROWS) as i32;
+            self.written.include(Rect {
+                x0,
+                y0,
+                x1,
+                y1: (y0 + SPAN_ROWS as i32 - 1).min(last_row),
+            });
+        }
     }
 
     /// One pixel's RGBA.
@@ -188,112 +270,100 @@ impl Framebuffer {
                 px.copy_from_slice(&background);
             }
         }
+        let whole = self.cleared_to != Some(background);
         self.cleared_to = Some(background);
         self.written = Rect::EMPTY;
         if rect.is_empty() {
             return;
         }
-        let (x0, x1) = (rect.x0.max(0) as usize, (rect.x1.min(full.x1) + 1) as usize);
         let (y0, y1) = (rect.y0.max(0) as usize, (rect.y1.min(full.y1) + 1) as usize);
-        if x0 >= x1 {
-            return;
-        }
-        let w = self.width as usize;
         for y in y0..y1 {
-            self.depth[y * w + x0..y * w + x1].fill(1.0);
-            self.parts[y * w + x0..y * w + x1].fill(NO_PART);
-            self.color[(y * w + x0) * 4..(y * w + x1) * 4]
-                .copy_from_slice(&self.background_row[x0 * 4..x1 * 4]);
+            let span = match whole {
+                true => Span { x0: 0, x1: full.x1 },
+                false => self.rows[y / SPAN_ROWS],
+            };
+            self.clear_row(y, span.columns(self.width as usize));
         }
+        for span in &mut self.rows[y0 / SPAN_ROWS..y1.div_ceil(SPAN_ROWS)] {
+            *span = Span::EMPTY;
+        }
+    }
+
+    /// Clears columns `xs` of row `y` to the background row and the far depth.
+    #[inline]
+    fn clear_row(&mut self, y: usize, xs: std::ops::Range<usize>) {
+        let row = y * self.width as usize;
+        let (from, to) = (row + xs.start, row + xs.end);
+        self.depth[from..to].fill(1.0);
+        self.parts[from..to].fill(NO_PART);
+        self.color[from * 4..to * 4]
+            .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
     }
 
     /// Averages a multisampled frame down into this one, in linear light: `samples` holds each
     /// pixel's four samples side by side (it is four times as wide, as tall), cleared to
-    /// `background` outside `drawn` (a rectangle of pixels). The part of a pixel is the nearest
-    /// of its samples' parts. Where the four samples agree, as inside every triangle when each
-    /// is shaded once a pixel, the pixel is theirs and nothing is decoded. Outside `drawn` this
-    /// frame is cleared to `background` (only what it drew since its last clear, as
-    /// [`Framebuffer::clear`] does), not resolved: most of a frame is often background. Depth
-    /// within `drawn` is left as it was.
+    /// `background` outside `drawn` (one span of pixels each [`SPAN_ROWS`] rows). The part of a pixel is the
+    /// nearest of its samples' parts. Where the four samples agree, as inside every triangle
+    /// when each is shaded once a pixel, the pixel is theirs and nothing is decoded. Outside
+    /// `drawn` this frame is cleared to `background` (only what it drew since its last clear,
+    /// as [`Framebuffer::clear`] does) rather than resolved: most of a frame is background.
+    /// Depth within `drawn` is left as it was.
     pub fn resolve_from(
         &mut self,
         samples: &Framebuffer,
         tables: &SrgbTables,
         background: [u8; 4],
-        drawn: Rect,
+        drawn: &[Span],
     ) {
         debug_assert_eq!(
             (samples.width, samples.height),
             (self.width * 4, self.height)
         );
-        self.clear_outside(background, drawn);
-        let (x0, x1) = (
-            drawn.x0.max(0) as usize,
-            (drawn.x1 + 1).min(self.width as i32),
-        );
-        let (y0, y1) = (
-            drawn.y0.max(0) as usize,
-            (drawn.y1 + 1).min(self.height as i32),
-        );
-        if drawn.is_empty() || x1 <= x0 as i32 || y1 <= y0 as i32 {
-            return;
+        let whole = self.cleared_to != Some(background);
+        if whole {
+            for px in self.background_row.chunks_exact_mut(4) {
+                px.copy_from_slice(&background);
+            }
         }
-        let (x1, y1, w) = (x1 as usize, y1 as usize, self.width as usize);
-        self.mark_written(drawn);
-        for y in y0..y1 {
-            let (from, to) = (y * w + x0, y * w + x1);
+        self.cleared_to = Some(background);
+        self.written = Rect::EMPTY;
+        let w = self.width as usize;
+        for y in 0..self.height as usize {
+            let k = y / SPAN_ROWS;
+            let stale = match whole {
+                true => 0..w,
+                false => self.rows[k].columns(w),
+            };
+            let new = drawn.get(k).map_or(0..0, |d| d.columns(w));
+            // What was drawn before, left and right of what is drawn now.
+            self.clear_row(y, stale.start..stale.end.min(new.start).max(stale.start));
+            self.clear_row(y, new.end.max(stale.start)..stale.end.max(new.end));
+            if y % SPAN_ROWS == SPAN_ROWS - 1 || y + 1 == self.height as usize {
+                // The span's last row: what it holds from now on.
+                self.rows[k] = match new.is_empty() {
+                    true => Span::EMPTY,
+                    false => Span {
+                        x0: new.start as i32,
+                        x1: new.end as i32 - 1,
+                    },
+                };
+            }
+            if new.is_empty() {
+                continue;
+            }
+            self.written.include(Rect {
+                x0: new.start as i32,
+                y0: y as i32,
+                x1: new.end as i32 - 1,
+                y1: y as i32,
+            });
+            let (from, to) = (y * w + new.start, y * w + new.end);
             let colours = samples.color[from * 16..to * 16].chunks_exact(16);
             let depths = samples.depth[from * 4..to * 4].chunks_exact(4);
             let parts = samples.parts[from * 4..to * 4].chunks_exact(4);
             let out =
                 (self.color[from * 4..to * 4].chunks_exact_mut(4)).zip(&mut self.parts[from..to]);
             resolve_row(colours.zip(depths).zip(parts).zip(out), tables);
-        }
-    }
-
-    /// Clears to `background` and the far depth where this frame drew since its last clear and
-    /// `drawn` does not reach, a frame about to be overwritten within `drawn` (all of it after a
-    /// clear to another background), so that a later [`Framebuffer::clear`] need only clear
-    /// what is marked written.
-    fn clear_outside(&mut self, background: [u8; 4], drawn: Rect) {
-        let w = self.width as usize;
-        let full = Rect {
-            x0: 0,
-            y0: 0,
-            x1: self.width as i32 - 1,
-            y1: self.height as i32 - 1,
-        };
-        let stale = if self.cleared_to == Some(background) {
-            self.written
-        } else {
-            for px in self.background_row.chunks_exact_mut(4) {
-                px.copy_from_slice(&background);
-            }
-            full
-        };
-        self.cleared_to = Some(background);
-        self.written = Rect::EMPTY;
-        if stale.is_empty() {
-            return;
-        }
-        let clamp = |v: i32, hi: i32| v.clamp(0, hi) as usize;
-        for y in clamp(stale.y0, full.y1)..=clamp(stale.y1, full.y1) {
-            let (x0, x1) = (clamp(stale.x0, full.x1), clamp(stale.x1, full.x1) + 1);
-            let inside = !drawn.is_empty() && (drawn.y0..=drawn.y1).contains(&(y as i32));
-            // The columns of the row left of `drawn` and right of it.
-            let spans = match inside {
-                true => [
-                    (x0, x1.min(clamp(drawn.x0, full.x1 + 1))),
-                    (x0.max(clamp(drawn.x1 + 1, full.x1 + 1)), x1),
-                ],
-                false => [(x0, x1), (x1, x1)],
-            };
-            for (a, b) in spans.into_iter().filter(|(a, b)| a < b) {
-                self.depth[y * w + a..y * w + b].fill(1.0);
-                self.parts[y * w + a..y * w + b].fill(NO_PART);
-                self.color[(y * w + a) * 4..(y * w + b) * 4]
-                    .copy_from_slice(&self.background_row[a * 4..b * 4]);
-            }
         }
     }
 }
@@ -574,64 +644,63 @@ mod tests {
     fn resolving_only_what_was_drawn_gives_the_whole_frames_resolve() {
         let tables = SrgbTables::new();
         let background = [20, 30, 40, 255];
-        let (w, h) = (9u32, 7u32);
-        let whole = Rect {
-            x0: 0,
-            y0: 0,
-            x1: w as i32 - 1,
-            y1: h as i32 - 1,
+        // Three spans of rows, the last short.
+        let (w, h) = (9i32, 2 * SPAN_ROWS as i32 + 3);
+        let spans = span_count(h as u32);
+        // Frames drawn in turn, each in one span of pixels each SPAN_ROWS rows (its samples
+        // cleared elsewhere): a block, a column, nothing, steps, a frame's last rows.
+        let block = |x0: i32, x1: i32, first: usize, last: usize| -> Vec<Span> {
+            (0..spans)
+                .map(|k| match (first..=last).contains(&k) {
+                    true => Span { x0, x1 },
+                    false => Span::EMPTY,
+                })
+                .collect()
         };
-        // Frames drawn in turn, each in a rectangle of pixels (its samples cleared elsewhere).
+        let steps: Vec<Span> = (0..spans as i32)
+            .map(|k| Span {
+                x0: 1 + 2 * k,
+                x1: 8 - k,
+            })
+            .collect();
         let frames = [
-            Rect {
-                x0: 1,
-                y0: 1,
-                x1: 7,
-                y1: 5,
-            },
-            Rect {
-                x0: 3,
-                y0: 0,
-                x1: 4,
-                y1: 6,
-            },
-            Rect::EMPTY,
-            Rect {
-                x0: 0,
-                y0: 2,
-                x1: 8,
-                y1: 3,
-            },
+            block(1, 7, 0, 1),
+            block(3, 4, 0, 2),
+            block(0, -1, 0, 0),
+            steps.clone(),
+            block(0, 8, 1, 1),
+            steps,
+            block(6, 8, 2, 2),
         ];
-        let mut samples = Framebuffer::new(w * 4, h);
-        let (mut partial, mut full) = (Framebuffer::new(w, h), Framebuffer::new(w, h));
+        let whole = block(0, w - 1, 0, spans - 1);
+        let mut samples = Framebuffer::new(w as u32 * 4, h as u32);
+        let (mut partial, mut full) = (
+            Framebuffer::new(w as u32, h as u32),
+            Framebuffer::new(w as u32, h as u32),
+        );
         for (n, drawn) in frames.into_iter().enumerate() {
             samples.clear(background);
-            for y in drawn.y0.max(0)..=drawn.y1 {
-                for x in drawn.x0.max(0)..=drawn.x1 {
-                    let i = (y as u32 * w + x as u32) as usize * 4;
+            for y in 0..h as usize {
+                let span = drawn[y / SPAN_ROWS];
+                for x in span.x0.max(0)..=span.x1 {
+                    let i = (y * w as usize + x as usize) * 4;
                     for k in 0..4 {
-                        let v = (n * 50 + x as usize * 7 + y as usize * 3 + k * 11) as u8;
-                        samples.color[(i + k) * 4..(i + k) * 4 + 4].copy_from_slice(&[
+                        let v = (n * 50 + x as usize * 7 + y * 3 + k * 11) as u8;
+                        let sample = (i + k) * 4;
+                        samples.color[sample..sample + 4].copy_from_slice(&[
                             v,
                             v / 2,
                             255 - v,
                             255,
                         ]);
-                        samples.parts[i + k] = (x + y) as u16 % 3;
+                        samples.parts[i + k] = (x as usize + y) as u16 % 3;
                         samples.depth[i + k] = 0.5;
                     }
                 }
             }
-            if !drawn.is_empty() {
-                samples.mark_written(Rect {
-                    x0: drawn.x0 * 4,
-                    x1: drawn.x1 * 4 + 3,
-                    ..drawn
-                });
-            }
-            partial.resolve_from(&samples, &tables, background, drawn);
-            full.resolve_from(&samples, &tables, background, whole);
+            samples.mark_rows(&drawn, 4);
+            partial.resolve_from(&samples, &tables, background, &drawn);
+            full.resolve_from(&samples, &tables, background, &whole);
             assert_eq!(partial.color(), full.color(), "frame {n}: colours");
             assert_eq!(partial.parts(), full.parts(), "frame {n}: parts");
         }
@@ -651,13 +720,8 @@ mod tests {
         samples.parts[4..].copy_from_slice(&[5, 6, 6, 5]);
         samples.depth[4..].copy_from_slice(&[0.4, 0.3, 0.35, 0.6]);
         let mut out = Framebuffer::new(2, 1);
-        let both = Rect {
-            x0: 0,
-            y0: 0,
-            x1: 1,
-            y1: 0,
-        };
-        out.resolve_from(&samples, &tables, [0, 0, 0, 255], both);
+        let both = [Span { x0: 0, x1: 1 }];
+        out.resolve_from(&samples, &tables, [0, 0, 0, 255], &both);
         // Half white, half black is linear 0.5, which is sRGB 188, not 128.
         assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
         // Four equal samples are the pixel, whatever the tables would round them to.

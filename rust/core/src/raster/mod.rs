@@ -15,7 +15,7 @@
 //! exact at that size; larger triangles step three `i64` values.
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
-use crate::framebuffer::Rect;
+use crate::framebuffer::{Rect, Span, SPAN_ROWS};
 use crate::simd::{F32x4, I32x4};
 
 /// A vertex after the perspective divide and viewport transform.
@@ -70,8 +70,10 @@ pub struct Target<'a> {
     pub parts: &'a mut [u16],
     /// The part the triangles now being drawn belong to.
     pub part: u16,
-    /// Grows to cover every sample a triangle may have written.
-    pub written: Rect,
+    /// For each [`SPAN_ROWS`](crate::framebuffer::SPAN_ROWS) rows of pixels, grows to cover
+    /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
+    /// have are not recorded.
+    pub rows: &'a mut [Span],
     /// The samples are 2×2 a pixel (width and height even), each pixel's four side by side in
     /// the planes ([`Target::sample_index`]), and each triangle is shaded once a pixel
     /// ([`Shade::pixel`]), as multisampling does; otherwise the planes are rows of samples and
@@ -159,6 +161,19 @@ pub fn masked_samples(first: usize, mask: u8) -> impl Iterator<Item = usize> {
 }
 
 impl Target<'_> {
+    /// Records that samples in `rect` (clamped to the target) may be written.
+    #[inline]
+    pub fn mark(&mut self, rect: Rect) {
+        // Samples to pixels.
+        let shift = self.multisample as i32;
+        let (x0, x1) = (rect.x0 >> shift, rect.x1 >> shift);
+        let first = (rect.y0 >> shift) as u32 as usize / SPAN_ROWS;
+        let last = (rect.y1 >> shift) as u32 as usize / SPAN_ROWS;
+        for span in self.rows.iter_mut().take(last + 1).skip(first) {
+            span.include(x0, x1);
+        }
+    }
+
     /// The index in the planes of the sample at column `x`, row `y` (in samples).
     #[inline]
     pub fn sample_index(&self, x: u32, y: u32) -> usize {
@@ -239,7 +254,7 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
             x1: bounds.x1 | 1,
             y1: bounds.y1 | 1,
         };
-        target.written.include(pixels);
+        target.mark(pixels);
         let (edges, plane) = set_up(v, area, pixels, want_edge_distance);
         return if fits_i32_lanes(v) {
             walk_pixel_lanes(target, pixels, edges, &plane, wire, &mut shade)
@@ -247,7 +262,7 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
             walk_pixels(target, pixels, edges, &plane, wire, &mut shade)
         };
     }
-    target.written.include(bounds);
+    target.mark(bounds);
     let (edges, plane) = set_up(v, area, bounds, want_edge_distance);
     if fits_i32_lanes(v) {
         walk(target, bounds, edges.map(lanes), &plane, wire, &mut shade)
@@ -753,7 +768,7 @@ mod tests {
             depth: &mut depth,
             parts: &mut parts,
             part: 0,
-            written: Rect::EMPTY,
+            rows: &mut [],
             multisample: false,
         };
         let (edges, plane) = set_up(v, area, bounds, true);
@@ -852,7 +867,7 @@ mod tests {
             depth: &mut depth,
             parts: &mut parts,
             part: 7,
-            written: Rect::EMPTY,
+            rows: &mut [],
             multisample: true,
         };
         let mut out = Vec::new();
@@ -906,7 +921,7 @@ mod tests {
             depth: &mut depth,
             parts: &mut parts,
             part: 0,
-            written: Rect::EMPTY,
+            rows: &mut [],
             multisample: false,
         };
         for t in triangles {
@@ -949,7 +964,7 @@ mod tests {
             depth: &mut depth,
             parts: &mut parts,
             part: 0,
-            written: Rect::EMPTY,
+            rows: &mut [],
             multisample: false,
         };
         assert_eq!(
@@ -997,7 +1012,7 @@ mod tests {
             depth: &mut depth,
             parts: &mut parts,
             part: 0,
-            written: Rect::EMPTY,
+            rows: &mut [],
             multisample: false,
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {

@@ -27,7 +27,7 @@ use glam::{Mat4, Vec3, Vec3A, Vec4};
 
 use crate::camera::Camera;
 use crate::clip::Clipper;
-use crate::framebuffer::{Framebuffer, Rect, SrgbTables, NO_PART};
+use crate::framebuffer::{span_count, Framebuffer, Span, SrgbTables, NO_PART};
 use crate::limits::MAX_DIMENSION;
 use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
@@ -158,6 +158,8 @@ struct Scratch {
     pending: Vec<PendingSample>,
     clipped: Vec<ClippedVertex>,
     clipper: Clipper,
+    /// The columns of each row of pixels the frame drew in.
+    drawn: Vec<Span>,
 }
 
 impl Scratch {
@@ -169,6 +171,7 @@ impl Scratch {
             + self.screen.capacity() * std::mem::size_of::<ScreenVertex>()
             + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
             + self.pending.capacity() * std::mem::size_of::<PendingSample>()
+            + self.drawn.capacity() * std::mem::size_of::<Span>()
             + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
     }
 }
@@ -283,6 +286,10 @@ impl Renderer {
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
         scratch.clipped.reserve(CLIPPED_ROOM);
+        // Out of the scratch while the target holds it (its buffer is kept).
+        let mut drawn = std::mem::take(&mut scratch.drawn);
+        drawn.clear();
+        drawn.resize(span_count(height / factor), Span::EMPTY);
         let (color, depth, parts) = target_fb.buffers_mut();
         let mut target = Target {
             width,
@@ -291,7 +298,7 @@ impl Renderer {
             depth,
             parts,
             part: NO_PART,
-            written: Rect::EMPTY,
+            rows: &mut drawn,
             multisample: settings.antialias,
         };
         for d in drawables {
@@ -309,42 +316,14 @@ impl Renderer {
         if settings.show_lights {
             overlay::draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
-        let written = target.written;
         if settings.antialias {
-            samples.mark_written(pixel_rows(written));
-            framebuffer.resolve_from(samples, tables, settings.background, pixels_of(written));
+            let per_pixel = (AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS) as i32;
+            samples.mark_rows(&drawn, per_pixel);
+            framebuffer.resolve_from(samples, tables, settings.background, &drawn);
         } else {
-            framebuffer.mark_written(written);
+            framebuffer.mark_rows(&drawn, 1);
         }
-    }
-}
-
-/// The rectangle of a multisampled target's planes (a pixel's four samples side by side in a
-/// row of pixels) that holds the samples of `samples`, a rectangle in samples.
-fn pixel_rows(samples: Rect) -> Rect {
-    if samples.is_empty() {
-        return samples;
-    }
-    let n = (AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS) as i32;
-    Rect {
-        x0: samples.x0.div_euclid(2) * n,
-        y0: samples.y0.div_euclid(2),
-        x1: samples.x1.div_euclid(2) * n + n - 1,
-        y1: samples.y1.div_euclid(2),
-    }
-}
-
-/// The pixels of a multisampled target that hold the samples of `samples`, a rectangle in
-/// samples.
-fn pixels_of(samples: Rect) -> Rect {
-    if samples.is_empty() {
-        return samples;
-    }
-    Rect {
-        x0: samples.x0.div_euclid(2),
-        y0: samples.y0.div_euclid(2),
-        x1: samples.x1.div_euclid(2),
-        y1: samples.y1.div_euclid(2),
+        scratch.drawn = drawn;
     }
 }
 
@@ -415,6 +394,7 @@ fn draw(
         pending,
         clipped,
         clipper,
+        ..
     } = scratch;
     let world = vertex::world_positions(d.positions, frame, world);
     vertex::vertex_stage(world, frame, clip, codes, screen);
