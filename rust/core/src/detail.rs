@@ -14,8 +14,9 @@
 //!   ([`LevelErrors`]: for an ellipsoid, from the true ellipsoid; for a tube, computed from its
 //!   rings as it is posed), and the coarsest level whose bound spans at most [`ERROR_PIXELS`]
 //!   seen from the part's nearest point is drawn. Silhouettes then stay within half a pixel of
-//!   the finest level's, as at depth 5 close up (a belly 400 pixels long lies 0.4 pixel from
-//!   its ellipsoid there).
+//!   the finest level's, as at depth 5 close up (a belly whose bounding sphere is 400 pixels in
+//!   radius lies within 0.4 pixel of its ellipsoid there). A tendon bent round a wrapping
+//!   surface is no linear image of the sphere and has no bound: it goes by its edges.
 //! - **Flat and Gouraud** shading light a face or a vertex, so the size of the triangles on
 //!   screen is what shows: the coarsest level whose edges span at most [`EDGE_PIXELS`] is
 //!   drawn. A level-d unit sphere or tube has no edge longer than 2√2·2^−d times the radius of
@@ -23,9 +24,11 @@
 //!   and every part of the presets to it, relaxed and contracted), so the bound, seen from the
 //!   sphere's nearest point, keeps every edge within [`EDGE_PIXELS`].
 //!
-//! The difference is large for long bellies: one 90 pixels long at depth 5 has edges of up to
-//! 8 pixels along it and 2 around, and lies 0.09 pixel from its ellipsoid; Phong draws it at
-//! depth 4, a quarter of the triangles, 0.35 pixel from it.
+//! The difference is large for long bellies, whose edges along them are several times those
+//! around: a belly whose bounding sphere is 90 pixels in radius has, at depth 5, edges of up to
+//! 8 pixels along it and about 2 around, and lies within 0.09 pixel of its ellipsoid; Phong
+//! draws it at depth 4, a quarter of the triangles, within 0.35 pixel. (The arm on a laptop's
+//! retina canvas: 84,384 of its 214,272 triangles, for the same image.)
 //!
 //! With `detail=fixed` every part is drawn at its depth, as the benchmark scenarios are.
 
@@ -291,17 +294,22 @@ mod tests {
         let levels = coarser.iter().chain(std::iter::once(&mesh.triangles));
         for (d, triangles) in levels.enumerate() {
             let longest = longest_edge(&mesh.positions, triangles);
-            let bound = edge_bound(d as u32);
-            assert!(
-                longest <= bound,
-                "depth {d}: an edge of {longest} > {bound}"
-            );
             // Tight from depth 3 on: within 3% of the bound.
-            assert!(
-                d < 3 || longest > 0.97 * bound,
-                "depth {d}: {longest} is well within {bound}"
-            );
+            assert_tight(d, longest, edge_bound(d as u32), 1.0, 0.97);
         }
+    }
+
+    /// `value` at depth `d` is within `slack` times `bound`, and from depth 3 on more than
+    /// `tight` times it.
+    fn assert_tight(d: usize, value: f32, bound: f32, slack: f32, tight: f32) {
+        assert!(
+            value > 0.0 && value <= slack * bound,
+            "depth {d}: {value} against {bound}"
+        );
+        assert!(
+            d < 3 || value > tight * bound,
+            "depth {d}: {value} well within {bound}"
+        );
     }
 
     #[test]
@@ -313,16 +321,8 @@ mod tests {
         for (d, &e) in errors.iter().enumerate() {
             // A level-d triangle's circumradius is at most half its longest edge, 2√2·2^−d, so
             // the sagitta is about (√2·2^−d)²/2 = 4^−d.
-            let quarter = 0.25f32.powi(d as i32);
             // Within f32 rounding of it, and tight from depth 3 on.
-            assert!(
-                e > 0.0 && e <= 1.002 * quarter,
-                "depth {d}: {e} against {quarter}"
-            );
-            assert!(
-                d < 3 || e > 0.9 * quarter,
-                "depth {d}: {e} well within {quarter}"
-            );
+            assert_tight(d, e, 0.25f32.powi(d as i32), 1.002, 0.9);
         }
     }
 
