@@ -16,6 +16,7 @@ use glam::{DVec3, Vec3};
 use crate::contraction::section_scale;
 use crate::curve::{belly_frame, Curve};
 use crate::detail::LevelErrors;
+use crate::limits::MAX_DEPTH;
 use crate::mesh::Mesh;
 use crate::model::{Cylinder, Muscle};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
@@ -51,6 +52,17 @@ struct Ring {
     a: Vec3,
     b: Vec3,
 }
+
+impl Ring {
+    const TIP: Ring = Ring {
+        centre: Vec3::ZERO,
+        a: Vec3::ZERO,
+        b: Vec3::ZERO,
+    };
+}
+
+/// The rings and tips of the deepest tube, [`Tube::for_depth`] of [`MAX_DEPTH`].
+const MAX_NODES: usize = (1 << MAX_DEPTH) + 1 + 2 * ((1 << MAX_DEPTH) / 8) + 2;
 
 /// The most `a·cos φ + b·sin φ` reaches over every angle φ: the larger singular value of the
 /// matrix with columns a and b.
@@ -165,15 +177,18 @@ impl Tube {
     fn ring(&self, r: usize, positions: &[Vec3]) -> Ring {
         let m = self.around;
         let ring = &positions[r * m..(r + 1) * m];
+        // About its first vertex, which keeps the sums small: the terms sum to the same.
+        let origin = ring[0];
         let (mut centre, mut a, mut b) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         for (&p, &(cos, sin)) in ring.iter().zip(&self.angles) {
+            let p = p - origin;
             centre += p;
             a += p * cos as f32;
             b += p * sin as f32;
         }
         let n = m as f32;
         Ring {
-            centre: centre / n,
+            centre: origin + centre / n,
             a: a * (2.0 / n),
             b: b * (2.0 / n),
         }
@@ -190,17 +205,31 @@ impl Tube {
     /// for a ring turned by h between vertices (its second derivative reaches `R(a, b)`); and
     /// the patch lies within a quarter of its twist, at most `R(a_p − a_q, b_p − b_q)·h`, of
     /// its two triangles. A tip's fan is flat.
+    ///
     /// Allocates nothing beyond `out`: the rigs call it for every frame.
     pub fn level_errors(&self, levels: &[TubeLevel], positions: &[Vec3], out: &mut Vec<f32>) {
         let count = self.rings();
         // Ring k − 1 for k in 1..=count, and the tips on either side of them.
-        let node = |k: usize| match k == 0 || k == count + 1 {
+        let make = |k: usize| match k == 0 || k == count + 1 {
             true => Ring {
                 centre: positions[count * self.around + k.min(1)],
                 a: Vec3::ZERO,
                 b: Vec3::ZERO,
             },
             false => self.ring(k - 1, positions),
+        };
+        // Each level visits every ring: made once, on the stack, for tubes of the depths the
+        // rigs build.
+        let mut made = [Ring::TIP; MAX_NODES];
+        let cached = count + 2 <= MAX_NODES;
+        if cached {
+            for (k, ring) in made.iter_mut().enumerate().take(count + 2) {
+                *ring = make(k);
+            }
+        }
+        let node = |k: usize| match cached {
+            true => made[k],
+            false => make(k),
         };
         out.clear();
         for level in levels {
@@ -473,6 +502,11 @@ mod tests {
     use crate::contraction::ContractionKind;
     use crate::model::Model;
     use crate::muscle::testing::Rigged;
+
+    #[test]
+    fn the_deepest_tubes_rings_and_tips_fit_the_level_errors_stack() {
+        assert_eq!(Tube::for_depth(MAX_DEPTH).rings() + 2, MAX_NODES);
+    }
 
     #[test]
     fn tube_triangle_count_follows_depth() {
