@@ -120,8 +120,16 @@ async function playVideo(page: Page, file: Uint8Array, type: string, times: numb
       });
       const images: string[] = [];
       for (const time of times) {
-        await new Promise((resolve) => {
-          video.onseeked = resolve;
+        // 'seeked' comes before the frame there is on the video element for drawImage, so wait
+        // for the frame itself: the first presented whose media time is that of the frame
+        // shown at `time` (the frames are 1/30 s apart and start at 0).
+        const wanted = Math.floor(time * 30) / 30;
+        await new Promise<void>((resolve) => {
+          const onFrame = (_now: number, frame: { mediaTime: number }) => {
+            if (Math.abs(frame.mediaTime - wanted) < 0.005) resolve();
+            else video.requestVideoFrameCallback(onFrame);
+          };
+          video.requestVideoFrameCallback(onFrame);
           video.currentTime = time;
         });
         const canvas = new OffscreenCanvas(video.videoWidth, video.videoHeight);

@@ -625,3 +625,50 @@ fn a_viewer_that_turned_antialiasing_on_and_off_while_the_view_moved_draws_a_fre
         );
     }
 }
+
+#[test]
+fn a_band_that_moved_while_the_frame_changed_draws_a_fresh_bands_pixels() {
+    // The page's workers keep their sessions and move their bands as they balance, frame to
+    // frame: what a band clears and resolves must leave nothing of an earlier frame or band.
+    let (width, height) = (201, 141);
+    let session = |frame: u32, aa: bool, band: (u32, u32)| {
+        let mut s = Session::new(width, height);
+        s.use_preset("arm").unwrap();
+        let mut p = view_params(6, 3);
+        p.frame = frame;
+        p.aa = aa;
+        s.set_params(p).unwrap();
+        s.set_band(band.0, band.1);
+        s
+    };
+    let steps = [
+        (5, false, (0, 141)),
+        (0, false, (0, 70)),
+        (5, false, (0, 70)),
+        (5, false, (0, 100)),
+        (0, true, (40, 101)),
+        (5, true, (40, 101)),
+        (5, false, (40, 101)),
+        (0, true, (0, 141)),
+        (5, false, (0, 141)),
+        (2, true, (60, 81)),
+    ];
+    let mut travelled = session(0, false, (0, 141));
+    travelled.render();
+    for (frame, aa, band) in steps {
+        let mut p = view_params(6, 3);
+        p.frame = frame;
+        p.aa = aa;
+        travelled.set_params(p).unwrap();
+        travelled.set_band(band.0, band.1);
+        travelled.render();
+        let mut fresh = session(frame, aa, band);
+        fresh.render();
+        assert_same_frame(&fresh, &travelled);
+        assert_eq!(
+            fresh.renderer().framebuffer().parts(),
+            travelled.renderer().framebuffer().parts(),
+            "parts differ at frame {frame}, aa {aa}, band {band:?}"
+        );
+    }
+}
