@@ -254,38 +254,47 @@ impl Framebuffer {
     /// Fills colour with `background` and depth with the far plane: only the samples drawn
     /// since the previous clear when that was to the same background, else all of them.
     pub fn clear(&mut self, background: [u8; 4]) {
-        let full = Rect {
-            x0: 0,
-            y0: 0,
-            x1: self.width as i32 - 1,
-            y1: self.height as i32 - 1,
+        let whole = self.start_clear(background);
+        let height = self.height as i32;
+        let (y0, y1) = match whole {
+            true => (0, self.height as usize),
+            false => (
+                self.written.y0.clamp(0, height) as usize,
+                (self.written.y1.saturating_add(1)).clamp(0, height) as usize,
+            ),
         };
-        let rect = if self.cleared_to == Some(background) {
-            self.written
-        } else {
-            full
-        };
-        if self.cleared_to != Some(background) {
+        self.written = Rect::EMPTY;
+        if y0 >= y1 {
+            return;
+        }
+        for y in y0..y1 {
+            let stale = self.stale_columns(y, whole);
+            self.clear_row(y, stale);
+        }
+        for span in &mut self.rows[y0 / SPAN_ROWS..y1.div_ceil(SPAN_ROWS)] {
+            *span = Span::EMPTY;
+        }
+    }
+
+    /// Makes `background` what this frame is cleared to; whether all of it must be cleared (it
+    /// was cleared to another, or never).
+    fn start_clear(&mut self, background: [u8; 4]) -> bool {
+        let whole = self.cleared_to != Some(background);
+        if whole {
             for px in self.background_row.chunks_exact_mut(4) {
                 px.copy_from_slice(&background);
             }
         }
-        let whole = self.cleared_to != Some(background);
         self.cleared_to = Some(background);
-        self.written = Rect::EMPTY;
-        if rect.is_empty() {
-            return;
-        }
-        let (y0, y1) = (rect.y0.max(0) as usize, (rect.y1.min(full.y1) + 1) as usize);
-        for y in y0..y1 {
-            let span = match whole {
-                true => Span { x0: 0, x1: full.x1 },
-                false => self.rows[y / SPAN_ROWS],
-            };
-            self.clear_row(y, span.columns(self.width as usize));
-        }
-        for span in &mut self.rows[y0 / SPAN_ROWS..y1.div_ceil(SPAN_ROWS)] {
-            *span = Span::EMPTY;
+        whole
+    }
+
+    /// The columns of row `y` that may hold something drawn since the last clear: all of them
+    /// when `whole`.
+    fn stale_columns(&self, y: usize, whole: bool) -> std::ops::Range<usize> {
+        match whole {
+            true => 0..self.width as usize,
+            false => self.rows[y / SPAN_ROWS].columns(self.width as usize),
         }
     }
 
@@ -319,21 +328,12 @@ impl Framebuffer {
             (samples.width, samples.height),
             (self.width * 4, self.height)
         );
-        let whole = self.cleared_to != Some(background);
-        if whole {
-            for px in self.background_row.chunks_exact_mut(4) {
-                px.copy_from_slice(&background);
-            }
-        }
-        self.cleared_to = Some(background);
+        let whole = self.start_clear(background);
         self.written = Rect::EMPTY;
         let w = self.width as usize;
         for y in 0..self.height as usize {
             let k = y / SPAN_ROWS;
-            let stale = match whole {
-                true => 0..w,
-                false => self.rows[k].columns(w),
-            };
+            let stale = self.stale_columns(y, whole);
             let new = drawn.get(k).map_or(0..0, |d| d.columns(w));
             // What was drawn before, left and right of what is drawn now.
             self.clear_row(y, stale.start..stale.end.min(new.start).max(stale.start));

@@ -39,6 +39,16 @@ fn assert_same_frame(fresh: &Session, travelled: &Session) {
     );
 }
 
+/// [`assert_same_frame`], and the same part under every pixel, after `what` changed.
+fn assert_same_frame_and_parts(fresh: &Session, travelled: &Session, what: &str) {
+    assert_same_frame(fresh, travelled);
+    assert_eq!(
+        fresh.renderer().framebuffer().parts(),
+        travelled.renderer().framebuffer().parts(),
+        "parts differ with {what}"
+    );
+}
+
 fn drawn_pixels(viewer: &mut Session) -> usize {
     viewer.render();
     let fb = viewer.renderer().framebuffer();
@@ -617,12 +627,8 @@ fn a_viewer_that_turned_antialiasing_on_and_off_while_the_view_moved_draws_a_fre
         let mut fresh = viewer();
         fresh.set_params(p).unwrap();
         fresh.render();
-        assert_same_frame(&fresh, &travelled);
-        assert_eq!(
-            fresh.renderer().framebuffer().parts(),
-            travelled.renderer().framebuffer().parts(),
-            "parts differ with aa {aa}, yaw {yaw}, zoom {zoom}"
-        );
+        let what = format!("aa {aa}, yaw {yaw}, zoom {zoom}");
+        assert_same_frame_and_parts(&fresh, &travelled, &what);
     }
 }
 
@@ -631,13 +637,15 @@ fn a_band_that_moved_while_the_frame_changed_draws_a_fresh_bands_pixels() {
     // The page's workers keep their sessions and move their bands as they balance, frame to
     // frame: what a band clears and resolves must leave nothing of an earlier frame or band.
     let (width, height) = (201, 141);
+    let params = |frame: u32, aa: bool| ViewParams {
+        frame,
+        aa,
+        ..view_params(6, 3)
+    };
     let session = |frame: u32, aa: bool, band: (u32, u32)| {
         let mut s = Session::new(width, height);
         s.use_preset("arm").unwrap();
-        let mut p = view_params(6, 3);
-        p.frame = frame;
-        p.aa = aa;
-        s.set_params(p).unwrap();
+        s.set_params(params(frame, aa)).unwrap();
         s.set_band(band.0, band.1);
         s
     };
@@ -656,19 +664,12 @@ fn a_band_that_moved_while_the_frame_changed_draws_a_fresh_bands_pixels() {
     let mut travelled = session(0, false, (0, 141));
     travelled.render();
     for (frame, aa, band) in steps {
-        let mut p = view_params(6, 3);
-        p.frame = frame;
-        p.aa = aa;
-        travelled.set_params(p).unwrap();
+        travelled.set_params(params(frame, aa)).unwrap();
         travelled.set_band(band.0, band.1);
         travelled.render();
         let mut fresh = session(frame, aa, band);
         fresh.render();
-        assert_same_frame(&fresh, &travelled);
-        assert_eq!(
-            fresh.renderer().framebuffer().parts(),
-            travelled.renderer().framebuffer().parts(),
-            "parts differ at frame {frame}, aa {aa}, band {band:?}"
-        );
+        let what = format!("frame {frame}, aa {aa}, band {band:?}");
+        assert_same_frame_and_parts(&fresh, &travelled, &what);
     }
 }

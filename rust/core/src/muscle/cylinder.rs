@@ -144,18 +144,19 @@ impl Tube {
         triangles
     }
 
-    /// For the tube of [`Tube::for_depth`] `depth`, the triangles of each shallower depth (0
-    /// first) over its own vertices: every 2^(depth − d)-th section and vertex around, and every
-    /// ring of its ends' domes, so that depth d has that tube's sections and rings around and
-    /// this tube's domes. (The shallower tube's own domes have fewer rings: a bone's end would
+    /// For the tube of [`Tube::for_depth`] `depth` and its [`Tube::levels`], the triangles of
+    /// each shallower depth (0 first) over its own vertices: every 2^(depth − d)-th section and
+    /// vertex around, and every ring of its ends' domes, so that depth d has that tube's
+    /// sections and rings around and this tube's domes. (The shallower tube's own domes have fewer rings: a bone's end would
     /// lie pixels from this one's where its sections and rings are as good as this one's.)
-    pub fn coarser(&self, depth: u32) -> Vec<Vec<[u32; 3]>> {
-        (self.levels(depth).iter())
+    pub fn coarser(&self, levels: &[TubeLevel]) -> Vec<Vec<[u32; 3]>> {
+        (levels.iter())
             .map(|level| self.triangles_over(&level.rings, level.stride))
             .collect()
     }
 
-    /// The rings and stride of each of [`Tube::coarser`]'s levels.
+    /// The rings and stride of each shallower level of the tube of [`Tube::for_depth`]
+    /// `depth`, for [`Tube::coarser`] and [`Tube::level_errors`].
     pub fn levels(&self, depth: u32) -> Vec<TubeLevel> {
         let cap = self.cap_rings;
         (0..depth)
@@ -433,9 +434,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.tube.vertex_count(),
             triangles: self.tube.triangles(),
-            coarser: (self.levels.iter())
-                .map(|level| self.tube.triangles_over(&level.rings, level.stride))
-                .collect(),
+            coarser: self.tube.coarser(&self.levels),
             // Known once posed.
             errors: LevelErrors::Unknown,
         }];
@@ -532,7 +531,7 @@ mod tests {
         for depth in 0..=6 {
             let tube = Tube::for_depth(depth);
             let deep = tube.mesh(section(tube.sections), 0.5);
-            let coarser = tube.coarser(depth);
+            let coarser = tube.coarser(&tube.levels(depth));
             assert_eq!(coarser.len(), depth as usize);
             for (d, triangles) in coarser.into_iter().enumerate() {
                 // The shallower tube with this one's domes.

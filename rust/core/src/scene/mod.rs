@@ -282,7 +282,7 @@ impl BoneRig {
         let mut errors = Vec::new();
         tube.level_errors(&levels, &relaxed.positions, &mut errors);
         BoneRig {
-            coarser: tube.coarser(depth),
+            coarser: tube.coarser(&levels),
             relaxed,
             errors,
             moving,
