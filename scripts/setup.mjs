@@ -17,8 +17,16 @@ import { fileURLToPath } from 'node:url';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const forTests = process.argv.includes('--test');
 
+// The rasterizer's triangle loops (one per shading, with and without multisampling) are kept
+// out of line. Each has one caller, and wasm-opt inlines any such function whatever its size
+// (`--one-caller-inline-max-function-size` is unlimited by default), which made one 280 kB
+// function of all six: a browser compiles a function whole at its first call and optimises it
+// whole once it runs hot, so the first frames waited on code for five loops they never ran,
+// and wasm-opt itself took 8 minutes instead of 1. The pass must come before -O3 (passes run in
+// order), and it matches the name section, which the packages keep until wasm-opt drops it.
+// `web/wasm-size.test.ts` checks that no function of the built packages grows that large again.
 // Features every supported browser has; the builds differ only in wasm SIMD.
-const WASM_OPT_ARGS = ['-O3', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals'];
+const WASM_OPT_ARGS = ['--no-inline=*::render::triangles::triangles::*', '-O3', '--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext', '--enable-mutable-globals'];
 
 /**
  * The wasm packages. `web/pkg-<flavour>/` are the shipped ones: browsers with wasm SIMD load
