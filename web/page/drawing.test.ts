@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import limits from '../limits.json';
 import type { MomentCurves } from '../render-protocol';
-import { frameSize, ModelOnScreen, type OpeningModel } from './drawing';
+import { CurvesDue, frameSize, ModelOnScreen, type OpeningModel } from './drawing';
 
 describe('frameSize', () => {
   it('is the canvas size in device pixels, at most two to a CSS pixel', () => {
@@ -82,5 +82,25 @@ describe('the model on screen', () => {
     expect(screen.name).toBe('torus.obj');
     expect(screen.opened(model(4, 'older.obj')), 'an older model, long replaced').toBe(true);
     expect(screen.name).toBe('torus.obj');
+  });
+});
+
+describe('when the moment curves are asked for', () => {
+  it('waits past the first frame, a draft, for the full frame that follows it', () => {
+    const due = new CurvesDue();
+    expect(due.opened(1, false), 'the arm opened before any frame').toEqual([]);
+    expect(due.drawn(1, true), 'the first frame, a draft, shows it').toEqual([]);
+    expect(due.drawn(1, false), 'the full frame after it').toEqual([1]);
+    expect(due.drawn(1, false), 'asked once').toEqual([]);
+  });
+
+  it('asks for a later model once a frame shows it, or at once when one has', () => {
+    const due = new CurvesDue();
+    due.drawn(1, true);
+    expect(due.opened(2, false)).toEqual([]);
+    expect(due.opened(3, false), 'opened before the frame for 2 came').toEqual([]);
+    expect(due.drawn(2, false), 'a frame of model 2, a preview or not').toEqual([2]);
+    expect(due.drawn(3, false)).toEqual([3]);
+    expect(due.opened(3, true), 'model 3 again, on screen already').toEqual([3]);
   });
 });

@@ -120,6 +120,38 @@ export class ModelOnScreen {
   }
 }
 
+/**
+ * When to ask for an opened model's moment curves: once a frame has shown the model, but not
+ * after the page's first frame, a draft. Computing the curves takes the renderer about as long
+ * as a frame, and the full frame that replaces the draft comes first.
+ */
+export class CurvesDue {
+  /** Models opened whose curves have not been asked for, by serial. */
+  #due: number[] = [];
+  #pastFirst = false;
+
+  /** Notes model `serial` opened (`drawn`: a frame has shown it already); returns the serials to ask for now. */
+  opened(serial: number, drawn: boolean): number[] {
+    this.#due.push(serial);
+    return drawn && this.#pastFirst ? this.#take(serial) : [];
+  }
+
+  /** Notes a frame showing model `serial` drawn (`first`: the page's first); returns the serials to ask for now. */
+  drawn(serial: number, first: boolean): number[] {
+    if (first) {
+      this.#pastFirst = true;
+      return [];
+    }
+    return this.#take(serial);
+  }
+
+  #take(serial: number): number[] {
+    const due = this.#due.filter((s) => s <= serial);
+    this.#due = this.#due.filter((s) => s > serial);
+    return due;
+  }
+}
+
 export interface DrawingOptions {
   engine: Engine;
   store: Store;
@@ -164,6 +196,7 @@ export class Drawing {
   /** The first frame, asked for before the drawing started; null once shown. */
   #firstFrame: Promise<FrameReport> | null = null;
   readonly #model = new ModelOnScreen();
+  readonly #curvesDue = new CurvesDue();
 
   private constructor(o: DrawingOptions, readouts: ReadoutsView) {
     this.readouts = readouts;
@@ -234,16 +267,23 @@ export class Drawing {
    * together with that frame's readouts; at once if such a frame has been drawn already.
    */
   showModel(opened: OpenedModel, onShown: () => void): void {
-    if (this.#model.opened({ serial: opened.serial, name: opened.summary.name, curves: null, onShown })) onShown();
-    // Asked for after the frame the model was opened for, and shown when they come.
-    this.#engine.momentCurves(opened.serial).then(
-      (curves) => {
-        if (curves && this.#model.curvesCame(opened.serial, curves) && this.#lastFrame) {
-          this.readouts.show(this.#lastFrame, this.#model.shown, this.#store.state.select);
-        }
-      },
-      () => undefined,
-    );
+    const drawn = this.#model.opened({ serial: opened.serial, name: opened.summary.name, curves: null, onShown });
+    if (drawn) onShown();
+    this.#askCurves(this.#curvesDue.opened(opened.serial, drawn));
+  }
+
+  /** Asks for the curves of models `serials`, and shows them when they come. */
+  #askCurves(serials: number[]): void {
+    for (const serial of serials) {
+      this.#engine.momentCurves(serial).then(
+        (curves) => {
+          if (curves && this.#model.curvesCame(serial, curves) && this.#lastFrame) {
+            this.readouts.show(this.#lastFrame, this.#model.shown, this.#store.state.select);
+          }
+        },
+        () => undefined,
+      );
+    }
   }
 
   async #draw(): Promise<void> {
@@ -256,6 +296,7 @@ export class Drawing {
     this.#firstFrame = null;
     const frame = await (primed ?? this.#engine.draw(preview));
     this.#describe(state, frame);
+    this.#askCurves(this.#curvesDue.drawn(frame.model, first));
     clearTimeout(this.#refine);
     if (first) this.request();
     else if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
