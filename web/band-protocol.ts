@@ -12,7 +12,7 @@ import type { WasmBuild } from './wasm-build';
 import type { FirstLook } from './warm-up';
 
 /**
- * Render worker to band worker. `create` comes first and once. `draw` and `pick` carry an id that
+ * Render worker to band worker. `create` comes first and once, and `begin` once after it. `draw` and `pick` carry an id that
  * their answer repeats; the others change the viewer and are answered only when they fail (which
  * the same change did not do in the render worker, so it means the two have drifted). `params`
  * alone comes before the render worker applies it, so both pose at once; a refusal is silent here.
@@ -23,6 +23,12 @@ export type ToBand =
    * copied). `look`: how the first frames will look, whose drawing code it compiles first.
    */
   | { op: 'create'; build: WasmBuild; module: WebAssembly.Module; width: number; height: number; look: FirstLook }
+  /**
+   * The render worker has drawn its first frame: now instantiate the module and make the viewer.
+   * Until then the worker only queues what it is sent, leaving the cores to the render worker's
+   * first frame and the page building itself.
+   */
+  | { op: 'begin' }
   | { op: 'resize'; width: number; height: number }
   | { op: 'params'; json: string }
   | { op: 'preset'; preset: string }

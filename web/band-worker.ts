@@ -85,15 +85,22 @@ scope.addEventListener(
   'message',
   ({ data: port }) => {
     let band: Promise<Band> | null = null;
+    let begin = (): void => {};
+    const begun = new Promise<void>((resolve) => (begin = resolve));
     const post = (message: FromBand): void => port.postMessage(message);
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
+      if (data.op === 'begin') {
+        begin();
+        return;
+      }
       if (data.op === 'create') {
-        // The warm-up first, as soon as the module is instantiated, so that it is over before the
-        // render worker draws its first frame; the changes the render worker sends meanwhile are
-        // handled after it, in order, and this worker joins the drawing once it says it is ready.
-        band = loadWasm(data.build, data.module).then((wasm) => {
-          // Every look, the first frames' first, while the render worker opens the first model:
-          // its first frames then find their drawing code compiled.
+        // Nothing until the render worker has drawn its first frame (`begin`): the cores are its
+        // and the page's until then. Then the warm-up, as soon as the module is instantiated; the
+        // changes the render worker sent meanwhile are handled after it, in order, and this worker
+        // joins the drawing once it says it is ready.
+        band = begun.then(() => loadWasm(data.build, data.module)).then((wasm) => {
+          // Every look, the first frames' first: the render worker has compiled only the code
+          // of the look it drew.
           warmUp(wasm, everyLookFrom(data.look));
           return new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port);
         });

@@ -94,6 +94,41 @@ describe('BandWorkers', () => {
     port.start();
   }
 
+  it('lets band workers make their viewers only when told to begin, and counts them once they are ready', async () => {
+    // As band-worker.ts does: nothing but queueing until `begin`, then ready.
+    const heard: ToBand['op'][][] = [[], []];
+    const channels = [new MessageChannel(), new MessageChannel()];
+    channels.forEach((c, i) => {
+      c.port2.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
+        heard[i]!.push(data.op);
+        if (data.op === 'begin') c.port2.postMessage({ op: 'ready' } satisfies FromBand);
+      });
+      c.port2.start();
+    });
+    const bands = BandWorkers.start(
+      channels.map((c) => c.port1),
+      'simd128',
+      {} as WebAssembly.Module,
+      10,
+      90,
+      { shading: 'phong', striation: false },
+    );
+    bands.mirror({ op: 'preset', preset: 'arm' });
+    await expect.poll(() => heard).toEqual([
+      ['create', 'preset'],
+      ['create', 'preset'],
+    ]);
+    expect(bands.count, 'the render worker alone until the band workers begin').toBe(1);
+    expect(bands.request(false, 90, () => false).own, 'the render worker draws the whole frame').toEqual([0, 90]);
+    bands.begin();
+    await expect.poll(() => bands.count).toBe(3);
+    expect(heard).toEqual([
+      ['create', 'preset', 'begin'],
+      ['create', 'preset', 'begin'],
+    ]);
+    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+  });
+
   it('asks a band worker for all its band unless it drew those same rows of the frame on the canvas', async () => {
     const asked: Extract<ToBand, { op: 'draw' }>[][] = [[], []];
     const channels = [new MessageChannel(), new MessageChannel()];

@@ -217,14 +217,26 @@ export class BandWorkers {
   }
 
   /**
-   * Starts a viewer of `module` (a compiled `build`) in each port's band worker, without waiting:
-   * each joins the drawing once it is ready, and those that fail to start are left out. `look`:
-   * how the first frames will look, whose drawing code they compile first.
+   * Sends each port's band worker what it needs to make a viewer of `module` (a compiled
+   * `build`), which it does once told to `begin`; each joins the drawing once it is ready, and
+   * those that fail to start are left out. `look`: how the first frames will look, whose drawing
+   * code they compile first.
    */
   static start(ports: readonly MessagePort[], build: WasmBuild, module: WebAssembly.Module, width: number, height: number, look: FirstLook): BandWorkers {
     const workers = ports.map((port, i) => new BandWorker(port, i + 1));
     for (const w of workers) w.start(build, module, width, height, look);
     return new BandWorkers(workers);
+  }
+
+  /**
+   * Lets the band workers make their viewers, once the render worker has drawn its first frame.
+   * That frame is the render worker's alone, and a band worker starting meanwhile took a core
+   * from it and from the page building itself: with one worker a core, as by default, there is
+   * one thread more than cores (on two cores, the first frame came about 15 ms sooner without
+   * them, and the full frame after it about 40).
+   */
+  begin(): void {
+    for (const w of this.#workers) if (!w.failed) w.send({ op: 'begin' });
   }
 
   /** How many workers would draw a frame now: the band workers that are ready and the render worker. */

@@ -103,8 +103,8 @@ export class RenderCore implements Renderer {
 
   /**
    * Streams and compiles the wasm `build`, then creates a viewer of the given size; each band
-   * worker reached through `bandPorts` makes one from the same compiled module and joins the
-   * drawing once it has (those that fail to start are left out).
+   * worker reached through `bandPorts` makes one from the same compiled module once the first
+   * frame is drawn, and joins the drawing once it has (those that fail to start are left out).
    */
   static async create(canvas: Canvas, width: number, height: number, build: WasmBuild, bandPorts: readonly MessagePort[] = [], look: FirstLook = EVERY_LOOK[0]!): Promise<RenderCore> {
     const wasm = await loadWasm(build);
@@ -211,8 +211,8 @@ export class RenderCore implements Renderer {
     }
     const started = performance.now();
     const viewer = this.#viewer;
-    // The first frame, a draft, is the render worker's alone: at start-up the band workers are
-    // still posing what they were sent, and the cores have the page to build.
+    // The first frame, a draft, is the render worker's alone: the band workers start once it is
+    // drawn, as the cores have the page to build meanwhile.
     // Who drew which rows of the frame on the canvas: each worker's viewer says what changed
     // since its own last frame, which the canvas shows only where that worker drew the same rows.
     const onCanvas = this.#onCanvas;
@@ -241,6 +241,7 @@ export class RenderCore implements Renderer {
     this.#bands?.balance(ownMs, landed);
     const done = performance.now();
     const startupMs = this.#readyAt === null ? null : done - this.#readyAt;
+    if (this.#readyAt !== null) this.#bands?.begin();
     this.#readyAt = null;
     return {
       ms: done - started,
@@ -297,13 +298,12 @@ export class RenderCore implements Renderer {
   }
 
   /**
-   * Compiles the drawing code the first frames (which look like `look`) need, where no band
-   * worker does it meanwhile: in a worker of its own, while the page builds itself. With band
-   * workers, each compiles every look on a core of its own, and this one doing it too measured
-   * slower (the cores have the page and the model to build).
+   * Compiles the drawing code the first frames (which look like `look`) need, in a worker of its
+   * own, while the page builds itself. The band workers wait for the first frame
+   * ([BandWorkers.begin]) and compile every look then.
    */
   warmUp(): void {
-    if (!this.#bands) warmUp(this.#wasm, [this.#look]);
+    warmUp(this.#wasm, [this.#look]);
   }
 
   #frameImage(): ImageData {
