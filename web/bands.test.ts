@@ -81,11 +81,16 @@ describe('balanceRows', () => {
 });
 
 describe('BandWorkers', () => {
-  /** A band worker that is ready at once and answers each frame with a band, recording what it was asked. */
-  function fakeBandWorker(port: MessagePort, asked: Extract<ToBand, { op: 'draw' }>[]): void {
+  /**
+   * A band worker as band-worker.ts behaves: it queues what it is sent until told to `begin`, is
+   * ready at once then, and answers each frame with a band; it records every message's op in
+   * `heard` and each frame it was asked for in `asked`.
+   */
+  function fakeBandWorker(port: MessagePort, heard: ToBand['op'][], asked: Extract<ToBand, { op: 'draw' }>[] = []): void {
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
       const reply = (message: FromBand, transfer: Transferable[] = []): void => port.postMessage(message, transfer);
-      if (data.op === 'create') reply({ op: 'ready' });
+      heard.push(data.op);
+      if (data.op === 'begin') reply({ op: 'ready' });
       if (data.op !== 'draw') return;
       asked.push(data);
       const pixels = new ArrayBuffer(4 * 10 * data.rows);
@@ -94,18 +99,9 @@ describe('BandWorkers', () => {
     port.start();
   }
 
-  it('lets band workers make their viewers only when told to begin, and counts them once they are ready', async () => {
-    // As band-worker.ts does: nothing but queueing until `begin`, then ready.
-    const heard: ToBand['op'][][] = [[], []];
-    const channels = [new MessageChannel(), new MessageChannel()];
-    channels.forEach((c, i) => {
-      c.port2.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
-        heard[i]!.push(data.op);
-        if (data.op === 'begin') c.port2.postMessage({ op: 'ready' } satisfies FromBand);
-      });
-      c.port2.start();
-    });
-    const bands = BandWorkers.start(
+  /** Band workers at the far ends of `channels`, for an image 10 × 90. */
+  function startBands(channels: readonly MessageChannel[]): BandWorkers {
+    return BandWorkers.start(
       channels.map((c) => c.port1),
       'simd128',
       {} as WebAssembly.Module,
@@ -113,6 +109,13 @@ describe('BandWorkers', () => {
       90,
       { shading: 'phong', striation: false },
     );
+  }
+
+  it('lets band workers make their viewers only when told to begin, and counts them once they are ready', async () => {
+    const heard: ToBand['op'][][] = [[], []];
+    const channels = [new MessageChannel(), new MessageChannel()];
+    channels.forEach((c, i) => fakeBandWorker(c.port2, heard[i]!));
+    const bands = startBands(channels);
     bands.mirror({ op: 'preset', preset: 'arm' });
     await expect.poll(() => heard).toEqual([
       ['create', 'preset'],
@@ -132,15 +135,9 @@ describe('BandWorkers', () => {
   it('asks a band worker for all its band unless it drew those same rows of the frame on the canvas', async () => {
     const asked: Extract<ToBand, { op: 'draw' }>[][] = [[], []];
     const channels = [new MessageChannel(), new MessageChannel()];
-    channels.forEach((c, i) => fakeBandWorker(c.port2, asked[i]!));
-    const bands = BandWorkers.start(
-      channels.map((c) => c.port1),
-      'simd128',
-      {} as WebAssembly.Module,
-      10,
-      90,
-      { shading: 'phong', striation: false },
-    );
+    channels.forEach((c, i) => fakeBandWorker(c.port2, [], asked[i]!));
+    const bands = startBands(channels);
+    bands.begin();
     // Both join once they have said they are ready.
     await expect.poll(() => bands.count).toBe(3);
     const first = bands.request(false, 90, () => false);
