@@ -163,12 +163,9 @@ export class Engine {
   }
 
   /**
-   * Starts the renderer, in a worker when the browser allows, with the wasm build this browser
-   * can run, and sizes it `width`×`height`. In a worker it draws with `workers` − 1 band workers.
-   */
-  /**
-   * Starts the renderer of a `width` × `height` canvas with `workers` workers; `look` is how its
-   * first frames will look (see warm-up.ts).
+   * Starts the renderer of a `width` × `height` canvas, in a worker when the browser allows, with
+   * the wasm build this browser can run. In a worker it draws with `workers` − 1 band workers.
+   * `look` is how its first frames will look (see warm-up.ts).
    */
   static async create(canvas: HTMLCanvasElement, width: number, height: number, workers: number, look: FirstLook, onRefused: (error: ViewerError) => void): Promise<Engine> {
     const build = chooseWasmBuild();
