@@ -12,10 +12,11 @@ import type { WasmBuild } from './wasm-build';
 import type { FirstLook } from './warm-up';
 
 /**
- * Render worker to band worker. `create` comes first and once, and `begin` once after it. `draw` and `pick` carry an id that
- * their answer repeats; the others change the viewer and are answered only when they fail (which
- * the same change did not do in the render worker, so it means the two have drifted). `params`
- * alone comes before the render worker applies it, so both pose at once; a refusal is silent here.
+ * Render worker to band worker. `create` comes first and once, and `begin` once after it. `draw`
+ * and `pick` carry an id that their answer repeats; the others change the viewer and are answered
+ * only when they fail (which the same change did not do in the render worker, so it means the two
+ * have drifted). `params` alone comes before the render worker applies it, so both pose at once;
+ * a refusal is silent here.
  */
 export type ToBand =
   /**
