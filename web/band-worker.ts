@@ -102,7 +102,10 @@ scope.addEventListener(
           // Every look, the first frames' first: the render worker has compiled only the code
           // of the look it drew.
           warmUp(wasm, everyLookFrom(data.look));
-          return new Band(wasm, new wasm.glue.Viewer(data.width, data.height), port);
+          const viewer = new wasm.glue.Viewer(data.width, data.height);
+          // The render worker reports the readouts; here measuring volumes would only cost.
+          viewer.setVolumes(false);
+          return new Band(wasm, viewer, port);
         });
         band.then(
           () => post({ op: 'ready' }),

@@ -218,8 +218,9 @@ fn build(
     model: &crate::model::Model,
     surfaces: &[Surface],
     settings: Settings,
+    volumes: bool,
 ) -> Result<(Animation, [f32; 6]), SceneError> {
-    let animation = Animation::new(model, settings)?;
+    let animation = Animation::measuring(model, settings, volumes)?;
     let view = framing(animation.relaxed_bounds(), surfaces);
     Ok((animation, view))
 }
@@ -245,19 +246,21 @@ struct Posing {
 
 impl Posing {
     /// Poses `frame` of `model` at `settings`, keeping the animation when its depth still fits
-    /// (only settings change) and building it anew otherwise; returns the new view when it
-    /// built.
+    /// (only settings change) and it measures `volumes` as asked ([`Animation::measuring`]),
+    /// and building it anew otherwise; returns the new view when it built.
     fn pose(
         &mut self,
         model: &crate::model::Model,
         surfaces: &[Surface],
-        settings: Settings,
+        (settings, volumes): (Settings, bool),
         frame: u32,
     ) -> Result<Option<[f32; 6]>, SceneError> {
         let (mut animation, rebuilt) = match self.animation.take() {
-            Some(a) if a.settings().depth == settings.depth => (a, None),
+            Some(a) if a.settings().depth == settings.depth && a.measures_volumes() == volumes => {
+                (a, None)
+            }
             _ => {
-                let (a, view) = build(model, surfaces, settings)?;
+                let (a, view) = build(model, surfaces, settings, volumes)?;
                 (a, Some(view))
             }
         };
@@ -294,6 +297,8 @@ pub struct Session {
     looks: Looks,
     /// Two numbers per part: where its label anchors in the last frame drawn, in pixels.
     anchors: Vec<f32>,
+    /// Whether the readouts measure the bellies' volumes ([`Session::set_volumes`]).
+    volumes: bool,
 }
 
 impl Session {
@@ -327,6 +332,7 @@ impl Session {
             parts: Vec::new(),
             looks: Looks::default(),
             anchors: Vec::new(),
+            volumes: true,
         }
     }
 
@@ -340,6 +346,15 @@ impl Session {
             first: 0,
             of: fb.height(),
         };
+    }
+
+    /// Whether the readouts measure what each muscle's bellies enclose (on by default), from the
+    /// next parameters on. Off, a muscle's `volume` and `relaxed_volume` read NaN and posing a
+    /// frame costs much less (natively, a frame of the arm 1.69 → 0.17 ms at depth 3, 2.84 →
+    /// 1.10 ms at depth 5): for a session whose readouts nobody reads, such as a band worker's. The frames drawn are the
+    /// same either way.
+    pub fn set_volumes(&mut self, measure: bool) {
+        self.volumes = measure;
     }
 
     /// Draws only `rows` rows of the image from row `first` (clamped to the image, at least
@@ -413,7 +428,8 @@ impl Session {
         } = &opened;
         if let Some(params) = &self.params {
             let mut view = Posing::default();
-            let fit = view.pose(model, surfaces, params.animation_settings(), params.frame)?;
+            let settings = (params.animation_settings(), self.volumes);
+            let fit = view.pose(model, surfaces, settings, params.frame)?;
             self.view = view;
             self.fit = fit.unwrap_or(self.fit);
         } else {
@@ -515,7 +531,9 @@ impl Session {
         let settings = params.animation_settings();
         let repose = match (&self.view.animation, &self.params) {
             (Some(animation), Some(old)) => {
-                *animation.settings() != settings || old.frame != params.frame
+                *animation.settings() != settings
+                    || old.frame != params.frame
+                    || animation.measures_volumes() != self.volumes
             }
             _ => true,
         };
@@ -523,7 +541,8 @@ impl Session {
             let Opened {
                 model, surfaces, ..
             } = &self.opened;
-            if let Some(fit) = self.view.pose(model, surfaces, settings, params.frame)? {
+            let posing = (settings, self.volumes);
+            if let Some(fit) = self.view.pose(model, surfaces, posing, params.frame)? {
                 self.fit = fit;
             }
         }
@@ -583,7 +602,9 @@ impl Session {
         let Opened {
             model, surfaces, ..
         } = &self.opened;
-        self.thumbnail.pose(model, surfaces, settings, frame)?;
+        // A thumbnail's readouts are never read.
+        self.thumbnail
+            .pose(model, surfaces, (settings, false), frame)?;
         self.thumbnails.resize(width, height);
         let render = RenderSettings {
             show_lights: false,

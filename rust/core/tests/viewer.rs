@@ -753,3 +753,59 @@ fn draws_it_all(viewer: &mut Session, (width, height): (i32, i32), what: &str) {
         "{what} changes it all"
     );
 }
+
+#[test]
+fn a_session_without_volumes_draws_the_same_frames_and_reads_all_but_the_volumes() {
+    // A band worker's session: the arm (two-bellied biceps, whose union volume is measured)
+    // over several frames and after a change of depth.
+    let open = |volumes: bool| {
+        let mut viewer = Session::new(160, 120);
+        viewer.set_volumes(volumes);
+        let summary = viewer.use_preset("arm").unwrap();
+        (viewer, summary.view)
+    };
+    let ((mut with, cam), (mut without, _)) = (open(true), open(false));
+    for (frame, depth) in [(0, 3), (4, 3), (9, 3), (9, 4)] {
+        let params = ViewParams {
+            cam,
+            frame,
+            depth,
+            ..params()
+        };
+        for v in [&mut with, &mut without] {
+            v.set_params(params.clone()).unwrap();
+            v.render();
+        }
+        let what = format!("frame {frame} at depth {depth}");
+        assert_same_frame_and_parts(&with, &without, &what);
+        for (a, b) in with.readouts().iter().zip(without.readouts()) {
+            assert!(
+                a.volume > 0.0 && a.relaxed_volume > 0.0,
+                "{what}: {} measures",
+                a.name
+            );
+            assert!(
+                b.volume.is_nan() && b.relaxed_volume.is_nan(),
+                "{what}: {} is NaN",
+                b.name
+            );
+            let unmeasured = myomorph_core::MuscleReadout {
+                volume: a.volume,
+                relaxed_volume: a.relaxed_volume,
+                ..b.clone()
+            };
+            assert_eq!(*a, unmeasured, "{what}: {}'s other readouts", a.name);
+        }
+        assert_eq!(with.readouts().len(), without.readouts().len());
+    }
+    // Turned on again, the next parameters measure, even the same ones.
+    without.set_volumes(true);
+    let same = ViewParams {
+        cam,
+        frame: 9,
+        depth: 4,
+        ..params()
+    };
+    without.set_params(same).unwrap();
+    assert_eq!(with.readouts(), without.readouts());
+}

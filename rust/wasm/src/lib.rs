@@ -74,6 +74,13 @@ impl Viewer {
         self.session.image_size().1
     }
 
+    /// Whether the readouts measure the bellies' volumes, from the next parameters on (see
+    /// `Session::set_volumes`): off for a band worker, whose readouts nobody reads.
+    #[wasm_bindgen(js_name = setVolumes)]
+    pub fn set_volumes(&mut self, measure: bool) {
+        self.session.set_volumes(measure);
+    }
+
     /// Draws only `rows` rows of the image from row `first` (clamped to the image): the frame
     /// buffer holds those rows (see `Session::set_band`). The buffer moves, so the page wraps it
     /// again; `resize` draws the whole image again.

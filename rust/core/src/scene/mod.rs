@@ -309,6 +309,9 @@ pub struct Animation {
     relaxed_volumes: Vec<f64>,
     /// How a muscle's bellies are measured together, where it has several.
     ray_axes: Vec<Option<Rays>>,
+    /// Whether the readouts measure what each muscle's bellies enclose (see
+    /// [`Animation::without_volumes`]).
+    volumes: bool,
     /// The box (least and greatest corners) frame 0 lies in; empty (least above greatest)
     /// where it has no vertex.
     relaxed_bounds: (Vec3, Vec3),
@@ -317,9 +320,33 @@ pub struct Animation {
 impl Animation {
     /// Checks `settings`, builds the rigs of `model`'s muscles and bones, and measures frame 0.
     pub fn new(model: &Model, settings: Settings) -> Result<Animation, SceneError> {
+        Animation::measuring(model, settings, true)
+    }
+
+    /// The same animation, whose readouts leave out what the bellies enclose: their `volume`
+    /// and `relaxed_volume` are NaN. Measuring the union of a muscle's bellies is most of what
+    /// posing a frame costs, and a view whose readouts nobody reads (a band of a frame another
+    /// worker reports, a thumbnail) needs none of it. Everything else is the same, the posed
+    /// parts bit for bit.
+    pub fn without_volumes(model: &Model, settings: Settings) -> Result<Animation, SceneError> {
+        Animation::measuring(model, settings, false)
+    }
+
+    /// [`Animation::new`], or with `volumes` false [`Animation::without_volumes`].
+    pub fn measuring(
+        model: &Model,
+        settings: Settings,
+        volumes: bool,
+    ) -> Result<Animation, SceneError> {
         let (mut animation, mut relaxed) = Animation::posed_relaxed(model, settings)?;
+        animation.volumes = volumes;
         animation.measure_relaxed(&mut relaxed);
         Ok(animation)
+    }
+
+    /// Whether the readouts measure the bellies' volumes ([`Animation::without_volumes`]).
+    pub fn measures_volumes(&self) -> bool {
+        self.volumes
     }
 
     /// The box (least and greatest corners) that frame 0 of `model` at `settings` lies in,
@@ -372,6 +399,7 @@ impl Animation {
             relaxed_lengths: Vec::new(),
             relaxed_volumes: Vec::new(),
             ray_axes: Vec::new(),
+            volumes: true,
             relaxed_bounds: (Vec3::MAX, Vec3::MIN),
         };
         let specs = animation.part_specs();
@@ -395,8 +423,20 @@ impl Animation {
         Ok((animation, relaxed))
     }
 
-    /// Measures frame 0 (`relaxed`, posed), which the readouts compare every frame with.
+    /// Measures frame 0 (`relaxed`, posed), which the readouts compare every frame with; its
+    /// volumes only where the readouts measure them.
     fn measure_relaxed(&mut self, relaxed: &mut PosedScene) {
+        self.relaxed_lengths = (self.model.muscles.iter().zip(&relaxed.lengths))
+            .map(|(m, &l)| {
+                let tendons = m.shape.path().map_or(0.0, |p| p.tendon_total());
+                crate::mechanics::musculotendon_length(&m.force, tendons, l)
+            })
+            .collect();
+        if !self.volumes {
+            self.ray_axes = vec![None; self.ranges.len()];
+            self.relaxed_volumes = vec![f64::NAN; self.ranges.len()];
+            return;
+        }
         let proxy = &self.templates.proxy;
         self.ray_axes = (self.ranges.iter())
             .map(|r| rays_for(&relaxed.parts[r.clone()], proxy, &mut relaxed.union))
@@ -413,12 +453,6 @@ impl Animation {
                         .map(PosedPart::volume)
                         .sum(),
                 }
-            })
-            .collect();
-        self.relaxed_lengths = (self.model.muscles.iter().zip(&relaxed.lengths))
-            .map(|(m, &l)| {
-                let tendons = m.shape.path().map_or(0.0, |p| p.tendon_total());
-                crate::mechanics::musculotendon_length(&m.force, tendons, l)
             })
             .collect();
     }
@@ -471,7 +505,7 @@ impl Animation {
     pub fn set_settings(&mut self, settings: Settings) -> Result<(), SceneError> {
         settings.validate()?;
         if settings.depth != self.settings.depth {
-            *self = Animation::new(&self.model, settings)?;
+            *self = Animation::measuring(&self.model, settings, self.volumes)?;
         } else {
             self.settings = settings;
         }

@@ -329,9 +329,14 @@ impl Animation {
             out.relaxed_length = self.relaxed_lengths[i];
             out.belly_length = lengths.belly;
             out.relaxed_belly_length = self.rigs[i].relaxed_lengths().belly;
-            let rays = self.ray_axes[i].map(|r| (r, self.relaxed_volumes[i]));
-            let scratch = (&mut scene.union, &mut scene.proxies);
-            out.volume = belly_volume(parts, rays, &self.templates.proxy, scratch);
+            out.volume = match self.volumes {
+                true => {
+                    let rays = self.ray_axes[i].map(|r| (r, self.relaxed_volumes[i]));
+                    let scratch = (&mut scene.union, &mut scene.proxies);
+                    belly_volume(parts, rays, &self.templates.proxy, scratch)
+                }
+                false => f64::NAN,
+            };
             out.relaxed_volume = self.relaxed_volumes[i];
             out.fibre_length = r.fibres.length;
             out.pennation = r.fibres.pennation;
