@@ -232,8 +232,8 @@ export class BandWorkers {
    * Lets the band workers make their viewers, once the render worker has drawn its first frame.
    * That frame is the render worker's alone, and a band worker starting meanwhile took a core
    * from it and from the page building itself: with one worker a core, as by default, there is
-   * one thread more than cores (on two cores, the first frame came about 15 ms sooner without
-   * them, and the full frame after it about 40).
+   * one thread more than cores (on two cores, the first frame came 15–35 ms sooner without
+   * them, and the full frame after it 10–40).
    */
   begin(): void {
     for (const w of this.#workers) if (!w.failed) w.send({ op: 'begin' });

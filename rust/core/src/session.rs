@@ -252,7 +252,8 @@ impl Posing {
         &mut self,
         model: &crate::model::Model,
         surfaces: &[Surface],
-        (settings, volumes): (Settings, bool),
+        settings: Settings,
+        volumes: bool,
         frame: u32,
     ) -> Result<Option<[f32; 6]>, SceneError> {
         let (mut animation, rebuilt) = match self.animation.take() {
@@ -351,8 +352,8 @@ impl Session {
     /// Whether the readouts measure what each muscle's bellies enclose (on by default), from the
     /// next parameters on. Off, a muscle's `volume` and `relaxed_volume` read NaN and posing a
     /// frame costs much less (natively, a frame of the arm 1.69 → 0.17 ms at depth 3, 2.84 →
-    /// 1.10 ms at depth 5): for a session whose readouts nobody reads, such as a band worker's. The frames drawn are the
-    /// same either way.
+    /// 1.10 ms at depth 5): for a session whose readouts nobody reads, such as a band worker's.
+    /// The frames drawn are the same either way.
     pub fn set_volumes(&mut self, measure: bool) {
         self.volumes = measure;
     }
@@ -428,8 +429,8 @@ impl Session {
         } = &opened;
         if let Some(params) = &self.params {
             let mut view = Posing::default();
-            let settings = (params.animation_settings(), self.volumes);
-            let fit = view.pose(model, surfaces, settings, params.frame)?;
+            let settings = params.animation_settings();
+            let fit = view.pose(model, surfaces, settings, self.volumes, params.frame)?;
             self.view = view;
             self.fit = fit.unwrap_or(self.fit);
         } else {
@@ -541,8 +542,10 @@ impl Session {
             let Opened {
                 model, surfaces, ..
             } = &self.opened;
-            let posing = (settings, self.volumes);
-            if let Some(fit) = self.view.pose(model, surfaces, posing, params.frame)? {
+            if let Some(fit) =
+                self.view
+                    .pose(model, surfaces, settings, self.volumes, params.frame)?
+            {
                 self.fit = fit;
             }
         }
@@ -604,7 +607,7 @@ impl Session {
         } = &self.opened;
         // A thumbnail's readouts are never read.
         self.thumbnail
-            .pose(model, surfaces, (settings, false), frame)?;
+            .pose(model, surfaces, settings, false, frame)?;
         self.thumbnails.resize(width, height);
         let render = RenderSettings {
             show_lights: false,

@@ -310,7 +310,7 @@ pub struct Animation {
     /// How a muscle's bellies are measured together, where it has several.
     ray_axes: Vec<Option<Rays>>,
     /// Whether the readouts measure what each muscle's bellies enclose (see
-    /// [`Animation::without_volumes`]).
+    /// [`Animation::measuring`]).
     volumes: bool,
     /// The box (least and greatest corners) frame 0 lies in; empty (least above greatest)
     /// where it has no vertex.
@@ -323,16 +323,11 @@ impl Animation {
         Animation::measuring(model, settings, true)
     }
 
-    /// The same animation, whose readouts leave out what the bellies enclose: their `volume`
-    /// and `relaxed_volume` are NaN. Measuring the union of a muscle's bellies is most of what
-    /// posing a frame costs, and a view whose readouts nobody reads (a band of a frame another
-    /// worker reports, a thumbnail) needs none of it. Everything else is the same, the posed
-    /// parts bit for bit.
-    pub fn without_volumes(model: &Model, settings: Settings) -> Result<Animation, SceneError> {
-        Animation::measuring(model, settings, false)
-    }
-
-    /// [`Animation::new`], or with `volumes` false [`Animation::without_volumes`].
+    /// [`Animation::new`], or with `volumes` false the same animation whose readouts leave out
+    /// what the bellies enclose: their `volume` and `relaxed_volume` are NaN. Measuring the
+    /// union of a muscle's bellies is most of what posing a frame costs, and a view whose
+    /// readouts nobody reads (a band of a frame another worker reports, a thumbnail) needs none
+    /// of it. Everything else is the same, the posed parts bit for bit.
     pub fn measuring(
         model: &Model,
         settings: Settings,
@@ -344,7 +339,7 @@ impl Animation {
         Ok(animation)
     }
 
-    /// Whether the readouts measure the bellies' volumes ([`Animation::without_volumes`]).
+    /// Whether the readouts measure the bellies' volumes ([`Animation::measuring`]).
     pub fn measures_volumes(&self) -> bool {
         self.volumes
     }
