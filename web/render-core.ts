@@ -58,6 +58,11 @@ function isOffscreen(canvas: Canvas): canvas is OffscreenCanvas {
   return typeof OffscreenCanvas !== 'undefined' && canvas instanceof OffscreenCanvas;
 }
 
+/** Resolves in a task of its own, after the browser has done what the current task asked of it. */
+function nextTask(): Promise<void> {
+  return new Promise((resolve) => setTimeout(resolve, 0));
+}
+
 /** The viewer's NaN (for "none") as null, which says so in the page's types. */
 function finiteOrNull(value: number): number | null {
   return Number.isFinite(value) ? value : null;
@@ -122,6 +127,8 @@ export class RenderCore implements Renderer {
     const hidden = effectiveHidden(state, this.#parts);
     const json = toViewParams(state, this.#fit, hidden);
     const draft = this.#readyAt !== null && state.depth > FIRST_FRAME_DEPTH;
+    // The first frame is posed without its volumes, measured once it is on screen (draw).
+    if (this.#readyAt !== null) this.#viewer.setVolumes(false);
     this.#setParams(draft ? toViewParams({ ...state, depth: FIRST_FRAME_DEPTH }, this.#fit, hidden) : json);
     this.#deferred = draft ? json : null;
   }
@@ -241,8 +248,14 @@ export class RenderCore implements Renderer {
     this.#bands?.balance(ownMs, landed);
     const done = performance.now();
     const startupMs = this.#readyAt === null ? null : done - this.#readyAt;
-    if (this.#readyAt !== null) this.#bands?.begin();
-    this.#readyAt = null;
+    if (this.#readyAt !== null) {
+      this.#readyAt = null;
+      this.#bands?.begin();
+      // What the first frame's bellies enclose is measured in a task after the one that drew it,
+      // which puts it on screen: most of what posing it cost was that code's first run.
+      await nextTask();
+      this.#viewer.measureVolumes();
+    }
     return {
       ms: done - started,
       workers: bands ? bands.others.length + 1 : 1,

@@ -506,14 +506,26 @@ describe('lights, playback and export', () => {
     await context.close();
   });
 
-  it('shows readouts with volume kept and a force for each muscle', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1');
+  it('shows readouts with volume kept and a force for each muscle, from the first frame on', async () => {
+    // Every volume the table shows, from the page's first frame (whose volumes are measured
+    // once it is on screen) on.
+    const recordVolumes = () => {
+      const shown: string[] = [];
+      (window as unknown as { volumesShown: string[] }).volumesShown = shown;
+      new MutationObserver(() => {
+        for (const cell of document.querySelectorAll('#readouts tbody tr td:nth-child(3)')) shown.push(cell.firstChild?.textContent ?? '');
+      }).observe(document, { childList: true, subtree: true });
+    };
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1', { beforeLoad: recordVolumes });
     const rows = page.locator('#readouts tbody tr');
     expect(await rows.count()).toBeGreaterThanOrEqual(5);
     for (const text of await rows.allTextContents()) {
       expect(text).toMatch(/cm³/);
       expect(text).toMatch(/\d N/);
     }
+    const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
+    expect(shown.length).toBeGreaterThanOrEqual(await rows.count());
+    for (const volume of shown) expect(volume).toMatch(/^\d+\.\d\d cm³$/);
     // The volume a muscle's bellies enclose, measured on their meshes, stays within 0.5% of relaxed.
     const changes = await page.locator('#readouts tbody tr td:nth-child(3) small').allTextContents();
     expect(changes).toHaveLength(await rows.count());

@@ -358,6 +358,18 @@ impl Session {
         self.volumes = measure;
     }
 
+    /// Measures what the bellies enclose in the frame posed last, where it was posed without
+    /// (after [`Session::set_volumes`] turned them off), and turns them on: its readouts then
+    /// read as though measured with it, without posing it again. So a first frame can be drawn
+    /// before its volumes are measured, and they are measured once it is on screen.
+    pub fn measure_volumes(&mut self) -> Result<(), SceneError> {
+        self.volumes = true;
+        match &mut self.view.animation {
+            Some(animation) => animation.measure_volumes(&mut self.view.posed),
+            None => Ok(()),
+        }
+    }
+
     /// Draws only `rows` rows of the image from row `first` (clamped to the image, at least
     /// one): the framebuffer holds those rows, and several sessions with the same parameters,
     /// each with a band, draw the image together, each band's pixels those of the same rows

@@ -809,3 +809,55 @@ fn a_session_without_volumes_draws_the_same_frames_and_reads_all_but_the_volumes
     without.set_params(same).unwrap();
     assert_eq!(with.readouts(), without.readouts());
 }
+
+#[test]
+fn volumes_measured_after_the_frame_read_as_though_measured_with_it() {
+    // The page's first frame: posed and drawn without volumes, measured once it is on screen,
+    // without posing again; the next frames measure as a session that always did.
+    let open = |volumes: bool| {
+        let mut viewer = Session::new(160, 120);
+        viewer.set_volumes(volumes);
+        let summary = viewer.use_preset("arm").unwrap();
+        (viewer, summary.view)
+    };
+    let ((mut with, cam), (mut later, _)) = (open(true), open(false));
+    let at = |frame, depth| ViewParams {
+        cam,
+        frame,
+        depth,
+        ..params()
+    };
+    for v in [&mut with, &mut later] {
+        v.set_params(at(6, 3)).unwrap();
+        v.render();
+    }
+    assert!(later.readouts().iter().all(|r| r.volume.is_nan()));
+    later.measure_volumes().unwrap();
+    assert!(with.readouts().iter().all(|r| r.volume > 0.0));
+    assert_eq!(
+        with.readouts(),
+        later.readouts(),
+        "measured after the frame"
+    );
+    assert_same_frame_and_parts(&with, &later, "the frame measured after");
+    // Measuring again changes nothing; later frames and depths measure.
+    later.measure_volumes().unwrap();
+    assert_eq!(with.readouts(), later.readouts(), "measured twice");
+    for (frame, depth) in [(2, 3), (9, 5)] {
+        for v in [&mut with, &mut later] {
+            v.set_params(at(frame, depth)).unwrap();
+        }
+        assert_eq!(
+            with.readouts(),
+            later.readouts(),
+            "frame {frame} at depth {depth}"
+        );
+    }
+    // A session with nothing posed yet only turns them on.
+    let mut fresh = Session::new(16, 12);
+    fresh.set_volumes(false);
+    fresh.measure_volumes().unwrap();
+    fresh.use_preset("arm").unwrap();
+    fresh.set_params(at(2, 3)).unwrap();
+    assert!(fresh.readouts().iter().all(|r| r.volume > 0.0));
+}

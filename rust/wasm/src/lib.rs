@@ -81,6 +81,14 @@ impl Viewer {
         self.session.set_volumes(measure);
     }
 
+    /// Measures the bellies' volumes in the frame posed last, where it was posed without them,
+    /// and from then on (see `Session::measure_volumes`): the page's first frame is drawn
+    /// first, and its readouts measured once it is on screen.
+    #[wasm_bindgen(js_name = measureVolumes)]
+    pub fn measure_volumes(&mut self) -> Result<(), JsError> {
+        Ok(self.session.measure_volumes()?)
+    }
+
     /// Draws only `rows` rows of the image from row `first` (clamped to the image): the frame
     /// buffer holds those rows (see `Session::set_band`). The buffer moves, so the page wraps it
     /// again; `resize` draws the whole image again.

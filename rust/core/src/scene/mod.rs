@@ -344,6 +344,27 @@ impl Animation {
         self.volumes
     }
 
+    /// Starts measuring the bellies' volumes in an animation made without them
+    /// ([`Animation::measuring`]), and measures them in `scene`, which it posed last: `scene`'s
+    /// readouts then read as though the animation had measured them from the start, and so does
+    /// every frame it poses from then on. Does nothing where it measures already.
+    pub fn measure_volumes(&mut self, scene: &mut PosedScene) -> Result<(), SceneError> {
+        if self.volumes {
+            return Ok(());
+        }
+        let mut relaxed = self.allocate();
+        self.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
+        self.volumes = true;
+        self.measure_relaxed(&mut relaxed);
+        if scene.built == Some(self.build) {
+            for i in 0..self.ranges.len() {
+                scene.muscles[i].volume = self.volume_of(i, scene);
+                scene.muscles[i].relaxed_volume = self.relaxed_volumes[i];
+            }
+        }
+        Ok(())
+    }
+
     /// The box (least and greatest corners) that frame 0 of `model` at `settings` lies in,
     /// without the measuring of frame 0 that [`Animation::new`] does for the readouts: all that
     /// framing a model needs.

@@ -310,6 +310,15 @@ impl Animation {
         })
     }
 
+    /// What muscle `i`'s bellies enclose in `scene`, posed by this animation, which measures
+    /// volumes.
+    pub(super) fn volume_of(&self, i: usize, scene: &mut PosedScene) -> f64 {
+        let parts = &scene.parts[self.ranges[i].clone()];
+        let rays = self.ray_axes[i].map(|r| (r, self.relaxed_volumes[i]));
+        let scratch = (&mut scene.union, &mut scene.proxies);
+        belly_volume(parts, rays, &self.templates.proxy, scratch)
+    }
+
     /// Writes every muscle's readouts, and the hinge's, for `frame` into `scene`, whose parts
     /// and lengths are posed for it.
     pub(super) fn read(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
@@ -323,20 +332,16 @@ impl Animation {
                     muscle: muscle.name.clone(),
                     message,
                 })?;
-            let parts = &scene.parts[self.ranges[i].clone()];
+            let volume = match self.volumes {
+                true => self.volume_of(i, scene),
+                false => f64::NAN,
+            };
             let out = &mut scene.muscles[i];
             out.length = r.length;
             out.relaxed_length = self.relaxed_lengths[i];
             out.belly_length = lengths.belly;
             out.relaxed_belly_length = self.rigs[i].relaxed_lengths().belly;
-            out.volume = match self.volumes {
-                true => {
-                    let rays = self.ray_axes[i].map(|r| (r, self.relaxed_volumes[i]));
-                    let scratch = (&mut scene.union, &mut scene.proxies);
-                    belly_volume(parts, rays, &self.templates.proxy, scratch)
-                }
-                false => f64::NAN,
-            };
+            out.volume = volume;
             out.relaxed_volume = self.relaxed_volumes[i];
             out.fibre_length = r.fibres.length;
             out.pennation = r.fibres.pennation;
