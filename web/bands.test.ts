@@ -132,6 +132,29 @@ describe('BandWorkers', () => {
     channels.forEach((c) => (c.port1.close(), c.port2.close()));
   });
 
+  it('draws previews and full frames in the same bands, so that a still after a preview moves no cut', async () => {
+    const channels = [new MessageChannel()];
+    channels.forEach((c) => fakeBandWorker(c.port2, []));
+    const bands = startBands(channels);
+    bands.begin();
+    await expect.poll(() => bands.count).toBe(2);
+    const frame = async (preview: boolean, ownMs: number): Promise<[number, number]> => {
+      const { own, others } = bands.request(preview, 90, () => false);
+      bands.balance(ownMs, await Promise.all(others));
+      return own;
+    };
+    // Full frames whose top band takes three times the other's (the first of each kind only
+    // warms up), then one as long as the other's.
+    expect(await frame(false, 3)).toEqual([0, 45]);
+    expect(await frame(false, 3)).toEqual([0, 45]);
+    const cut = await frame(false, 1);
+    expect(cut[1]).toBeLessThan(45);
+    // A preview, and the still after it, keep that cut.
+    expect(await frame(true, 1)).toEqual(cut);
+    expect(await frame(false, 1)).toEqual(cut);
+    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+  });
+
   it('asks a band worker for all its band unless it drew those same rows of the frame on the canvas', async () => {
     const asked: Extract<ToBand, { op: 'draw' }>[][] = [[], []];
     const channels = [new MessageChannel(), new MessageChannel()];

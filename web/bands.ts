@@ -198,13 +198,15 @@ export class BandWorkers {
   /** Which worker drew which band of the last frame: [first, rows, worker] (the render worker's own is absent). */
   #last: [number, number, BandWorker][] = [];
   /**
-   * The bands of the next preview and of the next full frame, the render worker's first, each
-   * balanced by the frames of its kind before: antialiasing moves the cost from the triangles to
-   * the samples, so the two split differently.
+   * The bands of the next frame, the render worker's first, balanced by the frames before.
+   * Previews and full frames share them: antialiasing moves the cost from the triangles to the
+   * samples, so each kind alone would split a little differently, but moving the cuts at every
+   * change of kind (each still after a preview) cost both workers a clear and a copy of their
+   * whole band, about 5 ms a band at 1856×1520 on the 2-core machine, more than it saved.
    */
-  #bands = { preview: [] as [number, number][], full: [] as [number, number][] };
-  /** What each row has cost to draw, for previews and for full frames. */
-  #costs = { preview: new RowCosts(0), full: new RowCosts(0) };
+  #bands: [number, number][] = [];
+  /** What each row has cost to draw, learnt from frames of both kinds. */
+  #costs = new RowCosts(0);
   /**
    * Whether a frame of the kind has been drawn at this size: the first takes far longer than the
    * rest (buffers grow, the code warms up) and says nothing of where the drawing is.
@@ -258,14 +260,14 @@ export class BandWorkers {
     const ready = this.#workers.filter((w) => w.draws);
     const count = Math.min(ready.length + 1, height);
     this.#kind = preview ? 'preview' : 'full';
-    const planned = this.#bands[this.#kind];
+    const planned = this.#bands;
     const fits = planned.length === count && planned.reduce((sum, [, rows]) => sum + rows, 0) === height;
-    if (this.#costs[this.#kind].height !== height) {
-      this.#costs[this.#kind] = new RowCosts(height);
-      this.#warm[this.#kind] = false;
+    if (this.#costs.height !== height) {
+      this.#costs = new RowCosts(height);
+      this.#warm = { preview: false, full: false };
     }
     const bands = fits ? planned : splitRows(height, count);
-    this.#bands[this.#kind] = bands;
+    this.#bands = bands;
     const own = bands[0]!;
     this.#last = bands.slice(1).map(([first, rows], i) => [first, rows, ready[i]!]);
     return { own, others: this.#last.map(([first, rows, w]) => w.draw(preview, first, rows, !onCanvas(w.index, first, rows))) };
@@ -281,13 +283,13 @@ export class BandWorkers {
    * worker's, `landed` the band workers' in band order.
    */
   balance(own: number, landed: readonly BandPixels[]): void {
-    const bands = this.#bands[this.#kind];
+    const bands = this.#bands;
     if (landed.length + 1 !== bands.length) return;
     if (!this.#warm[this.#kind]) {
       this.#warm[this.#kind] = true;
       return;
     }
-    this.#bands[this.#kind] = balanceRows(this.#costs[this.#kind], bands, [own, ...landed.map((band) => band.ms)]);
+    this.#bands = balanceRows(this.#costs, bands, [own, ...landed.map((band) => band.ms)]);
   }
 
   /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */
