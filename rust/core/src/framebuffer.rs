@@ -8,6 +8,15 @@
 //! A clear only touches the rectangle drawn since the previous clear when the background is
 //! unchanged, because a full clear at 900×900 costs as much as drawing a simple frame.
 //!
+//! A new or grown buffer is zeroed memory that the system maps only as it is first touched (the
+//! system allocator's fresh pages natively; in the browser, the wasm crate's allocator hands
+//! over the pages `memory.grow` adds without clearing them), and touching a retina frame's
+//! 28 MB (its multisample planes' 112 MB) cost more than drawing it.
+//! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts (and, in planes
+//! that are never shown whole, their colour) not yet cleared, until a triangle first reaches
+//! them and [`FreshRows::reach`] clears them: rows no frame reaches are touched only for the
+//! colour a shown buffer puts on screen.
+//!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
 //! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
 //! rounding tie, so a platform whose `powf` differs in the last bit still builds the same
@@ -125,23 +134,42 @@ pub struct Framebuffer {
     /// The pixels whose colour may have changed since [`Framebuffer::take_changed`] last
     /// said: the page puts only these on its canvas, which keeps the rest.
     changed: Rect,
+    /// For each [`SPAN_ROWS`] rows, whether they are fresh: not cleared since the buffer was
+    /// made or resized (see the module's comment).
+    fresh: Vec<bool>,
+    /// Whether the colour is shown whole, so that a clear fills fresh rows' colour too, rather
+    /// than read only where drawn, as the resolve reads multisample planes.
+    shown: bool,
 }
 
 impl Framebuffer {
-    /// A `width` × `height` buffer of transparent black at the far depth.
+    /// A `width` × `height` buffer of transparent black, every row fresh (its depth and parts
+    /// stand for the far depth and no part until a frame reaches it).
     pub fn new(width: u32, height: u32) -> Framebuffer {
         let n = width as usize * height as usize;
         Framebuffer {
             width,
             height,
+            // Zeroed, so that the system maps the pages only as they are used.
             color: vec![0; n * 4],
-            depth: vec![1.0; n],
-            parts: vec![NO_PART; n],
+            depth: vec![0.0; n],
+            parts: vec![0; n],
             cleared_to: None,
             written: Rect::EMPTY,
             rows: vec![Span::EMPTY; span_count(height)],
             background_row: vec![0; width as usize * 4],
             changed: whole_rect(width, height),
+            fresh: vec![true; span_count(height)],
+            shown: true,
+        }
+    }
+
+    /// [`Framebuffer::new`] for planes whose colour is read only where drawn, as a multisample
+    /// frame's are by the resolve: a clear leaves fresh rows' colour too.
+    pub fn unshown(width: u32, height: u32) -> Framebuffer {
+        Framebuffer {
+            shown: false,
+            ..Framebuffer::new(width, height)
         }
     }
 
@@ -154,11 +182,19 @@ impl Framebuffer {
             return;
         }
         let n = width as usize * height as usize;
+        if n > self.depth.capacity() {
+            // Zeroed anew (the old planes freed first) rather than grown, which would touch
+            // every new sample.
+            (self.color, self.depth, self.parts) = (Vec::new(), Vec::new(), Vec::new());
+            (self.color, self.depth, self.parts) = (vec![0; n * 4], vec![0.0; n], vec![0; n]);
+        }
         self.color.resize(n * 4, 0);
-        self.depth.resize(n, 1.0);
-        self.parts.resize(n, NO_PART);
+        self.depth.resize(n, 0.0);
+        self.parts.resize(n, 0);
         self.background_row.resize(width as usize * 4, 0);
         self.rows.resize(span_count(height), Span::EMPTY);
+        self.fresh.clear();
+        self.fresh.resize(span_count(height), true);
         (self.width, self.height) = (width, height);
         self.cleared_to = None;
         self.written = Rect::EMPTY;
@@ -208,29 +244,49 @@ impl Framebuffer {
         &self.color
     }
 
-    /// z/w per sample in [0, 1], nearer is smaller, row-major, top row first.
+    /// z/w per sample in [0, 1], nearer is smaller, row-major, top row first, in the rows a
+    /// frame has reached since the buffer was made or resized ([`Framebuffer::reached`]); the
+    /// others stand for the far depth, whatever they hold.
     pub fn depth(&self) -> &[f32] {
         &self.depth
     }
 
-    /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first.
-    /// After a multisample resolve, each pixel's part is the one nearest the eye among its
-    /// samples.
+    /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first,
+    /// in the rows a frame has reached ([`Framebuffer::reached`]); the others stand for
+    /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's part is the one nearest the
+    /// eye among its samples.
     pub fn parts(&self) -> &[u16] {
         &self.parts
     }
 
+    /// Whether a frame has reached row `y` since the buffer was made or resized: only there do
+    /// its depth and parts hold what [`Framebuffer::depth`] and [`Framebuffer::parts`] say.
+    pub fn reached(&self, y: u32) -> bool {
+        !self
+            .fresh
+            .get(y as usize / SPAN_ROWS)
+            .copied()
+            .unwrap_or(true)
+    }
+
     /// The part covering sample (x, y); `None` where none does or outside the buffer.
     pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
-        if x >= self.width || y >= self.height {
+        if x >= self.width || y >= self.height || !self.reached(y) {
             return None;
         }
         let part = self.parts[y as usize * self.width as usize + x as usize];
         (part != NO_PART).then_some(part)
     }
 
-    pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16]) {
-        (&mut self.color, &mut self.depth, &mut self.parts)
+    /// The colour, depth and part planes, and their fresh rows, which the rasterizer clears
+    /// as it reaches them.
+    pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16], FreshRows<'_>) {
+        let fresh = FreshRows {
+            fresh: &mut self.fresh,
+            background_row: &self.background_row,
+            row_len: self.width as usize,
+        };
+        (&mut self.color, &mut self.depth, &mut self.parts, fresh)
     }
 
     /// Records that samples inside `rect` were drawn since the last clear.
@@ -337,15 +393,21 @@ impl Framebuffer {
         }
     }
 
-    /// Clears columns `xs` of row `y` to the background row and the far depth.
+    /// Clears columns `xs` of row `y` to the background row and the far depth, leaving what a
+    /// fresh row need not have yet: its depth and parts, and its colour unless it is shown.
     #[inline]
     fn clear_row(&mut self, y: usize, xs: std::ops::Range<usize>) {
         let row = y * self.width as usize;
         let (from, to) = (row + xs.start, row + xs.end);
-        self.depth[from..to].fill(1.0);
-        self.parts[from..to].fill(NO_PART);
-        self.color[from * 4..to * 4]
-            .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
+        let fresh = self.fresh[y / SPAN_ROWS];
+        if !fresh {
+            self.depth[from..to].fill(1.0);
+            self.parts[from..to].fill(NO_PART);
+        }
+        if self.shown || !fresh {
+            self.color[from * 4..to * 4]
+                .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
+        }
     }
 
     /// Averages a multisampled frame down into this one, in linear light: `samples` holds each
@@ -370,6 +432,13 @@ impl Framebuffer {
         let whole = self.start_clear(background);
         self.written = Rect::EMPTY;
         let w = self.width as usize;
+        // The parts of what is drawn are written below.
+        let (color, depth, parts, mut fresh) = self.buffers_mut();
+        for (k, d) in drawn.iter().enumerate() {
+            if !d.is_empty() {
+                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
+            }
+        }
         for y in 0..self.height as usize {
             let k = y / SPAN_ROWS;
             let stale = self.stale_columns(y, whole);
@@ -405,6 +474,50 @@ impl Framebuffer {
             resolve_row(colours.zip(depths).zip(parts).zip(out), tables);
         }
         self.changed.include(self.written);
+    }
+}
+
+/// The fresh rows of planes a frame draws into (see the module's comment), which it clears as
+/// its triangles first reach them.
+pub struct FreshRows<'a> {
+    fresh: &'a mut [bool],
+    /// One row of what the planes are cleared to.
+    background_row: &'a [u8],
+    /// Samples a row of the planes.
+    row_len: usize,
+}
+
+impl FreshRows<'_> {
+    /// No rows fresh: planes cleared whole.
+    #[cfg(test)]
+    pub fn none() -> FreshRows<'static> {
+        FreshRows {
+            fresh: &mut [],
+            background_row: &[],
+            row_len: 0,
+        }
+    }
+
+    /// Clears the [`SPAN_ROWS`] rows `group` of `planes` (colour, depth, parts) if they are
+    /// fresh, before something is drawn there.
+    #[inline]
+    pub fn reach(&mut self, group: usize, planes: (&mut [u8], &mut [f32], &mut [u16])) {
+        if self.fresh.get(group) == Some(&true) {
+            self.clear(group, planes);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn clear(&mut self, group: usize, (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16])) {
+        self.fresh[group] = false;
+        let from = (group * SPAN_ROWS * self.row_len).min(depth.len());
+        let to = ((group + 1) * SPAN_ROWS * self.row_len).min(depth.len());
+        depth[from..to].fill(1.0);
+        parts[from..to].fill(NO_PART);
+        for row in color[from * 4..to * 4].chunks_exact_mut(self.row_len * 4) {
+            row.copy_from_slice(self.background_row);
+        }
     }
 }
 
@@ -616,18 +729,81 @@ mod tests {
         assert_eq!(tables.encode_channel(0.5), 188, "linear 0.5 is sRGB 188");
     }
 
+    impl Framebuffer {
+        /// Clears every fresh row, as a frame that reaches them all does.
+        fn reach_all(&mut self) {
+            let groups = span_count(self.height);
+            let (color, depth, parts, mut fresh) = self.buffers_mut();
+            for k in 0..groups {
+                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
+            }
+        }
+    }
+
     #[test]
     fn clear_fills_every_pixel_and_resets_depth() {
         let mut fb = Framebuffer::new(5, 3);
         fb.clear([1, 2, 3, 4]);
+        fb.reach_all();
         assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
         assert!(fb.depth().iter().all(|&d| d == 1.0));
+        assert!(fb.parts().iter().all(|&p| p == NO_PART));
+    }
+
+    #[test]
+    fn a_new_buffers_rows_stay_untouched_until_a_frame_reaches_them() {
+        let (w, h) = (5, 2 * SPAN_ROWS as u32 + 1);
+        for shown in [true, false] {
+            let mut fb = match shown {
+                true => Framebuffer::new(w, h),
+                false => Framebuffer::unshown(w, h),
+            };
+            fb.clear([1, 2, 3, 4]);
+            // A shown buffer's colour is all background; the rest waits.
+            let background = fb.color().chunks(4).filter(|p| *p == [1, 2, 3, 4]).count();
+            assert_eq!(background, if shown { (w * h) as usize } else { 0 });
+            assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.parts().iter().all(|&p| p == 0));
+            assert!((0..h).all(|y| !fb.reached(y)));
+            assert_eq!(fb.part_at(0, 0), None, "no part where no frame reached");
+            // A triangle reaching row 9 clears rows 8 to 15, colour and all.
+            let (color, depth, parts, mut fresh) = fb.buffers_mut();
+            fresh.reach(1, (color, depth, parts));
+            let row = w as usize * SPAN_ROWS;
+            let cleared = row..2 * row;
+            assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
+            for (i, (&d, &p)) in fb.depth().iter().zip(fb.parts()).enumerate() {
+                let inside = cleared.contains(&i);
+                assert_eq!((d == 1.0, p == NO_PART), (inside, inside), "sample {i}");
+                let c = &fb.color()[i * 4..i * 4 + 4];
+                assert_eq!(c == [1, 2, 3, 4], inside || shown, "sample {i}'s colour");
+            }
+            // Once reached, the clear clears it as ever.
+            fb.depth[row + 2] = 0.5;
+            fb.parts[row + 2] = 7;
+            assert_eq!(fb.part_at(2, SPAN_ROWS as u32), Some(7));
+            fb.mark_written(Rect {
+                x0: 2,
+                y0: SPAN_ROWS as i32,
+                x1: 2,
+                y1: SPAN_ROWS as i32,
+            });
+            fb.clear([1, 2, 3, 4]);
+            assert_eq!(
+                (fb.depth[row + 2], fb.part_at(2, SPAN_ROWS as u32)),
+                (1.0, None)
+            );
+            // A resize makes every row fresh again.
+            fb.resize(w, h - 1);
+            fb.resize(w, h);
+            assert!((0..h).all(|y| !fb.reached(y)));
+        }
     }
 
     #[test]
     fn partial_clear_restores_exactly_what_was_drawn() {
         let mut fb = Framebuffer::new(6, 4);
         fb.clear([9, 9, 9, 255]);
+        fb.reach_all();
         fb.color[(2 * 6 + 3) * 4] = 200;
         fb.depth[2 * 6 + 3] = 0.5;
         fb.mark_written(Rect {
@@ -687,6 +863,8 @@ mod tests {
         // The same background as before the resizes: the clear must not trust what it wrote then.
         fb.clear([9, 9, 9, 255]);
         assert!(fb.color().chunks(4).all(|p| p == [9, 9, 9, 255]));
+        assert!((0..8).all(|y| !fb.reached(y)), "its rows are fresh again");
+        fb.reach_all();
         assert!(fb.depth().iter().all(|&d| d == 1.0));
     }
 
@@ -723,7 +901,9 @@ mod tests {
             block(6, 8, 2, 2),
         ];
         let whole = block(0, w - 1, 0, spans - 1);
-        let mut samples = Framebuffer::new(w as u32 * 4, h as u32);
+        let mut samples = Framebuffer::unshown(w as u32 * 4, h as u32);
+        samples.clear(background);
+        samples.reach_all();
         let (mut partial, mut full) = (
             Framebuffer::new(w as u32, h as u32),
             Framebuffer::new(w as u32, h as u32),
@@ -752,7 +932,16 @@ mod tests {
             partial.resolve_from(&samples, &tables, background, &drawn);
             full.resolve_from(&samples, &tables, background, &whole);
             assert_eq!(partial.color(), full.color(), "frame {n}: colours");
-            assert_eq!(partial.parts(), full.parts(), "frame {n}: parts");
+            // Parts where a frame reached (the whole resolve reaches every row).
+            let reached = |fb: &Framebuffer| -> Vec<u16> {
+                let rows = fb.parts().chunks(w as usize).enumerate();
+                rows.flat_map(|(y, row)| match fb.reached(y as u32) {
+                    true => row.to_vec(),
+                    false => vec![NO_PART; row.len()],
+                })
+                .collect()
+            };
+            assert_eq!(reached(&partial), full.parts(), "frame {n}: parts");
         }
     }
 

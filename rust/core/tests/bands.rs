@@ -34,10 +34,13 @@ fn whole_and_banded<'a>(
         let rows = Rows { first, of: height };
         band.render_rows(drawables(), camera, settings, rows);
         colour.extend_from_slice(band.framebuffer().color());
-        parts.extend_from_slice(band.framebuffer().parts());
+        parts.extend(common::reached_parts(band.framebuffer()));
     }
     let fb = whole.framebuffer();
-    [(fb.color().to_vec(), fb.parts().to_vec()), (colour, parts)]
+    [
+        (fb.color().to_vec(), common::reached_parts(fb)),
+        (colour, parts),
+    ]
 }
 
 fn assert_same(name: &str, width: u32, [whole, banded]: [(Vec<u8>, Vec<u16>); 2]) {
@@ -160,7 +163,7 @@ fn sessions_in_bands_draw_the_whole_session_image() {
         "the bands' pixels differ from the whole image's"
     );
     assert!(
-        fb.parts()
+        common::reached_parts(fb)
             .iter()
             .filter(|&&p| p != myomorph_core::NO_PART)
             .count()

@@ -1,6 +1,8 @@
 //! Properties of whole frames: depth determinism, clipping, culling, buffer reuse, and the
 //! belly's silhouette and lighting against their analytic values.
 
+mod common;
+
 use glam::{Mat4, Vec3};
 use myomorph_core::BellyShape;
 use myomorph_core::Mesh;
@@ -55,7 +57,10 @@ fn drawing_the_same_mesh_twice_gives_identical_depth_and_the_later_colour() {
         once.render([blue], &camera, &settings(shading));
         let mut twice = Renderer::new(96, 96);
         twice.render([red, blue], &camera, &settings(shading));
-        let (d1, d2) = (once.framebuffer().depth(), twice.framebuffer().depth());
+        let (d1, d2) = (
+            common::reached_depth(once.framebuffer()),
+            common::reached_depth(twice.framebuffer()),
+        );
         let depth_diffs = d1
             .iter()
             .zip(d2)
@@ -267,7 +272,10 @@ fn side_on_belly_covers_its_ellipse_and_is_brightest_facing_the_light() {
 
     let px_per_m = size as f64 / height as f64;
     let expected = std::f64::consts::PI * shape.c * px_per_m * shape.a * px_per_m;
-    let count = fb.depth().iter().filter(|&&d| d < 1.0).count() as f64;
+    let count = common::reached_depth(fb)
+        .iter()
+        .filter(|&&d| d < 1.0)
+        .count() as f64;
     let error = (count - expected) / expected;
     assert!(
         error.abs() < 0.02,
@@ -378,7 +386,10 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
             stale, 0,
             "{stale} pixels differ from a fresh render after a frame with {previous:?}"
         );
-        assert_eq!(fresh.framebuffer().depth(), reused.framebuffer().depth());
+        assert_eq!(
+            common::reached_depth(fresh.framebuffer()),
+            common::reached_depth(reused.framebuffer())
+        );
     }
 }
 

@@ -13,6 +13,13 @@ use myomorph_core::glam::Vec3;
 use myomorph_core::{MeshUnits, Session, ViewParams, MAX_DIMENSION};
 use wasm_bindgen::prelude::*;
 
+#[cfg(target_arch = "wasm32")]
+mod fresh_pages;
+
+#[cfg(target_arch = "wasm32")]
+#[global_allocator]
+static ALLOCATOR: fresh_pages::FreshPages = fresh_pages::FreshPages;
+
 fn check_size(width: u32, height: u32) -> Result<(), JsError> {
     if width == 0 || height == 0 || width > MAX_DIMENSION || height > MAX_DIMENSION {
         return Err(JsError::new(&format!(

@@ -15,7 +15,7 @@
 //! exact at that size; larger triangles step three `i64` values.
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
-use crate::framebuffer::{Rect, Span, SPAN_ROWS};
+use crate::framebuffer::{FreshRows, Rect, Span, SPAN_ROWS};
 use crate::simd::{F32x4, I32x4};
 
 /// A vertex after the perspective divide and viewport transform.
@@ -79,6 +79,8 @@ pub struct Target<'a> {
     /// ([`Shade::pixel`]), as multisampling does; otherwise the planes are rows of samples and
     /// every sample is shaded.
     pub multisample: bool,
+    /// The planes' rows not cleared yet, which [`Target::mark`] clears as triangles reach them.
+    pub fresh: FreshRows<'a>,
 }
 
 /// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
@@ -169,8 +171,11 @@ impl Target<'_> {
         let (x0, x1) = (rect.x0 >> shift, rect.x1 >> shift);
         let first = (rect.y0 >> shift) as u32 as usize / SPAN_ROWS;
         let last = (rect.y1 >> shift) as u32 as usize / SPAN_ROWS;
-        for span in self.rows.iter_mut().take(last + 1).skip(first) {
+        let rows = self.rows.iter_mut().enumerate().take(last + 1).skip(first);
+        for (k, span) in rows {
             span.include(x0, x1);
+            let planes = (&mut *self.color, &mut *self.depth, &mut *self.parts);
+            self.fresh.reach(k, planes);
         }
     }
 
@@ -770,6 +775,7 @@ mod tests {
             part: 0,
             rows: &mut [],
             multisample: false,
+            fresh: FreshRows::none(),
         };
         let (edges, plane) = set_up(v, area, bounds, true);
         let mut out = Vec::new();
@@ -869,6 +875,7 @@ mod tests {
             part: 7,
             rows: &mut [],
             multisample: true,
+            fresh: FreshRows::none(),
         };
         let mut out = Vec::new();
         if let Some(b) = sample_bounds(v, 2 * size, 2 * size) {
@@ -923,6 +930,7 @@ mod tests {
             part: 0,
             rows: &mut [],
             multisample: false,
+            fresh: FreshRows::none(),
         };
         for t in triangles {
             fill_triangle(&mut target, t, false, |f: &Fragment| {
@@ -966,6 +974,7 @@ mod tests {
             part: 0,
             rows: &mut [],
             multisample: false,
+            fresh: FreshRows::none(),
         };
         assert_eq!(
             fill_triangle(&mut target, &[a, b, c], false, |_: &Fragment| [1; 4]),
@@ -1014,6 +1023,7 @@ mod tests {
             part: 0,
             rows: &mut [],
             multisample: false,
+            fresh: FreshRows::none(),
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {
             let (b1, b2) = frag.perspective(&sv);

@@ -192,7 +192,7 @@ impl Renderer {
         let (width, height) = clamp_size(width, height);
         Renderer {
             framebuffer: Framebuffer::new(width, height),
-            samples: Framebuffer::new(0, 0),
+            samples: Framebuffer::unshown(0, 0),
             tables: SrgbTables::new(),
             scratch: Scratch::default(),
             stats: RenderStats::default(),
@@ -301,7 +301,7 @@ impl Renderer {
         let mut drawn = std::mem::take(&mut scratch.drawn);
         drawn.clear();
         drawn.resize(span_count(height / factor), Span::EMPTY);
-        let (color, depth, parts) = target_fb.buffers_mut();
+        let (color, depth, parts, fresh) = target_fb.buffers_mut();
         let mut target = Target {
             width,
             height,
@@ -311,6 +311,7 @@ impl Renderer {
             part: NO_PART,
             rows: &mut drawn,
             multisample: settings.antialias,
+            fresh,
         };
         for d in drawables {
             target.part = d.part;

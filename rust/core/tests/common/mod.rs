@@ -186,3 +186,24 @@ pub fn arm_animation(kind: ContractionKind, frames: usize, depth: u32, duration:
     };
     Animation::new(&model, settings).unwrap()
 }
+
+/// The rows of `plane` (one of `fb`'s, a value a sample) as the frame has them: where no frame
+/// has reached since `fb` was made or resized, `unreached` (what such rows stand for).
+fn reached_rows<T: Copy>(fb: &Framebuffer, plane: &[T], unreached: T) -> Vec<T> {
+    let rows = plane.chunks(fb.width() as usize).enumerate();
+    rows.flat_map(|(y, row)| match fb.reached(y as u32) {
+        true => row.to_vec(),
+        false => vec![unreached; row.len()],
+    })
+    .collect()
+}
+
+/// `fb`'s part plane, [`myomorph_core::NO_PART`] in the rows no frame reached.
+pub fn reached_parts(fb: &Framebuffer) -> Vec<u16> {
+    reached_rows(fb, fb.parts(), myomorph_core::NO_PART)
+}
+
+/// `fb`'s depth plane, the far depth in the rows no frame reached.
+pub fn reached_depth(fb: &Framebuffer) -> Vec<f32> {
+    reached_rows(fb, fb.depth(), 1.0)
+}
