@@ -13,9 +13,10 @@
 //! over the pages `memory.grow` adds without clearing them), and touching a retina frame's
 //! 28 MB (its multisample planes' 112 MB) cost more than drawing it.
 //! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts (and, in planes
-//! that are never shown whole, their colour) not yet cleared, until a triangle first reaches
-//! them and [`FreshRows::reach`] clears them: rows no frame reaches are touched only for the
-//! colour a shown buffer puts on screen.
+//! that are never shown whole, their colour) not yet cleared through the first frame drawn in
+//! it, which clears only the rows its drawables' bounds reach ([`FreshRows::reach`]); the next
+//! frame clears the rest. So a new buffer's first frame touches only the colour a shown buffer
+//! puts on screen and the rows it draws in.
 //!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
 //! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
@@ -137,6 +138,8 @@ pub struct Framebuffer {
     /// For each [`SPAN_ROWS`] rows, whether they are fresh: not cleared since the buffer was
     /// made or resized (see the module's comment).
     fresh: Vec<bool>,
+    /// Whether a frame has drawn in this buffer since its rows became fresh.
+    drawn_fresh: bool,
     /// Whether the colour is shown whole, so that a clear fills fresh rows' colour too, rather
     /// than read only where drawn, as the resolve reads multisample planes.
     shown: bool,
@@ -160,6 +163,7 @@ impl Framebuffer {
             background_row: vec![0; width as usize * 4],
             changed: whole_rect(width, height),
             fresh: vec![true; span_count(height)],
+            drawn_fresh: false,
             shown: true,
         }
     }
@@ -195,6 +199,7 @@ impl Framebuffer {
         self.rows.resize(span_count(height), Span::EMPTY);
         self.fresh.clear();
         self.fresh.resize(span_count(height), true);
+        self.drawn_fresh = false;
         (self.width, self.height) = (width, height);
         self.cleared_to = None;
         self.written = Rect::EMPTY;
@@ -278,14 +283,22 @@ impl Framebuffer {
         (part != NO_PART).then_some(part)
     }
 
-    /// The colour, depth and part planes, and their fresh rows, which the rasterizer clears
-    /// as it reaches them.
+    /// The colour, depth and part planes for a frame to draw in, and their fresh rows, which it
+    /// clears as it reaches them. Rows stay fresh for one frame: the frame after it clears those
+    /// its first did not reach, so that no later frame has to find out where its drawables reach
+    /// (a pass over their vertices, 4% of the arm's frame).
     pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16], FreshRows<'_>) {
-        let fresh = FreshRows {
+        let mut fresh = FreshRows {
+            left: self.fresh.iter().filter(|&&f| f).count(),
             fresh: &mut self.fresh,
             background_row: &self.background_row,
             row_len: self.width as usize,
         };
+        if std::mem::replace(&mut self.drawn_fresh, true) {
+            for k in 0..fresh.fresh.len() {
+                fresh.reach(k, (&mut self.color, &mut self.depth, &mut self.parts));
+            }
+        }
         (&mut self.color, &mut self.depth, &mut self.parts, fresh)
     }
 
@@ -477,10 +490,12 @@ impl Framebuffer {
     }
 }
 
-/// The fresh rows of planes a frame draws into (see the module's comment), which it clears as
-/// its triangles first reach them.
+/// The fresh rows of planes a frame draws into (see the module's comment), which it clears
+/// where each drawable's bounds reach before it is drawn.
 pub struct FreshRows<'a> {
     fresh: &'a mut [bool],
+    /// How many of `fresh` are.
+    left: usize,
     /// One row of what the planes are cleared to.
     background_row: &'a [u8],
     /// Samples a row of the planes.
@@ -493,9 +508,16 @@ impl FreshRows<'_> {
     pub fn none() -> FreshRows<'static> {
         FreshRows {
             fresh: &mut [],
+            left: 0,
             background_row: &[],
             row_len: 0,
         }
+    }
+
+    /// Whether any row is fresh.
+    #[inline]
+    pub fn any(&self) -> bool {
+        self.left > 0
     }
 
     /// Clears the [`SPAN_ROWS`] rows `group` of `planes` (colour, depth, parts) if they are
@@ -511,6 +533,7 @@ impl FreshRows<'_> {
     #[inline(never)]
     fn clear(&mut self, group: usize, (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16])) {
         self.fresh[group] = false;
+        self.left -= 1;
         let from = (group * SPAN_ROWS * self.row_len).min(depth.len());
         let to = ((group + 1) * SPAN_ROWS * self.row_len).min(depth.len());
         depth[from..to].fill(1.0);
@@ -792,6 +815,13 @@ mod tests {
                 (fb.depth[row + 2], fb.part_at(2, SPAN_ROWS as u32)),
                 (1.0, None)
             );
+            // The next frame clears the rows the first did not reach.
+            let _ = fb.buffers_mut();
+            assert!((0..h).all(|y| fb.reached(y)));
+            assert!(
+                fb.depth().iter().all(|&d| d == 1.0) && fb.parts().iter().all(|&p| p == NO_PART)
+            );
+            assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
             // A resize makes every row fresh again.
             fb.resize(w, h - 1);
             fb.resize(w, h);

@@ -79,7 +79,8 @@ pub struct Target<'a> {
     /// ([`Shade::pixel`]), as multisampling does; otherwise the planes are rows of samples and
     /// every sample is shaded.
     pub multisample: bool,
-    /// The planes' rows not cleared yet, which [`Target::mark`] clears as triangles reach them.
+    /// The planes' rows not cleared yet, which [`Target::reach_rows`] clears before a drawable
+    /// is drawn there.
     pub fresh: FreshRows<'a>,
 }
 
@@ -163,6 +164,24 @@ pub fn masked_samples(first: usize, mask: u8) -> impl Iterator<Item = usize> {
 }
 
 impl Target<'_> {
+    /// Clears the fresh rows (see [`FreshRows`]) among sample rows `y0` to `y1` (clamped to the
+    /// target), before anything is drawn there.
+    pub fn reach_rows(&mut self, y0: i32, y1: i32) {
+        if !self.fresh.any() {
+            return;
+        }
+        let shift = self.multisample as i32;
+        let last = (self.height as i32 >> shift) - 1;
+        let (a, b) = ((y0 >> shift).clamp(0, last), (y1 >> shift).clamp(0, last));
+        if last < 0 || a > b {
+            return;
+        }
+        for k in a as usize / SPAN_ROWS..=b as usize / SPAN_ROWS {
+            let planes = (&mut *self.color, &mut *self.depth, &mut *self.parts);
+            self.fresh.reach(k, planes);
+        }
+    }
+
     /// Records that samples in `rect` (clamped to the target) may be written.
     #[inline]
     pub fn mark(&mut self, rect: Rect) {
@@ -171,11 +190,8 @@ impl Target<'_> {
         let (x0, x1) = (rect.x0 >> shift, rect.x1 >> shift);
         let first = (rect.y0 >> shift) as u32 as usize / SPAN_ROWS;
         let last = (rect.y1 >> shift) as u32 as usize / SPAN_ROWS;
-        let rows = self.rows.iter_mut().enumerate().take(last + 1).skip(first);
-        for (k, span) in rows {
+        for span in self.rows.iter_mut().take(last + 1).skip(first) {
             span.include(x0, x1);
-            let planes = (&mut *self.color, &mut *self.depth, &mut *self.parts);
-            self.fresh.reach(k, planes);
         }
     }
 

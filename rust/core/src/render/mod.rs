@@ -339,21 +339,15 @@ impl Renderer {
     }
 }
 
-/// Whether a drawable lies wholly above or below the rows a target of `rows` sample rows holds,
-/// when that is a band of a taller image: its bounding box is in front of the eye and projects
-/// outside them. Then nothing of it can show there, and the band skips its vertices and
-/// triangles, which are most of the work in a frame of small triangles. Conservative by a sample,
-/// so a band still draws every pixel of its rows that the whole image has.
-fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
-    let (top, bottom) = (frame.first_row as f32, (frame.first_row + rows) as f32);
-    if top <= 0.0 && bottom >= frame.height {
-        return false;
-    }
+/// The sample rows of the whole image that a drawable's bounding box projects to, least and
+/// greatest (not clamped to the image): `None` where it may reach any row (a corner behind or
+/// beside the eye, or not finite); rows past each other where it has no vertex.
+fn rows_reached(positions: &[Vec3], frame: &FrameConstants) -> Option<(f32, f32)> {
     let Some((lo, hi)) = bounds_of(positions) else {
-        return false;
+        return Some((f32::INFINITY, f32::NEG_INFINITY));
     };
     if !(lo.is_finite() && hi.is_finite()) {
-        return false;
+        return None;
     }
     let to_clip = frame.view_proj * frame.model;
     let (mut min_y, mut max_y) = (f32::INFINITY, f32::NEG_INFINITY);
@@ -365,14 +359,51 @@ fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
             pick(4, lo.z, hi.z),
         );
         let clip = to_clip * p.extend(1.0);
-        // Behind or beside the eye, or not finite: the box may reach any row.
         if clip.w.is_nan() || clip.w <= 1e-6 {
-            return false;
+            return None;
         }
         let y = (0.5 - 0.5 * clip.y / clip.w) * frame.height;
         (min_y, max_y) = (min_y.min(y), max_y.max(y));
     }
-    max_y < top - 1.0 || min_y > bottom + 1.0
+    Some((min_y, max_y))
+}
+
+/// Whether a drawable lies wholly above or below the rows a target of `rows` sample rows holds,
+/// when that is a band of a taller image: its bounding box is in front of the eye and projects
+/// outside them. Then nothing of it can show there, and the band skips its vertices and
+/// triangles, which are most of the work in a frame of small triangles. Conservative by a sample,
+/// so a band still draws every pixel of its rows that the whole image has.
+fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
+    let (top, bottom) = (frame.first_row as f32, (frame.first_row + rows) as f32);
+    if top <= 0.0 && bottom >= frame.height {
+        return false;
+    }
+    match rows_reached(positions, frame) {
+        Some((min_y, max_y)) if min_y <= max_y => max_y < top - 1.0 || min_y > bottom + 1.0,
+        _ => false,
+    }
+}
+
+/// Clears the target's fresh rows (see [`FreshRows`]) that a drawable may reach, before it is
+/// drawn: those its bounding box projects to, a sample more each way, or all of them.
+///
+/// [`FreshRows`]: crate::framebuffer::FreshRows
+fn reach_rows_of(positions: &[Vec3], frame: &FrameConstants, target: &mut Target) {
+    if !target.fresh.any() {
+        return;
+    }
+    let band = frame.first_row as f32;
+    match rows_reached(positions, frame) {
+        Some((min_y, max_y)) if min_y <= max_y => {
+            let clamp = |y: f32| y.clamp(-1.0, target.height as f32 + 1.0) as i32;
+            target.reach_rows(
+                clamp((min_y - band).floor() - 1.0),
+                clamp((max_y - band).ceil() + 1.0),
+            );
+        }
+        Some(_) => {}
+        None => target.reach_rows(0, target.height as i32 - 1),
+    }
 }
 
 fn clamp_size(width: u32, height: u32) -> (u32, u32) {
@@ -396,6 +427,7 @@ fn draw(
     if misses_band(d.positions, frame, target.height) {
         return;
     }
+    reach_rows_of(d.positions, frame, target);
     let Scratch {
         world,
         normals,

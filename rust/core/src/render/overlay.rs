@@ -71,6 +71,7 @@ pub(super) fn draw_light_markers(
             ((cy + radius).ceil() as i32 - band).min(h - 1),
         );
         if x0 <= x1 && y0 <= y1 {
+            target.reach_rows(y0, y1);
             target.mark(Rect { x0, y0, x1, y1 });
         }
         for y in y0..=y1 {
