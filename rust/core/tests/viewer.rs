@@ -754,17 +754,20 @@ fn draws_it_all(viewer: &mut Session, (width, height): (i32, i32), what: &str) {
     );
 }
 
+/// A 160×120 session of the arm (its biceps two-bellied, whose union volume is measured) that
+/// measures the bellies' volumes or not, and the camera that frames it.
+fn arm_measuring(volumes: bool) -> (Session, [f32; 6]) {
+    let mut viewer = Session::new(160, 120);
+    viewer.set_volumes(volumes);
+    let summary = viewer.use_preset("arm").unwrap();
+    (viewer, summary.view)
+}
+
 #[test]
 fn a_session_without_volumes_draws_the_same_frames_and_reads_all_but_the_volumes() {
     // A band worker's session: the arm (two-bellied biceps, whose union volume is measured)
     // over several frames and after a change of depth.
-    let open = |volumes: bool| {
-        let mut viewer = Session::new(160, 120);
-        viewer.set_volumes(volumes);
-        let summary = viewer.use_preset("arm").unwrap();
-        (viewer, summary.view)
-    };
-    let ((mut with, cam), (mut without, _)) = (open(true), open(false));
+    let ((mut with, cam), (mut without, _)) = (arm_measuring(true), arm_measuring(false));
     for (frame, depth) in [(0, 3), (4, 3), (9, 3), (9, 4)] {
         let params = ViewParams {
             cam,
@@ -814,13 +817,7 @@ fn a_session_without_volumes_draws_the_same_frames_and_reads_all_but_the_volumes
 fn volumes_measured_after_the_frame_read_as_though_measured_with_it() {
     // The page's first frame: posed and drawn without volumes, measured once it is on screen,
     // without posing again; the next frames measure as a session that always did.
-    let open = |volumes: bool| {
-        let mut viewer = Session::new(160, 120);
-        viewer.set_volumes(volumes);
-        let summary = viewer.use_preset("arm").unwrap();
-        (viewer, summary.view)
-    };
-    let ((mut with, cam), (mut later, _)) = (open(true), open(false));
+    let ((mut with, cam), (mut later, _)) = (arm_measuring(true), arm_measuring(false));
     let at = |frame, depth| ViewParams {
         cam,
         frame,
