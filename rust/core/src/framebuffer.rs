@@ -258,8 +258,8 @@ impl Framebuffer {
 
     /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first,
     /// in the rows a frame has reached ([`Framebuffer::reached`]); the others stand for
-    /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's part is the one nearest the
-    /// eye among its samples.
+    /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's part is the
+    /// one nearest the eye among its samples.
     pub fn parts(&self) -> &[u16] {
         &self.parts
     }
@@ -295,9 +295,7 @@ impl Framebuffer {
             row_len: self.width as usize,
         };
         if std::mem::replace(&mut self.drawn_fresh, true) {
-            for k in 0..fresh.fresh.len() {
-                fresh.reach(k, (&mut self.color, &mut self.depth, &mut self.parts));
-            }
+            fresh.reach_all((&mut self.color, &mut self.depth, &mut self.parts));
         }
         (&mut self.color, &mut self.depth, &mut self.parts, fresh)
     }
@@ -491,7 +489,7 @@ impl Framebuffer {
 }
 
 /// The fresh rows of planes a frame draws into (see the module's comment), which it clears
-/// where each drawable's bounds reach before it is drawn.
+/// where each drawable's bounds reach before it is drawn (and the resolve where it writes).
 pub struct FreshRows<'a> {
     fresh: &'a mut [bool],
     /// How many of `fresh` are.
@@ -526,6 +524,13 @@ impl FreshRows<'_> {
     pub fn reach(&mut self, group: usize, planes: (&mut [u8], &mut [f32], &mut [u16])) {
         if self.fresh.get(group) == Some(&true) {
             self.clear(group, planes);
+        }
+    }
+
+    /// Clears every fresh row of `planes`.
+    pub fn reach_all(&mut self, (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16])) {
+        for k in 0..self.fresh.len() {
+            self.reach(k, (&mut *color, &mut *depth, &mut *parts));
         }
     }
 
@@ -755,11 +760,8 @@ mod tests {
     impl Framebuffer {
         /// Clears every fresh row, as a frame that reaches them all does.
         fn reach_all(&mut self) {
-            let groups = span_count(self.height);
             let (color, depth, parts, mut fresh) = self.buffers_mut();
-            for k in 0..groups {
-                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
-            }
+            fresh.reach_all((color, depth, parts));
         }
     }
 
@@ -774,7 +776,7 @@ mod tests {
     }
 
     #[test]
-    fn a_new_buffers_rows_stay_untouched_until_a_frame_reaches_them() {
+    fn a_new_buffers_rows_stay_untouched_until_a_frame_reaches_them_or_the_next_frame() {
         let (w, h) = (5, 2 * SPAN_ROWS as u32 + 1);
         for shown in [true, false] {
             let mut fb = match shown {
@@ -788,7 +790,7 @@ mod tests {
             assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.parts().iter().all(|&p| p == 0));
             assert!((0..h).all(|y| !fb.reached(y)));
             assert_eq!(fb.part_at(0, 0), None, "no part where no frame reached");
-            // A triangle reaching row 9 clears rows 8 to 15, colour and all.
+            // A drawable reaching row 9 clears rows 8 to 15, colour and all.
             let (color, depth, parts, mut fresh) = fb.buffers_mut();
             fresh.reach(1, (color, depth, parts));
             let row = w as usize * SPAN_ROWS;

@@ -171,9 +171,9 @@ impl Target<'_> {
             return;
         }
         let shift = self.multisample as i32;
-        let last = (self.height as i32 >> shift) - 1;
+        let last = ((self.height as i32 >> shift) - 1).max(0);
         let (a, b) = ((y0 >> shift).clamp(0, last), (y1 >> shift).clamp(0, last));
-        if last < 0 || a > b {
+        if a > b {
             return;
         }
         for k in a as usize / SPAN_ROWS..=b as usize / SPAN_ROWS {

@@ -394,13 +394,11 @@ fn reach_rows_of(positions: &[Vec3], frame: &FrameConstants, target: &mut Target
     }
     let band = frame.first_row as f32;
     match rows_reached(positions, frame) {
-        Some((min_y, max_y)) if min_y <= max_y => {
-            let clamp = |y: f32| y.clamp(-1.0, target.height as f32 + 1.0) as i32;
-            target.reach_rows(
-                clamp((min_y - band).floor() - 1.0),
-                clamp((max_y - band).ceil() + 1.0),
-            );
-        }
+        // The casts saturate, and the target clamps to its rows.
+        Some((min_y, max_y)) if min_y <= max_y => target.reach_rows(
+            ((min_y - band).floor() - 1.0) as i32,
+            ((max_y - band).ceil() + 1.0) as i32,
+        ),
         Some(_) => {}
         None => target.reach_rows(0, target.height as i32 - 1),
     }
