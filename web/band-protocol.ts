@@ -37,7 +37,8 @@ export type ToBand =
   | { op: 'contracted'; name: string; bytes: Uint8Array }
   /**
    * Draw rows `first` to `first + rows` of the image. `pixels` hands back the buffer of this worker's
-   * previous band, for it to draw into again, so that steady drawing allocates nothing. `whole`:
+   * previous band, for it to draw into again, so that drawing allocates nothing while the image
+   * keeps its size, wherever the cuts move ([bandBuffer]). `whole`:
    * the canvas does not hold this worker's last frame in these rows (the bands moved), so all of
    * the band is needed, not only what changed since that frame.
    */
@@ -62,10 +63,22 @@ export type FromBand =
   | { op: 'failed'; error: string }
   /**
    * `ms`: how long the viewer took to draw the band, for balancing the next frame's bands.
-   * `changed`: the rectangle of the band, [x, y, width, height] in its own rows, that `pixels`
-   * holds anew (what changed since the worker's last frame, or all of it when asked `whole`);
-   * outside it `pixels` holds what the canvas already shows.
+   * `pixels`: the band's rows, from the buffer's start, a row the image's width × 4 bytes long
+   * (the buffer may be longer). `changed`: the rectangle of the band, [x, y, width, height] in
+   * its own rows, that they hold anew (what changed since the worker's last frame, or all of it
+   * when asked `whole`); outside it they hold nothing the canvas needs.
    */
   | { op: 'drawn'; id: number; first: number; rows: number; pixels: ArrayBuffer; changed: Changed; ms: number }
   | { op: 'picked'; id: number; part: number }
   | { op: 'error'; id: number | null; error: string };
+
+/**
+ * The buffer a band worker copies a band of `bytes` into: `spare`, the buffer of its last band
+ * handed back, when that is large enough, else a new one with room for the whole image (`room`
+ * bytes), so that cuts that move, as balancing moves them, keep the buffer. A new buffer's pages
+ * are made as they are first written, which at 1856×1520 made copying a band of half the image
+ * 4–5 ms instead of 0.5.
+ */
+export function bandBuffer(spare: ArrayBuffer | null, bytes: number, room: number): ArrayBuffer {
+  return spare && spare.byteLength >= bytes ? spare : new ArrayBuffer(Math.max(bytes, room));
+}

@@ -5,7 +5,7 @@
 
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { errorMessage } from './errors';
-import { takeChanged, type FromBand, type ToBand } from './band-protocol';
+import { bandBuffer, takeChanged, type FromBand, type ToBand } from './band-protocol';
 import type { FromWorker } from './render-protocol';
 import { loadWasm, type LoadedWasm } from './wasm-build';
 import { everyLookFrom, warmUp } from './warm-up';
@@ -68,7 +68,7 @@ class Band {
     const changed = takeChanged(viewer, whole);
     const width = viewer.width();
     const frame = new Uint8Array(this.#wasm.memory.buffer, viewer.framePtr(), viewer.frameLen());
-    const out = pixels && pixels.byteLength === frame.length ? pixels : new ArrayBuffer(frame.length);
+    const out = bandBuffer(pixels, frame.length, width * viewer.height() * 4);
     // The changed rows only: outside them the canvas keeps what it shows.
     const [from, to] = [changed[1] * width * 4, (changed[1] + changed[3]) * width * 4];
     if (changed[2] > 0) new Uint8Array(out, from, to - from).set(frame.subarray(from, to));

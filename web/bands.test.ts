@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { BALANCED, balanceRows, BandWorkers, MIN_BAND_ROWS, RowCosts, splitRows } from './bands';
-import type { FromBand, ToBand } from './band-protocol';
+import { bandBuffer, type FromBand, type ToBand } from './band-protocol';
 
 /** Each band's time if drawing row y costs `cost(y)`. */
 function times(bands: [number, number][], cost: (y: number) => number): number[] {
@@ -77,6 +77,23 @@ describe('balanceRows', () => {
       const cost = (y: number): number => (Math.floor(y / 25) === costly ? 1000 : 1e-6);
       settle(100, 4, cost, 6);
     }
+  });
+});
+
+describe('bandBuffer', () => {
+  it('keeps the buffer handed back while a band fits in it, however its cut moved', () => {
+    const spare = new ArrayBuffer(4 * 10 * 90);
+    expect(bandBuffer(spare, 4 * 10 * 30, 4 * 10 * 90)).toBe(spare);
+    expect(bandBuffer(spare, 4 * 10 * 90, 4 * 10 * 90)).toBe(spare);
+  });
+
+  it('makes a buffer with room for the whole image when there is none or it is too small', () => {
+    expect(bandBuffer(null, 4 * 10 * 30, 4 * 10 * 90).byteLength).toBe(4 * 10 * 90);
+    // The image grew past the buffer: room for the whole new one.
+    const small = new ArrayBuffer(4 * 10 * 90);
+    const grown = bandBuffer(small, 4 * 12 * 80, 4 * 12 * 100);
+    expect(grown).not.toBe(small);
+    expect(grown.byteLength).toBe(4 * 12 * 100);
   });
 });
 

@@ -97,7 +97,8 @@ export interface BandPixels {
   worker: number;
   first: number;
   rows: number;
-  pixels: Uint8ClampedArray<ArrayBuffer>;
+  /** The band's rows from its start, each the image's width × 4 bytes (it may hold more). */
+  pixels: ArrayBuffer;
   /** What `pixels` holds anew, in the band's rows; the canvas already shows the rest. */
   changed: Changed;
   /** How long the band worker took to draw them (ms). */
@@ -171,12 +172,12 @@ class BandWorker {
     const reply = await this.#ask({ op: 'draw', id: this.#nextId++, preview, first, rows, whole, pixels }, pixels ? [pixels] : []);
     if (reply.op !== 'drawn') throw new Error('a band worker answered a frame with something else');
     const { first: at, rows: of, changed, ms } = reply;
-    return { worker: this.index, first: at, rows: of, pixels: new Uint8ClampedArray(reply.pixels), changed, ms };
+    return { worker: this.index, first: at, rows: of, pixels: reply.pixels, changed, ms };
   }
 
   /** Takes back a band's buffer once its pixels are on the canvas. */
   recycle(band: BandPixels): void {
-    this.#spare = band.pixels.buffer;
+    this.#spare = band.pixels;
   }
 
   async pick(x: number, y: number): Promise<number> {

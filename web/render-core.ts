@@ -240,7 +240,9 @@ export class RenderCore implements Renderer {
     const drawn = new Set([drewRows(0, first, rows)]);
     const landed = bands ? await Promise.all(bands.others) : [];
     for (const band of landed) {
-      this.#put(new ImageData(band.pixels, viewer.width(), band.rows), band.first, band.changed);
+      const width = viewer.width();
+      const pixels = new Uint8ClampedArray(band.pixels, 0, width * band.rows * 4);
+      this.#put(new ImageData(pixels, width, band.rows), band.first, band.changed);
       drawn.add(drewRows(band.worker, band.first, band.rows));
       this.#bands?.recycle(band);
     }
