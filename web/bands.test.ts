@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { BALANCED, balanceRows, BandWorkers, MIN_BAND_ROWS, RowCosts, splitRows } from './bands';
+import { BALANCED, balanceRows, BandWorkers, EMPTY_ROW_WORK, estimatedWork, MIN_BAND_ROWS, RowCosts, splitRows } from './bands';
 import { bandBuffer, type FromBand, type ToBand } from './band-protocol';
 
 /** Each band's time if drawing row y costs `cost(y)`. */
@@ -72,11 +72,47 @@ describe('balanceRows', () => {
     expect(Math.max(...ratios.slice(-4)), `slowest over fastest, frame by frame: ${ratios.map((r) => r.toFixed(2))}`).toBeLessThanOrEqual(BALANCED);
   });
 
+  it('keeps the cut in the drawing when told where the triangles are, and settles there', () => {
+    // The arm across the middle of a retina canvas, rows 600 to 920, its upper rows costing
+    // twice the lower per triangle; the renderer's estimate spreads its triangles evenly.
+    const cost = (y: number): number => (y >= 600 && y < 760 ? 2 : y >= 760 && y < 920 ? 1 : 0.01);
+    const triangles = Float32Array.from({ length: 1520 }, (_, y) => (y >= 600 && y < 920 ? 400 : 0));
+    const costs = new RowCosts(1520);
+    let bands = splitRows(1520, 2);
+    // The first frame's render worker took three times as long as it should have (a busy core).
+    const first = times(bands, cost);
+    const ratios: number[] = [];
+    for (let frame = 0; frame < 6; frame++) {
+      const spent = frame === 0 ? [3 * first[0]!, first[1]!] : times(bands, cost);
+      bands = balanceRows(costs, bands, spent, triangles);
+      covers(bands, 1520);
+      // The cut moves within the drawing, never past it to leave a band with nothing drawn.
+      expect(bands[1]![0], `frame ${frame}`).toBeGreaterThan(600);
+      expect(bands[1]![0], `frame ${frame}`).toBeLessThan(920);
+      const next = times(bands, cost);
+      ratios.push(Math.max(...next) / Math.min(...next));
+    }
+    expect(Math.max(...ratios.slice(-3)), `slowest over fastest, frame by frame: ${ratios.map((r) => r.toFixed(2))}`).toBeLessThanOrEqual(BALANCED);
+  });
+
   it('leaves every band its fewest rows, however costly its rows', () => {
     for (const costly of [0, 1, 3]) {
       const cost = (y: number): number => (Math.floor(y / 25) === costly ? 1000 : 1e-6);
       settle(100, 4, cost, 6);
     }
+  });
+});
+
+describe('estimatedWork', () => {
+  it('is the triangles of each row, plus a share of the average for rows with nothing drawn', () => {
+    const work = estimatedWork([0, 30, 10, 0]);
+    const floor = EMPTY_ROW_WORK * 10;
+    expect([...work]).toEqual([floor, 30 + floor, 10 + floor, floor]);
+  });
+
+  it('weighs rows evenly when nothing is drawn, and reads values that are not counts as none', () => {
+    expect([...estimatedWork([0, 0, 0])]).toEqual([1, 1, 1]);
+    expect([...estimatedWork([NaN, -4, Infinity])]).toEqual([1, 1, 1]);
   });
 });
 

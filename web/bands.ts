@@ -49,10 +49,18 @@ export class RowCosts {
     return this.#cost.length;
   }
 
-  /** Learns from one frame: `bands` ([first, rows], covering the image in order) took `ms`. */
-  learn(bands: readonly [number, number][], ms: readonly number[]): void {
+  /**
+   * Learns from one frame: `bands` ([first, rows], covering the image in order) took `ms`.
+   * `work`, where it is given (a value a row of the image), says where the frame's drawing lay:
+   * the triangles the renderer estimated in each row ([estimatedWork]). A band's time is then
+   * shared among its rows in proportion to that, and every earlier frame is forgotten; without
+   * it, in proportion to what the rows were thought to cost.
+   */
+  learn(bands: readonly [number, number][], ms: readonly number[], work?: ArrayLike<number>): void {
+    const weights = work && work.length === this.height ? estimatedWork(work) : null;
     bands.forEach(([first, rows], i) => {
       const row = this.#cost.subarray(first, first + rows);
+      if (weights) row.set(weights.subarray(first, first + rows));
       const thought = row.reduce((sum, c) => sum + c, 0);
       const took = Math.max(ms[i] ?? 0, 1e-3);
       if (thought > 0) for (let y = 0; y < row.length; y++) row[y] = (row[y]! * took) / thought;
@@ -81,11 +89,32 @@ export class RowCosts {
 }
 
 /**
- * The bands to draw next: `bands` as they are while their times `ms` are within BALANCED of each
- * other, else a new split of what `costs` has learnt from them.
+ * What a row with nothing drawn in it weighs beside one of the image's average work: it is still
+ * cleared, resolved and put.
  */
-export function balanceRows(costs: RowCosts, bands: readonly [number, number][], ms: readonly number[]): [number, number][] {
-  costs.learn(bands, ms);
+export const EMPTY_ROW_WORK = 0.1;
+
+/**
+ * The work of each row, from the triangles the renderer estimated there (`triangles`, a value a
+ * row): those, plus EMPTY_ROW_WORK of the average for what every row costs. A frame's triangles
+ * are most of its cost in the bands' rows; shared by them rather than evenly over a band, a
+ * band's time no longer moves a cut across the drawing and back (with the arm in the middle
+ * rows, an even share took a cut from 760 of 1520 rows to 544, which left the render worker's
+ * band empty, then to 872, which left the other's).
+ */
+export function estimatedWork(triangles: ArrayLike<number>): Float64Array {
+  const work = Float64Array.from(triangles, (t) => (Number.isFinite(t) && t > 0 ? t : 0));
+  const floor = EMPTY_ROW_WORK * (work.reduce((sum, t) => sum + t, 0) / Math.max(work.length, 1)) || 1;
+  return work.map((t) => t + floor);
+}
+
+/**
+ * The bands to draw next: `bands` as they are while their times `ms` are within BALANCED of each
+ * other, else a new split of what `costs` has learnt from them (and from `work`, where the frame
+ * lay: see [RowCosts.learn]).
+ */
+export function balanceRows(costs: RowCosts, bands: readonly [number, number][], ms: readonly number[], work?: ArrayLike<number>): [number, number][] {
+  costs.learn(bands, ms, work);
   const spent = bands.map((_, i) => Math.max(ms[i] ?? 0, 1e-3));
   if (Math.max(...spent) <= BALANCED * Math.min(...spent)) return bands.map(([first, rows]) => [first, rows]);
   return costs.split(bands.length);
@@ -281,16 +310,18 @@ export class BandWorkers {
 
   /**
    * Balances the next frame's bands by how long each band of this one took: `own` the render
-   * worker's, `landed` the band workers' in band order.
+   * worker's, `landed` the band workers' in band order; `work`, the triangles the frame had in
+   * each row of the image (the render worker's rowTriangles), says where in the bands the time
+   * went.
    */
-  balance(own: number, landed: readonly BandPixels[]): void {
+  balance(own: number, landed: readonly BandPixels[], work?: ArrayLike<number>): void {
     const bands = this.#bands;
     if (landed.length + 1 !== bands.length) return;
     if (!this.#warm[this.#kind]) {
       this.#warm[this.#kind] = true;
       return;
     }
-    this.#bands = balanceRows(this.#costs, bands, [own, ...landed.map((band) => band.ms)]);
+    this.#bands = balanceRows(this.#costs, bands, [own, ...landed.map((band) => band.ms)], work);
   }
 
   /** The part at pixel (x, y) if a band worker drew row y of the last frame; null if none did. */

@@ -247,7 +247,7 @@ export class RenderCore implements Renderer {
       this.#bands?.recycle(band);
     }
     this.#onCanvas = drawn;
-    this.#bands?.balance(ownMs, landed);
+    if (landed.length) this.#bands?.balance(ownMs, landed, viewer.rowTriangles());
     const done = performance.now();
     const startupMs = this.#readyAt === null ? null : done - this.#readyAt;
     if (this.#readyAt !== null) {

@@ -175,3 +175,60 @@ fn sessions_in_bands_draw_the_whole_session_image() {
     last.set_band(500, 9);
     assert_eq!(last.band(), (height - 1, 1));
 }
+
+/// The estimate of where a frame's work lies, which the page cuts its bands by: every band
+/// reports the whole image's, the same as one renderer drawing it whole; it counts every
+/// triangle once, and no row it calls empty has anything drawn in it.
+#[test]
+fn every_band_estimates_the_whole_images_triangles_row_by_row() {
+    let scene = bench_scenario("arm").unwrap();
+    let (w, h) = (scene.width / 4, scene.height / 4);
+    for antialias in [false, true] {
+        let settings = RenderSettings {
+            antialias,
+            ..scene.settings.clone()
+        };
+        let mut whole = Renderer::new(w, h);
+        whole.render(scene.drawables(), &scene.camera, &settings);
+        let rows = whole.row_triangles();
+        assert_eq!(rows.len(), h as usize);
+        let total: f32 = rows.iter().sum();
+        let submitted = whole.stats().triangles_in as f32;
+        assert!(
+            (total - submitted).abs() <= submitted * 1e-4,
+            "antialias {antialias}: the rows hold {total} triangles of {submitted}"
+        );
+        let parts = common::reached_parts(whole.framebuffer());
+        let empty = (0..h as usize)
+            .filter(|&y| rows[y] == 0.0)
+            .collect::<Vec<_>>();
+        assert!(
+            !empty.is_empty(),
+            "the arm fills every row: the test would prove little"
+        );
+        for &y in &empty {
+            let row = &parts[y * w as usize..(y + 1) * w as usize];
+            assert!(
+                row.iter().all(|&p| p == myomorph_core::NO_PART),
+                "antialias {antialias}: row {y} is estimated empty but has parts drawn"
+            );
+        }
+        for (first, end) in [(0, h / 3), (h / 3, h)] {
+            let mut band = Renderer::new(w, end - first);
+            band.render_rows(
+                scene.drawables(),
+                &scene.camera,
+                &settings,
+                Rows { first, of: h },
+            );
+            assert_eq!(
+                band.row_triangles()
+                    .iter()
+                    .map(|r| r.to_bits())
+                    .collect::<Vec<_>>(),
+                rows.iter().map(|r| r.to_bits()).collect::<Vec<_>>(),
+                "antialias {antialias}: band {first}..{end} estimates another image"
+            );
+        }
+    }
+}

@@ -140,6 +140,14 @@ impl Viewer {
         ]
     }
 
+    /// How many triangles of the last frame each pixel row of the whole image holds, estimated
+    /// (each part's spread over the rows its bounding box reaches): where the frame's work lies,
+    /// for the page to cut the next frame into bands that cost the same.
+    #[wasm_bindgen(js_name = rowTriangles)]
+    pub fn row_triangles(&self) -> Vec<f32> {
+        self.session.renderer().row_triangles().to_vec()
+    }
+
     /// Length in bytes of the RGBA frame.
     #[wasm_bindgen(js_name = frameLen)]
     pub fn frame_len(&self) -> usize {

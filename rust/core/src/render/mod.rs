@@ -160,6 +160,9 @@ struct Scratch {
     clipper: Clipper,
     /// The columns of each row of pixels the frame drew in.
     drawn: Vec<Span>,
+    /// The triangles of the last frame in each row of the whole image (see
+    /// [`Renderer::row_triangles`]).
+    row_triangles: Vec<f32>,
 }
 
 impl Scratch {
@@ -172,6 +175,7 @@ impl Scratch {
             + self.vertex_light.capacity() * std::mem::size_of::<Irradiance>()
             + self.pending.capacity() * std::mem::size_of::<PendingSample>()
             + self.drawn.capacity() * std::mem::size_of::<Span>()
+            + self.row_triangles.capacity() * 4
             + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
     }
 }
@@ -219,6 +223,14 @@ impl Renderer {
     /// Counts every pixel as changed for the next [`Renderer::take_changed`].
     pub fn mark_all_changed(&mut self) {
         self.framebuffer.mark_all_changed();
+    }
+
+    /// How many triangles of the last frame each pixel row of the whole image holds (not only
+    /// the band's): each drawable's triangles spread evenly over the rows its bounding box
+    /// projects to, within the image. An estimate of where the frame's work lies, made from what
+    /// every frame computes anyway, for splitting the next frame into bands that cost the same.
+    pub fn row_triangles(&self) -> &[f32] {
+        &self.scratch.row_triangles
     }
 
     /// Triangle counts of the last frame drawn.
@@ -301,6 +313,8 @@ impl Renderer {
         let mut drawn = std::mem::take(&mut scratch.drawn);
         drawn.clear();
         drawn.resize(span_count(height / factor), Span::EMPTY);
+        scratch.row_triangles.clear();
+        scratch.row_triangles.resize(rows.of as usize, 0.0);
         let (color, depth, parts, fresh) = target_fb.buffers_mut();
         let mut target = Target {
             width,
@@ -368,32 +382,54 @@ fn rows_reached(positions: &[Vec3], frame: &FrameConstants) -> Option<(f32, f32)
     Some((min_y, max_y))
 }
 
-/// Whether a drawable lies wholly above or below the rows a target of `rows` sample rows holds,
-/// when that is a band of a taller image: its bounding box is in front of the eye and projects
-/// outside them. Then nothing of it can show there, and the band skips its vertices and
-/// triangles, which are most of the work in a frame of small triangles. Conservative by a sample,
-/// so a band still draws every pixel of its rows that the whole image has.
-fn misses_band(positions: &[Vec3], frame: &FrameConstants, rows: u32) -> bool {
+/// Whether a drawable whose bounding box reaches sample rows `reached` ([`rows_reached`]) lies
+/// wholly above or below the rows a target of `rows` sample rows holds, when that is a band of a
+/// taller image: its bounding box is in front of the eye and projects outside them. Then nothing
+/// of it can show there, and the band skips its vertices and triangles, which are most of the
+/// work in a frame of small triangles. Conservative by a sample, so a band still draws every
+/// pixel of its rows that the whole image has.
+fn misses_band(reached: Option<(f32, f32)>, frame: &FrameConstants, rows: u32) -> bool {
     let (top, bottom) = (frame.first_row as f32, (frame.first_row + rows) as f32);
     if top <= 0.0 && bottom >= frame.height {
         return false;
     }
-    match rows_reached(positions, frame) {
+    match reached {
         Some((min_y, max_y)) if min_y <= max_y => max_y < top - 1.0 || min_y > bottom + 1.0,
         _ => false,
     }
 }
 
+/// Adds a drawable's `triangles`, spread evenly over the pixel rows its bounding box reaches
+/// (`reached`, in sample rows, `factor` a pixel), to `rows`, the whole image's; over every row
+/// where it may reach any.
+fn spread_triangles(rows: &mut [f32], reached: Option<(f32, f32)>, factor: u32, triangles: usize) {
+    let last = rows.len() as f32 - 1.0;
+    let (top, bottom) = match reached {
+        Some((min_y, max_y)) if min_y <= max_y => (min_y / factor as f32, max_y / factor as f32),
+        Some(_) => return,
+        None => (0.0, last),
+    };
+    if triangles == 0 || bottom < 0.0 || top > last {
+        return;
+    }
+    let (first, end) = (top.max(0.0) as usize, bottom.min(last) as usize + 1);
+    let each = triangles as f32 / (end - first) as f32;
+    for row in &mut rows[first..end] {
+        *row += each;
+    }
+}
+
 /// Clears the target's fresh rows (see [`FreshRows`]) that a drawable may reach, before it is
-/// drawn: those its bounding box projects to, a sample more each way, or all of them.
+/// drawn: those its bounding box projects to (`reached`, [`rows_reached`]), a sample more each
+/// way, or all of them.
 ///
 /// [`FreshRows`]: crate::framebuffer::FreshRows
-fn reach_rows_of(positions: &[Vec3], frame: &FrameConstants, target: &mut Target) {
+fn reach_rows_of(reached: Option<(f32, f32)>, frame: &FrameConstants, target: &mut Target) {
     if !target.fresh.any() {
         return;
     }
     let band = frame.first_row as f32;
-    match rows_reached(positions, frame) {
+    match reached {
         // The casts saturate, and the target clamps to its rows.
         Some((min_y, max_y)) if min_y <= max_y => target.reach_rows(
             ((min_y - band).floor() - 1.0) as i32,
@@ -422,10 +458,22 @@ fn draw(
     stats: &mut RenderStats,
 ) {
     stats.triangles_in += d.triangles.len();
-    if misses_band(d.positions, frame, target.height) {
+    let reached = rows_reached(d.positions, frame);
+    let factor = if target.multisample {
+        AA_SAMPLES_PER_AXIS
+    } else {
+        1
+    };
+    spread_triangles(
+        &mut scratch.row_triangles,
+        reached,
+        factor,
+        d.triangles.len(),
+    );
+    if misses_band(reached, frame, target.height) {
         return;
     }
-    reach_rows_of(d.positions, frame, target);
+    reach_rows_of(reached, frame, target);
     let Scratch {
         world,
         normals,
