@@ -102,6 +102,31 @@ describe('rendering in a worker', () => {
     await page.context().close();
   });
 
+  it('keeps the thumbnails while the camera orbits and draws them again from where it stopped', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1&frames=4');
+    /** Each thumbnail's pixels, as a string; null for one not drawn yet (all background). */
+    const thumbs = () =>
+      page.evaluate(() =>
+        [...document.querySelectorAll<HTMLCanvasElement>('.thumb canvas')].map((thumb) => {
+          const data = thumb.getContext('2d')!.getImageData(0, 0, thumb.width, thumb.height).data;
+          return data.some((v, i) => v !== data[i % 4]) ? data.join(',') : null;
+        }),
+      );
+    await expect.poll(async () => (await thumbs()).every((t) => t !== null), { timeout: 15_000 }).toBe(true);
+    const before = await thumbs();
+    await page.evaluate(() => document.querySelectorAll('.thumb canvas').forEach((c) => c.setAttribute('data-kept', '')));
+    for (let i = 0; i < 6; i++) {
+      await redrawAfter(page, async () => {
+        await page.focus('#view');
+        await page.keyboard.press('ArrowLeft');
+      });
+    }
+    // Each thumbnail is drawn again, from the new camera, in the canvas it had.
+    await expect.poll(async () => (await thumbs()).map((t, i) => t !== null && t !== before[i]), { timeout: 15_000 }).toEqual([true, true, true, true]);
+    expect(await page.locator('.thumb canvas[data-kept]').count()).toBe(4);
+    await page.context().close();
+  });
+
   it('renders on the main thread where the canvas cannot be handed to a worker', async () => {
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1', {
       beforeLoad: [

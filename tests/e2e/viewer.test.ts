@@ -535,6 +535,26 @@ describe('lights, playback and export', () => {
     }
     await page.context().close();
   });
+
+  it('leaves the readouts be while the camera orbits, and shows the next frame of the contraction', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&frame=2');
+    const table = () => page.locator('#readouts tbody').evaluate((body) => body.textContent);
+    const before = await table();
+    // The table's rows as they are now, to tell them from rows made again.
+    await page.locator('#readouts tbody tr').first().evaluate((row) => row.setAttribute('data-kept', ''));
+    for (let i = 0; i < 3; i++) {
+      await redrawAfter(page, async () => {
+        await page.focus('#view');
+        await page.keyboard.press('ArrowLeft');
+      });
+    }
+    expect(await page.locator('#readouts tbody tr[data-kept]').count(), 'rows kept through the orbit').toBe(1);
+    expect(await table()).toBe(before);
+    await redrawAfter(page, () => page.locator('#scrub').fill('6'));
+    expect(await page.locator('#readouts tbody tr[data-kept]').count(), 'rows kept after the frame changed').toBe(0);
+    expect(await table()).not.toBe(before);
+    await page.context().close();
+  });
 });
 
 describe('access', () => {

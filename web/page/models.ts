@@ -189,7 +189,7 @@ export class Models {
     });
     // A new model is shown framed; the engine sends the state again after any model it opens.
     store.update(defaultView());
-    filmstrip.invalidate();
+    filmstrip.invalidate(true);
     drawing.request();
   }
 

@@ -122,6 +122,11 @@ function revealInScrollBox(row: HTMLElement): void {
   else if (rowBox.bottom > boxBox.bottom) box.scrollTop += rowBox.bottom - boxBox.bottom;
 }
 
+/** Everything of a frame that the readouts show, but the curves (compared as they are). */
+function shownKey(frame: FrameReport, model: ShownModel, selected: string | null): string {
+  return JSON.stringify([model.name, selected, frame.readouts, frame.joints, frame.netMoment]);
+}
+
 /** The model a frame shows, as the readouts need it: its name and its curves against the joint's angle. */
 export interface ShownModel {
   name: string;
@@ -140,12 +145,19 @@ export class ReadoutsView {
   #joints: readonly Joint[] = [];
   /** The muscle whose row was last brought into view, while it stays selected. */
   #revealed: string | null = null;
+  /**
+   * What the readouts show now ([shownKey]) and the curves they plot: a frame that changes
+   * neither, as each frame of an orbit does not, leaves the tables and plots as they are.
+   */
+  #showing: { key: string; curves: MomentCurves | null } | null = null;
 
   constructor(curve: ForceCurve, t: Translate) {
     this.#curve = curve;
     this.#t = t;
     this.#mechanics = new MechanicsView(t);
     this.#moments = new MomentPlot(t);
+    // The plots take their ink from the page's colours, which a dark theme changes.
+    globalThis.matchMedia?.('(prefers-color-scheme: dark)').addEventListener('change', () => (this.#showing = null));
   }
 
   /** Everything the readouts panel places, in order. */
@@ -169,7 +181,15 @@ export class ReadoutsView {
     const muscles = frame.readouts;
     this.#shown = muscles;
     this.#joints = frame.joints;
-    renderReadoutTable(this.table, muscles, selected, t);
+    const key = shownKey(frame, model, selected);
+    if (this.#showing?.key !== key || this.#showing.curves !== model.curves) {
+      this.#showing = { key, curves: model.curves };
+      renderReadoutTable(this.table, muscles, selected, t);
+      drawForcePlot(this.plot, this.#curve, muscles, t);
+      this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: model.name })}. ${describeForcePlot(muscles, t)}`);
+      this.#mechanics.show(muscles, frame.joints, frame.netMoment, selected);
+      this.#moments.show(model.curves, frame.joints, selected);
+    }
     // A row not laid out (the panel closed or hidden) is revealed once it is.
     const row = this.table.querySelector<HTMLElement>('tr.selected');
     if (!row || row.getClientRects().length === 0) this.#revealed = null;
@@ -177,9 +197,6 @@ export class ReadoutsView {
       revealInScrollBox(row);
       this.#revealed = selected;
     }
-    drawForcePlot(this.plot, this.#curve, muscles, t);
-    this.plot.setAttribute('aria-label', `${t('forceLength', { muscle: model.name })}. ${describeForcePlot(muscles, t)}`);
-    this.#mechanics.show(muscles, frame.joints, frame.netMoment, selected);
-    this.#moments.show(model.curves, frame.joints, selected);
   }
+
 }
