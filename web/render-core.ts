@@ -118,6 +118,9 @@ export class RenderCore implements Renderer {
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
     const viewer = new wasm.glue.Viewer(width, height);
+    // Each new frame of the contraction goes on screen before its bellies' volumes are measured
+    // (most of what posing it costs), and its report after (draw).
+    viewer.setVolumesLater(true);
     canvas.width = width;
     canvas.height = height;
     return new RenderCore(wasm, readyAt, viewer, canvas, context, bands, look);
@@ -253,10 +256,15 @@ export class RenderCore implements Renderer {
     if (this.#readyAt !== null) {
       this.#readyAt = null;
       this.#bands?.begin();
-      // What the first frame's bellies enclose is measured in a task after the one that drew it,
-      // which puts it on screen: most of what posing it cost was that code's first run.
+    }
+    // What the frame's bellies enclose is measured in a task after the one that drew it, which
+    // puts it on screen, and before its report: the readouts never show a frame without them.
+    // For the first frame, most of what posing it cost was that code's first run; for the
+    // others, 4–13 ms of posing a new frame of the arm in the page on two cores, against 2–3
+    // without. An orbit poses nothing, and waits for nothing.
+    if (startupMs !== null || viewer.volumesDue()) {
       await nextTask();
-      this.#viewer.measureVolumes();
+      viewer.measureVolumes();
     }
     return {
       ms: done - started,

@@ -525,7 +525,11 @@ describe('lights, playback and export', () => {
     }
     const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
     expect(shown.length).toBeGreaterThanOrEqual(await rows.count());
-    for (const volume of shown) expect(volume).toMatch(/^\d+\.\d\d cm³$/);
+    for (const volume of shown) {
+      expect(volume).toMatch(/^\d+\.\d\d cm³$/);
+      // A volume not measured reads 0.00 (NaN crosses from the worker as null).
+      expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
+    }
     // The volume a muscle's bellies enclose, measured on their meshes, stays within 0.5% of relaxed.
     const changes = await page.locator('#readouts tbody tr td:nth-child(3) small').allTextContents();
     expect(changes).toHaveLength(await rows.count());
@@ -537,7 +541,15 @@ describe('lights, playback and export', () => {
   });
 
   it('leaves the readouts be while the camera orbits, and shows the next frame of the contraction', async () => {
-    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&frame=2');
+    // Every volume the table shows (each new frame's are measured once it is on screen).
+    const recordVolumes = () => {
+      const shown: string[] = [];
+      (window as unknown as { volumesShown: string[] }).volumesShown = shown;
+      new MutationObserver(() => {
+        for (const cell of document.querySelectorAll('#readouts tbody tr td:nth-child(3)')) shown.push(cell.firstChild?.textContent ?? '');
+      }).observe(document, { childList: true, subtree: true });
+    };
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&frame=2', { beforeLoad: recordVolumes });
     const table = () => page.locator('#readouts tbody').evaluate((body) => body.textContent);
     const before = await table();
     // The table's rows as they are now, to tell them from rows made again.
@@ -553,6 +565,14 @@ describe('lights, playback and export', () => {
     await redrawAfter(page, () => page.locator('#scrub').fill('6'));
     expect(await page.locator('#readouts tbody tr[data-kept]').count(), 'rows kept after the frame changed').toBe(0);
     expect(await table()).not.toBe(before);
+    for (const frame of ['3', '7', '0']) await redrawAfter(page, () => page.locator('#scrub').fill(frame));
+    const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
+    expect(shown.length).toBeGreaterThan(0);
+    for (const volume of shown) {
+      expect(volume).toMatch(/^\d+\.\d\d cm³$/);
+      // A volume not measured reads 0.00 (NaN crosses from the worker as null).
+      expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
+    }
     await page.context().close();
   });
 });

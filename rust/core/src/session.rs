@@ -247,13 +247,15 @@ struct Posing {
 impl Posing {
     /// Poses `frame` of `model` at `settings`, keeping the animation when its depth still fits
     /// (only settings change) and it measures `volumes` as asked ([`Animation::measuring`]),
-    /// and building it anew otherwise; returns the new view when it built.
+    /// and building it anew otherwise; returns the new view when it built. With `later`, the
+    /// frame's volumes are left to [`Animation::measure_volumes`]
+    /// ([`Animation::pose_leaving_volumes`]).
     fn pose(
         &mut self,
         model: &crate::model::Model,
         surfaces: &[Surface],
         settings: Settings,
-        volumes: bool,
+        (volumes, later): (bool, bool),
         frame: u32,
     ) -> Result<Option<[f32; 6]>, SceneError> {
         let (mut animation, rebuilt) = match self.animation.take() {
@@ -265,9 +267,10 @@ impl Posing {
                 (a, Some(view))
             }
         };
-        let result = animation
-            .set_settings(settings)
-            .and_then(|()| animation.pose(frame as usize, &mut self.posed));
+        let result = animation.set_settings(settings).and_then(|()| match later {
+            true => animation.pose_leaving_volumes(frame as usize, &mut self.posed),
+            false => animation.pose(frame as usize, &mut self.posed),
+        });
         self.animation = Some(animation);
         result.map(|()| rebuilt)
     }
@@ -300,6 +303,9 @@ pub struct Session {
     anchors: Vec<f32>,
     /// Whether the readouts measure the bellies' volumes ([`Session::set_volumes`]).
     volumes: bool,
+    /// Whether each frame's volumes are left to [`Session::measure_volumes`]
+    /// ([`Session::set_volumes_later`]).
+    volumes_later: bool,
 }
 
 impl Session {
@@ -334,6 +340,7 @@ impl Session {
             looks: Looks::default(),
             anchors: Vec::new(),
             volumes: true,
+            volumes_later: false,
         }
     }
 
@@ -358,10 +365,24 @@ impl Session {
         self.volumes = measure;
     }
 
+    /// Whether each frame posed from the next parameters on leaves its bellies' volumes (most of
+    /// what posing costs) to [`Session::measure_volumes`], which measures them once the frame is
+    /// drawn: until then its readouts' volumes read NaN ([`Session::volumes_due`]). So a new
+    /// frame of the contraction goes on screen before its volumes are measured. Off by default.
+    pub fn set_volumes_later(&mut self, later: bool) {
+        self.volumes_later = later;
+    }
+
+    /// Whether the frame posed last has volumes still to measure ([`Session::measure_volumes`]).
+    pub fn volumes_due(&self) -> bool {
+        self.view.posed.volumes_due()
+    }
+
     /// Measures what the bellies enclose in the frame posed last, where it was posed without
-    /// (after [`Session::set_volumes`] turned them off), and turns them on: its readouts then
-    /// read as though measured with it, without posing it again. So a first frame can be drawn
-    /// before its volumes are measured, and they are measured once it is on screen.
+    /// (after [`Session::set_volumes`] turned them off, or [`Session::set_volumes_later`] left
+    /// them), and turns them on: its readouts then read as though measured with it, without
+    /// posing it again. So a frame can be drawn before its volumes are measured, and they are
+    /// measured once it is on screen.
     pub fn measure_volumes(&mut self) -> Result<(), SceneError> {
         self.volumes = true;
         match &mut self.view.animation {
@@ -442,7 +463,8 @@ impl Session {
         if let Some(params) = &self.params {
             let mut view = Posing::default();
             let settings = params.animation_settings();
-            let fit = view.pose(model, surfaces, settings, self.volumes, params.frame)?;
+            let measure = (self.volumes, self.volumes_later);
+            let fit = view.pose(model, surfaces, settings, measure, params.frame)?;
             self.view = view;
             self.fit = fit.unwrap_or(self.fit);
         } else {
@@ -554,10 +576,13 @@ impl Session {
             let Opened {
                 model, surfaces, ..
             } = &self.opened;
-            if let Some(fit) =
-                self.view
-                    .pose(model, surfaces, settings, self.volumes, params.frame)?
-            {
+            if let Some(fit) = self.view.pose(
+                model,
+                surfaces,
+                settings,
+                (self.volumes, self.volumes_later),
+                params.frame,
+            )? {
                 self.fit = fit;
             }
         }
@@ -619,7 +644,7 @@ impl Session {
         } = &self.opened;
         // A thumbnail's readouts are never read.
         self.thumbnail
-            .pose(model, surfaces, settings, false, frame)?;
+            .pose(model, surfaces, settings, (false, false), frame)?;
         self.thumbnails.resize(width, height);
         let render = RenderSettings {
             show_lights: false,

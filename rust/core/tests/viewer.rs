@@ -814,6 +814,65 @@ fn a_session_without_volumes_draws_the_same_frames_and_reads_all_but_the_volumes
 }
 
 #[test]
+fn frames_that_leave_their_volumes_read_once_measured_as_though_posed_with_them() {
+    // The page's render worker: every frame of the contraction is drawn before its volumes are
+    // measured; the camera alone poses nothing, so nothing is due after an orbit.
+    let ((mut with, cam), (mut later, _)) = (arm_measuring(true), arm_measuring(true));
+    later.set_volumes_later(true);
+    let at = |frame, depth, cam| ViewParams {
+        cam,
+        frame,
+        depth,
+        ..params()
+    };
+    let mut orbited = cam;
+    orbited[0] += 0.4;
+    for (frame, depth, cam) in [
+        (6, 3, cam),
+        (2, 3, cam),
+        (2, 3, orbited),
+        (9, 5, orbited),
+        (0, 4, cam),
+    ] {
+        for v in [&mut with, &mut later] {
+            v.set_params(at(frame, depth, cam)).unwrap();
+            v.render();
+        }
+        let what = format!("frame {frame} at depth {depth}");
+        // Only the orbit (the same frame and depth as the step before) poses nothing.
+        assert_eq!(
+            later.volumes_due(),
+            !(cam == orbited && depth == 3),
+            "{what}: due"
+        );
+        if later.volumes_due() {
+            assert!(
+                later.readouts().iter().all(|r| r.volume.is_nan()),
+                "{what}: volumes before measuring"
+            );
+            assert!(
+                later.readouts().iter().all(|r| r.relaxed_volume > 0.0),
+                "{what}: relaxed volumes"
+            );
+            later.measure_volumes().unwrap();
+        }
+        assert!(!later.volumes_due(), "{what}: still due");
+        assert!(with.readouts().iter().all(|r| r.volume > 0.0), "{what}");
+        assert_eq!(
+            with.readouts(),
+            later.readouts(),
+            "{what}: measured after the frame"
+        );
+        assert_same_frame_and_parts(&with, &later, &what);
+        // Measuring again changes nothing.
+        later.measure_volumes().unwrap();
+        assert_eq!(with.readouts(), later.readouts(), "{what}: measured twice");
+    }
+    // A session that measures as it poses never has volumes due.
+    assert!(!with.volumes_due());
+}
+
+#[test]
 fn volumes_measured_after_the_frame_read_as_though_measured_with_it() {
     // The page's first frame: posed and drawn without volumes, measured once it is on screen,
     // without posing again; the next frames measure as a session that always did.

@@ -88,12 +88,25 @@ impl Viewer {
         self.session.set_volumes(measure);
     }
 
-    /// Measures the bellies' volumes in the frame posed last, where it was posed without them,
-    /// and from then on (see `Session::measure_volumes`): the page's first frame is drawn
-    /// first, and its readouts measured once it is on screen.
+    /// Measures the bellies' volumes in the frame posed last, where it was posed without them
+    /// or left them (see `Session::measure_volumes`): the page's frames are drawn first, and
+    /// their readouts measured once they are on screen.
     #[wasm_bindgen(js_name = measureVolumes)]
     pub fn measure_volumes(&mut self) -> Result<(), JsError> {
         Ok(self.session.measure_volumes()?)
+    }
+
+    /// Whether each frame posed from the next parameters on leaves its volumes to
+    /// `measureVolumes` (see `Session::set_volumes_later`).
+    #[wasm_bindgen(js_name = setVolumesLater)]
+    pub fn set_volumes_later(&mut self, later: bool) {
+        self.session.set_volumes_later(later);
+    }
+
+    /// Whether the frame posed last has volumes still to measure.
+    #[wasm_bindgen(js_name = volumesDue)]
+    pub fn volumes_due(&self) -> bool {
+        self.session.volumes_due()
     }
 
     /// Draws only `rows` rows of the image from row `first` (clamped to the image): the frame

@@ -231,6 +231,10 @@ pub struct PosedScene {
     /// The muscles' moments about the hinge together (N·m), where the model has one.
     pub net_moment: Option<f64>,
     built: Option<u64>,
+    /// Whether its bellies' volumes are yet to be measured: it was posed by
+    /// [`Animation::pose_leaving_volumes`], and they read NaN until
+    /// [`Animation::measure_volumes`].
+    volumes_due: bool,
     /// Measures the union of a muscle's bellies, keeping its buffers between frames.
     union: UnionVolume,
     /// Each belly of a muscle meshed again coarsely, to measure their union on.
@@ -241,6 +245,11 @@ pub struct PosedScene {
 }
 
 impl PosedScene {
+    /// Whether its bellies' volumes are yet to be measured ([`Animation::pose_leaving_volumes`]).
+    pub fn volumes_due(&self) -> bool {
+        self.volumes_due
+    }
+
     /// Triangles in all parts.
     pub fn triangle_count(&self) -> usize {
         self.parts.iter().map(|p| p.triangles.len()).sum()
@@ -348,19 +357,25 @@ impl Animation {
     /// ([`Animation::measuring`]), and measures them in `scene`, which it posed last: `scene`'s
     /// readouts then read as though the animation had measured them from the start, and so does
     /// every frame it poses from then on. Does nothing where it measures already.
+    ///
+    /// In an animation that measures them, measures those of `scene` where it was posed by
+    /// [`Animation::pose_leaving_volumes`] and they are still due; otherwise does nothing.
     pub fn measure_volumes(&mut self, scene: &mut PosedScene) -> Result<(), SceneError> {
-        if self.volumes {
+        if self.volumes && !(scene.volumes_due && scene.built == Some(self.build)) {
             return Ok(());
         }
-        let mut relaxed = self.allocate();
-        self.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
-        self.volumes = true;
-        self.measure_relaxed(&mut relaxed);
+        if !self.volumes {
+            let mut relaxed = self.allocate();
+            self.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
+            self.volumes = true;
+            self.measure_relaxed(&mut relaxed);
+        }
         if scene.built == Some(self.build) {
             for i in 0..self.ranges.len() {
                 scene.muscles[i].volume = self.volume_of(i, scene);
                 scene.muscles[i].relaxed_volume = self.relaxed_volumes[i];
             }
+            scene.volumes_due = false;
         }
         Ok(())
     }
@@ -561,6 +576,7 @@ impl Animation {
             joint: joint_of(&self.model),
             net_moment: None,
             built: Some(self.build),
+            volumes_due: false,
             union: UnionVolume::default(),
             proxies: Vec::new(),
             lengths,
@@ -618,6 +634,26 @@ impl Animation {
     /// Writes frame `frame` into `scene`, allocating only when `scene` was made for another
     /// build (or is new).
     pub fn pose(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
+        self.pose_measuring(frame, scene, true)
+    }
+
+    /// [`Animation::pose`], but leaving the bellies' volumes (most of what posing costs) to
+    /// [`Animation::measure_volumes`]: until then they read NaN, and afterwards as though posed
+    /// by [`Animation::pose`]. So a view can be drawn before its volumes are measured.
+    pub fn pose_leaving_volumes(
+        &self,
+        frame: usize,
+        scene: &mut PosedScene,
+    ) -> Result<(), SceneError> {
+        self.pose_measuring(frame, scene, false)
+    }
+
+    fn pose_measuring(
+        &self,
+        frame: usize,
+        scene: &mut PosedScene,
+        volumes: bool,
+    ) -> Result<(), SceneError> {
         if frame >= self.settings.frames {
             return Err(SceneError::FrameOutOfRange {
                 frame,
@@ -632,7 +668,8 @@ impl Animation {
             FrameMode::Exact => self.pose_at(amount, &mut scene.parts, &mut scene.lengths)?,
             FrameMode::Morph => self.pose_morphed(frame, scene)?,
         }
-        self.read(frame, scene)?;
+        self.read(frame, scene, volumes)?;
+        scene.volumes_due = self.volumes && !volumes;
         scene.frame = frame;
         Ok(())
     }

@@ -320,8 +320,14 @@ impl Animation {
     }
 
     /// Writes every muscle's readouts, and the hinge's, for `frame` into `scene`, whose parts
-    /// and lengths are posed for it.
-    pub(super) fn read(&self, frame: usize, scene: &mut PosedScene) -> Result<(), SceneError> {
+    /// and lengths are posed for it; the bellies' volumes only where this animation measures
+    /// them and `volumes` (NaN otherwise).
+    pub(super) fn read(
+        &self,
+        frame: usize,
+        scene: &mut PosedScene,
+        volumes: bool,
+    ) -> Result<(), SceneError> {
         let mut net = 0.0;
         for i in 0..self.rigs.len() {
             let muscle = &self.model.muscles[i];
@@ -332,7 +338,7 @@ impl Animation {
                     muscle: muscle.name.clone(),
                     message,
                 })?;
-            let volume = match self.volumes {
+            let volume = match self.volumes && volumes {
                 true => self.volume_of(i, scene),
                 false => f64::NAN,
             };
