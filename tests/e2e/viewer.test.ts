@@ -550,6 +550,8 @@ describe('lights, playback and export', () => {
       }).observe(document, { childList: true, subtree: true });
     };
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&frame=2', { beforeLoad: recordVolumes });
+    // The moment curves come after the first frames, and the readouts show them when they do.
+    await page.locator('#moment-figure').waitFor({ state: 'visible' });
     const table = () => page.locator('#readouts tbody').evaluate((body) => body.textContent);
     const before = await table();
     // The table's rows as they are now, to tell them from rows made again.
@@ -573,6 +575,41 @@ describe('lights, playback and export', () => {
       // A volume not measured reads 0.00 (NaN crosses from the worker as null).
       expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
     }
+    await page.context().close();
+  });
+});
+
+describe('controls', () => {
+  it('change nothing on the page while the camera orbits but what the camera changes', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8');
+    // The moment curves, which come after the first frames, are in the panel.
+    await page.locator('#moment-figure').waitFor({ state: 'visible' });
+    // Every change to the controls panel and the bar over a narrow view while the view orbits:
+    // each sync writing what is shown already would have the browser lay out the panel again.
+    await page.evaluate(() => {
+      const changed: string[] = [];
+      (window as unknown as { changed: string[] }).changed = changed;
+      const where = (node: Node): string => {
+        const element = node instanceof Element ? node : node.parentElement;
+        return element ? `${element.tagName.toLowerCase()}#${element.id}` : '?';
+      };
+      const watch = new MutationObserver((records) => {
+        for (const r of records) changed.push(`${r.type} ${where(r.target)} ${r.attributeName ?? ''}`);
+      });
+      for (const id of ['panel', 'mini-bar']) {
+        watch.observe(document.getElementById(id)!, { childList: true, subtree: true, attributes: true, characterData: true });
+      }
+    });
+    for (let i = 0; i < 3; i++) {
+      await redrawAfter(page, async () => {
+        await page.focus('#view');
+        await page.keyboard.press('ArrowLeft');
+      });
+    }
+    expect(await page.evaluate(() => (window as unknown as { changed: string[] }).changed)).toEqual([]);
+    // A change the panel shows still shows there.
+    await redrawAfter(page, () => page.locator('#scrub').fill('5'));
+    expect(await page.locator('#frame-number').textContent()).toMatch(/6/);
     await page.context().close();
   });
 });

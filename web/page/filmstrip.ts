@@ -6,7 +6,7 @@
 import type { Engine } from '../engine';
 import type { Translate } from '../i18n';
 import type { Store, ViewState } from '../state';
-import { h } from '../ui/dom';
+import { h, setAttribute } from '../ui/dom';
 import type { Drawing } from './drawing';
 
 const THUMB_WIDTH = 96;
@@ -98,7 +98,7 @@ export class Filmstrip {
 
   #mark(frame: number): void {
     for (const item of this.element.children) {
-      item.setAttribute('aria-selected', String(Number((item as HTMLElement).dataset.frame) === frame));
+      setAttribute(item, 'aria-selected', String(Number((item as HTMLElement).dataset.frame) === frame));
     }
   }
 }

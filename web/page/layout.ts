@@ -5,7 +5,7 @@
 import type { Translate } from '../i18n';
 import type { Player } from '../player';
 import { PANELS, defaultView, type Store, type ViewState } from '../state';
-import { button, h } from '../ui/dom';
+import { button, h, setAttribute, setProperty, setText } from '../ui/dom';
 
 /** The width at which the style sheet puts the panels below the view. */
 const NARROW = '(max-width: 720px)';
@@ -58,9 +58,9 @@ export class Layout {
   }
 
   #sync(state: Readonly<ViewState>): void {
-    this.#scrub.max = String(state.frames - 1);
-    this.#scrub.value = String(state.frame);
-    this.#play.textContent = state.play ? this.#o.t('pause') : this.#o.t('play');
-    this.#play.setAttribute('aria-pressed', String(state.play));
+    setProperty(this.#scrub, 'max', String(state.frames - 1));
+    setProperty(this.#scrub, 'value', String(state.frame));
+    setText(this.#play, state.play ? this.#o.t('pause') : this.#o.t('play'));
+    setAttribute(this.#play, 'aria-pressed', String(state.play));
   }
 }

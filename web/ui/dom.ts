@@ -17,6 +17,26 @@ export function element<T extends HTMLElement>(id: string, type: new () => T): T
   return found;
 }
 
+/**
+ * Writes `text` into `node` unless it holds it already. Controls sync at every change of the
+ * state, many times a second while the camera is dragged, and writing the same text replaces the
+ * node's text, which the browser lays out and paints again (on two cores, beside the workers
+ * drawing the frame the change asked for).
+ */
+export function setText(node: Node, text: string): void {
+  if (node.textContent !== text) node.textContent = text;
+}
+
+/** Sets attribute `name` of `element` to `value` unless it has that value already (see setText). */
+export function setAttribute(element: Element, name: string, value: string): void {
+  if (element.getAttribute(name) !== value) element.setAttribute(name, value);
+}
+
+/** Sets the property `key` of `target` unless it has that value already (see setText). */
+export function setProperty<T extends object, K extends keyof T>(target: T, key: K, value: T[K]): void {
+  if (target[key] !== value) target[key] = value;
+}
+
 export function h<K extends keyof HTMLElementTagNameMap>(
   tag: K,
   attributes: Record<string, string> = {},
@@ -50,7 +70,7 @@ export function range(store: Store, t: Translate, o: RangeOptions): Control {
     sync(state) {
       const value = o.get(state);
       if (Number(slider.value) !== value) slider.value = String(value);
-      output.textContent = o.format(value);
+      setText(output, o.format(value));
     },
   };
 }
@@ -100,7 +120,7 @@ export function select<T extends string>(store: Store, t: Translate, o: SelectOp
   return {
     element: h('div', { class: 'field' }, h('label', { for: o.id }, t(o.label)), element),
     sync(state) {
-      element.value = o.get(state);
+      setProperty(element, 'value', o.get(state));
     },
   };
 }
@@ -118,7 +138,7 @@ export function checkbox(store: Store, t: Translate, o: CheckOptions): Control {
   return {
     element: h('div', { class: 'check' }, input, h('label', { for: o.id }, t(o.label))),
     sync(state) {
-      input.checked = o.get(state);
+      setProperty(input, 'checked', o.get(state));
     },
   };
 }

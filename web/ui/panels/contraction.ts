@@ -4,7 +4,7 @@
 
 import type { MessageKey, Translate } from '../../i18n';
 import { LIMITS, type Store, type ViewState } from '../../state';
-import { checkbox, fixed, h, panel, percent, range, select, type Control } from '../dom';
+import { checkbox, fixed, h, panel, percent, range, select, setText, type Control } from '../dom';
 
 /** A duration as the panel shows it: seconds, to at most two decimals, or quasi-static for 0. */
 export function formatDuration(seconds: number, t: Translate): string {
@@ -76,7 +76,7 @@ export function contractionPanel(store: Store, t: Translate): Control {
       element: degree.element,
       sync(s) {
         degree.sync(s);
-        degreeText.textContent = t(degreeLabel(s));
+        setText(degreeText, t(degreeLabel(s)));
       },
     },
     select(store, t, {

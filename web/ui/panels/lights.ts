@@ -4,7 +4,7 @@
 
 import type { MessageKey, Translate } from '../../i18n';
 import { LIMITS, type LightState, type Store, type ViewState } from '../../state';
-import { button, fixed, h, numberField, panel, range, type Control } from '../dom';
+import { button, fixed, h, numberField, panel, range, setProperty, type Control } from '../dom';
 
 /** Where a light added with "Add light" starts. */
 const NEW_LIGHT: LightState = { x: -0.15, y: 0.1, z: 0.25, intensity: 0.6, colour: 'ffffff' };
@@ -80,15 +80,21 @@ export function lightsPanel(store: Store, t: Translate): LightsPanel {
     selected = lights.length - 1;
     store.update({ lights });
   });
+  /** The lights and the selection the list shows, to make it again only when they change. */
+  let listed = '';
   const syncLights = (s: Readonly<ViewState>): void => {
     if (selected >= s.lights.length) selected = Math.max(0, s.lights.length - 1);
-    lightList.replaceChildren(...s.lights.map((light, i) => lightChoice(t, light, i, i === selected, select)));
-    lightEditor.hidden = s.lights.length === 0;
-    addLight.disabled = s.lights.length >= LIMITS.lights.max;
-    addLight.title = addLight.disabled ? t('maxLights', { n: LIMITS.lights.max }) : '';
+    const shown = JSON.stringify([s.lights, selected]);
+    if (shown !== listed) {
+      listed = shown;
+      lightList.replaceChildren(...s.lights.map((light, i) => lightChoice(t, light, i, i === selected, select)));
+    }
+    setProperty(lightEditor, 'hidden', s.lights.length === 0);
+    setProperty(addLight, 'disabled', s.lights.length >= LIMITS.lights.max);
+    setProperty(addLight, 'title', addLight.disabled ? t('maxLights', { n: LIMITS.lights.max }) : '');
     for (const c of controls) c.sync(s);
     const light = s.lights[selected];
-    if (light) colour.value = `#${light.colour}`;
+    if (light) setProperty(colour, 'value', `#${light.colour}`);
   };
   const lights = panel(
     'lights',

@@ -5,7 +5,7 @@
 import type { MessageKey, Translate } from '../../i18n';
 import { PART_KINDS, effectiveHidden, hideParts, isolatePart, showAllParts, showParts, type PartInfo, type PartKind, type PartText } from '../../parts';
 import type { Store, ViewState } from '../../state';
-import { button, h, panel, type Control } from '../dom';
+import { button, h, panel, setProperty, type Control } from '../dom';
 
 /** The model's parts as the panel needs them (page/parts.ts). */
 export interface PartsList {
@@ -37,9 +37,9 @@ export function partsPanel(store: Store, t: Translate, parts: PartsList): Contro
   let toggles: ReturnType<typeof partToggle>[] = [];
   const sync = (state: Readonly<ViewState>): void => {
     const hidden = new Set(effectiveHidden(state, parts.list));
-    for (const toggle of toggles) toggle.input.checked = !hidden.has(toggle.name);
-    isolate.disabled = state.select === null;
-    showAll.disabled = hidden.size === 0;
+    for (const toggle of toggles) setProperty(toggle.input, 'checked', !hidden.has(toggle.name));
+    setProperty(isolate, 'disabled', state.select === null);
+    setProperty(showAll, 'disabled', hidden.size === 0);
   };
   parts.onChange(() => {
     toggles = parts.list.map((part, id) => partToggle(store, parts, part, id));

@@ -3,7 +3,7 @@
 
 import type { Translate } from '../../i18n';
 import { LIMITS, type Store } from '../../state';
-import { button, h, icon, panel, range, select, type Control } from '../dom';
+import { button, h, icon, panel, range, select, setAttribute, setProperty, setText, type Control } from '../dom';
 
 export interface PlaybackHooks {
   onTogglePlay(): void;
@@ -17,11 +17,11 @@ function frameSlider(store: Store, t: Translate, playButton: HTMLButtonElement):
   return {
     element: h('div', { class: 'field' }, h('label', { for: 'scrub' }, h('span', {}, t('frame')), frameOutput), scrub),
     sync(s) {
-      scrub.max = String(s.frames - 1);
+      setProperty(scrub, 'max', String(s.frames - 1));
       if (Number(scrub.value) !== s.frame) scrub.value = String(s.frame);
-      frameOutput.textContent = t('frameOf', { frame: s.frame + 1, frames: s.frames });
-      playButton.textContent = s.play ? t('pause') : t('play');
-      playButton.setAttribute('aria-pressed', String(s.play));
+      setText(frameOutput, t('frameOf', { frame: s.frame + 1, frames: s.frames }));
+      setText(playButton, s.play ? t('pause') : t('play'));
+      setAttribute(playButton, 'aria-pressed', String(s.play));
     },
   };
 }
