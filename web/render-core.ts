@@ -242,8 +242,8 @@ export class RenderCore implements Renderer {
     this.#put(this.#frameImage(), first, takeChanged(viewer, !drewThere(0, first, rows)));
     const drawn = new Set([drewRows(0, first, rows)]);
     const landed = bands ? await Promise.all(bands.others) : [];
+    const width = viewer.width();
     for (const band of landed) {
-      const width = viewer.width();
       const pixels = new Uint8ClampedArray(band.pixels, 0, width * band.rows * 4);
       this.#put(new ImageData(pixels, width, band.rows), band.first, band.changed);
       drawn.add(drewRows(band.worker, band.first, band.rows));

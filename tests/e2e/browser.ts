@@ -112,6 +112,14 @@ export async function redrawAfter(page: Page, action: () => Promise<unknown>): P
   await settledView(page, { frames });
 }
 
+/** Orbits the camera one step, as the left arrow key on the view does, and waits for the view. */
+export async function orbitStep(page: Page): Promise<void> {
+  await redrawAfter(page, async () => {
+    await page.focus('#view');
+    await page.keyboard.press('ArrowLeft');
+  });
+}
+
 /**
  * Does `action`, which opens a model (a file, a preset, other units), and waits until the view
  * shows that model at full quality; the status line and the readouts then describe it.

@@ -5,7 +5,7 @@
 
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
-import { canvasPixels, launch, openApp, pickAt, pixel, redrawAfter, sameColour, settledLink, silhouette } from './browser';
+import { canvasPixels, launch, openApp, orbitStep, pickAt, pixel, redrawAfter, sameColour, settledLink, silhouette } from './browser';
 
 let browser: Browser;
 beforeAll(async () => {
@@ -115,12 +115,7 @@ describe('rendering in a worker', () => {
     await expect.poll(async () => (await thumbs()).every((t) => t !== null), { timeout: 15_000 }).toBe(true);
     const before = await thumbs();
     await page.evaluate(() => document.querySelectorAll('.thumb canvas').forEach((c) => c.setAttribute('data-kept', '')));
-    for (let i = 0; i < 6; i++) {
-      await redrawAfter(page, async () => {
-        await page.focus('#view');
-        await page.keyboard.press('ArrowLeft');
-      });
-    }
+    for (let i = 0; i < 6; i++) await orbitStep(page);
     // Each thumbnail is drawn again, from the new camera, in the canvas it had.
     await expect.poll(async () => (await thumbs()).map((t, i) => t !== null && t !== before[i]), { timeout: 15_000 }).toEqual([true, true, true, true]);
     expect(await page.locator('.thumb canvas[data-kept]').count()).toBe(4);

@@ -8,7 +8,7 @@ import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import limits from '../../web/limits.json';
-import { animationFrames, canvasPixels, launch, openApp, openModelBy, pixel, redrawAfter, sameColour, settledLink, settledView, silhouette, type Pixels } from './browser';
+import { animationFrames, canvasPixels, launch, openApp, openModelBy, orbitStep, pixel, redrawAfter, sameColour, settledLink, settledView, silhouette, type Pixels } from './browser';
 
 const FIXTURES = join(import.meta.dirname, '..', 'fixtures');
 const INVALID_OBJ = ['issue-140-zero-face-idx.obj', 'invalid-relative-vertex-index.obj', 'invalid-relative-texture-index.obj', 'test-nan.obj'];
@@ -21,6 +21,30 @@ beforeAll(async () => {
 afterAll(async () => {
   await browser?.close();
 });
+
+/**
+ * Records every volume the readouts table shows, from the page's first frame on (a `beforeLoad`
+ * script): each frame's volumes are measured once it is on screen, and the table must never
+ * show one without them.
+ */
+function recordVolumes(): void {
+  const shown: string[] = [];
+  (window as unknown as { volumesShown: string[] }).volumesShown = shown;
+  new MutationObserver(() => {
+    for (const cell of document.querySelectorAll('#readouts tbody tr td:nth-child(3)')) shown.push(cell.firstChild?.textContent ?? '');
+  }).observe(document, { childList: true, subtree: true });
+}
+
+/** Every volume the table has shown ([recordVolumes]), at least `atLeast` of them, was measured. */
+async function expectEveryVolumeMeasured(page: Page, atLeast: number): Promise<void> {
+  const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
+  expect(shown.length).toBeGreaterThanOrEqual(atLeast);
+  for (const volume of shown) {
+    expect(volume).toMatch(/^\d+\.\d\d cm³$/);
+    // A volume not measured reads 0.00 (NaN crosses from the worker as null).
+    expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
+  }
+}
 
 function differing(a: Pixels, b: Pixels): number {
   let count = 0;
@@ -507,15 +531,6 @@ describe('lights, playback and export', () => {
   });
 
   it('shows readouts with volume kept and a force for each muscle, from the first frame on', async () => {
-    // Every volume the table shows, from the page's first frame (whose volumes are measured
-    // once it is on screen) on.
-    const recordVolumes = () => {
-      const shown: string[] = [];
-      (window as unknown as { volumesShown: string[] }).volumesShown = shown;
-      new MutationObserver(() => {
-        for (const cell of document.querySelectorAll('#readouts tbody tr td:nth-child(3)')) shown.push(cell.firstChild?.textContent ?? '');
-      }).observe(document, { childList: true, subtree: true });
-    };
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1', { beforeLoad: recordVolumes });
     const rows = page.locator('#readouts tbody tr');
     expect(await rows.count()).toBeGreaterThanOrEqual(5);
@@ -523,13 +538,7 @@ describe('lights, playback and export', () => {
       expect(text).toMatch(/cm³/);
       expect(text).toMatch(/\d N/);
     }
-    const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
-    expect(shown.length).toBeGreaterThanOrEqual(await rows.count());
-    for (const volume of shown) {
-      expect(volume).toMatch(/^\d+\.\d\d cm³$/);
-      // A volume not measured reads 0.00 (NaN crosses from the worker as null).
-      expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
-    }
+    await expectEveryVolumeMeasured(page, await rows.count());
     // The volume a muscle's bellies enclose, measured on their meshes, stays within 0.5% of relaxed.
     const changes = await page.locator('#readouts tbody tr td:nth-child(3) small').allTextContents();
     expect(changes).toHaveLength(await rows.count());
@@ -541,14 +550,6 @@ describe('lights, playback and export', () => {
   });
 
   it('leaves the readouts be while the camera orbits, and shows the next frame of the contraction', async () => {
-    // Every volume the table shows (each new frame's are measured once it is on screen).
-    const recordVolumes = () => {
-      const shown: string[] = [];
-      (window as unknown as { volumesShown: string[] }).volumesShown = shown;
-      new MutationObserver(() => {
-        for (const cell of document.querySelectorAll('#readouts tbody tr td:nth-child(3)')) shown.push(cell.firstChild?.textContent ?? '');
-      }).observe(document, { childList: true, subtree: true });
-    };
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&frame=2', { beforeLoad: recordVolumes });
     // The moment curves come after the first frames, and the readouts show them when they do.
     await page.locator('#moment-figure').waitFor({ state: 'visible' });
@@ -556,25 +557,14 @@ describe('lights, playback and export', () => {
     const before = await table();
     // The table's rows as they are now, to tell them from rows made again.
     await page.locator('#readouts tbody tr').first().evaluate((row) => row.setAttribute('data-kept', ''));
-    for (let i = 0; i < 3; i++) {
-      await redrawAfter(page, async () => {
-        await page.focus('#view');
-        await page.keyboard.press('ArrowLeft');
-      });
-    }
+    for (let i = 0; i < 3; i++) await orbitStep(page);
     expect(await page.locator('#readouts tbody tr[data-kept]').count(), 'rows kept through the orbit').toBe(1);
     expect(await table()).toBe(before);
     await redrawAfter(page, () => page.locator('#scrub').fill('6'));
     expect(await page.locator('#readouts tbody tr[data-kept]').count(), 'rows kept after the frame changed').toBe(0);
     expect(await table()).not.toBe(before);
     for (const frame of ['3', '7', '0']) await redrawAfter(page, () => page.locator('#scrub').fill(frame));
-    const shown = await page.evaluate(() => (window as unknown as { volumesShown: string[] }).volumesShown);
-    expect(shown.length).toBeGreaterThan(0);
-    for (const volume of shown) {
-      expect(volume).toMatch(/^\d+\.\d\d cm³$/);
-      // A volume not measured reads 0.00 (NaN crosses from the worker as null).
-      expect(Number.parseFloat(volume), volume).toBeGreaterThan(0);
-    }
+    await expectEveryVolumeMeasured(page, 1);
     await page.context().close();
   });
 });
@@ -600,12 +590,7 @@ describe('controls', () => {
         watch.observe(document.getElementById(id)!, { childList: true, subtree: true, attributes: true, characterData: true });
       }
     });
-    for (let i = 0; i < 3; i++) {
-      await redrawAfter(page, async () => {
-        await page.focus('#view');
-        await page.keyboard.press('ArrowLeft');
-      });
-    }
+    for (let i = 0; i < 3; i++) await orbitStep(page);
     expect(await page.evaluate(() => (window as unknown as { changed: string[] }).changed)).toEqual([]);
     // A change the panel shows still shows there.
     await redrawAfter(page, () => page.locator('#scrub').fill('5'));

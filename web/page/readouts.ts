@@ -198,5 +198,4 @@ export class ReadoutsView {
       this.#revealed = selected;
     }
   }
-
 }

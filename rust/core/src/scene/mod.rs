@@ -356,10 +356,9 @@ impl Animation {
     /// Starts measuring the bellies' volumes in an animation made without them
     /// ([`Animation::measuring`]), and measures them in `scene`, which it posed last: `scene`'s
     /// readouts then read as though the animation had measured them from the start, and so does
-    /// every frame it poses from then on. Does nothing where it measures already.
-    ///
-    /// In an animation that measures them, measures those of `scene` where it was posed by
-    /// [`Animation::pose_leaving_volumes`] and they are still due; otherwise does nothing.
+    /// every frame it poses from then on. In an animation that measures them already, measures
+    /// those of `scene` only where [`Animation::pose_leaving_volumes`] left them due, and
+    /// otherwise does nothing.
     pub fn measure_volumes(&mut self, scene: &mut PosedScene) -> Result<(), SceneError> {
         if self.volumes && !(scene.volumes_due && scene.built == Some(self.build)) {
             return Ok(());
