@@ -161,7 +161,7 @@ const en = {
   describeMomentMuscle: '{muscle} {force} N, {moment} N·m',
   describeMomentReference: '{muscle} {force} N, {moment} N·m (arm26: {refForce} N, {refMoment} N·m)',
   trianglesMs: '{triangles} triangles · {ms} ms per frame · {workers|# worker|# workers} · {build}',
-  firstFrame: 'The first frame came {ms} ms after the renderer was ready.',
+  firstFrame: 'The first frame, a draft of {width}×{height} pixels, came {ms} ms after the renderer was ready.',
   buildSimd128: 'WebAssembly SIMD',
   buildScalar: 'WebAssembly without SIMD',
   // Share
@@ -343,7 +343,7 @@ const ru: Table = {
   describeMomentMuscle: '{muscle} {force} Н, {moment} Н·м',
   describeMomentReference: '{muscle} {force} Н, {moment} Н·м (arm26: {refForce} Н, {refMoment} Н·м)',
   trianglesMs: 'Треугольников: {triangles} · {ms} мс на кадр · потоков: {workers} · {build}',
-  firstFrame: 'Первый кадр появился через {ms} мс после запуска отрисовщика.',
+  firstFrame: 'Первый кадр (черновик {width}×{height}) появился через {ms} мс после запуска отрисовщика.',
   buildSimd128: 'WebAssembly SIMD',
   buildScalar: 'WebAssembly без SIMD',
   copyLink: 'Копировать ссылку',

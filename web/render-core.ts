@@ -58,6 +58,18 @@ function isOffscreen(canvas: Canvas): canvas is OffscreenCanvas {
   return typeof OffscreenCanvas !== 'undefined' && canvas instanceof OffscreenCanvas;
 }
 
+/**
+ * The size the first frame of a `width` × `height` image is drawn at: a draft of at most a
+ * million pixels (each side divided by the viewer's `draftFactor`, rounded up), which the
+ * canvas's CSS box stretches over the page as it does every frame. The first frame runs the
+ * drawing code for the first time, unoptimised, where every pixel costs several times what it
+ * costs later: a retina laptop's 1856×1520 canvas is drafted at 928×760, one pixel a CSS pixel.
+ */
+function draftSize(wasm: LoadedWasm, width: number, height: number): [number, number] {
+  const factor = wasm.glue.draftFactor(width, height);
+  return [Math.ceil(width / factor), Math.ceil(height / factor)];
+}
+
 /** Resolves in a task of its own, after the browser has done what the current task asked of it. */
 function nextTask(): Promise<void> {
   return new Promise((resolve) => setTimeout(resolve, 0));
@@ -74,6 +86,8 @@ export class RenderCore implements Renderer {
   readonly #canvas: Canvas;
   readonly #context: Context;
   #image: ImageData | null = null;
+  /** The image's size as the page asked for it; the viewer draws the first frame smaller (draftSize). */
+  #size: [number, number];
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
   #parts: PartInfo[] = [];
   /** The serial of the current model: how many models have been opened. */
@@ -94,8 +108,9 @@ export class RenderCore implements Renderer {
    */
   #onCanvas = new Set<string>();
 
-  private constructor(wasm: LoadedWasm, readyAt: number, viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null, look: FirstLook) {
+  private constructor(wasm: LoadedWasm, readyAt: number, size: [number, number], viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null, look: FirstLook) {
     this.#look = look;
+    this.#size = size;
     this.#wasm = wasm;
     this.#readyAt = readyAt;
     this.#viewer = viewer;
@@ -117,13 +132,14 @@ export class RenderCore implements Renderer {
     const bands = bandPorts.length ? BandWorkers.start(bandPorts, build, wasm.module, width, height, look) : null;
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
-    const viewer = new wasm.glue.Viewer(width, height);
+    const [draftWidth, draftHeight] = draftSize(wasm, width, height);
+    const viewer = new wasm.glue.Viewer(draftWidth, draftHeight);
     // Each new frame of the contraction goes on screen before its bellies' volumes are measured
     // (most of what posing it costs), and its report after (draw).
     viewer.setVolumesLater(true);
-    canvas.width = width;
-    canvas.height = height;
-    return new RenderCore(wasm, readyAt, viewer, canvas, context, bands, look);
+    canvas.width = draftWidth;
+    canvas.height = draftHeight;
+    return new RenderCore(wasm, readyAt, [width, height], viewer, canvas, context, bands, look);
   }
 
   setState(state: Readonly<ViewState>): void {
@@ -143,12 +159,22 @@ export class RenderCore implements Renderer {
     this.#viewer.setParams(json);
   }
 
+  /**
+   * Sizes the image. The canvas keeps its frame, stretched to its CSS box, until the next frame
+   * is put: sizing a canvas clears it.
+   */
   resize(width: number, height: number): void {
+    if (width === this.#size[0] && height === this.#size[1]) return;
+    this.#size = [width, height];
+    this.#bands?.mirror({ op: 'resize', width, height });
+    this.#sizeViewer();
+  }
+
+  /** Sizes the viewer for the next frame: the image's size, or the draft's until the first frame is drawn. */
+  #sizeViewer(): void {
+    const [width, height] = this.#readyAt === null ? this.#size : draftSize(this.#wasm, ...this.#size);
     if (width === this.#viewer.width() && height === this.#viewer.height()) return;
     this.#viewer.resize(width, height);
-    this.#bands?.mirror({ op: 'resize', width, height });
-    this.#canvas.width = width;
-    this.#canvas.height = height;
     this.#image = null;
     this.#onCanvas.clear();
   }
@@ -220,6 +246,7 @@ export class RenderCore implements Renderer {
       this.#setParams(json);
     }
     const started = performance.now();
+    this.#sizeViewer();
     const viewer = this.#viewer;
     // The first frame, a draft, is the render worker's alone: the band workers start once it is
     // drawn, as the cores have the page to build meanwhile.
@@ -239,6 +266,7 @@ export class RenderCore implements Renderer {
     else viewer.render();
     const ownMs = performance.now() - renderStarted;
     // A resize or a new band of its own leaves no rows it drew on the canvas, so it puts all.
+    this.#sizeCanvas();
     this.#put(this.#frameImage(), first, takeChanged(viewer, !drewThere(0, first, rows)));
     const drawn = new Set([drewRows(0, first, rows)]);
     const landed = bands ? await Promise.all(bands.others) : [];
@@ -313,6 +341,13 @@ export class RenderCore implements Renderer {
     const both = this.#viewer.viewProjection();
     if (both.length !== 32) return null;
     return { matrix: both.slice(0, 16), inverse: both.slice(16), width: this.#viewer.width(), height: this.#viewer.height(), fit: this.#fit };
+  }
+
+  /** Sizes the canvas as the frame about to be put, which a resize left to it. */
+  #sizeCanvas(): void {
+    const [canvas, viewer] = [this.#canvas, this.#viewer];
+    if (canvas.width !== viewer.width()) canvas.width = viewer.width();
+    if (canvas.height !== viewer.height()) canvas.height = viewer.height();
   }
 
   /** Puts the rectangle `changed` of `image` (rows from `first` of the frame) on the canvas, which keeps the rest. */

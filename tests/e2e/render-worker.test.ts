@@ -177,14 +177,17 @@ describe('drawing with several workers', () => {
     const frame = await three.page.locator('#scrub').inputValue();
     if ((await one.page.locator('#scrub').inputValue()) !== frame) await redrawAfter(one.page, () => one.page.locator('#scrub').fill(frame));
     expect(await stats(one.page)).toMatch(/ · 1 worker · /);
-    // The first frame, a preview refined at once (the page opened only once a full frame came),
-    // says how long after the renderer was ready it came.
+    const [alone, banded] = [await canvasPixels(one.page), await canvasPixels(three.page)];
+    // The first frame, a draft refined at once (the page opened only once a full frame came),
+    // says how long after the renderer was ready it came, and its size: under a million pixels,
+    // the canvas's own.
     for (const { page } of [one, three]) {
       const ms = await page.evaluate(() => document.body.dataset.firstFrameMs);
       expect(Number(ms), 'ms from the module ready to the first frame').toBeGreaterThan(0);
-      expect(await page.locator('#stats').getAttribute('title')).toBe(`The first frame came ${ms} ms after the renderer was ready.`);
+      expect(await page.locator('#stats').getAttribute('title')).toBe(
+        `The first frame, a draft of ${alone.width}×${alone.height} pixels, came ${ms} ms after the renderer was ready.`,
+      );
     }
-    const [alone, banded] = [await canvasPixels(one.page), await canvasPixels(three.page)];
     expect([banded.width, banded.height]).toEqual([alone.width, alone.height]);
     const differing = alone.data.reduce((n, v, i) => n + (v === banded.data[i] ? 0 : 1), 0);
     expect(differing, 'channels that differ between one worker and three').toBe(0);
@@ -210,6 +213,31 @@ describe('drawing with several workers', () => {
     expect([...one.errors, ...three.errors]).toEqual([]);
     await one.page.context().close();
     await three.page.context().close();
+  });
+
+  it('drafts the first frame of a retina canvas at half its size, one pixel a CSS pixel, and draws the next at its own', async () => {
+    const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=2', {
+      viewport: { width: 1280, height: 800 },
+      deviceScaleFactor: 2,
+    });
+    const full = await canvasPixels(page);
+    const box = await page.locator('#view').evaluate((canvas) => [canvas.clientWidth, canvas.clientHeight]);
+    expect([full.width, full.height], 'the full frame: two pixels a CSS pixel').toEqual(box.map((side) => side * 2));
+    expect(full.width * full.height, 'the canvas of a retina laptop').toBeGreaterThan(2 ** 20);
+    const title = (await page.locator('#stats').getAttribute('title')) ?? '';
+    const [, width, height] = /^The first frame, a draft of (\d+)×(\d+) pixels, came \d+ ms after/.exec(title) ?? [];
+    expect([Number(width), Number(height)], title).toEqual([Math.ceil(full.width / 2), Math.ceil(full.height / 2)]);
+    // The frame after the draft was drawn at the canvas's size: the arm's silhouette is as sharp
+    // as a page opened at that size shows it, not a draft's pixels doubled.
+    const background = pixel(full, 1, 1);
+    let edges = 0;
+    for (let y = 0; y < full.height; y += 2) {
+      for (let x = 0; x + 1 < full.width; x += 2) edges += sameColour(pixel(full, x, y), pixel(full, x + 1, y), 0) ? 0 : 1;
+    }
+    expect(edges, 'pairs of pixels of a full-size frame that differ').toBeGreaterThan(1000);
+    expect(sameColour(background, pixel(full, full.width - 2, full.height - 2))).toBe(true);
+    expect(errors).toEqual([]);
+    await page.context().close();
   });
 
   it('puts on the canvas only what changed, and the canvas then shows what a page opened on its link shows', async () => {

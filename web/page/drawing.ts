@@ -317,7 +317,7 @@ export class Drawing {
     });
     if (frame.startupMs !== null) {
       const ms = frame.startupMs.toFixed(0);
-      this.#stats.title = t('firstFrame', { ms });
+      this.#stats.title = t('firstFrame', { ms, width: frame.view?.width ?? 0, height: frame.view?.height ?? 0 });
       document.body.dataset.firstFrameMs = ms;
     }
     this.#canvas.setAttribute('aria-label', describe(state, name, this.#parts, t));

@@ -96,7 +96,9 @@ pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
 pub use render::{Drawable, RenderSettings, RenderStats, Renderer, Rows, AA_SAMPLES_PER_AXIS};
 pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
-pub use session::{fit_view, force_length_samples, ModelSummary, Session};
+pub use session::{
+    draft_factor, fit_view, force_length_samples, ModelSummary, Session, DRAFT_PIXELS,
+};
 pub use shade::{Light, Material, Shading};
 
 #[cfg(feature = "scenes")]

@@ -24,6 +24,21 @@ use crate::render::{Drawable, RenderSettings, Renderer, Rows};
 use crate::scene::{Animation, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 use crate::shade::Material;
 
+/// The most pixels the first frame a page shows (a draft, drawn while the code that draws runs
+/// for the first time, unoptimised) is drawn at: a retina laptop's canvas (1856×1520, 2.8
+/// million) is drafted at half its size, one pixel a CSS pixel, and the canvas of a screen with
+/// one pixel a CSS pixel at its own size.
+pub const DRAFT_PIXELS: u64 = 1 << 20;
+
+/// The smallest whole factor that divides a `width` × `height` image (each side rounded up)
+/// to at most [`DRAFT_PIXELS`].
+pub fn draft_factor(width: u32, height: u32) -> u32 {
+    let pixels = |f: u32| u64::from(width.div_ceil(f)) * u64::from(height.div_ceil(f));
+    (1..=width.max(height).max(1))
+        .find(|&f| pixels(f) <= DRAFT_PIXELS)
+        .unwrap_or(1)
+}
+
 const MUSCLE_MATERIAL: Material = Material {
     ka: 1.0,
     kd: 1.0,

@@ -917,3 +917,18 @@ fn volumes_measured_after_the_frame_read_as_though_measured_with_it() {
     fresh.set_params(at(2, 3)).unwrap();
     assert!(fresh.readouts().iter().all(|r| r.volume > 0.0));
 }
+
+/// Images of at most a million pixels are drafted whole; larger ones are divided by the smallest
+/// factor that brings them there.
+#[test]
+fn the_draft_factor_brings_an_image_to_a_million_pixels() {
+    use myomorph_core::draft_factor;
+    assert_eq!(draft_factor(1, 1), 1);
+    assert_eq!(draft_factor(1024, 1024), 1);
+    assert_eq!(draft_factor(1280, 800), 1);
+    assert_eq!(draft_factor(1025, 1024), 2);
+    assert_eq!(draft_factor(1920, 1080), 2);
+    assert_eq!(draft_factor(4096, 4096), 4);
+    assert_eq!(draft_factor(4097, 4096), 5);
+    assert_eq!(draft_factor(4096, 1), 1);
+}
