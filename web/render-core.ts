@@ -266,10 +266,17 @@ export class RenderCore implements Renderer {
     else viewer.render();
     const ownMs = performance.now() - renderStarted;
     // A resize or a new band of its own leaves no rows it drew on the canvas, so it puts all.
-    this.#sizeCanvas();
-    this.#put(this.#frameImage(), first, takeChanged(viewer, !drewThere(0, first, rows)));
+    const own = takeChanged(viewer, !drewThere(0, first, rows));
+    // Sizing the canvas clears it: then every band goes on it in the same task, once all have
+    // landed, so that the page never shows the others' rows blank.
+    const sized = this.#canvasSized();
+    if (sized) this.#put(this.#frameImage(), first, own);
     const drawn = new Set([drewRows(0, first, rows)]);
     const landed = bands ? await Promise.all(bands.others) : [];
+    if (!sized) {
+      this.#sizeCanvas();
+      this.#put(this.#frameImage(), first, own);
+    }
     const width = viewer.width();
     for (const band of landed) {
       const pixels = new Uint8ClampedArray(band.pixels, 0, width * band.rows * 4);
@@ -341,6 +348,11 @@ export class RenderCore implements Renderer {
     const both = this.#viewer.viewProjection();
     if (both.length !== 32) return null;
     return { matrix: both.slice(0, 16), inverse: both.slice(16), width: this.#viewer.width(), height: this.#viewer.height(), fit: this.#fit };
+  }
+
+  /** Whether the canvas is the size of the viewer's frame. */
+  #canvasSized(): boolean {
+    return this.#canvas.width === this.#viewer.width() && this.#canvas.height === this.#viewer.height();
   }
 
   /** Sizes the canvas as the frame about to be put, which a resize left to it. */
