@@ -61,6 +61,10 @@ pub struct PosedPart {
     /// The triangles of each shallower level over the same vertices, level 0 first: what
     /// `detail=auto` draws where the part is small on screen.
     pub(crate) coarser: Vec<Vec<[u32; 3]>>,
+    /// How many of the vertices each level's triangles reach (one past the greatest index),
+    /// coarsest first, then the finest level's: subdividing keeps a mesh's vertices first, so a
+    /// coarser ellipsoid's are the first few of the finest, and only those need transforming.
+    level_vertices: Vec<usize>,
     /// How far each level's surface may lie from the finest level's, for choosing one: set
     /// when built, or by the rig as it poses the part.
     pub(crate) errors: LevelErrors,
@@ -74,6 +78,12 @@ pub struct PosedPart {
 impl PosedPart {
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
     pub(crate) fn new(spec: PartSpec, owner: Owner) -> PosedPart {
+        let reach = |triangles: &[[u32; 3]]| {
+            (triangles.iter().flatten().max()).map_or(0, |&i| (i as usize + 1).min(spec.vertices))
+        };
+        let level_vertices = (spec.coarser.iter().chain([&spec.triangles]))
+            .map(|t| reach(t))
+            .collect();
         PosedPart {
             kind: spec.kind,
             name: spec.name,
@@ -81,6 +91,7 @@ impl PosedPart {
             positions: vec![Vec3::ZERO; spec.vertices],
             triangles: spec.triangles,
             coarser: spec.coarser,
+            level_vertices,
             errors: spec.errors,
             fibre_axis: Vec3::ZERO,
             owner,
@@ -104,6 +115,14 @@ impl PosedPart {
     /// The triangles of level `level` (the finest beyond it), over [`PosedPart::positions`].
     pub fn triangles_at(&self, level: u32) -> &[[u32; 3]] {
         self.coarser.get(level as usize).unwrap_or(&self.triangles)
+    }
+
+    /// The vertices level `level`'s triangles reach (the finest level's beyond it): a prefix of
+    /// [`PosedPart::positions`], which is all a frame drawing that level transforms.
+    pub fn positions_at(&self, level: u32) -> &[Vec3] {
+        let levels = self.level_vertices.len();
+        let reach = self.level_vertices[(level as usize).min(levels - 1)];
+        &self.positions[..reach.min(self.positions.len())]
     }
 
     /// Enclosed volume, by the divergence theorem (m³).

@@ -172,7 +172,7 @@ fn part_drawable<'a>(
         s.level(&part.positions, part.finest_level(), &part.errors)
     });
     Drawable {
-        positions: &part.positions,
+        positions: part.positions_at(level),
         triangles: part.triangles_at(level),
         colour: looks.colour(number, part.colour),
         material: match part.kind {

@@ -7,9 +7,9 @@ mod common;
 
 use myomorph_core::glam::Vec3;
 use myomorph_core::{
-    bounds_of, closest_on_triangle, edge_bound, longest_edge, preset_json, Animation, Detail,
-    FrameMode, Model, PosedPart, PosedScene, Session, Settings, ShadingParam, ViewParams,
-    PRESET_IDS,
+    bench_scenario, bounds_of, closest_on_triangle, edge_bound, longest_edge, preset_json,
+    Animation, Detail, Drawable, FrameMode, Model, PosedPart, PosedScene, RenderSettings, Renderer,
+    Session, Settings, ShadingParam, ViewParams, PRESET_IDS,
 };
 
 use common::view_params;
@@ -45,6 +45,95 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
 }
 
 /// The farthest any vertex of `part` lies from the surface of its level `level`.
+/// A frame drawing a part at a level transforms only the vertices that level's triangles reach:
+/// for every part of every preset, a prefix holding every index they use, and for the bellies
+/// (subdivided spheres, which keep the coarser sphere's vertices first) the 6·4^d + 2 vertices
+/// of the depth-d sphere, a sixteenth of the depth-5 sphere's two levels down.
+#[test]
+fn each_level_draws_from_the_vertices_its_triangles_reach() {
+    let mut ellipsoid_levels = 0;
+    for id in PRESET_IDS {
+        let model = Model::from_json(preset_json(id).unwrap()).unwrap();
+        let settings = Settings {
+            depth: 5,
+            frames: 2,
+            ..Settings::default()
+        };
+        let animation = Animation::new(&model, settings).unwrap();
+        let mut scene = PosedScene::default();
+        animation.pose(1, &mut scene).unwrap();
+        for part in &scene.parts {
+            for level in 0..=part.finest_level() + 1 {
+                let drawn = part.positions_at(level);
+                let reach = part.triangles_at(level).iter().flatten().max().unwrap() + 1;
+                assert_eq!(
+                    drawn.len(),
+                    reach as usize,
+                    "{id}, {}, level {level}",
+                    part.name
+                );
+                assert_eq!(drawn, &part.positions[..drawn.len()]);
+            }
+            if part.positions.len() == 6 * 4usize.pow(5) + 2 {
+                for level in 0..5 {
+                    assert_eq!(part.positions_at(level).len(), 6 * 4usize.pow(level) + 2);
+                    ellipsoid_levels += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        ellipsoid_levels >= 5,
+        "no belly was a depth-5 sphere: the test would prove little"
+    );
+    // And the frame is the one drawn from all the vertices: the arm, each part two levels down,
+    // Phong-shaded with stripes, antialiased and not.
+    let bench = bench_scenario("arm").unwrap();
+    let model = Model::from_json(preset_json("arm").unwrap()).unwrap();
+    let settings = Settings {
+        depth: 5,
+        frames: 3,
+        ..Settings::default()
+    };
+    let mut scene = PosedScene::default();
+    Animation::new(&model, settings)
+        .unwrap()
+        .pose(1, &mut scene)
+        .unwrap();
+    for antialias in [false, true] {
+        let render = RenderSettings {
+            antialias,
+            striation: true,
+            ..bench.settings.clone()
+        };
+        let frame = |prefix: bool| {
+            let mut renderer = Renderer::new(bench.width / 2, bench.height / 2);
+            let drawables = scene.parts.iter().map(|part| {
+                let positions = if prefix {
+                    part.positions_at(3)
+                } else {
+                    &part.positions[..]
+                };
+                let mut d = Drawable::from_triangles(positions, part.triangles_at(3), part.colour);
+                d.fibre_axis = Some(Vec3::Z);
+                d
+            });
+            renderer.render(drawables, &bench.camera, &render);
+            renderer.framebuffer().color().to_vec()
+        };
+        let all = frame(false);
+        let shown = all.chunks(4).filter(|p| *p != &all[..4]).count();
+        assert!(
+            shown > 2000,
+            "the arm hardly shows ({shown} pixels): the test would prove little"
+        );
+        assert!(
+            frame(true) == all,
+            "antialias {antialias}: the frame differs"
+        );
+    }
+}
+
 fn farthest_from_level(part: &PosedPart, level: u32) -> f32 {
     let triangles = part.triangles_at(level);
     let corners: Vec<[Vec3; 3]> = (triangles.iter())
