@@ -88,6 +88,8 @@ export class RenderCore implements Renderer {
   #image: ImageData | null = null;
   /** The image's size as the page asked for it; the viewer draws the first frame smaller (draftSize). */
   #size: [number, number];
+  /** The size the viewer was last given, which it may have clamped (to 4096 a side). */
+  #viewerSize: [number, number];
   #fit: Camera = [0, 0, 0.3, 0, 0, 0];
   #parts: PartInfo[] = [];
   /** The serial of the current model: how many models have been opened. */
@@ -111,6 +113,7 @@ export class RenderCore implements Renderer {
   private constructor(wasm: LoadedWasm, readyAt: number, size: [number, number], viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null, look: FirstLook) {
     this.#look = look;
     this.#size = size;
+    this.#viewerSize = draftSize(wasm, ...size);
     this.#wasm = wasm;
     this.#readyAt = readyAt;
     this.#viewer = viewer;
@@ -173,7 +176,8 @@ export class RenderCore implements Renderer {
   /** Sizes the viewer for the next frame: the image's size, or the draft's until the first frame is drawn. */
   #sizeViewer(): void {
     const [width, height] = this.#readyAt === null ? this.#size : draftSize(this.#wasm, ...this.#size);
-    if (width === this.#viewer.width() && height === this.#viewer.height()) return;
+    if (width === this.#viewerSize[0] && height === this.#viewerSize[1]) return;
+    this.#viewerSize = [width, height];
     this.#viewer.resize(width, height);
     this.#image = null;
     this.#onCanvas.clear();
