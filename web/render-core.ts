@@ -273,11 +273,11 @@ export class RenderCore implements Renderer {
     const own = takeChanged(viewer, !drewThere(0, first, rows));
     // Sizing the canvas clears it: then every band goes on it in the same task, once all have
     // landed, so that the page never shows the others' rows blank.
-    const sized = this.#canvasSized();
-    if (sized) this.#put(this.#frameImage(), first, own);
+    const fits = this.#canvasFits();
+    if (fits) this.#put(this.#frameImage(), first, own);
     const drawn = new Set([drewRows(0, first, rows)]);
     const landed = bands ? await Promise.all(bands.others) : [];
-    if (!sized) {
+    if (!fits) {
       this.#sizeCanvas();
       this.#put(this.#frameImage(), first, own);
     }
@@ -355,7 +355,7 @@ export class RenderCore implements Renderer {
   }
 
   /** Whether the canvas is the size of the viewer's frame. */
-  #canvasSized(): boolean {
+  #canvasFits(): boolean {
     return this.#canvas.width === this.#viewer.width() && this.#canvas.height === this.#viewer.height();
   }
 
