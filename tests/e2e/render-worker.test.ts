@@ -227,15 +227,15 @@ describe('drawing with several workers', () => {
     const title = (await page.locator('#stats').getAttribute('title')) ?? '';
     const [, width, height] = /^The first frame, a draft of (\d+)×(\d+) pixels, came \d+ ms after/.exec(title) ?? [];
     expect([Number(width), Number(height)], title).toEqual([Math.ceil(full.width / 2), Math.ceil(full.height / 2)]);
-    // The frame after the draft was drawn at the canvas's size: the arm's silhouette is as sharp
-    // as a page opened at that size shows it, not a draft's pixels doubled.
+    // The frame after the draft was drawn at the canvas's size, not a draft's pixels doubled:
+    // pixels side by side differ across the arm; and it covers the canvas to its far corner.
     const background = pixel(full, 1, 1);
     let edges = 0;
     for (let y = 0; y < full.height; y += 2) {
       for (let x = 0; x + 1 < full.width; x += 2) edges += sameColour(pixel(full, x, y), pixel(full, x + 1, y), 0) ? 0 : 1;
     }
     expect(edges, 'pairs of pixels of a full-size frame that differ').toBeGreaterThan(1000);
-    expect(sameColour(background, pixel(full, full.width - 2, full.height - 2))).toBe(true);
+    expect(sameColour(background, pixel(full, full.width - 2, full.height - 2)), 'the far corner: background').toBe(true);
     expect(errors).toEqual([]);
     await page.context().close();
   });

@@ -14,16 +14,21 @@ use myomorph_core::{
 
 use common::view_params;
 
+/// Preset `id`'s default contraction over `frames` frames, its parts built at depth 5.
+fn at_depth_5(id: &str, frames: usize) -> Animation {
+    let model = Model::from_json(preset_json(id).unwrap()).unwrap();
+    let settings = Settings {
+        depth: 5,
+        frames,
+        ..Settings::default()
+    };
+    Animation::new(&model, settings).unwrap()
+}
+
 #[test]
 fn every_parts_edges_keep_within_the_bound_at_every_level() {
     for id in PRESET_IDS {
-        let model = Model::from_json(preset_json(id).unwrap()).unwrap();
-        let settings = Settings {
-            depth: 5,
-            frames: 3,
-            ..Settings::default()
-        };
-        let animation = Animation::new(&model, settings).unwrap();
+        let animation = at_depth_5(id, 3);
         let mut scene = PosedScene::default();
         for frame in [0, 2] {
             animation.pose(frame, &mut scene).unwrap();
@@ -44,7 +49,6 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
     }
 }
 
-/// The farthest any vertex of `part` lies from the surface of its level `level`.
 /// A frame drawing a part at a level transforms only the vertices that level's triangles reach:
 /// for every part of every preset, a prefix holding every index they use, and for the bellies
 /// (subdivided spheres, which keep the coarser sphere's vertices first) the 6·4^d + 2 vertices
@@ -53,15 +57,8 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
 fn each_level_draws_from_the_vertices_its_triangles_reach() {
     let mut ellipsoid_levels = 0;
     for id in PRESET_IDS {
-        let model = Model::from_json(preset_json(id).unwrap()).unwrap();
-        let settings = Settings {
-            depth: 5,
-            frames: 2,
-            ..Settings::default()
-        };
-        let animation = Animation::new(&model, settings).unwrap();
         let mut scene = PosedScene::default();
-        animation.pose(1, &mut scene).unwrap();
+        at_depth_5(id, 2).pose(1, &mut scene).unwrap();
         for part in &scene.parts {
             for level in 0..=part.finest_level() + 1 {
                 let drawn = part.positions_at(level);
@@ -89,17 +86,8 @@ fn each_level_draws_from_the_vertices_its_triangles_reach() {
     // And the frame is the one drawn from all the vertices: the arm, each part two levels down,
     // Phong-shaded with stripes, antialiased and not.
     let bench = bench_scenario("arm").unwrap();
-    let model = Model::from_json(preset_json("arm").unwrap()).unwrap();
-    let settings = Settings {
-        depth: 5,
-        frames: 3,
-        ..Settings::default()
-    };
     let mut scene = PosedScene::default();
-    Animation::new(&model, settings)
-        .unwrap()
-        .pose(1, &mut scene)
-        .unwrap();
+    at_depth_5("arm", 3).pose(1, &mut scene).unwrap();
     for antialias in [false, true] {
         let render = RenderSettings {
             antialias,
@@ -134,6 +122,7 @@ fn each_level_draws_from_the_vertices_its_triangles_reach() {
     }
 }
 
+/// The farthest any vertex of `part` lies from the surface of its level `level`.
 fn farthest_from_level(part: &PosedPart, level: u32) -> f32 {
     let triangles = part.triangles_at(level);
     let corners: Vec<[Vec3; 3]> = (triangles.iter())

@@ -298,8 +298,6 @@ impl Viewer {
     }
 }
 
-/// Samples of the normalised Hill force-length curves: `samples` triples of fibre length,
-/// active force and passive force.
 /// The factor each side of a `width` × `height` image is divided by (rounded up) for the first
 /// frame a page draws, a draft at no more than a million pixels (`myomorph_core::draft_factor`).
 #[wasm_bindgen(js_name = draftFactor)]
@@ -307,6 +305,8 @@ pub fn draft_factor(width: u32, height: u32) -> u32 {
     myomorph_core::draft_factor(width, height)
 }
 
+/// Samples of the normalised Hill force-length curves: `samples` triples of fibre length,
+/// active force and passive force.
 #[wasm_bindgen(js_name = forceLengthCurve)]
 pub fn force_length_curve(samples: usize) -> Vec<f64> {
     myomorph_core::force_length_samples(samples.clamp(2, 10_000))
