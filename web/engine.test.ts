@@ -74,11 +74,13 @@ describe('engine', () => {
     expect(engine.camera({ ...state, cam: own })).toEqual(own);
   });
 
-  it('asks the renderer which part lies under a pixel of the frame shown', async () => {
+  it('asks the renderer which part lies under a pixel of the frame shown, and says the frame\'s size', async () => {
     const { engine, sent } = fakeRenderer();
+    expect(await engine.pick(12.5, 40), 'before any frame is shown').toBe(-1);
+    expect(sent, 'nothing asked before a frame is shown').toEqual([]);
     await engine.draw(false);
     expect(await engine.pick(12.5, 40)).toBe(3);
-    expect(sent.at(-1)).toEqual({ method: 'pick', args: [12.5, 40], transfer: [] });
+    expect(sent.at(-1)).toEqual({ method: 'pick', args: [12.5, 40, 100, 50], transfer: [] });
   });
 
   it('hands file bytes over instead of copying them', async () => {

@@ -232,8 +232,10 @@ export class Engine {
   }
 
   /** The id of the part drawn at pixel (x, y) of the frame last shown; -1 for none. */
-  pick(x: number, y: number): Promise<number> {
-    return this.#call('pick', [x, y]);
+  async pick(x: number, y: number): Promise<number> {
+    const shown = this.#shown?.projection;
+    if (!shown) return -1;
+    return this.#call('pick', [x, y, shown.width, shown.height]);
   }
 
   /** The frame last shown, as a PNG. */

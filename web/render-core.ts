@@ -110,10 +110,10 @@ export class RenderCore implements Renderer {
    */
   #onCanvas = new Set<string>();
 
-  private constructor(wasm: LoadedWasm, readyAt: number, size: [number, number], viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null, look: FirstLook) {
+  private constructor(wasm: LoadedWasm, readyAt: number, size: [number, number], viewerSize: [number, number], viewer: Viewer, canvas: Canvas, context: Context, bands: BandWorkers | null, look: FirstLook) {
     this.#look = look;
     this.#size = size;
-    this.#viewerSize = draftSize(wasm, ...size);
+    this.#viewerSize = viewerSize;
     this.#wasm = wasm;
     this.#readyAt = readyAt;
     this.#viewer = viewer;
@@ -135,14 +135,13 @@ export class RenderCore implements Renderer {
     const bands = bandPorts.length ? BandWorkers.start(bandPorts, build, wasm.module, width, height, look) : null;
     const context = isOffscreen(canvas) ? canvas.getContext('2d', { alpha: false }) : canvas.getContext('2d', { alpha: false });
     if (!context) throw new Error('This browser cannot draw on a 2D canvas.');
-    const [draftWidth, draftHeight] = draftSize(wasm, width, height);
-    const viewer = new wasm.glue.Viewer(draftWidth, draftHeight);
+    const draft = draftSize(wasm, width, height);
+    const viewer = new wasm.glue.Viewer(...draft);
     // Each new frame of the contraction goes on screen before its bellies' volumes are measured
     // (most of what posing it costs), and its report after (draw).
     viewer.setVolumesLater(true);
-    canvas.width = draftWidth;
-    canvas.height = draftHeight;
-    return new RenderCore(wasm, readyAt, [width, height], viewer, canvas, context, bands, look);
+    [canvas.width, canvas.height] = draft;
+    return new RenderCore(wasm, readyAt, [width, height], draft, viewer, canvas, context, bands, look);
   }
 
   setState(state: Readonly<ViewState>): void {
@@ -319,8 +318,10 @@ export class RenderCore implements Renderer {
     };
   }
 
-  async pick(x: number, y: number): Promise<number> {
-    return (await this.#bands?.pick(x, Math.floor(y))) ?? this.#viewer.pick(x, y);
+  async pick(x: number, y: number, width: number, height: number): Promise<number> {
+    // The page's frame may be the draft while the viewer has drawn the next at the canvas's size.
+    const [drawnX, drawnY] = [(x * this.#viewer.width()) / width, (y * this.#viewer.height()) / height];
+    return (await this.#bands?.pick(drawnX, Math.floor(drawnY))) ?? this.#viewer.pick(drawnX, drawnY);
   }
 
   thumbnail(frame: number, width: number, height: number): Thumbnail {

@@ -206,8 +206,12 @@ export interface Renderer {
   draw(preview: boolean): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;
-  /** The id of the part drawn at pixel (x, y) of the frame last drawn; -1 for none. */
-  pick(x: number, y: number): Promise<number>;
+  /**
+   * The id of the part drawn at pixel (x, y) of a frame `width` × `height` pixels, the one the
+   * page shows, in the frame last drawn (the same view, which may have been drawn at another
+   * size since: the first frame is a smaller draft); -1 for none.
+   */
+  pick(x: number, y: number, width: number, height: number): Promise<number>;
   /** The frame last drawn, encoded as `type` (a MIME type such as image/png). */
   snapshot(type: string): Promise<Blob>;
   /** Draws the current state at full quality and returns the frame, for the video recorder. */
