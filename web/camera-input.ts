@@ -72,6 +72,11 @@ export interface CameraInputOptions {
   onSelectLight(index: number): void;
   /** A tap (a click, or a touch) at (x, y) in the shown frame's pixels. */
   onTap(x: number, y: number): void;
+  /**
+   * The input moving the view has stopped: the last pointer of a drag is up, or a key that moved
+   * the camera is let go (a wheel has no end, and settles by itself).
+   */
+  onSettle(): void;
 }
 
 export function attachCameraInput(options: CameraInputOptions): void {
@@ -112,7 +117,7 @@ function lightUnder(canvas: HTMLCanvasElement, store: Store, frame: FrameProject
 }
 
 /** Dragging: orbit, pan (right button, shift, or two fingers, which also pinch to zoom) and lights; and taps. */
-function attachPointers({ store, camera, canvas, view, onSelectLight, onTap }: CameraInputOptions): void {
+function attachPointers({ store, camera, canvas, view, onSelectLight, onTap, onSettle }: CameraInputOptions): void {
   const pointers = new Map<number, Point>();
   let drag: Drag | null = null;
   let pinchDistance = 0;
@@ -170,8 +175,9 @@ function attachPointers({ store, camera, canvas, view, onSelectLight, onTap }: C
 
   const release = (event: PointerEvent): void => {
     const at = pointers.get(event.pointerId);
-    pointers.delete(event.pointerId);
+    const known = pointers.delete(event.pointerId);
     if (pointers.size === 0) drag = null;
+    if (known && pointers.size === 0) onSettle();
     if (event.type === 'pointerup' && tap && at) onTap(at.x, at.y);
     tap = null;
   };
@@ -201,6 +207,9 @@ function attachWheel({ store, camera, canvas }: CameraInputOptions): void {
   );
 }
 
+/** The keys that move the camera ([keyCamera]). */
+const CAMERA_KEYS = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', '+', '=', '-', '_']);
+
 /** The camera a key moves `cam` to (arrows orbit, shift + arrows pan, + and − zoom); null for other keys. */
 function keyCamera(cam: Readonly<Cam>, key: string, shift: boolean, height: number): Cam | null {
   const step = height / 20;
@@ -224,7 +233,10 @@ function keyCamera(cam: Readonly<Cam>, key: string, shift: boolean, height: numb
   }
 }
 
-function attachKeys({ store, camera, canvas, view }: CameraInputOptions): void {
+function attachKeys({ store, camera, canvas, view, onSettle }: CameraInputOptions): void {
+  canvas.addEventListener('keyup', (event) => {
+    if (CAMERA_KEYS.has(event.key)) onSettle();
+  });
   canvas.addEventListener('keydown', (event) => {
     const cam = camera();
     if (!cam) return;

@@ -117,6 +117,7 @@ async function main(): Promise<void> {
     view: () => engine.view,
     onSelectLight: (index) => panels.selectLight(index),
     onTap: (x, y) => void selection.pickAt(x, y).catch(alert),
+    onSettle: () => drawing.settle(),
   });
 
   await models.openFirst(opening);

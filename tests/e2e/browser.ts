@@ -14,8 +14,9 @@ export async function launch(): Promise<Browser> {
 // The page marks on its body what it has drawn: `data-frames` counts full-quality frames,
 // `data-models` is the serial of the model the last of them showed (each model opened gets the
 // next), and `data-draw-pending` is present while a full-quality frame of the latest state is
-// still to come; `data-pick-pending` while a tap on the view waits for the renderer to say what
-// it hit. Tests wait on these for what they check, never on time.
+// still to come; `data-drawing` while a frame of any kind is being drawn; `data-pick-pending`
+// while a tap on the view waits for the renderer to say what it hit. Tests wait on these for what
+// they check, never on time.
 
 /** Waits until the page has drawn at least `count` frames since it loaded. */
 export async function waitForFrames(page: Page, count: number): Promise<void> {

@@ -215,6 +215,50 @@ describe('drawing with several workers', () => {
     await three.page.context().close();
   });
 
+  it('draws the antialiased still as soon as a drag is released or a key let go, not once the preview delay has passed', async () => {
+    // A retina canvas with antialiasing: its still is slow enough to preview while the view moves.
+    const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=1', {
+      viewport: { width: 1280, height: 800 },
+      deviceScaleFactor: 2,
+    });
+    // The page's clock stands still and moves on only as the test ticks it, a frame at a time:
+    // the delay after which a preview is refined (200 ms) never passes, so only the release
+    // itself can bring the still.
+    await page.clock.install();
+    await page.clock.pauseAt(Date.now() + 1000);
+    const marks = () => page.evaluate(() => ({ ...document.body.dataset }));
+    /** Moves the page's clock on by a frame (the scheduler's animation frame fires), then waits until no frame is being drawn. */
+    const tick = async () => {
+      await page.clock.runFor(16);
+      await page.waitForFunction(() => !('drawing' in document.body.dataset), undefined, { timeout: 30_000, polling: 20 });
+    };
+    /** Ticks the clock until a full frame of the latest state is shown; how many frames' time that took. */
+    const ticksToStill = async (frames: number) => {
+      for (let ticks = 1; ticks <= 6; ticks++) {
+        await tick();
+        const body = await marks();
+        if (Number(body.frames) > frames && !('drawPending' in body)) return ticks;
+      }
+      return Infinity;
+    };
+    const box = (await page.locator('#view').boundingBox())!;
+    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+    let frames = Number((await marks()).frames);
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 3; i++) {
+      await page.mouse.move(x + 15 * i, y);
+      await tick();
+    }
+    await page.mouse.up();
+    expect(await ticksToStill(frames), 'frames from the release to the still').toBeLessThanOrEqual(3);
+    frames = Number((await marks()).frames);
+    await page.locator('#view').press('ArrowLeft');
+    expect(await ticksToStill(frames), 'frames from the key let go to the still').toBeLessThanOrEqual(3);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
   it('drafts the first frame of a retina canvas at half its size, one pixel a CSS pixel, and draws the next at its own', async () => {
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=2', {
       viewport: { width: 1280, height: 800 },

@@ -243,6 +243,18 @@ export class Drawing {
     this.#scheduler.request(after);
   }
 
+  /**
+   * The input moving the view has stopped (a drag released, a key let go): the frame after a
+   * preview comes at full quality at once, not once no change has come for PREVIEW_MS.
+   */
+  settle(): void {
+    this.#lastChange = -Infinity;
+    if (this.#refine === 0) return;
+    clearTimeout(this.#refine);
+    this.#refine = 0;
+    this.request();
+  }
+
   /** Resolves when no frame is drawing or due, or after `timeoutMs` at the latest. */
   whenIdle(timeoutMs: number): Promise<void> {
     return this.#scheduler.whenIdle(timeoutMs);
@@ -294,12 +306,24 @@ export class Drawing {
     const preview = first || (state.aa && busy && this.#lastFullMs > SLOW_FRAME_MS);
     const primed = first ? this.#firstFrame : null;
     this.#firstFrame = null;
-    const frame = await (primed ?? this.#engine.draw(preview));
+    const marks = document.body.dataset;
+    marks.drawing = '';
+    const frame = await (primed ?? this.#engine.draw(preview)).finally(() => delete marks.drawing);
     this.#describe(state, frame);
     this.#askCurves(this.#curvesDue.drawn(frame.model, first));
     clearTimeout(this.#refine);
-    if (first) this.request();
-    else if (preview) this.#refine = window.setTimeout(() => this.request(), PREVIEW_MS);
+    this.#refine = 0;
+    if (first) {
+      this.request();
+    } else if (preview && !state.play) {
+      // The frame at full quality, once no change has come for PREVIEW_MS (at once when the
+      // input has settled since); while playing, the player asks for every frame.
+      const wait = Math.max(0, this.#lastChange + PREVIEW_MS - performance.now());
+      this.#refine = window.setTimeout(() => {
+        this.#refine = 0;
+        this.request();
+      }, wait);
+    }
     if (!preview) this.#markFull(frame, requests);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
