@@ -96,6 +96,13 @@ describe('links', () => {
     expect(parseLink('?v=1&hide=two+words,ulna,ulna').state.hide, 'a plus is a space; a name once').toEqual(['two words', 'ulna']);
   });
 
+  it('leave the page\'s own parameters to the page: how many workers draw is no unknown name, and no part of the state', () => {
+    const { state, notices } = parseLink('?v=1&workers=3&preset=arm');
+    expect(notices).toEqual([]);
+    expect(state).toEqual({ ...defaultState(), preset: 'arm', frame: state.frames - 1 });
+    expect(serializeLink(state)).toBe('?v=1&preset=arm');
+  });
+
   it('name the selection and the isolated part, and say whether labels show', () => {
     const { state, notices } = parseLink('?v=1&select=BIClong&isolate=head,%20short&labels=1');
     expect(notices).toEqual([]);

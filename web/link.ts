@@ -33,6 +33,12 @@ export const PARAM_NAMES = [
 export type ParamName = (typeof PARAM_NAMES)[number];
 
 /**
+ * Parameters of the page rather than of the view: read when it opens (`workers=`, how many workers
+ * draw, by main.ts), not part of the state, and so neither reported as unknown nor written back.
+ */
+const PAGE_PARAMS: ReadonlySet<string> = new Set(['workers']);
+
+/**
  * Parameters whose value is a list of names, each percent-encoded on its own: the link keeps
  * them as written (only `+` read as a space), since decoding the whole value would turn a comma
  * within a name into a separator.
@@ -174,7 +180,7 @@ export function parseLink(search: string, pageUrl = 'https://localhost/'): { sta
     notices.push({ param: 'v', action: 'ignored', detail: `version "${version}" is unknown; reading the link as version ${LINK_VERSION}` });
   }
   const base = defaultState();
-  const read = applyParams(base, entries.filter(([name]) => name !== 'v'), pageUrl);
+  const read = applyParams(base, entries.filter(([name]) => name !== 'v' && !PAGE_PARAMS.has(name)), pageUrl);
   // A link without `frame` opens on the last frame, whatever the frame count.
   if (!entries.some(([name]) => name === 'frame')) read.state.frame = read.state.frames - 1;
   return { state: read.state, notices: [...notices, ...read.notices] };
