@@ -84,11 +84,12 @@ describe('links', () => {
   });
 
   it('that are tampered with open anyway, with a notice naming what was adjusted', async () => {
-    const { page, errors } = await openApp(browser, `${inject('baseUrl')}?v=1&degree=9&shading=glossy&cam=a,b&frames=-3&bogus=1`);
+    const { page, errors } = await openApp(browser, `${inject('baseUrl')}?v=1&degree=9&shading=glossy&cam=a,b&frames=-3&bogus=1&workers=2`);
     const status = page.locator('#status');
     await expect.poll(() => status.isVisible()).toBe(true);
     const text = (await status.textContent()) ?? '';
     for (const name of ['degree', 'shading', 'cam', 'frames', 'bogus']) expect(text).toContain(name);
+    expect(text, 'workers=2, the page\'s own and taken as it is').not.toContain('workers');
     expect(await page.inputValue('#shading')).toBe('flat');
     expect(await page.locator('#degree-value').textContent()).toBe('100%');
     expect(errors).toEqual([]);
