@@ -60,9 +60,9 @@ function interiorPoint(mask: readonly boolean[], width: number, radius = 3): { x
 }
 
 /** The pixels of the frame where part `name` is seen: those its selection tint changes. */
-async function partPixels(query: string, name: string): Promise<{ plain: Pixels; mask: boolean[] }> {
-  const plain = await openApp(browser, inject('baseUrl'), query);
-  const tinted = await openApp(browser, inject('baseUrl'), `${query}&select=${encodeURIComponent(name)}`);
+async function partPixels(query: string, name: string, viewport = { width: 1000, height: 700 }): Promise<{ plain: Pixels; mask: boolean[] }> {
+  const plain = await openApp(browser, inject('baseUrl'), query, { viewport });
+  const tinted = await openApp(browser, inject('baseUrl'), `${query}&select=${encodeURIComponent(name)}`, { viewport });
   const [a, b] = [await canvasPixels(plain.page), await canvasPixels(tinted.page)];
   await plain.page.context().close();
   await tinted.page.context().close();
@@ -103,6 +103,41 @@ describe('picking', () => {
     expect(new URLSearchParams(await settledLink(page)).has('select')).toBe(false);
     expect(errors).toEqual([]);
     await page.context().close();
+  });
+
+  it('picks what the half-size draft shows while the frame after it is drawn at the canvas\'s size', async () => {
+    // Where the biceps lies, in CSS pixels: at one device pixel a CSS pixel the frame is no draft.
+    const viewport = { width: 1280, height: 800 };
+    const { plain, mask } = await partPixels('?v=1&preset=arm', 'BIClong', viewport);
+    const biceps = interiorPoint(mask, plain.width);
+    // A retina laptop's canvas, whose first frame is a draft at half its size. The page's clock
+    // stands still and moves on only as the test ticks it, an animation frame at a time, so the
+    // test says when the page asks for the frame after the draft.
+    const context = await browser.newContext({ viewport, deviceScaleFactor: 2 });
+    await context.clock.install();
+    await context.clock.pauseAt(Date.now() + 1000);
+    const page = await context.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (error) => errors.push(error.message));
+    await page.goto(`${inject('baseUrl')}?v=1&preset=arm&workers=1`);
+    const tick = () => page.clock.runFor(16);
+    for (let ticks = 0; !(await page.evaluate(() => 'firstFrameMs' in document.body.dataset)); ticks++) {
+      expect(ticks, 'animation frames before the draft came').toBeLessThan(5000);
+      await tick();
+    }
+    const title = (await page.locator('#stats').getAttribute('title')) ?? '';
+    const [, width, height] = /^The first frame, a draft of (\d+)×(\d+) pixels/.exec(title) ?? [];
+    expect(Number(width) * Number(height), `the first frame, a draft (${title})`).toBeLessThanOrEqual(2 ** 20);
+    // The page asks for the full-size frame; the click lands while the draft is still shown (a
+    // full-size frame of the arm takes the renderer far longer than a click), so the renderer,
+    // which handles calls in turn, picks once it has drawn that frame, from the draft's pixels.
+    await tick();
+    const box = (await page.locator('#view').boundingBox())!;
+    await page.mouse.click(box.x + biceps.x, box.y + biceps.y);
+    await page.waitForFunction(() => !('pickPending' in document.body.dataset), undefined, { timeout: 30_000, polling: 20 });
+    expect(await page.locator('#part-card').getAttribute('data-part'), 'what the click selected').toBe('BIClong');
+    expect(errors).toEqual([]);
+    await context.close();
   });
 
   it('takes a drag for orbiting, not for a click', async () => {
