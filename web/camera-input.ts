@@ -207,9 +207,6 @@ function attachWheel({ store, camera, canvas }: CameraInputOptions): void {
   );
 }
 
-/** The keys that move the camera ([keyCamera]). */
-const CAMERA_KEYS = new Set(['ArrowLeft', 'ArrowRight', 'ArrowUp', 'ArrowDown', '+', '=', '-', '_']);
-
 /** The camera a key moves `cam` to (arrows orbit, shift + arrows pan, + and − zoom); null for other keys. */
 function keyCamera(cam: Readonly<Cam>, key: string, shift: boolean, height: number): Cam | null {
   const step = height / 20;
@@ -234,8 +231,10 @@ function keyCamera(cam: Readonly<Cam>, key: string, shift: boolean, height: numb
 }
 
 function attachKeys({ store, camera, canvas, view, onSettle }: CameraInputOptions): void {
+  /** The keys down that moved the camera: letting one go settles the view. */
+  const moving = new Set<string>();
   canvas.addEventListener('keyup', (event) => {
-    if (CAMERA_KEYS.has(event.key)) onSettle();
+    if (moving.delete(event.key)) onSettle();
   });
   canvas.addEventListener('keydown', (event) => {
     const cam = camera();
@@ -245,6 +244,7 @@ function attachKeys({ store, camera, canvas, view, onSettle }: CameraInputOption
     const next = keyCamera(cam, event.key, event.shiftKey, view()?.height ?? canvas.clientHeight);
     if (!next) return;
     event.preventDefault();
+    moving.add(event.key);
     store.update({ cam: next });
   });
 }
