@@ -2,7 +2,6 @@
 // downloads a browser. Every page refuses requests to any host but the test server, so a test
 // fails if the app reaches for the network.
 
-import { readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { launchChromium } from '../../scripts/chromium.mjs';
@@ -166,16 +165,60 @@ export interface Pixels {
 }
 
 /**
- * Reads back the frame as the user gets it: the PNG that "Export PNG" downloads. (The page
- * cannot read the view's canvas itself once a worker draws on it.)
+ * Reads back the frame as the user gets it: the PNG that "Export PNG" saves, taken from the link
+ * the page clicks to save it. (The page cannot read the view's canvas itself once a worker draws
+ * on it.) The file is read in the page rather than through Chromium's downloads, which with
+ * playwright's request routing on have lost one of a test's dozen saves; the save itself, file
+ * name and all, is tested once in viewer.test.ts.
  */
 export async function canvasPixels(page: Page): Promise<Pixels> {
-  const [download] = await Promise.all([
-    page.waitForEvent('download'),
-    page.evaluate(() => (document.getElementById('export-png') as HTMLButtonElement).click()),
-  ]);
-  const png = PNG.sync.read(readFileSync((await download.path())!));
-  return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
+  const saved = page.evaluate(
+    () =>
+      new Promise<string>((resolve, reject) => {
+        // The page hands the PNG to a link by URL; note the Blob behind each URL made meanwhile.
+        const blobs = new Map<string, Blob>();
+        const createObjectURL = URL.createObjectURL;
+        URL.createObjectURL = (object: Blob | MediaSource) => {
+          const url = createObjectURL.call(URL, object);
+          if (object instanceof Blob) blobs.set(url, object);
+          return url;
+        };
+        const onClick = (event: MouseEvent): void => {
+          const link = event.target;
+          if (!(link instanceof HTMLAnchorElement) || !link.download) return;
+          event.preventDefault();
+          document.removeEventListener('click', onClick, true);
+          URL.createObjectURL = createObjectURL;
+          const blob = blobs.get(link.href);
+          if (!blob) return reject(new Error(`the page saved ${link.href}, not a file it made`));
+          blob.arrayBuffer().then((buffer) => {
+            const bytes = new Uint8Array(buffer);
+            let text = '';
+            for (let i = 0; i < bytes.length; i += 0x8000) text += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+            resolve(btoa(text));
+          }, reject);
+        };
+        document.addEventListener('click', onClick, true);
+        (document.getElementById('export-png') as HTMLButtonElement).click();
+      }),
+  );
+  let timer: ReturnType<typeof setTimeout> | undefined;
+  const nothing = new Promise<never>((_, reject) => {
+    timer = setTimeout(() => {
+      page
+        .evaluate(() => ({ marks: { ...document.body.dataset }, alert: document.getElementById('alert')?.checkVisibility() ? document.getElementById('alert')?.textContent : null }))
+        .then(
+          (state) => reject(new Error(`Export PNG saved nothing in 30 s; the page: ${JSON.stringify(state)}`)),
+          (error: unknown) => reject(new Error(`Export PNG saved nothing in 30 s (${String(error)})`)),
+        );
+    }, 30_000);
+  });
+  try {
+    const png = PNG.sync.read(Buffer.from(await Promise.race([saved, nothing]), 'base64'));
+    return { width: png.width, height: png.height, data: new Uint8Array(png.data) };
+  } finally {
+    clearTimeout(timer);
+  }
 }
 
 export function pixel(p: Pixels, x: number, y: number): [number, number, number, number] {
