@@ -24,7 +24,10 @@ export function chromiumPath() {
   return path;
 }
 
-/** @returns {Promise<import('playwright-core').Browser>} */
-export function launchChromium() {
-  return chromium.launch({ executablePath: chromiumPath(), args: CHROMIUM_FLAGS, headless: true });
+/**
+ * @param {string[]} [extraArgs] flags beside CHROMIUM_FLAGS
+ * @returns {Promise<import('playwright-core').Browser>}
+ */
+export function launchChromium(extraArgs = []) {
+  return chromium.launch({ executablePath: chromiumPath(), args: [...CHROMIUM_FLAGS, ...extraArgs], headless: true });
 }

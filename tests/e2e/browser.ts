@@ -1,13 +1,22 @@
 // Drives Debian's Chromium (or MYOMORPH_CHROMIUM) through playwright-core; no test tool ever
-// downloads a browser. Every page refuses requests to any host but the test server, so a test
-// fails if the app reaches for the network.
+// downloads a browser. The browser reaches no host but this machine (every other request goes
+// to a proxy that is not there, and fails at once), and every page records the requests it
+// makes, so a test sees if the app reaches for the network. Requests are not routed through
+// playwright: with routing on, Chromium's downloads have gone missing (one save in a dozen, once
+// on CI), and every request would wait on the test process.
 
 import type { Browser, Page } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { launchChromium } from '../../scripts/chromium.mjs';
 
+/**
+ * A proxy on a port nothing listens on, for every host but this machine (Chromium sends
+ * loopback addresses direct).
+ */
+const NO_NETWORK = '--proxy-server=http://127.0.0.1:9';
+
 export async function launch(): Promise<Browser> {
-  return launchChromium();
+  return launchChromium([NO_NETWORK]);
 }
 
 // The page marks on its body what it has drawn: `data-frames` counts full-quality frames,
@@ -76,12 +85,10 @@ export async function openApp(
   const foreignRequests: string[] = [];
   const requests: string[] = [];
   const errors: string[] = [];
-  context.on('request', (request) => requests.push(request.url()));
-  await page.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith(origin) || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-    foreignRequests.push(url);
-    return route.abort();
+  context.on('request', (request) => {
+    const url = request.url();
+    requests.push(url);
+    if (!url.startsWith(origin) && !url.startsWith('data:') && !url.startsWith('blob:')) foreignRequests.push(url);
   });
   page.on('console', (message) => {
     if (message.type() === 'error') errors.push(message.text());
@@ -167,9 +174,9 @@ export interface Pixels {
 /**
  * Reads back the frame as the user gets it: the PNG that "Export PNG" saves, taken from the link
  * the page clicks to save it. (The page cannot read the view's canvas itself once a worker draws
- * on it.) The file is read in the page rather than through Chromium's downloads, which with
- * playwright's request routing on have lost one of a test's dozen saves; the save itself, file
- * name and all, is tested once in viewer.test.ts.
+ * on it.) The file is read in the page rather than through Chromium's downloads, which once
+ * lost one of a test's dozen saves on CI (with playwright's request routing on, as it then was);
+ * the save itself, file name and all, is tested in viewer.test.ts.
  */
 export async function canvasPixels(page: Page): Promise<Pixels> {
   const saved = page.evaluate(
