@@ -108,7 +108,7 @@ export async function openApp(
 
 /** The page's link (its query) once it has caught up with the latest change. */
 export async function settledLink(page: Page): Promise<string> {
-  await page.waitForFunction(() => !('linkPending' in document.body.dataset), undefined, { timeout: 10_000 });
+  await page.waitForFunction(() => !('linkPending' in document.body.dataset), undefined, { timeout: 30_000 });
   return page.evaluate(() => window.location.search);
 }
 

@@ -98,7 +98,7 @@ describe('rendering in a worker', () => {
           return corner[3] === 255 && middle.some((v, i) => Math.abs(v - corner[i]!) > 8);
         }),
       );
-    await expect.poll(painted, { timeout: 15_000 }).toEqual([true, true, true, true, true, true]);
+    await expect.poll(painted).toEqual([true, true, true, true, true, true]);
     await page.context().close();
   });
 
@@ -112,12 +112,12 @@ describe('rendering in a worker', () => {
           return data.some((v, i) => v !== data[i % 4]) ? data.join(',') : null;
         }),
       );
-    await expect.poll(async () => (await thumbs()).every((t) => t !== null), { timeout: 15_000 }).toBe(true);
+    await expect.poll(async () => (await thumbs()).every((t) => t !== null)).toBe(true);
     const before = await thumbs();
     await page.evaluate(() => document.querySelectorAll('.thumb canvas').forEach((c) => c.setAttribute('data-kept', '')));
     for (let i = 0; i < 6; i++) await orbitStep(page);
     // Each thumbnail is drawn again, from the new camera, in the canvas it had.
-    await expect.poll(async () => (await thumbs()).map((t, i) => t !== null && t !== before[i]), { timeout: 15_000 }).toEqual([true, true, true, true]);
+    await expect.poll(async () => (await thumbs()).map((t, i) => t !== null && t !== before[i])).toEqual([true, true, true, true]);
     expect(await page.locator('.thumb canvas[data-kept]').count()).toBe(4);
     await page.context().close();
   });

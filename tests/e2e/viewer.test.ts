@@ -525,7 +525,7 @@ describe('lights, playback and export', () => {
     expect(snippet).toContain('sandbox="allow-scripts allow-same-origin');
     await page.click('#embed-close');
     // The dialog's close event, which removes it, comes as a task of its own after the click.
-    await page.locator('#embed-dialog').waitFor({ state: 'detached', timeout: 5000 });
+    await page.locator('#embed-dialog').waitFor({ state: 'detached' });
     expect(await page.locator('#embed-dialog').count()).toBe(0);
     await context.close();
   });
