@@ -259,6 +259,31 @@ describe('opening files', () => {
     await page.context().close();
   });
 
+  it('refuses a model too large to frame and a Myomorph model cut short, saying why, keeping the one shown', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'));
+    const shown = await canvasPixels(page);
+    const folder = mkdtempSync(join(tmpdir(), 'myomorph-'));
+    // A cube a million kilometres on a side even in millimetres, the unit guessed for its size.
+    const h = 5e11;
+    const corners = Array.from({ length: 8 }, (_, i) => `v ${i & 1 ? h : -h} ${i & 2 ? h : -h} ${i & 4 ? h : -h}`);
+    const faces = ['1 3 4 2', '5 6 8 7', '1 2 6 5', '3 7 8 4', '1 5 7 3', '2 4 8 6'].map((f) => `f ${f}`);
+    writeFileSync(join(folder, 'survey.obj'), [...corners, ...faces].join('\n'));
+    writeFileSync(join(folder, 'arm.json'), '{"format": "myomorph", "version": 1, "muscles": [');
+    for (const [file, says] of [
+      ['survey.obj', 'the camera can frame even read in millimetres'],
+      ['arm.json', 'line 1, column 49'],
+    ] as const) {
+      await page.setInputFiles('#upload', join(folder, file));
+      const alert = page.locator('#alert');
+      await expect.poll(() => alert.isVisible(), { message: file }).toBe(true);
+      expect(await alert.textContent()).toContain(`${file}: `);
+      expect(await alert.textContent()).toContain(says);
+      expect(differing(shown, await canvasPixels(page)), `${file} changed the picture`).toBe(0);
+      await page.click('#alert-dismiss');
+    }
+    await page.context().close();
+  });
+
   it('says it is reading the file, then opening it, then what it opened', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     await page.evaluate(() => {

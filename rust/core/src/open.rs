@@ -63,6 +63,26 @@ pub enum LoadError {
     },
     /// The model opened but cannot be posed at the current parameters.
     Scene(SceneError),
+    /// A model file whose model is larger than the camera can frame.
+    TooLarge {
+        /// The file's name.
+        file: String,
+        /// About how far across the model is (m): its bounding sphere's diameter.
+        across: f64,
+        /// The most the camera frames (m).
+        most: f64,
+        /// The unit a mesh file's coordinates were read in; `None` for a Myomorph model.
+        units: Option<MeshUnits>,
+    },
+}
+
+/// A length in metres as a message gives it: whole metres, or two significant digits and an
+/// exponent beyond a million.
+fn metres(m: f64) -> String {
+    match m < 1e6 {
+        true => format!("{m:.0} m"),
+        false => format!("{m:.1e} m"),
+    }
 }
 
 impl std::fmt::Display for LoadError {
@@ -88,6 +108,21 @@ impl std::fmt::Display for LoadError {
                 "{file}: a contracted shape can only be given to a model opened from a file with one closed mesh"
             ),
             LoadError::Scene(error) => error.fmt(f),
+            LoadError::TooLarge {
+                file,
+                across,
+                most,
+                units,
+            } => {
+                let (across, most) = (metres(*across), metres(*most));
+                write!(f, "{file}: the model is about {across} across, more than the {most} the camera can frame")?;
+                match units {
+                    Some(MeshUnits::Metres) => write!(f, " (its coordinates were read in metres; if they are in centimetres or millimetres, choose that unit)"),
+                    Some(MeshUnits::Centimetres) => write!(f, " (its coordinates were read in centimetres; if they are in millimetres, choose that unit)"),
+                    Some(MeshUnits::Millimetres) => write!(f, " even read in millimetres"),
+                    _ => Ok(()),
+                }
+            }
         }
     }
 }

@@ -14,7 +14,7 @@ use crate::detail::{Detail, ScreenScale};
 use crate::force;
 use crate::framebuffer::{Rect, NO_PART};
 use crate::import::MeshUnits;
-use crate::limits::PITCH;
+use crate::limits::{DISTANCE, PITCH};
 use crate::mechanics::MomentCurves;
 use crate::open::{self, LoadError, Opened, Surface};
 use crate::params::{ParamError, ShadingParam, ViewParams, FOV_Y_DEGREES};
@@ -128,6 +128,12 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
         digits(centre.y, target_exponent),
         digits(centre.z, target_exponent),
     ]
+}
+
+/// How far across (the diameter of its bounding sphere, m) a model is that [`fit_view`] frames
+/// from `distance`: the inverse of its distance, but for the rounding.
+fn framed_across(distance: f64) -> f64 {
+    2.0 * distance * (f64::from(FOV_Y_DEGREES).to_radians() * 0.5).tan() / 1.1
 }
 
 /// Hill-type normalised force-length curves (Thelen 2003) from l̃ = 0.4 to 1.6: `n` triples
@@ -441,11 +447,14 @@ impl Session {
     /// Switches to a built-in preset by id.
     pub fn use_preset(&mut self, id: &str) -> Result<ModelSummary, LoadError> {
         let model = open::preset(id)?;
-        self.show(Opened {
-            model,
-            surfaces: Vec::new(),
-            units: None,
-        })
+        self.show(
+            Opened {
+                model,
+                surfaces: Vec::new(),
+                units: None,
+            },
+            id,
+        )
     }
 
     /// Opens a model file: a Myomorph model (JSON), or meshes (OBJ, glTF, GLB) where each closed
@@ -459,7 +468,7 @@ impl Session {
         units: MeshUnits,
     ) -> Result<ModelSummary, LoadError> {
         let opened = open::open_file(name, bytes, units)?;
-        self.show(opened)
+        self.show(opened, name)
     }
 
     /// Gives the current single-mesh model a contracted shape (OBJ, glTF or GLB; its objects are
@@ -467,30 +476,42 @@ impl Session {
     /// the frames.
     pub fn load_contracted(&mut self, name: &str, bytes: &[u8]) -> Result<ModelSummary, LoadError> {
         let opened = open::with_contracted(&self.opened, name, bytes)?;
-        self.show(opened)
+        self.show(opened, name)
     }
 
-    /// Makes `opened` current if an animation of it can be built with the current parameters.
-    fn show(&mut self, opened: Opened) -> Result<ModelSummary, LoadError> {
+    /// Makes `opened` (from the file or preset `name`) current if the camera can frame it and an
+    /// animation of it can be built with the current parameters.
+    fn show(&mut self, opened: Opened, name: &str) -> Result<ModelSummary, LoadError> {
         let Opened {
             model, surfaces, ..
         } = &opened;
-        if let Some(params) = &self.params {
+        let (view, fit) = if let Some(params) = &self.params {
             let mut view = Posing::default();
             let settings = params.animation_settings();
             let measure = (self.volumes, self.volumes_later);
             let fit = view.pose(model, surfaces, settings, measure, params.frame)?;
-            self.view = view;
-            self.fit = fit.unwrap_or(self.fit);
+            (view, fit.unwrap_or(self.fit))
         } else {
             let settings = Settings {
                 depth: 0,
                 ..Settings::default()
             };
             // Framing needs frame 0 alone, not what the readouts measure of it.
-            self.fit = framing(Animation::bounds_of(model, settings)?, surfaces);
-            self.view = Posing::default();
+            let fit = framing(Animation::bounds_of(model, settings)?, surfaces);
+            (Posing::default(), fit)
+        };
+        // The camera's distance is a parameter, whose range the framing of a model would leave.
+        let distance = f64::from(fit[2]);
+        if distance.is_nan() || distance > DISTANCE.max {
+            return Err(LoadError::TooLarge {
+                file: name.into(),
+                across: framed_across(distance),
+                most: framed_across(DISTANCE.max),
+                units: opened.units,
+            });
         }
+        self.view = view;
+        self.fit = fit;
         self.thumbnail.animation = None;
         self.parts = parts::parts(&opened.model, &opened.surfaces);
         self.opened = opened;

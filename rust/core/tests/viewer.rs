@@ -932,3 +932,66 @@ fn the_draft_factor_brings_an_image_to_a_million_pixels() {
     assert_eq!(draft_factor(4097, 4096), 5);
     assert_eq!(draft_factor(4096, 1), 1);
 }
+
+/// A cube `side` file units on a side, as OBJ.
+fn cube_obj(side: f64) -> String {
+    let h = side / 2.0;
+    let mut obj = String::new();
+    for i in 0..8 {
+        let c = |bit: usize| if i & bit == 0 { -h } else { h };
+        obj += &format!("v {} {} {}\n", c(1), c(2), c(4));
+    }
+    for f in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        obj += &format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]);
+    }
+    obj
+}
+
+#[test]
+fn a_model_too_large_to_frame_is_refused_and_the_shown_one_kept() {
+    let huge = cube_obj(1e6);
+    for mut viewer in [viewer(), Session::new(64, 48)] {
+        let before = viewer.summary();
+        let error = viewer
+            .load_file("survey.obj", huge.as_bytes(), MeshUnits::Metres)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error
+                .starts_with("survey.obj: the model is about 1.7e6 m across, more than the 6618 m")
+                && error.contains("read in metres")
+                && error.contains("millimetres, choose that unit"),
+            "{error}"
+        );
+        assert_eq!(
+            viewer.summary(),
+            before,
+            "the refused model replaced the shown one"
+        );
+        // Its coordinates in millimetres: a kilometre on a side, which the camera frames.
+        let summary = viewer
+            .load_file("survey.obj", huge.as_bytes(), MeshUnits::Millimetres)
+            .unwrap();
+        assert_eq!(summary.name, "survey");
+    }
+    let mut viewer = viewer();
+    let error = viewer
+        .load_file("survey.obj", cube_obj(1e8).as_bytes(), MeshUnits::Auto)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.ends_with("can frame even read in millimetres"),
+        "{error}"
+    );
+    assert!(
+        drawn_pixels(&mut viewer) > 0,
+        "the fusiform is no longer drawn"
+    );
+}

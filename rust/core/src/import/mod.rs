@@ -112,7 +112,8 @@ impl ImportedObject {
 /// Tells which reader a file needs. Content decides where it can: GLB magic, then JSON
 /// (a Myomorph model if it says `"format": "myomorph"`, glTF if it has an `asset`), then OBJ
 /// statements. The extension decides only for content that is broken or ambiguous, so a
-/// damaged `model.gltf` still reaches the glTF reader and gets its precise error.
+/// damaged `model.gltf` still reaches the glTF reader and a damaged `arm.json` the model reader,
+/// each to get its precise error.
 pub fn detect_format(file_name: &str, bytes: &[u8]) -> Format {
     let extension = extension(file_name);
     if bytes.starts_with(b"glTF") {
@@ -136,6 +137,7 @@ pub fn detect_format(file_name: &str, bytes: &[u8]) -> Format {
             Ok(probe) if probe.asset.is_some() => Format::Gltf,
             _ => match extension.as_str() {
                 "gltf" => Format::Gltf,
+                "json" => Format::MyomorphJson,
                 _ => Format::Unknown,
             },
         };
@@ -280,6 +282,15 @@ mod tests {
         assert_eq!(detect_format("broken.gltf", b"{\"asset\": "), Format::Gltf);
         assert_eq!(
             detect_format("broken.json", b"{\"asset\": "),
+            Format::MyomorphJson
+        );
+        assert_eq!(
+            detect_format("arm.json", b"{\"format\": \"myomorph\", \"muscles\": ["),
+            Format::MyomorphJson
+        );
+        assert_eq!(detect_format("other.json", b"{}"), Format::MyomorphJson);
+        assert_eq!(
+            detect_format("broken.txt", b"{\"asset\": "),
             Format::Unknown
         );
         assert_eq!(detect_format("empty.obj", b""), Format::Obj);
