@@ -569,14 +569,7 @@ fn objects_stored_with_seams_are_each_a_muscle() {
     // Two unit cubes, each face with its own four vertices, as exporters write meshes split
     // along UV or normal seams. Each is closed once welded, so each is a muscle of its own.
     let corners = |i: u32| [(i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32];
-    let quads = [
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-    ];
+    let quads = CUBE_QUADS;
     let mut obj = String::new();
     for (name, offset) in [("first", 0.0), ("second", 3.0)] {
         obj += &format!("o {name}\n");
@@ -933,23 +926,26 @@ fn the_draft_factor_brings_an_image_to_a_million_pixels() {
     assert_eq!(draft_factor(4096, 1), 1);
 }
 
-/// A cube `side` file units on a side, as OBJ.
+/// The faces of a cube whose corner `i` has x, y and z from bits 0, 1 and 2 of `i`, wound outwards.
+const CUBE_QUADS: [[u32; 4]; 6] = [
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+];
+
+/// A cube `side` file units on a side about the origin, as OBJ.
 fn cube_obj(side: f64) -> String {
     let h = side / 2.0;
     let mut obj = String::new();
     for i in 0..8 {
-        let c = |bit: usize| if i & bit == 0 { -h } else { h };
+        let c = |bit: u32| if i & bit == 0 { -h } else { h };
         obj += &format!("v {} {} {}\n", c(1), c(2), c(4));
     }
-    for f in [
-        [1, 3, 4, 2],
-        [5, 6, 8, 7],
-        [1, 2, 6, 5],
-        [3, 7, 8, 4],
-        [1, 5, 7, 3],
-        [2, 4, 8, 6],
-    ] {
-        obj += &format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]);
+    for [a, b, c, d] in CUBE_QUADS.map(|q| q.map(|i| i + 1)) {
+        obj += &format!("f {a} {b} {c} {d}\n");
     }
     obj
 }
