@@ -259,7 +259,7 @@ describe('opening files', () => {
     await page.context().close();
   });
 
-  it('refuses a model too large to frame and a Myomorph model cut short, saying why, keeping the one shown', async () => {
+  it('refuses a model too large to frame, one of triangles without area and a Myomorph model cut short, saying why, keeping the one shown', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const shown = await canvasPixels(page);
     const folder = mkdtempSync(join(tmpdir(), 'myomorph-'));
@@ -269,9 +269,11 @@ describe('opening files', () => {
     const faces = ['1 3 4 2', '5 6 8 7', '1 2 6 5', '3 7 8 4', '1 5 7 3', '2 4 8 6'].map((f) => `f ${f}`);
     writeFileSync(join(folder, 'survey.obj'), [...corners, ...faces].join('\n'));
     writeFileSync(join(folder, 'arm.json'), '{"format": "myomorph", "version": 1, "muscles": [');
+    writeFileSync(join(folder, 'line.obj'), 'v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n');
     for (const [file, says] of [
       ['survey.obj', 'the camera can frame even read in millimetres'],
       ['arm.json', 'line 1, column 49'],
+      ['line.obj', 'none of its triangles has any area'],
     ] as const) {
       await page.setInputFiles('#upload', join(folder, file));
       const alert = page.locator('#alert');

@@ -545,3 +545,27 @@ fn comments_after_whitespace_end_a_statement() {
         (3, 1)
     );
 }
+
+#[test]
+fn triangles_without_area_are_refused_and_objects_of_them_left_out() {
+    for (file, text) in [
+        ("point.obj", &b"v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n"[..]),
+        ("line.obj", b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
+        ("both.obj", b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
+    ] {
+        let (message, kind) = error(file, text);
+        assert_eq!(kind, ImportErrorKind::NoArea, "{file}");
+        assert!(
+            message.starts_with(&format!("{file}: none of its triangles has any area")),
+            "{message}"
+        );
+    }
+    // An object that collapses to nothing beside one that does not: the file opens without it.
+    let text =
+        b"o flat\nv 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\no tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 4 5 6\n";
+    let objects = import_meshes("mixed.obj", text)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .objects;
+    let names: Vec<&str> = objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["tri"]);
+}

@@ -28,6 +28,8 @@ pub enum ImportErrorKind {
     MyomorphModel,
     /// The file parsed but holds no triangle.
     NoTriangles,
+    /// Every triangle of the file has no area: its corners coincide or lie on one line.
+    NoArea,
     /// `line` counts from 1.
     Obj {
         /// The offending line.
@@ -223,6 +225,10 @@ impl fmt::Display for ImportError {
                 "{file}: this is a Myomorph muscle model, not a mesh; open it as a model"
             ),
             ImportErrorKind::NoTriangles => write!(f, "{file}: the file contains no triangles"),
+            ImportErrorKind::NoArea => write!(
+                f,
+                "{file}: none of its triangles has any area (each has corners at the same place or on one line), so there is nothing to draw"
+            ),
         }
     }
 }

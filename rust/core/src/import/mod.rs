@@ -173,6 +173,19 @@ pub fn import_meshes(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportEr
     if objects.is_empty() {
         return Err(fail(ImportErrorKind::NoTriangles));
     }
+    // An object whose every triangle collapsed when its vertices were welded has nothing to
+    // show, and would otherwise be taken for a closed mesh of no triangles.
+    let mut objects = objects;
+    objects.retain(|o| !o.mesh.triangles.is_empty());
+    let has_area = |o: &ImportedObject| {
+        (0..o.mesh.triangles.len()).any(|t| {
+            let [a, b, c] = o.mesh.triangle(t);
+            (b - a).cross(c - a).length_squared() > 0.0
+        })
+    };
+    if !objects.iter().any(has_area) {
+        return Err(fail(ImportErrorKind::NoArea));
+    }
     Ok(Imported { objects })
 }
 
