@@ -267,8 +267,55 @@ fn triangle_limit_is_checked_from_accessor_counts_before_reading() {
 fn point_and_line_primitives_are_passed_over() {
     let mut json: serde_json::Value = serde_json::from_slice(&fixture("morph-cube.gltf")).unwrap();
     json["meshes"][0]["primitives"][0]["mode"] = 1.into();
-    let (_, kind) = error("lines.gltf", json.to_string().as_bytes());
-    assert_eq!(kind, ImportErrorKind::NoTriangles);
+    let (message, kind) = error("lines.gltf", json.to_string().as_bytes());
+    assert_eq!(
+        kind,
+        ImportErrorKind::Gltf {
+            at: "meshes[0].primitives[0].mode".into(),
+            error: GltfError::NotTriangles { mode: 1 }
+        }
+    );
+    assert!(
+        message.starts_with(
+            "lines.gltf, meshes[0].primitives[0].mode: draws lines (mode 1), and no primitive"
+        ),
+        "{message}"
+    );
+    // Beside a primitive of triangles, one of points is passed over without a word.
+    let mut points = json["meshes"][0]["primitives"][0].clone();
+    points["mode"] = 0.into();
+    json["meshes"][0]["primitives"][0]["mode"] = 4.into();
+    json["meshes"][0]["primitives"]
+        .as_array_mut()
+        .unwrap()
+        .push(points);
+    let objects = import_meshes("mixed.gltf", json.to_string().as_bytes())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .objects;
+    assert_eq!(objects.len(), 1);
+}
+
+#[test]
+fn a_triangle_list_without_indices_names_its_vertices() {
+    let mut json: serde_json::Value = serde_json::from_slice(&square(4, [0, 1, 2, 3])).unwrap();
+    json["accessors"][0]["count"] = 4.into();
+    let (message, kind) = error("square.gltf", json.to_string().as_bytes());
+    assert_eq!(
+        kind,
+        ImportErrorKind::Gltf {
+            at: "meshes[0].primitives[0].attributes.POSITION (accessor 0)".into(),
+            error: GltfError::IndexCountNotTriangles {
+                count: 4,
+                indexed: false
+            }
+        }
+    );
+    assert!(
+        message.ends_with(
+            "4 vertices without indices do not make whole triangles (need a multiple of 3)"
+        ),
+        "{message}"
+    );
 }
 
 /// A square as a `.gltf` primitive in `mode` over the corners (0,0), (1,0), (0,1), (1,1) in the

@@ -157,10 +157,18 @@ pub enum GltfError {
         /// Elements in the accessor.
         count: usize,
     },
+    /// No primitive of the file draws triangles: the first draws points or lines (`mode`, as
+    /// glTF numbers it: 0 points, 1 lines, 2 line loop, 3 line strip).
+    NotTriangles {
+        /// The first such primitive's mode.
+        mode: u32,
+    },
     /// A triangle list whose corner count is not a multiple of 3.
     IndexCountNotTriangles {
         /// Indices, or vertices where the primitive has no indices.
         count: usize,
+        /// Whether the primitive has indices.
+        indexed: bool,
     },
     /// A vertex placed by its node (and morph target) has a coordinate that is not finite.
     NonFinitePosition {
@@ -327,9 +335,28 @@ impl fmt::Display for GltfError {
                 f,
                 "sparse index {index} but the accessor has only {count} elements"
             ),
-            Self::IndexCountNotTriangles { count } => write!(
+            Self::NotTriangles { mode } => {
+                let what = match mode {
+                    0 => "points",
+                    1 => "lines",
+                    2 => "a line loop",
+                    _ => "a line strip",
+                };
+                write!(f, "draws {what} (mode {mode}), and no primitive of the file draws triangles, which are all Myomorph shows")
+            }
+            Self::IndexCountNotTriangles {
+                count,
+                indexed: true,
+            } => write!(
                 f,
                 "{count} indices do not make whole triangles (need a multiple of 3)"
+            ),
+            Self::IndexCountNotTriangles {
+                count,
+                indexed: false,
+            } => write!(
+                f,
+                "{count} vertices without indices do not make whole triangles (need a multiple of 3)"
             ),
             Self::NonFinitePosition { vertex } => {
                 write!(f, "vertex {vertex} has a coordinate that is not a finite number")

@@ -120,12 +120,16 @@ fn parse(
         buffers,
         objects: Vec::new(),
         triangles: 0,
+        passed_over: None,
         default_name,
     };
     for (mesh, node_name, world) in placed_meshes(&document)? {
         reader.mesh(&mesh, node_name, world)?;
     }
-    Ok(reader.objects)
+    match (reader.objects.is_empty(), reader.passed_over) {
+        (true, Some((at, mode))) => Err(fail(at, GltfError::NotTriangles { mode })),
+        _ => Ok(reader.objects),
+    }
 }
 
 /// Runs the crate's schema validation, except for its one rule that the spec does not make: it
@@ -272,6 +276,9 @@ struct Reader<'a, 'b> {
     buffers: Vec<Cow<'a, [u8]>>,
     objects: Vec<ImportedObject>,
     triangles: usize,
+    /// The first primitive passed over for drawing points or lines, and its mode: what to tell
+    /// a user whose file has nothing else.
+    passed_over: Option<(String, u32)>,
     default_name: &'b str,
 }
 
@@ -312,6 +319,8 @@ impl Reader<'_, '_> {
             mode,
             Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
         ) {
+            self.passed_over
+                .get_or_insert_with(|| (format!("{at}.mode"), mode.as_gl_enum()));
             return Ok(None);
         }
         let positions_accessor = primitive
@@ -327,10 +336,17 @@ impl Reader<'_, '_> {
             .map_or(vertices, |indices| indices.count());
         let triangles = match mode {
             Mode::Triangles if corners % 3 != 0 => {
+                let indexed = primitive.indices().is_some();
                 return Err(fail(
-                    format!("{at}.indices"),
-                    GltfError::IndexCountNotTriangles { count: corners },
-                ))
+                    match indexed {
+                        true => format!("{at}.indices"),
+                        false => positions_at,
+                    },
+                    GltfError::IndexCountNotTriangles {
+                        count: corners,
+                        indexed,
+                    },
+                ));
             }
             Mode::Triangles => corners / 3,
             _ => corners.saturating_sub(2),
