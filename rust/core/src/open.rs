@@ -190,10 +190,14 @@ pub(crate) fn open_file(name: &str, bytes: &[u8], units: MeshUnits) -> Result<Op
             file: name.into(),
             error,
         })?;
-        let model = Model::from_json(text).map_err(|error| LoadError::Model {
+        let mut model = Model::from_json(text).map_err(|error| LoadError::Model {
             file: name.into(),
             error,
         })?;
+        // A model's name is optional; the page names the model it shows, as a mesh file's is named.
+        if model.name.trim().is_empty() {
+            model.name = file_stem(name).into();
+        }
         return Ok(Opened::model(model));
     }
     let mut imported = import_meshes(name, bytes)?;

@@ -991,3 +991,30 @@ fn a_model_too_large_to_frame_is_refused_and_the_shown_one_kept() {
         "the fusiform is no longer drawn"
     );
 }
+
+#[test]
+fn a_myomorph_model_without_a_name_is_named_after_its_file() {
+    let model = |name: &str| {
+        format!(
+            r#"{{"format": "myomorph", "version": 1, {name}"muscles": [{{"name": "a", "kind": "ellipsoid",
+                "origin": [0, 0, 0], "insertion": [0.1, 0, 0], "belly": {{"width": 0.02, "thickness": 0.01}}}}]}}"#
+        )
+    };
+    let mut viewer = viewer();
+    let summary = viewer
+        .load_file(
+            "lessons/forearm.json",
+            model("").as_bytes(),
+            MeshUnits::Auto,
+        )
+        .unwrap();
+    assert_eq!(summary.name, "forearm");
+    let summary = viewer
+        .load_file(
+            "forearm.json",
+            model(r#""name": "Flexor", "#).as_bytes(),
+            MeshUnits::Auto,
+        )
+        .unwrap();
+    assert_eq!(summary.name, "Flexor");
+}
