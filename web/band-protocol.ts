@@ -14,9 +14,11 @@ import type { FirstLook } from './warm-up';
 /**
  * Render worker to band worker. `create` comes first and once, and `begin` once after it. `draw`
  * and `pick` carry an id that their answer repeats; the others change the viewer and are answered
- * only when they fail (which the same change did not do in the render worker, so it means the two
- * have drifted). `params` alone comes before the render worker applies it, so both pose at once;
- * a refusal is silent here.
+ * when they fail (which the same change did not do in the render worker, so it means the two
+ * have drifted), and a change of model (`preset`, `file`, `contracted`) with `opened` once it is
+ * handled, so that the render worker draws without this worker while it opens a large file.
+ * `params` alone comes before the render worker applies it, so both pose at once; a refusal is
+ * silent here.
  */
 export type ToBand =
   /**
@@ -57,10 +59,15 @@ export function takeChanged(viewer: Viewer, whole: boolean): Changed {
   return whole ? [0, 0, viewer.width(), viewer.bandRows()] : [x, y, width, height];
 }
 
+/** The changes of model, which a band worker answers with `opened`. */
+export const MODEL_CHANGES: ReadonlySet<ToBand['op']> = new Set(['preset', 'file', 'contracted']);
+
 /** Band worker to render worker. */
 export type FromBand =
   | { op: 'ready' }
   | { op: 'failed'; error: string }
+  /** A change of model ([MODEL_CHANGES]) is handled; if it failed, its `error` came first. */
+  | { op: 'opened' }
   /**
    * `ms`: how long the viewer took to draw the band, for balancing the next frame's bands.
    * `pixels`: the band's rows, from the buffer's start, a row the image's width × 4 bytes long

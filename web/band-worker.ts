@@ -5,7 +5,7 @@
 
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import { errorMessage } from './errors';
-import { bandBuffer, takeChanged, type FromBand, type ToBand } from './band-protocol';
+import { bandBuffer, MODEL_CHANGES, takeChanged, type FromBand, type ToBand } from './band-protocol';
 import type { FromWorker } from './render-protocol';
 import { loadWasm, type LoadedWasm } from './wasm-build';
 import { everyLookFrom, warmUp } from './warm-up';
@@ -120,6 +120,7 @@ scope.addEventListener(
         } catch (error) {
           post({ op: 'error', id: 'id' in data ? data.id : null, error: errorMessage(error) });
         }
+        if (MODEL_CHANGES.has(data.op)) post({ op: 'opened' });
         return b;
       });
     });

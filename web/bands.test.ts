@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { BALANCED, balanceRows, BandWorkers, EMPTY_ROW_WORK, estimatedWork, MIN_BAND_ROWS, RowCosts, splitRows } from './bands';
-import { bandBuffer, type FromBand, type ToBand } from './band-protocol';
+import { bandBuffer, MODEL_CHANGES, type FromBand, type ToBand } from './band-protocol';
 
 /** Each band's time if drawing row y costs `cost(y)`. */
 function times(bands: [number, number][], cost: (y: number) => number): number[] {
@@ -136,20 +136,36 @@ describe('bandBuffer', () => {
 describe('BandWorkers', () => {
   /**
    * A band worker as band-worker.ts behaves: it queues what it is sent until told to `begin`, is
-   * ready at once then, and answers each frame with a band; it records every message's op in
-   * `heard` and each frame it was asked for in `asked`.
+   * ready at once then, answers each change of model with `opened` (once `open()` is called, if
+   * `holdOpening`), and each frame with a band; it records every message's op in `heard` and
+   * each frame it was asked for in `asked`.
    */
-  function fakeBandWorker(port: MessagePort, heard: ToBand['op'][], asked: Extract<ToBand, { op: 'draw' }>[] = []): void {
+  function fakeBandWorker(
+    port: MessagePort,
+    heard: ToBand['op'][],
+    asked: Extract<ToBand, { op: 'draw' }>[] = [],
+    holdOpening = false,
+  ): { open(): void } {
+    let held = 0;
     port.addEventListener('message', ({ data }: MessageEvent<ToBand>) => {
       const reply = (message: FromBand, transfer: Transferable[] = []): void => port.postMessage(message, transfer);
       heard.push(data.op);
       if (data.op === 'begin') reply({ op: 'ready' });
+      if (MODEL_CHANGES.has(data.op)) {
+        if (holdOpening) held++;
+        else reply({ op: 'opened' });
+      }
       if (data.op !== 'draw') return;
       asked.push(data);
       const pixels = new ArrayBuffer(4 * 10 * data.rows);
       reply({ op: 'drawn', id: data.id, first: data.first, rows: data.rows, pixels, changed: [0, 0, data.whole ? 10 : 3, data.rows], ms: 1 }, [pixels]);
     });
     port.start();
+    return {
+      open: () => {
+        for (; held > 0; held--) port.postMessage({ op: 'opened' } satisfies FromBand);
+      },
+    };
   }
 
   /** Band workers at the far ends of `channels`, for an image 10 × 90. */
@@ -182,6 +198,25 @@ describe('BandWorkers', () => {
       ['create', 'preset', 'begin'],
       ['create', 'preset', 'begin'],
     ]);
+    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+  });
+
+  it('draws without a band worker while it opens the model the render worker opened, and with it again once it has', async () => {
+    const heard: ToBand['op'][] = [];
+    const channels = [new MessageChannel(), new MessageChannel()];
+    const slow = fakeBandWorker(channels[0]!.port2, heard, [], true);
+    fakeBandWorker(channels[1]!.port2, []);
+    const bands = startBands(channels);
+    bands.begin();
+    await expect.poll(() => bands.count).toBe(3);
+    bands.mirror({ op: 'file', name: 'scan.obj', bytes: new Uint8Array(3), units: 'auto' });
+    expect(bands.count, 'neither has said it opened the file yet').toBe(1);
+    await expect.poll(() => bands.count, { message: 'the other has' }).toBe(2);
+    const { own, others } = bands.request(false, 90, () => false);
+    expect([own, (await Promise.all(others)).map((b) => [b.worker, b.first, b.rows])]).toEqual([[0, 45], [[2, 45, 45]]]);
+    await expect.poll(() => heard).toContain('file');
+    slow.open();
+    await expect.poll(() => bands.count, { message: 'the slow one has opened it too' }).toBe(3);
     channels.forEach((c) => (c.port1.close(), c.port2.close()));
   });
 

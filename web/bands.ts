@@ -2,9 +2,12 @@
 // to its own, splits each frame into bands of rows (the first is its own), and draws the others'
 // pixels on the canvas as they land. Band workers join once their viewer is ready (the render
 // worker draws alone until then, so their start-up is not the first frame's); one that fails to
-// start is left out, and the frame is split among those that started.
+// start is left out, and the frame is split among those that started. A band worker opening a
+// model the render worker has opened (which for a large file takes seconds, after the render
+// worker's own reading of it) leaves the drawing until it has, so the new model's first frames
+// do not wait for it.
 
-import type { Changed, FromBand, ToBand } from './band-protocol';
+import { MODEL_CHANGES, type Changed, type FromBand, type ToBand } from './band-protocol';
 import type { WasmBuild } from './wasm-build';
 import type { FirstLook } from './warm-up';
 
@@ -154,11 +157,14 @@ class BandWorker {
   ready = false;
   /** Why its viewer could not be made; it is left out for good. */
   failed: string | null = null;
+  /** Changes of model sent that it has not yet said it has handled (`opened`). */
+  #opening = 0;
 
   constructor(port: MessagePort, index: number) {
     this.index = index;
     this.#port = port;
     port.addEventListener('message', ({ data }: MessageEvent<FromBand>) => {
+      if (data.op === 'opened') this.#opening--;
       if (!('id' in data)) return;
       const id = data.id;
       if (id === null) {
@@ -185,12 +191,16 @@ class BandWorker {
     this.send({ op: 'create', build, module, width, height, look });
   }
 
-  /** Whether it draws bands: ready, and its viewer still the render worker's. */
+  /**
+   * Whether it draws bands: ready, its viewer still the render worker's, and showing the render
+   * worker's model (it has handled every change of model sent).
+   */
   get draws(): boolean {
-    return this.ready && !this.drifted;
+    return this.ready && !this.drifted && this.#opening === 0;
   }
 
   send(message: ToBand, transfer: Transferable[] = []): void {
+    if (MODEL_CHANGES.has(message.op)) this.#opening++;
     this.#port.postMessage(message, transfer);
   }
 
