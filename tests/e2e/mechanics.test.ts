@@ -138,7 +138,8 @@ describe('the mechanics table', () => {
 describe('the plot against the elbow angle', () => {
   it('is drawn for the arm, with a legend for every muscle and arm26, and its marker follows the frame', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1');
-    expect(await page.locator('#moment-figure').isVisible()).toBe(true);
+    // The curves are computed after the model's first frames, and the plot shown when they come.
+    await expect.poll(() => page.locator('#moment-figure').isVisible()).toBe(true);
     const last = await momentPlotPixels(page);
     expect(last.drawn, 'pixels drawn on the plot').toBeGreaterThan(3000);
     const legend = await page.locator('#moment-legend li[data-part]').evaluateAll((items) => items.map((li) => [li.getAttribute('data-part'), li.querySelectorAll('svg').length]));
@@ -156,7 +157,8 @@ describe('the plot against the elbow angle', () => {
 
   it('is hidden for the fusiform preset, as are the net moment and the moment columns', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm');
-    expect(await page.locator('#moment-figure').isVisible()).toBe(true);
+    await expect.poll(() => page.locator('#moment-figure').isVisible()).toBe(true);
+    await expect.poll(() => page.locator('#force-plot').isVisible()).toBe(true);
     await openModelBy(page, () => page.selectOption('#preset', 'fusiform'));
     expect(await page.locator('#moment-figure').isVisible()).toBe(false);
     expect(await page.locator('#net-moment').isVisible()).toBe(false);
