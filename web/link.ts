@@ -32,11 +32,14 @@ export const PARAM_NAMES = [
 ] as const;
 export type ParamName = (typeof PARAM_NAMES)[number];
 
+/** The page's parameter for how many workers draw (read by main.ts). */
+export const WORKERS_PARAM = 'workers';
+
 /**
- * Parameters of the page rather than of the view: read when it opens (`workers=`, how many workers
- * draw, by main.ts), not part of the state, and so neither reported as unknown nor written back.
+ * Parameters of the page rather than of the view: read when it opens, not part of the state, and
+ * so neither reported as unknown nor written back.
  */
-const PAGE_PARAMS: ReadonlySet<string> = new Set(['workers']);
+const PAGE_PARAMS: ReadonlySet<string> = new Set([WORKERS_PARAM]);
 
 /**
  * Parameters whose value is a list of names, each percent-encoded on its own: the link keeps

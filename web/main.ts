@@ -10,7 +10,7 @@ import { attachCameraInput } from './camera-input';
 import { Engine, workerCount } from './engine';
 import { errorMessage } from './errors';
 import { chooseLanguage, translator, type Translate } from './i18n';
-import { canonical, parseLink } from './link';
+import { canonical, parseLink, WORKERS_PARAM } from './link';
 import { canvasFrameSize, Drawing } from './page/drawing';
 import { openDroppedFiles } from './page/drop';
 import { Layout } from './page/layout';
@@ -52,8 +52,8 @@ async function main(): Promise<void> {
   const canvas = element('view', HTMLCanvasElement);
   const stage = element('stage', HTMLElement);
   const size = canvasFrameSize(canvas);
-  const workers = workerCount(new URLSearchParams(window.location.search).get('workers'), navigator.hardwareConcurrency);
-  if (workers.refused) status.notices([{ param: 'workers', action: 'ignored', detail: workers.refused }]);
+  const workers = workerCount(new URLSearchParams(window.location.search).get(WORKERS_PARAM), navigator.hardwareConcurrency);
+  if (workers.refused) status.notices([{ param: WORKERS_PARAM, action: 'ignored', detail: workers.refused }]);
   const engine = await Engine.create(canvas, ...size, workers.count, { shading: store.state.shading, striation: store.state.striation }, alert);
   // Which wasm build renders, for tests.
   document.body.dataset.wasmBuild = engine.build;

@@ -209,6 +209,8 @@ export async function canvasPixels(page: Page): Promise<Pixels> {
         (document.getElementById('export-png') as HTMLButtonElement).click();
       }),
   );
+  // Should the wait below end first, the page's closing later ends this one too.
+  saved.catch(() => undefined);
   let timer: ReturnType<typeof setTimeout> | undefined;
   const nothing = new Promise<never>((_, reject) => {
     timer = setTimeout(() => {

@@ -106,7 +106,7 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
     let (min, max) = (min.as_dvec3(), max.as_dvec3());
     let centre = (min + max) * 0.5;
     let radius = ((max - min) * 0.5).length().max(1e-3);
-    let distance = 1.1 * radius / (f64::from(FOV_Y_DEGREES).to_radians() * 0.5).tan();
+    let distance = FIT_MARGIN * radius / half_fov_tan();
     let digits = |v: f64, exponent: i32| {
         let scale = 10f64.powi(-exponent);
         ((v * scale).round() / scale) as f32
@@ -130,10 +130,18 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
     ]
 }
 
+/// How many bounding-sphere radii [`fit_view`] leaves between a model and the field of view's edge.
+const FIT_MARGIN: f64 = 1.1;
+
+/// The tangent of half the vertical field of view.
+fn half_fov_tan() -> f64 {
+    (f64::from(FOV_Y_DEGREES).to_radians() * 0.5).tan()
+}
+
 /// How far across (the diameter of its bounding sphere, m) a model is that [`fit_view`] frames
 /// from `distance`: the inverse of its distance, but for the rounding.
 fn framed_across(distance: f64) -> f64 {
-    2.0 * distance * (f64::from(FOV_Y_DEGREES).to_radians() * 0.5).tan() / 1.1
+    2.0 * distance * half_fov_tan() / FIT_MARGIN
 }
 
 /// Hill-type normalised force-length curves (Thelen 2003) from l̃ = 0.4 to 1.6: `n` triples

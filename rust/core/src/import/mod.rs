@@ -162,7 +162,7 @@ pub fn import_meshes(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportEr
         return Err(fail(ImportErrorKind::TooLarge { bytes: bytes.len() }));
     }
     let stem = stem(file_name);
-    let objects = match detect_format(file_name, bytes) {
+    let mut objects = match detect_format(file_name, bytes) {
         Format::Obj => obj::parse(bytes, &stem),
         Format::Gltf => gltf::parse_json(strip_bom(bytes), &stem),
         Format::Glb => gltf::parse_glb(bytes, &stem),
@@ -175,7 +175,6 @@ pub fn import_meshes(file_name: &str, bytes: &[u8]) -> Result<Imported, ImportEr
     }
     // An object whose every triangle collapsed when its vertices were welded has nothing to
     // show, and would otherwise be taken for a closed mesh of no triangles.
-    let mut objects = objects;
     objects.retain(|o| !o.mesh.triangles.is_empty());
     let has_area = |o: &ImportedObject| {
         (0..o.mesh.triangles.len()).any(|t| {
