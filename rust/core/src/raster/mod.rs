@@ -163,6 +163,42 @@ pub fn masked_samples(first: usize, mask: u8) -> impl Iterator<Item = usize> {
         .map(move |k| first + k)
 }
 
+/// Writes `c` into the samples `mask` names of the pixel whose samples start at `first`, in a
+/// colour plane: at once where the mask names all four, as it does inside a triangle.
+#[inline(always)]
+pub fn colour_samples(color: &mut [u8], first: usize, mask: u8, c: [u8; 4]) {
+    if mask == 0b1111 {
+        let quad = u128::from(u32::from_le_bytes(c)) * 0x0000_0001_0000_0001_0000_0001_0000_0001;
+        color[first * 4..first * 4 + 16].copy_from_slice(&quad.to_le_bytes());
+        return;
+    }
+    for i in masked_samples(first, mask) {
+        color[i * 4..i * 4 + 4].copy_from_slice(&c);
+    }
+}
+
+/// Writes the depths `z` and `part` into the samples `mask` names of the pixel whose samples
+/// start at `at` of a pixel row's planes: at once where the mask names all four.
+#[inline(always)]
+fn store_samples(
+    depth: &mut [f32],
+    parts: &mut [u16],
+    at: usize,
+    mask: u8,
+    z: [f32; 4],
+    part: u16,
+) {
+    if mask == 0b1111 {
+        depth[at..at + 4].copy_from_slice(&z);
+        parts[at..at + 4].copy_from_slice(&[part; 4]);
+        return;
+    }
+    for k in masked_samples(at, mask) {
+        depth[k] = z[k - at];
+        parts[k] = part;
+    }
+}
+
 impl Target<'_> {
     /// Clears the fresh rows (see [`FreshRows`]) among sample rows `y0` to `y1` (clamped to the
     /// target), before anything is drawn there.
@@ -624,8 +660,25 @@ fn walk_pixels<E: Edges, S: Shade>(
                 &mut target.depth[base..base + row_len],
                 &mut target.parts[base..base + row_len],
             );
+            // Pixels whose four samples lie in both rows' runs are covered whole: there the
+            // coverage tests are left out and the depths tested in lanes.
+            let inner = (a.0.max(b.0) + 1) & !1;
+            let inner_end = a.1.min(b.1) & !1;
             let mut px = first;
             while px < last {
+                if px == inner && inner < inner_end {
+                    let (at_end, passed) = walk_covered_pixels(
+                        (depth, parts, part),
+                        (top, step_x, step_y, step_2x),
+                        (px, inner_end, y, base),
+                        plane,
+                        want_edge_distance,
+                        (&mut *shade, &mut *target.color),
+                    );
+                    (top, written) = (at_end, written + passed);
+                    px = inner_end;
+                    continue;
+                }
                 let bottom = top.step(step_y);
                 let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
                 let at = px * 2;
@@ -663,6 +716,51 @@ fn walk_pixels<E: Edges, S: Shade>(
         y += 2;
     }
     written
+}
+
+/// The part of [`walk_pixels`] where every sample of pixels `px` to `end` (sample columns,
+/// even) of the pixel row at sample row `y` is covered: each pixel's four depths are
+/// interpolated and tested in lanes, with the same operations as one sample at a time (and as
+/// [`walk_pixel_lanes`]), and the pixel is shaded at the first that passed. Returns the edge
+/// values at `end` on the row's top samples and how many samples passed.
+#[inline(always)]
+fn walk_covered_pixels<E: Edges, S: Shade>(
+    (depth, parts, part): (&mut [f32], &mut [u16], u16),
+    (mut top, step_x, step_y, step_2x): (E, E, E, E),
+    (mut px, end, y, base): (usize, usize, usize, usize),
+    plane: &Plane,
+    want_edge_distance: bool,
+    (shade, color): (&mut S, &mut [u8]),
+) -> (E, u32) {
+    let mut written = 0;
+    let inv_area = F32x4::splat(plane.inv_area);
+    let (z0, dz1, dz2) = (
+        F32x4::splat(plane.z0),
+        F32x4::splat(plane.dz1),
+        F32x4::splat(plane.dz2),
+    );
+    while px < end {
+        let bottom = top.step(step_y);
+        let f = [top, top.step(step_x), bottom, bottom.step(step_x)].map(|e| e.floats());
+        let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
+        let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
+        let z = z0 + w1 * dz1 + w2 * dz2;
+        let at = px * 2;
+        let stored = F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
+        let mask = stored.ge(z).bitmask() as u8;
+        if mask != 0 {
+            store_samples(depth, parts, at, mask, z.to_array(), part);
+            written += mask.count_ones();
+            let k = mask.trailing_zeros() as usize;
+            let weights = (w1.to_array()[k], w2.to_array()[k]);
+            let pixel = (px as u32, y as u32, k);
+            let fragment = plane.pixel_fragment(pixel, weights, f[k], want_edge_distance);
+            shade.pixel(&fragment, base + at, mask, color);
+        }
+        top = top.step(step_2x);
+        px += 2;
+    }
+    (top, written)
 }
 
 /// One edge's values at a pixel's four samples ([`PIXEL_SAMPLES`]), in the lanes of a vector.
@@ -724,11 +822,7 @@ fn walk_pixel_lanes<S: Shade>(
                     F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
                 let mask = (stored.ge(z).bitmask() & covered) as u8;
                 if mask != 0 {
-                    let zs = z.to_array();
-                    for k in masked_samples(at, mask) {
-                        depth[k] = zs[k - at];
-                        parts[k] = part;
-                    }
+                    store_samples(depth, parts, at, mask, z.to_array(), part);
                     written += mask.count_ones();
                     let k = mask.trailing_zeros() as usize;
                     let weights = (w1.to_array()[k], w2.to_array()[k]);
@@ -929,6 +1023,92 @@ mod tests {
             shaded += wide.2.len();
         }
         assert!(shaded > 10_000, "only {shaded} samples coloured");
+    }
+
+    /// The pixel walk of a triangle too large for the lanes (the i64 edges, their covered
+    /// pixels tested in lanes) leaves what testing each sample alone does: every sample the
+    /// sample walk covers holds the depth and part it gives, and each pixel is shaded once, at
+    /// the fragment of its first covered sample, for each of its covered samples.
+    #[test]
+    fn large_triangles_pixel_walk_matches_the_sample_walk() {
+        let size = 160u32;
+        let samples = 2 * size;
+        let mut state = 0x853c_49e6_748f_ea9bu64;
+        let mut next = |n: i32| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % n as u64) as i32
+        };
+        let mut compared = 0;
+        let mut large = 0;
+        while large < 60 {
+            let room = samples as i32 * 256;
+            let mut v = [0; 3].map(|_| ScreenVertex {
+                x: FDot8(next(room)),
+                y: FDot8(next(room)),
+                z: next(1000) as f32 / 1000.0,
+                inv_w: 1.0 + next(1000) as f32 / 100.0,
+            });
+            if doubled_area(&v) < 0 {
+                v.swap(1, 2);
+            }
+            if doubled_area(&v) == 0 || fits_i32_lanes(&v) {
+                continue;
+            }
+            large += 1;
+            let (depth, parts, shaded) = pixel_walk(&v, size, false);
+            let plane_index = |x: u32, y: u32| {
+                ((y / 2) * samples * 2 + (x / 2) * 4 + (x % 2) + 2 * (y % 2)) as usize
+            };
+            let (_, plane) = set_up(
+                &v,
+                doubled_area(&v),
+                Rect {
+                    x0: 0,
+                    y0: 0,
+                    x1: 0,
+                    y1: 0,
+                },
+                true,
+            );
+            let mut first_in_pixel = std::collections::BTreeMap::new();
+            let mut covered = vec![false; depth.len()];
+            for f in fragments(&v, samples, |e| e) {
+                let (x, y) = (f[0], f[1]);
+                let (w1, w2) = (f32::from_bits(f[2]), f32::from_bits(f[3]));
+                let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
+                let i = plane_index(x, y);
+                covered[i] = true;
+                assert_eq!(depth[i], z.to_bits(), "depth at sample ({x}, {y}) of {v:?}");
+                assert_eq!(parts[i], 7, "part at sample ({x}, {y}) of {v:?}");
+                let k = (x % 2) + 2 * (y % 2);
+                let pixel = (y / 2, x / 2);
+                let first = first_in_pixel.entry(pixel).or_insert((k, f, 0));
+                if k < first.0 {
+                    (first.0, first.1) = (k, f);
+                }
+                first.2 += 1;
+                compared += 1;
+            }
+            for (i, &d) in depth.iter().enumerate() {
+                if !covered[i] {
+                    assert_eq!(
+                        d,
+                        f32::INFINITY.to_bits(),
+                        "sample {i} of {v:?} is not covered"
+                    );
+                }
+            }
+            // The closure's `Shade::pixel` colours each of the pixel's covered samples from the
+            // one fragment.
+            let want: Vec<[u32; 6]> = first_in_pixel
+                .into_values()
+                .flat_map(|(_, f, n)| std::iter::repeat_n(f, n))
+                .collect();
+            assert_eq!(shaded, want, "pixels shaded for {v:?}");
+        }
+        assert!(compared > 100_000, "only {compared} samples compared");
     }
 
     /// How many times each sample of a `width` × `height` target the triangles cover.

@@ -5,7 +5,7 @@
 use glam::{Vec3, Vec3A};
 
 use crate::clip::{ClipVertex, MAX_VARYINGS};
-use crate::raster::{masked_samples, Fragment, ScreenVertex, Target};
+use crate::raster::{colour_samples, Fragment, ScreenVertex, Target};
 use crate::shade::Irradiance;
 
 use super::overlay::wire_over;
@@ -82,9 +82,7 @@ where
     ) {
         let mut c = [0; 4];
         self.sample(face, f, sv, &mut c);
-        for i in masked_samples(first, mask) {
-            color[i * 4..i * 4 + 4].copy_from_slice(&c);
-        }
+        colour_samples(color, first, mask, c);
     }
 }
 

@@ -5,7 +5,7 @@ use glam::{Vec3, Vec3A};
 
 use crate::clip::{ClipVertex, MAX_CLIPPED, MAX_VARYINGS};
 use crate::framebuffer::SrgbTables;
-use crate::raster::{masked_samples, Fragment, ScreenVertex, Target};
+use crate::raster::{colour_samples, Fragment, ScreenVertex, Target};
 use crate::shade::{Eye, PreparedLights, Striation, SurfaceModel};
 
 use super::overlay::wire_over;
@@ -21,7 +21,7 @@ pub(super) const PHONG_BATCH: usize = 64;
 pub(super) struct PendingSample {
     /// Index of the sample in the target; in a multisampled target, of its pixel's first sample.
     index: u32,
-    /// Which of the pixel's samples it colours ([`masked_samples`]); 1 for a single sample.
+    /// Which of the pixel's samples it colours ([`crate::raster::masked_samples`]); 1 for a single sample.
     mask: u8,
     /// The triangle's vertices in rasterized order: indices into the drawable's vertices, or
     /// from the drawable's vertex count on, into [`PhongBatch::clipped`].
@@ -139,9 +139,7 @@ impl PhongBatch<'_> {
                     color[i * 4..i * 4 + 4].copy_from_slice(&c);
                     continue;
                 }
-                for j in masked_samples(i, s.mask) {
-                    color[j * 4..j * 4 + 4].copy_from_slice(&c);
-                }
+                colour_samples(color, i, s.mask, c);
             }
         }
         self.queue.clear();
