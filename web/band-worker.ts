@@ -9,6 +9,7 @@ import { bandBuffer, MODEL_CHANGES, takeChanged, type FromBand, type ToBand } fr
 import type { FromWorker } from './render-protocol';
 import { loadWasm, type LoadedWasm } from './wasm-build';
 import { everyLookFrom, warmUp } from './warm-up';
+import { IdleWork, SETTLE_GROUPS } from './idle-work';
 
 interface WorkerScope {
   postMessage(message: FromWorker): void;
@@ -85,6 +86,8 @@ scope.addEventListener(
   'message',
   ({ data: port }) => {
     let band: Promise<Band> | null = null;
+    let settle = (): boolean => false;
+    const idle = new IdleWork(() => settle());
     let begin = (): void => {};
     const begun = new Promise<void>((resolve) => (begin = resolve));
     const post = (message: FromBand): void => port.postMessage(message);
@@ -105,6 +108,7 @@ scope.addEventListener(
           const viewer = new wasm.glue.Viewer(data.width, data.height);
           // The render worker reports the readouts; here measuring volumes would only cost.
           viewer.setVolumes(false);
+          settle = () => viewer.settle(SETTLE_GROUPS);
           return new Band(wasm, viewer, port);
         });
         band.then(
@@ -113,7 +117,9 @@ scope.addEventListener(
         );
         return;
       }
-      // Messages are handled in the order they came, each once the viewer exists.
+      // Messages are handled in the order they came, each once the viewer exists; between them
+      // the viewer clears ahead what its next frame would (as the render worker's does).
+      idle.begin();
       band = (band ?? Promise.reject(new Error('a band worker was used before it was created'))).then((b) => {
         try {
           b.handle(data);
@@ -123,6 +129,10 @@ scope.addEventListener(
         if (MODEL_CHANGES.has(data.op)) post({ op: 'opened' });
         return b;
       });
+      band.then(
+        () => idle.end(),
+        () => idle.end(),
+      );
     });
     port.start();
   },

@@ -134,8 +134,9 @@ function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, he
 }
 
 async function openOnMainThread(canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild): Promise<RenderChannel> {
-  const { CallQueue, RenderCore } = await import('./render-core');
-  const queue = new CallQueue(await RenderCore.create(canvas, width, height, build));
+  const [{ CallQueue, RenderCore }, { IdleWork }] = await Promise.all([import('./render-core'), import('./idle-work')]);
+  const core = await RenderCore.create(canvas, width, height, build);
+  const queue = new CallQueue(core, new IdleWork(() => core.settle()));
   return { call: (method, args) => queue.run(method, args) };
 }
 

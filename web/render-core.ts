@@ -35,6 +35,7 @@ import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSumm
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 import { EVERY_LOOK, warmUp, type FirstLook } from './warm-up';
+import { SETTLE_GROUPS, type IdleWork } from './idle-work';
 
 /** The step, in degrees, of the force and moment curves against the hinge's angle. */
 const CURVE_STEP_DEGREES = 2;
@@ -381,6 +382,14 @@ export class RenderCore implements Renderer {
     warmUp(this.#wasm, [this.#look]);
   }
 
+  /**
+   * One slice of the clearing ahead that the viewer can do between frames (`Viewer.settle`);
+   * says whether any is left. For the CallQueue's idle work.
+   */
+  settle(): boolean {
+    return this.#viewer.settle(SETTLE_GROUPS);
+  }
+
   #frameImage(): ImageData {
     const width = this.#viewer.width();
     const height = this.#viewer.bandRows();
@@ -399,17 +408,21 @@ export class RenderCore implements Renderer {
  */
 export class CallQueue {
   readonly #core: Renderer;
+  readonly #idle: IdleWork | null;
   #tail: Promise<unknown> = Promise.resolve();
 
-  constructor(core: Renderer) {
+  /** `idle`, if given, does its work between calls, never during one. */
+  constructor(core: Renderer, idle: IdleWork | null = null) {
     this.#core = core;
+    this.#idle = idle;
   }
 
   run<M extends Method>(method: M, args: Args<M>): Promise<Result<M>> {
     // `method` names one of the core's methods and `args` are its parameters, as `Args` says.
     const call = this.#core[method] as unknown as (...args: Args<M>) => Result<M> | Promise<Result<M>>;
+    this.#idle?.begin();
     const result = this.#tail.then(() => call.apply(this.#core, args));
-    this.#tail = result.catch(() => undefined);
+    this.#tail = result.catch(() => undefined).then(() => this.#idle?.end());
     return result;
   }
 }

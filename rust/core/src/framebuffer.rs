@@ -300,6 +300,33 @@ impl Framebuffer {
         (&mut self.color, &mut self.depth, &mut self.parts, fresh)
     }
 
+    /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it) among the fresh rows that the next
+    /// frame would otherwise clear whole (those the first frame since they became fresh did not
+    /// reach; see [`Framebuffer::buffers_mut`]), and says whether any are left. The first
+    /// writes to a new buffer's pages are where the system maps them, which made the second
+    /// frame of a retina canvas's sample planes several times slower than the frames after
+    /// it; a caller with time to spare between frames spends it here instead. The frames are
+    /// the same. Before that first frame it does nothing: a frame may never come, or come at
+    /// another size.
+    pub fn settle(&mut self, budget: &mut usize) -> bool {
+        if !self.drawn_fresh {
+            return false;
+        }
+        let mut fresh = FreshRows {
+            left: self.fresh.iter().filter(|&&f| f).count(),
+            fresh: &mut self.fresh,
+            background_row: &self.background_row,
+            row_len: self.width as usize,
+        };
+        let planes = (
+            &mut self.color[..],
+            &mut self.depth[..],
+            &mut self.parts[..],
+        );
+        fresh.reach_some(budget, planes);
+        fresh.any()
+    }
+
     /// Records that samples inside `rect` were drawn since the last clear.
     #[cfg(test)]
     pub(crate) fn mark_written(&mut self, rect: Rect) {
@@ -524,6 +551,24 @@ impl FreshRows<'_> {
     pub fn reach(&mut self, group: usize, planes: (&mut [u8], &mut [f32], &mut [u16])) {
         if self.fresh.get(group) == Some(&true) {
             self.clear(group, planes);
+        }
+    }
+
+    /// Clears the first `budget` fresh groups of rows of `planes` (all of them, if fewer),
+    /// taking those it clears from `budget`.
+    fn reach_some(
+        &mut self,
+        budget: &mut usize,
+        (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16]),
+    ) {
+        for k in 0..self.fresh.len() {
+            if *budget == 0 {
+                break;
+            }
+            if self.fresh[k] {
+                self.clear(k, (&mut *color, &mut *depth, &mut *parts));
+                *budget -= 1;
+            }
         }
     }
 
@@ -829,6 +874,36 @@ mod tests {
             fb.resize(w, h);
             assert!((0..h).all(|y| !fb.reached(y)));
         }
+    }
+
+    #[test]
+    fn settling_clears_ahead_what_the_next_frame_would_and_nothing_before_a_first_frame() {
+        let (w, h) = (5, 4 * SPAN_ROWS as u32);
+        let mut fb = Framebuffer::unshown(w, h);
+        fb.clear([1, 2, 3, 4]);
+        // Before a frame has drawn: nothing to do, nothing touched.
+        let mut budget = 2;
+        assert!(!fb.settle(&mut budget));
+        assert_eq!(budget, 2);
+        assert!(fb.depth().iter().all(|&d| d == 0.0));
+        // A first frame reaches rows 8 to 15 only.
+        let (color, depth, parts, mut fresh) = fb.buffers_mut();
+        fresh.reach(1, (color, depth, parts));
+        assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
+        // Two slices of two groups clear the other three, in order, taking from the budget.
+        let mut budget = 2;
+        assert!(fb.settle(&mut budget), "one group is left");
+        assert_eq!(budget, 0);
+        assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS <= 2)));
+        let mut budget = 2;
+        assert!(!fb.settle(&mut budget), "none is left");
+        assert_eq!(budget, 1);
+        assert!((0..h).all(|y| fb.reached(y)));
+        assert!(fb.depth().iter().all(|&d| d == 1.0) && fb.parts().iter().all(|&p| p == NO_PART));
+        assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
+        // The next frame finds nothing fresh.
+        let (_, _, _, fresh) = fb.buffers_mut();
+        assert!(!fresh.any());
     }
 
     #[test]

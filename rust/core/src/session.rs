@@ -663,6 +663,13 @@ impl Session {
         self.settings.antialias = antialias;
     }
 
+    /// Clears ahead, up to `groups` groups of rows, what the next frame would otherwise clear
+    /// of rows no frame has reached yet ([`Renderer::settle`]); says whether any are left. For
+    /// the time between frames: the frames are the same with or without it.
+    pub fn settle(&mut self, groups: usize) -> bool {
+        self.renderer.settle(groups)
+    }
+
     /// Renders frame `frame` of the current contraction into the thumbnail buffer.
     pub fn render_thumbnail(
         &mut self,

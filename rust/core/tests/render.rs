@@ -393,6 +393,57 @@ fn a_frame_shows_no_trace_of_the_frame_before() {
     }
 }
 
+/// Clearing ahead between frames (`Renderer::settle`, which the page does while it waits for
+/// input) changes no frame: a sequence of antialiased frames and previews, each frame a little
+/// further round, gives the same pixels, parts and depths whether the renderer settles after
+/// every frame or never; and once settled, there is nothing left to settle.
+#[test]
+fn settling_between_frames_changes_no_frame() {
+    let belly = belly_mesh(3);
+    let frames = [true, true, false, true, false, false, true];
+    let draw = |settle: bool| {
+        let mut renderer = Renderer::new(96, 72);
+        assert!(
+            !renderer.settle(usize::MAX),
+            "nothing to settle before a frame"
+        );
+        let mut out = Vec::new();
+        for (k, &antialias) in frames.iter().enumerate() {
+            let camera = Camera {
+                yaw: 0.3 * k as f32,
+                ..Camera::default()
+            };
+            let settings = RenderSettings {
+                antialias,
+                ..settings(Shading::Phong)
+            };
+            renderer.render([Drawable::from_mesh(&belly, Vec3::ONE)], &camera, &settings);
+            let fb = renderer.framebuffer();
+            out.push((
+                fb.color().to_vec(),
+                common::reached_parts(fb),
+                common::reached_depth(fb),
+            ));
+            if settle {
+                let mut slices = 0;
+                while renderer.settle(1) {
+                    slices += 1;
+                }
+                assert!(slices < 100, "settling ends");
+                assert!(!renderer.settle(usize::MAX));
+            }
+        }
+        out
+    };
+    let (never, always) = (draw(false), draw(true));
+    for (k, (a, b)) in never.iter().zip(&always).enumerate() {
+        assert!(
+            a == b,
+            "frame {k} differs when the renderer settles between frames"
+        );
+    }
+}
+
 /// A broken vertex (NaN or infinite) drops its triangles instead of reaching the rasterizer,
 /// whose fixed-point conversion would reject it.
 #[test]

@@ -71,6 +71,14 @@ impl Viewer {
         self.session.render_preview();
     }
 
+    /// Clears ahead, up to `groups` groups of eight rows, what the next frame would otherwise
+    /// clear of rows no frame has reached yet: the first writes to a new buffer's pages cost
+    /// the frame that makes them. Returns whether any are left. The frames are the same with
+    /// or without it; the page calls it while it waits for input.
+    pub fn settle(&mut self, groups: u32) -> bool {
+        self.session.settle(groups as usize)
+    }
+
     /// The image's width in pixels.
     pub fn width(&self) -> u32 {
         self.session.image_size().0

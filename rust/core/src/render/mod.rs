@@ -238,6 +238,17 @@ impl Renderer {
         self.stats
     }
 
+    /// Clears ahead, up to `groups` groups of [`crate::framebuffer::SPAN_ROWS`] rows in all, what
+    /// the next frame would otherwise clear of the rows its buffers' first frames did not reach
+    /// ([`Framebuffer::settle`]), the frame buffer's before the sample planes'. Says whether
+    /// any are left. The frames are the same with or without it.
+    pub fn settle(&mut self, groups: usize) -> bool {
+        let mut budget = groups;
+        let shown_left = self.framebuffer.settle(&mut budget);
+        let samples_left = self.samples.settle(&mut budget);
+        shown_left || samples_left
+    }
+
     /// Bytes held by all buffers (capacity, not length): constant from frame to frame once the
     /// size and meshes stop changing.
     pub fn allocated_bytes(&self) -> usize {

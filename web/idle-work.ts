@@ -1,0 +1,58 @@
+// Work a thread does a slice at a time while nothing else is asked of it: each slice in a task of
+// its own, none while a call is being handled, so a call that comes waits at most for the slice
+// in progress. The viewers use it to clear ahead what their next frame would otherwise clear
+// (`Viewer.settle`).
+
+/**
+ * Groups of eight rows a slice of clearing ahead (`Viewer.settle`) clears between frames: at
+ * 1856×1520 with antialiasing, 8 × 8 rows of sample planes are 4.8 MB, a few milliseconds, the
+ * most a call that comes meanwhile waits for it. The second antialiased frame of a retina canvas
+ * used to clear (and so have the system map) the rest of its 113 MB of planes itself, which cost
+ * the first still after a new visitor's first drag about 80 ms more than the stills after it.
+ */
+export const SETTLE_GROUPS = 8;
+
+/** Runs `run` in a later task. */
+export type Schedule = (run: () => void) => void;
+
+export class IdleWork {
+  readonly #slice: () => boolean;
+  readonly #schedule: Schedule;
+  /** Calls begun and not yet ended. */
+  #busy = 0;
+  #scheduled = false;
+
+  /** `slice` does one slice of the work and says whether any is left. */
+  constructor(slice: () => boolean, schedule: Schedule = (run) => setTimeout(run, 0)) {
+    this.#slice = slice;
+    this.#schedule = schedule;
+  }
+
+  /** A call has come: no slice runs until it has ended. */
+  begin(): void {
+    this.#busy += 1;
+  }
+
+  /** A call has ended: the work goes on once no other is in progress. */
+  end(): void {
+    this.#busy = Math.max(0, this.#busy - 1);
+    this.#soon();
+  }
+
+  #soon(): void {
+    if (this.#busy > 0 || this.#scheduled) return;
+    this.#scheduled = true;
+    this.#schedule(() => {
+      this.#scheduled = false;
+      // A call that came meanwhile goes first; its end resumes the work.
+      if (this.#busy > 0) return;
+      let more = false;
+      try {
+        more = this.#slice();
+      } catch {
+        // Work ahead of need: a failure costs only the head start.
+      }
+      if (more) this.#soon();
+    });
+  }
+}
