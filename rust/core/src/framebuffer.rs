@@ -16,7 +16,8 @@
 //! that are never shown whole, their colour) not yet cleared through the first frame drawn in
 //! it, which clears only the rows its drawables' bounds reach ([`FreshRows::reach`]); the next
 //! frame clears the rest. So a new buffer's first frame touches only the colour a shown buffer
-//! puts on screen and the rows it draws in.
+//! puts on screen and the rows it draws in. A caller with time between frames clears the rest
+//! ahead ([`Framebuffer::settle`]), so that the second frame does not pay for it either.
 //!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
 //! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
