@@ -134,9 +134,9 @@ function openWorker(worker: Worker, canvas: HTMLCanvasElement, width: number, he
 }
 
 async function openOnMainThread(canvas: HTMLCanvasElement, width: number, height: number, build: WasmBuild): Promise<RenderChannel> {
-  const [{ CallQueue, RenderCore }, { IdleWork }] = await Promise.all([import('./render-core'), import('./idle-work')]);
+  const { CallQueue, RenderCore } = await import('./render-core');
   const core = await RenderCore.create(canvas, width, height, build);
-  const queue = new CallQueue(core, new IdleWork(() => core.settle()));
+  const queue = new CallQueue(core, () => core.settle());
   return { call: (method, args) => queue.run(method, args) };
 }
 

@@ -88,15 +88,12 @@ describe('idle work', () => {
     } as unknown as Renderer;
     const tasks: (() => void)[] = [];
     let left = 2;
-    const work = new IdleWork(
-      () => {
-        log.push('slice');
-        left -= 1;
-        return left > 0;
-      },
-      (run) => tasks.push(run),
-    );
-    const queue = new CallQueue(core, work);
+    const slice = () => {
+      log.push('slice');
+      left -= 1;
+      return left > 0;
+    };
+    const queue = new CallQueue(core, slice, (run) => tasks.push(run));
     const drawn = queue.run('draw', [false]);
     const resized = queue.run('resize', [10, 10]);
     await Promise.resolve();

@@ -35,7 +35,7 @@ import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSumm
 import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 import { EVERY_LOOK, warmUp, type FirstLook } from './warm-up';
-import { SETTLE_GROUPS, type IdleWork } from './idle-work';
+import { IdleWork, SETTLE_GROUPS, type Schedule } from './idle-work';
 
 /** The step, in degrees, of the force and moment curves against the hinge's angle. */
 const CURVE_STEP_DEGREES = 2;
@@ -411,10 +411,14 @@ export class CallQueue {
   readonly #idle: IdleWork | null;
   #tail: Promise<unknown> = Promise.resolve();
 
-  /** `idle`, if given, does its work between calls, never during one. */
-  constructor(core: Renderer, idle: IdleWork | null = null) {
+  /**
+   * `idleSlice`, if given, does a slice of work ahead of need and says whether any is left: it
+   * runs between calls, a slice a task (`schedule`'s; by default each in a task of its own),
+   * never during one (IdleWork).
+   */
+  constructor(core: Renderer, idleSlice: (() => boolean) | null = null, schedule?: Schedule) {
     this.#core = core;
-    this.#idle = idle;
+    this.#idle = idleSlice ? new IdleWork(idleSlice, schedule) : null;
   }
 
   run<M extends Method>(method: M, args: Args<M>): Promise<Result<M>> {

@@ -5,7 +5,6 @@
 
 import { CallQueue, RenderCore } from './render-core';
 import { errorMessage } from './errors';
-import { IdleWork } from './idle-work';
 import { transferables, type Args, type FromWorker, type Method, type ToWorker } from './render-protocol';
 
 /** The parts of a dedicated worker's global scope used here (the DOM typings describe a window). */
@@ -23,7 +22,7 @@ scope.addEventListener('message', ({ data }) => {
       scope.postMessage({ type: 'opened' });
       // While the page builds itself and sends the first calls, which wait for this.
       core.warmUp();
-      return new CallQueue(core, new IdleWork(() => core.settle()));
+      return new CallQueue(core, () => core.settle());
     });
     queue.catch((error: unknown) => scope.postMessage({ type: 'failed', error: errorMessage(error) }));
     return;

@@ -289,21 +289,17 @@ impl Framebuffer {
     /// its first did not reach, so that no later frame has to find out where its drawables reach
     /// (a pass over their vertices, 4% of the arm's frame).
     pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16], FreshRows<'_>) {
-        let mut fresh = FreshRows {
-            left: self.fresh.iter().filter(|&&f| f).count(),
-            fresh: &mut self.fresh,
-            background_row: &self.background_row,
-            row_len: self.width as usize,
-        };
+        let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
         if std::mem::replace(&mut self.drawn_fresh, true) {
             fresh.reach_all((&mut self.color, &mut self.depth, &mut self.parts));
         }
         (&mut self.color, &mut self.depth, &mut self.parts, fresh)
     }
 
-    /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it) among the fresh rows that the next
-    /// frame would otherwise clear whole (those the first frame since they became fresh did not
-    /// reach; see [`Framebuffer::buffers_mut`]), and says whether any are left. The first
+    /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it)
+    /// among the fresh rows that the next frame would otherwise clear whole (those the first
+    /// frame since they became fresh did not reach; see [`Framebuffer::buffers_mut`]), and says
+    /// whether any are left. The first
     /// writes to a new buffer's pages are where the system maps them, which made the second
     /// frame of a retina canvas's sample planes several times slower than the frames after
     /// it; a caller with time to spare between frames spends it here instead. The frames are
@@ -313,12 +309,7 @@ impl Framebuffer {
         if !self.drawn_fresh {
             return false;
         }
-        let mut fresh = FreshRows {
-            left: self.fresh.iter().filter(|&&f| f).count(),
-            fresh: &mut self.fresh,
-            background_row: &self.background_row,
-            row_len: self.width as usize,
-        };
+        let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
         let planes = (
             &mut self.color[..],
             &mut self.depth[..],
@@ -528,7 +519,17 @@ pub struct FreshRows<'a> {
     row_len: usize,
 }
 
-impl FreshRows<'_> {
+impl<'a> FreshRows<'a> {
+    /// The rows `fresh` marks of planes `row_len` samples wide, cleared to `background_row`.
+    fn of(fresh: &'a mut [bool], background_row: &'a [u8], row_len: u32) -> FreshRows<'a> {
+        FreshRows {
+            left: fresh.iter().filter(|&&f| f).count(),
+            fresh,
+            background_row,
+            row_len: row_len as usize,
+        }
+    }
+
     /// No rows fresh: planes cleared whole.
     #[cfg(test)]
     pub fn none() -> FreshRows<'static> {

@@ -199,6 +199,35 @@ fn store_samples(
     }
 }
 
+/// Tests the four depths `z` of the pixel at sample column `px` of the pixel row at sample row
+/// `y` (whose planes start at sample `base`; `depth` and `parts` are that row's) against those
+/// stored, in lanes, among the samples `covered` names; writes those that pass, and shades the
+/// pixel once for them, at the first that passed, from its weights `w1`, `w2` and its edge
+/// values (`edges(k)` for sample `k`). Returns how many passed.
+#[inline(always)]
+fn depth_test_pixel<S: Shade>(
+    (depth, parts, part): (&mut [f32], &mut [u16], u16),
+    (z, w1, w2, covered): (F32x4, F32x4, F32x4, u32),
+    edges: impl FnOnce(usize) -> [f32; 3],
+    (px, y, base): (usize, usize, usize),
+    (plane, want_edge_distance): (&Plane, bool),
+    (shade, color): (&mut S, &mut [u8]),
+) -> u32 {
+    let at = px * 2;
+    let stored = F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
+    let mask = (stored.ge(z).bitmask() & covered) as u8;
+    if mask == 0 {
+        return 0;
+    }
+    store_samples(depth, parts, at, mask, z.to_array(), part);
+    let k = mask.trailing_zeros() as usize;
+    let weights = (w1.to_array()[k], w2.to_array()[k]);
+    let pixel = (px as u32, y as u32, k);
+    let fragment = plane.pixel_fragment(pixel, weights, edges(k), want_edge_distance);
+    shade.pixel(&fragment, base + at, mask, color);
+    mask.count_ones()
+}
+
 impl Target<'_> {
     /// Clears the fresh rows (see [`FreshRows`]) among sample rows `y0` to `y1` (clamped to the
     /// target), before anything is drawn there.
@@ -409,6 +438,12 @@ struct Plane {
 }
 
 impl Plane {
+    /// 1/area, z0, dz1 and dz2 in every lane, for interpolating a pixel's four depths at once.
+    #[inline(always)]
+    fn depth_lanes(&self) -> [F32x4; 4] {
+        [self.inv_area, self.z0, self.dz1, self.dz2].map(F32x4::splat)
+    }
+
     /// The fragment of sample `k` ([`PIXEL_SAMPLES`]) of the pixel whose top-left sample is at
     /// column `x`, row `y`, from its screen-space weights and (for the edge distance, when it is
     /// wanted) its three edge values as f32.
@@ -733,30 +768,21 @@ fn walk_covered_pixels<E: Edges, S: Shade>(
     (shade, color): (&mut S, &mut [u8]),
 ) -> (E, u32) {
     let mut written = 0;
-    let inv_area = F32x4::splat(plane.inv_area);
-    let (z0, dz1, dz2) = (
-        F32x4::splat(plane.z0),
-        F32x4::splat(plane.dz1),
-        F32x4::splat(plane.dz2),
-    );
+    let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
     while px < end {
         let bottom = top.step(step_y);
         let f = [top, top.step(step_x), bottom, bottom.step(step_x)].map(|e| e.floats());
         let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
         let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
         let z = z0 + w1 * dz1 + w2 * dz2;
-        let at = px * 2;
-        let stored = F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
-        let mask = stored.ge(z).bitmask() as u8;
-        if mask != 0 {
-            store_samples(depth, parts, at, mask, z.to_array(), part);
-            written += mask.count_ones();
-            let k = mask.trailing_zeros() as usize;
-            let weights = (w1.to_array()[k], w2.to_array()[k]);
-            let pixel = (px as u32, y as u32, k);
-            let fragment = plane.pixel_fragment(pixel, weights, f[k], want_edge_distance);
-            shade.pixel(&fragment, base + at, mask, color);
-        }
+        written += depth_test_pixel(
+            (&mut *depth, &mut *parts, part),
+            (z, w1, w2, 0b1111),
+            |k| f[k],
+            (px, y, base),
+            (plane, want_edge_distance),
+            (&mut *shade, &mut *color),
+        );
         top = top.step(step_2x);
         px += 2;
     }
@@ -795,12 +821,7 @@ fn walk_pixel_lanes<S: Shade>(
     let mut row = [0, 1, 2].map(|k| pixel_lanes(top_left[k], step_x[k], step_y[k]));
     let pixel_x = step_x.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
     let pixel_y = step_y.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
-    let inv_area = F32x4::splat(plane.inv_area);
-    let (z0, dz1, dz2) = (
-        F32x4::splat(plane.z0),
-        F32x4::splat(plane.dz1),
-        F32x4::splat(plane.dz2),
-    );
+    let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
     let mut y = y0 as usize;
     while y < y1 as usize {
         let base = y / 2 * row_len;
@@ -817,23 +838,18 @@ fn walk_pixel_lanes<S: Shade>(
                 let w1 = e[1].to_f32() * inv_area;
                 let w2 = e[2].to_f32() * inv_area;
                 let z = z0 + w1 * dz1 + w2 * dz2;
-                let at = px * 2;
-                let stored =
-                    F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
-                let mask = (stored.ge(z).bitmask() & covered) as u8;
-                if mask != 0 {
-                    store_samples(depth, parts, at, mask, z.to_array(), part);
-                    written += mask.count_ones();
-                    let k = mask.trailing_zeros() as usize;
-                    let weights = (w1.to_array()[k], w2.to_array()[k]);
-                    let f = match want_edge_distance {
-                        true => e.map(|v| v.to_f32().to_array()[k]),
-                        false => [0.0; 3],
-                    };
-                    let pixel = (px as u32, y as u32, k);
-                    let fragment = plane.pixel_fragment(pixel, weights, f, want_edge_distance);
-                    shade.pixel(&fragment, base + at, mask, target.color);
-                }
+                let edges = |k: usize| match want_edge_distance {
+                    true => e.map(|v| v.to_f32().to_array()[k]),
+                    false => [0.0; 3],
+                };
+                written += depth_test_pixel(
+                    (&mut *depth, &mut *parts, part),
+                    (z, w1, w2, covered),
+                    edges,
+                    (px, y, base),
+                    (plane, want_edge_distance),
+                    (&mut *shade, &mut *target.color),
+                );
             }
             e = [0, 1, 2].map(|k| e[k] + pixel_x[k]);
             px += 2;
