@@ -13,12 +13,12 @@
 #[cfg(target_arch = "x86_64")]
 mod sse2;
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F32x4, I32x4};
+pub use sse2::{F32x4, I32x4, Mask4};
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod wasm;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-pub use wasm::{F32x4, I32x4};
+pub use wasm::{F32x4, I32x4, Mask4};
 
 #[cfg(any(
     test,
@@ -32,7 +32,7 @@ pub mod scalar;
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")
 )))]
-pub use scalar::{F32x4, I32x4};
+pub use scalar::{F32x4, I32x4, Mask4};
 
 /// Operations built from the back-ends' own, for the back-end in use and for the scalar one
 /// the tests hold it to.
@@ -77,7 +77,7 @@ impl F32x4 {
 #[cfg(test)]
 mod tests {
     use super::scalar;
-    use super::{F32x4, I32x4};
+    use super::{F32x4, I32x4, Mask4};
 
     /// A fixed pseudo-random sequence of awkward f32 values: tiny, huge, negative, zero.
     fn values() -> Vec<f32> {
@@ -180,6 +180,10 @@ mod tests {
                 scalar::F32x4::from_array(quad(1)),
             );
             assert_eq!(a.ge(b).bitmask(), sa.ge(sb).bitmask(), "ge({w:?})");
+            let bits = w[0].to_bits() & 0b1_1111;
+            let (mask, reference) = (Mask4::from_bitmask(bits), scalar::Mask4::from_bitmask(bits));
+            assert_eq!(mask.bitmask(), bits & 0b1111, "from_bitmask({bits:#b})");
+            assert!(same(mask.select(a, b).to_array(), reference.select(sa, sb).to_array()));
             assert_eq!(a.to_bits().to_array(), quad(0).map(|x| x.to_bits() as i32));
             assert_eq!(a.to_bits().to_array(), sa.to_bits().to_array());
             assert!(same(F32x4::from_bits(a.to_bits()).to_array(), quad(0)));

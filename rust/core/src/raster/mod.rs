@@ -16,7 +16,7 @@
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::{FreshRows, Rect, Span, SPAN_ROWS};
-use crate::simd::{F32x4, I32x4};
+use crate::simd::{F32x4, I32x4, Mask4};
 
 /// A vertex after the perspective divide and viewport transform.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -164,38 +164,57 @@ pub fn masked_samples(first: usize, mask: u8) -> impl Iterator<Item = usize> {
 }
 
 /// Writes `c` into the samples `mask` names of the pixel whose samples start at `first`, in a
-/// colour plane: at once where the mask names all four, as it does inside a triangle.
+/// colour plane: the pixel's four samples read and written whole, those `mask` leaves out as
+/// they were, so that no branch depends on which samples a pixel's triangle covers (a branch
+/// per sample, mispredicted at the pixels along the triangles' edges, measured a few per cent
+/// of an antialiased frame).
 #[inline(always)]
 pub fn colour_samples(color: &mut [u8], first: usize, mask: u8, c: [u8; 4]) {
-    if mask == 0b1111 {
-        let quad = u128::from(u32::from_le_bytes(c)) * 0x0000_0001_0000_0001_0000_0001_0000_0001;
-        color[first * 4..first * 4 + 16].copy_from_slice(&quad.to_le_bytes());
-        return;
-    }
-    for i in masked_samples(first, mask) {
-        color[i * 4..i * 4 + 4].copy_from_slice(&c);
-    }
+    let quad: &mut [u8; 16] = (&mut color[first * 4..first * 4 + 16])
+        .try_into()
+        .expect("a pixel's four samples are 16 bytes");
+    // Two samples' worth in a u64 (wasm multiplies those natively, not a u128).
+    let pair = u64::from(u32::from_le_bytes(c)) * 0x0000_0001_0000_0001;
+    let new = u128::from(pair) << 64 | u128::from(pair);
+    let keep = SAMPLE_BYTES[usize::from(mask & 0b1111)];
+    *quad = ((new & keep) | (u128::from_le_bytes(*quad) & !keep)).to_le_bytes();
 }
 
-/// Writes the depths `z` and `part` into the samples `mask` names of the pixel whose samples
-/// start at `at` of a pixel row's planes: at once where the mask names all four.
+/// For each coverage mask, the bits of the samples it names among a pixel's four RGBA8 samples
+/// read as one little-endian u128.
+const SAMPLE_BYTES: [u128; 16] = {
+    let mut bytes = [0u128; 16];
+    let mut mask = 0;
+    while mask < 16 {
+        let mut k = 0;
+        while k < 4 {
+            if mask & (1 << k) != 0 {
+                bytes[mask] |= 0xffff_ffff << (32 * k);
+            }
+            k += 1;
+        }
+        mask += 1;
+    }
+    bytes
+};
+
+/// Writes the depths `z` and `part` into the samples `pass` names (`mask`, its bits) of the
+/// pixel whose samples start at `at` of a pixel row's planes, whose stored depths were
+/// `stored`: all four written, those left out as they were, with no branch on the mask.
 #[inline(always)]
 fn store_samples(
-    depth: &mut [f32],
-    parts: &mut [u16],
+    (depth, parts): (&mut [f32], &mut [u16]),
     at: usize,
-    mask: u8,
-    z: [f32; 4],
+    (pass, mask): (Mask4, u8),
+    (z, stored): (F32x4, F32x4),
     part: u16,
 ) {
-    if mask == 0b1111 {
-        depth[at..at + 4].copy_from_slice(&z);
-        parts[at..at + 4].copy_from_slice(&[part; 4]);
-        return;
-    }
-    for k in masked_samples(at, mask) {
-        depth[k] = z[k - at];
-        parts[k] = part;
+    depth[at..at + 4].copy_from_slice(&pass.select(z, stored).to_array());
+    let quad: &mut [u16; 4] = (&mut parts[at..at + 4])
+        .try_into()
+        .expect("a pixel's four samples");
+    for (k, p) in quad.iter_mut().enumerate() {
+        *p = if mask & (1 << k) != 0 { part } else { *p };
     }
 }
 
@@ -215,11 +234,12 @@ fn depth_test_pixel<S: Shade>(
 ) -> u32 {
     let at = px * 2;
     let stored = F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
-    let mask = (stored.ge(z).bitmask() & covered) as u8;
+    let pass = stored.ge(z).and(Mask4::from_bitmask(covered));
+    let mask = pass.bitmask() as u8;
     if mask == 0 {
         return 0;
     }
-    store_samples(depth, parts, at, mask, z.to_array(), part);
+    store_samples((depth, parts), at, (pass, mask), (z, stored), part);
     let k = mask.trailing_zeros() as usize;
     let weights = (w1.to_array()[k], w2.to_array()[k]);
     let pixel = (px as u32, y as u32, k);

@@ -100,6 +100,13 @@ impl F32x4 {
 }
 
 impl Mask4 {
+    /// Lane i set where bit i of `bits` is: the inverse of [`Mask4::bitmask`] (bits above the
+    /// fourth are ignored).
+    #[inline]
+    pub fn from_bitmask(bits: u32) -> Mask4 {
+        Mask4([0, 1, 2, 3].map(|i| bits >> i & 1 != 0))
+    }
+
     /// Lanes of `if_true` where the mask is set, of `if_false` elsewhere.
     #[inline]
     pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {

@@ -112,6 +112,17 @@ impl F32x4 {
 }
 
 impl Mask4 {
+    /// Lane i set where bit i of `bits` is: the inverse of [`Mask4::bitmask`] (bits above the
+    /// fourth are ignored).
+    #[inline]
+    pub fn from_bitmask(bits: u32) -> Mask4 {
+        Mask4(unsafe {
+            let lanes = _mm_setr_epi32(1, 2, 4, 8);
+            let set = _mm_and_si128(_mm_set1_epi32(bits as i32), lanes);
+            _mm_castsi128_ps(_mm_cmpeq_epi32(set, lanes))
+        })
+    }
+
     #[inline]
     pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {
         F32x4(unsafe {

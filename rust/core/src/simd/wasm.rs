@@ -114,6 +114,14 @@ impl F32x4 {
 }
 
 impl Mask4 {
+    /// Lane i set where bit i of `bits` is: the inverse of [`Mask4::bitmask`] (bits above the
+    /// fourth are ignored).
+    #[inline]
+    pub fn from_bitmask(bits: u32) -> Mask4 {
+        let lanes = i32x4(1, 2, 4, 8);
+        Mask4(i32x4_eq(v128_and(i32x4_splat(bits as i32), lanes), lanes))
+    }
+
     #[inline]
     pub fn select(self, if_true: F32x4, if_false: F32x4) -> F32x4 {
         F32x4(v128_bitselect(if_true.0, if_false.0, self.0))
