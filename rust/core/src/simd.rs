@@ -183,7 +183,10 @@ mod tests {
             let bits = w[0].to_bits() & 0b1_1111;
             let (mask, reference) = (Mask4::from_bitmask(bits), scalar::Mask4::from_bitmask(bits));
             assert_eq!(mask.bitmask(), bits & 0b1111, "from_bitmask({bits:#b})");
-            assert!(same(mask.select(a, b).to_array(), reference.select(sa, sb).to_array()));
+            assert!(same(
+                mask.select(a, b).to_array(),
+                reference.select(sa, sb).to_array()
+            ));
             assert_eq!(a.to_bits().to_array(), quad(0).map(|x| x.to_bits() as i32));
             assert_eq!(a.to_bits().to_array(), sa.to_bits().to_array());
             assert!(same(F32x4::from_bits(a.to_bits()).to_array(), quad(0)));
