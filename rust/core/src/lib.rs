@@ -94,7 +94,9 @@ pub use params::{
 pub use parts::{PartInfo, PartRole};
 pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
-pub use render::{Drawable, RenderSettings, RenderStats, Renderer, Rows, AA_SAMPLES_PER_AXIS};
+pub use render::{
+    Drawable, GeometryKey, RenderSettings, RenderStats, Renderer, Rows, AA_SAMPLES_PER_AXIS,
+};
 pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{
     draft_factor, fit_view, force_length_samples, ModelSummary, Session, DRAFT_PIXELS,

@@ -7,6 +7,8 @@
 //! camera only re-renders. That keeps the page free of any knowledge of the pipeline. What the
 //! parameters mean is `params`; how a file becomes a model is `open`.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{Mat4, Vec3};
 
 use crate::camera::{ndc_to_pixel, pixel_to_ndc};
@@ -177,7 +179,7 @@ impl Looks {
 /// A posed part as the session draws it: in its kind's material, striated along its fibres if
 /// it has any, tinted when selected, recording its number in the part plane.
 fn part_drawable<'a>(
-    part: &'a PosedPart,
+    (part, index, pose): (&'a PosedPart, usize, u64),
     number: usize,
     looks: &Looks,
     scale: Option<&ScreenScale>,
@@ -186,6 +188,7 @@ fn part_drawable<'a>(
         s.level(&part.positions, part.finest_level(), &part.errors)
     });
     Drawable {
+        geometry: Some((pose, index as u32, level)),
         positions: part.positions_at(level),
         triangles: part.triangles_at(level),
         colour: looks.colour(number, part.colour),
@@ -214,9 +217,9 @@ fn screen_scale(params: &ViewParams, height: u32) -> Option<ScreenScale> {
 /// Every shown part and open surface of a frame as the renderer draws them, made as it draws
 /// them. Surfaces are numbered after the model's muscles and bones. With a `scale`, each part
 /// is drawn at the level of detail its size on screen asks for (`detail`); without, at its
-/// finest.
+/// finest. The parts' geometry keys name `posing`'s pose.
 fn drawables<'a>(
-    posed: &'a [PosedPart],
+    posing: &'a Posing,
     surfaces: &'a [Surface],
     bones: usize,
     looks: &'a Looks,
@@ -233,11 +236,11 @@ fn drawables<'a>(
             ..Drawable::from_mesh(&s.mesh, looks.colour(number, SURFACE_COLOUR))
         });
     // Hidden parts are left out before their level of detail is reckoned.
-    posed
-        .iter()
-        .map(move |p| (parts::number_of(p.owner, looks.muscles), p))
-        .filter(|(number, _)| !looks.hidden(*number))
-        .map(move |(number, p)| part_drawable(p, number, looks, scale.as_ref()))
+    let pose = posing.pose;
+    (posing.posed.parts.iter().enumerate())
+        .map(move |(i, p)| (parts::number_of(p.owner, looks.muscles), i, p))
+        .filter(|(number, ..)| !looks.hidden(*number))
+        .map(move |(number, i, p)| part_drawable((p, i, pose), number, looks, scale.as_ref()))
         .chain(surfaces)
 }
 
@@ -271,7 +274,13 @@ fn framing((lo, hi): (Vec3, Vec3), surfaces: &[Surface]) -> [f32; 6] {
 struct Posing {
     animation: Option<Animation>,
     posed: PosedScene,
+    /// The number of the pose `posed` holds: every pose, of every session, has its own, which
+    /// the parts' [`crate::GeometryKey`]s carry.
+    pose: u64,
 }
+
+/// Numbers the poses ([`Posing::pose`]); 0 is that of a [`Posing`] that has posed nothing.
+static POSES: AtomicU64 = AtomicU64::new(1);
 
 impl Posing {
     /// Poses `frame` of `model` at `settings`, keeping the animation when its depth still fits
@@ -296,6 +305,8 @@ impl Posing {
                 (a, Some(view))
             }
         };
+        // A new number even for a pose that fails, which may have moved some parts.
+        self.pose = POSES.fetch_add(1, Ordering::Relaxed);
         let result = animation.set_settings(settings).and_then(|()| match later {
             true => animation.pose_leaving_volumes(frame as usize, &mut self.posed),
             false => animation.pose(frame as usize, &mut self.posed),
@@ -642,7 +653,7 @@ impl Session {
         let bones = self.opened.model.bones.len();
         self.renderer.render_rows(
             drawables(
-                &self.view.posed.parts,
+                &self.view,
                 &self.opened.surfaces,
                 bones,
                 &self.looks,
@@ -706,7 +717,7 @@ impl Session {
         let bones = model.bones.len();
         self.thumbnails.render(
             drawables(
-                &self.thumbnail.posed.parts,
+                &self.thumbnail,
                 surfaces,
                 bones,
                 &self.looks,

@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3};
 use myomorph_core::BellyShape;
 use myomorph_core::Mesh;
 use myomorph_core::{Camera, Projection};
-use myomorph_core::{Drawable, RenderSettings, Renderer};
+use myomorph_core::{Drawable, GeometryKey, RenderSettings, Renderer};
 use myomorph_core::{Light, Material, Shading};
 
 const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
@@ -446,6 +446,67 @@ fn settling_between_frames_changes_no_frame() {
 
 /// A broken vertex (NaN or infinite) drops its triangles instead of reaching the rasterizer,
 /// whose fixed-point conversion would reject it.
+/// Drawables that name their geometry have their vertex normals computed once for all the
+/// frames that draw it: every frame of a sequence (the view orbiting, the model turned, the
+/// geometry moved under a new key, an old key again, a key reused for a coarser mesh, as a
+/// caller might by mistake) is the frame a fresh renderer draws from the same drawables unnamed.
+#[test]
+fn frames_of_named_geometry_are_those_of_unnamed() {
+    let belly = belly_mesh(4);
+    let mut bent = belly_mesh(4);
+    for p in &mut bent.positions {
+        p.y += 0.3 * p.x * p.x / 0.01;
+    }
+    let coarse = belly_mesh(2);
+    let tendon = Mesh::ellipsoid(3, 0.02, 0.006, 0.006);
+    fn named(mesh: &Mesh, key: GeometryKey) -> Drawable<'_> {
+        Drawable {
+            geometry: Some(key),
+            ..Drawable::from_mesh(mesh, Vec3::new(0.58, 0.08, 0.07))
+        }
+    }
+    let mut renderer = Renderer::new(96, 72);
+    let steps: [(&Mesh, u64, f32, f32, Shading, bool); 7] = [
+        (&belly, 1, 0.0, 0.0, Shading::Phong, false),
+        (&belly, 1, 0.6, 0.0, Shading::Phong, true),
+        (&belly, 1, 0.6, 0.4, Shading::Gouraud, false),
+        (&bent, 2, 0.6, 0.4, Shading::Phong, false),
+        (&belly, 1, 1.2, 0.0, Shading::Phong, true),
+        (&coarse, 1, 1.2, 0.0, Shading::Phong, false),
+        (&bent, 2, 0.3, 0.0, Shading::Gouraud, true),
+    ];
+    for (i, &(mesh, pose, yaw, turn, shading, antialias)) in steps.iter().enumerate() {
+        let camera = Camera {
+            yaw,
+            distance: 0.12,
+            ..Camera::default()
+        };
+        let settings = RenderSettings {
+            model: glam::Mat4::from_rotation_z(turn),
+            antialias,
+            ..settings(shading)
+        };
+        let tendon_drawable = named(&tendon, (pose, 1, 3));
+        renderer.render(
+            [named(mesh, (pose, 0, 4)), tendon_drawable],
+            &camera,
+            &settings,
+        );
+        let mut fresh = Renderer::new(96, 72);
+        let unnamed = [mesh, &tendon].map(|m| Drawable::from_mesh(m, Vec3::new(0.58, 0.08, 0.07)));
+        fresh.render(unnamed, &camera, &settings);
+        assert!(
+            covered(&fresh) > 100,
+            "step {i}: only {} pixels drawn",
+            covered(&fresh)
+        );
+        assert!(
+            renderer.framebuffer().color() == fresh.framebuffer().color(),
+            "step {i}: the named geometry's frame differs"
+        );
+    }
+}
+
 #[test]
 fn triangles_with_non_finite_vertices_are_dropped() {
     let mut mesh = Mesh::ellipsoid(2, 0.03, 0.03, 0.03);

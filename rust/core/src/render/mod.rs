@@ -35,7 +35,7 @@ use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel
 
 use phong::{ClippedVertex, PendingSample, CLIPPED_ROOM, PHONG_BATCH};
 use triangles::{Geometry, Stage};
-use vertex::{frame_constants, FrameConstants};
+use vertex::{frame_constants, FrameConstants, NormalCache};
 
 /// Samples per pixel along each axis when antialiasing.
 pub const AA_SAMPLES_PER_AXIS: u32 = 2;
@@ -90,6 +90,12 @@ pub struct Rows {
     pub of: u32,
 }
 
+/// Names a drawable's geometry, for the renderer's cache of its vertex normals: drawables with
+/// the same key have the same positions and triangles, in every frame of a renderer's life. A
+/// session makes them from the pose (every pose has a number of its own), the part and its
+/// level of detail.
+pub type GeometryKey = (u64, u32, u32);
+
 /// One triangle list to draw, with its colour and material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Drawable<'a> {
@@ -107,6 +113,9 @@ pub struct Drawable<'a> {
     pub closed: bool,
     /// What the part plane records where this drawable shows ([`NO_PART`] for nothing).
     pub part: u16,
+    /// Names the positions and triangles, so that their vertex normals are computed once for
+    /// all the frames that draw them ([`GeometryKey`]); `None`: computed in every frame.
+    pub geometry: Option<GeometryKey>,
 }
 
 impl<'a> Drawable<'a> {
@@ -129,6 +138,7 @@ impl<'a> Drawable<'a> {
             fibre_axis: None,
             closed: true,
             part: NO_PART,
+            geometry: None,
         }
     }
 }
@@ -158,6 +168,7 @@ struct Scratch {
     pending: Vec<PendingSample>,
     clipped: Vec<ClippedVertex>,
     clipper: Clipper,
+    normal_cache: NormalCache,
     /// The columns of each row of pixels the frame drew in.
     drawn: Vec<Span>,
     /// The triangles of the last frame in each row of the whole image (see
@@ -177,6 +188,7 @@ impl Scratch {
             + self.drawn.capacity() * std::mem::size_of::<Span>()
             + self.row_triangles.capacity() * 4
             + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
+            + self.normal_cache.bytes()
     }
 }
 
@@ -320,6 +332,7 @@ impl Renderer {
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
         scratch.clipped.reserve(CLIPPED_ROOM);
+        scratch.normal_cache.next_frame();
         // Out of the scratch while the target holds it (its buffer is kept).
         let mut drawn = std::mem::take(&mut scratch.drawn);
         drawn.clear();
@@ -495,13 +508,18 @@ fn draw(
         pending,
         clipped,
         clipper,
+        normal_cache,
         ..
     } = scratch;
     let world = vertex::world_positions(d.positions, frame, world);
     vertex::vertex_stage(world, frame, clip, codes, screen);
-    if shading != Shading::Flat {
-        vertex::world_normals(d.positions, d.triangles, frame, normals);
-    }
+    let normals: &[Vec3A] = match shading {
+        Shading::Flat => &[],
+        _ => {
+            let mesh = (d.positions, d.triangles);
+            vertex::world_normals(mesh, d.geometry, normal_cache, frame, normals)
+        }
+    };
     let stage = Stage {
         frame,
         tables,

@@ -18,7 +18,7 @@ use crate::shade::{Eye, PreparedLights};
 use crate::simd::{F32x4, I32x4};
 
 use super::overlay::WIRE_HALF_WIDTH_PX;
-use super::{RenderSettings, Rows};
+use super::{GeometryKey, RenderSettings, Rows};
 
 /// What every triangle of a frame shares.
 pub(super) struct FrameConstants {
@@ -209,10 +209,27 @@ pub(super) fn world_positions<'a>(
     world
 }
 
-/// Unit world-space vertex normals for smooth shading, from the object-space mesh.
-pub(super) fn world_normals(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
+/// Unit world-space vertex normals for smooth shading, from the object-space mesh: from
+/// `cache` where the drawable names its `geometry`, computed into `normals` otherwise.
+pub(super) fn world_normals<'a>(
+    (positions, triangles): (&[Vec3], &[[u32; 3]]),
+    geometry: Option<GeometryKey>,
+    cache: &'a mut NormalCache,
+    frame: &FrameConstants,
+    normals: &'a mut Vec<Vec3A>,
+) -> &'a [Vec3A] {
+    match geometry {
+        Some(key) => cache.normals(key, (positions, triangles), frame),
+        None => {
+            unit_normals((positions, triangles), frame, normals);
+            normals
+        }
+    }
+}
+
+/// The area-weighted normals of a mesh's vertices, turned into world space and made unit.
+fn unit_normals(
+    (positions, triangles): (&[Vec3], &[[u32; 3]]),
     frame: &FrameConstants,
     normals: &mut Vec<Vec3A>,
 ) {
@@ -224,6 +241,81 @@ pub(super) fn world_normals(
             frame.normal_matrix * *n
         };
         *n = world_normal.normalize_or_zero();
+    }
+}
+
+/// The world-space unit vertex normals of the drawables of the last frames, by their
+/// [`GeometryKey`]s and the model transform they were turned by. They depend on nothing else,
+/// so while the view moves and the pose does not (orbiting, and the antialiased still after a
+/// preview) a frame does not compute them again; and the renderer of each band of the page
+/// computes them once a pose rather than once a frame.
+#[derive(Debug, Default)]
+pub(super) struct NormalCache {
+    entries: Vec<CachedNormals>,
+    /// Counts the frames, for choosing which entry a new key takes.
+    frame: u64,
+}
+
+#[derive(Debug, Default)]
+struct CachedNormals {
+    /// The geometry and the bits of the normal matrix (`None`: the identity) they are for.
+    key: Option<(GeometryKey, Option<[u32; 9]>)>,
+    /// The last frame that used them.
+    used: u64,
+    normals: Vec<Vec3A>,
+}
+
+impl NormalCache {
+    /// Starts a frame: entries the frames before it used may be taken by new keys.
+    pub fn next_frame(&mut self) {
+        self.frame += 1;
+    }
+
+    /// The normals of the geometry `key` names (that of `mesh`) in `frame`'s world, computed
+    /// when they are new. New ones take the entry (and its buffer) used longest ago among those
+    /// this frame has not used, so that no drawable of a frame takes another's, and the
+    /// entries grow only to the most drawables a frame has had.
+    pub fn normals(
+        &mut self,
+        key: GeometryKey,
+        mesh: (&[Vec3], &[[u32; 3]]),
+        frame: &FrameConstants,
+    ) -> &[Vec3A] {
+        let turned = (!frame.model_is_identity)
+            .then(|| frame.normal_matrix.to_cols_array().map(f32::to_bits));
+        let key = Some((key, turned));
+        let now = self.frame;
+        // A key is the caller's promise; one broken by a mesh of another size only costs a
+        // recomputation, never a normal missing for a vertex.
+        let vertices = mesh.0.len();
+        let hit = |e: &CachedNormals| e.key == key && e.normals.len() == vertices;
+        let slot = match self.entries.iter().position(hit) {
+            Some(hit) => hit,
+            None => {
+                let stale = (self.entries.iter().enumerate())
+                    .filter(|(_, e)| e.used < now)
+                    .min_by_key(|(_, e)| e.used)
+                    .map(|(i, _)| i);
+                let slot = stale.unwrap_or_else(|| {
+                    self.entries.push(CachedNormals::default());
+                    self.entries.len() - 1
+                });
+                let entry = &mut self.entries[slot];
+                unit_normals(mesh, frame, &mut entry.normals);
+                entry.key = key;
+                slot
+            }
+        };
+        let entry = &mut self.entries[slot];
+        entry.used = now;
+        &entry.normals
+    }
+
+    pub fn bytes(&self) -> usize {
+        (self.entries.iter())
+            .map(|e| e.normals.capacity() * std::mem::size_of::<Vec3A>())
+            .sum::<usize>()
+            + self.entries.capacity() * std::mem::size_of::<CachedNormals>()
     }
 }
 
