@@ -486,7 +486,8 @@ fn frames_of_named_geometry_are_those_of_unnamed() {
             antialias,
             ..settings(shading)
         };
-        let tendon_drawable = named(&tendon, (pose, 1, 3));
+        // A part numbered beyond what the cache keeps has its normals computed every frame.
+        let tendon_drawable = named(&tendon, (pose, u32::MAX, 3));
         renderer.render(
             [named(mesh, (pose, 0, 4)), tendon_drawable],
             &camera,

@@ -92,8 +92,9 @@ pub struct Rows {
 
 /// Names a drawable's geometry, for the renderer's cache of its vertex normals: drawables with
 /// the same key have the same positions and triangles, in every frame of a renderer's life. A
-/// session makes them from the pose (every pose has a number of its own), the part and its
-/// level of detail.
+/// session makes them from the pose (every pose has a number of its own), the part's number
+/// (which the cache keeps one entry for, so numbers should be small: those from 65,536 on are
+/// not kept) and its level of detail.
 pub type GeometryKey = (u64, u32, u32);
 
 /// One triangle list to draw, with its colour and material.
@@ -332,7 +333,6 @@ impl Renderer {
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
         scratch.clipped.reserve(CLIPPED_ROOM);
-        scratch.normal_cache.next_frame();
         // Out of the scratch while the target holds it (its buffer is kept).
         let mut drawn = std::mem::take(&mut scratch.drawn);
         drawn.clear();

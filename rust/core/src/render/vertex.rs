@@ -219,7 +219,7 @@ pub(super) fn world_normals<'a>(
     normals: &'a mut Vec<Vec3A>,
 ) -> &'a [Vec3A] {
     match geometry {
-        Some(key) => cache.normals(key, (positions, triangles), frame),
+        Some(key) => cache.normals(key, (positions, triangles), frame, normals),
         None => {
             unit_normals((positions, triangles), frame, normals);
             normals
@@ -244,70 +244,56 @@ fn unit_normals(
     }
 }
 
-/// The world-space unit vertex normals of the drawables of the last frames, by their
-/// [`GeometryKey`]s and the model transform they were turned by. They depend on nothing else,
-/// so while the view moves and the pose does not (orbiting, and the antialiased still after a
-/// preview) a frame does not compute them again; and the renderer of each band of the page
-/// computes them once a pose rather than once a frame.
+/// The world-space unit vertex normals of the drawables of the last frames, one entry for each
+/// part a [`GeometryKey`] numbers, with the key and the model transform they were made for.
+/// They depend on nothing else, so while the view moves and the pose does not (orbiting, and
+/// the antialiased still after a preview) a frame does not compute them again; and the
+/// renderer of each band of the page computes them once a pose rather than once a frame.
 #[derive(Debug, Default)]
 pub(super) struct NormalCache {
     entries: Vec<CachedNormals>,
-    /// Counts the frames, for choosing which entry a new key takes.
-    frame: u64,
 }
+
+/// Parts a [`NormalCache`] keeps normals for, by their number in a [`GeometryKey`]: as many as
+/// the part plane tells apart. A drawable numbered beyond has its normals computed each frame.
+const CACHED_PARTS: u32 = 1 << 16;
 
 #[derive(Debug, Default)]
 struct CachedNormals {
     /// The geometry and the bits of the normal matrix (`None`: the identity) they are for.
     key: Option<(GeometryKey, Option<[u32; 9]>)>,
-    /// The last frame that used them.
-    used: u64,
     normals: Vec<Vec3A>,
 }
 
 impl NormalCache {
-    /// Starts a frame: entries the frames before it used may be taken by new keys.
-    pub fn next_frame(&mut self) {
-        self.frame += 1;
-    }
-
     /// The normals of the geometry `key` names (that of `mesh`) in `frame`'s world, computed
-    /// when they are new. New ones take the entry (and its buffer) used longest ago among those
-    /// this frame has not used, so that no drawable of a frame takes another's, and the
-    /// entries grow only to the most drawables a frame has had.
-    pub fn normals(
-        &mut self,
+    /// into `scratch` for a part beyond [`CACHED_PARTS`], and into its entry when they are new.
+    pub fn normals<'a>(
+        &'a mut self,
         key: GeometryKey,
         mesh: (&[Vec3], &[[u32; 3]]),
         frame: &FrameConstants,
-    ) -> &[Vec3A] {
+        scratch: &'a mut Vec<Vec3A>,
+    ) -> &'a [Vec3A] {
+        let part = key.1;
+        if part >= CACHED_PARTS {
+            unit_normals(mesh, frame, scratch);
+            return scratch;
+        }
         let turned = (!frame.model_is_identity)
             .then(|| frame.normal_matrix.to_cols_array().map(f32::to_bits));
         let key = Some((key, turned));
-        let now = self.frame;
+        if self.entries.len() <= part as usize {
+            self.entries
+                .resize_with(part as usize + 1, CachedNormals::default);
+        }
+        let entry = &mut self.entries[part as usize];
         // A key is the caller's promise; one broken by a mesh of another size only costs a
         // recomputation, never a normal missing for a vertex.
-        let vertices = mesh.0.len();
-        let hit = |e: &CachedNormals| e.key == key && e.normals.len() == vertices;
-        let slot = match self.entries.iter().position(hit) {
-            Some(hit) => hit,
-            None => {
-                let stale = (self.entries.iter().enumerate())
-                    .filter(|(_, e)| e.used < now)
-                    .min_by_key(|(_, e)| e.used)
-                    .map(|(i, _)| i);
-                let slot = stale.unwrap_or_else(|| {
-                    self.entries.push(CachedNormals::default());
-                    self.entries.len() - 1
-                });
-                let entry = &mut self.entries[slot];
-                unit_normals(mesh, frame, &mut entry.normals);
-                entry.key = key;
-                slot
-            }
-        };
-        let entry = &mut self.entries[slot];
-        entry.used = now;
+        if entry.key != key || entry.normals.len() != mesh.0.len() {
+            unit_normals(mesh, frame, &mut entry.normals);
+            entry.key = key;
+        }
         &entry.normals
     }
 
