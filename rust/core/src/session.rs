@@ -532,6 +532,9 @@ impl Session {
         self.view = view;
         self.fit = fit;
         self.thumbnail.animation = None;
+        // The old model's parts are drawn no more: what the renderers kept of them goes.
+        self.renderer.forget_geometry();
+        self.thumbnails.forget_geometry();
         self.parts = parts::parts(&opened.model, &opened.surfaces);
         self.opened = opened;
         self.looks = self.looks_for(self.params.as_ref());

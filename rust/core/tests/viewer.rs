@@ -1018,3 +1018,33 @@ fn a_myomorph_model_without_a_name_is_named_after_its_file() {
         .unwrap();
     assert_eq!(summary.name, "Flexor");
 }
+
+/// A session lets go of what its renderer kept of a model's parts (their vertex normals) when
+/// it opens another, and draws the new one as a session that never opened the old one does.
+#[test]
+fn opening_another_model_lets_go_of_the_old_ones_normals() {
+    let params = ViewParams {
+        detail: myomorph_core::Detail::Fixed,
+        ..view_params(10, 5)
+    };
+    let mut travelled = Session::new(128, 96);
+    travelled.set_params(params.clone()).unwrap();
+    travelled.use_preset("arm").unwrap();
+    travelled.render();
+    let with_arm = travelled.renderer().allocated_bytes();
+    travelled.use_preset("fusiform").unwrap();
+    travelled.render();
+    let after = travelled.renderer().allocated_bytes();
+    let mut fresh = Session::new(128, 96);
+    fresh.set_params(params).unwrap();
+    fresh.use_preset("fusiform").unwrap();
+    fresh.render();
+    // Buffers sized by the largest part drawn may stay; the normals of all the arm's may not.
+    let own = fresh.renderer().allocated_bytes();
+    assert!(
+        after <= own + own / 4,
+        "after the arm the fusiform's renderer holds {after} bytes (with the arm {with_arm}), \
+         against {own} for a session that opened only the fusiform"
+    );
+    assert_same_frame(&fresh, &travelled);
+}

@@ -262,6 +262,13 @@ impl Renderer {
         shown_left || samples_left
     }
 
+    /// Lets go of the vertex normals kept for the drawables that named their geometry
+    /// ([`Drawable::geometry`]): for a caller whose drawables of those names are gone, as a
+    /// session's are when it opens another model. Frames are the same with or without it.
+    pub fn forget_geometry(&mut self) {
+        self.scratch.normal_cache = NormalCache::default();
+    }
+
     /// Bytes held by all buffers (capacity, not length): constant from frame to frame once the
     /// size and meshes stop changing.
     pub fn allocated_bytes(&self) -> usize {
