@@ -210,18 +210,19 @@ pub(super) fn world_positions<'a>(
 }
 
 /// Unit world-space vertex normals for smooth shading, from the object-space mesh: from
-/// `cache` where the drawable names its `geometry`, computed into `normals` otherwise.
+/// `cache` where the drawable names its `geometry` (with a part number the cache keeps),
+/// computed into `normals` otherwise.
 pub(super) fn world_normals<'a>(
-    (positions, triangles): (&[Vec3], &[[u32; 3]]),
+    mesh: (&[Vec3], &[[u32; 3]]),
     geometry: Option<GeometryKey>,
     cache: &'a mut NormalCache,
     frame: &FrameConstants,
     normals: &'a mut Vec<Vec3A>,
 ) -> &'a [Vec3A] {
-    match geometry {
-        Some(key) => cache.normals(key, (positions, triangles), frame, normals),
+    match geometry.filter(|&(_, part, _)| part < CACHED_PARTS) {
+        Some(key) => cache.normals(key, mesh, frame),
         None => {
-            unit_normals((positions, triangles), frame, normals);
+            unit_normals(mesh, frame, normals);
             normals
         }
     }
@@ -266,20 +267,15 @@ struct CachedNormals {
 }
 
 impl NormalCache {
-    /// The normals of the geometry `key` names (that of `mesh`) in `frame`'s world, computed
-    /// into `scratch` for a part beyond [`CACHED_PARTS`], and into its entry when they are new.
-    pub fn normals<'a>(
-        &'a mut self,
+    /// The normals of the geometry `key` names (that of `mesh`; its part below
+    /// [`CACHED_PARTS`]) in `frame`'s world, computed into its entry when they are new.
+    pub fn normals(
+        &mut self,
         key: GeometryKey,
         mesh: (&[Vec3], &[[u32; 3]]),
         frame: &FrameConstants,
-        scratch: &'a mut Vec<Vec3A>,
-    ) -> &'a [Vec3A] {
+    ) -> &[Vec3A] {
         let part = key.1;
-        if part >= CACHED_PARTS {
-            unit_normals(mesh, frame, scratch);
-            return scratch;
-        }
         let turned = (!frame.model_is_identity)
             .then(|| frame.normal_matrix.to_cols_array().map(f32::to_bits));
         let key = Some((key, turned));
