@@ -27,8 +27,11 @@
 //! The difference is large for long bellies, whose edges along them are several times those
 //! around: a belly whose bounding sphere is 90 pixels in radius has, at depth 5, edges of up to
 //! 8 pixels along it and about 2 around, and lies within 0.09 pixel of its ellipsoid; Phong
-//! draws it at depth 4, a quarter of the triangles, within 0.35 pixel. (The arm on a laptop's
-//! retina canvas: 84,384 of its 214,272 triangles, for the same image.)
+//! draws it at depth 4, a quarter of the triangles, within 0.35 pixel. A tube's levels keep its
+//! sections at one depth and its vertices around at another, no deeper ([`Levels`]): a bone
+//! needs every section where its ends swell, and a quarter or an eighth of its vertices around.
+//! (The arm on a laptop's retina canvas: 49,104 of its 214,272 triangles, for the same image;
+//! 84,384 when a tube's two depths were one.)
 //!
 //! With `detail=fixed` every part is drawn at its depth, as the benchmark scenarios are.
 
@@ -65,12 +68,85 @@ pub fn edge_bound(level: u32) -> f32 {
     std::f32::consts::SQRT_2 * 2f32.powi(1 - level as i32)
 }
 
-/// The coarsest level up to `finest` whose edges span at most [`EDGE_PIXELS`] where the part's
-/// bounding sphere has a radius of `radius_px` pixels; `finest` for a radius that is not finite.
-pub fn level_for(radius_px: f32, finest: u32) -> u32 {
-    (0..finest)
-        .find(|&d| edge_bound(d) * radius_px <= EDGE_PIXELS)
-        .unwrap_or(finest)
+/// The first of a part's shallower levels, of `depths` ([`Levels::depths`]), whose edges span
+/// at most [`EDGE_PIXELS`] where the part's bounding sphere has a radius of `radius_px` pixels;
+/// the finest (`depths.len()`) where none does, or for a radius that is not finite.
+pub fn level_for(radius_px: f32, depths: &[u32]) -> u32 {
+    (depths.iter())
+        .position(|&d| edge_bound(d) * radius_px <= EDGE_PIXELS)
+        .unwrap_or(depths.len()) as u32
+}
+
+/// A part's shallower levels of detail, over its vertices: each one's triangles and the depth
+/// whose [`edge_bound`] its edges keep within, in the order the level choice tries them, fewest
+/// triangles first (the finest level, the part's own triangles, is not among them). Shared by
+/// every part of one topology.
+///
+/// A subdivided sphere's level d is the sphere of depth d. A tube's levels keep its sections
+/// along at one depth and its vertices around at another, no finer (`Tube::levels`): a long
+/// tube's vertices around are several times closer than its sections, so a bone with knobbed
+/// ends keeps every section and a few vertices around. Such a level's edges are those of the
+/// shallower depth's tube, or shorter.
+#[derive(Debug, Default, PartialEq)]
+pub struct Levels {
+    triangles: Vec<Vec<[u32; 3]>>,
+    depths: Vec<u32>,
+    /// The depth of the finest level.
+    depth: u32,
+}
+
+impl Levels {
+    /// Levels of the depths their numbers say, 0 first, below a finest level of the next
+    /// depth: a subdivided sphere's.
+    pub fn by_depth(triangles: Vec<Vec<[u32; 3]>>) -> Levels {
+        let depths: Vec<u32> = (0..triangles.len() as u32).collect();
+        let depth = depths.len() as u32;
+        Levels {
+            triangles,
+            depths,
+            depth,
+        }
+    }
+
+    /// Levels of the triangles and depths given, in the order the level choice is to try them,
+    /// below a finest level of `depth`.
+    pub fn new(levels: impl IntoIterator<Item = (Vec<[u32; 3]>, u32)>, depth: u32) -> Levels {
+        let (triangles, depths) = levels.into_iter().unzip();
+        Levels {
+            triangles,
+            depths,
+            depth,
+        }
+    }
+
+    /// How many there are: the number of the part's finest level.
+    pub fn len(&self) -> usize {
+        self.triangles.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+
+    /// Level `level`'s triangles; `None` beyond the shallower levels.
+    pub fn triangles(&self, level: u32) -> Option<&[[u32; 3]]> {
+        self.triangles.get(level as usize).map(Vec::as_slice)
+    }
+
+    /// Every level's triangles, in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[[u32; 3]]> {
+        self.triangles.iter().map(Vec::as_slice)
+    }
+
+    /// Each level's depth, whose [`edge_bound`] its edges keep within.
+    pub fn depths(&self) -> &[u32] {
+        &self.depths
+    }
+
+    /// The depth of the finest level, which is not among them.
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
 }
 
 /// The centre and radius of the sphere about the bounding box of `positions`; `None` for none
@@ -201,8 +277,9 @@ pub fn closest_on_triangle(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
     a + ab * (vb * denom) + ac * (vc * denom)
 }
 
-/// The coarsest level up to `finest` whose error bound (`error(level)`, in pixels) is at most
-/// [`ERROR_PIXELS`]; `finest` where none is, or where the bound is not finite.
+/// The first level before `finest` whose error bound (`error(level)`, in pixels) is at most
+/// [`ERROR_PIXELS`], the levels tried in order ([`Levels`]: fewest triangles first); `finest`
+/// where none is, or where the bound is not finite.
 pub fn level_for_error(finest: u32, error: impl Fn(u32) -> Option<f32>) -> u32 {
     (0..finest)
         .find(|&d| error(d).is_some_and(|e| e <= ERROR_PIXELS))
@@ -267,15 +344,17 @@ impl ScreenScale {
         }
     }
 
-    /// The level to draw a part of `finest` levels whose vertices are `positions` and whose
-    /// levels lie within `errors` of its finest surface.
-    pub fn level(&self, positions: &[Vec3], finest: u32, errors: &LevelErrors) -> u32 {
+    /// The level to draw of a part whose vertices are `positions`, whose shallower levels are
+    /// `levels` (the finest is `levels.len()`), and whose levels lie within `errors` of its
+    /// finest surface.
+    pub fn level(&self, positions: &[Vec3], levels: &Levels, errors: &LevelErrors) -> u32 {
+        let finest = levels.len() as u32;
         let Some((centre, radius)) = bounding_sphere(positions).filter(|_| finest > 0) else {
             return finest;
         };
         let radius_px = self.radius_px(centre, radius);
         if !self.by_error || *errors == LevelErrors::Unknown || radius <= 0.0 {
-            return level_for(radius_px, finest);
+            return level_for(radius_px, levels.depths());
         }
         // Pixels a metre at the sphere's nearest point.
         let scale = radius_px / radius;
@@ -377,6 +456,8 @@ mod tests {
 
     #[test]
     fn the_level_is_the_coarsest_whose_edges_span_a_few_pixels() {
+        let depths = |finest: u32| (0..finest).collect::<Vec<_>>();
+        let level_for = |r: f32, finest: u32| level_for(r, &depths(finest));
         assert_eq!(level_for(f32::INFINITY, 5), 5);
         assert_eq!(level_for(f32::NAN, 5), 5);
         assert_eq!(level_for(0.0, 5), 0);

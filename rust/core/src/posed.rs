@@ -2,9 +2,11 @@
 //! that the rigs (`muscle`), the animation that drives them (`scene`) and their callers can all
 //! use it without importing each other.
 
+use std::sync::Arc;
+
 use glam::{Mat3, Vec3};
 
-use crate::detail::LevelErrors;
+use crate::detail::{LevelErrors, Levels};
 use crate::mesh::{enclosed_volume, Mesh};
 
 /// What a part of the scene is; the renderer colours and the page describes parts by it.
@@ -34,9 +36,9 @@ pub(crate) struct PartSpec {
     pub colour: Vec3,
     pub vertices: usize,
     pub triangles: Vec<[u32; 3]>,
-    /// The same surface's triangles at every shallower level over the same vertices, level 0
-    /// first (`detail`); empty for a mesh, which has one level.
-    pub coarser: Vec<Vec<[u32; 3]>>,
+    /// The same surface at every shallower level over the same vertices (`detail`); none for
+    /// a mesh, which has one level.
+    pub coarser: Arc<Levels>,
     /// How far each level lies from the finest (`detail`), where the rig knows before posing.
     pub errors: LevelErrors,
 }
@@ -58,11 +60,11 @@ pub struct PosedPart {
     pub fibre_axis: Vec3,
     /// The muscle or bone it belongs to.
     pub owner: Owner,
-    /// The triangles of each shallower level over the same vertices, level 0 first: what
-    /// `detail=auto` draws where the part is small on screen.
-    pub(crate) coarser: Vec<Vec<[u32; 3]>>,
+    /// Each shallower level over the same vertices: what `detail=auto` draws where the part
+    /// is small on screen.
+    pub(crate) coarser: Arc<Levels>,
     /// How many of the vertices each level's triangles reach (one past the greatest index),
-    /// coarsest first, then the finest level's: subdividing keeps a mesh's vertices first, so a
+    /// the shallower levels in order, then the finest level's: subdividing keeps a mesh's vertices first, so a
     /// coarser ellipsoid's are the first few of the finest, and only those need transforming.
     level_vertices: Vec<usize>,
     /// How far each level's surface may lie from the finest level's, for choosing one: set
@@ -81,8 +83,8 @@ impl PosedPart {
         let reach = |triangles: &[[u32; 3]]| {
             (triangles.iter().flatten().max()).map_or(0, |&i| (i as usize + 1).min(spec.vertices))
         };
-        let level_vertices = (spec.coarser.iter().chain([&spec.triangles]))
-            .map(|t| reach(t))
+        let level_vertices = (spec.coarser.iter().chain([spec.triangles.as_slice()]))
+            .map(reach)
             .collect();
         PosedPart {
             kind: spec.kind,
@@ -100,9 +102,26 @@ impl PosedPart {
         }
     }
 
-    /// The finest level of detail: the depth the part was built at (0 for a mesh).
+    /// The number of the finest level of detail, the part's own triangles: after its
+    /// shallower levels ([`PosedPart::levels`]; 0 for a mesh).
     pub fn finest_level(&self) -> u32 {
         self.coarser.len() as u32
+    }
+
+    /// Its shallower levels of detail.
+    pub fn levels(&self) -> &Levels {
+        &self.coarser
+    }
+
+    /// The depth whose edge bound ([`crate::edge_bound`]) level `level`'s edges keep within:
+    /// for the finest, the depth the part was built at (0 for a mesh).
+    pub fn level_depth(&self, level: u32) -> u32 {
+        let levels = &self.coarser;
+        levels
+            .depths()
+            .get(level as usize)
+            .copied()
+            .unwrap_or(levels.depth())
     }
 
     /// How far level `level`'s surface may lie from the finest level's, in metres (`detail`);
@@ -114,7 +133,7 @@ impl PosedPart {
 
     /// The triangles of level `level` (the finest beyond it), over [`PosedPart::positions`].
     pub fn triangles_at(&self, level: u32) -> &[[u32; 3]] {
-        self.coarser.get(level as usize).unwrap_or(&self.triangles)
+        self.coarser.triangles(level).unwrap_or(&self.triangles)
     }
 
     /// The vertices level `level`'s triangles reach (the finest level's beyond it): a prefix of

@@ -185,7 +185,7 @@ fn part_drawable<'a>(
     scale: Option<&ScreenScale>,
 ) -> Drawable<'a> {
     let level = scale.map_or(part.finest_level(), |s| {
-        s.level(&part.positions, part.finest_level(), &part.errors)
+        s.level(&part.positions, part.levels(), &part.errors)
     });
     Drawable {
         geometry: Some((pose, index as u32, level)),

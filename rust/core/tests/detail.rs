@@ -1,6 +1,6 @@
 //! Detail that follows the screen (`detail=auto`): every part of every preset keeps its edges
 //! and its surface within the bounds the level choice relies on, a Gouraud close-up is the
-//! fixed-depth frame pixel for pixel, a Phong frame on a retina canvas draws two fifths of the
+//! fixed-depth frame pixel for pixel, a Phong frame on a retina canvas draws under a quarter of the
 //! triangles for the same image, and a far one a fraction of them for nearly the same image.
 
 mod common;
@@ -37,7 +37,7 @@ fn every_parts_edges_keep_within_the_bound_at_every_level() {
                 let radius = (hi - lo).length() * 0.5;
                 for level in 0..=part.finest_level() {
                     let longest = longest_edge(&part.positions, part.triangles_at(level));
-                    let bound = edge_bound(level) * radius;
+                    let bound = edge_bound(part.level_depth(level)) * radius;
                     assert!(
                         longest <= bound * 1.001,
                         "{id}, frame {frame}, {}: level {level} has an edge of {longest} m > {bound} m",
@@ -83,7 +83,8 @@ fn each_level_draws_from_the_vertices_its_triangles_reach() {
         ellipsoid_levels >= 5,
         "no belly was a depth-5 sphere: the test would prove little"
     );
-    // And the frame is the one drawn from all the vertices: the arm, each part two levels down,
+    // And the frame is the one drawn from all the vertices: the arm, each part at its level 3
+    // (two depths down for the spheres, sections and vertices around at two depths for tubes),
     // Phong-shaded with stripes, antialiased and not.
     let bench = bench_scenario("arm").unwrap();
     let mut scene = PosedScene::default();
@@ -224,14 +225,26 @@ fn a_gouraud_close_up_is_the_fixed_depths_frame() {
 }
 
 #[test]
-fn a_phong_retina_frame_draws_two_fifths_of_the_triangles_for_the_same_image() {
+fn a_phong_retina_frame_draws_under_a_quarter_of_the_triangles_for_the_same_image() {
     // A laptop's canvas at a device pixel ratio of 2, the arm framed: every part lies within
     // half a pixel of its finest surface, so only pixels where the silhouettes and crossings
-    // moved by a fraction of a pixel change.
+    // moved by a fraction of a pixel change. (The bones keep their sections, for their knobbed
+    // ends, and a quarter or an eighth of their vertices around.)
     let (fixed, all) = arm(Detail::Fixed, ShadingParam::Phong, RETINA, 1.0);
     let (auto, drawn) = arm(Detail::Auto, ShadingParam::Phong, RETINA, 1.0);
-    assert!(drawn * 5 < all * 2, "{drawn} of {all} triangles drawn");
+    assert!(drawn * 4 < all, "{drawn} of {all} triangles drawn");
     let (covered, moved) = differing(&fixed, &auto, 24);
+    for t in [0u8, 2, 4, 8, 16] {
+        eprintln!("DBG t {t} {:?}", differing(&fixed, &auto, t));
+    }
+    if std::env::var("DUMP").is_ok() {
+        std::fs::write("/tmp/fixed.rgba", &fixed).unwrap();
+        std::fs::write("/tmp/auto.rgba", &auto).unwrap();
+    }
+    eprintln!(
+        "DBG drawn {drawn} all {all} covered {covered} moved {moved} any {:?}",
+        differing(&fixed, &auto, 0)
+    );
     assert!(covered > 100_000, "the arm covers {covered} pixels");
     assert!(
         moved * 400 < covered,
@@ -249,6 +262,17 @@ fn a_far_model_draws_few_triangles_for_nearly_the_same_image() {
             "{shading:?}: {drawn} of {all} triangles drawn far away"
         );
         let (covered, moved) = differing(&fixed, &auto, 24);
+        for t in [0u8, 2, 4, 8, 16] {
+            eprintln!("DBG t {t} {:?}", differing(&fixed, &auto, t));
+        }
+        if std::env::var("DUMP").is_ok() {
+            std::fs::write("/tmp/fixed.rgba", &fixed).unwrap();
+            std::fs::write("/tmp/auto.rgba", &auto).unwrap();
+        }
+        eprintln!(
+            "DBG drawn {drawn} all {all} covered {covered} moved {moved} any {:?}",
+            differing(&fixed, &auto, 0)
+        );
         assert!(covered > 400, "the far arm covers {covered} pixels");
         assert!(
             moved * 20 < covered,

@@ -15,7 +15,7 @@ use glam::{DVec3, Vec3};
 
 use crate::contraction::section_scale;
 use crate::curve::{belly_frame, Curve};
-use crate::detail::LevelErrors;
+use crate::detail::{LevelErrors, Levels};
 use crate::limits::MAX_DEPTH;
 use crate::mesh::Mesh;
 use crate::model::{Cylinder, Muscle};
@@ -23,7 +23,7 @@ use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
 
 use super::{
     fibre_direction, path_lengths, pose_path, pose_tendons, profile_at, scale_offsets_to_volume,
-    tendon_parts, Pose, PoseResult, Templates,
+    tendon_parts, Pose, PoseResult, Templates, TubeTemplate,
 };
 
 /// The topology of a closed tube: `sections` rings of `around` vertices along the axis, each end
@@ -43,6 +43,17 @@ pub(crate) struct Tube {
 pub(crate) struct TubeLevel {
     pub rings: Vec<usize>,
     pub stride: usize,
+    /// The depths of the tubes ([`Tube::for_depth`]) whose sections and whose vertices around
+    /// it keeps: `around` is at most `along`.
+    pub along: u32,
+    pub around: u32,
+}
+
+impl TubeLevel {
+    /// How many triangles it has, of a tube of `around` vertices a ring.
+    fn triangle_count(&self, around: usize) -> usize {
+        2 * (around / self.stride) * self.rings.len()
+    }
 }
 
 /// A posed ring, `centre + a·cos φ + b·sin φ` at its vertices' angles φ; a tip has no size.
@@ -144,32 +155,54 @@ impl Tube {
         triangles
     }
 
-    /// For the tube of [`Tube::for_depth`] `depth` and its [`Tube::levels`], the triangles of
-    /// each shallower depth (0 first) over its own vertices: every 2^(depth − d)-th section and
-    /// vertex around, and every ring of its ends' domes, so that depth d has that tube's
-    /// sections and rings around and this tube's domes. (The shallower tube's own domes have fewer rings: a bone's end would
-    /// lie pixels from this one's where its sections and rings are as good as this one's.)
-    pub fn coarser(&self, levels: &[TubeLevel]) -> Vec<Vec<[u32; 3]>> {
-        (levels.iter())
-            .map(|level| self.triangles_over(&level.rings, level.stride))
-            .collect()
+    /// For the tube of [`Tube::for_depth`] `depth` and its [`Tube::levels`], each level's
+    /// triangles over its own vertices, and the depth that bounds its edges: the shallower of
+    /// its two, whose tube's edges along and around are as long as its longest or longer.
+    pub fn coarser(&self, levels: &[TubeLevel], depth: u32) -> Levels {
+        let level = |l: &TubeLevel| {
+            (
+                self.triangles_over(&l.rings, l.stride),
+                l.around.min(l.along),
+            )
+        };
+        Levels::new(levels.iter().map(level), depth)
     }
 
-    /// The rings and stride of each shallower level of the tube of [`Tube::for_depth`]
-    /// `depth`, for [`Tube::coarser`] and [`Tube::level_errors`].
+    /// The shallower levels of the tube of [`Tube::for_depth`] `depth`, for [`Tube::coarser`]
+    /// and [`Tube::level_errors`], fewest triangles first: for each depth `along` up to `depth`
+    /// and each depth `around` up to `along` (but not both `depth`, the tube itself), every
+    /// 2^(depth − along)-th section, every 2^(depth − around)-th vertex around, and every ring
+    /// of its ends' domes. So the level of depths d and d has that tube's sections and rings
+    /// around, and this tube's domes. (The shallower tube's own domes have fewer rings: a
+    /// bone's end would lie pixels from this one's where its sections and rings are as good as
+    /// this one's.)
+    ///
+    /// Vertices around are never kept at a greater depth than sections: a tube of depth d has
+    /// 6·2^d of them and 2^d + 1 sections, so the edges around are the shorter wherever the
+    /// tube is longer than about twice its width, as a muscle or a bone is.
     pub fn levels(&self, depth: u32) -> Vec<TubeLevel> {
         let cap = self.cap_rings;
-        (0..depth)
-            .map(|d| {
-                let stride = 1usize << (depth - d);
-                let sections = (0..Tube::for_depth(d).sections).map(|j| cap + j * stride);
+        let mut levels: Vec<TubeLevel> = (0..=depth)
+            .flat_map(|along| (0..=along).map(move |around| (along, around)))
+            .filter(|&pair| pair != (depth, depth))
+            .map(|(along, around)| {
+                let step = 1usize << (depth - along);
+                let sections = (0..Tube::for_depth(along).sections).map(|j| cap + j * step);
                 let rings = (0..cap)
                     .chain(sections)
                     .chain(cap + self.sections..self.rings())
                     .collect();
-                TubeLevel { rings, stride }
+                TubeLevel {
+                    rings,
+                    stride: 1 << (depth - around),
+                    along,
+                    around,
+                }
             })
-            .collect()
+            .collect();
+        // Stable: of two levels with as many triangles, the one of fewer sections first.
+        levels.sort_by_key(|l| l.triangle_count(self.around));
+        levels
     }
 
     /// Ring `r` of a posed tube, from its vertices: the mean and the first Fourier terms of
@@ -343,8 +376,6 @@ const MUSCLE_DOME: f64 = 0.5;
 pub(crate) struct Rig {
     shape: Cylinder,
     tube: Tube,
-    /// The tube's shallower levels, for detail that follows the screen.
-    levels: Vec<TubeLevel>,
     max_shortening: f64,
     pennation: f64,
     /// Relaxed semi-axes (across, through) of each section.
@@ -354,8 +385,8 @@ pub(crate) struct Rig {
 }
 
 impl Rig {
-    pub fn new(shape: &Cylinder, muscle: &Muscle, depth: u32) -> PoseResult<Rig> {
-        let tube = Tube::for_depth(depth);
+    pub fn new(shape: &Cylinder, muscle: &Muscle, template: &TubeTemplate) -> PoseResult<Rig> {
+        let tube = template.tube.clone();
         let (path, belly) = pose_path(&shape.path, &Pose::RELAXED, 0.0)?;
         let relaxed_sections = (0..tube.sections)
             .map(|j| {
@@ -368,7 +399,6 @@ impl Rig {
             .collect();
         let mut rig = Rig {
             shape: shape.clone(),
-            levels: tube.levels(depth),
             tube,
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
@@ -434,7 +464,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.tube.vertex_count(),
             triangles: self.tube.triangles(),
-            coarser: self.tube.coarser(&self.levels),
+            coarser: templates.tube().coarser.clone(),
             // Known once posed.
             errors: LevelErrors::Unknown,
         }];
@@ -472,7 +502,7 @@ impl Rig {
             LevelErrors::Absolute(kept) => kept,
             _ => Vec::new(),
         };
-        self.tube.level_errors(&self.levels, positions, &mut bounds);
+        (self.tube).level_errors(&templates.tube().levels, positions, &mut bounds);
         *errors = LevelErrors::Absolute(bounds);
         let [origin, .., insertion] = *path.points();
         let chord = (insertion - origin).normalize_or(DVec3::X);
@@ -531,29 +561,105 @@ mod tests {
         for depth in 0..=6 {
             let tube = Tube::for_depth(depth);
             let deep = tube.mesh(section(tube.sections), 0.5);
-            let coarser = tube.coarser(&tube.levels(depth));
-            assert_eq!(coarser.len(), depth as usize);
-            for (d, triangles) in coarser.into_iter().enumerate() {
-                // The shallower tube with this one's domes.
-                let shallow = Tube::for_depth(d as u32);
-                let shallow = Tube::new(shallow.sections, shallow.around, tube.cap_rings);
+            let levels = tube.levels(depth);
+            let coarser = tube.coarser(&levels, depth);
+            // Every pair of depths with `around` no deeper than `along`, but the tube's own.
+            let n = depth as usize + 1;
+            assert_eq!(levels.len(), n * (n + 1) / 2 - 1);
+            assert_eq!((coarser.len(), coarser.depth()), (levels.len(), depth));
+            let counts: Vec<usize> = coarser.iter().map(<[_]>::len).collect();
+            assert!(
+                counts.is_sorted(),
+                "depth {depth}: not fewest triangles first: {counts:?}"
+            );
+            for ((level, triangles), &edges) in
+                levels.iter().zip(coarser.iter()).zip(coarser.depths())
+            {
+                let d = (level.along, level.around);
+                assert!(d.1 <= d.0 && d != (depth, depth), "{depth} → {d:?}");
+                assert_eq!(edges, d.1, "{depth} → {d:?}: the depth its edges keep to");
+                // The shallower tube of `along`'s sections and `around`'s vertices around, with
+                // this one's domes.
+                let shallow = Tube::new(
+                    Tube::for_depth(d.0).sections,
+                    Tube::for_depth(d.1).around,
+                    tube.cap_rings,
+                );
                 let own = shallow.mesh(section(shallow.sections), 0.5);
-                assert_eq!(triangles.len(), own.triangles.len(), "{depth} → {d}: count");
+                assert_eq!(
+                    triangles.len(),
+                    own.triangles.len(),
+                    "{depth} → {d:?}: count"
+                );
                 let drawn = Mesh {
                     positions: deep.positions.clone(),
-                    triangles,
+                    triangles: triangles.to_vec(),
                 };
                 drawn
                     .check_closed()
-                    .unwrap_or_else(|e| panic!("{depth} → {d}: {e}"));
+                    .unwrap_or_else(|e| panic!("{depth} → {d:?}: {e}"));
                 // The same shape as the shallower tube: the same sections and domes.
                 let (v, w) = (drawn.volume(), own.volume());
                 assert!(
                     (v - w).abs() < 1e-6 * w,
-                    "{depth} → {d}: volume {v} against the shallower tube's {w}"
+                    "{depth} → {d:?}: volume {v} against the shallower tube's {w}"
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_long_bone_with_knobbed_ends_keeps_its_sections_and_drops_vertices_around() {
+        // 30 cm long, 1 cm in radius, its ends swelling to 1.8 cm, its length spanning 1000
+        // pixels: the level drawn keeps every section where the ends swell, and a quarter or
+        // fewer of the vertices around, fewer triangles than any level keeping both at one depth.
+        let depth = 5;
+        let tube = Tube::for_depth(depth);
+        let knob = |u: f64| 0.8 * (-(u / 0.08).powi(2)).exp();
+        let last = (tube.sections - 1) as f64;
+        let bone = tube.mesh(
+            |j| {
+                let u = j as f64 / last;
+                let r = 0.01 * (1.0 + knob(u) + knob(1.0 - u));
+                Section {
+                    centre: DVec3::new(0.0, 0.0, 0.3 * u),
+                    across: DVec3::X * r,
+                    through: DVec3::Y * r,
+                }
+            },
+            1.0,
+        );
+        let levels = tube.levels(depth);
+        let mut errors = Vec::new();
+        tube.level_errors(&levels, &bone.positions, &mut errors);
+        let pixels = 1000.0 / 0.3;
+        let within = |k: usize| errors[k] * pixels <= crate::detail::ERROR_PIXELS;
+        let chosen = crate::detail::level_for_error(levels.len() as u32, |k| {
+            Some(errors[k as usize] * pixels)
+        }) as usize;
+        let finest = tube.triangles().len();
+        let count = |k: usize| {
+            levels
+                .get(k)
+                .map_or(finest, |l| l.triangle_count(tube.around))
+        };
+        let level = &levels[chosen];
+        assert_eq!(level.along, depth, "sections of depth {}", level.along);
+        assert!(
+            level.around + 2 <= level.along,
+            "around at depth {}",
+            level.around
+        );
+        let diagonal = (0..levels.len())
+            .filter(|&k| levels[k].along == levels[k].around && within(k))
+            .map(count)
+            .min()
+            .unwrap_or(finest);
+        assert!(
+            count(chosen) * 2 < diagonal,
+            "{} triangles against {diagonal} at one depth",
+            count(chosen)
+        );
     }
 
     #[test]

@@ -154,7 +154,7 @@ impl Rig {
             colour: muscle.colour,
             vertices: self.stations.len(),
             triangles: self.triangles.clone(),
-            coarser: Vec::new(),
+            coarser: Default::default(),
             errors: LevelErrors::Unknown,
         }]
     }
@@ -234,7 +234,7 @@ impl PairRig {
             colour: muscle.colour,
             vertices: self.morph.from.len(),
             triangles: self.morph.triangles.clone(),
-            coarser: Vec::new(),
+            coarser: Default::default(),
             errors: LevelErrors::Unknown,
         }]
     }

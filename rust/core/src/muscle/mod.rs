@@ -19,29 +19,42 @@ pub(crate) mod ellipsoid;
 pub(crate) mod mesh;
 pub(crate) mod path;
 
+use std::sync::{Arc, OnceLock};
+
 use glam::{DMat3, DVec3, Mat3, Vec3};
 
 use crate::contraction::{BellyShape, Contraction, ContractionKind};
 use crate::curve::{belly_frame, Curve};
-use crate::detail::{sphere_errors, LevelErrors};
+use crate::detail::{sphere_errors, LevelErrors, Levels};
 use crate::mesh::Mesh;
 use crate::model::{Muscle, MusclePath, MuscleShape, Tendons};
 use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
+use cylinder::{Tube, TubeLevel};
 use path::Placement;
 
-/// Unit spheres shared by every ellipsoidal part at one subdivision depth.
+/// Unit spheres shared by every ellipsoidal part at one subdivision depth, and the topology
+/// shared by every tube (cylinder bellies, bones).
 pub(crate) struct Templates {
     pub depth: u32,
     pub belly: Mesh,
-    /// The belly sphere's triangles at each shallower depth, over its vertices.
-    pub belly_coarser: Vec<Vec<[u32; 3]>>,
+    /// The belly sphere at each shallower depth, over its vertices.
+    pub belly_coarser: Arc<Levels>,
     pub tendon: Mesh,
-    pub tendon_coarser: Vec<Vec<[u32; 3]>>,
+    pub tendon_coarser: Arc<Levels>,
     /// Each level's error bound, relative to the part's bounding radius ([`sphere_errors`]).
     pub belly_errors: LevelErrors,
     pub tendon_errors: LevelErrors,
     /// A belly meshed at most [`PROXY_DEPTH`], for measuring what several enclose together.
     pub proxy: Mesh,
+    /// Made for the first tube.
+    tube: OnceLock<TubeTemplate>,
+}
+
+/// The tube of a subdivision depth ([`Tube::for_depth`]) and its shallower levels.
+pub(crate) struct TubeTemplate {
+    pub tube: Tube,
+    pub levels: Vec<TubeLevel>,
+    pub coarser: Arc<Levels>,
 }
 
 /// The depth of the meshes several bellies are measured on together, frame by frame: 768
@@ -53,11 +66,14 @@ impl Templates {
     pub fn new(depth: u32) -> Templates {
         let (belly, belly_coarser) = Mesh::unit_sphere_levels(depth);
         let (tendon, tendon_coarser) = Mesh::unit_sphere_levels(tendon_depth(depth));
-        let errors = |mesh: &Mesh, coarser: &[Vec<[u32; 3]>]| {
-            let levels = coarser.iter().map(Vec::as_slice);
+        let (belly_coarser, tendon_coarser) = (
+            Arc::new(Levels::by_depth(belly_coarser)),
+            Arc::new(Levels::by_depth(tendon_coarser)),
+        );
+        let errors = |mesh: &Mesh, coarser: &Levels| {
             LevelErrors::Relative(sphere_errors(
                 &mesh.positions,
-                levels.chain([mesh.triangles.as_slice()]),
+                coarser.iter().chain([mesh.triangles.as_slice()]),
             ))
         };
         Templates {
@@ -69,7 +85,22 @@ impl Templates {
             tendon,
             tendon_coarser,
             proxy: Mesh::unit_sphere(depth.min(PROXY_DEPTH)),
+            tube: OnceLock::new(),
         }
+    }
+
+    /// The tube of this depth, made the first time a part needs it.
+    pub fn tube(&self) -> &TubeTemplate {
+        self.tube.get_or_init(|| {
+            let tube = Tube::for_depth(self.depth);
+            let levels = tube.levels(self.depth);
+            let coarser = Arc::new(tube.coarser(&levels, self.depth));
+            TubeTemplate {
+                tube,
+                levels,
+                coarser,
+            }
+        })
     }
 }
 
@@ -139,7 +170,7 @@ impl Rig {
             MuscleShape::Ellipsoid(shape) => Rig::Ellipsoid(ellipsoid::Rig::new(shape, muscle)?),
             MuscleShape::Bellies(shape) => Rig::Bellies(bellies::Rig::new(shape, muscle)?),
             MuscleShape::Cylinder(shape) => {
-                Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.depth)?)
+                Rig::Cylinder(cylinder::Rig::new(shape, muscle, templates.tube())?)
             }
             MuscleShape::Mesh(shape) => match &shape.contracted {
                 None => Rig::Mesh(mesh::Rig::new(shape, muscle)?),

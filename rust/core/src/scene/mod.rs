@@ -43,19 +43,20 @@
 //! ```
 
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 use glam::Vec3;
 
 use crate::contraction::ContractionKind;
 use crate::curve::belly_frame;
-use crate::detail::LevelErrors;
+use crate::detail::{LevelErrors, Levels};
 use crate::limits::{DEFAULT_DURATION, DURATION, MAX_DEPTH, MAX_FRAMES, MIN_FRAMES};
 use crate::mechanics::{moment_curves, MomentCurves};
 use crate::mesh::Mesh;
 use crate::model::{Bone, Model};
-use crate::muscle::cylinder::{Section, Tube};
+use crate::muscle::cylinder::Section;
 use crate::muscle::path::Placement;
-use crate::muscle::{profile_at, Rig, Templates};
+use crate::muscle::{profile_at, Rig, Templates, TubeTemplate};
 use crate::posed::{MuscleLengths, Owner, PartKind, PartSpec, PosedPart};
 use crate::volume::UnionVolume;
 
@@ -259,8 +260,8 @@ impl PosedScene {
 /// A rigid bone, posed once relaxed and then only turned by the hinge.
 struct BoneRig {
     relaxed: Mesh,
-    /// The bone's triangles at each shallower depth, over the same vertices.
-    coarser: Vec<Vec<[u32; 3]>>,
+    /// The bone's shallower levels, over the same vertices: the tube's.
+    coarser: Arc<Levels>,
     /// How far each level lies from the finest, in metres: the bone is rigid, so posing keeps it.
     errors: Vec<f32>,
     moving: bool,
@@ -270,8 +271,8 @@ impl BoneRig {
     /// Bones are capped with domes as round as their ends.
     const DOME: f64 = 1.0;
 
-    fn new(bone: &Bone, moving: bool, depth: u32) -> BoneRig {
-        let tube = Tube::for_depth(depth);
+    fn new(bone: &Bone, moving: bool, template: &TubeTemplate) -> BoneRig {
+        let tube = &template.tube;
         let axis = (bone.to - bone.from).normalize();
         let frame = belly_frame(axis, axis.any_orthonormal_vector());
         let last = (tube.sections - 1) as f64;
@@ -287,11 +288,10 @@ impl BoneRig {
             },
             Self::DOME,
         );
-        let levels = tube.levels(depth);
         let mut errors = Vec::new();
-        tube.level_errors(&levels, &relaxed.positions, &mut errors);
+        tube.level_errors(&template.levels, &relaxed.positions, &mut errors);
         BoneRig {
-            coarser: tube.coarser(&levels),
+            coarser: template.coarser.clone(),
             relaxed,
             errors,
             moving,
@@ -413,7 +413,7 @@ impl Animation {
                         .hinge
                         .as_ref()
                         .is_some_and(|h| h.bones.contains(&b.name)),
-                    settings.depth,
+                    templates.tube(),
                 )
             })
             .collect();
