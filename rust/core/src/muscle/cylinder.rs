@@ -28,6 +28,12 @@ use super::{
 
 /// The topology of a closed tube: `sections` rings of `around` vertices along the axis, each end
 /// rounded off by `cap_rings` shrinking rings and closed by a tip vertex.
+///
+/// The two tips come first, then the rings' vertices ordered by how coarse a level keeps them
+/// ([`Tube::index`]): every ring's vertices at the angles of the fewest around, then those the
+/// next level around adds, and so on. So a level whose vertices around are every 2^s-th reaches
+/// a prefix of the vertices, and a frame that draws it transforms only those
+/// ([`crate::PosedPart::positions_at`]).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Tube {
     pub sections: usize,
@@ -35,7 +41,13 @@ pub(crate) struct Tube {
     pub cap_rings: usize,
     /// cos and sin of each ring vertex's angle.
     angles: Vec<(f64, f64)>,
+    /// For each vertex around, where ring 0's lies past the tips, and how far each ring's lies
+    /// beyond the ring before's: [`Tube::index`].
+    columns: Vec<(usize, usize)>,
 }
+
+/// Where the tips are in a tube's vertices: first, the start's then the end's.
+const TIPS: [usize; 2] = [0, 1];
 
 /// One of a tube's shallower levels over its vertices: the rings it keeps (numbers into the
 /// tube's, in order from the start tip) and every how many vertices around each it joins.
@@ -104,16 +116,52 @@ impl Tube {
                 (phi.cos(), phi.sin())
             })
             .collect();
+        // Vertex k around is in class c when every 2^(t − c)-th vertex keeps it and no coarser
+        // stride does (2^t the largest power of two dividing `around`): class 0 first.
+        let t = around.trailing_zeros();
+        let class = |k: usize| match k {
+            0 => 0,
+            _ => (t - k.trailing_zeros().min(t)) as usize,
+        };
+        let mut counts = vec![0; t as usize + 1];
+        let ranks: Vec<usize> = (0..around)
+            .map(|k| {
+                let c = &mut counts[class(k)];
+                *c += 1;
+                *c - 1
+            })
+            .collect();
+        let rings = sections + 2 * cap_rings;
+        let before: Vec<usize> = (counts.iter())
+            .scan(0, |sum, &n| {
+                *sum += n;
+                Some(*sum - n)
+            })
+            .collect();
+        let columns = (0..around)
+            .map(|k| {
+                let c = class(k);
+                (TIPS.len() + rings * before[c] + ranks[k], counts[c])
+            })
+            .collect();
         Tube {
             sections,
             around,
             cap_rings,
             angles,
+            columns,
         }
     }
 
     fn rings(&self) -> usize {
         self.sections + 2 * self.cap_rings
+    }
+
+    /// The number of the vertex `k` around ring `r`.
+    #[inline]
+    fn index(&self, r: usize, k: usize) -> usize {
+        let (first, step) = self.columns[k];
+        first + r * step
     }
 
     pub fn vertex_count(&self) -> usize {
@@ -132,7 +180,7 @@ impl Tube {
     fn triangles_over(&self, rings: &[usize], stride: usize) -> Vec<[u32; 3]> {
         let m = self.around;
         let around = (m / stride) as u32;
-        let ring = |j: usize, k: u32| (rings[j] * m + (k as usize * stride) % m) as u32;
+        let ring = |j: usize, k: u32| self.index(rings[j], (k as usize * stride) % m) as u32;
         let mut triangles = Vec::with_capacity(2 * around as usize * rings.len());
         for j in 0..rings.len() - 1 {
             for k in 0..around {
@@ -146,8 +194,8 @@ impl Tube {
                 triangles.push([b, c, d]);
             }
         }
-        let tips = (self.rings() * m) as u32;
-        let (start, end, last) = (tips, tips + 1, rings.len() - 1);
+        let [start, end] = TIPS.map(|t| t as u32);
+        let last = rings.len() - 1;
         for k in 0..around {
             triangles.push([start, ring(0, k + 1), ring(0, k)]);
             triangles.push([end, ring(last, k), ring(last, k + 1)]);
@@ -210,12 +258,11 @@ impl Tube {
     /// rigidly or scaled about its centre).
     fn ring(&self, r: usize, positions: &[Vec3]) -> Ring {
         let m = self.around;
-        let ring = &positions[r * m..(r + 1) * m];
         // About its first vertex, which keeps the sums small: the terms sum to the same.
-        let origin = ring[0];
+        let origin = positions[self.index(r, 0)];
         let (mut centre, mut a, mut b) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
-        for (&p, &(cos, sin)) in ring.iter().zip(&self.angles) {
-            let p = p - origin;
+        for (k, &(cos, sin)) in self.angles.iter().enumerate() {
+            let p = positions[self.index(r, k)] - origin;
             centre += p;
             a += p * cos as f32;
             b += p * sin as f32;
@@ -246,7 +293,7 @@ impl Tube {
         // Ring k − 1 for k in 1..=count, and the tips on either side of them.
         let make = |k: usize| match k == 0 || k == count + 1 {
             true => Ring {
-                centre: positions[count * self.around + k.min(1)],
+                centre: positions[TIPS[k.min(1)]],
                 a: Vec3::ZERO,
                 b: Vec3::ZERO,
             },
@@ -312,8 +359,9 @@ impl Tube {
     ) {
         let mut ring = |r: usize, centre: DVec3, across: DVec3, through: DVec3, lift: DVec3| {
             for (k, &(cos, sin)) in self.angles.iter().enumerate() {
-                positions[r * self.around + k] = centre.as_vec3();
-                offsets[r * self.around + k] = (across * cos + through * sin + lift).as_vec3();
+                let i = self.index(r, k);
+                positions[i] = centre.as_vec3();
+                offsets[i] = (across * cos + through * sin + lift).as_vec3();
             }
         };
         let cap = self.cap_rings;
@@ -347,10 +395,9 @@ impl Tube {
             }
             tips[slot] = (end.centre, lift);
         }
-        let first_tip = self.rings() * self.around;
-        for (slot, (centre, lift)) in tips.into_iter().enumerate() {
-            positions[first_tip + slot] = centre.as_vec3();
-            offsets[first_tip + slot] = lift.as_vec3();
+        for (tip, (centre, lift)) in TIPS.into_iter().zip(tips) {
+            positions[tip] = centre.as_vec3();
+            offsets[tip] = lift.as_vec3();
         }
     }
 
@@ -591,6 +638,13 @@ mod tests {
                     own.triangles.len(),
                     "{depth} → {d:?}: count"
                 );
+                // It reaches the tips and every ring's vertices at its angles, which come first.
+                let reach = triangles.iter().flatten().max().unwrap() + 1;
+                assert_eq!(
+                    reach as usize,
+                    TIPS.len() + tube.rings() * shallow.around,
+                    "{depth} → {d:?}: the vertices it reaches"
+                );
                 let drawn = Mesh {
                     positions: deep.positions.clone(),
                     triangles: triangles.to_vec(),
@@ -605,6 +659,23 @@ mod tests {
                     "{depth} → {d:?}: volume {v} against the shallower tube's {w}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn every_ring_vertex_and_tip_has_a_number_of_its_own() {
+        for tube in [Tube::for_depth(0), Tube::for_depth(5), Tube::new(4, 10, 1)] {
+            let mut numbers: Vec<usize> = (0..tube.rings())
+                .flat_map(|r| (0..tube.around).map(move |k| (r, k)))
+                .map(|(r, k)| tube.index(r, k))
+                .chain(TIPS)
+                .collect();
+            numbers.sort_unstable();
+            assert!(
+                numbers.iter().copied().eq(0..tube.vertex_count()),
+                "{} around: numbers {numbers:?}",
+                tube.around
+            );
         }
     }
 
