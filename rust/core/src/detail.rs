@@ -3,10 +3,11 @@
 //! its finest one at its size on screen, up to the depth it was built at, so a far or small part
 //! does not cost 12·4^7 triangles smaller than a pixel.
 //!
-//! A part built at depth D keeps, beside its triangles, those of every shallower depth over the
-//! same vertices (`Mesh::unit_sphere_levels`, `Tube::coarser`): the rig poses it once, at D,
-//! and choosing a level costs only a pass over its positions for their bounding box. What "looks
-//! like" means depends on the shading:
+//! A part built at depth D keeps, beside its triangles, those of its shallower levels over the
+//! same vertices ([`Levels`]: a sphere's every shallower depth, a tube's every pair of shallower
+//! depths along and around; `Mesh::unit_sphere_levels`, `Tube::coarser`): the rig poses it
+//! once, at D, and choosing a level costs only a pass over its positions for their bounding
+//! box. What "looks like" means depends on the shading:
 //!
 //! - **Phong** lights every pixel from an interpolated normal, so a coarser level changes the
 //!   image only where its surface lies elsewhere: at the silhouette and where parts cross. Each
