@@ -84,7 +84,7 @@ pub fn level_for(radius_px: f32, depths: &[u32]) -> u32 {
 /// every part of one topology.
 ///
 /// A subdivided sphere's level d is the sphere of depth d. A tube's levels keep its sections
-/// along at one depth and its vertices around at another, no finer (`Tube::levels`): a long
+/// along at one depth and its vertices around at another, no deeper (`Tube::levels`): a long
 /// tube's vertices around are several times closer than its sections, so a bone with knobbed
 /// ends keeps every section and a few vertices around. Such a level's edges are those of the
 /// shallower depth's tube, or shorter.
@@ -125,6 +125,7 @@ impl Levels {
         self.triangles.len()
     }
 
+    /// Whether there are none: the part has one level.
     pub fn is_empty(&self) -> bool {
         self.triangles.is_empty()
     }

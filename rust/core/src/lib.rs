@@ -62,7 +62,9 @@ pub use arm26::{
 pub use camera::{ndc_to_pixel, pixel_to_ndc, Camera, Projection};
 pub use contraction::{BellyShape, Contraction, ContractionKind};
 pub use curve::{Curve, WrapCylinder};
-pub use detail::{closest_on_triangle, edge_bound, Detail, ScreenScale, EDGE_PIXELS, ERROR_PIXELS};
+pub use detail::{
+    closest_on_triangle, edge_bound, Detail, Levels, ScreenScale, EDGE_PIXELS, ERROR_PIXELS,
+};
 pub use force::{
     activation_rate, force_length_curves, force_velocity, ramp_activation, CurvePoint, Fibres,
     ForceParams, MuscleForce,

@@ -64,8 +64,9 @@ pub struct PosedPart {
     /// is small on screen.
     pub(crate) coarser: Arc<Levels>,
     /// How many of the vertices each level's triangles reach (one past the greatest index),
-    /// the shallower levels in order, then the finest level's: subdividing keeps a mesh's vertices first, so a
-    /// coarser ellipsoid's are the first few of the finest, and only those need transforming.
+    /// the shallower levels in order, then the finest level's: subdividing keeps a mesh's
+    /// vertices first, so a coarser ellipsoid's are the first few of the finest, and a tube's
+    /// are ordered by the coarsest level around that keeps them; only those need transforming.
     level_vertices: Vec<usize>,
     /// How far each level's surface may lie from the finest level's, for choosing one: set
     /// when built, or by the rig as it poses the part.
