@@ -1,7 +1,7 @@
 //! Detail that follows the screen (`detail=auto`): every part of every preset keeps its edges
 //! and its surface within the bounds the level choice relies on, a Gouraud close-up is the
-//! fixed-depth frame pixel for pixel, a Phong frame on a retina canvas draws under a quarter of the
-//! triangles for the same image, and a far one a fraction of them for nearly the same image.
+//! fixed-depth frame pixel for pixel, a Phong frame on a retina canvas draws under a quarter of
+//! the triangles for the same image, and a far one a fraction of them for nearly the same image.
 
 mod common;
 
@@ -234,17 +234,6 @@ fn a_phong_retina_frame_draws_under_a_quarter_of_the_triangles_for_the_same_imag
     let (auto, drawn) = arm(Detail::Auto, ShadingParam::Phong, RETINA, 1.0);
     assert!(drawn * 4 < all, "{drawn} of {all} triangles drawn");
     let (covered, moved) = differing(&fixed, &auto, 24);
-    for t in [0u8, 2, 4, 8, 16] {
-        eprintln!("DBG t {t} {:?}", differing(&fixed, &auto, t));
-    }
-    if std::env::var("DUMP").is_ok() {
-        std::fs::write("/tmp/fixed.rgba", &fixed).unwrap();
-        std::fs::write("/tmp/auto.rgba", &auto).unwrap();
-    }
-    eprintln!(
-        "DBG drawn {drawn} all {all} covered {covered} moved {moved} any {:?}",
-        differing(&fixed, &auto, 0)
-    );
     assert!(covered > 100_000, "the arm covers {covered} pixels");
     assert!(
         moved * 400 < covered,
@@ -262,17 +251,6 @@ fn a_far_model_draws_few_triangles_for_nearly_the_same_image() {
             "{shading:?}: {drawn} of {all} triangles drawn far away"
         );
         let (covered, moved) = differing(&fixed, &auto, 24);
-        for t in [0u8, 2, 4, 8, 16] {
-            eprintln!("DBG t {t} {:?}", differing(&fixed, &auto, t));
-        }
-        if std::env::var("DUMP").is_ok() {
-            std::fs::write("/tmp/fixed.rgba", &fixed).unwrap();
-            std::fs::write("/tmp/auto.rgba", &auto).unwrap();
-        }
-        eprintln!(
-            "DBG drawn {drawn} all {all} covered {covered} moved {moved} any {:?}",
-            differing(&fixed, &auto, 0)
-        );
         assert!(covered > 400, "the far arm covers {covered} pixels");
         assert!(
             moved * 20 < covered,
