@@ -92,6 +92,8 @@ pub fn level_for(radius_px: f32, depths: &[u32]) -> u32 {
 pub struct Levels {
     triangles: Vec<Vec<[u32; 3]>>,
     depths: Vec<u32>,
+    /// How many vertices each level's triangles reach: one past their greatest index.
+    reaches: Vec<usize>,
     /// The depth of the finest level.
     depth: u32,
 }
@@ -100,22 +102,19 @@ impl Levels {
     /// Levels of the depths their numbers say, 0 first, below a finest level of the next
     /// depth: a subdivided sphere's.
     pub fn by_depth(triangles: Vec<Vec<[u32; 3]>>) -> Levels {
-        let depths: Vec<u32> = (0..triangles.len() as u32).collect();
-        let depth = depths.len() as u32;
-        Levels {
-            triangles,
-            depths,
-            depth,
-        }
+        let depth = triangles.len() as u32;
+        Levels::new(triangles.into_iter().zip(0..), depth)
     }
 
     /// Levels of the triangles and depths given, in the order the level choice is to try them,
     /// below a finest level of `depth`.
     pub fn new(levels: impl IntoIterator<Item = (Vec<[u32; 3]>, u32)>, depth: u32) -> Levels {
-        let (triangles, depths) = levels.into_iter().unzip();
+        let (triangles, depths): (Vec<_>, _) = levels.into_iter().unzip();
+        let reaches = triangles.iter().map(|t| reach(t)).collect();
         Levels {
             triangles,
             depths,
+            reaches,
             depth,
         }
     }
@@ -145,10 +144,21 @@ impl Levels {
         &self.depths
     }
 
+    /// How many vertices each level's triangles reach (one past their greatest index): a
+    /// frame drawing the level transforms those.
+    pub fn reaches(&self) -> &[usize] {
+        &self.reaches
+    }
+
     /// The depth of the finest level, which is not among them.
     pub fn depth(&self) -> u32 {
         self.depth
     }
+}
+
+/// How many vertices `triangles` reach: one past their greatest index, 0 for none.
+pub fn reach(triangles: &[[u32; 3]]) -> usize {
+    (triangles.iter().flatten().max()).map_or(0, |&i| i as usize + 1)
 }
 
 /// The centre and radius of the sphere about the bounding box of `positions`; `None` for none

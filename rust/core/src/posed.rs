@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::{Mat3, Vec3};
 
-use crate::detail::{LevelErrors, Levels};
+use crate::detail::{reach, LevelErrors, Levels};
 use crate::mesh::{enclosed_volume, Mesh};
 
 /// What a part of the scene is; the renderer colours and the page describes parts by it.
@@ -81,11 +81,9 @@ pub struct PosedPart {
 impl PosedPart {
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
     pub(crate) fn new(spec: PartSpec, owner: Owner) -> PosedPart {
-        let reach = |triangles: &[[u32; 3]]| {
-            (triangles.iter().flatten().max()).map_or(0, |&i| (i as usize + 1).min(spec.vertices))
-        };
-        let level_vertices = (spec.coarser.iter().chain([spec.triangles.as_slice()]))
-            .map(reach)
+        let level_vertices = (spec.coarser.reaches().iter().copied())
+            .chain([reach(&spec.triangles)])
+            .map(|n| n.min(spec.vertices))
             .collect();
         PosedPart {
             kind: spec.kind,

@@ -46,6 +46,11 @@ pub(crate) struct Tube {
     columns: Vec<(usize, usize)>,
 }
 
+/// The sections of the tube of [`Tube::for_depth`] `depth`.
+fn sections_for_depth(depth: u32) -> usize {
+    (1 << depth) + 1
+}
+
 /// Where the tips are in a tube's vertices: first, the start's then the end's.
 const TIPS: [usize; 2] = [0, 1];
 
@@ -106,7 +111,11 @@ impl Tube {
     /// A tube with about as many triangles as a subdivided-cube ellipsoid of the same depth:
     /// 2·around·rings = 12·2^d·(2^d + 1 + 2·cap_rings) against 12·4^d.
     pub fn for_depth(depth: u32) -> Tube {
-        Tube::new((1 << depth) + 1, 6 << depth, ((1 << depth) / 8).max(1))
+        Tube::new(
+            sections_for_depth(depth),
+            6 << depth,
+            ((1 << depth) / 8).max(1),
+        )
     }
 
     pub fn new(sections: usize, around: usize, cap_rings: usize) -> Tube {
@@ -207,12 +216,8 @@ impl Tube {
     /// triangles over its own vertices, and the depth that bounds its edges: the shallower of
     /// its two, whose tube's edges along and around are as long as its longest or longer.
     pub fn coarser(&self, levels: &[TubeLevel], depth: u32) -> Levels {
-        let level = |l: &TubeLevel| {
-            (
-                self.triangles_over(&l.rings, l.stride),
-                l.around.min(l.along),
-            )
-        };
+        // `around`, no deeper than `along`, is the shallower.
+        let level = |l: &TubeLevel| (self.triangles_over(&l.rings, l.stride), l.around);
         Levels::new(levels.iter().map(level), depth)
     }
 
@@ -235,7 +240,7 @@ impl Tube {
             .filter(|&pair| pair != (depth, depth))
             .map(|(along, around)| {
                 let step = 1usize << (depth - along);
-                let sections = (0..Tube::for_depth(along).sections).map(|j| cap + j * step);
+                let sections = (0..sections_for_depth(along)).map(|j| cap + j * step);
                 let rings = (0..cap)
                     .chain(sections)
                     .chain(cap + self.sections..self.rings())
@@ -422,7 +427,6 @@ const MUSCLE_DOME: f64 = 0.5;
 
 pub(crate) struct Rig {
     shape: Cylinder,
-    tube: Tube,
     max_shortening: f64,
     pennation: f64,
     /// Relaxed semi-axes (across, through) of each section.
@@ -433,7 +437,7 @@ pub(crate) struct Rig {
 
 impl Rig {
     pub fn new(shape: &Cylinder, muscle: &Muscle, template: &TubeTemplate) -> PoseResult<Rig> {
-        let tube = template.tube.clone();
+        let tube = &template.tube;
         let (path, belly) = pose_path(&shape.path, &Pose::RELAXED, 0.0)?;
         let relaxed_sections = (0..tube.sections)
             .map(|j| {
@@ -446,7 +450,6 @@ impl Rig {
             .collect();
         let mut rig = Rig {
             shape: shape.clone(),
-            tube,
             max_shortening: muscle.contraction.max_shortening,
             pennation: muscle.force.pennation,
             relaxed_sections,
@@ -456,34 +459,34 @@ impl Rig {
                 belly,
             },
         };
-        let mut positions = vec![Vec3::ZERO; rig.tube.vertex_count()];
+        let mut positions = vec![Vec3::ZERO; tube.vertex_count()];
         let mut offsets = positions.clone();
-        rig.write_sections(&path, belly, 1.0, 1.0, &mut positions, &mut offsets);
+        rig.write_sections(tube, &path, belly, (1.0, 1.0), &mut positions, &mut offsets);
         for (p, o) in positions.iter_mut().zip(&offsets) {
             *p += *o;
         }
         rig.relaxed_volume = Mesh {
             positions,
-            triangles: rig.tube.triangles(),
+            triangles: tube.triangles(),
         }
         .volume();
         Ok(rig)
     }
 
-    /// Writes the sections along the `length` of belly on `path`, their relaxed semi-axes
-    /// scaled by `across` and `through`.
+    /// Writes the sections of `tube` (the templates' of the rig's depth) along the `length` of
+    /// belly on `path`, their relaxed semi-axes scaled by `across` and `through`.
     fn write_sections(
         &self,
+        tube: &Tube,
         path: &Curve,
         length: f64,
-        across: f64,
-        through: f64,
+        (across, through): (f64, f64),
         positions: &mut [Vec3],
         offsets: &mut [Vec3],
     ) {
         let start = self.shape.path.tendons.origin_length;
-        let last = (self.tube.sections - 1) as f64;
-        self.tube.write(
+        let last = (tube.sections - 1) as f64;
+        tube.write(
             |j| {
                 let s = start + length * j as f64 / last;
                 let frame = belly_frame(path.tangent_at(s), self.shape.belly.width_axis);
@@ -505,13 +508,14 @@ impl Rig {
     }
 
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
+        let tube = templates.tube();
         let mut parts = vec![PartSpec {
             kind: PartKind::Belly,
             name: muscle.name.clone(),
             colour: muscle.colour,
-            vertices: self.tube.vertex_count(),
-            triangles: self.tube.triangles(),
-            coarser: templates.tube().coarser.clone(),
+            vertices: tube.tube.vertex_count(),
+            triangles: tube.tube.triangles(),
+            coarser: tube.coarser.clone(),
             // Known once posed.
             errors: LevelErrors::Unknown,
         }];
@@ -536,11 +540,12 @@ impl Rig {
             errors,
             ..
         } = first;
+        let tube = templates.tube();
         self.write_sections(
+            &tube.tube,
             &path,
             length,
-            scale * ratio,
-            scale / ratio,
+            (scale * ratio, scale / ratio),
             positions,
             offsets,
         );
@@ -549,7 +554,7 @@ impl Rig {
             LevelErrors::Absolute(kept) => kept,
             _ => Vec::new(),
         };
-        (self.tube).level_errors(&templates.tube().levels, positions, &mut bounds);
+        tube.tube.level_errors(&tube.levels, positions, &mut bounds);
         *errors = LevelErrors::Absolute(bounds);
         let [origin, .., insertion] = *path.points();
         let chord = (insertion - origin).normalize_or(DVec3::X);
@@ -639,9 +644,9 @@ mod tests {
                     "{depth} → {d:?}: count"
                 );
                 // It reaches the tips and every ring's vertices at its angles, which come first.
-                let reach = triangles.iter().flatten().max().unwrap() + 1;
+                let reach = crate::detail::reach(triangles);
                 assert_eq!(
-                    reach as usize,
+                    reach,
                     TIPS.len() + tube.rings() * shallow.around,
                     "{depth} → {d:?}: the vertices it reaches"
                 );
