@@ -9,7 +9,7 @@ interface Sent {
   transfer: Transferable[];
 }
 
-const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm', parts: [] };
+const SUMMARY: ModelSummary = { name: 'torus', muscles: 1, surfaces: 0, triangles: 12, view: [0, 0, 0.5, 0.1, 0, 0], units: 'mm', small: null, parts: [] };
 const OPENED: OpenedModel = { summary: SUMMARY, serial: 1 };
 const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 0));
 /** A frame of the opened model, framed by its camera. */

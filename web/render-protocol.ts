@@ -98,6 +98,11 @@ export interface ModelSummary {
   view: Camera;
   /** The unit a mesh file was read in (a guess resolved); null for presets and Myomorph models. */
   units: 'm' | 'cm' | 'mm' | null;
+  /**
+   * Where the relaxed model is smaller than the view frames whole (2 mm), about how far across it
+   * is (m); null otherwise. It shows small, and the status line says why.
+   */
+  small: number | null;
   /** Muscles in model order, then bones, then surfaces; a part's index is its id in `pick` and `anchors`. */
   parts: PartInfo[];
 }

@@ -334,6 +334,35 @@ describe('opening files', () => {
     await page.context().close();
   });
 
+  it('says how small a model too small to fill the view is, and which unit to look at', async () => {
+    const { page, errors } = await openApp(browser, inject('baseUrl'));
+    const status = page.locator('#status');
+    const folder = mkdtempSync(join(tmpdir(), 'myomorph-small-'));
+    // cube.obj is 2 units on a side; this one half a unit: half a metre, by its size.
+    const half = readFileSync(join(FIXTURES, 'obj', 'cube.obj'), 'utf8').replace(/^v (.*)$/gm, (_, xyz: string) => `v ${xyz.trim().split(/\s+/).map((c) => Number(c) / 4).join(' ')}`);
+    writeFileSync(join(folder, 'half.obj'), half);
+    await upload(page, join(folder, 'half.obj'));
+    expect(await status.textContent()).toMatch(/^Opened half\.obj: .* read in metres\.$/);
+    const inMetres = await canvasPixels(page);
+    const framed = silhouette(inMetres, pixel(inMetres, 1, 1));
+    // Read in millimetres it is 0.87 mm across, less than the 2 mm the view frames whole, and
+    // the status line says so.
+    await openModelBy(page, () => page.selectOption('#units', 'mm'));
+    expect(await status.textContent()).toMatch(
+      /read in millimetres\. It is only 0\.87 mm across, too small to fill the view: if its coordinates are not in millimetres, choose their unit under “Mesh units”\.$/,
+    );
+    // Framed as a model 2 mm across would be, it is less than half as wide as framed in metres.
+    const shown = await canvasPixels(page);
+    const small = silhouette(shown, pixel(shown, 1, 1));
+    expect(small.count, 'the small model is drawn').toBeGreaterThan(0);
+    expect(small.width * 2, `${small.width} pixels wide, ${framed.width} framed`).toBeLessThan(framed.width);
+    // Back in metres it fills the view again, and there is nothing more to say.
+    await openModelBy(page, () => page.selectOption('#units', 'm'));
+    expect(await status.textContent()).toMatch(/read in metres\.$/);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
   it('takes a second OBJ as the contracted shape of the first, and keeps it in other units', async () => {
     const { page } = await openApp(browser, inject('baseUrl'), '?v=1&degree=1');
     const folder = mkdtempSync(join(tmpdir(), 'myomorph-contracted-'));

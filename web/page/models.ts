@@ -13,11 +13,9 @@ import { LIMITS, defaultState, defaultView, type MeshUnits, type Store } from '.
 import { h } from '../ui/dom';
 import type { Drawing } from './drawing';
 import type { Filmstrip } from './filmstrip';
+import { openedMessage } from './opened-message';
 import type { ModelParts } from './parts';
 import type { Status } from './status';
-
-/** The status line's name of each unit a mesh can be read in. */
-const UNIT_NAMES = { m: 'unitNameM', cm: 'unitNameCm', mm: 'unitNameMm' } as const;
 
 /** The largest file a user may open, in the megabytes (MiB) messages name. */
 const LIMIT_MB = Number((LIMITS.fileBytes.max / 2 ** 20).toFixed(1));
@@ -181,8 +179,7 @@ export class Models {
     const { summary } = opened;
     status.clearAlert();
     parts.opened(opened);
-    const counts = { file: name, muscles: summary.muscles, triangles: summary.triangles.toLocaleString() };
-    const said = summary.units ? t('loadedMesh', { ...counts, units: t(UNIT_NAMES[summary.units]) }) : t('loaded', counts);
+    const said = openedMessage(name, summary, t);
     drawing.showModel(opened, () => {
       status.show(said);
       this.#setLabel(t('uploadedModel', { file: name }));

@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use args::{usage, ArgError, BenchArgs, Command, RenderArgs};
 use myomorph_core::{
-    bench_scenario, bench_scenarios, LightParam, Renderer, Session, ViewParams, DEFAULT_AMBIENT,
-    DEFAULT_LIGHT,
+    bench_scenario, bench_scenarios, LightParam, ModelSummary, Renderer, Session, ViewParams,
+    DEFAULT_AMBIENT, DEFAULT_LIGHT, SMALLEST_FRAMED,
 };
 use serde::Serialize;
 
@@ -161,6 +161,9 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
         None => session.use_preset(&r.preset),
     }
     .map_err(|e| CliError::Model(e.to_string()))?;
+    if let Some(note) = small_note(&summary) {
+        eprintln!("{note}");
+    }
     let frames = r.range.0..r.range.1.min(r.frames);
     let count = frames.len();
     for i in frames {
@@ -182,6 +185,27 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
         r.out.display()
     );
     Ok(())
+}
+
+/// What to tell the user of a model smaller than the view frames whole, which its frames show
+/// small (often a mesh read in the wrong unit); `None` for any other.
+fn small_note(summary: &ModelSummary) -> Option<String> {
+    let across = summary.small?;
+    let size = match across >= 1e-4 {
+        true => format!("{:.2} mm", across * 1e3),
+        false => format!("{:.1} µm", across * 1e6),
+    };
+    let unit = match summary.units {
+        Some(unit) => {
+            format!("; its coordinates were read in {unit} (--units says how to read them)")
+        }
+        None => String::new(),
+    };
+    let most = SMALLEST_FRAMED * 1e3;
+    Some(format!(
+        "{}: the model is only {size} across, less than the {most} mm a view frames whole, so its frames show it small{unit}",
+        summary.name
+    ))
 }
 
 /// One line of `myomorph bench` output; the browser's benchmark page writes the same fields.
@@ -238,4 +262,49 @@ fn bench(b: &BenchArgs) -> Result<(), CliError> {
         serde_json::to_string_pretty(&results).expect("JSON values always serialise")
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use myomorph_core::MeshUnits;
+
+    /// A cube `side` file units on a side, as OBJ.
+    fn cube(side: f64) -> String {
+        let h = side / 2.0;
+        let corners = (0..8).map(|i| {
+            let c = |bit: u32| if i & bit == 0 { -h } else { h };
+            format!("v {} {} {}\n", c(1), c(2), c(4))
+        });
+        let faces = [
+            "1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6",
+        ];
+        corners.chain(faces.map(|f| format!("f {f}\n"))).collect()
+    }
+
+    #[test]
+    fn a_model_too_small_to_frame_gets_a_note_with_its_size_and_unit() {
+        let mut session = Session::new(64, 48);
+        let mut open = |side: f64, units| {
+            let summary = session.load_file("grain.obj", cube(side).as_bytes(), units);
+            small_note(&summary.unwrap())
+        };
+        assert_eq!(
+            open(0.5, MeshUnits::Millimetres).as_deref(),
+            Some(
+                "grain: the model is only 0.87 mm across, less than the 2 mm a view frames whole, \
+                 so its frames show it small; its coordinates were read in mm (--units says how \
+                 to read them)"
+            )
+        );
+        assert_eq!(
+            open(2e-5, MeshUnits::Metres).as_deref(),
+            Some(
+                "grain: the model is only 34.6 µm across, less than the 2 mm a view frames whole, \
+                 so its frames show it small; its coordinates were read in m (--units says how to \
+                 read them)"
+            )
+        );
+        assert_eq!(open(0.5, MeshUnits::Metres), None);
+    }
 }

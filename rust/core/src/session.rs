@@ -89,6 +89,10 @@ pub struct ModelSummary {
     /// The unit a mesh file was read in (`m`, `cm` or `mm`; a guess resolved); `None` for presets
     /// and Myomorph models, which say their own units.
     pub units: Option<&'static str>,
+    /// Where the relaxed model is smaller than [`SMALLEST_FRAMED`], which the view frames
+    /// whole, about how far across it is (m, its bounding sphere's diameter): it shows small,
+    /// and the page says why (often a mesh read in the wrong unit).
+    pub small: Option<f64>,
     /// Every part a user can name, pick and hide; a part's index here is its number.
     pub parts: Vec<PartInfo>,
 }
@@ -107,7 +111,7 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
     // prints as "0.21" rather than carrying f32 arithmetic's last-digit error.
     let (min, max) = (min.as_dvec3(), max.as_dvec3());
     let centre = (min + max) * 0.5;
-    let radius = ((max - min) * 0.5).length().max(1e-3);
+    let radius = ((max - min) * 0.5).length().max(SMALLEST_FRAMED * 0.5);
     let distance = FIT_MARGIN * radius / half_fov_tan();
     let digits = |v: f64, exponent: i32| {
         let scale = 10f64.powi(-exponent);
@@ -130,6 +134,20 @@ pub fn fit_view(min: Vec3, max: Vec3) -> [f32; 6] {
         digits(centre.y, target_exponent),
         digits(centre.z, target_exponent),
     ]
+}
+
+/// The smallest model, by its bounding sphere's diameter (m), that [`fit_view`] frames to fill
+/// the view: a smaller one is framed as if it were this large (from about 3 mm away; a link's
+/// camera comes no nearer than [`DISTANCE`] allows), so it shows small, and the summary says how
+/// small ([`ModelSummary::small`]).
+pub const SMALLEST_FRAMED: f64 = 2e-3;
+
+/// How a model is framed: the view, and how far across the box it frames is (the diameter of
+/// its bounding sphere, m; 0 for an empty box).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Fit {
+    view: [f32; 6],
+    across: f64,
 }
 
 /// How many bounding-sphere radii [`fit_view`] leaves between a model and the field of view's edge.
@@ -251,21 +269,27 @@ fn build(
     surfaces: &[Surface],
     settings: Settings,
     volumes: bool,
-) -> Result<(Animation, [f32; 6]), SceneError> {
+) -> Result<(Animation, Fit), SceneError> {
     let animation = Animation::measuring(model, settings, volumes)?;
-    let view = framing(animation.relaxed_bounds(), surfaces);
-    Ok((animation, view))
+    let fit = framing(animation.relaxed_bounds(), surfaces);
+    Ok((animation, fit))
 }
 
-/// The view that frames the box `bounds` (least and greatest corners; empty where least lies
-/// above greatest) together with the open `surfaces`.
-fn framing((lo, hi): (Vec3, Vec3), surfaces: &[Surface]) -> [f32; 6] {
+/// How the box `bounds` (least and greatest corners; empty where least lies above greatest) is
+/// framed together with the open `surfaces`.
+fn framing((lo, hi): (Vec3, Vec3), surfaces: &[Surface]) -> Fit {
     let (min, max) = (surfaces.iter().flat_map(|s| s.mesh.positions.iter()))
         .fold((lo, hi), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     if min.x <= max.x {
-        fit_view(min, max)
+        Fit {
+            view: fit_view(min, max),
+            across: (max.as_dvec3() - min.as_dvec3()).length(),
+        }
     } else {
-        fit_view(Vec3::ZERO, Vec3::ZERO)
+        Fit {
+            view: fit_view(Vec3::ZERO, Vec3::ZERO),
+            across: 0.0,
+        }
     }
 }
 
@@ -295,7 +319,7 @@ impl Posing {
         settings: Settings,
         (volumes, later): (bool, bool),
         frame: u32,
-    ) -> Result<Option<[f32; 6]>, SceneError> {
+    ) -> Result<Option<Fit>, SceneError> {
         let (mut animation, rebuilt) = match self.animation.take() {
             Some(a) if a.settings().depth == settings.depth && a.measures_volumes() == volumes => {
                 (a, None)
@@ -331,8 +355,8 @@ pub struct Session {
     opened: Opened,
     view: Posing,
     thumbnail: Posing,
-    /// The camera that frames the relaxed model.
-    fit: [f32; 6],
+    /// The camera that frames the relaxed model, and how far across that is.
+    fit: Fit,
     params: Option<ViewParams>,
     settings: RenderSettings,
     light_markers: bool,
@@ -372,7 +396,7 @@ impl Session {
             },
             view: Posing::default(),
             thumbnail: Posing::default(),
-            fit: [0.0; 6],
+            fit: Fit::default(),
             params: None,
             settings: RenderSettings::default(),
             light_markers: true,
@@ -520,7 +544,7 @@ impl Session {
             (Posing::default(), fit)
         };
         // The camera's distance is a parameter, whose range the framing of a model would leave.
-        let distance = f64::from(fit[2]);
+        let distance = f64::from(fit.view[2]);
         if distance.is_nan() || distance > DISTANCE.max {
             return Err(LoadError::TooLarge {
                 file: name.into(),
@@ -548,8 +572,9 @@ impl Session {
             muscles: self.opened.model.muscles.len(),
             surfaces: self.opened.surfaces.len(),
             triangles: self.triangle_count(),
-            view: self.fit,
+            view: self.fit.view,
             units: self.opened.units.map(MeshUnits::name),
+            small: Some(self.fit.across).filter(|&a| a > 0.0 && a < SMALLEST_FRAMED),
             parts: self.parts.clone(),
         }
     }

@@ -1048,3 +1048,58 @@ fn opening_another_model_lets_go_of_the_old_ones_normals() {
     );
     assert_same_frame(&fresh, &travelled);
 }
+
+#[test]
+fn a_model_too_small_to_frame_opens_and_says_how_small_it_is() {
+    let mut viewer = viewer();
+    // Drawn from the view its summary gives, as the page draws a model it opens.
+    let drawn_framed = |viewer: &mut Session, summary: &myomorph_core::ModelSummary| {
+        let mut framed = params();
+        framed.cam = summary.view;
+        viewer.set_params(framed).unwrap();
+        drawn_pixels(viewer)
+    };
+    // A tenth of a millimetre on a side, read in metres: its bounding sphere is 0.17 mm across.
+    let grain = viewer
+        .load_file("grain.obj", cube_obj(1e-4).as_bytes(), MeshUnits::Metres)
+        .unwrap();
+    let small = grain
+        .small
+        .expect("a model under 2 mm across is reported small");
+    assert!(
+        (small - 1e-4 * 3f64.sqrt()).abs() < 1e-9,
+        "reported {small} m across"
+    );
+    let speck = drawn_framed(&mut viewer, &grain);
+    // Framed from no nearer than a model 2 mm across is: a model of 1.9 mm is framed from as far,
+    // and fills the view.
+    let across = |mm: f64| cube_obj(mm * 1e-3 / 3f64.sqrt());
+    let nearly = viewer
+        .load_file("grain.obj", across(1.9).as_bytes(), MeshUnits::Metres)
+        .unwrap();
+    assert_eq!(nearly.view[2], grain.view[2]);
+    assert!(nearly.small.is_some());
+    let filled = drawn_framed(&mut viewer, &nearly);
+    assert!(
+        speck > 0 && speck * 50 < filled,
+        "the small model covers {speck} pixels, the framed one {filled}"
+    );
+    let framed = viewer
+        .load_file("grain.obj", across(2.5).as_bytes(), MeshUnits::Metres)
+        .unwrap();
+    assert_eq!(framed.small, None, "a model 2.5 mm across is framed whole");
+    // The same file read in millimetres (a tenth of a metre) fills the view: nothing to say.
+    let read_in_mm = viewer
+        .load_file(
+            "grain.obj",
+            cube_obj(100.0).as_bytes(),
+            MeshUnits::Millimetres,
+        )
+        .unwrap();
+    assert_eq!(read_in_mm.small, None);
+    assert_eq!(
+        viewer.use_preset("arm").unwrap().small,
+        None,
+        "a preset is not small"
+    );
+}
