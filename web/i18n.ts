@@ -65,6 +65,7 @@ const en = {
   // Playback
   play: 'Play',
   pause: 'Pause',
+  nothingToPlay: 'Nothing moves: with {control} at 0% every frame shows the relaxed muscle. Raise {control} to see it contract.',
   previousFrame: 'Previous frame',
   nextFrame: 'Next frame',
   frame: 'Frame',
@@ -258,6 +259,7 @@ const ru: Table = {
   durationHint: 'Время сокращения от первого кадра до последнего. От него зависит скорость волокон, а с ней и закон сила–скорость; квазистатически скорость равна нулю.',
   play: 'Воспроизвести',
   pause: 'Пауза',
+  nothingToPlay: 'Ничего не движется: при параметре «{control}» 0% каждый кадр показывает расслабленную мышцу. Увеличьте «{control}», чтобы увидеть сокращение.',
   previousFrame: 'Предыдущий кадр',
   nextFrame: 'Следующий кадр',
   frame: 'Кадр',

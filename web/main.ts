@@ -22,7 +22,7 @@ import { ModelParts } from './page/parts';
 import { Selection } from './page/selection';
 import { Status } from './page/status';
 import { VideoExport } from './page/video';
-import { Player } from './player';
+import { Player, stillPlayback } from './player';
 import { blobDataUrl, copyText, currentLink, download, openEmbedDialog } from './share';
 import { Store, defaultView, type Language } from './state';
 import { element } from './ui/dom';
@@ -58,6 +58,11 @@ async function main(): Promise<void> {
   // Which wasm build renders, for tests.
   document.body.dataset.wasmBuild = engine.build;
   const player = new Player(store);
+  // Playing with nothing to play says so, and what to raise.
+  store.subscribe((state, changed) => {
+    const control = stillPlayback(state, changed);
+    if (control) status.show(t('nothingToPlay', { control: t(control) }));
+  });
   const stats = element('stats', HTMLParagraphElement);
   const drawingReady = Drawing.create({ engine, store, t, canvas, stats, size, parts, onError: alert });
   // The renderer opens the first model and poses it at the link's settings while the page is

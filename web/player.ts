@@ -1,7 +1,7 @@
 // Plays the contraction: advances `frame` in the store at 30 frames per second times `speed`,
 // looping, bouncing or stopping at the end as `loop` says.
 
-import type { LoopMode, Store } from './state';
+import type { LoopMode, Store, ViewState } from './state';
 
 export const BASE_FPS = 30;
 
@@ -25,6 +25,16 @@ export function advance(
     case 'once':
       return { frame, direction, finished: true };
   }
+}
+
+/**
+ * The control to raise when playback has nothing to show, or null: with the degree (isotonic) or
+ * the tension (isometric) at 0, every frame is the relaxed muscle, so playing moves nothing.
+ * Asked when `changed` starts playback or, while playing, sets the degree to 0.
+ */
+export function stillPlayback(state: Readonly<Pick<ViewState, 'play' | 'degree' | 'type'>>, changed: ReadonlySet<keyof ViewState>): 'degree' | 'tension' | null {
+  if (!state.play || state.degree !== 0 || !(changed.has('play') || changed.has('degree'))) return null;
+  return state.type === 'isometric' ? 'tension' : 'degree';
 }
 
 export class Player {

@@ -461,6 +461,28 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
+  it('says what to raise when Play has nothing to play, and nothing once it has', async () => {
+    // A plain link opens at degree 0: every frame is the relaxed muscle.
+    const { page, errors } = await openApp(browser, inject('baseUrl'));
+    const status = page.locator('#status');
+    await page.click('#play');
+    await expect.poll(() => status.textContent()).toBe('Nothing moves: with Degree at 0% every frame shows the relaxed muscle. Raise Degree to see it contract.');
+    await page.click('#play');
+    // Isometric, the control is the tension; a contraction to play, and the line says nothing of it.
+    await page.selectOption('#type', 'isometric');
+    await page.click('#play');
+    await expect.poll(() => status.textContent()).toContain('with Tension at 0%');
+    await page.click('#play');
+    await page.locator('#degree').fill('0.5');
+    await page.evaluate(() => (document.getElementById('status')!.textContent = ''));
+    await page.click('#play');
+    await expect.poll(async () => (await page.locator('#frame-number').textContent()) !== '30 of 30').toBe(true);
+    expect(await status.textContent()).toBe('');
+    await page.click('#play');
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
   it('exports the frame as a PNG with the pixels shown on screen', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
     const [download] = await Promise.all([page.waitForEvent('download'), page.click('#export-png')]);
