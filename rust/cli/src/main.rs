@@ -146,7 +146,8 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
     session
         .set_params(first.clone())
         .map_err(|e| CliError::Model(e.to_string()))?;
-    let summary = match &r.model {
+    // What the messages name: the file, as the load errors do, or the preset.
+    let (summary, source) = match &r.model {
         Some(path) => {
             let bytes = std::fs::read(path).map_err(|error| CliError::Io {
                 path: path.clone(),
@@ -156,12 +157,12 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
             );
-            session.load_file(&name, &bytes, r.units)
+            (session.load_file(&name, &bytes, r.units), name)
         }
-        None => session.use_preset(&r.preset),
-    }
-    .map_err(|e| CliError::Model(e.to_string()))?;
-    if let Some(note) = small_note(&summary) {
+        None => (session.use_preset(&r.preset), r.preset.clone()),
+    };
+    let summary = summary.map_err(|e| CliError::Model(e.to_string()))?;
+    if let Some(note) = small_note(&source, &summary) {
         eprintln!("{note}");
     }
     let frames = r.range.0..r.range.1.min(r.frames);
@@ -188,8 +189,9 @@ fn render(r: &RenderArgs) -> Result<(), CliError> {
 }
 
 /// What to tell the user of a model smaller than the view frames whole, which its frames show
-/// small (often a mesh read in the wrong unit); `None` for any other.
-fn small_note(summary: &ModelSummary) -> Option<String> {
+/// small (often a mesh read in the wrong unit), naming it by `source`, its file or preset;
+/// `None` for any other.
+fn small_note(source: &str, summary: &ModelSummary) -> Option<String> {
     let across = summary.small?;
     let size = match across >= 1e-4 {
         true => format!("{:.2} mm", across * 1e3),
@@ -203,8 +205,7 @@ fn small_note(summary: &ModelSummary) -> Option<String> {
     };
     let most = SMALLEST_FRAMED * 1e3;
     Some(format!(
-        "{}: the model is only {size} across, less than the {most} mm a view frames whole, so its frames show it small{unit}",
-        summary.name
+        "{source}: the model is only {size} across, less than the {most} mm a view frames whole, so its frames show it small{unit}"
     ))
 }
 
@@ -287,12 +288,12 @@ mod tests {
         let mut session = Session::new(64, 48);
         let mut open = |side: f64, units| {
             let summary = session.load_file("grain.obj", cube(side).as_bytes(), units);
-            small_note(&summary.unwrap())
+            small_note("grain.obj", &summary.unwrap())
         };
         assert_eq!(
             open(0.5, MeshUnits::Millimetres).as_deref(),
             Some(
-                "grain: the model is only 0.87 mm across, less than the 2 mm a view frames whole, \
+                "grain.obj: the model is only 0.87 mm across, less than the 2 mm a view frames whole, \
                  so its frames show it small; its coordinates were read in mm (--units says how \
                  to read them)"
             )
@@ -300,7 +301,7 @@ mod tests {
         assert_eq!(
             open(2e-5, MeshUnits::Metres).as_deref(),
             Some(
-                "grain: the model is only 34.6 µm across, less than the 2 mm a view frames whole, \
+                "grain.obj: the model is only 34.6 µm across, less than the 2 mm a view frames whole, \
                  so its frames show it small; its coordinates were read in m (--units says how to \
                  read them)"
             )
