@@ -677,6 +677,43 @@ describe('controls', () => {
   });
 });
 
+/**
+ * The compositor's damage while `steps` run: each frame the browser drew, the rectangle of the
+ * page it redrew (CSS pixels of the window, whose top lies some way above the page's).
+ */
+async function damageWhile(browser: Browser, page: Page, steps: () => Promise<void>): Promise<{ x: number; width: number; height: number }[]> {
+  await browser.startTracing(page, { categories: ['viz'] });
+  await steps();
+  const trace = JSON.parse((await browser.stopTracing()).toString()) as { traceEvents: { name: string; args?: { root_damage_rect?: string } }[] };
+  return trace.traceEvents
+    .filter((e) => e.name === 'DirectRenderer::DrawFrame ProcessForOverlays' && e.args?.root_damage_rect)
+    .map((e) => {
+      const [x, , width, height] = e.args!.root_damage_rect!.split(/[ ,x]/).map(Number) as [number, number, number, number];
+      return { x, width, height };
+    });
+}
+
+describe('repainting', () => {
+  it('redraws what a step of the contraction changes in the panel, not the whole panel', async () => {
+    const { page } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8', { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
+    // The moment curves come after the first frames, and lengthen the panel when they do.
+    await page.locator('#moment-figure').waitFor({ state: 'visible' });
+    await redrawAfter(page, () => page.locator('#scrub').fill('1'));
+    const [panel, view] = await Promise.all(['#panel', '#view'].map((id) => page.locator(id).boundingBox()));
+    expect(await page.locator('#panel').evaluate((p) => p.scrollHeight > p.clientHeight), 'the panel scrolls').toBe(true);
+    // Each step changes the frame's readouts, plots, number and thumbnail in the panel, and the
+    // muscle in the view.
+    const damage = await damageWhile(browser, page, async () => {
+      for (const frame of ['2', '3', '4', '5']) await redrawAfter(page, () => page.locator('#scrub').fill(frame));
+    });
+    const inView = damage.filter((d) => d.x + d.width <= view!.x + view!.width + 1);
+    expect(inView.length, 'the browser drew no frame of the muscle moving: the trace says nothing').toBeGreaterThan(0);
+    const wholePanel = damage.filter((d) => d.x <= panel!.x + 1 && d.x + d.width >= panel!.x + panel!.width - 1 && d.height >= panel!.height - 1);
+    expect(wholePanel, 'frames that redrew the whole panel').toEqual([]);
+    await page.context().close();
+  });
+});
+
 describe('access', () => {
   it('works from the keyboard: arrows orbit the focused view, with a visible focus ring', async () => {
     const { page } = await openApp(browser, inject('baseUrl'));
