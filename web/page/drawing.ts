@@ -27,7 +27,11 @@ import { ReadoutsView, type ShownModel } from './readouts';
 
 /** While changes keep coming this recently, slow antialiased frames are previewed without it. */
 const PREVIEW_MS = 200;
-/** A full frame slower than this is worth previewing while the user interacts. */
+/**
+ * A full frame slower than this is worth previewing while the user interacts. What counts is a
+ * full frame drawn from scratch: one right after a preview of the same state only refines it
+ * (the renderer multisamples the edges the preview shows), and costs the preview and itself.
+ */
 const SLOW_FRAME_MS = 12;
 const MAX_DEVICE_PIXEL_RATIO = 2;
 const FORCE_CURVE_SAMPLES = 121;
@@ -185,6 +189,8 @@ export class Drawing {
   #suspended = false;
   #lastChange = 0;
   #lastFullMs = 0;
+  /** The state the last frame previewed, and how long that took; null after a full frame. */
+  #previewed: { state: Readonly<ViewState>; ms: number } | null = null;
   #refine = 0;
   /** How many frames have been asked for, so a frame knows whether a later one is due. */
   #requests = 0;
@@ -324,7 +330,11 @@ export class Drawing {
         this.request();
       }, wait);
     }
-    if (!preview) this.#markFull(frame, requests);
+    // A full frame of the state just previewed refined the preview: from scratch it would
+    // have cost both.
+    const refined = !preview && this.#previewed?.state === state ? this.#previewed.ms : 0;
+    this.#previewed = preview ? { state, ms: frame.ms } : null;
+    if (!preview) this.#markFull(frame, requests, refined);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
 
@@ -350,8 +360,8 @@ export class Drawing {
     for (const model of shown) model.onShown();
   }
 
-  #markFull(frame: FrameReport, requests: number): void {
-    this.#lastFullMs = frame.ms;
+  #markFull(frame: FrameReport, requests: number, previewMs: number): void {
+    this.#lastFullMs = frame.ms + previewMs;
     this.#fullFrames++;
     const marks = document.body.dataset;
     marks.frames = String(this.#fullFrames);

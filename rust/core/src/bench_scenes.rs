@@ -39,7 +39,7 @@ pub struct BenchScene {
 
 impl BenchScene {
     /// What the scenario draws, made as the renderer draws it.
-    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> {
+    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> + Clone {
         self.meshes
             .iter()
             .map(|(mesh, colour)| Drawable::from_mesh(mesh, *colour))

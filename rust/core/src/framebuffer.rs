@@ -26,6 +26,7 @@
 
 use glam::Vec3;
 
+use crate::marks::Marked;
 use crate::simd::F32x4;
 
 /// The part plane's value where no part covers a sample.
@@ -118,7 +119,10 @@ impl Span {
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
+    /// Rows of the planes, the margins' included.
     height: u32,
+    /// Rows drawn above and below those shown ([`Framebuffer::set_margins`]).
+    margins: (u32, u32),
     color: Vec<u8>,
     depth: Vec<f32>,
     parts: Vec<u16>,
@@ -154,6 +158,7 @@ impl Framebuffer {
         Framebuffer {
             width,
             height,
+            margins: (0, 0),
             // Zeroed, so that the system maps the pages only as they are used.
             color: vec![0; n * 4],
             depth: vec![0.0; n],
@@ -183,6 +188,62 @@ impl Framebuffer {
     /// buffers it keeps. What a resized buffer holds is unspecified until the next clear, which
     /// then clears all of it.
     pub fn resize(&mut self, width: u32, height: u32) {
+        let (top, bottom) = self.margins;
+        self.resize_planes(width, height + top + bottom);
+    }
+
+    /// Draws `top` rows above those shown and `bottom` below, which no accessor shows (their
+    /// pixels belong to another band of the image; see [`crate::Renderer::render_rows`]). What
+    /// the buffer holds is unspecified until the next clear when they change, as after a
+    /// resize.
+    pub(crate) fn set_margins(&mut self, top: u32, bottom: u32) {
+        if (top, bottom) == self.margins {
+            return;
+        }
+        let shown = self.height();
+        self.margins = (top, bottom);
+        // Other rows of the planes stand for the shown ones: none holds what it did.
+        self.height = u32::MAX;
+        self.resize_planes(self.width, shown + top + bottom);
+    }
+
+    /// Rows drawn above and below those shown.
+    pub(crate) fn margins(&self) -> (u32, u32) {
+        self.margins
+    }
+
+    /// Rows of the planes, the margins' included.
+    pub(crate) fn planes_height(&self) -> u32 {
+        self.height
+    }
+
+    /// The colour plane, the margins' rows included.
+    pub(crate) fn planes_color(&self) -> &[u8] {
+        &self.color
+    }
+
+    /// The part plane, the margins' rows included, as it is in the rows a frame has reached.
+    pub(crate) fn planes_parts(&self) -> &[u16] {
+        &self.parts
+    }
+
+    /// The columns of row `y` of the planes that may hold something drawn since the last
+    /// clear (beyond them is the background).
+    pub(crate) fn drawn_columns(&self, y: usize) -> std::ops::Range<usize> {
+        match self.fresh.get(y / SPAN_ROWS) {
+            Some(false) => self.rows[y / SPAN_ROWS].columns(self.width as usize),
+            _ => 0..0,
+        }
+    }
+
+    /// The first and past-the-last index of the shown rows' samples in the planes.
+    fn shown_samples(&self) -> (usize, usize) {
+        let (top, bottom) = self.margins;
+        let w = self.width as usize;
+        (top as usize * w, (self.height - bottom) as usize * w)
+    }
+
+    fn resize_planes(&mut self, width: u32, height: u32) {
         if (width, height) == (self.width, self.height) {
             return;
         }
@@ -221,12 +282,16 @@ impl Framebuffer {
         if changed.is_empty() {
             return Rect::EMPTY;
         }
-        let (w, h) = (self.width as i32, self.height as i32);
+        let (w, top, h) = (
+            self.width as i32,
+            self.margins.0 as i32,
+            self.height() as i32,
+        );
         let clamped = Rect {
             x0: changed.x0.max(0),
-            y0: changed.y0.max(0),
+            y0: (changed.y0 - top).max(0),
             x1: changed.x1.min(w - 1),
-            y1: changed.y1.min(h - 1),
+            y1: (changed.y1 - top).min(h - 1),
         };
         match clamped.is_empty() {
             true => Rect::EMPTY,
@@ -240,21 +305,23 @@ impl Framebuffer {
         self.width
     }
 
-    /// Height in rows: pixels, a multisample buffer's too.
+    /// Height in rows shown: pixels, a multisample buffer's too.
     pub fn height(&self) -> u32 {
-        self.height
+        self.height - self.margins.0 - self.margins.1
     }
 
     /// RGBA8 sRGB, row-major, top row first.
     pub fn color(&self) -> &[u8] {
-        &self.color
+        let (from, to) = self.shown_samples();
+        &self.color[from * 4..to * 4]
     }
 
     /// z/w per sample in [0, 1], nearer is smaller, row-major, top row first, in the rows a
     /// frame has reached since the buffer was made or resized ([`Framebuffer::reached`]); the
     /// others stand for the far depth, whatever they hold.
     pub fn depth(&self) -> &[f32] {
-        &self.depth
+        let (from, to) = self.shown_samples();
+        &self.depth[from..to]
     }
 
     /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first,
@@ -262,12 +329,14 @@ impl Framebuffer {
     /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's part is the
     /// one nearest the eye among its samples.
     pub fn parts(&self) -> &[u16] {
-        &self.parts
+        let (from, to) = self.shown_samples();
+        &self.parts[from..to]
     }
 
     /// Whether a frame has reached row `y` since the buffer was made or resized: only there do
     /// its depth and parts hold what [`Framebuffer::depth`] and [`Framebuffer::parts`] say.
     pub fn reached(&self, y: u32) -> bool {
+        let y = y + self.margins.0;
         !self
             .fresh
             .get(y as usize / SPAN_ROWS)
@@ -277,10 +346,10 @@ impl Framebuffer {
 
     /// The part covering sample (x, y); `None` where none does or outside the buffer.
     pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
-        if x >= self.width || y >= self.height || !self.reached(y) {
+        if x >= self.width || y >= self.height() || !self.reached(y) {
             return None;
         }
-        let part = self.parts[y as usize * self.width as usize + x as usize];
+        let part = self.parts()[y as usize * self.width as usize + x as usize];
         (part != NO_PART).then_some(part)
     }
 
@@ -363,12 +432,8 @@ impl Framebuffer {
     /// One pixel's RGBA.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = (y as usize * self.width as usize + x as usize) * 4;
-        [
-            self.color[i],
-            self.color[i + 1],
-            self.color[i + 2],
-            self.color[i + 3],
-        ]
+        let color = self.color();
+        [color[i], color[i + 1], color[i + 2], color[i + 3]]
     }
 
     /// Fills colour with `background` and depth with the far plane: only the samples drawn
@@ -440,70 +505,56 @@ impl Framebuffer {
         }
     }
 
-    /// Averages a multisampled frame down into this one, in linear light: `samples` holds each
-    /// pixel's four samples side by side (it is four times as wide, as tall), cleared to
-    /// `background` outside `drawn` (one span of pixels each [`SPAN_ROWS`] rows). The part of a pixel is the
-    /// nearest of its samples' parts. Where the four samples agree, as inside every triangle
-    /// when each is shaded once a pixel, the pixel is theirs and nothing is decoded. Outside
-    /// `drawn` this frame is cleared to `background` (only what it drew since its last clear,
-    /// as [`Framebuffer::clear`] does) rather than resolved: most of a frame is background.
-    /// Depth within `drawn` is left as it was.
-    pub fn resolve_from(
+    /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
+    /// which holds the same frame drawn a sample a pixel (its preview; see
+    /// [`crate::marks::EdgeMarks`]). `samples` holds each pixel's four samples side by side (it
+    /// is four times as wide, as tall), `drawn` the columns of pixels drawn in it in each
+    /// [`SPAN_ROWS`] rows. The part of a resolved pixel is the nearest of its samples' parts.
+    /// Where the four samples agree, the pixel is theirs and nothing is decoded. Other pixels,
+    /// and marked ones outside `drawn` (no triangle reached their samples), keep the preview's
+    /// colour and part. Depth is left as it was.
+    pub(crate) fn resolve_marked(
         &mut self,
         samples: &Framebuffer,
         tables: &SrgbTables,
-        background: [u8; 4],
         drawn: &[Span],
+        marks: Marked,
     ) {
         debug_assert_eq!(
             (samples.width, samples.height),
             (self.width * 4, self.height)
         );
-        let whole = self.start_clear(background);
-        self.written = Rect::EMPTY;
+        self.mark_rows(drawn, 1);
         let w = self.width as usize;
-        // The parts of what is drawn are written below.
-        let (color, depth, parts, mut fresh) = self.buffers_mut();
+        // The preview's frame is this one: its fresh rows stay fresh (see `buffers_mut`).
+        let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
+        let (color, depth, parts) = (&mut self.color, &mut self.depth, &mut self.parts);
         for (k, d) in drawn.iter().enumerate() {
             if !d.is_empty() {
+                // Nothing of the preview there: background, as the clear leaves it.
                 fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
             }
         }
         for y in 0..self.height as usize {
-            let k = y / SPAN_ROWS;
-            let stale = self.stale_columns(y, whole);
-            let new = drawn.get(k).map_or(0..0, |d| d.columns(w));
-            // What was drawn before, left and right of what is drawn now.
-            self.clear_row(y, stale.start..stale.end.min(new.start).max(stale.start));
-            self.clear_row(y, new.end.max(stale.start)..stale.end.max(new.end));
-            if y % SPAN_ROWS == SPAN_ROWS - 1 || y + 1 == self.height as usize {
-                // The span's last row: what it holds from now on.
-                self.rows[k] = match new.is_empty() {
-                    true => Span::EMPTY,
-                    false => Span {
-                        x0: new.start as i32,
-                        x1: new.end as i32 - 1,
-                    },
-                };
-            }
-            if new.is_empty() {
+            let columns = drawn.get(y / SPAN_ROWS).map_or(0..0, |d| d.columns(w));
+            if columns.is_empty() {
                 continue;
             }
-            self.written.include(Rect {
-                x0: new.start as i32,
-                y0: y as i32,
-                x1: new.end as i32 - 1,
-                y1: y as i32,
-            });
-            let (from, to) = (y * w + new.start, y * w + new.end);
-            let colours = samples.color[from * 16..to * 16].chunks_exact(16);
-            let depths = samples.depth[from * 4..to * 4].chunks_exact(4);
-            let parts = samples.parts[from * 4..to * 4].chunks_exact(4);
-            let out =
-                (self.color[from * 4..to * 4].chunks_exact_mut(4)).zip(&mut self.parts[from..to]);
-            resolve_row(colours.zip(depths).zip(parts).zip(out), tables);
+            for x in marks.columns(y, columns.start, columns.end - 1) {
+                let p = y * w + x;
+                let pixel = (
+                    (
+                        (
+                            &samples.color[p * 16..p * 16 + 16],
+                            &samples.depth[p * 4..p * 4 + 4],
+                        ),
+                        &samples.parts[p * 4..p * 4 + 4],
+                    ),
+                    (&mut color[p * 4..p * 4 + 4], &mut parts[p]),
+                );
+                resolve_row(std::iter::once(pixel), tables);
+            }
         }
-        self.changed.include(self.written);
     }
 }
 
@@ -607,7 +658,7 @@ fn whole_rect(width: u32, height: u32) -> Rect {
 }
 
 /// Resolves one row's pixels: their four samples' colours, depths and parts, into their colour
-/// and part (see [`Framebuffer::resolve_from`]).
+/// and part (see [`Framebuffer::resolve_marked`]).
 #[inline]
 fn resolve_row<'a>(
     pixels: impl Iterator<
@@ -736,7 +787,7 @@ impl SrgbTables {
         [r, g, b, 255]
     }
 
-    #[inline]
+    #[cfg(test)]
     pub fn decode(&self, srgb: u8) -> f32 {
         self.decode[srgb as usize]
     }
@@ -745,6 +796,7 @@ impl SrgbTables {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::marks::EdgeMarks;
 
     #[test]
     fn encode_table_entries_are_far_from_rounding_ties() {
@@ -978,80 +1030,83 @@ mod tests {
     }
 
     #[test]
-    fn resolving_only_what_was_drawn_gives_the_whole_frames_resolve() {
+    fn a_resolve_writes_the_marked_pixels_drawn_and_leaves_the_preview_elsewhere() {
         let tables = SrgbTables::new();
-        let background = [20, 30, 40, 255];
         // Three spans of rows, the last short.
-        let (w, h) = (9i32, 2 * SPAN_ROWS as i32 + 3);
+        let (w, h) = (9usize, 2 * SPAN_ROWS + 3);
         let spans = span_count(h as u32);
-        // Frames drawn in turn, each in one span of pixels each SPAN_ROWS rows (its samples
-        // cleared elsewhere): a block, a column, nothing, steps, a frame's last rows.
-        let block = |x0: i32, x1: i32, first: usize, last: usize| -> Vec<Span> {
-            (0..spans)
-                .map(|k| match (first..=last).contains(&k) {
-                    true => Span { x0, x1 },
-                    false => Span::EMPTY,
-                })
-                .collect()
-        };
-        let steps: Vec<Span> = (0..spans as i32)
+        // The preview: every pixel its own grey, part 1.
+        let mut preview = Framebuffer::new(w as u32, h as u32);
+        preview.clear([20, 30, 40, 255]);
+        preview.reach_all();
+        for (i, px) in preview.color.chunks_exact_mut(4).enumerate() {
+            px.copy_from_slice(&[i as u8, i as u8, i as u8, 255]);
+        }
+        preview.parts.fill(1);
+        let before = preview.clone();
+        // Samples drawn in steps of columns, each sample of a pixel its own colour and part.
+        let drawn: Vec<Span> = (0..spans as i32)
             .map(|k| Span {
                 x0: 1 + 2 * k,
                 x1: 8 - k,
             })
             .collect();
-        let frames = [
-            block(1, 7, 0, 1),
-            block(3, 4, 0, 2),
-            block(0, -1, 0, 0),
-            steps.clone(),
-            block(0, 8, 1, 1),
-            steps,
-            block(6, 8, 2, 2),
-        ];
-        let whole = block(0, w - 1, 0, spans - 1);
         let mut samples = Framebuffer::unshown(w as u32 * 4, h as u32);
-        samples.clear(background);
+        samples.clear([20, 30, 40, 255]);
         samples.reach_all();
-        let (mut partial, mut full) = (
-            Framebuffer::new(w as u32, h as u32),
-            Framebuffer::new(w as u32, h as u32),
-        );
-        for (n, drawn) in frames.into_iter().enumerate() {
-            samples.clear(background);
-            for y in 0..h as usize {
-                let span = drawn[y / SPAN_ROWS];
-                for x in span.x0.max(0)..=span.x1 {
-                    let i = (y * w as usize + x as usize) * 4;
-                    for k in 0..4 {
-                        let v = (n * 50 + x as usize * 7 + y * 3 + k * 11) as u8;
-                        let sample = (i + k) * 4;
-                        samples.color[sample..sample + 4].copy_from_slice(&[
-                            v,
-                            v / 2,
-                            255 - v,
-                            255,
-                        ]);
-                        samples.parts[i + k] = (x as usize + y) as u16 % 3;
-                        samples.depth[i + k] = 0.5;
-                    }
+        for i in 0..w * h {
+            for k in 0..4 {
+                let v = (i * 7 + k * 11) as u8;
+                let at = (i * 4 + k) * 4;
+                samples.color[at..at + 4].copy_from_slice(&[v, v / 2, 255 - v, 255]);
+                samples.parts[i * 4 + k] = 2 + k as u16;
+                samples.depth[i * 4 + k] = 0.9 - k as f32 * 0.1;
+            }
+        }
+        let mut marks = EdgeMarks::default();
+        marks.reset(w as u32, h as u32);
+        for y in 0..h {
+            for x in (y % 3..w).step_by(3) {
+                marks.set(x, y);
+            }
+        }
+        preview.resolve_marked(&samples, &tables, &drawn, marks.view());
+        let mut resolved = 0;
+        for y in 0..h {
+            let span = drawn[y / SPAN_ROWS];
+            for x in 0..w {
+                let p = y * w + x;
+                let inside = (span.x0..=span.x1).contains(&(x as i32));
+                if inside && marks.view().has(x, y) {
+                    let mut one = Framebuffer::new(1, 1);
+                    let pixel = (
+                        (
+                            (
+                                &samples.color[p * 16..p * 16 + 16],
+                                &samples.depth[p * 4..p * 4 + 4],
+                            ),
+                            &samples.parts[p * 4..p * 4 + 4],
+                        ),
+                        (&mut one.color[..], &mut one.parts[0]),
+                    );
+                    resolve_row(std::iter::once(pixel), &tables);
+                    assert_eq!(
+                        preview.pixel(x as u32, y as u32),
+                        one.pixel(0, 0),
+                        "({x}, {y})"
+                    );
+                    // The nearest sample's part.
+                    assert_eq!(preview.parts[p], 5, "({x}, {y})");
+                    resolved += 1;
+                } else {
+                    let want = before.pixel(x as u32, y as u32);
+                    assert_eq!(preview.pixel(x as u32, y as u32), want, "({x}, {y})");
+                    assert_eq!(preview.parts[p], 1, "({x}, {y})");
                 }
             }
-            samples.mark_rows(&drawn, 4);
-            partial.resolve_from(&samples, &tables, background, &drawn);
-            full.resolve_from(&samples, &tables, background, &whole);
-            assert_eq!(partial.color(), full.color(), "frame {n}: colours");
-            // Parts where a frame reached (the whole resolve reaches every row).
-            let reached = |fb: &Framebuffer| -> Vec<u16> {
-                let rows = fb.parts().chunks(w as usize).enumerate();
-                rows.flat_map(|(y, row)| match fb.reached(y as u32) {
-                    true => row.to_vec(),
-                    false => vec![NO_PART; row.len()],
-                })
-                .collect()
-            };
-            assert_eq!(reached(&partial), full.parts(), "frame {n}: parts");
         }
+        assert!(resolved > 20, "only {resolved} pixels resolved");
+        assert!(!preview.take_changed().is_empty());
     }
 
     #[test]
@@ -1068,8 +1123,9 @@ mod tests {
         samples.parts[4..].copy_from_slice(&[5, 6, 6, 5]);
         samples.depth[4..].copy_from_slice(&[0.4, 0.3, 0.35, 0.6]);
         let mut out = Framebuffer::new(2, 1);
+        out.clear([0, 0, 0, 255]);
         let both = [Span { x0: 0, x1: 1 }];
-        out.resolve_from(&samples, &tables, [0, 0, 0, 255], &both);
+        out.resolve_marked(&samples, &tables, &both, EdgeMarks::all(2, 1).view());
         // Half white, half black is linear 0.5, which is sRGB 188, not 128.
         assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
         // Four equal samples are the pixel, whatever the tables would round them to.

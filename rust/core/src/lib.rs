@@ -33,6 +33,7 @@ mod force;
 mod framebuffer;
 mod import;
 mod limits;
+mod marks;
 mod mechanics;
 mod mesh;
 mod model;

@@ -57,7 +57,7 @@ pub struct ReferenceScene {
 impl ReferenceScene {
     /// What the scene draws: the parts in the default material, striated along their fibres
     /// if they have any, then the open meshes.
-    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> {
+    pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> + Clone {
         let parts = self.parts.iter().map(|part| Drawable {
             fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
             ..Drawable::from_triangles(&part.positions, &part.triangles, part.colour)

@@ -242,7 +242,7 @@ fn drawables<'a>(
     bones: usize,
     looks: &'a Looks,
     scale: Option<ScreenScale>,
-) -> impl Iterator<Item = Drawable<'a>> {
+) -> impl Iterator<Item = Drawable<'a>> + Clone {
     let first_surface = looks.muscles + bones;
     let surfaces = (surfaces.iter().enumerate())
         .map(move |(k, s)| (first_surface + k, s))
@@ -370,6 +370,9 @@ pub struct Session {
     /// Whether each frame's volumes are left to [`Session::measure_volumes`]
     /// ([`Session::set_volumes_later`]).
     volumes_later: bool,
+    /// Whether the framebuffer holds a preview of the current parameters, model and band, the
+    /// last frame drawn: an antialiased frame then refines it rather than drawing it again.
+    previewed: bool,
 }
 
 impl Session {
@@ -405,12 +408,14 @@ impl Session {
             anchors: Vec::new(),
             volumes: true,
             volumes_later: false,
+            previewed: false,
         }
     }
 
     /// Sizes the image, clamped to [`crate::MAX_DIMENSION`] on each side; the session draws
     /// all of it until [`Session::set_band`] gives it a band.
     pub fn resize(&mut self, width: u32, height: u32) {
+        self.previewed = false;
         self.renderer.resize(width, height);
         let fb = self.renderer.framebuffer();
         self.image = (fb.width(), fb.height());
@@ -463,6 +468,9 @@ impl Session {
         let (width, height) = self.image;
         let first = first.min(height - 1);
         let rows = rows.clamp(1, height - first);
+        if (first, rows) != self.band() {
+            self.previewed = false;
+        }
         self.renderer.resize(width, rows);
         if first != self.band.first {
             // Other rows of the image from now on: what changed is all of them.
@@ -483,6 +491,7 @@ impl Session {
 
     /// Whether lights are drawn as small markers (the page shows them so they can be dragged).
     pub fn set_light_markers(&mut self, shown: bool) {
+        self.previewed &= shown == self.light_markers;
         self.light_markers = shown;
         self.settings.show_lights = shown;
     }
@@ -525,6 +534,7 @@ impl Session {
     /// Makes `opened` (from the file or preset `name`) current if the camera can frame it and an
     /// animation of it can be built with the current parameters.
     fn show(&mut self, opened: Opened, name: &str) -> Result<ModelSummary, LoadError> {
+        self.previewed = false;
         let Opened {
             model, surfaces, ..
         } = &opened;
@@ -645,6 +655,8 @@ impl Session {
     /// parameters and pose stay.
     pub fn set_params(&mut self, params: ViewParams) -> Result<(), ParamError> {
         params.validate()?;
+        // Volumes measured or not, a pose draws the same.
+        self.previewed &= self.params.as_ref() == Some(&params);
         let looks = self.looks_for(Some(&params));
         let settings = params.animation_settings();
         let repose = match (&self.view.animation, &self.params) {
@@ -675,22 +687,25 @@ impl Session {
         Ok(())
     }
 
-    /// Renders the current frame at full quality.
+    /// Renders the current frame at full quality. Antialiased, right after a preview of the
+    /// same frame ([`Session::render_preview`]), it refines that preview
+    /// ([`Renderer::refine_rows`]), for the same pixels at a fraction of the cost.
     pub fn render(&mut self) {
+        let refine = std::mem::take(&mut self.previewed) && self.settings.antialias;
         let Some(params) = &self.params else { return };
         let bones = self.opened.model.bones.len();
-        self.renderer.render_rows(
-            drawables(
-                &self.view,
-                &self.opened.surfaces,
-                bones,
-                &self.looks,
-                screen_scale(params, self.image.1),
-            ),
-            &params.camera(),
-            &self.settings,
-            self.band,
+        let drawables = drawables(
+            &self.view,
+            &self.opened.surfaces,
+            bones,
+            &self.looks,
+            screen_scale(params, self.image.1),
         );
+        let camera = params.camera();
+        match refine {
+            true => (self.renderer).refine_rows(drawables, &camera, &self.settings, self.band),
+            false => (self.renderer).render_rows(drawables, &camera, &self.settings, self.band),
+        }
         self.place_anchors();
     }
 
@@ -700,6 +715,7 @@ impl Session {
         let antialias = std::mem::replace(&mut self.settings.antialias, false);
         self.render();
         self.settings.antialias = antialias;
+        self.previewed = self.params.is_some();
     }
 
     /// Clears ahead, up to `groups` groups of rows, what the next frame would otherwise clear

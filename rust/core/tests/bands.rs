@@ -176,6 +176,86 @@ fn sessions_in_bands_draw_the_whole_session_image() {
     assert_eq!(last.band(), (height - 1, 1));
 }
 
+/// An antialiased frame drawn right after its preview refines the preview: the image is the
+/// one drawn from scratch, whole or in bands. A change between the two (the camera, the band,
+/// the model) is drawn anew, never refined from the preview of what came before.
+#[test]
+fn a_still_after_its_preview_is_the_still_drawn_from_scratch() {
+    let (width, height) = (96, 70);
+    let params = |yaw: f32| ViewParams {
+        aa: true,
+        cam: [yaw, -0.3, 0.75, 0.0, 0.0, 0.0],
+        ..common::view_params(3, 3)
+    };
+    let session = |band: Option<(u32, u32)>| {
+        let mut s = Session::new(width, height);
+        s.use_preset("arm").expect("the arm opens");
+        s.set_params(params(0.35))
+            .expect("the parameters are valid");
+        if let Some((first, rows)) = band {
+            s.set_band(first, rows);
+        }
+        s
+    };
+    let image = |s: &Session| s.renderer().framebuffer().color().to_vec();
+    for band in [None, Some((0, 23)), Some((23, 24)), Some((47, 23))] {
+        let mut scratch = session(band);
+        scratch.render();
+        let mut refined = session(band);
+        refined.render_preview();
+        let preview = image(&refined);
+        refined.render();
+        if band.is_none() {
+            assert!(image(&refined) != preview, "the still is its preview");
+        }
+        assert!(
+            image(&refined) == image(&scratch),
+            "{band:?}: the refined still differs"
+        );
+        assert_eq!(
+            common::reached_parts(refined.renderer().framebuffer()),
+            common::reached_parts(scratch.renderer().framebuffer()),
+            "{band:?}: parts"
+        );
+        // Another view between the preview and the still.
+        let mut moved = session(band);
+        moved.render_preview();
+        moved
+            .set_params(params(0.5))
+            .expect("the parameters are valid");
+        moved.render();
+        let mut other = session(band);
+        other
+            .set_params(params(0.5))
+            .expect("the parameters are valid");
+        other.render();
+        assert!(
+            image(&moved) == image(&other),
+            "{band:?}: a still of a moved view"
+        );
+        // Another model, and back to the arm.
+        moved.render_preview();
+        moved.use_preset("fusiform").expect("the fusiform opens");
+        moved.use_preset("arm").expect("the arm opens");
+        moved.render();
+        assert!(
+            image(&moved) == image(&other),
+            "{band:?}: a still after a model change"
+        );
+    }
+    // Another band between them: the rows of the preview are not the still's.
+    let mut rebanded = session(Some((0, 23)));
+    rebanded.render_preview();
+    rebanded.set_band(23, 24);
+    rebanded.render();
+    let mut scratch = session(Some((23, 24)));
+    scratch.render();
+    assert!(
+        image(&rebanded) == image(&scratch),
+        "a still in a band moved since its preview"
+    );
+}
+
 /// The estimate of where a frame's work lies, which the page cuts its bands by: every band
 /// reports the whole image's, the same as one renderer drawing it whole; it counts every
 /// triangle once, and no row it calls empty has anything drawn in it.

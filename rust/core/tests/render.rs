@@ -596,19 +596,21 @@ fn averaged(large: &[u8], width: usize, height: usize) -> Vec<u8> {
     out
 }
 
-/// Multisampling decides coverage and depth at the samples supersampling would shade, so a
-/// flat-shaded antialiased frame (one colour a triangle) is the 2×2 average of the same frame
-/// drawn twice as large, to the rounding of the sRGB tables; with Phong shading, which is
-/// evaluated once a pixel instead of once a sample, it stays close.
+/// Multisampling decides coverage and depth at the samples supersampling would shade, so an
+/// antialiased frame stays close to the 2×2 average of the same frame drawn twice as large. It
+/// multisamples only where the preview shows an edge: where two facets of a flat-shaded surface
+/// meet within a pixel and differ by no more than `EDGE_LEVELS` (8), the pixel keeps the one at
+/// its centre. Phong shading is evaluated once a pixel instead of once a sample.
 #[test]
 fn multisampled_frames_resolve_what_supersampling_would() {
     let mesh = belly_mesh(4);
     let (width, height) = (160usize, 120usize);
     let mut small = Renderer::new(width as u32, height as u32);
     let mut large = Renderer::new(2 * width as u32, 2 * height as u32);
-    // Phong: a channel in a hundred is off by more than a level, at most by a sixteenth (at the
-    // highlight and the silhouette, where the light changes fastest within a pixel).
-    for (shading, tolerance, share) in [(Shading::Flat, 1, 0), (Shading::Phong, 16, 100)] {
+    // A channel in a hundred is off by more than a level: flat, by at most `EDGE_LEVELS`
+    // (between facets); Phong, by at most a sixteenth (at the highlight and the silhouette,
+    // where the light changes fastest within a pixel).
+    for (shading, tolerance, share) in [(Shading::Flat, 8, 100), (Shading::Phong, 16, 100)] {
         let multisampled = three_quarter_frame(&mut small, &mesh, shading, true);
         let supersampled = averaged(
             &three_quarter_frame(&mut large, &mesh, shading, false),

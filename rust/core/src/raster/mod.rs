@@ -16,6 +16,9 @@
 
 use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::{FreshRows, Rect, Span, SPAN_ROWS};
+#[cfg(test)]
+use crate::marks::EdgeMarks;
+use crate::marks::Marked;
 use crate::simd::{F32x4, I32x4, Mask4};
 
 /// A vertex after the perspective divide and viewport transform.
@@ -82,6 +85,9 @@ pub struct Target<'a> {
     /// The planes' rows not cleared yet, which [`Target::reach_rows`] clears before a drawable
     /// is drawn there.
     pub fresh: FreshRows<'a>,
+    /// For a multisampled target, the pixels drawn (see [`crate::marks`]): the samples of the others
+    /// are left as they were, and no triangle that touches none of them is set up.
+    pub marks: Option<Marked<'a>>,
 }
 
 /// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
@@ -360,12 +366,20 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
             x1: bounds.x1 | 1,
             y1: bounds.y1 | 1,
         };
+        let marks = target.marks.expect("a multisampled target has its marks");
+        let (px0, px1) = ((pixels.x0 / 2) as usize, (pixels.x1 / 2) as usize);
+        let mut rows = (pixels.y0 / 2) as usize..=(pixels.y1 / 2) as usize;
+        if !rows.any(|py| marks.any(py, px0, px1)) {
+            return 0;
+        }
         target.mark(pixels);
         let (edges, plane) = set_up(v, area, pixels, want_edge_distance);
-        return if fits_i32_lanes(v) {
+        // Boxes of a few pixels are walked whole in lanes; in larger ones, as those of a long
+        // bone's triangles are, mostly unmarked, only the marked pixels are visited.
+        return if fits_i32_lanes(v) && px1 - px0 < LANE_WALK_PIXELS {
             walk_pixel_lanes(target, pixels, edges, &plane, wire, &mut shade)
         } else {
-            walk_pixels(target, pixels, edges, &plane, wire, &mut shade)
+            walk_marked_pixels(target, pixels, edges, &plane, wire, &mut shade)
         };
     }
     target.mark(bounds);
@@ -651,162 +665,81 @@ fn walk<E: Edges, S: Shade>(
     written
 }
 
-/// Where the covered samples of one row of a triangle's box run: from the first covered one to
-/// the first after it that is not (exclusive), one run as the triangle is convex.
-#[inline(always)]
-fn run<E: Edges>(mut e: E, step_x: E, x0: usize, x1: usize) -> (usize, usize) {
-    let mut start = x0;
-    while start < x1 && !e.covers() {
-        e = e.step(step_x);
-        start += 1;
-    }
-    let mut end = start;
-    while end < x1 && e.covers() {
-        e = e.step(step_x);
-        end += 1;
-    }
-    (start, end)
-}
+/// Pixels across a multisampled triangle's box up to which it is walked whole in lanes rather
+/// than marked pixel by marked pixel ([`walk_marked_pixels`]).
+const LANE_WALK_PIXELS: usize = 8;
 
-/// `e` stepped `n` times by `by`.
+/// Walks the marked pixels of a multisampled triangle's box: the edge values at each are
+/// computed from those at the box's row start, exactly, its covered samples depth-tested and
+/// written with the values [`walk`] would give them, and the pixel shaded once, at the first
+/// sample that passed, for all of them ([`Shade::pixel`]). `bounds` starts and ends on whole
+/// pixels.
 #[inline(always)]
-fn advance<E: Edges>(mut e: E, by: E, n: usize) -> E {
-    for _ in 0..n {
-        e = e.step(by);
-    }
-    e
-}
-
-/// Walks a multisampled triangle's box pixel by pixel: each covered sample is depth-tested and
-/// written with the values [`walk`] would give it, and each pixel with a sample that passed is
-/// shaded once, at the first such sample, for all of them ([`Shade::pixel`]). `bounds` starts and
-/// ends on whole pixels.
-#[inline(always)]
-fn walk_pixels<E: Edges, S: Shade>(
+fn walk_marked_pixels<S: Shade>(
     target: &mut Target,
     bounds: Rect,
-    edges: EdgeSteps<E>,
+    edges: EdgeSteps<[i64; 3]>,
     plane: &Plane,
     want_edge_distance: bool,
     shade: &mut S,
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
+    let marks = target.marks.expect("a multisampled target has its marks");
     // Four samples a pixel, a pixel row's samples in one row of the planes.
     let row_len = target.width as usize * 2;
     let part = target.part;
     let mut written = 0;
-    let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
     let EdgeSteps {
         top_left: mut row,
         step_x,
         step_y,
     } = edges;
-    let step_2x = step_x.step(step_x);
+    let step_2y = step_y.step(step_y);
     let mut y = y0 as usize;
     while y < y1 as usize {
-        let below = row.step(step_y);
-        let (a, b) = (run(row, step_x, x0u, x1u), run(below, step_x, x0u, x1u));
-        let first = a.0.min(b.0) & !1;
-        let last = a.1.max(b.1);
-        if first < last {
-            let mut top = advance(row, step_x, first - x0u);
-            let base = y / 2 * row_len;
-            let (depth, parts) = (
-                &mut target.depth[base..base + row_len],
-                &mut target.parts[base..base + row_len],
-            );
-            // Pixels whose four samples lie in both rows' runs are covered whole: there the
-            // coverage tests are left out and the depths tested in lanes.
-            let inner = (a.0.max(b.0) + 1) & !1;
-            let inner_end = a.1.min(b.1) & !1;
-            let mut px = first;
-            while px < last {
-                if px == inner && inner < inner_end {
-                    let (at_end, passed) = walk_covered_pixels(
-                        (depth, parts, part),
-                        (top, step_x, step_y, step_2x),
-                        (px, inner_end, y, base),
-                        plane,
-                        want_edge_distance,
-                        (&mut *shade, &mut *target.color),
-                    );
-                    (top, written) = (at_end, written + passed);
-                    px = inner_end;
+        let base = y / 2 * row_len;
+        let (depth, parts) = (
+            &mut target.depth[base..base + row_len],
+            &mut target.parts[base..base + row_len],
+        );
+        for p in marks.columns(y / 2, x0 as usize / 2, x1 as usize / 2) {
+            let px = p * 2;
+            let dx = (px - x0 as usize) as i64;
+            let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
+            let bottom = top.step(step_y);
+            let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
+            let at = px * 2;
+            let mut mask = 0u8;
+            let mut shading: Option<Fragment> = None;
+            for (k, e) in samples.iter().enumerate() {
+                if !e.covers() {
                     continue;
                 }
-                let bottom = top.step(step_y);
-                let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
-                let at = px * 2;
-                let mut mask = 0u8;
-                let mut shading: Option<Fragment> = None;
-                for (k, e) in samples.iter().enumerate() {
-                    if !e.covers() {
-                        continue;
-                    }
-                    let f = e.floats();
-                    let w1 = f[1] * plane.inv_area;
-                    let w2 = f[2] * plane.inv_area;
-                    let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
-                    if z > depth[at + k] {
-                        continue;
-                    }
-                    depth[at + k] = z;
-                    parts[at + k] = part;
-                    mask |= 1 << k;
-                    written += 1;
-                    if shading.is_none() {
-                        let at = (px as u32, y as u32, k);
-                        shading = Some(plane.pixel_fragment(at, (w1, w2), f, want_edge_distance));
-                    }
+                let f = e.floats();
+                let w1 = f[1] * plane.inv_area;
+                let w2 = f[2] * plane.inv_area;
+                let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
+                if z > depth[at + k] {
+                    continue;
                 }
-                if let Some(f) = shading {
-                    shade.pixel(&f, base + at, mask, target.color);
+                depth[at + k] = z;
+                parts[at + k] = part;
+                mask |= 1 << k;
+                written += 1;
+                if shading.is_none() {
+                    let at = (px as u32, y as u32, k);
+                    shading = Some(plane.pixel_fragment(at, (w1, w2), f, want_edge_distance));
                 }
-                top = top.step(step_2x);
-                px += 2;
+            }
+            if let Some(f) = shading {
+                shade.pixel(&f, base + at, mask, target.color);
             }
         }
         shade.row_done(target.color);
-        row = below.step(step_y);
+        row = row.step(step_2y);
         y += 2;
     }
     written
-}
-
-/// The part of [`walk_pixels`] where every sample of pixels `px` to `end` (sample columns,
-/// even) of the pixel row at sample row `y` is covered: each pixel's four depths are
-/// interpolated and tested in lanes, with the same operations as one sample at a time (and as
-/// [`walk_pixel_lanes`]), and the pixel is shaded at the first that passed. Returns the edge
-/// values at `end` on the row's top samples and how many samples passed.
-#[inline(always)]
-fn walk_covered_pixels<E: Edges, S: Shade>(
-    (depth, parts, part): (&mut [f32], &mut [u16], u16),
-    (mut top, step_x, step_y, step_2x): (E, E, E, E),
-    (mut px, end, y, base): (usize, usize, usize, usize),
-    plane: &Plane,
-    want_edge_distance: bool,
-    (shade, color): (&mut S, &mut [u8]),
-) -> (E, u32) {
-    let mut written = 0;
-    let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
-    while px < end {
-        let bottom = top.step(step_y);
-        let f = [top, top.step(step_x), bottom, bottom.step(step_x)].map(|e| e.floats());
-        let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
-        let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
-        let z = z0 + w1 * dz1 + w2 * dz2;
-        written += depth_test_pixel(
-            (&mut *depth, &mut *parts, part),
-            (z, w1, w2, 0b1111),
-            |k| f[k],
-            (px, y, base),
-            (plane, want_edge_distance),
-            (&mut *shade, &mut *color),
-        );
-        top = top.step(step_2x);
-        px += 2;
-    }
-    (top, written)
 }
 
 /// One edge's values at a pixel's four samples ([`PIXEL_SAMPLES`]), in the lanes of a vector.
@@ -816,10 +749,11 @@ fn pixel_lanes(at: i64, step_x: i64, step_y: i64) -> I32x4 {
     I32x4::from_array([at, at + sx, at + sy, at + sx + sy])
 }
 
-/// [`walk_pixels`] for a triangle that [`fits_i32_lanes`], a pixel's four samples in the lanes
-/// of a vector: each edge's values at the four step together, their signs give the pixel's
-/// coverage at once, and the four depths are interpolated and tested together, lane by lane
-/// with the operations [`walk`] does one sample at a time, so the samples get the same values.
+/// [`walk_marked_pixels`] for a triangle that [`fits_i32_lanes`] with a box of a few pixels,
+/// walked whole, a pixel's four samples in the lanes of a vector: each edge's values at the four
+/// step together, their signs give the pixel's coverage at once, and the four depths are
+/// interpolated and tested together, lane by lane with the operations [`walk`] does one sample at
+/// a time, so the samples get the same values. Unmarked pixels are stepped over.
 #[inline(always)]
 fn walk_pixel_lanes<S: Shade>(
     target: &mut Target,
@@ -842,6 +776,7 @@ fn walk_pixel_lanes<S: Shade>(
     let pixel_x = step_x.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
     let pixel_y = step_y.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
     let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
+    let marks = target.marks.expect("a multisampled target has its marks");
     let mut y = y0 as usize;
     while y < y1 as usize {
         let base = y / 2 * row_len;
@@ -853,7 +788,7 @@ fn walk_pixel_lanes<S: Shade>(
         let mut px = x0 as usize;
         while px < x1 as usize {
             let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
-            if outside != 0b1111 {
+            if outside != 0b1111 && marks.has(px / 2, y / 2) {
                 let covered = !outside & 0b1111;
                 let w1 = e[1].to_f32() * inv_area;
                 let w2 = e[2].to_f32() * inv_area;
@@ -922,6 +857,7 @@ mod tests {
             rows: &mut [],
             multisample: false,
             fresh: FreshRows::none(),
+            marks: None,
         };
         let (edges, plane) = set_up(v, area, bounds, true);
         let mut out = Vec::new();
@@ -1008,6 +944,16 @@ mod tests {
         size: u32,
         lanes_walk: bool,
     ) -> (Vec<u32>, Vec<u16>, Vec<[u32; 6]>) {
+        pixel_walk_marked(v, size, lanes_walk, &EdgeMarks::all(size, size))
+    }
+
+    /// [`pixel_walk`] of the pixels `marks` names.
+    fn pixel_walk_marked(
+        v: &[ScreenVertex; 3],
+        size: u32,
+        lanes_walk: bool,
+        marks: &EdgeMarks,
+    ) -> (Vec<u32>, Vec<u16>, Vec<[u32; 6]>) {
         let samples = (size * size * 4) as usize;
         let mut color = vec![0u8; samples * 4];
         let mut depth = vec![f32::INFINITY; samples];
@@ -1022,6 +968,7 @@ mod tests {
             rows: &mut [],
             multisample: true,
             fresh: FreshRows::none(),
+            marks: Some(marks.view()),
         };
         let mut out = Vec::new();
         if let Some(b) = sample_bounds(v, 2 * size, 2 * size) {
@@ -1040,7 +987,7 @@ mod tests {
             if lanes_walk {
                 walk_pixel_lanes(&mut target, pixels, edges, &plane, true, &mut record);
             } else {
-                walk_pixels(&mut target, pixels, edges, &plane, true, &mut record);
+                walk_marked_pixels(&mut target, pixels, edges, &plane, true, &mut record);
             }
         }
         (depth.iter().map(|d| d.to_bits()).collect(), parts, out)
@@ -1061,8 +1008,54 @@ mod tests {
         assert!(shaded > 10_000, "only {shaded} samples coloured");
     }
 
-    /// The pixel walk of a triangle too large for the lanes (the i64 edges, their covered
-    /// pixels tested in lanes) leaves what testing each sample alone does: every sample the
+    /// Both pixel walks with only some pixels marked leave in the marked pixels exactly what
+    /// they leave with every pixel marked, and nothing elsewhere.
+    #[test]
+    fn pixel_walks_of_marked_pixels_draw_those_alone_and_as_when_all_are_marked() {
+        let size = 48;
+        let mut marks = EdgeMarks::default();
+        marks.reset(size, size);
+        for y in 0..size as usize {
+            for x in 0..size as usize {
+                if (x * 7 + y * 13) % 5 < 2 {
+                    marks.set(x, y);
+                }
+            }
+        }
+        let view = marks.view();
+        let marked = |i: usize| view.has(i / 4 % size as usize, i / 4 / size as usize);
+        let mut shaded = 0;
+        for v in lane_sized_triangles(0x2545_f491_4f6c_dd1d, 600, 2 * size as i32, 96) {
+            for lanes in [true, false] {
+                let all = pixel_walk(&v, size, lanes);
+                let some = pixel_walk_marked(&v, size, lanes, &marks);
+                for (i, (a, b)) in all.0.iter().zip(&some.0).enumerate() {
+                    let want = if marked(i) {
+                        *a
+                    } else {
+                        f32::INFINITY.to_bits()
+                    };
+                    assert_eq!(*b, want, "depth of sample {i} of {v:?}, lanes {lanes}");
+                }
+                for (i, (a, b)) in all.1.iter().zip(&some.1).enumerate() {
+                    let want = if marked(i) { *a } else { NO_PART };
+                    assert_eq!(*b, want, "part of sample {i} of {v:?}, lanes {lanes}");
+                }
+                let at_marks: Vec<_> = all
+                    .2
+                    .iter()
+                    .filter(|f| view.has(f[0] as usize / 2, f[1] as usize / 2))
+                    .copied()
+                    .collect();
+                assert_eq!(some.2, at_marks, "pixels shaded for {v:?}, lanes {lanes}");
+                shaded += some.2.len();
+            }
+        }
+        assert!(shaded > 2_000, "only {shaded} samples coloured");
+    }
+
+    /// The pixel walk of a triangle too large for the lanes (the i64 edges, each marked pixel's
+    /// edge values computed from its row's) leaves what testing each sample alone does: every sample the
     /// sample walk covers holds the depth and part it gives, and each pixel is shaded once, at
     /// the fragment of its first covered sample, for each of its covered samples.
     #[test]
@@ -1163,6 +1156,7 @@ mod tests {
             rows: &mut [],
             multisample: false,
             fresh: FreshRows::none(),
+            marks: None,
         };
         for t in triangles {
             fill_triangle(&mut target, t, false, |f: &Fragment| {
@@ -1207,6 +1201,7 @@ mod tests {
             rows: &mut [],
             multisample: false,
             fresh: FreshRows::none(),
+            marks: None,
         };
         assert_eq!(
             fill_triangle(&mut target, &[a, b, c], false, |_: &Fragment| [1; 4]),
@@ -1256,6 +1251,7 @@ mod tests {
             rows: &mut [],
             multisample: false,
             fresh: FreshRows::none(),
+            marks: None,
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {
             let (b1, b2) = frag.perspective(&sv);

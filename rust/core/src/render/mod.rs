@@ -29,6 +29,7 @@ use crate::camera::Camera;
 use crate::clip::Clipper;
 use crate::framebuffer::{span_count, Framebuffer, Rect, Span, SrgbTables, NO_PART};
 use crate::limits::MAX_DIMENSION;
+use crate::marks::EdgeMarks;
 use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
@@ -175,6 +176,8 @@ struct Scratch {
     /// The triangles of the last frame in each row of the whole image (see
     /// [`Renderer::row_triangles`]).
     row_triangles: Vec<f32>,
+    /// The pixels an antialiased frame multisamples.
+    marks: EdgeMarks,
 }
 
 impl Scratch {
@@ -282,12 +285,11 @@ impl Renderer {
     }
 
     /// Draws `drawables` in order, seen by `camera`, into the framebuffer.
-    pub fn render<'a>(
-        &mut self,
-        drawables: impl IntoIterator<Item = Drawable<'a>>,
-        camera: &Camera,
-        settings: &RenderSettings,
-    ) {
+    pub fn render<'a, D>(&mut self, drawables: D, camera: &Camera, settings: &RenderSettings)
+    where
+        D: IntoIterator<Item = Drawable<'a>>,
+        D::IntoIter: Clone,
+    {
         let rows = Rows {
             first: 0,
             of: self.framebuffer.height(),
@@ -297,13 +299,68 @@ impl Renderer {
 
     /// Draws `drawables` as [`Renderer::render`] does, into a framebuffer that holds the rows
     /// `rows` of a taller image: several renderers, each with a band, draw the image together,
-    /// and each band's pixels are those of the same rows drawn whole.
-    pub fn render_rows<'a>(
+    /// and each band's pixels are those of the same rows drawn whole. A band draws a row more
+    /// above and below its own where the image has them (its framebuffer's margins, never
+    /// shown), so that it finds the edges of its first and last rows as the whole image does.
+    ///
+    /// An antialiased frame is drawn in two passes: the frame a sample a pixel, as a preview,
+    /// then the pixels where the preview shows an edge multisampled over it
+    /// ([`Renderer::refine_rows`]).
+    pub fn render_rows<'a, D>(
+        &mut self,
+        drawables: D,
+        camera: &Camera,
+        settings: &RenderSettings,
+        rows: Rows,
+    ) where
+        D: IntoIterator<Item = Drawable<'a>>,
+        D::IntoIter: Clone,
+    {
+        let drawables = drawables.into_iter();
+        let shown = self.framebuffer.height();
+        self.framebuffer.set_margins(
+            u32::from(rows.first > 0),
+            u32::from(rows.first + shown < rows.of),
+        );
+        if settings.antialias {
+            self.pass(drawables.clone(), camera, settings, rows, false);
+            self.refine_rows(drawables, camera, settings, rows);
+        } else {
+            self.pass(drawables, camera, settings, rows, false);
+        }
+    }
+
+    /// Antialiases the frame in the framebuffer, which must be the last one drawn and the
+    /// preview (`settings` without antialiasing) of the same `drawables`, `camera`, `settings`
+    /// and `rows`: marks the pixels where it shows an edge ([`EdgeMarks`]), multisamples those
+    /// alone and resolves them over it. After a drag, the preview of its last view is already
+    /// drawn, and the still costs this only.
+    pub fn refine_rows<'a>(
         &mut self,
         drawables: impl IntoIterator<Item = Drawable<'a>>,
         camera: &Camera,
         settings: &RenderSettings,
         rows: Rows,
+    ) {
+        let fb = &self.framebuffer;
+        let (width, height) = (fb.width(), fb.planes_height());
+        let columns = |y: usize| fb.drawn_columns(y);
+        let planes = (fb.planes_color(), fb.planes_parts());
+        self.scratch
+            .marks
+            .mark_edges(planes, (width, height), columns);
+        self.pass(drawables, camera, settings, rows, true);
+    }
+
+    /// Draws one pass of a frame into the framebuffer, or with `multisample` into the sample
+    /// planes, the marked pixels alone, and resolves them over the framebuffer.
+    fn pass<'a>(
+        &mut self,
+        drawables: impl IntoIterator<Item = Drawable<'a>>,
+        camera: &Camera,
+        settings: &RenderSettings,
+        rows: Rows,
+        multisample: bool,
     ) {
         let Renderer {
             framebuffer,
@@ -313,35 +370,35 @@ impl Renderer {
             stats,
         } = self;
         *stats = RenderStats::default();
-        let factor = if settings.antialias {
-            AA_SAMPLES_PER_AXIS
-        } else {
-            1
-        };
+        let factor = if multisample { AA_SAMPLES_PER_AXIS } else { 1 };
         // The target's size in samples.
-        let (width, height) = (framebuffer.width() * factor, framebuffer.height() * factor);
-        if settings.antialias {
+        let pixel_rows = framebuffer.planes_height();
+        // The planes' first row, a margin's above the band's.
+        let planes_rows = Rows {
+            first: rows.first - framebuffer.margins().0,
+            of: rows.of,
+        };
+        let (width, height) = (framebuffer.width() * factor, pixel_rows * factor);
+        if multisample {
             // A pixel's four samples side by side: a row of the planes is a row of pixels.
             let samples_per_pixel = AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS;
-            samples.resize(
-                framebuffer.width() * samples_per_pixel,
-                framebuffer.height(),
-            );
+            samples.resize(framebuffer.width() * samples_per_pixel, pixel_rows);
         }
-        let target_fb = if settings.antialias {
+        let target_fb = if multisample {
             &mut *samples
         } else {
             &mut *framebuffer
         };
         target_fb.clear(settings.background);
 
-        let frame = frame_constants(camera, settings, width, rows, factor);
+        let frame = frame_constants(camera, settings, width, planes_rows, factor);
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
         scratch.clipped.reserve(CLIPPED_ROOM);
         // Out of the scratch while the target holds it (its buffer is kept).
         let mut drawn = std::mem::take(&mut scratch.drawn);
+        let marks = std::mem::take(&mut scratch.marks);
         drawn.clear();
         drawn.resize(span_count(height / factor), Span::EMPTY);
         scratch.row_triangles.clear();
@@ -355,8 +412,9 @@ impl Renderer {
             parts,
             part: NO_PART,
             rows: &mut drawn,
-            multisample: settings.antialias,
+            multisample,
             fresh,
+            marks: multisample.then(|| marks.view()),
         };
         for d in drawables {
             target.part = d.part;
@@ -373,14 +431,15 @@ impl Renderer {
         if settings.show_lights {
             overlay::draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
-        if settings.antialias {
+        if multisample {
             let per_pixel = (AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS) as i32;
             samples.mark_rows(&drawn, per_pixel);
-            framebuffer.resolve_from(samples, tables, settings.background, &drawn);
+            framebuffer.resolve_marked(samples, tables, &drawn, marks.view());
         } else {
             framebuffer.mark_rows(&drawn, 1);
         }
         scratch.drawn = drawn;
+        scratch.marks = marks;
     }
 }
 

@@ -1,0 +1,244 @@
+//! The pixels an antialiased frame multisamples: those where its preview shows an edge.
+//!
+//! Inside a surface, a pixel multisampled with one shade a triangle differs from the preview's
+//! pixel only by where in the pixel it was shaded; only where coverage changes within the pixel,
+//! at a part's silhouette or where one part meets another, do its samples tell another story.
+//! Those pixels border a pixel of another part (or of none) or of a clearly other colour in the
+//! preview. So an antialiased frame draws its preview, marks each pixel that differs from one of
+//! its four neighbours, and both of them ([`EdgeMarks::mark_edges`]), multisamples the marked
+//! pixels alone and resolves them over the preview: about a fifth of the arm's covered pixels.
+//!
+//! A straight edge between two surfaces crosses a pixel's square only within half a diagonal of
+//! its centre, so one of its four neighbours' centres lies across it; the pixels whose samples
+//! it divides are marked. What no pixel centre sees is missed: a part thinner than a pixel that
+//! falls between the centres is not drawn, where multisampling everywhere would show it faintly.
+
+use std::ops::Range;
+
+/// Colour channels (sRGB levels) by which two pixels of the same part must differ for the edge
+/// between them to be multisampled: a part's shading changes by a level or two from pixel to
+/// pixel, a fold of a surface over itself by many more.
+pub const EDGE_LEVELS: u8 = 8;
+
+/// A bit for each pixel of a frame: whether it is multisampled.
+#[derive(Clone, Debug, Default)]
+pub struct EdgeMarks {
+    bits: Vec<u64>,
+    /// u64 words a row of pixels.
+    words: usize,
+    height: usize,
+}
+
+impl EdgeMarks {
+    /// Every pixel of a `width` × `height` frame marked: multisampling everywhere, as the
+    /// tests compare with.
+    #[cfg(test)]
+    pub fn all(width: u32, height: u32) -> EdgeMarks {
+        let mut marks = EdgeMarks::default();
+        marks.reset(width, height);
+        for y in 0..height as usize {
+            for x in 0..width as usize {
+                marks.set(x, y);
+            }
+        }
+        marks
+    }
+
+    /// No pixel marked, for a frame of `width` × `height` pixels; allocates only when the
+    /// frame is larger than any before.
+    pub(crate) fn reset(&mut self, width: u32, height: u32) {
+        self.words = (width as usize).div_ceil(64);
+        self.height = height as usize;
+        self.bits.clear();
+        self.bits.resize(self.words * self.height, 0);
+    }
+
+    #[inline]
+    pub(crate) fn set(&mut self, x: usize, y: usize) {
+        self.bits[y * self.words + x / 64] |= 1 << (x % 64);
+    }
+
+    /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing: each
+    /// pair of side-by-side or stacked pixels of different parts, or of the same part with a
+    /// colour channel more than [`EDGE_LEVELS`] apart. `columns(y)` says which columns of row
+    /// `y` may hold something drawn (beyond them the frame is all background); a pixel beside
+    /// them is looked at too.
+    pub fn mark_edges(
+        &mut self,
+        (color, parts): (&[u8], &[u16]),
+        (width, height): (u32, u32),
+        columns: impl Fn(usize) -> Range<usize>,
+    ) {
+        self.reset(width, height);
+        let (w, h) = (width as usize, height as usize);
+        let colour =
+            |p: usize| u32::from_le_bytes([color[p * 4], color[p * 4 + 1], color[p * 4 + 2], 0]);
+        let differs = |p: usize, q: usize| {
+            if parts[p] != parts[q] {
+                return true;
+            }
+            let (a, b) = (colour(p), colour(q));
+            a != b
+                && (0..3)
+                    .any(|k| ((a >> (8 * k)) as u8).abs_diff((b >> (8 * k)) as u8) > EDGE_LEVELS)
+        };
+        for y in 0..h {
+            // This row's columns and those of the row below, for the pairs stacked across them.
+            let (here, below) = (columns(y), if y + 1 < h { columns(y + 1) } else { 0..0 });
+            let from = here.start.min(below.start).saturating_sub(1);
+            let to = (here.end.max(below.end) + 1).min(w);
+            if here.is_empty() && below.is_empty() {
+                continue;
+            }
+            for x in from..to {
+                let p = y * w + x;
+                if x + 1 < w && differs(p, p + 1) {
+                    self.set(x, y);
+                    self.set(x + 1, y);
+                }
+                if y + 1 < h && differs(p, p + w) {
+                    self.set(x, y);
+                    self.set(x, y + 1);
+                }
+            }
+        }
+    }
+
+    /// How many pixels are marked.
+    #[cfg(test)]
+    pub fn count(&self) -> usize {
+        self.bits.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// The marks for the rasterizer to read.
+    pub fn view(&self) -> Marked<'_> {
+        Marked {
+            bits: &self.bits,
+            words: self.words,
+        }
+    }
+}
+
+/// A frame's [`EdgeMarks`] as the rasterizer reads them.
+#[derive(Clone, Copy, Debug)]
+pub struct Marked<'a> {
+    bits: &'a [u64],
+    words: usize,
+}
+
+impl Marked<'_> {
+    /// Whether pixel (`x`, `y`) is marked.
+    #[inline(always)]
+    pub fn has(&self, x: usize, y: usize) -> bool {
+        self.bits[y * self.words + x / 64] & (1 << (x % 64)) != 0
+    }
+
+    /// Whether any pixel of row `y` from column `x0` to `x1` (inclusive) is marked.
+    #[inline(always)]
+    pub fn any(&self, y: usize, x0: usize, x1: usize) -> bool {
+        let row = &self.bits[y * self.words..(y + 1) * self.words];
+        let (first, last) = (x0 / 64, x1 / 64);
+        let low = !0u64 << (x0 % 64);
+        let high = !0u64 >> (63 - x1 % 64);
+        if first == last {
+            return row[first] & low & high != 0;
+        }
+        row[first] & low != 0
+            || row[first + 1..last].iter().any(|&w| w != 0)
+            || row[last] & high != 0
+    }
+
+    /// The marked columns of row `y` from `x0` to `x1` (inclusive), left to right.
+    #[inline(always)]
+    pub fn columns(&self, y: usize, x0: usize, x1: usize) -> MarkedColumns<'_> {
+        let row = &self.bits[y * self.words..(y + 1) * self.words];
+        let first = x0 / 64;
+        MarkedColumns {
+            row,
+            word: first,
+            bits: row.get(first).map_or(0, |w| w & (!0u64 << (x0 % 64))),
+            end: x1 + 1,
+        }
+    }
+}
+
+/// The marked columns of part of a row ([`Marked::columns`]).
+pub struct MarkedColumns<'a> {
+    row: &'a [u64],
+    word: usize,
+    /// The bits of `word` not yet given.
+    bits: u64,
+    /// The first column past the range.
+    end: usize,
+}
+
+impl Iterator for MarkedColumns<'_> {
+    type Item = usize;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<usize> {
+        while self.bits == 0 {
+            self.word += 1;
+            if self.word * 64 >= self.end || self.word >= self.row.len() {
+                return None;
+            }
+            self.bits = self.row[self.word];
+        }
+        let x = self.word * 64 + self.bits.trailing_zeros() as usize;
+        self.bits &= self.bits - 1;
+        (x < self.end).then_some(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn columns_and_any_read_the_bits_between_their_bounds() {
+        let mut marks = EdgeMarks::default();
+        marks.reset(200, 2);
+        for x in [0, 5, 63, 64, 65, 130, 199] {
+            marks.set(x, 1);
+        }
+        let view = marks.view();
+        let got: Vec<usize> = view.columns(1, 5, 130).collect();
+        assert_eq!(got, vec![5, 63, 64, 65, 130]);
+        assert_eq!(view.columns(1, 6, 62).count(), 0);
+        assert_eq!(view.columns(1, 131, 199).collect::<Vec<_>>(), vec![199]);
+        assert_eq!(view.columns(0, 0, 199).count(), 0);
+        for (x0, x1) in [(0, 199), (1, 4), (6, 62), (66, 129), (64, 64), (131, 198)] {
+            let expected = (x0..=x1).any(|x| view.has(x, 1));
+            assert_eq!(view.any(1, x0, x1), expected, "{x0}..={x1}");
+        }
+    }
+
+    #[test]
+    fn both_pixels_of_an_edge_are_marked_and_smooth_shading_is_not() {
+        // A 6×4 frame: part 0 in columns 0 to 2 with a gentle ramp of colour, part 1 beyond,
+        // and column 0 of rows 2 and 3 much brighter than its neighbours.
+        let (w, h) = (6usize, 4usize);
+        let mut color = vec![0u8; w * h * 4];
+        let mut parts = vec![0u16; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                let p = y * w + x;
+                parts[p] = if x < 3 { 0 } else { 1 };
+                let level = 100 + x as u8 * 2 + if x == 0 && y >= 2 { 40 } else { 0 };
+                color[p * 4..p * 4 + 4].copy_from_slice(&[level, level, level, 255]);
+            }
+        }
+        let mut marks = EdgeMarks::default();
+        marks.mark_edges((&color, &parts), (w as u32, h as u32), |_| 0..w);
+        let view = marks.view();
+        let marked: Vec<(usize, usize)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| view.has(x, y))
+            .collect();
+        let mut expected: Vec<(usize, usize)> = (0..h).flat_map(|y| [(2, y), (3, y)]).collect();
+        expected.extend([(0, 1), (0, 2), (1, 2), (0, 3), (1, 3)]);
+        expected.sort_by_key(|&(x, y)| (y, x));
+        assert_eq!(marked, expected);
+        assert_eq!(marks.count(), expected.len());
+    }
+}
