@@ -243,6 +243,26 @@ describe('BandWorkers', () => {
     channels.forEach((c) => (c.port1.close(), c.port2.close()));
   });
 
+  it('draws a full frame right after a preview in the preview\'s bands, however that preview balanced them', async () => {
+    const channels = [new MessageChannel()];
+    channels.forEach((c) => fakeBandWorker(c.port2, []));
+    const bands = startBands(channels);
+    bands.begin();
+    await expect.poll(() => bands.count).toBe(2);
+    const frame = async (preview: boolean, ownMs: number): Promise<[number, number]> => {
+      const { own, others } = bands.request(preview, 90, () => false);
+      bands.balance(ownMs, await Promise.all(others));
+      return own;
+    };
+    // Previews, the first warming up; the second's top band takes three times the other's.
+    expect(await frame(true, 3)).toEqual([0, 45]);
+    expect(await frame(true, 3)).toEqual([0, 45]);
+    // The still refines that preview in its bands; the frame after it takes the balanced cut.
+    expect(await frame(false, 3), 'the still after the preview').toEqual([0, 45]);
+    expect((await frame(true, 1))[1], 'the next preview').toBeLessThan(45);
+    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+  });
+
   it('asks a band worker for all its band unless it drew those same rows of the frame on the canvas', async () => {
     const asked: Extract<ToBand, { op: 'draw' }>[][] = [[], []];
     const channels = [new MessageChannel(), new MessageChannel()];

@@ -245,6 +245,12 @@ export class BandWorkers {
    * whole band, about 5 ms a band at 1856×1520 on the 2-core machine, more than it saved.
    */
   #bands: [number, number][] = [];
+  /**
+   * The bands the last frame was drawn in. A full frame right after a preview is drawn in the
+   * preview's bands, balanced or not: each worker then refines the preview it drew (its edges
+   * multisampled over it), which costs a fraction of drawing its band anew.
+   */
+  #drawn: [number, number][] = [];
   /** What each row has cost to draw, learnt from frames of both kinds. */
   #costs = new RowCosts(0);
   /**
@@ -299,15 +305,18 @@ export class BandWorkers {
   request(preview: boolean, height: number, onCanvas: OnCanvas): { own: [number, number]; others: Promise<BandPixels>[] } {
     const ready = this.#workers.filter((w) => w.draws);
     const count = Math.min(ready.length + 1, height);
+    const refining = !preview && this.#kind === 'preview';
     this.#kind = preview ? 'preview' : 'full';
-    const planned = this.#bands;
+    const planned = refining ? this.#drawn : this.#bands;
     const fits = planned.length === count && planned.reduce((sum, [, rows]) => sum + rows, 0) === height;
     if (this.#costs.height !== height) {
       this.#costs = new RowCosts(height);
       this.#warm = { preview: false, full: false };
     }
     const bands = fits ? planned : splitRows(height, count);
-    this.#bands = bands;
+    // The plan stands for the frame after a refined one.
+    if (!refining || !fits) this.#bands = bands;
+    this.#drawn = bands;
     const own = bands[0]!;
     this.#last = bands.slice(1).map(([first, rows], i) => [first, rows, ready[i]!]);
     return { own, others: this.#last.map(([first, rows, w]) => w.draw(preview, first, rows, !onCanvas(w.index, first, rows))) };
@@ -325,7 +334,7 @@ export class BandWorkers {
    * went.
    */
   balance(own: number, landed: readonly BandPixels[], work?: ArrayLike<number>): void {
-    const bands = this.#bands;
+    const bands = this.#drawn;
     if (landed.length + 1 !== bands.length) return;
     if (!this.#warm[this.#kind]) {
       this.#warm[this.#kind] = true;

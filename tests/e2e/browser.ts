@@ -19,7 +19,9 @@ export async function launch(): Promise<Browser> {
   return launchChromium([NO_NETWORK]);
 }
 
-// The page marks on its body what it has drawn: `data-frames` counts full-quality frames,
+// The page marks on its body what it has drawn: `data-frames` counts full-quality frames (and
+// `data-refined` those drawn right after a preview of the same state, which refine it;
+// `data-previews` counts previews),
 // `data-models` is the serial of the model the last of them showed (each model opened gets the
 // next), and `data-draw-pending` is present while a full-quality frame of the latest state is
 // still to come; `data-drawing` while a frame of any kind is being drawn; `data-pick-pending`

@@ -259,6 +259,63 @@ describe('drawing with several workers', () => {
     await page.context().close();
   });
 
+  it('refines the previews of a drag and of a key press into the stills a page opened on its link draws whole', async () => {
+    // A retina canvas with antialiasing, two workers: the still is slow enough to preview while
+    // the view moves, and each worker refines the preview of its band (its edges multisampled
+    // over it, the rows beside its band drawn for their edges), in the preview's bands.
+    const query = '?v=1&preset=arm&aa=1&workers=2';
+    const retina = { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 };
+    const travelled = await openApp(browser, inject('baseUrl'), query, retina);
+    const page = travelled.page;
+    for (let i = 0; !/ · 2 workers · /.test((await page.locator('#stats').textContent()) ?? ''); i++) {
+      await redrawAfter(page, () => page.locator('#scrub').fill(String(12 + (i % 2))));
+    }
+    // The page's clock moves on only as the test ticks it, a frame at a time, so that each
+    // preview is drawn before the input that it shows is let go.
+    await page.clock.install();
+    await page.clock.pauseAt(Date.now() + 1000);
+    const marks = () => page.evaluate(() => ({ ...document.body.dataset }));
+    const tick = async () => {
+      await page.clock.runFor(16);
+      await page.waitForFunction(() => !('drawing' in document.body.dataset), undefined, { timeout: 30_000, polling: 20 });
+    };
+    const still = async (frames: number) => {
+      for (let ticks = 0; ticks < 20; ticks++) {
+        await tick();
+        const body = await marks();
+        if (Number(body.frames) > frames && !('drawPending' in body)) return;
+      }
+      throw new Error('no still came');
+    };
+    const box = (await page.locator('#view').boundingBox())!;
+    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+    let frames = Number((await marks()).frames);
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let i = 1; i <= 3; i++) {
+      await page.mouse.move(x + 20 * i, y + 5 * i);
+      await tick();
+    }
+    await page.mouse.up();
+    await still(frames);
+    frames = Number((await marks()).frames);
+    await page.locator('#view').press('ArrowUp');
+    await still(frames);
+    const body = await marks();
+    // Where a full frame is fast enough, nothing is previewed: the stills are drawn whole, and
+    // must still be the fresh page's.
+    if (Number(body.previews ?? 0) > 0) expect(Number(body.refined ?? 0), 'stills that refined their preview').toBeGreaterThan(0);
+    await page.clock.resume();
+    const fresh = await openApp(browser, inject('baseUrl'), await settledLink(page), retina);
+    const [shown, expected] = [await canvasPixels(page), await canvasPixels(fresh.page)];
+    expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
+    const differing = expected.data.reduce((n, v, i) => n + (v === shown.data[i] ? 0 : 1), 0);
+    expect(differing, "channels that differ between the refined still and a fresh page's").toBe(0);
+    expect([...travelled.errors, ...fresh.errors]).toEqual([]);
+    await page.context().close();
+    await fresh.page.context().close();
+  });
+
   it('drafts the first frame of a retina canvas at half its size, one pixel a CSS pixel, and draws the next at its own', async () => {
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=2', {
       viewport: { width: 1280, height: 800 },

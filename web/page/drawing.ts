@@ -195,6 +195,9 @@ export class Drawing {
   /** How many frames have been asked for, so a frame knows whether a later one is due. */
   #requests = 0;
   #fullFrames = 0;
+  /** Full frames drawn right after a preview of their state, which refined it; and previews. */
+  #refinedFrames = 0;
+  #previews = 0;
   /** Frames of any kind asked of the engine. */
   #frames = 0;
   /** The last frame described, to show its readouts again when curves come. */
@@ -334,6 +337,7 @@ export class Drawing {
     // have cost both.
     const refined = !preview && this.#previewed?.state === state ? this.#previewed.ms : 0;
     this.#previewed = preview ? { state, ms: frame.ms } : null;
+    if (preview) document.body.dataset.previews = String(++this.#previews);
     if (!preview) this.#markFull(frame, requests, refined);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
@@ -365,6 +369,7 @@ export class Drawing {
     this.#fullFrames++;
     const marks = document.body.dataset;
     marks.frames = String(this.#fullFrames);
+    if (previewMs > 0) marks.refined = String(++this.#refinedFrames);
     marks.models = String(frame.model);
     if (this.#requests === requests) delete marks.drawPending;
   }
