@@ -33,13 +33,30 @@ const VISITS = 5;
 
 /**
  * How the view changes between the frames timed: the camera orbits (an arrow key on the view, as
- * while dragging), or the contraction steps to another frame (as while playing, which poses the
- * arm again in every worker before it draws).
+ * while dragging), the camera is dragged (the pointer moved a few times, each move drawn before
+ * the next, as a hand moves at the display's rate, then let go), or the contraction steps to
+ * another frame (as while playing, which poses the arm again in every worker before it draws).
+ * A key press and a step are changes made at once: their still's figure counts its preview too
+ * (the stats line gives the time from the input stopping to the final image); a drag's does not
+ * where the preview of its last move was shown before it was let go.
  */
 const CHANGES = {
   orbit: async (page) => {
     await page.locator('#view').focus();
     await page.keyboard.press('ArrowLeft');
+  },
+  drag: async (page, i) => {
+    const box = await page.locator('#view').boundingBox();
+    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+    const drawn = () => page.evaluate(() => Number(document.body.dataset.previews ?? 0) + Number(document.body.dataset.frames ?? 0));
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    for (let k = 1; k <= 3; k++) {
+      const before = await drawn();
+      await page.mouse.move(x + (i % 2 ? -12 : 12) * k, y);
+      await page.waitForFunction((n) => Number(document.body.dataset.previews ?? 0) + Number(document.body.dataset.frames ?? 0) > n && !('drawing' in document.body.dataset), before, { timeout: 60_000 });
+    }
+    await page.mouse.up();
   },
   frame: (page, i) => page.locator('#scrub').fill(String(3 + i * 2)),
 };

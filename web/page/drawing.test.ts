@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import limits from '../limits.json';
 import type { MomentCurves } from '../render-protocol';
-import { CurvesDue, frameSize, ModelOnScreen, type OpeningModel } from './drawing';
+import { CurvesDue, frameSize, ModelOnScreen, stillMs, type OpeningModel } from './drawing';
 
 describe('frameSize', () => {
   it('is the canvas size in device pixels, at most two to a CSS pixel', () => {
@@ -102,5 +102,23 @@ describe('when the moment curves are asked for', () => {
     expect(due.drawn(2, false), 'a frame of model 2, a preview or not').toEqual([2]);
     expect(due.drawn(3, false)).toEqual([3]);
     expect(due.opened(3, true), 'model 3 again, on screen already').toEqual([3]);
+  });
+});
+
+describe('the still\'s figure on the stats line', () => {
+  const preview = { ms: 10, began: 100, shown: 112 };
+  it('is the frame\'s own time when it refined no preview', () => {
+    expect(stillMs(20, null, 105)).toBe(20);
+  });
+
+  it('counts none of a preview shown before the input stopped, as when a drag is let go after it', () => {
+    expect(stillMs(12, preview, 150)).toBe(12);
+    expect(stillMs(12, preview, 112)).toBe(12);
+  });
+
+  it('counts what the preview took after the input stopped, at most its own time', () => {
+    expect(stillMs(12, preview, 108)).toBe(16);
+    // A change made at once, before the preview began (a step of the frame): all of it.
+    expect(stillMs(12, preview, 90)).toBe(22);
   });
 });

@@ -67,6 +67,27 @@ function describe(state: Readonly<ViewState>, modelName: string, parts: ModelPar
 }
 
 /** A model opened: its serial, name and curves against its joint's angle, and what to do when a frame first shows it. */
+/** A preview drawn: how long the renderer took, and when the page asked for it and had it shown. */
+export interface PreviewTimes {
+  ms: number;
+  began: number;
+  shown: number;
+}
+
+/**
+ * The stats line's figure for a full frame that took `ms`: the time from the input stopping (at
+ * `inputStopped`) to the final image, all passes included. A full frame that refined the
+ * `previewed` frame before it (the renderer multisamples the edges the preview shows, over it)
+ * counts what the preview took after the input stopped: all of it when the preview showed a
+ * change made at once (a step of the frame, a key press let go meanwhile), none when a drag was
+ * released after its last preview was shown.
+ */
+export function stillMs(ms: number, previewed: PreviewTimes | null, inputStopped: number): number {
+  if (!previewed) return ms;
+  const after = previewed.shown - Math.max(previewed.began, inputStopped);
+  return ms + Math.min(previewed.ms, Math.max(0, after));
+}
+
 export interface OpeningModel {
   serial: number;
   name: string;
@@ -188,9 +209,17 @@ export class Drawing {
   #size: [number, number];
   #suspended = false;
   #lastChange = 0;
+  /**
+   * When the input last stopped: a change of the state (each is an input done), or a drag
+   * released or a key let go (settle).
+   */
+  #inputStopped = 0;
   #lastFullMs = 0;
-  /** The state the last frame previewed, and how long that took; null after a full frame. */
-  #previewed: { state: Readonly<ViewState>; ms: number } | null = null;
+  /**
+   * The state the last frame previewed, how long that took, and when it began and was shown;
+   * null after a full frame.
+   */
+  #previewed: ({ state: Readonly<ViewState> } & PreviewTimes) | null = null;
   #refine = 0;
   /** How many frames have been asked for, so a frame knows whether a later one is due. */
   #requests = 0;
@@ -238,6 +267,7 @@ export class Drawing {
     this.#engine.setState(this.#store.state);
     this.#store.subscribe((state) => {
       this.#lastChange = performance.now();
+      this.#inputStopped = this.#lastChange;
       this.#engine.setState(state);
       if (!this.#suspended) this.request();
     });
@@ -258,6 +288,7 @@ export class Drawing {
    */
   settle(): void {
     this.#lastChange = -Infinity;
+    this.#inputStopped = performance.now();
     if (this.#refine === 0) return;
     clearTimeout(this.#refine);
     this.#refine = 0;
@@ -317,8 +348,14 @@ export class Drawing {
     this.#firstFrame = null;
     const marks = document.body.dataset;
     marks.drawing = '';
+    const began = performance.now();
     const frame = await (primed ?? this.#engine.draw(preview)).finally(() => delete marks.drawing);
-    this.#describe(state, frame);
+    // A full frame of the state just previewed refined the preview: from scratch it would have
+    // cost both (markFull), and the stats line counts what of the preview came after the input
+    // stopped (stillMs).
+    const previewed = !preview && this.#previewed?.state === state ? this.#previewed : null;
+    this.#previewed = preview ? { state, ms: frame.ms, began, shown: performance.now() } : null;
+    this.#describe(state, frame, preview ? frame.ms : stillMs(frame.ms, previewed, this.#inputStopped));
     this.#askCurves(this.#curvesDue.drawn(frame.model, first));
     clearTimeout(this.#refine);
     this.#refine = 0;
@@ -333,23 +370,19 @@ export class Drawing {
         this.request();
       }, wait);
     }
-    // A full frame of the state just previewed refined the preview: from scratch it would
-    // have cost both.
-    const refined = !preview && this.#previewed?.state === state ? this.#previewed.ms : 0;
-    this.#previewed = preview ? { state, ms: frame.ms } : null;
     if (preview) document.body.dataset.previews = String(++this.#previews);
-    if (!preview) this.#markFull(frame, requests, refined);
+    if (!preview) this.#markFull(frame, requests, previewed?.ms ?? 0);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
 
   /** Writes everything that describes the frame just drawn, and what the page says of its model. */
-  #describe(state: Readonly<ViewState>, frame: FrameReport): void {
+  #describe(state: Readonly<ViewState>, frame: FrameReport, ms: number): void {
     const shown = this.#model.drawn(frame.model);
     const t = this.#t;
     const name = this.#model.name;
     this.#stats.textContent = t('trianglesMs', {
       triangles: frame.triangles.toLocaleString(),
-      ms: frame.ms.toFixed(1),
+      ms: ms.toFixed(1),
       workers: frame.workers,
       build: this.#buildName,
     });

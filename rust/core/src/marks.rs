@@ -71,34 +71,44 @@ impl EdgeMarks {
     ) {
         self.reset(width, height);
         let (w, h) = (width as usize, height as usize);
-        let colour =
-            |p: usize| u32::from_le_bytes([color[p * 4], color[p * 4 + 1], color[p * 4 + 2], 0]);
-        let differs = |p: usize, q: usize| {
-            if parts[p] != parts[q] {
-                return true;
-            }
-            let (a, b) = (colour(p), colour(q));
+        let rgb = |row: &[u8], x: usize| {
+            let c: [u8; 4] = row[x * 4..x * 4 + 4].try_into().expect("four channels");
+            u32::from_le_bytes(c) & 0x00ff_ffff
+        };
+        let far = |a: u32, b: u32| {
             a != b
                 && (0..3)
                     .any(|k| ((a >> (8 * k)) as u8).abs_diff((b >> (8 * k)) as u8) > EDGE_LEVELS)
         };
         for y in 0..h {
             // This row's columns and those of the row below, for the pairs stacked across them.
-            let (here, below) = (columns(y), if y + 1 < h { columns(y + 1) } else { 0..0 });
-            let from = here.start.min(below.start).saturating_sub(1);
-            let to = (here.end.max(below.end) + 1).min(w);
+            let below = if y + 1 < h { columns(y + 1) } else { 0..0 };
+            let here = columns(y);
             if here.is_empty() && below.is_empty() {
                 continue;
             }
+            let from = here.start.min(below.start).saturating_sub(1);
+            let to = (here.end.max(below.end) + 1).min(w);
+            let (colour, part) = (
+                &color[y * w * 4..(y + 1) * w * 4],
+                &parts[y * w..(y + 1) * w],
+            );
             for x in from..to {
-                let p = y * w + x;
-                if x + 1 < w && differs(p, p + 1) {
+                let a = rgb(colour, x);
+                if x + 1 < w && (part[x] != part[x + 1] || far(a, rgb(colour, x + 1))) {
                     self.set(x, y);
                     self.set(x + 1, y);
                 }
-                if y + 1 < h && differs(p, p + w) {
-                    self.set(x, y);
-                    self.set(x, y + 1);
+            }
+            if y + 1 < h {
+                let next = (y + 1) * w;
+                let (colour_below, part_below) =
+                    (&color[next * 4..(next + w) * 4], &parts[next..next + w]);
+                for x in from..to {
+                    if part[x] != part_below[x] || far(rgb(colour, x), rgb(colour_below, x)) {
+                        self.set(x, y);
+                        self.set(x, y + 1);
+                    }
                 }
             }
         }
