@@ -228,11 +228,7 @@ pub(super) fn triangles<V, K>(
     }
 }
 
-// Each loop a function of its own: inlined into its shading mode's draw beside the other (the
-// multisampled loop's marked walks), the frame without antialiasing measured 2% slower
-// natively (report-depth-5, 0.805 against 0.788 ms).
 #[allow(clippy::too_many_arguments)]
-#[inline(never)]
 fn triangle_loop<const MS: bool, V, K>(
     g: Geometry,
     target: &mut Target,
