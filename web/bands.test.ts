@@ -220,17 +220,28 @@ describe('BandWorkers', () => {
     channels.forEach((c) => (c.port1.close(), c.port2.close()));
   });
 
-  it('draws previews and full frames in the same bands, so that a still after a preview moves no cut', async () => {
+  /**
+   * The render worker and one band worker, ready: `frame` draws a preview or a full frame whose
+   * own band took `ownMs` (the other's, 1 ms), balances the bands by it and returns the own band.
+   */
+  async function twoWorkers() {
     const channels = [new MessageChannel()];
     channels.forEach((c) => fakeBandWorker(c.port2, []));
     const bands = startBands(channels);
     bands.begin();
     await expect.poll(() => bands.count).toBe(2);
-    const frame = async (preview: boolean, ownMs: number): Promise<[number, number]> => {
-      const { own, others } = bands.request(preview, 90, () => false);
-      bands.balance(ownMs, await Promise.all(others));
-      return own;
+    return {
+      frame: async (preview: boolean, ownMs: number): Promise<[number, number]> => {
+        const { own, others } = bands.request(preview, 90, () => false);
+        bands.balance(ownMs, await Promise.all(others));
+        return own;
+      },
+      close: () => channels.forEach((c) => (c.port1.close(), c.port2.close())),
     };
+  }
+
+  it('draws previews and full frames in the same bands, so that a still after a preview moves no cut', async () => {
+    const { frame, close } = await twoWorkers();
     // Full frames whose top band takes three times the other's (the first of each kind only
     // warms up), then one as long as the other's.
     expect(await frame(false, 3)).toEqual([0, 45]);
@@ -240,27 +251,18 @@ describe('BandWorkers', () => {
     // A preview, and the still after it, keep that cut.
     expect(await frame(true, 1)).toEqual(cut);
     expect(await frame(false, 1)).toEqual(cut);
-    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+    close();
   });
 
   it('draws a full frame right after a preview in the preview\'s bands, however that preview balanced them', async () => {
-    const channels = [new MessageChannel()];
-    channels.forEach((c) => fakeBandWorker(c.port2, []));
-    const bands = startBands(channels);
-    bands.begin();
-    await expect.poll(() => bands.count).toBe(2);
-    const frame = async (preview: boolean, ownMs: number): Promise<[number, number]> => {
-      const { own, others } = bands.request(preview, 90, () => false);
-      bands.balance(ownMs, await Promise.all(others));
-      return own;
-    };
+    const { frame, close } = await twoWorkers();
     // Previews, the first warming up; the second's top band takes three times the other's.
     expect(await frame(true, 3)).toEqual([0, 45]);
     expect(await frame(true, 3)).toEqual([0, 45]);
     // The still refines that preview in its bands; the frame after it takes the balanced cut.
     expect(await frame(false, 3), 'the still after the preview').toEqual([0, 45]);
     expect((await frame(true, 1))[1], 'the next preview').toBeLessThan(45);
-    channels.forEach((c) => (c.port1.close(), c.port2.close()));
+    close();
   });
 
   it('asks a band worker for all its band unless it drew those same rows of the frame on the canvas', async () => {

@@ -215,15 +215,19 @@ describe('drawing with several workers', () => {
     await three.page.context().close();
   });
 
-  it('draws the antialiased still as soon as a drag is released or a key let go, not once the preview delay has passed', async () => {
-    // A retina canvas with antialiasing: its still is slow enough to preview while the view moves.
-    const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=1', {
-      viewport: { width: 1280, height: 800 },
-      deviceScaleFactor: 2,
-    });
-    // The page's clock stands still and moves on only as the test ticks it, a frame at a time:
-    // the delay after which a preview is refined (200 ms) never passes, so only the release
-    // itself can bring the still.
+  /** How many channels differ between what the canvases of pages `a` and `b` show, of the same size. */
+  async function differingChannels(a: Page, b: Page): Promise<number> {
+    const [shown, expected] = [await canvasPixels(a), await canvasPixels(b)];
+    expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
+    return expected.data.reduce((n, v, i) => n + (v === shown.data[i] ? 0 : 1), 0);
+  }
+
+  /**
+   * Stops the page's clock: it moves on only as the test ticks it, a frame at a time, so the
+   * delay after which a preview is refined (200 ms) never passes by itself, and each preview is
+   * drawn before the input it shows is let go.
+   */
+  async function stopClock(page: Page) {
     await page.clock.install();
     await page.clock.pauseAt(Date.now() + 1000);
     const marks = () => page.evaluate(() => ({ ...document.body.dataset }));
@@ -232,25 +236,42 @@ describe('drawing with several workers', () => {
       await page.clock.runFor(16);
       await page.waitForFunction(() => !('drawing' in document.body.dataset), undefined, { timeout: 30_000, polling: 20 });
     };
-    /** Ticks the clock until a full frame of the latest state is shown; how many frames' time that took. */
-    const ticksToStill = async (frames: number) => {
-      for (let ticks = 1; ticks <= 6; ticks++) {
-        await tick();
-        const body = await marks();
-        if (Number(body.frames) > frames && !('drawPending' in body)) return ticks;
-      }
-      return Infinity;
+    return {
+      marks,
+      /** Ticks the clock until a full frame of the latest state after `frames` is shown; how many frames' time that took. */
+      ticksToStill: async (frames: number, most = 6) => {
+        for (let ticks = 1; ticks <= most; ticks++) {
+          await tick();
+          const body = await marks();
+          if (Number(body.frames) > frames && !('drawPending' in body)) return ticks;
+        }
+        return Infinity;
+      },
+      /** Drags the view from its middle by `step` three times, a tick after each move, and lets go. */
+      drag: async ([dx, dy]: [number, number]) => {
+        const box = (await page.locator('#view').boundingBox())!;
+        const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+        await page.mouse.move(x, y);
+        await page.mouse.down();
+        for (let i = 1; i <= 3; i++) {
+          await page.mouse.move(x + dx * i, y + dy * i);
+          await tick();
+        }
+        await page.mouse.up();
+      },
     };
-    const box = (await page.locator('#view').boundingBox())!;
-    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+  }
+
+  it('draws the antialiased still as soon as a drag is released or a key let go, not once the preview delay has passed', async () => {
+    // A retina canvas with antialiasing: its still is slow enough to preview while the view moves.
+    const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&aa=1&workers=1', {
+      viewport: { width: 1280, height: 800 },
+      deviceScaleFactor: 2,
+    });
+    // Only the release itself can bring the still.
+    const { marks, ticksToStill, drag } = await stopClock(page);
     let frames = Number((await marks()).frames);
-    await page.mouse.move(x, y);
-    await page.mouse.down();
-    for (let i = 1; i <= 3; i++) {
-      await page.mouse.move(x + 15 * i, y);
-      await tick();
-    }
-    await page.mouse.up();
+    await drag([15, 0]);
     expect(await ticksToStill(frames), 'frames from the release to the still').toBeLessThanOrEqual(3);
     frames = Number((await marks()).frames);
     await page.locator('#view').press('ArrowLeft');
@@ -270,47 +291,20 @@ describe('drawing with several workers', () => {
     for (let i = 0; !/ · 2 workers · /.test((await page.locator('#stats').textContent()) ?? ''); i++) {
       await redrawAfter(page, () => page.locator('#scrub').fill(String(12 + (i % 2))));
     }
-    // The page's clock moves on only as the test ticks it, a frame at a time, so that each
-    // preview is drawn before the input that it shows is let go.
-    await page.clock.install();
-    await page.clock.pauseAt(Date.now() + 1000);
-    const marks = () => page.evaluate(() => ({ ...document.body.dataset }));
-    const tick = async () => {
-      await page.clock.runFor(16);
-      await page.waitForFunction(() => !('drawing' in document.body.dataset), undefined, { timeout: 30_000, polling: 20 });
-    };
-    const still = async (frames: number) => {
-      for (let ticks = 0; ticks < 20; ticks++) {
-        await tick();
-        const body = await marks();
-        if (Number(body.frames) > frames && !('drawPending' in body)) return;
-      }
-      throw new Error('no still came');
-    };
-    const box = (await page.locator('#view').boundingBox())!;
-    const [x, y] = [box.x + box.width / 2, box.y + box.height / 2];
+    const { marks, ticksToStill, drag } = await stopClock(page);
     let frames = Number((await marks()).frames);
-    await page.mouse.move(x, y);
-    await page.mouse.down();
-    for (let i = 1; i <= 3; i++) {
-      await page.mouse.move(x + 20 * i, y + 5 * i);
-      await tick();
-    }
-    await page.mouse.up();
-    await still(frames);
+    await drag([20, 5]);
+    expect(await ticksToStill(frames, 20), 'a still after the drag').toBeLessThan(Infinity);
     frames = Number((await marks()).frames);
     await page.locator('#view').press('ArrowUp');
-    await still(frames);
+    expect(await ticksToStill(frames, 20), 'a still after the key').toBeLessThan(Infinity);
     const body = await marks();
     // Where a full frame is fast enough, nothing is previewed: the stills are drawn whole, and
     // must still be the fresh page's.
     if (Number(body.previews ?? 0) > 0) expect(Number(body.refined ?? 0), 'stills that refined their preview').toBeGreaterThan(0);
     await page.clock.resume();
     const fresh = await openApp(browser, inject('baseUrl'), await settledLink(page), retina);
-    const [shown, expected] = [await canvasPixels(page), await canvasPixels(fresh.page)];
-    expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
-    const differing = expected.data.reduce((n, v, i) => n + (v === shown.data[i] ? 0 : 1), 0);
-    expect(differing, "channels that differ between the refined still and a fresh page's").toBe(0);
+    expect(await differingChannels(page, fresh.page), "channels that differ between the refined still and a fresh page's").toBe(0);
     expect([...travelled.errors, ...fresh.errors]).toEqual([]);
     await page.context().close();
     await fresh.page.context().close();
@@ -372,10 +366,7 @@ describe('drawing with several workers', () => {
     const link = await settledLink(page);
     const fresh = await openApp(browser, inject('baseUrl'), link);
     expect(await fresh.page.locator('#scrub').inputValue()).toBe(await page.locator('#scrub').inputValue());
-    const [shown, expected] = [await canvasPixels(page), await canvasPixels(fresh.page)];
-    expect([shown.width, shown.height]).toEqual([expected.width, expected.height]);
-    const differing = expected.data.reduce((n, v, i) => n + (v === shown.data[i] ? 0 : 1), 0);
-    expect(differing, 'channels that differ between the travelled canvas and a fresh page\'s').toBe(0);
+    expect(await differingChannels(page, fresh.page), 'channels that differ between the travelled canvas and a fresh page\'s').toBe(0);
     expect([...travelled.errors, ...fresh.errors]).toEqual([]);
     await page.context().close();
     await fresh.page.context().close();
