@@ -120,6 +120,11 @@ impl EdgeMarks {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()
     }
 
+    /// Bytes held (capacity, not length).
+    pub fn bytes(&self) -> usize {
+        self.bits.capacity() * 8
+    }
+
     /// The marks for the rasterizer to read.
     pub fn view(&self) -> Marked<'_> {
         Marked {

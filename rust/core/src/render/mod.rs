@@ -193,6 +193,7 @@ impl Scratch {
             + self.row_triangles.capacity() * 4
             + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
             + self.normal_cache.bytes()
+            + self.marks.bytes()
     }
 }
 
