@@ -228,11 +228,12 @@ impl Framebuffer {
     }
 
     /// The columns of row `y` of the planes that may hold something drawn since the last
-    /// clear (beyond them is the background).
-    pub(crate) fn drawn_columns(&self, y: usize) -> std::ops::Range<usize> {
+    /// clear (beyond them is the background); `None` where the row is fresh (see the module's
+    /// comment): it stands for the background, whatever it holds.
+    pub(crate) fn drawn_columns(&self, y: usize) -> Option<std::ops::Range<usize>> {
         match self.fresh.get(y / SPAN_ROWS) {
-            Some(false) => self.rows[y / SPAN_ROWS].columns(self.width as usize),
-            _ => 0..0,
+            Some(false) => Some(self.rows[y / SPAN_ROWS].columns(self.width as usize)),
+            _ => None,
         }
     }
 

@@ -61,13 +61,15 @@ impl EdgeMarks {
     /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing: each
     /// pair of side-by-side or stacked pixels of different parts, or of the same part with a
     /// colour channel more than [`EDGE_LEVELS`] apart. `columns(y)` says which columns of row
-    /// `y` may hold something drawn (beyond them the frame is all background); a pixel beside
-    /// them is looked at too.
+    /// `y` may hold something drawn (beyond them the frame is all background; a pixel beside
+    /// them is looked at too), or `None` where the frame has not even cleared the row (it
+    /// stands for background, whatever the planes hold there; nothing drawn lies beside it, as a
+    /// frame clears a row beyond each drawing's).
     pub fn mark_edges(
         &mut self,
         (color, parts): (&[u8], &[u16]),
         (width, height): (u32, u32),
-        columns: impl Fn(usize) -> Range<usize>,
+        columns: impl Fn(usize) -> Option<Range<usize>>,
     ) {
         self.reset(width, height);
         let (w, h) = (width as usize, height as usize);
@@ -81,14 +83,19 @@ impl EdgeMarks {
                     .any(|k| ((a >> (8 * k)) as u8).abs_diff((b >> (8 * k)) as u8) > EDGE_LEVELS)
         };
         for y in 0..h {
+            let Some(here) = columns(y) else { continue };
             // This row's columns and those of the row below, for the pairs stacked across them.
-            let below = if y + 1 < h { columns(y + 1) } else { 0..0 };
-            let here = columns(y);
-            if here.is_empty() && below.is_empty() {
-                continue;
-            }
-            let from = here.start.min(below.start).saturating_sub(1);
-            let to = (here.end.max(below.end) + 1).min(w);
+            let below = if y + 1 < h { columns(y + 1) } else { None };
+            let union = [&here, below.as_ref().unwrap_or(&(0..0))]
+                .into_iter()
+                .filter(|r| !r.is_empty())
+                .fold(None, |u: Option<Range<usize>>, r| match u {
+                    Some(u) => Some(u.start.min(r.start)..u.end.max(r.end)),
+                    None => Some(r.clone()),
+                });
+            let Some(union) = union else { continue };
+            let from = union.start.saturating_sub(1);
+            let to = (union.end + 1).min(w);
             let (colour, part) = (
                 &color[y * w * 4..(y + 1) * w * 4],
                 &parts[y * w..(y + 1) * w],
@@ -100,7 +107,7 @@ impl EdgeMarks {
                     self.set(x + 1, y);
                 }
             }
-            if y + 1 < h {
+            if below.is_some() {
                 let next = (y + 1) * w;
                 let (colour_below, part_below) =
                     (&color[next * 4..(next + w) * 4], &parts[next..next + w]);
@@ -244,7 +251,7 @@ mod tests {
             }
         }
         let mut marks = EdgeMarks::default();
-        marks.mark_edges((&color, &parts), (w as u32, h as u32), |_| 0..w);
+        marks.mark_edges((&color, &parts), (w as u32, h as u32), |_| Some(0..w));
         let view = marks.view();
         let marked: Vec<(usize, usize)> = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
@@ -255,5 +262,25 @@ mod tests {
         expected.sort_by_key(|&(x, y)| (y, x));
         assert_eq!(marked, expected);
         assert_eq!(marks.count(), expected.len());
+        // Rows not yet cleared stand for background whatever they hold: no edge with them, and
+        // none within them; a row with nothing drawn is looked at beside the rows that have.
+        let columns = |y: usize| match y {
+            0 => Some(0..0),
+            1 | 2 => Some(1..2),
+            _ => None,
+        };
+        marks.mark_edges((&color, &parts), (w as u32, h as u32), columns);
+        let view = marks.view();
+        let marked: Vec<(usize, usize)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| view.has(x, y))
+            .collect();
+        // Columns 0 to 2 of rows 0 to 2 are looked at, each with its right-hand neighbour:
+        // the part edge between columns 2 and 3, the step between rows 1 and 2 of column 0 and
+        // the one from column 0 to 1 in row 2; row 3, not cleared, has none of its own.
+        let mut expected = vec![(0, 1), (0, 2), (1, 2)];
+        expected.extend((0..3).flat_map(|y| [(2, y), (3, y)]));
+        expected.sort_by_key(|&(x, y)| (y, x));
+        assert_eq!(marked, expected);
     }
 }
