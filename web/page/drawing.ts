@@ -66,7 +66,6 @@ function describe(state: Readonly<ViewState>, modelName: string, parts: ModelPar
   return selected ? `${described} ${t('describeSelected', { part: parts.text(selected).name })}` : described;
 }
 
-/** A model opened: its serial, name and curves against its joint's angle, and what to do when a frame first shows it. */
 /** A preview drawn: how long the renderer took, and when the page asked for it and had it shown. */
 export interface PreviewTimes {
   ms: number;
@@ -88,6 +87,7 @@ export function stillMs(ms: number, previewed: PreviewTimes | null, inputStopped
   return ms + Math.min(previewed.ms, Math.max(0, after));
 }
 
+/** A model opened: its serial, name and curves against its joint's angle, and what to do when a frame first shows it. */
 export interface OpeningModel {
   serial: number;
   name: string;
@@ -224,8 +224,9 @@ export class Drawing {
   /** How many frames have been asked for, so a frame knows whether a later one is due. */
   #requests = 0;
   #fullFrames = 0;
-  /** Full frames drawn right after a preview of their state, which refined it; and previews. */
+  /** Full frames drawn right after a preview of their state, which refined it. */
   #refinedFrames = 0;
+  /** Previews drawn. */
   #previews = 0;
   /** Frames of any kind asked of the engine. */
   #frames = 0;
@@ -371,7 +372,7 @@ export class Drawing {
       }, wait);
     }
     if (preview) document.body.dataset.previews = String(++this.#previews);
-    if (!preview) this.#markFull(frame, requests, previewed?.ms ?? 0);
+    if (!preview) this.#markFull(frame, requests, previewed);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
 
@@ -397,12 +398,12 @@ export class Drawing {
     for (const model of shown) model.onShown();
   }
 
-  #markFull(frame: FrameReport, requests: number, previewMs: number): void {
-    this.#lastFullMs = frame.ms + previewMs;
+  #markFull(frame: FrameReport, requests: number, refined: PreviewTimes | null): void {
+    this.#lastFullMs = frame.ms + (refined?.ms ?? 0);
     this.#fullFrames++;
     const marks = document.body.dataset;
     marks.frames = String(this.#fullFrames);
-    if (previewMs > 0) marks.refined = String(++this.#refinedFrames);
+    if (refined) marks.refined = String(++this.#refinedFrames);
     marks.models = String(frame.model);
     if (this.#requests === requests) delete marks.drawPending;
   }

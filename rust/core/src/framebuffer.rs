@@ -506,6 +506,41 @@ impl Framebuffer {
         }
     }
 
+    /// The colour and part of pixel `p` of a multisampled frame, whose four samples' colours,
+    /// depths and parts this buffer holds side by side (see [`Framebuffer::resolve_marked`]).
+    #[inline]
+    fn resolved(&self, p: usize, tables: &SrgbTables) -> ([u8; 4], u16) {
+        let (c, d, parts) = (
+            &self.color[p * 16..p * 16 + 16],
+            &self.depth[p * 4..p * 4 + 4],
+            &self.parts[p * 4..p * 4 + 4],
+        );
+        let part = if parts[0] == parts[1] && parts[0] == parts[2] && parts[0] == parts[3] {
+            parts[0]
+        } else {
+            let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
+            for k in 0..4 {
+                if parts[k] != NO_PART && d[k] < nearest {
+                    (nearest, found) = (d[k], parts[k]);
+                }
+            }
+            found
+        };
+        if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
+            return ([c[0], c[1], c[2], c[3]], part);
+        }
+        let mut sum = [0.0f32; 3];
+        let mut alpha = 0u32;
+        for s in c.chunks_exact(4) {
+            for k in 0..3 {
+                sum[k] += tables.decode[s[k] as usize];
+            }
+            alpha += s[3] as u32;
+        }
+        let [r, g, b] = tables.encode(Vec3::from_array(sum) * 0.25);
+        ([r, g, b, ((alpha + 2) / 4) as u8], part)
+    }
+
     /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
     /// which holds the same frame drawn a sample a pixel (its preview; see
     /// [`crate::marks::EdgeMarks`]). `samples` holds each pixel's four samples side by side (it
@@ -543,17 +578,9 @@ impl Framebuffer {
             }
             for x in marks.columns(y, columns.start, columns.end - 1) {
                 let p = y * w + x;
-                let pixel = (
-                    (
-                        (
-                            &samples.color[p * 16..p * 16 + 16],
-                            &samples.depth[p * 4..p * 4 + 4],
-                        ),
-                        &samples.parts[p * 4..p * 4 + 4],
-                    ),
-                    (&mut color[p * 4..p * 4 + 4], &mut parts[p]),
-                );
-                resolve_row(std::iter::once(pixel), tables);
+                let (c, part) = samples.resolved(p, tables);
+                color[p * 4..p * 4 + 4].copy_from_slice(&c);
+                parts[p] = part;
             }
         }
     }
@@ -655,48 +682,6 @@ fn whole_rect(width: u32, height: u32) -> Rect {
         y0: 0,
         x1: width as i32 - 1,
         y1: height as i32 - 1,
-    }
-}
-
-/// Resolves one row's pixels: their four samples' colours, depths and parts, into their colour
-/// and part (see [`Framebuffer::resolve_marked`]).
-#[inline]
-fn resolve_row<'a>(
-    pixels: impl Iterator<
-        Item = (
-            ((&'a [u8], &'a [f32]), &'a [u16]),
-            (&'a mut [u8], &'a mut u16),
-        ),
-    >,
-    tables: &SrgbTables,
-) {
-    for (((c, d), p), (o, part)) in pixels {
-        *part = if p[0] == p[1] && p[0] == p[2] && p[0] == p[3] {
-            p[0]
-        } else {
-            let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
-            for k in 0..4 {
-                if p[k] != NO_PART && d[k] < nearest {
-                    (nearest, found) = (d[k], p[k]);
-                }
-            }
-            found
-        };
-        if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
-            o.copy_from_slice(&c[0..4]);
-            continue;
-        }
-        let mut sum = [0.0f32; 3];
-        let mut alpha = 0u32;
-        for s in c.chunks_exact(4) {
-            for k in 0..3 {
-                sum[k] += tables.decode[s[k] as usize];
-            }
-            alpha += s[3] as u32;
-        }
-        let rgb = tables.encode(Vec3::from_array(sum) * 0.25);
-        o[..3].copy_from_slice(&rgb);
-        o[3] = ((alpha + 2) / 4) as u8;
     }
 }
 
@@ -1079,21 +1064,9 @@ mod tests {
                 let p = y * w + x;
                 let inside = (span.x0..=span.x1).contains(&(x as i32));
                 if inside && marks.view().has(x, y) {
-                    let mut one = Framebuffer::new(1, 1);
-                    let pixel = (
-                        (
-                            (
-                                &samples.color[p * 16..p * 16 + 16],
-                                &samples.depth[p * 4..p * 4 + 4],
-                            ),
-                            &samples.parts[p * 4..p * 4 + 4],
-                        ),
-                        (&mut one.color[..], &mut one.parts[0]),
-                    );
-                    resolve_row(std::iter::once(pixel), &tables);
                     assert_eq!(
                         preview.pixel(x as u32, y as u32),
-                        one.pixel(0, 0),
+                        samples.resolved(p, &tables).0,
                         "({x}, {y})"
                     );
                     // The nearest sample's part.

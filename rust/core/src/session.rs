@@ -689,7 +689,7 @@ impl Session {
 
     /// Renders the current frame at full quality. Antialiased, right after a preview of the
     /// same frame ([`Session::render_preview`]), it refines that preview
-    /// ([`Renderer::refine_rows`]), for the same pixels at a fraction of the cost.
+    /// ([`Renderer::refine_rows`]), for the same pixels at about half the cost.
     pub fn render(&mut self) {
         let refine = std::mem::take(&mut self.previewed) && self.settings.antialias;
         let Some(params) = &self.params else { return };

@@ -77,16 +77,13 @@ pub struct Target<'a> {
     /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
     /// have are not recorded.
     pub rows: &'a mut [Span],
-    /// The samples are 2×2 a pixel (width and height even), each pixel's four side by side in
-    /// the planes ([`Target::sample_index`]), and each triangle is shaded once a pixel
-    /// ([`Shade::pixel`]), as multisampling does; otherwise the planes are rows of samples and
-    /// every sample is shaded.
-    pub multisample: bool,
     /// The planes' rows not cleared yet, which [`Target::reach_rows`] clears before a drawable
     /// is drawn there.
     pub fresh: FreshRows<'a>,
-    /// For a multisampled target, the pixels drawn (see [`crate::marks`]): the samples of the others
-    /// are left as they were, and no triangle that touches none of them is set up.
+    /// With marks the target multisamples ([`Target::multisample`]), and draws the marked
+    /// pixels alone (see [`crate::marks`]): the samples of the others are left as they were,
+    /// and no triangle that touches none of them is set up. Without, the planes are rows of
+    /// samples and every sample is shaded.
     pub marks: Option<Marked<'a>>,
 }
 
@@ -255,13 +252,21 @@ fn depth_test_pixel<S: Shade>(
 }
 
 impl Target<'_> {
+    /// Whether the samples are 2×2 a pixel (width and height even), each pixel's four side by
+    /// side in the planes ([`Target::sample_index`]), and each triangle is shaded once a pixel
+    /// ([`Shade::pixel`]), as multisampling does: where the target has marks.
+    #[inline]
+    pub fn multisample(&self) -> bool {
+        self.marks.is_some()
+    }
+
     /// Clears the fresh rows (see [`FreshRows`]) among sample rows `y0` to `y1` (clamped to the
     /// target), before anything is drawn there.
     pub fn reach_rows(&mut self, y0: i32, y1: i32) {
         if !self.fresh.any() {
             return;
         }
-        let shift = self.multisample as i32;
+        let shift = self.multisample() as i32;
         let last = ((self.height as i32 >> shift) - 1).max(0);
         let (a, b) = ((y0 >> shift).clamp(0, last), (y1 >> shift).clamp(0, last));
         if a > b {
@@ -277,7 +282,7 @@ impl Target<'_> {
     #[inline]
     pub fn mark(&mut self, rect: Rect) {
         // Samples to pixels.
-        let shift = self.multisample as i32;
+        let shift = self.multisample() as i32;
         let (x0, x1) = (rect.x0 >> shift, rect.x1 >> shift);
         let first = (rect.y0 >> shift) as u32 as usize / SPAN_ROWS;
         let last = (rect.y1 >> shift) as u32 as usize / SPAN_ROWS;
@@ -289,7 +294,7 @@ impl Target<'_> {
     /// The index in the planes of the sample at column `x`, row `y` (in samples).
     #[inline]
     pub fn sample_index(&self, x: u32, y: u32) -> usize {
-        if self.multisample {
+        if self.multisample() {
             let pixel = (y / 2) as usize * (self.width / 2) as usize + (x / 2) as usize;
             pixel * 4 + ((y & 1) * 2 + (x & 1)) as usize
         } else {
@@ -322,7 +327,7 @@ pub fn fill_triangle<S: Shade>(
         return 0;
     }
     match sample_bounds(v, target.width, target.height) {
-        Some(bounds) if target.multisample => {
+        Some(bounds) if target.multisample() => {
             fill_bounded::<true, S>(target, v, area, bounds, want_edge_distance, shade)
         }
         Some(bounds) => {
@@ -356,7 +361,7 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
     debug_assert_eq!(Some(bounds), sample_bounds(v, target.width, target.height));
     // The edge distance is asked for by the wireframe overlay only.
     let wire = want_edge_distance;
-    debug_assert_eq!(MULTISAMPLE, target.multisample);
+    debug_assert_eq!(MULTISAMPLE, target.multisample());
     if MULTISAMPLE {
         // Whole pixels: the box grows to even rows and columns, at most a sample each way,
         // which keeps the lanes' edge values in range (see `I32_LANES_EXTENT`).
@@ -670,10 +675,10 @@ fn walk<E: Edges, S: Shade>(
 const LANE_WALK_PIXELS: usize = 8;
 
 /// Walks the marked pixels of a multisampled triangle's box: the edge values at each are
-/// computed from those at the box's row start, exactly, its covered samples depth-tested and
-/// written with the values [`walk`] would give them, and the pixel shaded once, at the first
-/// sample that passed, for all of them ([`Shade::pixel`]). `bounds` starts and ends on whole
-/// pixels.
+/// computed from those at the box's row start, exactly, its covered samples depth-tested in
+/// lanes and written with the values [`walk`] would give them, and the pixel shaded once, at
+/// the first sample that passed, for all of them ([`Shade::pixel`]). `bounds` starts and ends
+/// on whole pixels.
 #[inline(always)]
 fn walk_marked_pixels<S: Shade>(
     target: &mut Target,
@@ -695,6 +700,7 @@ fn walk_marked_pixels<S: Shade>(
         step_y,
     } = edges;
     let step_2y = step_y.step(step_y);
+    let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
     let mut y = y0 as usize;
     while y < y1 as usize {
         let base = y / 2 * row_len;
@@ -708,32 +714,24 @@ fn walk_marked_pixels<S: Shade>(
             let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
             let bottom = top.step(step_y);
             let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
-            let at = px * 2;
-            let mut mask = 0u8;
-            let mut shading: Option<Fragment> = None;
-            for (k, e) in samples.iter().enumerate() {
-                if !e.covers() {
-                    continue;
-                }
-                let f = e.floats();
-                let w1 = f[1] * plane.inv_area;
-                let w2 = f[2] * plane.inv_area;
-                let z = plane.z0 + w1 * plane.dz1 + w2 * plane.dz2;
-                if z > depth[at + k] {
-                    continue;
-                }
-                depth[at + k] = z;
-                parts[at + k] = part;
-                mask |= 1 << k;
-                written += 1;
-                if shading.is_none() {
-                    let at = (px as u32, y as u32, k);
-                    shading = Some(plane.pixel_fragment(at, (w1, w2), f, want_edge_distance));
-                }
+            let covered = (0..4)
+                .filter(|&k| samples[k].covers())
+                .fold(0, |m, k| m | 1 << k);
+            if covered == 0 {
+                continue;
             }
-            if let Some(f) = shading {
-                shade.pixel(&f, base + at, mask, target.color);
-            }
+            let f = samples.map(|e| e.floats());
+            let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
+            let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
+            let z = z0 + w1 * dz1 + w2 * dz2;
+            written += depth_test_pixel(
+                (&mut *depth, &mut *parts, part),
+                (z, w1, w2, covered),
+                |k| f[k],
+                (px, y, base),
+                (plane, want_edge_distance),
+                (&mut *shade, &mut *target.color),
+            );
         }
         shade.row_done(target.color);
         row = row.step(step_2y);
@@ -855,7 +853,6 @@ mod tests {
             parts: &mut parts,
             part: 0,
             rows: &mut [],
-            multisample: false,
             fresh: FreshRows::none(),
             marks: None,
         };
@@ -966,7 +963,6 @@ mod tests {
             parts: &mut parts,
             part: 7,
             rows: &mut [],
-            multisample: true,
             fresh: FreshRows::none(),
             marks: Some(marks.view()),
         };
@@ -1154,7 +1150,6 @@ mod tests {
             parts: &mut parts,
             part: 0,
             rows: &mut [],
-            multisample: false,
             fresh: FreshRows::none(),
             marks: None,
         };
@@ -1199,7 +1194,6 @@ mod tests {
             parts: &mut parts,
             part: 0,
             rows: &mut [],
-            multisample: false,
             fresh: FreshRows::none(),
             marks: None,
         };
@@ -1249,7 +1243,6 @@ mod tests {
             parts: &mut parts,
             part: 0,
             rows: &mut [],
-            multisample: false,
             fresh: FreshRows::none(),
             marks: None,
         };

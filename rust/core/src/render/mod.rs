@@ -1,7 +1,7 @@
 //! The frame pipeline: vertex stage → clip → raster → shade → resolve, one stage a file.
 //!
-//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the supersample buffer, the
-//! transformed vertices and normals, per-vertex lighting) and reuses them: once it has drawn a
+//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the sample planes and their
+//! edge marks, the transformed vertices and normals, per-vertex lighting) and reuses them: once it has drawn a
 //! frame at a given size and mesh size, further frames allocate nothing, which the browser's
 //! frame loop depends on to keep garbage out of wasm memory.
 //!
@@ -13,9 +13,10 @@
 //!
 //! Triangles inside every clip plane (near, far and the guard band) — almost all of them — go
 //! straight to the rasterizer; the rest are clipped in homogeneous space first. Antialiasing
-//! multisamples: coverage and depth are decided at 2×2 samples a pixel (an ordered grid), each
-//! triangle is shaded once a pixel for all the samples it wins, and the samples are averaged
-//! down in linear light.
+//! multisamples where the frame shows an edge: the frame is drawn a sample a pixel, then in the
+//! pixels its edges pass through ([`crate::marks`]) coverage and depth are decided at 2×2
+//! samples a pixel (an ordered grid), each triangle is shaded once a pixel for all the samples
+//! it wins, and the samples are averaged down in linear light over the first pass.
 
 mod flat_gouraud;
 mod overlay;
@@ -50,8 +51,9 @@ pub struct RenderSettings {
     pub ambient: f32,
     /// At most [`MAX_LIGHTS`](crate::MAX_LIGHTS); later ones are ignored.
     pub lights: Vec<Light>,
-    /// Multisample at [`AA_SAMPLES_PER_AXIS`] samples a pixel along each axis, shading each triangle
-    /// once a pixel, and average down.
+    /// Multisample at [`AA_SAMPLES_PER_AXIS`] samples a pixel along each axis where the frame
+    /// shows an edge, shading each triangle once a pixel, and average down
+    /// ([`Renderer::render_rows`]).
     pub antialias: bool,
     /// Lay the triangles' edges over the shading.
     pub wireframe: bool,
@@ -413,7 +415,6 @@ impl Renderer {
             parts,
             part: NO_PART,
             rows: &mut drawn,
-            multisample,
             fresh,
             marks: multisample.then(|| marks.view()),
         };
@@ -550,7 +551,7 @@ fn draw(
 ) {
     stats.triangles_in += d.triangles.len();
     let reached = rows_reached(d.positions, frame);
-    let factor = if target.multisample {
+    let factor = if target.multisample() {
         AA_SAMPLES_PER_AXIS
     } else {
         1

@@ -262,7 +262,7 @@ pub(super) fn draw_phong(
         tables,
         striation,
         wire: frame.wire_half_width,
-        multisample: target.multisample,
+        multisample: target.multisample(),
     };
     triangles(g, target, frame, d, n, &vary, &mut batch, stats);
     batch.flush(target.color);

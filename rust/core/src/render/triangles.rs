@@ -221,7 +221,7 @@ pub(super) fn triangles<V, K>(
     V: Fn(usize, &mut [f32; MAX_VARYINGS]),
     K: SampleSink,
 {
-    if target.multisample {
+    if target.multisample() {
         triangle_loop::<true, V, K>(g, target, frame, d, n, vary, sink, stats);
     } else {
         triangle_loop::<false, V, K>(g, target, frame, d, n, vary, sink, stats);
