@@ -708,7 +708,14 @@ fn walk_marked_pixels<S: Shade>(
             &mut target.depth[base..base + row_len],
             &mut target.parts[base..base + row_len],
         );
-        for p in marks.columns(y / 2, x0 as usize / 2, x1 as usize / 2) {
+        let Some((c0, c1)) = row_pixels(row, step_x, step_y, (x1 - x0) as usize / 2) else {
+            shade.row_done(target.color);
+            row = row.step(step_2y);
+            y += 2;
+            continue;
+        };
+        let first = x0 as usize / 2;
+        for p in marks.columns(y / 2, first + c0, first + c1) {
             let px = p * 2;
             let dx = (px - x0 as usize) as i64;
             let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
@@ -738,6 +745,35 @@ fn walk_marked_pixels<S: Shade>(
         y += 2;
     }
     written
+}
+
+/// The pixels of a row of a multisampled triangle's box, counted from the box's first, that a
+/// triangle may cover a sample of, first and last (`None` for none): `row` holds the edge
+/// values at the row's top-left sample, `step_x` and `step_y` their steps a sample, and the row
+/// has `last + 1` pixels. A pixel is kept where each edge's greatest value over its four
+/// samples is not negative; that holds wherever a sample is covered, and the pixels it keeps
+/// are one run, each edge's values being linear along the row.
+#[inline(always)]
+fn row_pixels(
+    row: [i64; 3],
+    step_x: [i64; 3],
+    step_y: [i64; 3],
+    last: usize,
+) -> Option<(usize, usize)> {
+    let (mut lo, mut hi) = (0i64, last as i64);
+    for k in 0..3 {
+        // Edge k's greatest value over the first pixel's samples, and its step a pixel.
+        let at = row[k] + step_x[k].max(0) + step_y[k].max(0);
+        let step = 2 * step_x[k];
+        match step.signum() {
+            1 if at < 0 => lo = lo.max((-at + step - 1) / step),
+            -1 if at < 0 => return None,
+            -1 => hi = hi.min(at / -step),
+            0 if at < 0 => return None,
+            _ => {}
+        }
+    }
+    (lo <= hi).then_some((lo as usize, hi as usize))
 }
 
 /// One edge's values at a pixel's four samples ([`PIXEL_SAMPLES`]), in the lanes of a vector.
@@ -917,6 +953,55 @@ mod tests {
             }
         }
         triangles
+    }
+
+    /// The pixels a row of a triangle's box keeps ([`row_pixels`]) are one run that holds every
+    /// pixel with a covered sample.
+    #[test]
+    fn a_rows_kept_pixels_hold_every_pixel_with_a_covered_sample() {
+        let size = 40u32;
+        let mut rows = 0;
+        for v in lane_sized_triangles(0x9e37_79b9_7f4a_7c15, 400, size as i32 * 2, 64) {
+            // A triangle between sample centres has no box.
+            let Some(bounds) = sample_bounds(&v, size * 2, size * 2) else {
+                continue;
+            };
+            let pixels = Rect {
+                x0: bounds.x0 & !1,
+                y0: bounds.y0 & !1,
+                x1: bounds.x1 | 1,
+                y1: bounds.y1 | 1,
+            };
+            let (edges, _) = set_up(&v, doubled_area(&v), pixels, false);
+            let last = (pixels.x1 - pixels.x0) as usize / 2;
+            let mut row = edges.top_left;
+            for _ in (pixels.y0..pixels.y1).step_by(2) {
+                let covered: Vec<usize> = (0..=last)
+                    .filter(|&j| {
+                        let top = [0, 1, 2].map(|k| row[k] + edges.step_x[k] * 2 * j as i64);
+                        let bottom = top.step(edges.step_y);
+                        [
+                            top,
+                            top.step(edges.step_x),
+                            bottom,
+                            bottom.step(edges.step_x),
+                        ]
+                        .iter()
+                        .any(|e| e.covers())
+                    })
+                    .collect();
+                match row_pixels(row, edges.step_x, edges.step_y, last) {
+                    Some((lo, hi)) => {
+                        assert!(lo <= hi && hi <= last, "{v:?}: {lo}..={hi} of {last}");
+                        assert!(covered.iter().all(|j| (lo..=hi).contains(j)), "{v:?}");
+                        rows += 1;
+                    }
+                    None => assert!(covered.is_empty(), "{v:?}: {covered:?} left out"),
+                }
+                row = row.step(edges.step_y).step(edges.step_y);
+            }
+        }
+        assert!(rows > 1000, "only {rows} rows kept pixels");
     }
 
     #[test]
