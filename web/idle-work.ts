@@ -5,10 +5,11 @@
 
 /**
  * Groups of eight rows a slice of clearing ahead (`Viewer.settle`) clears between frames: at
- * 1856×1520 with antialiasing, 8 × 8 rows of sample planes are 4.8 MB, a few milliseconds, the
- * most a call that comes meanwhile waits for it. The second antialiased frame of a retina canvas
- * used to clear (and so have the system map) the rest of its 113 MB of planes itself, which cost
- * the first still after a new visitor's first drag about 80 ms more than the stills after it.
+ * 1856×1520, 8 × 8 rows of colour, depth and parts are 1.2 MB, well under a millisecond, the
+ * most a call that comes meanwhile waits for it. The second frame of a retina canvas would
+ * otherwise clear (and so have the system map) the rows its first did not reach itself. (The
+ * multisampled pixels' samples, 113 MB of planes before they were kept for the marked pixels
+ * alone, cost the first still after a new visitor's first drag about 80 ms that way.)
  */
 export const SETTLE_GROUPS = 8;
 

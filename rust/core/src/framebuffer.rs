@@ -1,4 +1,5 @@
-//! Colour and depth buffers, sRGB encoding, and the multisample resolve.
+//! Colour and depth buffers, the samples of multisampled pixels ([`MarkedSamples`]), sRGB
+//! encoding, and the multisample resolve.
 //!
 //! Colour is RGBA8 in sRGB, row-major, top row first: the layout a canvas `ImageData` and a PNG
 //! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
@@ -11,12 +12,11 @@
 //! A new or grown buffer is zeroed memory that the system maps only as it is first touched (the
 //! system allocator's fresh pages natively; in the browser, the wasm crate's allocator hands
 //! over the pages `memory.grow` adds without clearing them), and touching a retina frame's
-//! 28 MB (its multisample planes' 112 MB) cost more than drawing it.
-//! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts (and, in planes
-//! that are never shown whole, their colour) not yet cleared through the first frame drawn in
-//! it, which clears only the rows its drawables' bounds reach ([`FreshRows::reach`]); the next
-//! frame clears the rest. So a new buffer's first frame touches only the colour a shown buffer
-//! puts on screen and the rows it draws in. A caller with time between frames clears the rest
+//! 28 MB cost more than drawing it.
+//! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts not yet
+//! cleared through the first frame drawn in it, which clears only the rows its drawables'
+//! bounds reach ([`FreshRows::reach`]); the next frame clears the rest. So a new buffer's first
+//! frame touches only the colour it puts on screen and the rows it draws in. A caller with time between frames clears the rest
 //! ahead ([`Framebuffer::settle`]), so that the second frame does not pay for it either.
 //!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
@@ -145,9 +145,6 @@ pub struct Framebuffer {
     fresh: Vec<bool>,
     /// Whether a frame has drawn in this buffer since its rows became fresh.
     drawn_fresh: bool,
-    /// Whether the colour is shown whole, so that a clear fills fresh rows' colour too, rather
-    /// than read only where drawn, as the resolve reads multisample planes.
-    shown: bool,
 }
 
 impl Framebuffer {
@@ -170,16 +167,6 @@ impl Framebuffer {
             changed: whole_rect(width, height),
             fresh: vec![true; span_count(height)],
             drawn_fresh: false,
-            shown: true,
-        }
-    }
-
-    /// [`Framebuffer::new`] for planes whose colour is read only where drawn, as a multisample
-    /// frame's are by the resolve: a clear leaves fresh rows' colour too.
-    pub fn unshown(width: u32, height: u32) -> Framebuffer {
-        Framebuffer {
-            shown: false,
-            ..Framebuffer::new(width, height)
         }
     }
 
@@ -369,10 +356,9 @@ impl Framebuffer {
     /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it)
     /// among the fresh rows that the next frame would otherwise clear whole (those the first
     /// frame since they became fresh did not reach; see [`Framebuffer::buffers_mut`]), and says
-    /// whether any are left. The first
-    /// writes to a new buffer's pages are where the system maps them, which made the second
-    /// frame of a retina canvas's sample planes several times slower than the frames after
-    /// it; a caller with time to spare between frames spends it here instead. The frames are
+    /// whether any are left. The first writes to a new buffer's pages are where the system
+    /// maps them, which would make the second frame at a new size slower than the frames
+    /// after it; a caller with time to spare between frames spends it here instead. The frames are
     /// the same. Before that first frame it does nothing: a frame may never come, or come at
     /// another size.
     pub fn settle(&mut self, budget: &mut usize) -> bool {
@@ -490,7 +476,7 @@ impl Framebuffer {
     }
 
     /// Clears columns `xs` of row `y` to the background row and the far depth, leaving what a
-    /// fresh row need not have yet: its depth and parts, and its colour unless it is shown.
+    /// fresh row need not have yet: its depth and parts.
     #[inline]
     fn clear_row(&mut self, y: usize, xs: std::ops::Range<usize>) {
         let row = y * self.width as usize;
@@ -500,16 +486,92 @@ impl Framebuffer {
             self.depth[from..to].fill(1.0);
             self.parts[from..to].fill(NO_PART);
         }
-        if self.shown || !fresh {
-            self.color[from * 4..to * 4]
-                .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
-        }
+        self.color[from * 4..to * 4]
+            .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
     }
 
-    /// The colour and part of pixel `p` of a multisampled frame, whose four samples' colours,
-    /// depths and parts this buffer holds side by side (see [`Framebuffer::resolve_marked`]).
+    /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
+    /// which holds the same frame drawn a sample a pixel (its preview; see
+    /// [`crate::marks::EdgeMarks`]). `samples` holds the marked pixels' samples, `drawn` the
+    /// columns of pixels drawn in them in each [`SPAN_ROWS`] rows. The part of a resolved pixel is the nearest of its samples' parts.
+    /// Where the four samples agree, the pixel is theirs and nothing is decoded. Other pixels,
+    /// and marked ones outside `drawn` (no triangle reached their samples), keep the preview's
+    /// colour and part. Depth is left as it was.
+    pub(crate) fn resolve_marked(
+        &mut self,
+        samples: &MarkedSamples,
+        tables: &SrgbTables,
+        drawn: &[Span],
+        marks: Marked,
+    ) {
+        self.mark_rows(drawn, 1);
+        let w = self.width as usize;
+        // The preview's frame is this one: its fresh rows stay fresh (see `buffers_mut`).
+        let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
+        let (color, depth, parts) = (&mut self.color, &mut self.depth, &mut self.parts);
+        for (k, d) in drawn.iter().enumerate() {
+            if !d.is_empty() {
+                // Nothing of the preview there: background, as the clear leaves it.
+                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
+            }
+        }
+        for y in 0..self.height as usize {
+            let columns = drawn.get(y / SPAN_ROWS).map_or(0..0, |d| d.columns(w));
+            if columns.is_empty() {
+                continue;
+            }
+            for (x, rank) in marks.columns(y, columns.start, columns.end - 1) {
+                let p = y * w + x;
+                let (c, part) = samples.resolved(rank, tables);
+                color[p * 4..p * 4 + 4].copy_from_slice(&c);
+                parts[p] = part;
+            }
+        }
+    }
+}
+
+/// The samples of a multisampled frame's marked pixels ([`crate::marks::EdgeMarks`]): each
+/// pixel's four side by side (top left, top right, bottom left, bottom right), the pixels in the order of
+/// their ranks ([`Marked::rank`]). A fifth of a frame's covered pixels or so, in a few
+/// megabytes that stay in cache, where planes of every pixel's samples would be four times the
+/// frame.
+#[derive(Clone, Debug, Default)]
+pub struct MarkedSamples {
+    pub(crate) color: Vec<u8>,
+    pub(crate) depth: Vec<f32>,
+    pub(crate) parts: Vec<u16>,
+}
+
+impl MarkedSamples {
+    /// Holds the samples of `count` pixels, cleared to `background`, the far depth and no
+    /// part. Room is made for `room` pixels when there is less, as for a frame with every
+    /// pixel marked, so that no frame of that size allocates again; only what is cleared is
+    /// ever touched.
+    pub(crate) fn clear(&mut self, count: usize, room: usize, background: [u8; 4]) {
+        let (n, room) = (count * 4, room.max(count) * 4);
+        self.color.clear();
+        self.depth.clear();
+        self.parts.clear();
+        self.color.reserve_exact(room * 4);
+        self.depth.reserve_exact(room);
+        self.parts.reserve_exact(room);
+        self.color.resize(n * 4, 0);
+        for sample in self.color.chunks_exact_mut(4) {
+            sample.copy_from_slice(&background);
+        }
+        self.depth.resize(n, 1.0);
+        self.parts.resize(n, NO_PART);
+    }
+
+    /// Bytes held (capacity, not length).
+    pub fn bytes(&self) -> usize {
+        self.color.capacity() + self.depth.capacity() * 4 + self.parts.capacity() * 2
+    }
+
+    /// The colour and part of the marked pixel of rank `p` (see
+    /// [`Framebuffer::resolve_marked`]).
     #[inline]
-    fn resolved(&self, p: usize, tables: &SrgbTables) -> ([u8; 4], u16) {
+    pub(crate) fn resolved(&self, p: usize, tables: &SrgbTables) -> ([u8; 4], u16) {
         let (c, d, parts) = (
             &self.color[p * 16..p * 16 + 16],
             &self.depth[p * 4..p * 4 + 4],
@@ -540,50 +602,6 @@ impl Framebuffer {
         let [r, g, b] = tables.encode(Vec3::from_array(sum) * 0.25);
         ([r, g, b, ((alpha + 2) / 4) as u8], part)
     }
-
-    /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
-    /// which holds the same frame drawn a sample a pixel (its preview; see
-    /// [`crate::marks::EdgeMarks`]). `samples` holds each pixel's four samples side by side (it
-    /// is four times as wide, as tall), `drawn` the columns of pixels drawn in it in each
-    /// [`SPAN_ROWS`] rows. The part of a resolved pixel is the nearest of its samples' parts.
-    /// Where the four samples agree, the pixel is theirs and nothing is decoded. Other pixels,
-    /// and marked ones outside `drawn` (no triangle reached their samples), keep the preview's
-    /// colour and part. Depth is left as it was.
-    pub(crate) fn resolve_marked(
-        &mut self,
-        samples: &Framebuffer,
-        tables: &SrgbTables,
-        drawn: &[Span],
-        marks: Marked,
-    ) {
-        debug_assert_eq!(
-            (samples.width, samples.height),
-            (self.width * 4, self.height)
-        );
-        self.mark_rows(drawn, 1);
-        let w = self.width as usize;
-        // The preview's frame is this one: its fresh rows stay fresh (see `buffers_mut`).
-        let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
-        let (color, depth, parts) = (&mut self.color, &mut self.depth, &mut self.parts);
-        for (k, d) in drawn.iter().enumerate() {
-            if !d.is_empty() {
-                // Nothing of the preview there: background, as the clear leaves it.
-                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
-            }
-        }
-        for y in 0..self.height as usize {
-            let columns = drawn.get(y / SPAN_ROWS).map_or(0..0, |d| d.columns(w));
-            if columns.is_empty() {
-                continue;
-            }
-            for x in marks.columns(y, columns.start, columns.end - 1) {
-                let p = y * w + x;
-                let (c, part) = samples.resolved(p, tables);
-                color[p * 4..p * 4 + 4].copy_from_slice(&c);
-                parts[p] = part;
-            }
-        }
-    }
 }
 
 /// The fresh rows of planes a frame draws into (see the module's comment), which it clears
@@ -610,7 +628,6 @@ impl<'a> FreshRows<'a> {
     }
 
     /// No rows fresh: planes cleared whole.
-    #[cfg(test)]
     pub fn none() -> FreshRows<'static> {
         FreshRows {
             fresh: &mut [],
@@ -863,15 +880,11 @@ mod tests {
     #[test]
     fn a_new_buffers_rows_stay_untouched_until_a_frame_reaches_them_or_the_next_frame() {
         let (w, h) = (5, 2 * SPAN_ROWS as u32 + 1);
-        for shown in [true, false] {
-            let mut fb = match shown {
-                true => Framebuffer::new(w, h),
-                false => Framebuffer::unshown(w, h),
-            };
+        {
+            let mut fb = Framebuffer::new(w, h);
             fb.clear([1, 2, 3, 4]);
-            // A shown buffer's colour is all background; the rest waits.
-            let background = fb.color().chunks(4).filter(|p| *p == [1, 2, 3, 4]).count();
-            assert_eq!(background, if shown { (w * h) as usize } else { 0 });
+            // The colour is all background; the rest waits.
+            assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
             assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.parts().iter().all(|&p| p == 0));
             assert!((0..h).all(|y| !fb.reached(y)));
             assert_eq!(fb.part_at(0, 0), None, "no part where no frame reached");
@@ -885,7 +898,7 @@ mod tests {
                 let inside = cleared.contains(&i);
                 assert_eq!((d == 1.0, p == NO_PART), (inside, inside), "sample {i}");
                 let c = &fb.color()[i * 4..i * 4 + 4];
-                assert_eq!(c == [1, 2, 3, 4], inside || shown, "sample {i}'s colour");
+                assert_eq!(c, [1, 2, 3, 4], "sample {i}'s colour");
             }
             // Once reached, the clear clears it as ever.
             fb.depth[row + 2] = 0.5;
@@ -919,7 +932,7 @@ mod tests {
     #[test]
     fn settling_clears_ahead_what_the_next_frame_would_and_nothing_before_a_first_frame() {
         let (w, h) = (5, 4 * SPAN_ROWS as u32);
-        let mut fb = Framebuffer::unshown(w, h);
+        let mut fb = Framebuffer::new(w, h);
         fb.clear([1, 2, 3, 4]);
         // Before a frame has drawn: nothing to do, nothing touched.
         let mut budget = 2;
@@ -1037,23 +1050,23 @@ mod tests {
                 x1: 8 - k,
             })
             .collect();
-        let mut samples = Framebuffer::unshown(w as u32 * 4, h as u32);
-        samples.clear([20, 30, 40, 255]);
-        samples.reach_all();
-        for i in 0..w * h {
+        let mut marks = EdgeMarks::default();
+        marks.reset(w as u32, h as u32);
+        for y in 0..h {
+            for x in (y % 3..w).step_by(3) {
+                marks.set(x, y);
+            }
+        }
+        marks.rank();
+        let mut samples = MarkedSamples::default();
+        samples.clear(marks.count(), w * h, [20, 30, 40, 255]);
+        for i in 0..marks.count() {
             for k in 0..4 {
                 let v = (i * 7 + k * 11) as u8;
                 let at = (i * 4 + k) * 4;
                 samples.color[at..at + 4].copy_from_slice(&[v, v / 2, 255 - v, 255]);
                 samples.parts[i * 4 + k] = 2 + k as u16;
                 samples.depth[i * 4 + k] = 0.9 - k as f32 * 0.1;
-            }
-        }
-        let mut marks = EdgeMarks::default();
-        marks.reset(w as u32, h as u32);
-        for y in 0..h {
-            for x in (y % 3..w).step_by(3) {
-                marks.set(x, y);
             }
         }
         preview.resolve_marked(&samples, &tables, &drawn, marks.view());
@@ -1063,10 +1076,10 @@ mod tests {
             for x in 0..w {
                 let p = y * w + x;
                 let inside = (span.x0..=span.x1).contains(&(x as i32));
-                if inside && marks.view().has(x, y) {
+                if let (true, Some(rank)) = (inside, marks.view().rank(x, y)) {
                     assert_eq!(
                         preview.pixel(x as u32, y as u32),
-                        samples.resolved(p, &tables).0,
+                        samples.resolved(rank, &tables).0,
                         "({x}, {y})"
                     );
                     // The nearest sample's part.
@@ -1087,8 +1100,8 @@ mod tests {
     fn resolve_averages_in_linear_light() {
         let tables = SrgbTables::new();
         // Two pixels, their four samples side by side.
-        let mut samples = Framebuffer::new(8, 1);
-        samples.clear([0, 0, 0, 255]);
+        let mut samples = MarkedSamples::default();
+        samples.clear(2, 2, [0, 0, 0, 255]);
         samples.color[0..4].copy_from_slice(&[255, 255, 255, 255]);
         samples.color[4..8].copy_from_slice(&[255, 255, 255, 255]);
         samples.color[16..32].copy_from_slice(&[7, 8, 9, 255].repeat(4));

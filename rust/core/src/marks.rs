@@ -20,10 +20,14 @@ use std::ops::Range;
 /// pixel, a fold of a surface over itself by many more.
 pub const EDGE_LEVELS: u8 = 8;
 
-/// A bit for each pixel of a frame: whether it is multisampled.
+/// A bit for each pixel of a frame: whether it is multisampled; and each marked pixel's rank,
+/// its place among the marked pixels in reading order, where [`MarkedSamples`] keeps its
+/// samples.
 #[derive(Clone, Debug, Default)]
 pub struct EdgeMarks {
     bits: Vec<u64>,
+    /// For each word of `bits`, how many pixels are marked in the words before it.
+    ranks: Vec<u32>,
     /// u64 words a row of pixels.
     words: usize,
     height: usize,
@@ -41,6 +45,7 @@ impl EdgeMarks {
                 marks.set(x, y);
             }
         }
+        marks.rank();
         marks
     }
 
@@ -51,11 +56,23 @@ impl EdgeMarks {
         self.height = height as usize;
         self.bits.clear();
         self.bits.resize(self.words * self.height, 0);
+        self.ranks.clear();
+        self.ranks.resize(self.bits.len(), 0);
     }
 
+    /// Marks pixel (`x`, `y`); [`EdgeMarks::rank`] must follow before the marks are read.
     #[inline]
     pub(crate) fn set(&mut self, x: usize, y: usize) {
         self.bits[y * self.words + x / 64] |= 1 << (x % 64);
+    }
+
+    /// Ranks the marked pixels, after they are set.
+    pub(crate) fn rank(&mut self) {
+        let mut before = 0;
+        for (rank, bits) in self.ranks.iter_mut().zip(&self.bits) {
+            *rank = before;
+            before += bits.count_ones();
+        }
     }
 
     /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing: each
@@ -119,23 +136,27 @@ impl EdgeMarks {
                 }
             }
         }
+        self.rank();
     }
 
     /// How many pixels are marked.
-    #[cfg(test)]
     pub fn count(&self) -> usize {
-        self.bits.iter().map(|w| w.count_ones() as usize).sum()
+        match (self.ranks.last(), self.bits.last()) {
+            (Some(&rank), Some(bits)) => (rank + bits.count_ones()) as usize,
+            _ => 0,
+        }
     }
 
     /// Bytes held (capacity, not length).
     pub fn bytes(&self) -> usize {
-        self.bits.capacity() * 8
+        self.bits.capacity() * 8 + self.ranks.capacity() * 4
     }
 
     /// The marks for the rasterizer to read.
     pub fn view(&self) -> Marked<'_> {
         Marked {
             bits: &self.bits,
+            ranks: &self.ranks,
             words: self.words,
         }
     }
@@ -145,14 +166,24 @@ impl EdgeMarks {
 #[derive(Clone, Copy, Debug)]
 pub struct Marked<'a> {
     bits: &'a [u64],
+    ranks: &'a [u32],
     words: usize,
 }
 
 impl Marked<'_> {
     /// Whether pixel (`x`, `y`) is marked.
-    #[inline(always)]
+    #[cfg(test)]
     pub fn has(&self, x: usize, y: usize) -> bool {
         self.bits[y * self.words + x / 64] & (1 << (x % 64)) != 0
+    }
+
+    /// The rank of pixel (`x`, `y`) where it is marked: where [`MarkedSamples`] keeps its
+    /// samples.
+    #[inline(always)]
+    pub fn rank(&self, x: usize, y: usize) -> Option<usize> {
+        let word = y * self.words + x / 64;
+        let (bits, bit) = (self.bits[word], 1u64 << (x % 64));
+        (bits & bit != 0).then(|| (self.ranks[word] + (bits & (bit - 1)).count_ones()) as usize)
     }
 
     /// Whether any pixel of row `y` from column `x0` to `x1` (inclusive) is marked.
@@ -170,45 +201,57 @@ impl Marked<'_> {
             || row[last] & high != 0
     }
 
-    /// The marked columns of row `y` from `x0` to `x1` (inclusive), left to right.
+    /// The marked columns of row `y` from `x0` to `x1` (inclusive), left to right, each with
+    /// its pixel's rank ([`Marked::rank`]).
     #[inline(always)]
     pub fn columns(&self, y: usize, x0: usize, x1: usize) -> MarkedColumns<'_> {
-        let row = &self.bits[y * self.words..(y + 1) * self.words];
+        let row = y * self.words..(y + 1) * self.words;
+        let (row, ranks) = (&self.bits[row.clone()], &self.ranks[row]);
         let first = x0 / 64;
+        let low = row.get(first).map_or(0, |w| w & !(!0u64 << (x0 % 64)));
         MarkedColumns {
             row,
+            ranks,
             word: first,
             bits: row.get(first).map_or(0, |w| w & (!0u64 << (x0 % 64))),
+            rank: ranks.get(first).map_or(0, |r| r + low.count_ones()),
             end: x1 + 1,
         }
     }
 }
 
-/// The marked columns of part of a row ([`Marked::columns`]).
+/// The marked columns of part of a row and their ranks ([`Marked::columns`]).
 pub struct MarkedColumns<'a> {
     row: &'a [u64],
+    ranks: &'a [u32],
     word: usize,
     /// The bits of `word` not yet given.
     bits: u64,
+    /// The rank of the next marked pixel.
+    rank: u32,
     /// The first column past the range.
     end: usize,
 }
 
 impl Iterator for MarkedColumns<'_> {
-    type Item = usize;
+    /// A column and its pixel's rank.
+    type Item = (usize, usize);
 
     #[inline(always)]
-    fn next(&mut self) -> Option<usize> {
+    fn next(&mut self) -> Option<(usize, usize)> {
         while self.bits == 0 {
             self.word += 1;
             if self.word * 64 >= self.end || self.word >= self.row.len() {
                 return None;
             }
             self.bits = self.row[self.word];
+            self.rank = self.ranks[self.word];
         }
         let x = self.word * 64 + self.bits.trailing_zeros() as usize;
         self.bits &= self.bits - 1;
-        (x < self.end).then_some(x)
+        let rank = self.rank as usize;
+        self.rank += 1;
+        (x < self.end).then_some((x, rank))
     }
 }
 
@@ -217,18 +260,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn columns_and_any_read_the_bits_between_their_bounds() {
+    fn columns_ranks_and_any_read_the_bits_between_their_bounds() {
         let mut marks = EdgeMarks::default();
         marks.reset(200, 2);
+        marks.set(150, 0);
         for x in [0, 5, 63, 64, 65, 130, 199] {
             marks.set(x, 1);
         }
+        marks.rank();
         let view = marks.view();
-        let got: Vec<usize> = view.columns(1, 5, 130).collect();
-        assert_eq!(got, vec![5, 63, 64, 65, 130]);
+        // Ranks count in reading order: (150, 0) is the first marked pixel.
+        let got: Vec<(usize, usize)> = view.columns(1, 5, 130).collect();
+        assert_eq!(got, vec![(5, 2), (63, 3), (64, 4), (65, 5), (130, 6)]);
         assert_eq!(view.columns(1, 6, 62).count(), 0);
-        assert_eq!(view.columns(1, 131, 199).collect::<Vec<_>>(), vec![199]);
-        assert_eq!(view.columns(0, 0, 199).count(), 0);
+        assert_eq!(
+            view.columns(1, 131, 199).collect::<Vec<_>>(),
+            vec![(199, 7)]
+        );
+        assert_eq!(view.columns(0, 0, 199).collect::<Vec<_>>(), vec![(150, 0)]);
+        assert_eq!(marks.count(), 8);
+        for y in 0..2 {
+            for x in 0..200 {
+                let rank = view
+                    .columns(y, 0, 199)
+                    .find(|&(c, _)| c == x)
+                    .map(|(_, r)| r);
+                assert_eq!(view.rank(x, y), rank, "({x}, {y})");
+            }
+        }
         for (x0, x1) in [(0, 199), (1, 4), (6, 62), (66, 129), (64, 64), (131, 198)] {
             let expected = (x0..=x1).any(|x| view.has(x, 1));
             assert_eq!(view.any(1, x0, x1), expected, "{x0}..={x1}");

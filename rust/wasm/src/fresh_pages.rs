@@ -2,7 +2,7 @@
 //! where it was not fresh. Memory that `memory.grow` has just added is zero (the WebAssembly
 //! specification says so) and untouched: a browser maps its pages as they are first written.
 //! dlmalloc-rs clears every zeroed allocation all the same, so a new 1856×1520 framebuffer
-//! (28 MB of colour, depth and parts, 112 MB more for its multisample planes) was written whole
+//! (28 MB of colour, depth and parts) was written whole
 //! before its first frame, which then clears only the rows it reaches (see the core's
 //! `framebuffer` module).
 

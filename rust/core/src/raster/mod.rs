@@ -221,21 +221,20 @@ fn store_samples(
     }
 }
 
-/// Tests the four depths `z` of the pixel at sample column `px` of the pixel row at sample row
-/// `y` (whose planes start at sample `base`; `depth` and `parts` are that row's) against those
-/// stored, in lanes, among the samples `covered` names; writes those that pass, and shades the
-/// pixel once for them, at the first that passed, from its weights `w1`, `w2` and its edge
-/// values (`edges(k)` for sample `k`). Returns how many passed.
+/// Tests the four depths `z` of the pixel at sample column `px`, sample row `y`, whose samples
+/// start at `at` of the planes, against those stored, in lanes, among the samples `covered`
+/// names; writes those that pass, and shades the pixel once for them, at the first that passed,
+/// from its weights `w1`, `w2` and its edge values (`edges(k)` for sample `k`). Returns how
+/// many passed.
 #[inline(always)]
 fn depth_test_pixel<S: Shade>(
     (depth, parts, part): (&mut [f32], &mut [u16], u16),
     (z, w1, w2, covered): (F32x4, F32x4, F32x4, u32),
     edges: impl FnOnce(usize) -> [f32; 3],
-    (px, y, base): (usize, usize, usize),
+    (px, y, at): (usize, usize, usize),
     (plane, want_edge_distance): (&Plane, bool),
     (shade, color): (&mut S, &mut [u8]),
 ) -> u32 {
-    let at = px * 2;
     let stored = F32x4::from_array([depth[at], depth[at + 1], depth[at + 2], depth[at + 3]]);
     let pass = stored.ge(z).and(Mask4::from_bitmask(covered));
     let mask = pass.bitmask() as u8;
@@ -247,13 +246,14 @@ fn depth_test_pixel<S: Shade>(
     let weights = (w1.to_array()[k], w2.to_array()[k]);
     let pixel = (px as u32, y as u32, k);
     let fragment = plane.pixel_fragment(pixel, weights, edges(k), want_edge_distance);
-    shade.pixel(&fragment, base + at, mask, color);
+    shade.pixel(&fragment, at, mask, color);
     mask.count_ones()
 }
 
 impl Target<'_> {
-    /// Whether the samples are 2×2 a pixel (width and height even), each pixel's four side by
-    /// side in the planes ([`Target::sample_index`]), and each triangle is shaded once a pixel
+    /// Whether the samples are 2×2 a pixel (width and height even), the planes hold the marked
+    /// pixels' alone, each pixel's four side by side in the order of their ranks
+    /// ([`Target::sample_index`]), and each triangle is shaded once a pixel
     /// ([`Shade::pixel`]), as multisampling does: where the target has marks.
     #[inline]
     pub fn multisample(&self) -> bool {
@@ -291,14 +291,15 @@ impl Target<'_> {
         }
     }
 
-    /// The index in the planes of the sample at column `x`, row `y` (in samples).
+    /// The index in the planes of the sample at column `x`, row `y` (in samples): `None` in a
+    /// multisampled target where its pixel is not marked.
     #[inline]
-    pub fn sample_index(&self, x: u32, y: u32) -> usize {
-        if self.multisample() {
-            let pixel = (y / 2) as usize * (self.width / 2) as usize + (x / 2) as usize;
-            pixel * 4 + ((y & 1) * 2 + (x & 1)) as usize
-        } else {
-            y as usize * self.width as usize + x as usize
+    pub fn sample_index(&self, x: u32, y: u32) -> Option<usize> {
+        match self.marks {
+            Some(marks) => marks
+                .rank((x / 2) as usize, (y / 2) as usize)
+                .map(|rank| rank * 4 + ((y & 1) * 2 + (x & 1)) as usize),
+            None => Some(y as usize * self.width as usize + x as usize),
         }
     }
 }
@@ -690,8 +691,6 @@ fn walk_marked_pixels<S: Shade>(
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let marks = target.marks.expect("a multisampled target has its marks");
-    // Four samples a pixel, a pixel row's samples in one row of the planes.
-    let row_len = target.width as usize * 2;
     let part = target.part;
     let mut written = 0;
     let EdgeSteps {
@@ -703,11 +702,6 @@ fn walk_marked_pixels<S: Shade>(
     let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
     let mut y = y0 as usize;
     while y < y1 as usize {
-        let base = y / 2 * row_len;
-        let (depth, parts) = (
-            &mut target.depth[base..base + row_len],
-            &mut target.parts[base..base + row_len],
-        );
         let Some((c0, c1)) = row_pixels(row, step_x, step_y, (x1 - x0) as usize / 2) else {
             shade.row_done(target.color);
             row = row.step(step_2y);
@@ -715,7 +709,7 @@ fn walk_marked_pixels<S: Shade>(
             continue;
         };
         let first = x0 as usize / 2;
-        for p in marks.columns(y / 2, first + c0, first + c1) {
+        for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
             let px = p * 2;
             let dx = (px - x0 as usize) as i64;
             let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
@@ -732,10 +726,10 @@ fn walk_marked_pixels<S: Shade>(
             let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
             let z = z0 + w1 * dz1 + w2 * dz2;
             written += depth_test_pixel(
-                (&mut *depth, &mut *parts, part),
+                (&mut *target.depth, &mut *target.parts, part),
                 (z, w1, w2, covered),
                 |k| f[k],
-                (px, y, base),
+                (px, y, rank * 4),
                 (plane, want_edge_distance),
                 (&mut *shade, &mut *target.color),
             );
@@ -798,7 +792,6 @@ fn walk_pixel_lanes<S: Shade>(
     shade: &mut S,
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
-    let row_len = target.width as usize * 2;
     let part = target.part;
     let mut written = 0;
     let EdgeSteps {
@@ -813,16 +806,15 @@ fn walk_pixel_lanes<S: Shade>(
     let marks = target.marks.expect("a multisampled target has its marks");
     let mut y = y0 as usize;
     while y < y1 as usize {
-        let base = y / 2 * row_len;
-        let (depth, parts) = (
-            &mut target.depth[base..base + row_len],
-            &mut target.parts[base..base + row_len],
-        );
         let mut e = row;
         let mut px = x0 as usize;
         while px < x1 as usize {
             let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
-            if outside != 0b1111 && marks.has(px / 2, y / 2) {
+            let rank = match outside {
+                0b1111 => None,
+                _ => marks.rank(px / 2, y / 2),
+            };
+            if let Some(rank) = rank {
                 let covered = !outside & 0b1111;
                 let w1 = e[1].to_f32() * inv_area;
                 let w2 = e[2].to_f32() * inv_area;
@@ -832,10 +824,10 @@ fn walk_pixel_lanes<S: Shade>(
                     false => [0.0; 3],
                 };
                 written += depth_test_pixel(
-                    (&mut *depth, &mut *parts, part),
+                    (&mut *target.depth, &mut *target.parts, part),
                     (z, w1, w2, covered),
                     edges,
-                    (px, y, base),
+                    (px, y, rank * 4),
                     (plane, want_edge_distance),
                     (&mut *shade, &mut *target.color),
                 );
@@ -1029,7 +1021,8 @@ mod tests {
         pixel_walk_marked(v, size, lanes_walk, &EdgeMarks::all(size, size))
     }
 
-    /// [`pixel_walk`] of the pixels `marks` names.
+    /// [`pixel_walk`] of the pixels `marks` names, their samples laid out as every pixel's
+    /// would be (those of the others left at the infinite depth and no part).
     fn pixel_walk_marked(
         v: &[ScreenVertex; 3],
         size: u32,
@@ -1071,7 +1064,12 @@ mod tests {
                 walk_marked_pixels(&mut target, pixels, edges, &plane, true, &mut record);
             }
         }
-        (depth.iter().map(|d| d.to_bits()).collect(), parts, out)
+        let view = marks.view();
+        let rank = |i: usize| view.rank(i / 4 % size as usize, i / 4 / size as usize);
+        let sample = |i: usize| rank(i).map(|r| r * 4 + i % 4);
+        let depth = (0..samples).map(|i| sample(i).map_or(f32::INFINITY, |j| depth[j]));
+        let parts = (0..samples).map(|i| sample(i).map_or(NO_PART, |j| parts[j]));
+        (depth.map(f32::to_bits).collect(), parts.collect(), out)
     }
 
     /// The pixel walk in lanes, which every triangle small enough takes, leaves exactly what the
@@ -1103,6 +1101,7 @@ mod tests {
                 }
             }
         }
+        marks.rank();
         let view = marks.view();
         let marked = |i: usize| view.has(i / 4 % size as usize, i / 4 / size as usize);
         let mut shaded = 0;

@@ -1,9 +1,9 @@
 //! The frame pipeline: vertex stage → clip → raster → shade → resolve, one stage a file.
 //!
-//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the sample planes and their
-//! edge marks, the transformed vertices and normals, per-vertex lighting) and reuses them: once it has drawn a
-//! frame at a given size and mesh size, further frames allocate nothing, which the browser's
-//! frame loop depends on to keep garbage out of wasm memory.
+//! [`Renderer`] owns every buffer a frame needs (the framebuffer, the edge marks and the marked
+//! pixels' samples, the transformed vertices and normals, per-vertex lighting) and reuses them:
+//! once it has drawn a frame at a given size and mesh size, further frames allocate nothing,
+//! which the browser's frame loop depends on to keep garbage out of wasm memory.
 //!
 //! - `vertex`: each vertex transformed and projected once; the frame's shared constants.
 //! - `triangles`: the triangle loop every shading mode shares, and the sample sinks it feeds.
@@ -28,7 +28,9 @@ use glam::{Mat4, Vec3, Vec3A, Vec4};
 
 use crate::camera::Camera;
 use crate::clip::Clipper;
-use crate::framebuffer::{span_count, Framebuffer, Rect, Span, SrgbTables, NO_PART};
+use crate::framebuffer::{
+    span_count, Framebuffer, FreshRows, MarkedSamples, Rect, Span, SrgbTables, NO_PART,
+};
 use crate::limits::MAX_DIMENSION;
 use crate::marks::EdgeMarks;
 use crate::mesh::{bounds_of, Mesh};
@@ -202,8 +204,8 @@ impl Scratch {
 /// Draws frames into a framebuffer it owns, reusing every buffer from frame to frame.
 pub struct Renderer {
     framebuffer: Framebuffer,
-    /// The supersampled target; empty until a frame asks for antialiasing.
-    samples: Framebuffer,
+    /// The marked pixels' samples; empty until a frame asks for antialiasing.
+    samples: MarkedSamples,
     tables: SrgbTables,
     scratch: Scratch,
     stats: RenderStats,
@@ -215,7 +217,7 @@ impl Renderer {
         let (width, height) = clamp_size(width, height);
         Renderer {
             framebuffer: Framebuffer::new(width, height),
-            samples: Framebuffer::unshown(0, 0),
+            samples: MarkedSamples::default(),
             tables: SrgbTables::new(),
             scratch: Scratch::default(),
             stats: RenderStats::default(),
@@ -259,13 +261,11 @@ impl Renderer {
 
     /// Clears ahead, up to `groups` groups of [`crate::framebuffer::SPAN_ROWS`] rows in all, what
     /// the next frame would otherwise clear of the rows its buffers' first frames did not reach
-    /// ([`Framebuffer::settle`]), the frame buffer's before the sample planes'. Says whether
-    /// any are left. The frames are the same with or without it.
+    /// ([`Framebuffer::settle`]). Says whether any are left. The frames are the same with or
+    /// without it.
     pub fn settle(&mut self, groups: usize) -> bool {
         let mut budget = groups;
-        let shown_left = self.framebuffer.settle(&mut budget);
-        let samples_left = self.samples.settle(&mut budget);
-        shown_left || samples_left
+        self.framebuffer.settle(&mut budget)
     }
 
     /// Lets go of the vertex normals kept for the drawables that named their geometry
@@ -281,9 +281,7 @@ impl Renderer {
         self.framebuffer.color().len()
             + self.framebuffer.depth().len() * 4
             + self.framebuffer.parts().len() * 2
-            + self.samples.color().len()
-            + self.samples.depth().len() * 4
-            + self.samples.parts().len() * 2
+            + self.samples.bytes()
             + self.scratch.bytes()
     }
 
@@ -382,17 +380,13 @@ impl Renderer {
             of: rows.of,
         };
         let (width, height) = (framebuffer.width() * factor, pixel_rows * factor);
+        let marks = std::mem::take(&mut scratch.marks);
         if multisample {
-            // A pixel's four samples side by side: a row of the planes is a row of pixels.
-            let samples_per_pixel = AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS;
-            samples.resize(framebuffer.width() * samples_per_pixel, pixel_rows);
-        }
-        let target_fb = if multisample {
-            &mut *samples
+            let pixels = framebuffer.width() as usize * pixel_rows as usize;
+            samples.clear(marks.count(), pixels, settings.background);
         } else {
-            &mut *framebuffer
-        };
-        target_fb.clear(settings.background);
+            framebuffer.clear(settings.background);
+        }
 
         let frame = frame_constants(camera, settings, width, planes_rows, factor);
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
@@ -401,12 +395,19 @@ impl Renderer {
         scratch.clipped.reserve(CLIPPED_ROOM);
         // Out of the scratch while the target holds it (its buffer is kept).
         let mut drawn = std::mem::take(&mut scratch.drawn);
-        let marks = std::mem::take(&mut scratch.marks);
         drawn.clear();
         drawn.resize(span_count(height / factor), Span::EMPTY);
         scratch.row_triangles.clear();
         scratch.row_triangles.resize(rows.of as usize, 0.0);
-        let (color, depth, parts, fresh) = target_fb.buffers_mut();
+        let (color, depth, parts, fresh) = match multisample {
+            true => (
+                &mut samples.color[..],
+                &mut samples.depth[..],
+                &mut samples.parts[..],
+                FreshRows::none(),
+            ),
+            false => framebuffer.buffers_mut(),
+        };
         let mut target = Target {
             width,
             height,
@@ -434,8 +435,6 @@ impl Renderer {
             overlay::draw_light_markers(&mut target, &frame, settings, tables, factor);
         }
         if multisample {
-            let per_pixel = (AA_SAMPLES_PER_AXIS * AA_SAMPLES_PER_AXIS) as i32;
-            samples.mark_rows(&drawn, per_pixel);
             framebuffer.resolve_marked(samples, tables, &drawn, marks.view());
         } else {
             framebuffer.mark_rows(&drawn, 1);

@@ -78,7 +78,9 @@ pub(super) fn draw_light_markers(
             for x in x0..=x1 {
                 let (dx, dy) = (x as f32 + 0.5 - cx, (y + band) as f32 + 0.5 - cy);
                 let r = (dx * dx + dy * dy).sqrt();
-                let i = target.sample_index(x as u32, y as u32);
+                let Some(i) = target.sample_index(x as u32, y as u32) else {
+                    continue;
+                };
                 if r > radius || z > target.depth[i] {
                     continue;
                 }
