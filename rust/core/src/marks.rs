@@ -15,6 +15,8 @@
 
 use std::ops::Range;
 
+use crate::simd::far_pixels;
+
 /// Colour channels (sRGB levels) by which two pixels of the same part must differ for the edge
 /// between them to be multisampled: a part's shading changes by a level or two from pixel to
 /// pixel, a fold of a surface over itself by many more.
@@ -61,9 +63,9 @@ impl EdgeMarks {
     }
 
     /// Marks pixel (`x`, `y`); [`EdgeMarks::rank`] must follow before the marks are read.
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn set(&mut self, x: usize, y: usize) {
-        self.bits[y * self.words + x / 64] |= 1 << (x % 64);
+        set(&mut self.bits, y * self.words, x);
     }
 
     /// Ranks the marked pixels, after they are set.
@@ -90,15 +92,6 @@ impl EdgeMarks {
     ) {
         self.reset(width, height);
         let (w, h) = (width as usize, height as usize);
-        let rgb = |row: &[u8], x: usize| {
-            let c: [u8; 4] = row[x * 4..x * 4 + 4].try_into().expect("four channels");
-            u32::from_le_bytes(c) & 0x00ff_ffff
-        };
-        let far = |a: u32, b: u32| {
-            a != b
-                && (0..3)
-                    .any(|k| ((a >> (8 * k)) as u8).abs_diff((b >> (8 * k)) as u8) > EDGE_LEVELS)
-        };
         for y in 0..h {
             let Some(here) = columns(y) else { continue };
             // This row's columns and those of the row below, for the pairs stacked across them.
@@ -113,27 +106,23 @@ impl EdgeMarks {
             let Some(union) = union else { continue };
             let from = union.start.saturating_sub(1);
             let to = (union.end + 1).min(w);
-            let (colour, part) = (
+            let row = (
                 &color[y * w * 4..(y + 1) * w * 4],
                 &parts[y * w..(y + 1) * w],
             );
-            for x in from..to {
-                let a = rgb(colour, x);
-                if x + 1 < w && (part[x] != part[x + 1] || far(a, rgb(colour, x + 1))) {
-                    self.set(x, y);
-                    self.set(x + 1, y);
-                }
-            }
+            let row_bits = y * self.words;
+            // Pairs side by side: pixel x and the one on its right.
+            for_differing(row, row, from..to.min(w - 1), 1, |x| {
+                set(&mut self.bits, row_bits, x);
+                set(&mut self.bits, row_bits, x + 1);
+            });
             if below.is_some() {
                 let next = (y + 1) * w;
-                let (colour_below, part_below) =
-                    (&color[next * 4..(next + w) * 4], &parts[next..next + w]);
-                for x in from..to {
-                    if part[x] != part_below[x] || far(rgb(colour, x), rgb(colour_below, x)) {
-                        self.set(x, y);
-                        self.set(x, y + 1);
-                    }
-                }
+                let below = (&color[next * 4..(next + w) * 4], &parts[next..next + w]);
+                for_differing(row, below, from..to, 0, |x| {
+                    set(&mut self.bits, row_bits, x);
+                    set(&mut self.bits, row_bits + self.words, x);
+                });
             }
         }
         self.rank();
@@ -159,6 +148,52 @@ impl EdgeMarks {
             ranks: &self.ranks,
             words: self.words,
         }
+    }
+}
+
+/// Sets the bit of pixel `x` of the row whose words start at `row`.
+#[inline(always)]
+fn set(bits: &mut [u64], row: usize, x: usize) {
+    bits[row + x / 64] |= 1 << (x % 64);
+}
+
+/// Calls `differs(x)` for each pixel `x` of `xs` in row `a` that differs from pixel
+/// `x + offset` of row `b` (each row its colour and parts; `xs` shifted by `offset` within
+/// `b`): in part, or in a red, green or blue channel by more than [`EDGE_LEVELS`]. Four
+/// pixels at a time ([`far_pixels`]), which most of a frame's pairs, alike, pass at once.
+#[inline(always)]
+fn for_differing(
+    (colour_a, part_a): (&[u8], &[u16]),
+    (colour_b, part_b): (&[u8], &[u16]),
+    xs: Range<usize>,
+    offset: usize,
+    mut differs: impl FnMut(usize),
+) {
+    let mut x = xs.start;
+    while x < xs.end {
+        let n = (xs.end - x).min(4);
+        let bits = if n == 4 && (x + offset + 4) * 4 <= colour_b.len() {
+            let quad = |c: &[u8], at: usize| -> [u8; 16] {
+                c[at * 4..at * 4 + 16].try_into().expect("four pixels")
+            };
+            far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS)
+        } else {
+            (0..n).fold(0, |m, k| {
+                let (a, b) = (x + k, x + k + offset);
+                let far =
+                    (0..3).any(|c| colour_a[a * 4 + c].abs_diff(colour_b[b * 4 + c]) > EDGE_LEVELS);
+                m | (far as u32) << k
+            })
+        };
+        let parts = (0..n).fold(0, |m, k| {
+            m | ((part_a[x + k] != part_b[x + k + offset]) as u32) << k
+        });
+        let mut pixels = bits | parts;
+        while pixels != 0 {
+            differs(x + pixels.trailing_zeros() as usize);
+            pixels &= pixels - 1;
+        }
+        x += n;
     }
 }
 

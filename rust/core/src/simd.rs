@@ -13,12 +13,12 @@
 #[cfg(target_arch = "x86_64")]
 mod sse2;
 #[cfg(target_arch = "x86_64")]
-pub use sse2::{F32x4, I32x4, Mask4};
+pub use sse2::{far_pixels, F32x4, I32x4, Mask4};
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod wasm;
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-pub use wasm::{F32x4, I32x4, Mask4};
+pub use wasm::{far_pixels, F32x4, I32x4, Mask4};
 
 #[cfg(any(
     test,
@@ -32,7 +32,16 @@ pub mod scalar;
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")
 )))]
-pub use scalar::{F32x4, I32x4, Mask4};
+pub use scalar::{far_pixels, F32x4, I32x4, Mask4};
+
+/// Four pixels' bits from the bits of their sixteen bytes (bit i for byte i, RGBA by RGBA):
+/// pixel k's is set where any of its red, green and blue bytes' is.
+#[inline(always)]
+fn pixel_bits(bytes: u32) -> u32 {
+    let rgb = bytes & 0x7777;
+    let any = rgb | rgb >> 1 | rgb >> 2;
+    (any & 1) | (any >> 3 & 2) | (any >> 6 & 4) | (any >> 9 & 8)
+}
 
 /// Operations built from the back-ends' own, for the back-end in use and for the scalar one
 /// the tests hold it to.
@@ -223,5 +232,37 @@ mod tests {
                 "truncate({f:?})"
             );
         }
+    }
+
+    #[test]
+    fn far_pixels_match_the_scalar_back_end_and_read_colour_alone() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut byte = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state as u8
+        };
+        let mut seen = [0usize; 16];
+        for round in 0..4000 {
+            let a: [u8; 16] = std::array::from_fn(|_| byte());
+            // Near `a` in most channels, so that the threshold is crossed both ways.
+            let b: [u8; 16] =
+                std::array::from_fn(|i| a[i].wrapping_add(byte() % 21).wrapping_sub(10));
+            let levels = [0, 8, 9, 255][round % 4];
+            let far = super::far_pixels(&a, &b, levels);
+            assert_eq!(far, scalar::far_pixels(&a, &b, levels), "{a:?} {b:?}");
+            let want = (0..4).fold(0, |m, k| {
+                let differs = (0..3).any(|c| a[k * 4 + c].abs_diff(b[k * 4 + c]) > levels);
+                m | (differs as u32) << k
+            });
+            assert_eq!(far, want, "{a:?} {b:?} beyond {levels}");
+            seen[far as usize] += 1;
+        }
+        assert!(seen.iter().all(|&n| n > 0), "every mask met: {seen:?}");
+        // Alpha is not looked at.
+        let (mut a, b) = ([7u8; 16], [7u8; 16]);
+        a[3] = 200;
+        assert_eq!(super::far_pixels(&a, &b, 8), 0);
     }
 }

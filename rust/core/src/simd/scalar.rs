@@ -13,6 +13,8 @@
 
 use std::ops::{Add, Div, Mul, Sub};
 
+use super::pixel_bits;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct F32x4([f32; 4]);
 
@@ -179,3 +181,14 @@ lanewise!(F32x4, Add, add, +);
 lanewise!(F32x4, Sub, sub, -);
 lanewise!(F32x4, Mul, mul, *);
 lanewise!(F32x4, Div, div, /);
+
+/// Bit k set where pixel k of the four RGBA8 pixels `a` and `b` hold differs in red, green or
+/// blue by more than `levels`.
+#[inline]
+pub fn far_pixels(a: &[u8; 16], b: &[u8; 16], levels: u8) -> u32 {
+    let mut bytes = 0;
+    for i in 0..16 {
+        bytes |= ((a[i].abs_diff(b[i]) > levels) as u32) << i;
+    }
+    pixel_bits(bytes)
+}

@@ -3,6 +3,8 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Sub};
 
+use super::pixel_bits;
+
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(__m128);
 
@@ -195,3 +197,19 @@ binary!(F32x4, Add, add, _mm_add_ps);
 binary!(F32x4, Sub, sub, _mm_sub_ps);
 binary!(F32x4, Mul, mul, _mm_mul_ps);
 binary!(F32x4, Div, div, _mm_div_ps);
+
+/// Bit k set where pixel k of the four RGBA8 pixels `a` and `b` hold differs in red, green or
+/// blue by more than `levels`.
+#[inline]
+pub fn far_pixels(a: &[u8; 16], b: &[u8; 16], levels: u8) -> u32 {
+    unsafe {
+        let (a, b) = (
+            _mm_loadu_si128(a.as_ptr().cast()),
+            _mm_loadu_si128(b.as_ptr().cast()),
+        );
+        let apart = _mm_or_si128(_mm_subs_epu8(a, b), _mm_subs_epu8(b, a));
+        let beyond = _mm_subs_epu8(apart, _mm_set1_epi8(levels as i8));
+        let near = _mm_movemask_epi8(_mm_cmpeq_epi8(beyond, _mm_setzero_si128())) as u32;
+        pixel_bits(!near)
+    }
+}

@@ -4,6 +4,8 @@
 use std::arch::wasm32::*;
 use std::ops::{Add, Div, Mul, Sub};
 
+use super::pixel_bits;
+
 #[derive(Clone, Copy, Debug)]
 pub struct F32x4(v128);
 
@@ -191,3 +193,14 @@ binary!(F32x4, Add, add, f32x4_add);
 binary!(F32x4, Sub, sub, f32x4_sub);
 binary!(F32x4, Mul, mul, f32x4_mul);
 binary!(F32x4, Div, div, f32x4_div);
+
+/// Bit k set where pixel k of the four RGBA8 pixels `a` and `b` hold differs in red, green or
+/// blue by more than `levels`.
+#[inline]
+pub fn far_pixels(a: &[u8; 16], b: &[u8; 16], levels: u8) -> u32 {
+    let (a, b) = (unsafe { v128_load(a.as_ptr().cast()) }, unsafe {
+        v128_load(b.as_ptr().cast())
+    });
+    let apart = v128_or(u8x16_sub_sat(a, b), u8x16_sub_sat(b, a));
+    pixel_bits(u8x16_bitmask(u8x16_gt(apart, u8x16_splat(levels))) as u32)
+}
