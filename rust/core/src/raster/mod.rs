@@ -380,10 +380,9 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
         }
         target.mark(pixels);
         let (edges, plane) = set_up(v, area, pixels, want_edge_distance);
-        // Boxes of a few pixels are walked whole in lanes; in larger ones, as those of a long
-        // bone's triangles are, mostly unmarked, only the marked pixels are visited.
-        return if fits_i32_lanes(v) && px1 - px0 < LANE_WALK_PIXELS {
-            walk_pixel_lanes(target, pixels, edges, &plane, wire, &mut shade)
+        // Only the marked pixels are visited: in lanes where the edge values fit them.
+        return if fits_i32_lanes(v) {
+            walk_marked_lanes(target, pixels, edges, &plane, wire, &mut shade)
         } else {
             walk_marked_pixels(target, pixels, edges, &plane, wire, &mut shade)
         };
@@ -671,10 +670,6 @@ fn walk<E: Edges, S: Shade>(
     written
 }
 
-/// Pixels across a multisampled triangle's box up to which it is walked whole in lanes rather
-/// than marked pixel by marked pixel ([`walk_marked_pixels`]).
-const LANE_WALK_PIXELS: usize = 8;
-
 /// Walks the marked pixels of a multisampled triangle's box: the edge values at each are
 /// computed from those at the box's row start, exactly, its covered samples depth-tested in
 /// lanes and written with the values [`walk`] would give them, and the pixel shaded once, at
@@ -777,13 +772,13 @@ fn pixel_lanes(at: i64, step_x: i64, step_y: i64) -> I32x4 {
     I32x4::from_array([at, at + sx, at + sy, at + sx + sy])
 }
 
-/// [`walk_marked_pixels`] for a triangle that [`fits_i32_lanes`] with a box of a few pixels,
-/// walked whole, a pixel's four samples in the lanes of a vector: each edge's values at the four
-/// step together, their signs give the pixel's coverage at once, and the four depths are
-/// interpolated and tested together, lane by lane with the operations [`walk`] does one sample at
-/// a time, so the samples get the same values. Unmarked pixels are stepped over.
+/// [`walk_marked_pixels`] for a triangle that [`fits_i32_lanes`], a pixel's four samples in the
+/// lanes of a vector: each edge's values at the four are made at once from the row's, their
+/// signs give the pixel's coverage, and the four depths are interpolated and tested together,
+/// lane by lane with the operations [`walk`] does one sample at a time, so the samples get the
+/// same values. Only the marked pixels of the run a row may cover ([`row_pixels`]) are visited.
 #[inline(always)]
-fn walk_pixel_lanes<S: Shade>(
+fn walk_marked_lanes<S: Shade>(
     target: &mut Target,
     bounds: Rect,
     edges: EdgeSteps<[i64; 3]>,
@@ -792,29 +787,29 @@ fn walk_pixel_lanes<S: Shade>(
     shade: &mut S,
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
+    let marks = target.marks.expect("a multisampled target has its marks");
     let part = target.part;
     let mut written = 0;
     let EdgeSteps {
-        top_left,
+        top_left: mut row,
         step_x,
         step_y,
     } = edges;
-    let mut row = [0, 1, 2].map(|k| pixel_lanes(top_left[k], step_x[k], step_y[k]));
-    let pixel_x = step_x.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
-    let pixel_y = step_y.map(|s| I32x4::from_array([(2 * s) as i32; 4]));
+    let step_2y = step_y.step(step_y);
     let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
-    let marks = target.marks.expect("a multisampled target has its marks");
+    let first = x0 as usize / 2;
+    let last = (x1 - x0) as usize / 2;
     let mut y = y0 as usize;
     while y < y1 as usize {
-        let mut e = row;
-        let mut px = x0 as usize;
-        while px < x1 as usize {
-            let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
-            let rank = match outside {
-                0b1111 => None,
-                _ => marks.rank(px / 2, y / 2),
-            };
-            if let Some(rank) = rank {
+        if let Some((c0, c1)) = row_pixels(row, step_x, step_y, last) {
+            for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
+                let dx = 2 * (p - first) as i64;
+                let e =
+                    [0, 1, 2].map(|k| pixel_lanes(row[k] + step_x[k] * dx, step_x[k], step_y[k]));
+                let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
+                if outside == 0b1111 {
+                    continue;
+                }
                 let covered = !outside & 0b1111;
                 let w1 = e[1].to_f32() * inv_area;
                 let w2 = e[2].to_f32() * inv_area;
@@ -827,16 +822,14 @@ fn walk_pixel_lanes<S: Shade>(
                     (&mut *target.depth, &mut *target.parts, part),
                     (z, w1, w2, covered),
                     edges,
-                    (px, y, rank * 4),
+                    (p * 2, y, rank * 4),
                     (plane, want_edge_distance),
                     (&mut *shade, &mut *target.color),
                 );
             }
-            e = [0, 1, 2].map(|k| e[k] + pixel_x[k]);
-            px += 2;
         }
         shade.row_done(target.color);
-        row = [0, 1, 2].map(|k| row[k] + pixel_y[k]);
+        row = row.step(step_2y);
         y += 2;
     }
     written
@@ -1059,7 +1052,7 @@ mod tests {
                 [0; 4]
             };
             if lanes_walk {
-                walk_pixel_lanes(&mut target, pixels, edges, &plane, true, &mut record);
+                walk_marked_lanes(&mut target, pixels, edges, &plane, true, &mut record);
             } else {
                 walk_marked_pixels(&mut target, pixels, edges, &plane, true, &mut record);
             }
