@@ -229,7 +229,6 @@ pub(super) fn triangles<V, K>(
 }
 
 #[allow(clippy::too_many_arguments)]
-#[inline(never)]
 fn triangle_loop<const MS: bool, V, K>(
     g: Geometry,
     target: &mut Target,
