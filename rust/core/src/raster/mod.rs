@@ -695,39 +695,36 @@ fn walk_marked_pixels<S: Shade>(
     } = edges;
     let step_2y = step_y.step(step_y);
     let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
+    let first = x0 as usize / 2;
+    let last = (x1 - x0) as usize / 2;
     let mut y = y0 as usize;
     while y < y1 as usize {
-        let Some((c0, c1)) = row_pixels(row, step_x, step_y, (x1 - x0) as usize / 2) else {
-            shade.row_done(target.color);
-            row = row.step(step_2y);
-            y += 2;
-            continue;
-        };
-        let first = x0 as usize / 2;
-        for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
-            let px = p * 2;
-            let dx = (px - x0 as usize) as i64;
-            let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
-            let bottom = top.step(step_y);
-            let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
-            let covered = (0..4)
-                .filter(|&k| samples[k].covers())
-                .fold(0, |m, k| m | 1 << k);
-            if covered == 0 {
-                continue;
+        if let Some((c0, c1)) = row_pixels(row, step_x, step_y, last) {
+            for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
+                let px = p * 2;
+                let dx = (px - x0 as usize) as i64;
+                let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
+                let bottom = top.step(step_y);
+                let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
+                let covered = (0..4)
+                    .filter(|&k| samples[k].covers())
+                    .fold(0, |m, k| m | 1 << k);
+                if covered == 0 {
+                    continue;
+                }
+                let f = samples.map(|e| e.floats());
+                let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
+                let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
+                let z = z0 + w1 * dz1 + w2 * dz2;
+                written += depth_test_pixel(
+                    (&mut *target.depth, &mut *target.parts, part),
+                    (z, w1, w2, covered),
+                    |k| f[k],
+                    (px, y, rank * 4),
+                    (plane, want_edge_distance),
+                    (&mut *shade, &mut *target.color),
+                );
             }
-            let f = samples.map(|e| e.floats());
-            let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
-            let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
-            let z = z0 + w1 * dz1 + w2 * dz2;
-            written += depth_test_pixel(
-                (&mut *target.depth, &mut *target.parts, part),
-                (z, w1, w2, covered),
-                |k| f[k],
-                (px, y, rank * 4),
-                (plane, want_edge_distance),
-                (&mut *shade, &mut *target.color),
-            );
         }
         shade.row_done(target.color);
         row = row.step(step_2y);
