@@ -16,8 +16,9 @@
 //! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts not yet
 //! cleared through the first frame drawn in it, which clears only the rows its drawables'
 //! bounds reach ([`FreshRows::reach`]); the next frame clears the rest. So a new buffer's first
-//! frame touches only the colour it puts on screen and the rows it draws in. A caller with time between frames clears the rest
-//! ahead ([`Framebuffer::settle`]), so that the second frame does not pay for it either.
+//! frame touches only the colour it puts on screen and the rows it draws in. A caller with time
+//! between frames clears the rest ahead ([`Framebuffer::settle`]), so that the second frame
+//! does not pay for it either.
 //!
 //! Shading works in linear light; [`SrgbTables`] converts with lookup tables instead of `powf`
 //! per pixel. The tables are built once in f64, and a test checks that no entry lies near a
@@ -287,13 +288,12 @@ impl Framebuffer {
         }
     }
 
-    /// Width in samples: pixels, unless this is a multisample buffer (four samples a pixel,
-    /// side by side).
+    /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.width
     }
 
-    /// Height in rows shown: pixels, a multisample buffer's too.
+    /// Height in rows shown, the margins' left out.
     pub fn height(&self) -> u32 {
         self.height - self.margins.0 - self.margins.1
     }
@@ -493,8 +493,9 @@ impl Framebuffer {
     /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
     /// which holds the same frame drawn a sample a pixel (its preview; see
     /// [`crate::marks::EdgeMarks`]). `samples` holds the marked pixels' samples, `drawn` the
-    /// columns of pixels drawn in them in each [`SPAN_ROWS`] rows. The part of a resolved pixel is the nearest of its samples' parts.
-    /// Where the four samples agree, the pixel is theirs and nothing is decoded. Other pixels,
+    /// columns of pixels drawn in them in each [`SPAN_ROWS`] rows. The part of a resolved pixel
+    /// is the nearest of its samples' parts. Where the four samples agree, the pixel is theirs
+    /// and nothing is decoded. Other pixels,
     /// and marked ones outside `drawn` (no triangle reached their samples), keep the preview's
     /// colour and part. Depth is left as it was.
     pub(crate) fn resolve_marked(
@@ -531,8 +532,8 @@ impl Framebuffer {
 }
 
 /// The samples of a multisampled frame's marked pixels ([`crate::marks::EdgeMarks`]): each
-/// pixel's four side by side (top left, top right, bottom left, bottom right), the pixels in the order of
-/// their ranks ([`Marked::rank`]). A fifth of a frame's covered pixels or so, in a few
+/// pixel's four side by side (top left, top right, bottom left, bottom right), the pixels in
+/// the order of their ranks ([`Marked::rank`]). A fifth of a frame's covered pixels or so, in a few
 /// megabytes that stay in cache, where planes of every pixel's samples would be four times the
 /// frame.
 #[derive(Clone, Debug, Default)]

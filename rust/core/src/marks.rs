@@ -32,7 +32,6 @@ pub struct EdgeMarks {
     ranks: Vec<u32>,
     /// u64 words a row of pixels.
     words: usize,
-    height: usize,
 }
 
 impl EdgeMarks {
@@ -55,9 +54,8 @@ impl EdgeMarks {
     /// frame is larger than any before.
     pub(crate) fn reset(&mut self, width: u32, height: u32) {
         self.words = (width as usize).div_ceil(64);
-        self.height = height as usize;
         self.bits.clear();
-        self.bits.resize(self.words * self.height, 0);
+        self.bits.resize(self.words * height as usize, 0);
         self.ranks.clear();
         self.ranks.resize(self.bits.len(), 0);
     }
@@ -159,8 +157,9 @@ fn set(bits: &mut [u64], row: usize, x: usize) {
 
 /// Calls `differs(x)` for each pixel `x` of `xs` in row `a` that differs from pixel
 /// `x + offset` of row `b` (each row its colour and parts; `xs` shifted by `offset` within
-/// `b`): in part, or in a red, green or blue channel by more than [`EDGE_LEVELS`]. Four
-/// pixels at a time ([`far_pixels`]), which most of a frame's pairs, alike, pass at once.
+/// `b`, which holds them all): in part, or in a red, green or blue channel by more than
+/// [`EDGE_LEVELS`]. Four pixels at a time ([`far_pixels`]), which most of a frame's pairs,
+/// alike, pass at once; a short last group is padded with pixels alike.
 #[inline(always)]
 fn for_differing(
     (colour_a, part_a): (&[u8], &[u16]),
@@ -172,19 +171,17 @@ fn for_differing(
     let mut x = xs.start;
     while x < xs.end {
         let n = (xs.end - x).min(4);
-        let bits = if n == 4 && (x + offset + 4) * 4 <= colour_b.len() {
-            let quad = |c: &[u8], at: usize| -> [u8; 16] {
-                c[at * 4..at * 4 + 16].try_into().expect("four pixels")
-            };
-            far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS)
-        } else {
-            (0..n).fold(0, |m, k| {
-                let (a, b) = (x + k, x + k + offset);
-                let far =
-                    (0..3).any(|c| colour_a[a * 4 + c].abs_diff(colour_b[b * 4 + c]) > EDGE_LEVELS);
-                m | (far as u32) << k
-            })
+        let quad = |c: &[u8], at: usize| -> [u8; 16] {
+            match n {
+                4 => c[at * 4..at * 4 + 16].try_into().expect("four pixels"),
+                _ => {
+                    let mut padded = [0; 16];
+                    padded[..n * 4].copy_from_slice(&c[at * 4..(at + n) * 4]);
+                    padded
+                }
+            }
         };
+        let bits = far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS);
         let parts = (0..n).fold(0, |m, k| {
             m | ((part_a[x + k] != part_b[x + k + offset]) as u32) << k
         });
@@ -209,7 +206,7 @@ impl Marked<'_> {
     /// Whether pixel (`x`, `y`) is marked.
     #[cfg(test)]
     pub fn has(&self, x: usize, y: usize) -> bool {
-        self.bits[y * self.words + x / 64] & (1 << (x % 64)) != 0
+        self.rank(x, y).is_some()
     }
 
     /// The rank of pixel (`x`, `y`) where it is marked: where [`MarkedSamples`] keeps its

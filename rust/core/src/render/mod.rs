@@ -353,8 +353,8 @@ impl Renderer {
         self.pass(drawables, camera, settings, rows, true);
     }
 
-    /// Draws one pass of a frame into the framebuffer, or with `multisample` into the sample
-    /// planes, the marked pixels alone, and resolves them over the framebuffer.
+    /// Draws one pass of a frame into the framebuffer, or with `multisample` the marked pixels
+    /// alone into their samples ([`MarkedSamples`]), and resolves them over the framebuffer.
     fn pass<'a>(
         &mut self,
         drawables: impl IntoIterator<Item = Drawable<'a>>,
