@@ -3,8 +3,9 @@
 //!
 //! Colour is RGBA8 in sRGB, row-major, top row first: the layout a canvas `ImageData` and a PNG
 //! both take, so the wasm layer can hand the bytes over without conversion. Depth is the
-//! projection's z/w in [0, 1], nearer is smaller. A third plane says which part covers each
-//! sample, so that a click picks exactly what the image shows.
+//! projection's z/w in [0, 1], nearer is smaller. A third plane says which surface covers each
+//! sample (the renderer numbers a frame's drawables), so that a click picks exactly what the
+//! image shows and antialiasing finds where one surface meets another.
 //!
 //! A clear only touches the rectangle drawn since the previous clear when the background is
 //! unchanged, because a full clear at 900×900 costs as much as drawing a simple frame.
@@ -13,7 +14,7 @@
 //! system allocator's fresh pages natively; in the browser, the wasm crate's allocator hands
 //! over the pages `memory.grow` adds without clearing them), and touching a retina frame's
 //! 28 MB cost more than drawing it.
-//! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and parts not yet
+//! So each [`SPAN_ROWS`] rows of a new buffer stay *fresh*, their depth and surfaces not yet
 //! cleared through the first frame drawn in it, which clears only the rows its drawables'
 //! bounds reach ([`FreshRows::reach`]); the next frame clears the rest. So a new buffer's first
 //! frame touches only the colour it puts on screen and the rows it draws in. A caller with time
@@ -30,7 +31,8 @@ use glam::Vec3;
 use crate::marks::Marked;
 use crate::simd::F32x4;
 
-/// The part plane's value where no part covers a sample.
+/// The surface plane's value where no surface covers a sample; also a drawable's part where it
+/// names none.
 pub const NO_PART: u16 = u16::MAX;
 
 /// Entries of the linear → sRGB table; steps of 1/4095 change the sRGB code by under one even
@@ -116,7 +118,8 @@ impl Span {
     }
 }
 
-/// A colour buffer (RGBA8 sRGB), a depth buffer and a part buffer of `width` × `height` samples.
+/// A colour buffer (RGBA8 sRGB), a depth buffer and a surface buffer of `width` × `height`
+/// samples.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
@@ -126,7 +129,7 @@ pub struct Framebuffer {
     margins: (u32, u32),
     color: Vec<u8>,
     depth: Vec<f32>,
-    parts: Vec<u16>,
+    surfaces: Vec<u16>,
     /// When set, every sample outside `written` holds this background and the far depth, so
     /// the next clear to the same background only has to clear `written`: at 900×900 a full
     /// clear measured 0.35 ms, most of a simple frame.
@@ -149,8 +152,8 @@ pub struct Framebuffer {
 }
 
 impl Framebuffer {
-    /// A `width` × `height` buffer of transparent black, every row fresh (its depth and parts
-    /// stand for the far depth and no part until a frame reaches it).
+    /// A `width` × `height` buffer of transparent black, every row fresh (its depth and surfaces
+    /// stand for the far depth and no surface until a frame reaches it).
     pub fn new(width: u32, height: u32) -> Framebuffer {
         let n = width as usize * height as usize;
         Framebuffer {
@@ -160,7 +163,7 @@ impl Framebuffer {
             // Zeroed, so that the system maps the pages only as they are used.
             color: vec![0; n * 4],
             depth: vec![0.0; n],
-            parts: vec![0; n],
+            surfaces: vec![0; n],
             cleared_to: None,
             written: Rect::EMPTY,
             rows: vec![Span::EMPTY; span_count(height)],
@@ -210,9 +213,9 @@ impl Framebuffer {
         &self.color
     }
 
-    /// The part plane, the margins' rows included, as it is in the rows a frame has reached.
-    pub(crate) fn planes_parts(&self) -> &[u16] {
-        &self.parts
+    /// The surface plane, the margins' rows included, as it is in the rows a frame has reached.
+    pub(crate) fn planes_surfaces(&self) -> &[u16] {
+        &self.surfaces
     }
 
     /// The columns of row `y` of the planes that may hold something drawn since the last
@@ -240,12 +243,12 @@ impl Framebuffer {
         if n > self.depth.capacity() {
             // Zeroed anew (the old planes freed first) rather than grown, which would touch
             // every new sample.
-            (self.color, self.depth, self.parts) = (Vec::new(), Vec::new(), Vec::new());
-            (self.color, self.depth, self.parts) = (vec![0; n * 4], vec![0.0; n], vec![0; n]);
+            (self.color, self.depth, self.surfaces) = (Vec::new(), Vec::new(), Vec::new());
+            (self.color, self.depth, self.surfaces) = (vec![0; n * 4], vec![0.0; n], vec![0; n]);
         }
         self.color.resize(n * 4, 0);
         self.depth.resize(n, 0.0);
-        self.parts.resize(n, 0);
+        self.surfaces.resize(n, 0);
         self.background_row.resize(width as usize * 4, 0);
         self.rows.resize(span_count(height), Span::EMPTY);
         self.fresh.clear();
@@ -312,17 +315,17 @@ impl Framebuffer {
         &self.depth[from..to]
     }
 
-    /// Which part covers each sample ([`NO_PART`] where none does), row-major, top row first,
+    /// Which surface covers each sample ([`NO_PART`] where none does), row-major, top row first,
     /// in the rows a frame has reached ([`Framebuffer::reached`]); the others stand for
-    /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's part is the
+    /// [`NO_PART`], whatever they hold. After a multisample resolve, each pixel's surface is the
     /// one nearest the eye among its samples.
-    pub fn parts(&self) -> &[u16] {
+    pub fn surfaces(&self) -> &[u16] {
         let (from, to) = self.shown_samples();
-        &self.parts[from..to]
+        &self.surfaces[from..to]
     }
 
     /// Whether a frame has reached row `y` since the buffer was made or resized: only there do
-    /// its depth and parts hold what [`Framebuffer::depth`] and [`Framebuffer::parts`] say.
+    /// its depth and surfaces hold what [`Framebuffer::depth`] and [`Framebuffer::surfaces`] say.
     pub fn reached(&self, y: u32) -> bool {
         let y = y + self.margins.0;
         !self
@@ -332,25 +335,25 @@ impl Framebuffer {
             .unwrap_or(true)
     }
 
-    /// The part covering sample (x, y); `None` where none does or outside the buffer.
-    pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
+    /// The surface covering sample (x, y); `None` where none does or outside the buffer.
+    pub fn surface_at(&self, x: u32, y: u32) -> Option<u16> {
         if x >= self.width || y >= self.height() || !self.reached(y) {
             return None;
         }
-        let part = self.parts()[y as usize * self.width as usize + x as usize];
-        (part != NO_PART).then_some(part)
+        let surface = self.surfaces()[y as usize * self.width as usize + x as usize];
+        (surface != NO_PART).then_some(surface)
     }
 
-    /// The colour, depth and part planes for a frame to draw in, and their fresh rows, which it
+    /// The colour, depth and surface planes for a frame to draw in, and their fresh rows, which it
     /// clears as it reaches them. Rows stay fresh for one frame: the frame after it clears those
     /// its first did not reach, so that no later frame has to find out where its drawables reach
     /// (a pass over their vertices, 4% of the arm's frame).
     pub(crate) fn buffers_mut(&mut self) -> (&mut [u8], &mut [f32], &mut [u16], FreshRows<'_>) {
         let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
         if std::mem::replace(&mut self.drawn_fresh, true) {
-            fresh.reach_all((&mut self.color, &mut self.depth, &mut self.parts));
+            fresh.reach_all((&mut self.color, &mut self.depth, &mut self.surfaces));
         }
-        (&mut self.color, &mut self.depth, &mut self.parts, fresh)
+        (&mut self.color, &mut self.depth, &mut self.surfaces, fresh)
     }
 
     /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it)
@@ -369,7 +372,7 @@ impl Framebuffer {
         let planes = (
             &mut self.color[..],
             &mut self.depth[..],
-            &mut self.parts[..],
+            &mut self.surfaces[..],
         );
         fresh.reach_some(budget, planes);
         fresh.any()
@@ -476,7 +479,7 @@ impl Framebuffer {
     }
 
     /// Clears columns `xs` of row `y` to the background row and the far depth, leaving what a
-    /// fresh row need not have yet: its depth and parts.
+    /// fresh row need not have yet: its depth and surfaces.
     #[inline]
     fn clear_row(&mut self, y: usize, xs: std::ops::Range<usize>) {
         let row = y * self.width as usize;
@@ -484,7 +487,7 @@ impl Framebuffer {
         let fresh = self.fresh[y / SPAN_ROWS];
         if !fresh {
             self.depth[from..to].fill(1.0);
-            self.parts[from..to].fill(NO_PART);
+            self.surfaces[from..to].fill(NO_PART);
         }
         self.color[from * 4..to * 4]
             .copy_from_slice(&self.background_row[xs.start * 4..xs.end * 4]);
@@ -493,11 +496,11 @@ impl Framebuffer {
     /// Averages the `marks`ed pixels of a multisampled frame, in linear light, over this buffer,
     /// which holds the same frame drawn a sample a pixel (its preview; see
     /// [`crate::marks::EdgeMarks`]). `samples` holds the marked pixels' samples, `drawn` the
-    /// columns of pixels drawn in them in each [`SPAN_ROWS`] rows. The part of a resolved pixel
-    /// is the nearest of its samples' parts. Where the four samples agree, the pixel is theirs
+    /// columns of pixels drawn in them in each [`SPAN_ROWS`] rows. The surface of a resolved pixel
+    /// is the nearest of its samples' surfaces. Where the four samples agree, the pixel is theirs
     /// and nothing is decoded. Other pixels,
     /// and marked ones outside `drawn` (no triangle reached their samples), keep the preview's
-    /// colour and part. Depth is left as it was.
+    /// colour and surface. Depth is left as it was.
     pub(crate) fn resolve_marked(
         &mut self,
         samples: &MarkedSamples,
@@ -509,11 +512,11 @@ impl Framebuffer {
         let w = self.width as usize;
         // The preview's frame is this one: its fresh rows stay fresh (see `buffers_mut`).
         let mut fresh = FreshRows::of(&mut self.fresh, &self.background_row, self.width);
-        let (color, depth, parts) = (&mut self.color, &mut self.depth, &mut self.parts);
+        let (color, depth, surfaces) = (&mut self.color, &mut self.depth, &mut self.surfaces);
         for (k, d) in drawn.iter().enumerate() {
             if !d.is_empty() {
                 // Nothing of the preview there: background, as the clear leaves it.
-                fresh.reach(k, (&mut *color, &mut *depth, &mut *parts));
+                fresh.reach(k, (&mut *color, &mut *depth, &mut *surfaces));
             }
         }
         for y in 0..self.height as usize {
@@ -523,9 +526,9 @@ impl Framebuffer {
             }
             for (x, rank) in marks.columns(y, columns.start, columns.end - 1) {
                 let p = y * w + x;
-                let (c, part) = samples.resolved(rank, tables);
+                let (c, surface) = samples.resolved(rank, tables);
                 color[p * 4..p * 4 + 4].copy_from_slice(&c);
-                parts[p] = part;
+                surfaces[p] = surface;
             }
         }
     }
@@ -540,57 +543,60 @@ impl Framebuffer {
 pub struct MarkedSamples {
     pub(crate) color: Vec<u8>,
     pub(crate) depth: Vec<f32>,
-    pub(crate) parts: Vec<u16>,
+    pub(crate) surfaces: Vec<u16>,
 }
 
 impl MarkedSamples {
     /// Holds the samples of `count` pixels, cleared to `background`, the far depth and no
-    /// part. Room is made for `room` pixels when there is less, as for a frame with every
+    /// surface. Room is made for `room` pixels when there is less, as for a frame with every
     /// pixel marked, so that no frame of that size allocates again; only what is cleared is
     /// ever touched.
     pub(crate) fn clear(&mut self, count: usize, room: usize, background: [u8; 4]) {
         let (n, room) = (count * 4, room.max(count) * 4);
         self.color.clear();
         self.depth.clear();
-        self.parts.clear();
+        self.surfaces.clear();
         self.color.reserve_exact(room * 4);
         self.depth.reserve_exact(room);
-        self.parts.reserve_exact(room);
+        self.surfaces.reserve_exact(room);
         self.color.resize(n * 4, 0);
         for sample in self.color.chunks_exact_mut(4) {
             sample.copy_from_slice(&background);
         }
         self.depth.resize(n, 1.0);
-        self.parts.resize(n, NO_PART);
+        self.surfaces.resize(n, NO_PART);
     }
 
     /// Bytes held (capacity, not length).
     pub fn bytes(&self) -> usize {
-        self.color.capacity() + self.depth.capacity() * 4 + self.parts.capacity() * 2
+        self.color.capacity() + self.depth.capacity() * 4 + self.surfaces.capacity() * 2
     }
 
-    /// The colour and part of the marked pixel of rank `p` (see
+    /// The colour and surface of the marked pixel of rank `p` (see
     /// [`Framebuffer::resolve_marked`]).
     #[inline]
     pub(crate) fn resolved(&self, p: usize, tables: &SrgbTables) -> ([u8; 4], u16) {
-        let (c, d, parts) = (
+        let (c, d, surfaces) = (
             &self.color[p * 16..p * 16 + 16],
             &self.depth[p * 4..p * 4 + 4],
-            &self.parts[p * 4..p * 4 + 4],
+            &self.surfaces[p * 4..p * 4 + 4],
         );
-        let part = if parts[0] == parts[1] && parts[0] == parts[2] && parts[0] == parts[3] {
-            parts[0]
+        let surface = if surfaces[0] == surfaces[1]
+            && surfaces[0] == surfaces[2]
+            && surfaces[0] == surfaces[3]
+        {
+            surfaces[0]
         } else {
             let (mut nearest, mut found) = (f32::INFINITY, NO_PART);
             for k in 0..4 {
-                if parts[k] != NO_PART && d[k] < nearest {
-                    (nearest, found) = (d[k], parts[k]);
+                if surfaces[k] != NO_PART && d[k] < nearest {
+                    (nearest, found) = (d[k], surfaces[k]);
                 }
             }
             found
         };
         if c[0..4] == c[4..8] && c[0..4] == c[8..12] && c[0..4] == c[12..16] {
-            return ([c[0], c[1], c[2], c[3]], part);
+            return ([c[0], c[1], c[2], c[3]], surface);
         }
         let mut sum = [0.0f32; 3];
         let mut alpha = 0u32;
@@ -601,7 +607,7 @@ impl MarkedSamples {
             alpha += s[3] as u32;
         }
         let [r, g, b] = tables.encode(Vec3::from_array(sum) * 0.25);
-        ([r, g, b, ((alpha + 2) / 4) as u8], part)
+        ([r, g, b, ((alpha + 2) / 4) as u8], surface)
     }
 }
 
@@ -644,7 +650,7 @@ impl<'a> FreshRows<'a> {
         self.left > 0
     }
 
-    /// Clears the [`SPAN_ROWS`] rows `group` of `planes` (colour, depth, parts) if they are
+    /// Clears the [`SPAN_ROWS`] rows `group` of `planes` (colour, depth, surfaces) if they are
     /// fresh, before something is drawn there.
     #[inline]
     pub fn reach(&mut self, group: usize, planes: (&mut [u8], &mut [f32], &mut [u16])) {
@@ -658,35 +664,39 @@ impl<'a> FreshRows<'a> {
     fn reach_some(
         &mut self,
         budget: &mut usize,
-        (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16]),
+        (color, depth, surfaces): (&mut [u8], &mut [f32], &mut [u16]),
     ) {
         for k in 0..self.fresh.len() {
             if *budget == 0 {
                 break;
             }
             if self.fresh[k] {
-                self.clear(k, (&mut *color, &mut *depth, &mut *parts));
+                self.clear(k, (&mut *color, &mut *depth, &mut *surfaces));
                 *budget -= 1;
             }
         }
     }
 
     /// Clears every fresh row of `planes`.
-    pub fn reach_all(&mut self, (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16])) {
+    pub fn reach_all(&mut self, (color, depth, surfaces): (&mut [u8], &mut [f32], &mut [u16])) {
         for k in 0..self.fresh.len() {
-            self.reach(k, (&mut *color, &mut *depth, &mut *parts));
+            self.reach(k, (&mut *color, &mut *depth, &mut *surfaces));
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn clear(&mut self, group: usize, (color, depth, parts): (&mut [u8], &mut [f32], &mut [u16])) {
+    fn clear(
+        &mut self,
+        group: usize,
+        (color, depth, surfaces): (&mut [u8], &mut [f32], &mut [u16]),
+    ) {
         self.fresh[group] = false;
         self.left -= 1;
         let from = (group * SPAN_ROWS * self.row_len).min(depth.len());
         let to = ((group + 1) * SPAN_ROWS * self.row_len).min(depth.len());
         depth[from..to].fill(1.0);
-        parts[from..to].fill(NO_PART);
+        surfaces[from..to].fill(NO_PART);
         for row in color[from * 4..to * 4].chunks_exact_mut(self.row_len * 4) {
             row.copy_from_slice(self.background_row);
         }
@@ -863,8 +873,8 @@ mod tests {
     impl Framebuffer {
         /// Clears every fresh row, as a frame that reaches them all does.
         fn reach_all(&mut self) {
-            let (color, depth, parts, mut fresh) = self.buffers_mut();
-            fresh.reach_all((color, depth, parts));
+            let (color, depth, surfaces, mut fresh) = self.buffers_mut();
+            fresh.reach_all((color, depth, surfaces));
         }
     }
 
@@ -875,7 +885,7 @@ mod tests {
         fb.reach_all();
         assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
         assert!(fb.depth().iter().all(|&d| d == 1.0));
-        assert!(fb.parts().iter().all(|&p| p == NO_PART));
+        assert!(fb.surfaces().iter().all(|&p| p == NO_PART));
     }
 
     #[test]
@@ -886,16 +896,20 @@ mod tests {
             fb.clear([1, 2, 3, 4]);
             // The colour is all background; the rest waits.
             assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
-            assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.parts().iter().all(|&p| p == 0));
+            assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.surfaces().iter().all(|&p| p == 0));
             assert!((0..h).all(|y| !fb.reached(y)));
-            assert_eq!(fb.part_at(0, 0), None, "no part where no frame reached");
+            assert_eq!(
+                fb.surface_at(0, 0),
+                None,
+                "no surface where no frame reached"
+            );
             // A drawable reaching row 9 clears rows 8 to 15, colour and all.
-            let (color, depth, parts, mut fresh) = fb.buffers_mut();
-            fresh.reach(1, (color, depth, parts));
+            let (color, depth, surfaces, mut fresh) = fb.buffers_mut();
+            fresh.reach(1, (color, depth, surfaces));
             let row = w as usize * SPAN_ROWS;
             let cleared = row..2 * row;
             assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
-            for (i, (&d, &p)) in fb.depth().iter().zip(fb.parts()).enumerate() {
+            for (i, (&d, &p)) in fb.depth().iter().zip(fb.surfaces()).enumerate() {
                 let inside = cleared.contains(&i);
                 assert_eq!((d == 1.0, p == NO_PART), (inside, inside), "sample {i}");
                 let c = &fb.color()[i * 4..i * 4 + 4];
@@ -903,8 +917,8 @@ mod tests {
             }
             // Once reached, the clear clears it as ever.
             fb.depth[row + 2] = 0.5;
-            fb.parts[row + 2] = 7;
-            assert_eq!(fb.part_at(2, SPAN_ROWS as u32), Some(7));
+            fb.surfaces[row + 2] = 7;
+            assert_eq!(fb.surface_at(2, SPAN_ROWS as u32), Some(7));
             fb.mark_written(Rect {
                 x0: 2,
                 y0: SPAN_ROWS as i32,
@@ -913,14 +927,14 @@ mod tests {
             });
             fb.clear([1, 2, 3, 4]);
             assert_eq!(
-                (fb.depth[row + 2], fb.part_at(2, SPAN_ROWS as u32)),
+                (fb.depth[row + 2], fb.surface_at(2, SPAN_ROWS as u32)),
                 (1.0, None)
             );
             // The next frame clears the rows the first did not reach.
             let _ = fb.buffers_mut();
             assert!((0..h).all(|y| fb.reached(y)));
             assert!(
-                fb.depth().iter().all(|&d| d == 1.0) && fb.parts().iter().all(|&p| p == NO_PART)
+                fb.depth().iter().all(|&d| d == 1.0) && fb.surfaces().iter().all(|&p| p == NO_PART)
             );
             assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
             // A resize makes every row fresh again.
@@ -941,8 +955,8 @@ mod tests {
         assert_eq!(budget, 2);
         assert!(fb.depth().iter().all(|&d| d == 0.0));
         // A first frame reaches rows 8 to 15 only.
-        let (color, depth, parts, mut fresh) = fb.buffers_mut();
-        fresh.reach(1, (color, depth, parts));
+        let (color, depth, surfaces, mut fresh) = fb.buffers_mut();
+        fresh.reach(1, (color, depth, surfaces));
         assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
         // Two slices of two groups clear the other three, in order, taking from the budget.
         let mut budget = 2;
@@ -953,7 +967,9 @@ mod tests {
         assert!(!fb.settle(&mut budget), "none is left");
         assert_eq!(budget, 1);
         assert!((0..h).all(|y| fb.reached(y)));
-        assert!(fb.depth().iter().all(|&d| d == 1.0) && fb.parts().iter().all(|&p| p == NO_PART));
+        assert!(
+            fb.depth().iter().all(|&d| d == 1.0) && fb.surfaces().iter().all(|&p| p == NO_PART)
+        );
         assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
         // The next frame finds nothing fresh.
         let (_, _, _, fresh) = fb.buffers_mut();
@@ -1005,7 +1021,7 @@ mod tests {
         let ptrs = (
             fb.color().as_ptr(),
             fb.depth().as_ptr(),
-            fb.parts().as_ptr(),
+            fb.surfaces().as_ptr(),
         );
         fb.resize(8, 3);
         assert_eq!(
@@ -1018,7 +1034,7 @@ mod tests {
             (
                 fb.color().as_ptr(),
                 fb.depth().as_ptr(),
-                fb.parts().as_ptr()
+                fb.surfaces().as_ptr()
             )
         );
         // The same background as before the resizes: the clear must not trust what it wrote then.
@@ -1035,16 +1051,16 @@ mod tests {
         // Three spans of rows, the last short.
         let (w, h) = (9usize, 2 * SPAN_ROWS + 3);
         let spans = span_count(h as u32);
-        // The preview: every pixel its own grey, part 1.
+        // The preview: every pixel its own grey, surface 1.
         let mut preview = Framebuffer::new(w as u32, h as u32);
         preview.clear([20, 30, 40, 255]);
         preview.reach_all();
         for (i, px) in preview.color.chunks_exact_mut(4).enumerate() {
             px.copy_from_slice(&[i as u8, i as u8, i as u8, 255]);
         }
-        preview.parts.fill(1);
+        preview.surfaces.fill(1);
         let before = preview.clone();
-        // Samples drawn in steps of columns, each sample of a pixel its own colour and part.
+        // Samples drawn in steps of columns, each sample of a pixel its own colour and surface.
         let drawn: Vec<Span> = (0..spans as i32)
             .map(|k| Span {
                 x0: 1 + 2 * k,
@@ -1066,7 +1082,7 @@ mod tests {
                 let v = (i * 7 + k * 11) as u8;
                 let at = (i * 4 + k) * 4;
                 samples.color[at..at + 4].copy_from_slice(&[v, v / 2, 255 - v, 255]);
-                samples.parts[i * 4 + k] = 2 + k as u16;
+                samples.surfaces[i * 4 + k] = 2 + k as u16;
                 samples.depth[i * 4 + k] = 0.9 - k as f32 * 0.1;
             }
         }
@@ -1083,13 +1099,13 @@ mod tests {
                         samples.resolved(rank, &tables).0,
                         "({x}, {y})"
                     );
-                    // The nearest sample's part.
-                    assert_eq!(preview.parts[p], 5, "({x}, {y})");
+                    // The nearest sample's surface.
+                    assert_eq!(preview.surfaces[p], 5, "({x}, {y})");
                     resolved += 1;
                 } else {
                     let want = before.pixel(x as u32, y as u32);
                     assert_eq!(preview.pixel(x as u32, y as u32), want, "({x}, {y})");
-                    assert_eq!(preview.parts[p], 1, "({x}, {y})");
+                    assert_eq!(preview.surfaces[p], 1, "({x}, {y})");
                 }
             }
         }
@@ -1106,9 +1122,9 @@ mod tests {
         samples.color[0..4].copy_from_slice(&[255, 255, 255, 255]);
         samples.color[4..8].copy_from_slice(&[255, 255, 255, 255]);
         samples.color[16..32].copy_from_slice(&[7, 8, 9, 255].repeat(4));
-        samples.parts[..4].copy_from_slice(&[3, 3, NO_PART, NO_PART]);
+        samples.surfaces[..4].copy_from_slice(&[3, 3, NO_PART, NO_PART]);
         samples.depth[..4].copy_from_slice(&[0.5, 0.5, 1.0, 1.0]);
-        samples.parts[4..].copy_from_slice(&[5, 6, 6, 5]);
+        samples.surfaces[4..].copy_from_slice(&[5, 6, 6, 5]);
         samples.depth[4..].copy_from_slice(&[0.4, 0.3, 0.35, 0.6]);
         let mut out = Framebuffer::new(2, 1);
         out.clear([0, 0, 0, 255]);
@@ -1118,7 +1134,7 @@ mod tests {
         assert_eq!(out.pixel(0, 0), [188, 188, 188, 255]);
         // Four equal samples are the pixel, whatever the tables would round them to.
         assert_eq!(out.pixel(1, 0), [7, 8, 9, 255]);
-        // A pixel's part is its nearest sample's, never the background's.
-        assert_eq!(out.parts(), [3, 6]);
+        // A pixel's surface is its nearest sample's, never the background's.
+        assert_eq!(out.surfaces(), [3, 6]);
     }
 }

@@ -2,23 +2,28 @@
 //!
 //! Inside a surface, a pixel multisampled with one shade a triangle differs from the preview's
 //! pixel only by where in the pixel it was shaded; only where coverage changes within the pixel,
-//! at a part's silhouette or where one part meets another, do its samples tell another story.
-//! Those pixels border a pixel of another part (or of none) or of a clearly other colour in the
-//! preview. So an antialiased frame draws its preview, marks each pixel that differs from one of
-//! its four neighbours, and both of them ([`EdgeMarks::mark_edges`]), multisamples the marked
-//! pixels alone and resolves them over the preview: about a fifth of the arm's covered pixels.
+//! at a surface's silhouette, where one surface meets another or where a surface folds over
+//! itself, do its samples tell another story. Those pixels border a pixel of another surface
+//! (or of none) in the preview's surface plane, or, on a surface that may fold over itself or
+//! whose facets each have their own colour, a pixel of a clearly other colour. A convex surface
+//! smoothly shaded (an ellipsoidal belly or tendon) has no such edges inside: its colour
+//! changes fast only with its shading, near its silhouette and at its highlights, where
+//! multisampling would shade as the preview does. So an antialiased frame draws its preview,
+//! marks each pixel that differs from one of its four neighbours, and both of them
+//! ([`EdgeMarks::mark_edges`]), multisamples the marked pixels alone and resolves them over the
+//! preview: about a ninth of the arm's covered pixels.
 //!
 //! A straight edge between two surfaces crosses a pixel's square only within half a diagonal of
 //! its centre, so one of its four neighbours' centres lies across it; the pixels whose samples
-//! it divides are marked. What no pixel centre sees is missed: a part thinner than a pixel that
+//! it divides are marked. What no pixel centre sees is missed: a surface thinner than a pixel that
 //! falls between the centres is not drawn, where multisampling everywhere would show it faintly.
 
 use std::ops::Range;
 
 use crate::simd::far_pixels;
 
-/// Colour channels (sRGB levels) by which two pixels of the same part must differ for the edge
-/// between them to be multisampled: a part's shading changes by a level or two from pixel to
+/// Colour channels (sRGB levels) by which two pixels of the same surface must differ for the edge
+/// between them to be multisampled: a surface's shading changes by a level or two from pixel to
 /// pixel, a fold of a surface over itself by many more.
 pub const EDGE_LEVELS: u8 = 8;
 
@@ -75,18 +80,22 @@ impl EdgeMarks {
         }
     }
 
-    /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing: each
-    /// pair of side-by-side or stacked pixels of different parts, or of the same part with a
-    /// colour channel more than [`EDGE_LEVELS`] apart. `columns(y)` says which columns of row
+    /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing, from
+    /// its colour and surface planes: each pair of side-by-side or stacked pixels of different
+    /// surfaces, or of the same surface with a colour channel more than [`EDGE_LEVELS`] apart
+    /// where `inner_edges(surface)` says that a change of colour inside it may be an edge (it
+    /// is false of a convex surface smoothly shaded, whose colour changes with its shading
+    /// only). `columns(y)` says which columns of row
     /// `y` may hold something drawn (beyond them the frame is all background; a pixel beside
     /// them is looked at too), or `None` where the frame has not even cleared the row (it
     /// stands for background, whatever the planes hold there; nothing drawn lies beside it, as a
     /// frame clears a row beyond each drawing's).
     pub fn mark_edges(
         &mut self,
-        (color, parts): (&[u8], &[u16]),
+        (color, surfaces): (&[u8], &[u16]),
         (width, height): (u32, u32),
         columns: impl Fn(usize) -> Option<Range<usize>>,
+        inner_edges: impl Fn(u16) -> bool,
     ) {
         self.reset(width, height);
         let (w, h) = (width as usize, height as usize);
@@ -106,18 +115,18 @@ impl EdgeMarks {
             let to = (union.end + 1).min(w);
             let row = (
                 &color[y * w * 4..(y + 1) * w * 4],
-                &parts[y * w..(y + 1) * w],
+                &surfaces[y * w..(y + 1) * w],
             );
             let row_bits = y * self.words;
             // Pairs side by side: pixel x and the one on its right.
-            for_differing(row, row, from..to.min(w - 1), 1, |x| {
+            for_differing(row, row, from..to.min(w - 1), 1, &inner_edges, |x| {
                 set(&mut self.bits, row_bits, x);
                 set(&mut self.bits, row_bits, x + 1);
             });
             if below.is_some() {
                 let next = (y + 1) * w;
-                let below = (&color[next * 4..(next + w) * 4], &parts[next..next + w]);
-                for_differing(row, below, from..to, 0, |x| {
+                let below = (&color[next * 4..(next + w) * 4], &surfaces[next..next + w]);
+                for_differing(row, below, from..to, 0, &inner_edges, |x| {
                     set(&mut self.bits, row_bits, x);
                     set(&mut self.bits, row_bits + self.words, x);
                 });
@@ -156,16 +165,18 @@ fn set(bits: &mut [u64], row: usize, x: usize) {
 }
 
 /// Calls `differs(x)` for each pixel `x` of `xs` in row `a` that differs from pixel
-/// `x + offset` of row `b` (each row its colour and parts; `xs` shifted by `offset` within
-/// `b`, which holds them all): in part, or in a red, green or blue channel by more than
-/// [`EDGE_LEVELS`]. Four pixels at a time ([`far_pixels`]), which most of a frame's pairs,
-/// alike, pass at once; a short last group is padded with pixels alike.
+/// `x + offset` of row `b` (each row its colour and surfaces; `xs` shifted by `offset` within
+/// `b`, which holds them all): in surface, or in a red, green or blue channel by more than
+/// [`EDGE_LEVELS`] within a surface that `inner_edges` says may have edges inside. Four pixels
+/// at a time ([`far_pixels`]), which most of a frame's pairs, alike, pass at once; a short last
+/// group is padded with pixels alike.
 #[inline(always)]
 fn for_differing(
-    (colour_a, part_a): (&[u8], &[u16]),
-    (colour_b, part_b): (&[u8], &[u16]),
+    (colour_a, surface_a): (&[u8], &[u16]),
+    (colour_b, surface_b): (&[u8], &[u16]),
     xs: Range<usize>,
     offset: usize,
+    inner_edges: impl Fn(u16) -> bool,
     mut differs: impl FnMut(usize),
 ) {
     let mut x = xs.start;
@@ -181,11 +192,20 @@ fn for_differing(
                 }
             }
         };
-        let bits = far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS);
-        let parts = (0..n).fold(0, |m, k| {
-            m | ((part_a[x + k] != part_b[x + k + offset]) as u32) << k
+        let far = far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS);
+        let apart = (0..n).fold(0, |m, k| {
+            m | ((surface_a[x + k] != surface_b[x + k + offset]) as u32) << k
         });
-        let mut pixels = bits | parts;
+        // Colour apart within one surface, which few pairs are: an edge only where it may be.
+        let mut within = far & !apart;
+        let mut pixels = apart;
+        while within != 0 {
+            let k = within.trailing_zeros();
+            if inner_edges(surface_a[x + k as usize]) {
+                pixels |= 1 << k;
+            }
+            within &= within - 1;
+        }
         while pixels != 0 {
             differs(x + pixels.trailing_zeros() as usize);
             pixels &= pixels - 1;
@@ -328,31 +348,41 @@ mod tests {
 
     #[test]
     fn both_pixels_of_an_edge_are_marked_and_smooth_shading_is_not() {
-        // A 6×4 frame: part 0 in columns 0 to 2 with a gentle ramp of colour, part 1 beyond,
+        // A 6×4 frame: surface 0 in columns 0 to 2 with a gentle ramp of colour, 1 beyond,
         // and column 0 of rows 2 and 3 much brighter than its neighbours.
         let (w, h) = (6usize, 4usize);
         let mut color = vec![0u8; w * h * 4];
-        let mut parts = vec![0u16; w * h];
+        let mut surfaces = vec![0u16; w * h];
         for y in 0..h {
             for x in 0..w {
                 let p = y * w + x;
-                parts[p] = if x < 3 { 0 } else { 1 };
+                surfaces[p] = if x < 3 { 0 } else { 1 };
                 let level = 100 + x as u8 * 2 + if x == 0 && y >= 2 { 40 } else { 0 };
                 color[p * 4..p * 4 + 4].copy_from_slice(&[level, level, level, 255]);
             }
         }
         let mut marks = EdgeMarks::default();
-        marks.mark_edges((&color, &parts), (w as u32, h as u32), |_| Some(0..w));
-        let view = marks.view();
-        let marked: Vec<(usize, usize)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| view.has(x, y))
-            .collect();
+        let all = |_| Some(0..w);
+        let marked = |marks: &EdgeMarks| -> Vec<(usize, usize)> {
+            let view = marks.view();
+            (0..h)
+                .flat_map(|y| (0..w).map(move |x| (x, y)))
+                .filter(|&(x, y)| view.has(x, y))
+                .collect()
+        };
+        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), all, |_| true);
         let mut expected: Vec<(usize, usize)> = (0..h).flat_map(|y| [(2, y), (3, y)]).collect();
+        let surface_edge = expected.clone();
         expected.extend([(0, 1), (0, 2), (1, 2), (0, 3), (1, 3)]);
         expected.sort_by_key(|&(x, y)| (y, x));
-        assert_eq!(marked, expected);
+        assert_eq!(marked(&marks), expected);
         assert_eq!(marks.count(), expected.len());
+        // Surface 0 convex and smoothly shaded: its bright step is shading, not an edge; the
+        // edge between the surfaces stays.
+        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), all, |s| s != 0);
+        let mut expected = surface_edge;
+        expected.sort_by_key(|&(x, y)| (y, x));
+        assert_eq!(marked(&marks), expected);
         // Rows not yet cleared stand for background whatever they hold: no edge with them, and
         // none within them; a row with nothing drawn is looked at beside the rows that have.
         let columns = |y: usize| match y {
@@ -360,18 +390,13 @@ mod tests {
             1 | 2 => Some(1..2),
             _ => None,
         };
-        marks.mark_edges((&color, &parts), (w as u32, h as u32), columns);
-        let view = marks.view();
-        let marked: Vec<(usize, usize)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| view.has(x, y))
-            .collect();
+        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), columns, |_| true);
         // Columns 0 to 2 of rows 0 to 2 are looked at, each with its right-hand neighbour:
-        // the part edge between columns 2 and 3, the step between rows 1 and 2 of column 0 and
+        // the surface edge between columns 2 and 3, the step between rows 1 and 2 of column 0 and
         // the one from column 0 to 1 in row 2; row 3, not cleared, has none of its own.
         let mut expected = vec![(0, 1), (0, 2), (1, 2)];
         expected.extend((0..3).flat_map(|y| [(2, y), (3, y)]));
         expected.sort_by_key(|&(x, y)| (y, x));
-        assert_eq!(marked, expected);
+        assert_eq!(marked(&marks), expected);
     }
 }

@@ -79,6 +79,13 @@ pub struct PosedPart {
 }
 
 impl PosedPart {
+    /// Whether the part as posed is convex: a linear image of the unit-sphere template (an
+    /// ellipsoidal belly, a straight tendon, or a blend of two such images of one template),
+    /// which is what its level errors being relative to its size say ([`LevelErrors`]).
+    pub fn convex(&self) -> bool {
+        matches!(self.errors, LevelErrors::Relative(_))
+    }
+
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
     pub(crate) fn new(spec: PartSpec, owner: Owner) -> PosedPart {
         let level_vertices = (spec.coarser.reaches().iter().copied())

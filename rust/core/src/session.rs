@@ -14,7 +14,7 @@ use glam::{Mat4, Vec3};
 use crate::camera::{ndc_to_pixel, pixel_to_ndc};
 use crate::detail::{Detail, ScreenScale};
 use crate::force;
-use crate::framebuffer::{Rect, NO_PART};
+use crate::framebuffer::Rect;
 use crate::import::MeshUnits;
 use crate::limits::{DISTANCE, PITCH};
 use crate::mechanics::MomentCurves;
@@ -218,6 +218,7 @@ fn part_drawable<'a>(
         fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
         closed: true,
         part: parts::plane_value(number),
+        convex: part.convex(),
     }
 }
 
@@ -609,11 +610,8 @@ impl Session {
     /// The part drawn at pixel (`x`, `y`) of the last frame: its number in the summary's
     /// parts, or `None` over the background, a light marker or outside the frame.
     pub fn pick(&self, x: u32, y: u32) -> Option<usize> {
-        let part = self
-            .renderer
-            .framebuffer()
-            .part_at(x, y.checked_sub(self.band.first)?)?;
-        (part != NO_PART).then_some(part as usize)
+        let part = (self.renderer).part_at(x, y.checked_sub(self.band.first)?)?;
+        Some(usize::from(part))
     }
 
     /// Where each part's label anchors in the last frame drawn: x, y in pixels, two numbers per

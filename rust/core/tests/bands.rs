@@ -34,11 +34,11 @@ fn whole_and_banded<'a>(
         let rows = Rows { first, of: height };
         band.render_rows(drawables(), camera, settings, rows);
         colour.extend_from_slice(band.framebuffer().color());
-        parts.extend(common::reached_parts(band.framebuffer()));
+        parts.extend(common::reached_parts(&band));
     }
     let fb = whole.framebuffer();
     [
-        (fb.color().to_vec(), common::reached_parts(fb)),
+        (fb.color().to_vec(), common::reached_parts(&whole)),
         (colour, parts),
     ]
 }
@@ -163,7 +163,7 @@ fn sessions_in_bands_draw_the_whole_session_image() {
         "the bands' pixels differ from the whole image's"
     );
     assert!(
-        common::reached_parts(fb)
+        common::reached_parts(whole.renderer())
             .iter()
             .filter(|&&p| p != myomorph_core::NO_PART)
             .count()
@@ -213,8 +213,8 @@ fn a_still_after_its_preview_is_the_still_drawn_from_scratch() {
             "{band:?}: the refined still differs"
         );
         assert_eq!(
-            common::reached_parts(refined.renderer().framebuffer()),
-            common::reached_parts(scratch.renderer().framebuffer()),
+            common::reached_parts(refined.renderer()),
+            common::reached_parts(scratch.renderer()),
             "{band:?}: parts"
         );
         // Another view between the preview and the still.
@@ -278,7 +278,7 @@ fn every_band_estimates_the_whole_images_triangles_row_by_row() {
             (total - submitted).abs() <= submitted * 1e-4,
             "antialias {antialias}: the rows hold {total} triangles of {submitted}"
         );
-        let parts = common::reached_parts(whole.framebuffer());
+        let parts = common::reached_parts(&whole);
         let empty = (0..h as usize)
             .filter(|&y| rows[y] == 0.0)
             .collect::<Vec<_>>();

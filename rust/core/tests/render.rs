@@ -421,7 +421,7 @@ fn settling_between_frames_changes_no_frame() {
             let fb = renderer.framebuffer();
             out.push((
                 fb.color().to_vec(),
-                common::reached_parts(fb),
+                common::reached_parts(&renderer),
                 common::reached_depth(fb),
             ));
             if settle {
@@ -631,5 +631,101 @@ fn multisampled_frames_resolve_what_supersampling_would() {
             differing * 10_000 <= multisampled.len() * share,
             "{shading:?}: {differing} channels differ by more than a level"
         );
+    }
+}
+
+/// Inside a convex surface smoothly shaded, colour changes with the shading alone, so an
+/// antialiased frame multisamples it at its silhouette only and keeps the preview elsewhere;
+/// where two convex surfaces of one part meet (a tendon through its belly), their edge is
+/// smoothed as supersampling smooths it.
+#[test]
+fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
+    let (width, height) = (160usize, 120usize);
+    let belly = belly_mesh(4);
+    // A band across the belly, long along y, poking out of both its faces.
+    let band = Mesh::ellipsoid(4, 0.006, 0.03, 0.014);
+    let camera = Camera {
+        yaw: 0.6,
+        pitch: -0.4,
+        distance: 0.16,
+        ..Camera::default()
+    };
+    let frame = |renderer: &mut Renderer, convex: bool, with_band: bool, antialias: bool| {
+        let settings = RenderSettings {
+            antialias,
+            model: Mat4::from_rotation_z(0.3),
+            ..settings(Shading::Phong)
+        };
+        let surface = |mesh, colour| Drawable {
+            part: 3,
+            convex,
+            ..Drawable::from_mesh(mesh, colour)
+        };
+        let belly = surface(&belly, Vec3::new(0.58, 0.08, 0.07));
+        let band = surface(&band, Vec3::new(0.9, 0.88, 0.8));
+        let drawables = if with_band {
+            vec![belly, band]
+        } else {
+            vec![belly]
+        };
+        renderer.render(drawables, &camera, &settings);
+        renderer.framebuffer().color().to_vec()
+    };
+    let mut small = Renderer::new(width as u32, height as u32);
+    let mut large = Renderer::new(2 * width as u32, 2 * height as u32);
+
+    // Where the band and the belly meet, as where either meets the background: close to the
+    // supersampled frame, as `multisampled_frames_resolve_what_supersampling_would` asks.
+    let multisampled = frame(&mut small, true, true, true);
+    let supersampled = averaged(&frame(&mut large, true, true, false), width, height);
+    let (mut worst, mut differing) = (0, 0);
+    for (a, b) in multisampled.iter().zip(&supersampled) {
+        worst = worst.max(a.abs_diff(*b));
+        differing += (a.abs_diff(*b) > 1) as usize;
+    }
+    assert!(
+        worst <= 16,
+        "a channel differs by {worst} from supersampling"
+    );
+    assert!(
+        differing * 100 <= multisampled.len(),
+        "{differing} channels differ by more than a level"
+    );
+    assert_eq!(
+        small.part_at(80, 60),
+        Some(3),
+        "the band and belly pick as their part"
+    );
+
+    // The belly alone: as convex, its still differs from its preview only beside the
+    // background; as a surface that may fold over itself, inside too (its shading's fast
+    // changes are then multisampled, at other points of the pixels).
+    for convex in [true, false] {
+        let preview = frame(&mut small, convex, false, false);
+        let still = frame(&mut small, convex, false, true);
+        let background = |x: usize, y: usize| preview[(y * width + x) * 4..][..4] == BACKGROUND;
+        let inside_changed = (1..height - 1)
+            .flat_map(|y| (1..width - 1).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let beside_background =
+                    [(0, 0), (-1, 0), (1, 0), (0, -1), (0, 1)]
+                        .iter()
+                        .any(|&(dx, dy)| {
+                            background((x as i32 + dx) as usize, (y as i32 + dy) as usize)
+                        });
+                let p = (y * width + x) * 4;
+                !beside_background && preview[p..p + 4] != still[p..p + 4]
+            })
+            .count();
+        match convex {
+            true => assert_eq!(
+                inside_changed, 0,
+                "the convex belly's inside was multisampled"
+            ),
+            false => assert!(
+                inside_changed > 20,
+                "only {inside_changed} inside pixels change"
+            ),
+        }
     }
 }

@@ -43,8 +43,8 @@ fn assert_same_frame(fresh: &Session, travelled: &Session) {
 fn assert_same_frame_and_parts(fresh: &Session, travelled: &Session, what: &str) {
     assert_same_frame(fresh, travelled);
     assert_eq!(
-        common::reached_parts(fresh.renderer().framebuffer()),
-        common::reached_parts(travelled.renderer().framebuffer()),
+        common::reached_parts(fresh.renderer()),
+        common::reached_parts(travelled.renderer()),
         "parts differ with {what}"
     );
 }

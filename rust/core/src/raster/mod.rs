@@ -58,7 +58,7 @@ impl Fragment {
     }
 }
 
-/// The colour, depth and part planes a triangle is drawn into.
+/// The colour, depth and surface planes a triangle is drawn into.
 pub struct Target<'a> {
     /// Width in samples.
     pub width: u32,
@@ -68,11 +68,11 @@ pub struct Target<'a> {
     pub color: &'a mut [u8],
     /// z/w per sample, nearer is smaller.
     pub depth: &'a mut [f32],
-    /// Which part covers each sample ([`NO_PART`](crate::framebuffer::NO_PART) where none does): written with the depth, so
-    /// picking is exact wherever the image is.
-    pub parts: &'a mut [u16],
-    /// The part the triangles now being drawn belong to.
-    pub part: u16,
+    /// Which surface covers each sample ([`NO_PART`](crate::framebuffer::NO_PART) where none
+    /// does): written with the depth, so picking is exact wherever the image is.
+    pub surfaces: &'a mut [u16],
+    /// The surface the triangles now being drawn belong to.
+    pub surface: u16,
     /// For each [`SPAN_ROWS`](crate::framebuffer::SPAN_ROWS) rows of pixels, grows to cover
     /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
     /// have are not recorded.
@@ -201,23 +201,23 @@ const SAMPLE_BYTES: [u128; 16] = {
     bytes
 };
 
-/// Writes the depths `z` and `part` into the samples `pass` names (`mask`, its bits) of the
+/// Writes the depths `z` and `surface` into the samples `pass` names (`mask`, its bits) of the
 /// pixel whose samples start at `at` of a pixel row's planes, whose stored depths were
 /// `stored`: all four written, those left out as they were, with no branch on the mask.
 #[inline(always)]
 fn store_samples(
-    (depth, parts): (&mut [f32], &mut [u16]),
+    (depth, surfaces): (&mut [f32], &mut [u16]),
     at: usize,
     (pass, mask): (Mask4, u8),
     (z, stored): (F32x4, F32x4),
-    part: u16,
+    surface: u16,
 ) {
     depth[at..at + 4].copy_from_slice(&pass.select(z, stored).to_array());
-    let quad: &mut [u16; 4] = (&mut parts[at..at + 4])
+    let quad: &mut [u16; 4] = (&mut surfaces[at..at + 4])
         .try_into()
         .expect("a pixel's four samples");
     for (k, p) in quad.iter_mut().enumerate() {
-        *p = if mask & (1 << k) != 0 { part } else { *p };
+        *p = if mask & (1 << k) != 0 { surface } else { *p };
     }
 }
 
@@ -228,7 +228,7 @@ fn store_samples(
 /// many passed.
 #[inline(always)]
 fn depth_test_pixel<S: Shade>(
-    (depth, parts, part): (&mut [f32], &mut [u16], u16),
+    (depth, surfaces, surface): (&mut [f32], &mut [u16], u16),
     (z, w1, w2, covered): (F32x4, F32x4, F32x4, u32),
     edges: impl FnOnce(usize) -> [f32; 3],
     (px, y, at): (usize, usize, usize),
@@ -241,7 +241,7 @@ fn depth_test_pixel<S: Shade>(
     if mask == 0 {
         return 0;
     }
-    store_samples((depth, parts), at, (pass, mask), (z, stored), part);
+    store_samples((depth, surfaces), at, (pass, mask), (z, stored), surface);
     let k = mask.trailing_zeros() as usize;
     let weights = (w1.to_array()[k], w2.to_array()[k]);
     let pixel = (px as u32, y as u32, k);
@@ -273,7 +273,7 @@ impl Target<'_> {
             return;
         }
         for k in a as usize / SPAN_ROWS..=b as usize / SPAN_ROWS {
-            let planes = (&mut *self.color, &mut *self.depth, &mut *self.parts);
+            let planes = (&mut *self.color, &mut *self.depth, &mut *self.surfaces);
             self.fresh.reach(k, planes);
         }
     }
@@ -603,7 +603,7 @@ fn walk<E: Edges, S: Shade>(
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let width = target.width as usize;
-    let part = target.part;
+    let surface = target.surface;
     let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
@@ -624,11 +624,11 @@ fn walk<E: Edges, S: Shade>(
         }
         let base = y as usize * width;
         let depth_row = &mut target.depth[base + start..base + x1u];
-        let part_row = &mut target.parts[base + start..base + x1u];
+        let surface_row = &mut target.surfaces[base + start..base + x1u];
         let color_row = &mut target.color[(base + start) * 4..(base + x1u) * 4];
         for (dx, ((depth, covering), color)) in depth_row
             .iter_mut()
-            .zip(part_row.iter_mut())
+            .zip(surface_row.iter_mut())
             .zip(color_row.chunks_exact_mut(4))
             .enumerate()
         {
@@ -658,7 +658,7 @@ fn walk<E: Edges, S: Shade>(
                     edge_distance,
                 };
                 *depth = z;
-                *covering = part;
+                *covering = surface;
                 shade.sample(&fragment, color);
                 written += 1;
             }
@@ -686,7 +686,7 @@ fn walk_marked_pixels<S: Shade>(
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let marks = target.marks.expect("a multisampled target has its marks");
-    let part = target.part;
+    let surface = target.surface;
     let mut written = 0;
     let EdgeSteps {
         top_left: mut row,
@@ -717,7 +717,7 @@ fn walk_marked_pixels<S: Shade>(
                 let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
                 let z = z0 + w1 * dz1 + w2 * dz2;
                 written += depth_test_pixel(
-                    (&mut *target.depth, &mut *target.parts, part),
+                    (&mut *target.depth, &mut *target.surfaces, surface),
                     (z, w1, w2, covered),
                     |k| f[k],
                     (px, y, rank * 4),
@@ -785,7 +785,7 @@ fn walk_marked_lanes<S: Shade>(
 ) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let marks = target.marks.expect("a multisampled target has its marks");
-    let part = target.part;
+    let surface = target.surface;
     let mut written = 0;
     let EdgeSteps {
         top_left: mut row,
@@ -816,7 +816,7 @@ fn walk_marked_lanes<S: Shade>(
                     false => [0.0; 3],
                 };
                 written += depth_test_pixel(
-                    (&mut *target.depth, &mut *target.parts, part),
+                    (&mut *target.depth, &mut *target.surfaces, surface),
                     (z, w1, w2, covered),
                     edges,
                     (p * 2, y, rank * 4),
@@ -862,14 +862,14 @@ mod tests {
         };
         let mut color = vec![0u8; (size * size * 4) as usize];
         let mut depth = vec![f32::INFINITY; (size * size) as usize];
-        let mut parts = vec![NO_PART; depth.len()];
+        let mut surfaces = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: size,
             height: size,
             color: &mut color,
             depth: &mut depth,
-            parts: &mut parts,
-            part: 0,
+            surfaces: &mut surfaces,
+            surface: 0,
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
@@ -1002,7 +1002,7 @@ mod tests {
     }
 
     /// What a multisampled walk of `v` leaves in a `size` × `size` pixel target (depth test
-    /// always passing): the depth and part planes and every coloured sample's fragment, as bits.
+    /// always passing): the depth and surface planes and every coloured sample's fragment, as bits.
     fn pixel_walk(
         v: &[ScreenVertex; 3],
         size: u32,
@@ -1012,7 +1012,7 @@ mod tests {
     }
 
     /// [`pixel_walk`] of the pixels `marks` names, their samples laid out as every pixel's
-    /// would be (those of the others left at the infinite depth and no part).
+    /// would be (those of the others left at the infinite depth and no surface).
     fn pixel_walk_marked(
         v: &[ScreenVertex; 3],
         size: u32,
@@ -1022,14 +1022,14 @@ mod tests {
         let samples = (size * size * 4) as usize;
         let mut color = vec![0u8; samples * 4];
         let mut depth = vec![f32::INFINITY; samples];
-        let mut parts = vec![NO_PART; samples];
+        let mut surfaces = vec![NO_PART; samples];
         let mut target = Target {
             width: 2 * size,
             height: 2 * size,
             color: &mut color,
             depth: &mut depth,
-            parts: &mut parts,
-            part: 7,
+            surfaces: &mut surfaces,
+            surface: 7,
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: Some(marks.view()),
@@ -1058,12 +1058,12 @@ mod tests {
         let rank = |i: usize| view.rank(i / 4 % size as usize, i / 4 / size as usize);
         let sample = |i: usize| rank(i).map(|r| r * 4 + i % 4);
         let depth = (0..samples).map(|i| sample(i).map_or(f32::INFINITY, |j| depth[j]));
-        let parts = (0..samples).map(|i| sample(i).map_or(NO_PART, |j| parts[j]));
-        (depth.map(f32::to_bits).collect(), parts.collect(), out)
+        let surfaces = (0..samples).map(|i| sample(i).map_or(NO_PART, |j| surfaces[j]));
+        (depth.map(f32::to_bits).collect(), surfaces.collect(), out)
     }
 
     /// The pixel walk in lanes, which every triangle small enough takes, leaves exactly what the
-    /// pixel walk for large triangles would: the same depths and parts at every sample, and each
+    /// pixel walk for large triangles would: the same depths and surfaces at every sample, and each
     /// pixel shaded once at the same fragment for the same samples.
     #[test]
     fn pixel_lane_walk_matches_the_wide_pixel_walk() {
@@ -1109,7 +1109,7 @@ mod tests {
                 }
                 for (i, (a, b)) in all.1.iter().zip(&some.1).enumerate() {
                     let want = if marked(i) { *a } else { NO_PART };
-                    assert_eq!(*b, want, "part of sample {i} of {v:?}, lanes {lanes}");
+                    assert_eq!(*b, want, "surface of sample {i} of {v:?}, lanes {lanes}");
                 }
                 let at_marks: Vec<_> = all
                     .2
@@ -1126,7 +1126,7 @@ mod tests {
 
     /// The pixel walk of a triangle too large for the lanes (the i64 edges, each marked pixel's
     /// edge values computed from its row's) leaves what testing each sample alone does: every sample the
-    /// sample walk covers holds the depth and part it gives, and each pixel is shaded once, at
+    /// sample walk covers holds the depth and surface it gives, and each pixel is shaded once, at
     /// the fragment of its first covered sample, for each of its covered samples.
     #[test]
     fn large_triangles_pixel_walk_matches_the_sample_walk() {
@@ -1156,7 +1156,7 @@ mod tests {
                 continue;
             }
             large += 1;
-            let (depth, parts, shaded) = pixel_walk(&v, size, false);
+            let (depth, surfaces, shaded) = pixel_walk(&v, size, false);
             let plane_index = |x: u32, y: u32| {
                 ((y / 2) * samples * 2 + (x / 2) * 4 + (x % 2) + 2 * (y % 2)) as usize
             };
@@ -1180,7 +1180,7 @@ mod tests {
                 let i = plane_index(x, y);
                 covered[i] = true;
                 assert_eq!(depth[i], z.to_bits(), "depth at sample ({x}, {y}) of {v:?}");
-                assert_eq!(parts[i], 7, "part at sample ({x}, {y}) of {v:?}");
+                assert_eq!(surfaces[i], 7, "surface at sample ({x}, {y}) of {v:?}");
                 let k = (x % 2) + 2 * (y % 2);
                 let pixel = (y / 2, x / 2);
                 let first = first_in_pixel.entry(pixel).or_insert((k, f, 0));
@@ -1215,14 +1215,14 @@ mod tests {
         let mut color = vec![0u8; (width * height * 4) as usize];
         let mut depth = vec![1.0f32; (width * height) as usize];
         let mut count = vec![0u8; (width * height) as usize];
-        let mut parts = vec![NO_PART; depth.len()];
+        let mut surfaces = vec![NO_PART; depth.len()];
         let mut target = Target {
             width,
             height,
             color: &mut color,
             depth: &mut depth,
-            parts: &mut parts,
-            part: 0,
+            surfaces: &mut surfaces,
+            surface: 0,
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
@@ -1259,14 +1259,14 @@ mod tests {
         let (a, b, c) = (vertex(1.0, 1.0), vertex(5.0, 1.0), vertex(5.0, 4.0));
         let mut color = vec![0u8; 64 * 4];
         let mut depth = vec![1.0f32; 64];
-        let mut parts = vec![NO_PART; depth.len()];
+        let mut surfaces = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: 8,
             height: 8,
             color: &mut color,
             depth: &mut depth,
-            parts: &mut parts,
-            part: 0,
+            surfaces: &mut surfaces,
+            surface: 0,
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
@@ -1308,14 +1308,14 @@ mod tests {
         let (mut worst, mut worst_linear, mut samples) = (0.0f32, 0.0f32, 0);
         let mut color = vec![0u8; 64 * 64 * 4];
         let mut depth = vec![1.0f32; 64 * 64];
-        let mut parts = vec![NO_PART; depth.len()];
+        let mut surfaces = vec![NO_PART; depth.len()];
         let mut target = Target {
             width: 64,
             height: 64,
             color: &mut color,
             depth: &mut depth,
-            parts: &mut parts,
-            part: 0,
+            surfaces: &mut surfaces,
+            surface: 0,
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,

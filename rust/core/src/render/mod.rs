@@ -117,8 +117,13 @@ pub struct Drawable<'a> {
     pub fibre_axis: Option<Vec3>,
     /// A closed mesh has its back faces culled; an open one is drawn and lit from both sides.
     pub closed: bool,
-    /// What the part plane records where this drawable shows ([`NO_PART`] for nothing).
+    /// The part a pick finds where this drawable shows ([`NO_PART`] for nothing).
     pub part: u16,
+    /// Whether no part of it can hide another, seen from anywhere outside: an ellipsoid. An
+    /// antialiased frame then multisamples it at its silhouette only, since inside it the colour
+    /// changes with its shading alone, where multisampling shades as the preview does. Claiming
+    /// it of a surface that does fold over itself leaves those folds' edges unsmoothed.
+    pub convex: bool,
     /// Names the positions and triangles, so that their vertex normals are computed once for
     /// all the frames that draw them ([`GeometryKey`]); `None`: computed in every frame.
     pub geometry: Option<GeometryKey>,
@@ -144,6 +149,7 @@ impl<'a> Drawable<'a> {
             fibre_axis: None,
             closed: true,
             part: NO_PART,
+            convex: false,
             geometry: None,
         }
     }
@@ -201,9 +207,31 @@ impl Scratch {
     }
 }
 
+/// A drawable of the last frame, as its number in the framebuffer's surface plane stands for it.
+#[derive(Clone, Copy, Debug)]
+struct Surface {
+    /// Its [`Drawable::part`].
+    part: u16,
+    /// Whether a change of colour inside it may be an edge that antialiasing smooths: it may
+    /// fold over itself ([`Drawable::convex`]), or the frame gives each facet its own colour
+    /// (flat shading) or lays the wireframe over it.
+    inner_edges: bool,
+}
+
+/// The number the surface plane records for the drawable at `index` of a frame's drawables:
+/// the index, or [`NO_PART`] for those past the plane's range, which count as the background.
+fn surface_number(index: usize) -> u16 {
+    u16::try_from(index)
+        .ok()
+        .filter(|&n| n != NO_PART)
+        .unwrap_or(NO_PART)
+}
+
 /// Draws frames into a framebuffer it owns, reusing every buffer from frame to frame.
 pub struct Renderer {
     framebuffer: Framebuffer,
+    /// What the numbers in the framebuffer's surface plane stand for, by number.
+    surfaces: Vec<Surface>,
     /// The marked pixels' samples; empty until a frame asks for antialiasing.
     samples: MarkedSamples,
     tables: SrgbTables,
@@ -217,6 +245,7 @@ impl Renderer {
         let (width, height) = clamp_size(width, height);
         Renderer {
             framebuffer: Framebuffer::new(width, height),
+            surfaces: Vec::new(),
             samples: MarkedSamples::default(),
             tables: SrgbTables::new(),
             scratch: Scratch::default(),
@@ -233,6 +262,14 @@ impl Renderer {
     /// The last frame drawn, one sample a pixel (resolved where antialiased).
     pub fn framebuffer(&self) -> &Framebuffer {
         &self.framebuffer
+    }
+
+    /// The part ([`Drawable::part`]) drawn at pixel (`x`, `y`) of the last frame; `None` over
+    /// the background, a light marker or a drawable that names no part, or outside the frame.
+    pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
+        let surface = self.framebuffer.surface_at(x, y)?;
+        let part = self.surfaces.get(usize::from(surface))?.part;
+        (part != NO_PART).then_some(part)
     }
 
     /// The pixels of the framebuffer whose colour may have changed since the last call (all of
@@ -280,9 +317,10 @@ impl Renderer {
     pub fn allocated_bytes(&self) -> usize {
         self.framebuffer.color().len()
             + self.framebuffer.depth().len() * 4
-            + self.framebuffer.parts().len() * 2
+            + self.framebuffer.surfaces().len() * 2
             + self.samples.bytes()
             + self.scratch.bytes()
+            + self.surfaces.capacity() * std::mem::size_of::<Surface>()
     }
 
     /// Draws `drawables` in order, seen by `camera`, into the framebuffer.
@@ -346,10 +384,10 @@ impl Renderer {
         let fb = &self.framebuffer;
         let (width, height) = (fb.width(), fb.planes_height());
         let columns = |y: usize| fb.drawn_columns(y);
-        let planes = (fb.planes_color(), fb.planes_parts());
-        self.scratch
-            .marks
-            .mark_edges(planes, (width, height), columns);
+        let planes = (fb.planes_color(), fb.planes_surfaces());
+        let surfaces = &self.surfaces;
+        let inner_edges = |n: u16| surfaces.get(usize::from(n)).map_or(true, |s| s.inner_edges);
+        (self.scratch.marks).mark_edges(planes, (width, height), columns, inner_edges);
         self.pass(drawables, camera, settings, rows, true);
     }
 
@@ -365,6 +403,7 @@ impl Renderer {
     ) {
         let Renderer {
             framebuffer,
+            surfaces,
             samples,
             tables,
             scratch,
@@ -399,11 +438,11 @@ impl Renderer {
         drawn.resize(span_count(height / factor), Span::EMPTY);
         scratch.row_triangles.clear();
         scratch.row_triangles.resize(rows.of as usize, 0.0);
-        let (color, depth, parts, fresh) = match multisample {
+        let (color, depth, surface_plane, fresh) = match multisample {
             true => (
                 &mut samples.color[..],
                 &mut samples.depth[..],
-                &mut samples.parts[..],
+                &mut samples.surfaces[..],
                 FreshRows::none(),
             ),
             false => framebuffer.buffers_mut(),
@@ -413,14 +452,26 @@ impl Renderer {
             height,
             color,
             depth,
-            parts,
-            part: NO_PART,
+            surfaces: surface_plane,
+            surface: NO_PART,
             rows: &mut drawn,
             fresh,
             marks: multisample.then(|| marks.view()),
         };
-        for d in drawables {
-            target.part = d.part;
+        // The multisampled pass draws the preview's drawables: its table stands.
+        if !multisample {
+            surfaces.clear();
+        }
+        for (index, d) in drawables.into_iter().enumerate() {
+            target.surface = surface_number(index);
+            if !multisample && target.surface != NO_PART {
+                surfaces.push(Surface {
+                    part: d.part,
+                    inner_edges: !d.convex
+                        || settings.shading == Shading::Flat
+                        || settings.wireframe,
+                });
+            }
             draw(
                 scratch,
                 &mut target,

@@ -85,7 +85,7 @@ pub(super) fn draw_light_markers(
                     continue;
                 }
                 target.depth[i] = z;
-                target.parts[i] = NO_PART;
+                target.surfaces[i] = NO_PART;
                 let c = if r > radius - factor as f32 {
                     rim
                 } else {

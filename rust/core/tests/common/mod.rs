@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use myomorph_core::{
     preset_json, Animation, ContractionKind, ContractionKindParam, Detail, FrameMode, Framebuffer,
-    LightParam, ModeParam, Model, Settings, ShadingParam, ViewParams,
+    LightParam, ModeParam, Model, Renderer, Settings, ShadingParam, ViewParams,
 };
 
 fn repo_root() -> PathBuf {
@@ -198,9 +198,15 @@ fn reached_rows<T: Copy>(fb: &Framebuffer, plane: &[T], unreached: T) -> Vec<T> 
     .collect()
 }
 
-/// `fb`'s part plane, [`myomorph_core::NO_PART`] in the rows no frame reached.
-pub fn reached_parts(fb: &Framebuffer) -> Vec<u16> {
-    reached_rows(fb, fb.parts(), myomorph_core::NO_PART)
+/// The part `renderer`'s last frame shows at each pixel ([`Renderer::part_at`]),
+/// [`myomorph_core::NO_PART`] where none does and in the rows no frame reached.
+pub fn reached_parts(renderer: &Renderer) -> Vec<u16> {
+    let fb = renderer.framebuffer();
+    let (w, h) = (fb.width(), fb.height());
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| renderer.part_at(x, y).unwrap_or(myomorph_core::NO_PART))
+        .collect()
 }
 
 /// `fb`'s depth plane, the far depth in the rows no frame reached.
