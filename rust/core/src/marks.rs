@@ -22,6 +22,12 @@ use std::ops::Range;
 
 use crate::simd::far_pixels;
 
+/// The bit of a number in the surface plane that says no change of colour inside that surface
+/// is an edge: set for a convex surface smoothly shaded, whose colour changes fast only with
+/// its shading, and in [`NO_PART`](crate::framebuffer::NO_PART), the background's, which is
+/// one colour.
+pub const NO_INNER_EDGES: u16 = 1 << 15;
+
 /// Colour channels (sRGB levels) by which two pixels of the same surface must differ for the edge
 /// between them to be multisampled: a surface's shading changes by a level or two from pixel to
 /// pixel, a fold of a surface over itself by many more.
@@ -83,9 +89,7 @@ impl EdgeMarks {
     /// Marks the edges of a frame of `width` × `height` pixels drawn without antialiasing, from
     /// its colour and surface planes: each pair of side-by-side or stacked pixels of different
     /// surfaces, or of the same surface with a colour channel more than [`EDGE_LEVELS`] apart
-    /// where `inner_edges(surface)` says that a change of colour inside it may be an edge (it
-    /// is false of a convex surface smoothly shaded, whose colour changes with its shading
-    /// only). `columns(y)` says which columns of row
+    /// where its number lacks [`NO_INNER_EDGES`]. `columns(y)` says which columns of row
     /// `y` may hold something drawn (beyond them the frame is all background; a pixel beside
     /// them is looked at too), or `None` where the frame has not even cleared the row (it
     /// stands for background, whatever the planes hold there; nothing drawn lies beside it, as a
@@ -95,7 +99,6 @@ impl EdgeMarks {
         (color, surfaces): (&[u8], &[u16]),
         (width, height): (u32, u32),
         columns: impl Fn(usize) -> Option<Range<usize>>,
-        inner_edges: impl Fn(u16) -> bool,
     ) {
         self.reset(width, height);
         let (w, h) = (width as usize, height as usize);
@@ -119,14 +122,14 @@ impl EdgeMarks {
             );
             let row_bits = y * self.words;
             // Pairs side by side: pixel x and the one on its right.
-            for_differing(row, row, from..to.min(w - 1), 1, &inner_edges, |x| {
+            for_differing(row, row, from..to.min(w - 1), 1, |x| {
                 set(&mut self.bits, row_bits, x);
                 set(&mut self.bits, row_bits, x + 1);
             });
             if below.is_some() {
                 let next = (y + 1) * w;
                 let below = (&color[next * 4..(next + w) * 4], &surfaces[next..next + w]);
-                for_differing(row, below, from..to, 0, &inner_edges, |x| {
+                for_differing(row, below, from..to, 0, |x| {
                     set(&mut self.bits, row_bits, x);
                     set(&mut self.bits, row_bits + self.words, x);
                 });
@@ -167,16 +170,15 @@ fn set(bits: &mut [u64], row: usize, x: usize) {
 /// Calls `differs(x)` for each pixel `x` of `xs` in row `a` that differs from pixel
 /// `x + offset` of row `b` (each row its colour and surfaces; `xs` shifted by `offset` within
 /// `b`, which holds them all): in surface, or in a red, green or blue channel by more than
-/// [`EDGE_LEVELS`] within a surface that `inner_edges` says may have edges inside. Four pixels
-/// at a time ([`far_pixels`]), which most of a frame's pairs, alike, pass at once; a short last
-/// group is padded with pixels alike.
+/// [`EDGE_LEVELS`] within a surface whose number lacks [`NO_INNER_EDGES`]. Four pixels at a
+/// time: their surfaces first, and their colours ([`far_pixels`]) only where a pair within one
+/// surface may have an edge between them; a short last group is padded with pixels alike.
 #[inline(always)]
 fn for_differing(
     (colour_a, surface_a): (&[u8], &[u16]),
     (colour_b, surface_b): (&[u8], &[u16]),
     xs: Range<usize>,
     offset: usize,
-    inner_edges: impl Fn(u16) -> bool,
     mut differs: impl FnMut(usize),
 ) {
     let mut x = xs.start;
@@ -192,19 +194,19 @@ fn for_differing(
                 }
             }
         };
-        let far = far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS);
-        let apart = (0..n).fold(0, |m, k| {
-            m | ((surface_a[x + k] != surface_b[x + k + offset]) as u32) << k
-        });
-        // Colour apart within one surface, which few pairs are: an edge only where it may be.
-        let mut within = far & !apart;
+        let (a, b) = (&surface_a[x..x + n], &surface_b[x + offset..x + offset + n]);
+        // Most groups: four pairs within surfaces smooth inside.
+        if n == 4 && a == b && a.iter().all(|&s| s & NO_INNER_EDGES != 0) {
+            x += 4;
+            continue;
+        }
+        let apart = (0..n).fold(0, |m, k| m | ((a[k] != b[k]) as u32) << k);
+        // Pairs within a surface that may have edges inside: their colours tell.
+        let inner = (0..n).fold(0, |m, k| m | ((a[k] & NO_INNER_EDGES == 0) as u32) << k);
         let mut pixels = apart;
-        while within != 0 {
-            let k = within.trailing_zeros();
-            if inner_edges(surface_a[x + k as usize]) {
-                pixels |= 1 << k;
-            }
-            within &= within - 1;
+        if inner & !apart != 0 {
+            let far = far_pixels(&quad(colour_a, x), &quad(colour_b, x + offset), EDGE_LEVELS);
+            pixels |= far & inner;
         }
         while pixels != 0 {
             differs(x + pixels.trailing_zeros() as usize);
@@ -370,7 +372,7 @@ mod tests {
                 .filter(|&(x, y)| view.has(x, y))
                 .collect()
         };
-        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), all, |_| true);
+        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), all);
         let mut expected: Vec<(usize, usize)> = (0..h).flat_map(|y| [(2, y), (3, y)]).collect();
         let surface_edge = expected.clone();
         expected.extend([(0, 1), (0, 2), (1, 2), (0, 3), (1, 3)]);
@@ -379,7 +381,11 @@ mod tests {
         assert_eq!(marks.count(), expected.len());
         // Surface 0 convex and smoothly shaded: its bright step is shading, not an edge; the
         // edge between the surfaces stays.
-        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), all, |s| s != 0);
+        let smooth: Vec<u16> = surfaces
+            .iter()
+            .map(|&s| if s == 0 { s | NO_INNER_EDGES } else { s })
+            .collect();
+        marks.mark_edges((&color, &smooth), (w as u32, h as u32), all);
         let mut expected = surface_edge;
         expected.sort_by_key(|&(x, y)| (y, x));
         assert_eq!(marked(&marks), expected);
@@ -390,7 +396,7 @@ mod tests {
             1 | 2 => Some(1..2),
             _ => None,
         };
-        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), columns, |_| true);
+        marks.mark_edges((&color, &surfaces), (w as u32, h as u32), columns);
         // Columns 0 to 2 of rows 0 to 2 are looked at, each with its right-hand neighbour:
         // the surface edge between columns 2 and 3, the step between rows 1 and 2 of column 0 and
         // the one from column 0 to 1 in row 2; row 3, not cleared, has none of its own.

@@ -729,3 +729,37 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
         }
     }
 }
+
+/// A light's marker picks as nothing, and its rim is smoothed in an antialiased frame as a
+/// surface's silhouette is.
+#[test]
+fn a_lights_marker_is_no_part_and_its_rim_is_antialiased() {
+    let (width, height) = (96u32, 72u32);
+    let mut renderer = Renderer::new(width, height);
+    let camera = Camera {
+        distance: 0.3,
+        ..Camera::default()
+    };
+    let frame = |renderer: &mut Renderer, antialias: bool| {
+        let settings = RenderSettings {
+            antialias,
+            show_lights: true,
+            lights: vec![Light::white(Vec3::new(0.0, 0.0, 0.05), 1.0)],
+            ..settings(Shading::Phong)
+        };
+        renderer.render(std::iter::empty(), &camera, &settings);
+        renderer.framebuffer().color().to_vec()
+    };
+    let preview = frame(&mut renderer, false);
+    let marker: Vec<usize> = (0..preview.len() / 4)
+        .filter(|&i| preview[i * 4..i * 4 + 4] != BACKGROUND)
+        .collect();
+    assert!(marker.len() > 20, "the marker covers {} pixels", marker.len());
+    let at = |i: usize| (i as u32 % width, i as u32 / width);
+    assert!(marker.iter().all(|&i| renderer.part_at(at(i).0, at(i).1).is_none()));
+    let still = frame(&mut renderer, true);
+    let smoothed = (0..still.len() / 4)
+        .filter(|&i| still[i * 4..i * 4 + 4] != preview[i * 4..i * 4 + 4])
+        .count();
+    assert!(smoothed > 8, "only {smoothed} pixels of the marker's rim are smoothed");
+}

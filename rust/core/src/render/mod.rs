@@ -32,7 +32,7 @@ use crate::framebuffer::{
     span_count, Framebuffer, FreshRows, MarkedSamples, Rect, Span, SrgbTables, NO_PART,
 };
 use crate::limits::MAX_DIMENSION;
-use crate::marks::EdgeMarks;
+use crate::marks::{EdgeMarks, NO_INNER_EDGES};
 use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
@@ -207,31 +207,27 @@ impl Scratch {
     }
 }
 
-/// A drawable of the last frame, as its number in the framebuffer's surface plane stands for it.
-#[derive(Clone, Copy, Debug)]
-struct Surface {
-    /// Its [`Drawable::part`].
-    part: u16,
-    /// Whether a change of colour inside it may be an edge that antialiasing smooths: it may
-    /// fold over itself ([`Drawable::convex`]), or the frame gives each facet its own colour
-    /// (flat shading) or lays the wireframe over it.
-    inner_edges: bool,
-}
+/// What the surface plane records where a light's marker shows: no drawable's number, and
+/// colour changes inside it (its rim) are edges.
+pub(crate) const MARKER_SURFACE: u16 = NO_PART & !NO_INNER_EDGES;
 
 /// The number the surface plane records for the drawable at `index` of a frame's drawables:
-/// the index, or [`NO_PART`] for those past the plane's range, which count as the background.
-fn surface_number(index: usize) -> u16 {
-    u16::try_from(index)
-        .ok()
-        .filter(|&n| n != NO_PART)
-        .unwrap_or(NO_PART)
+/// the index, with [`NO_INNER_EDGES`] where no change of colour inside it is an edge
+/// (`smooth_inside`); or [`NO_PART`] for those past the plane's range (32,767 drawables), which
+/// count as the background.
+fn surface_number(index: usize, smooth_inside: bool) -> u16 {
+    match u16::try_from(index) {
+        Ok(n) if n < MARKER_SURFACE => n | if smooth_inside { NO_INNER_EDGES } else { 0 },
+        _ => NO_PART,
+    }
 }
 
 /// Draws frames into a framebuffer it owns, reusing every buffer from frame to frame.
 pub struct Renderer {
     framebuffer: Framebuffer,
-    /// What the numbers in the framebuffer's surface plane stand for, by number.
-    surfaces: Vec<Surface>,
+    /// The part ([`Drawable::part`]) of each surface number of the last frame
+    /// ([`surface_number`], without [`NO_INNER_EDGES`]).
+    surface_parts: Vec<u16>,
     /// The marked pixels' samples; empty until a frame asks for antialiasing.
     samples: MarkedSamples,
     tables: SrgbTables,
@@ -245,7 +241,7 @@ impl Renderer {
         let (width, height) = clamp_size(width, height);
         Renderer {
             framebuffer: Framebuffer::new(width, height),
-            surfaces: Vec::new(),
+            surface_parts: Vec::new(),
             samples: MarkedSamples::default(),
             tables: SrgbTables::new(),
             scratch: Scratch::default(),
@@ -267,8 +263,8 @@ impl Renderer {
     /// The part ([`Drawable::part`]) drawn at pixel (`x`, `y`) of the last frame; `None` over
     /// the background, a light marker or a drawable that names no part, or outside the frame.
     pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
-        let surface = self.framebuffer.surface_at(x, y)?;
-        let part = self.surfaces.get(usize::from(surface))?.part;
+        let surface = self.framebuffer.surface_at(x, y)? & !NO_INNER_EDGES;
+        let part = *self.surface_parts.get(usize::from(surface))?;
         (part != NO_PART).then_some(part)
     }
 
@@ -320,7 +316,7 @@ impl Renderer {
             + self.framebuffer.surfaces().len() * 2
             + self.samples.bytes()
             + self.scratch.bytes()
-            + self.surfaces.capacity() * std::mem::size_of::<Surface>()
+            + self.surface_parts.capacity() * 2
     }
 
     /// Draws `drawables` in order, seen by `camera`, into the framebuffer.
@@ -385,9 +381,7 @@ impl Renderer {
         let (width, height) = (fb.width(), fb.planes_height());
         let columns = |y: usize| fb.drawn_columns(y);
         let planes = (fb.planes_color(), fb.planes_surfaces());
-        let surfaces = &self.surfaces;
-        let inner_edges = |n: u16| surfaces.get(usize::from(n)).map_or(true, |s| s.inner_edges);
-        (self.scratch.marks).mark_edges(planes, (width, height), columns, inner_edges);
+        (self.scratch.marks).mark_edges(planes, (width, height), columns);
         self.pass(drawables, camera, settings, rows, true);
     }
 
@@ -403,7 +397,7 @@ impl Renderer {
     ) {
         let Renderer {
             framebuffer,
-            surfaces,
+            surface_parts,
             samples,
             tables,
             scratch,
@@ -460,17 +454,14 @@ impl Renderer {
         };
         // The multisampled pass draws the preview's drawables: its table stands.
         if !multisample {
-            surfaces.clear();
+            surface_parts.clear();
         }
+        // Flat shading gives each facet its own colour, and the wireframe lays lines over them.
+        let smooth = settings.shading != Shading::Flat && !settings.wireframe;
         for (index, d) in drawables.into_iter().enumerate() {
-            target.surface = surface_number(index);
+            target.surface = surface_number(index, smooth && d.convex);
             if !multisample && target.surface != NO_PART {
-                surfaces.push(Surface {
-                    part: d.part,
-                    inner_edges: !d.convex
-                        || settings.shading == Shading::Flat
-                        || settings.wireframe,
-                });
+                surface_parts.push(d.part);
             }
             draw(
                 scratch,

@@ -5,12 +5,12 @@ use glam::Vec3;
 
 use crate::camera::ndc_to_pixel;
 use crate::clip::{outcodes, NOT_FINITE};
-use crate::framebuffer::{Rect, SrgbTables, NO_PART};
+use crate::framebuffer::{Rect, SrgbTables};
 use crate::limits::MAX_LIGHTS;
 use crate::raster::Target;
 
 use super::vertex::FrameConstants;
-use super::RenderSettings;
+use super::{RenderSettings, MARKER_SURFACE};
 
 /// Wireframe line colour (sRGB) and half-width in output pixels.
 const WIRE_COLOUR: [u8; 4] = [238, 236, 225, 255];
@@ -85,7 +85,7 @@ pub(super) fn draw_light_markers(
                     continue;
                 }
                 target.depth[i] = z;
-                target.surfaces[i] = NO_PART;
+                target.surfaces[i] = MARKER_SURFACE;
                 let c = if r > radius - factor as f32 {
                     rim
                 } else {
