@@ -29,8 +29,9 @@ pub struct BenchScene {
     pub width: u32,
     /// Frame height in pixels.
     pub height: u32,
-    /// Meshes with their linear colours.
-    pub meshes: Vec<(Mesh, Vec3)>,
+    /// Meshes with their linear colours, and whether each is convex ([`Drawable::convex`]), as
+    /// the page's parts say.
+    pub meshes: Vec<(Mesh, Vec3, bool)>,
     /// Where the scenario is seen from.
     pub camera: Camera,
     /// How it is drawn.
@@ -40,14 +41,15 @@ pub struct BenchScene {
 impl BenchScene {
     /// What the scenario draws, made as the renderer draws it.
     pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> + Clone {
-        self.meshes
-            .iter()
-            .map(|(mesh, colour)| Drawable::from_mesh(mesh, *colour))
+        self.meshes.iter().map(|(mesh, colour, convex)| Drawable {
+            convex: *convex,
+            ..Drawable::from_mesh(mesh, *colour)
+        })
     }
 
     /// Triangles in every frame.
     pub fn triangles(&self) -> usize {
-        self.meshes.iter().map(|(m, _)| m.triangles.len()).sum()
+        self.meshes.iter().map(|(m, ..)| m.triangles.len()).sum()
     }
 
     /// The shading mode's lower-case name, as the JSON reports it.
@@ -92,7 +94,7 @@ fn report(depth: u32) -> BenchScene {
         name: format!("report-depth-{depth}"),
         width: 900,
         height: 900,
-        meshes: vec![(Mesh::ellipsoid(depth, 1.5, 1.0, 5.0), MUSCLE_RED)],
+        meshes: vec![(Mesh::ellipsoid(depth, 1.5, 1.0, 5.0), MUSCLE_RED, true)],
         camera: Camera {
             yaw: 0.3,
             pitch: -0.25,
@@ -125,7 +127,7 @@ fn arm() -> BenchScene {
     let meshes = posed
         .parts
         .iter()
-        .map(|p| (p.to_mesh(), p.colour))
+        .map(|p| (p.to_mesh(), p.colour, p.convex()))
         .collect();
     BenchScene {
         name: "arm".to_string(),

@@ -11,7 +11,7 @@
 //! multisampling would shade as the preview does. So an antialiased frame draws its preview,
 //! marks each pixel that differs from one of its four neighbours, and both of them
 //! ([`EdgeMarks::mark_edges`]), multisamples the marked pixels alone and resolves them over the
-//! preview: about a ninth of the arm's covered pixels.
+//! preview: about a seventh of the arm's covered pixels.
 //!
 //! A straight edge between two surfaces crosses a pixel's square only within half a diagonal of
 //! its centre, so one of its four neighbours' centres lies across it; the pixels whose samples

@@ -754,12 +754,21 @@ fn a_lights_marker_is_no_part_and_its_rim_is_antialiased() {
     let marker: Vec<usize> = (0..preview.len() / 4)
         .filter(|&i| preview[i * 4..i * 4 + 4] != BACKGROUND)
         .collect();
-    assert!(marker.len() > 20, "the marker covers {} pixels", marker.len());
+    assert!(
+        marker.len() > 20,
+        "the marker covers {} pixels",
+        marker.len()
+    );
     let at = |i: usize| (i as u32 % width, i as u32 / width);
-    assert!(marker.iter().all(|&i| renderer.part_at(at(i).0, at(i).1).is_none()));
+    assert!(marker
+        .iter()
+        .all(|&i| renderer.part_at(at(i).0, at(i).1).is_none()));
     let still = frame(&mut renderer, true);
     let smoothed = (0..still.len() / 4)
         .filter(|&i| still[i * 4..i * 4 + 4] != preview[i * 4..i * 4 + 4])
         .count();
-    assert!(smoothed > 8, "only {smoothed} pixels of the marker's rim are smoothed");
+    assert!(
+        smoothed > 8,
+        "only {smoothed} pixels of the marker's rim are smoothed"
+    );
 }
