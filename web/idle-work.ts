@@ -5,7 +5,7 @@
 
 /**
  * Groups of eight rows a slice of clearing ahead (`Viewer.settle`) clears between frames: at
- * 1856×1520, 8 × 8 rows of colour, depth and parts are 1.2 MB, well under a millisecond, the
+ * 1856×1520, 8 × 8 rows of colour, depth and surfaces are 1.2 MB, well under a millisecond, the
  * most a call that comes meanwhile waits for it. The second frame of a retina canvas would
  * otherwise clear (and so have the system map) the rows its first did not reach itself. (The
  * multisampled pixels' samples, 113 MB of planes before they were kept for the marked pixels

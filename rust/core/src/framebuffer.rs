@@ -891,57 +891,55 @@ mod tests {
     #[test]
     fn a_new_buffers_rows_stay_untouched_until_a_frame_reaches_them_or_the_next_frame() {
         let (w, h) = (5, 2 * SPAN_ROWS as u32 + 1);
-        {
-            let mut fb = Framebuffer::new(w, h);
-            fb.clear([1, 2, 3, 4]);
-            // The colour is all background; the rest waits.
-            assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
-            assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.surfaces().iter().all(|&p| p == 0));
-            assert!((0..h).all(|y| !fb.reached(y)));
-            assert_eq!(
-                fb.surface_at(0, 0),
-                None,
-                "no surface where no frame reached"
-            );
-            // A drawable reaching row 9 clears rows 8 to 15, colour and all.
-            let (color, depth, surfaces, mut fresh) = fb.buffers_mut();
-            fresh.reach(1, (color, depth, surfaces));
-            let row = w as usize * SPAN_ROWS;
-            let cleared = row..2 * row;
-            assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
-            for (i, (&d, &p)) in fb.depth().iter().zip(fb.surfaces()).enumerate() {
-                let inside = cleared.contains(&i);
-                assert_eq!((d == 1.0, p == NO_PART), (inside, inside), "sample {i}");
-                let c = &fb.color()[i * 4..i * 4 + 4];
-                assert_eq!(c, [1, 2, 3, 4], "sample {i}'s colour");
-            }
-            // Once reached, the clear clears it as ever.
-            fb.depth[row + 2] = 0.5;
-            fb.surfaces[row + 2] = 7;
-            assert_eq!(fb.surface_at(2, SPAN_ROWS as u32), Some(7));
-            fb.mark_written(Rect {
-                x0: 2,
-                y0: SPAN_ROWS as i32,
-                x1: 2,
-                y1: SPAN_ROWS as i32,
-            });
-            fb.clear([1, 2, 3, 4]);
-            assert_eq!(
-                (fb.depth[row + 2], fb.surface_at(2, SPAN_ROWS as u32)),
-                (1.0, None)
-            );
-            // The next frame clears the rows the first did not reach.
-            let _ = fb.buffers_mut();
-            assert!((0..h).all(|y| fb.reached(y)));
-            assert!(
-                fb.depth().iter().all(|&d| d == 1.0) && fb.surfaces().iter().all(|&p| p == NO_PART)
-            );
-            assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
-            // A resize makes every row fresh again.
-            fb.resize(w, h - 1);
-            fb.resize(w, h);
-            assert!((0..h).all(|y| !fb.reached(y)));
+        let mut fb = Framebuffer::new(w, h);
+        fb.clear([1, 2, 3, 4]);
+        // The colour is all background; the rest waits.
+        assert!(fb.color().chunks(4).all(|p| p == [1, 2, 3, 4]));
+        assert!(fb.depth().iter().all(|&d| d == 0.0) && fb.surfaces().iter().all(|&p| p == 0));
+        assert!((0..h).all(|y| !fb.reached(y)));
+        assert_eq!(
+            fb.surface_at(0, 0),
+            None,
+            "no surface where no frame reached"
+        );
+        // A drawable reaching row 9 clears rows 8 to 15, colour and all.
+        let (color, depth, surfaces, mut fresh) = fb.buffers_mut();
+        fresh.reach(1, (color, depth, surfaces));
+        let row = w as usize * SPAN_ROWS;
+        let cleared = row..2 * row;
+        assert!((0..h).all(|y| fb.reached(y) == (y as usize / SPAN_ROWS == 1)));
+        for (i, (&d, &p)) in fb.depth().iter().zip(fb.surfaces()).enumerate() {
+            let inside = cleared.contains(&i);
+            assert_eq!((d == 1.0, p == NO_PART), (inside, inside), "sample {i}");
+            let c = &fb.color()[i * 4..i * 4 + 4];
+            assert_eq!(c, [1, 2, 3, 4], "sample {i}'s colour");
         }
+        // Once reached, the clear clears it as ever.
+        fb.depth[row + 2] = 0.5;
+        fb.surfaces[row + 2] = 7;
+        assert_eq!(fb.surface_at(2, SPAN_ROWS as u32), Some(7));
+        fb.mark_written(Rect {
+            x0: 2,
+            y0: SPAN_ROWS as i32,
+            x1: 2,
+            y1: SPAN_ROWS as i32,
+        });
+        fb.clear([1, 2, 3, 4]);
+        assert_eq!(
+            (fb.depth[row + 2], fb.surface_at(2, SPAN_ROWS as u32)),
+            (1.0, None)
+        );
+        // The next frame clears the rows the first did not reach.
+        let _ = fb.buffers_mut();
+        assert!((0..h).all(|y| fb.reached(y)));
+        assert!(
+            fb.depth().iter().all(|&d| d == 1.0) && fb.surfaces().iter().all(|&p| p == NO_PART)
+        );
+        assert!(fb.color().chunks(4).all(|c| c == [1, 2, 3, 4]));
+        // A resize makes every row fresh again.
+        fb.resize(w, h - 1);
+        fb.resize(w, h);
+        assert!((0..h).all(|y| !fb.reached(y)));
     }
 
     #[test]

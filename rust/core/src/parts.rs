@@ -1,6 +1,6 @@
 //! The parts a user can name, pick and hide: each muscle, each bone and each open surface of an
-//! uploaded file, numbered in that order. A part's number is what the renderer writes in its
-//! part plane where the part shows, so a click maps straight back to a name.
+//! uploaded file, numbered in that order. Each drawable carries its part's number, which the
+//! renderer gives back for the surface a pixel shows, so a click maps straight back to a name.
 
 use serde::Serialize;
 
@@ -108,8 +108,9 @@ pub(crate) fn number_of(owner: Owner, muscles: usize) -> usize {
     }
 }
 
-/// A part's number as the part plane stores it; parts past the plane's range are not pickable.
-pub(crate) fn plane_value(number: usize) -> u16 {
+/// A part's number as a drawable carries it ([`crate::Drawable::part`]); parts past its range
+/// are not pickable.
+pub(crate) fn drawable_part(number: usize) -> u16 {
     u16::try_from(number)
         .ok()
         .filter(|&n| n != NO_PART)

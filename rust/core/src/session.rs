@@ -195,7 +195,7 @@ impl Looks {
 }
 
 /// A posed part as the session draws it: in its kind's material, striated along its fibres if
-/// it has any, tinted when selected, recording its number in the part plane.
+/// it has any, tinted when selected, carrying its number for picking.
 fn part_drawable<'a>(
     (part, index, pose): (&'a PosedPart, usize, u64),
     number: usize,
@@ -217,7 +217,7 @@ fn part_drawable<'a>(
         },
         fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
         closed: true,
-        part: parts::plane_value(number),
+        part: parts::drawable_part(number),
         convex: part.convex(),
     }
 }
@@ -251,7 +251,7 @@ fn drawables<'a>(
         .map(move |(number, s)| Drawable {
             material: BONE_MATERIAL,
             closed: false,
-            part: parts::plane_value(number),
+            part: parts::drawable_part(number),
             ..Drawable::from_mesh(&s.mesh, looks.colour(number, SURFACE_COLOUR))
         });
     // Hidden parts are left out before their level of detail is reckoned.
@@ -610,8 +610,9 @@ impl Session {
     /// The part drawn at pixel (`x`, `y`) of the last frame: its number in the summary's
     /// parts, or `None` over the background, a light marker or outside the frame.
     pub fn pick(&self, x: u32, y: u32) -> Option<usize> {
-        let part = (self.renderer).part_at(x, y.checked_sub(self.band.first)?)?;
-        Some(usize::from(part))
+        (self.renderer)
+            .part_at(x, y.checked_sub(self.band.first)?)
+            .map(usize::from)
     }
 
     /// Where each part's label anchors in the last frame drawn: x, y in pixels, two numbers per

@@ -10,7 +10,7 @@ use myomorph_core::{
 };
 
 /// The frame `draw` makes at `width` × `height`, whole and stitched from bands that start at
-/// `cuts`: (whole, stitched) RGBA and part planes.
+/// `cuts`: (whole, stitched) RGBA and the part each pixel picks.
 fn whole_and_banded<'a>(
     width: u32,
     height: u32,
@@ -58,7 +58,7 @@ fn assert_same(name: &str, width: u32, [whole, banded]: [(Vec<u8>, Vec<u16>); 2]
         differing.len(),
         &differing[..differing.len().min(5)]
     );
-    assert!(whole.1 == banded.1, "{name}: the part planes differ");
+    assert!(whole.1 == banded.1, "{name}: the parts picked differ");
 }
 
 #[test]

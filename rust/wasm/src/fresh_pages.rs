@@ -2,9 +2,8 @@
 //! where it was not fresh. Memory that `memory.grow` has just added is zero (the WebAssembly
 //! specification says so) and untouched: a browser maps its pages as they are first written.
 //! dlmalloc-rs clears every zeroed allocation all the same, so a new 1856×1520 framebuffer
-//! (28 MB of colour, depth and parts) was written whole
-//! before its first frame, which then clears only the rows it reaches (see the core's
-//! `framebuffer` module).
+//! (28 MB of colour, depth and surface planes) was written whole before its first frame, which
+//! then clears only the rows it reaches (see the core's `framebuffer` module).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 

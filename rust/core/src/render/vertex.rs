@@ -256,7 +256,7 @@ pub(super) struct NormalCache {
 }
 
 /// Parts a [`NormalCache`] keeps normals for, by their number in a [`GeometryKey`]: as many as
-/// the part plane tells apart. A drawable numbered beyond has its normals computed each frame.
+/// a u16 part number tells apart. A drawable numbered beyond has its normals computed each frame.
 const CACHED_PARTS: u32 = 1 << 16;
 
 #[derive(Debug, Default)]
