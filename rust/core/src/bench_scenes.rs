@@ -16,7 +16,7 @@ use crate::limits::MAX_DEPTH;
 use crate::mesh::Mesh;
 use crate::model::Model;
 use crate::presets;
-use crate::render::{Drawable, RenderSettings};
+use crate::render::{Drawable, RenderSettings, SelfOverlap};
 use crate::scene::{Animation, PosedScene, Settings};
 use crate::shade::{Light, Shading};
 
@@ -29,9 +29,9 @@ pub struct BenchScene {
     pub width: u32,
     /// Frame height in pixels.
     pub height: u32,
-    /// Meshes with their linear colours, and whether each is convex ([`Drawable::convex`]), as
-    /// the page's parts say.
-    pub meshes: Vec<(Mesh, Vec3, bool)>,
+    /// Meshes with their linear colours, and where each may hide itself
+    /// ([`Drawable::self_overlap`]), as the page's parts say.
+    pub meshes: Vec<(Mesh, Vec3, SelfOverlap)>,
     /// Where the scenario is seen from.
     pub camera: Camera,
     /// How it is drawn.
@@ -41,10 +41,12 @@ pub struct BenchScene {
 impl BenchScene {
     /// What the scenario draws, made as the renderer draws it.
     pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> + Clone {
-        self.meshes.iter().map(|(mesh, colour, convex)| Drawable {
-            convex: *convex,
-            ..Drawable::from_mesh(mesh, *colour)
-        })
+        self.meshes
+            .iter()
+            .map(|(mesh, colour, self_overlap)| Drawable {
+                self_overlap: *self_overlap,
+                ..Drawable::from_mesh(mesh, *colour)
+            })
     }
 
     /// Triangles in every frame.
@@ -94,7 +96,11 @@ fn report(depth: u32) -> BenchScene {
         name: format!("report-depth-{depth}"),
         width: 900,
         height: 900,
-        meshes: vec![(Mesh::ellipsoid(depth, 1.5, 1.0, 5.0), MUSCLE_RED, true)],
+        meshes: vec![(
+            Mesh::ellipsoid(depth, 1.5, 1.0, 5.0),
+            MUSCLE_RED,
+            SelfOverlap::Never,
+        )],
         camera: Camera {
             yaw: 0.3,
             pitch: -0.25,
@@ -127,7 +133,7 @@ fn arm() -> BenchScene {
     let meshes = posed
         .parts
         .iter()
-        .map(|p| (p.to_mesh(), p.colour, p.convex()))
+        .map(|p| (p.to_mesh(), p.colour, p.self_overlap()))
         .collect();
     BenchScene {
         name: "arm".to_string(),

@@ -98,7 +98,8 @@ pub use parts::{PartInfo, PartRole};
 pub use posed::{Owner, PartKind, PosedPart};
 pub use presets::{preset_json, PRESET_IDS};
 pub use render::{
-    Drawable, GeometryKey, RenderSettings, RenderStats, Renderer, Rows, AA_SAMPLES_PER_AXIS,
+    Drawable, GeometryKey, RenderSettings, RenderStats, Renderer, Rows, SelfOverlap,
+    AA_SAMPLES_PER_AXIS,
 };
 pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{

@@ -4,11 +4,12 @@
 //! pixel only by where in the pixel it was shaded; only where coverage changes within the pixel,
 //! at a surface's silhouette, where one surface meets another or where a surface folds over
 //! itself, do its samples tell another story. Those pixels border a pixel of another surface
-//! (or of none) in the preview's surface plane, or, on a surface that may fold over itself or
-//! whose facets each have their own colour, a pixel of a clearly other colour. A convex surface
-//! smoothly shaded (an ellipsoidal belly or tendon) has no such edges inside: its colour
-//! changes fast only with its shading, near its silhouette and at its highlights, where
-//! multisampling would shade as the preview does. So an antialiased frame draws its preview,
+//! (or of none) in the preview's surface plane, or of another layer of the same surface
+//! ([`OVER_ITSELF`]), or, on a surface that may pass through itself or whose facets each have
+//! their own colour, a pixel of a clearly other colour. A convex surface smoothly shaded (an
+//! ellipsoidal belly or tendon) has no such edges inside: its colour changes fast only with its
+//! shading, near its silhouette and at its highlights, where multisampling would shade as the
+//! preview does; nor has a bone, but where its layers meet. So an antialiased frame draws its preview,
 //! marks each pixel that differs from one of its four neighbours, and both of them
 //! ([`EdgeMarks::mark_edges`]), multisamples the marked pixels alone and resolves them over the
 //! preview: about a seventh of the arm's covered pixels.
@@ -23,10 +24,24 @@ use std::ops::Range;
 use crate::simd::far_pixels;
 
 /// The bit of a number in the surface plane that says no change of colour inside that surface
-/// is an edge: set for a convex surface smoothly shaded, whose colour changes fast only with
-/// its shading, and in [`NO_PART`](crate::framebuffer::NO_PART), the background's, which is
-/// one colour.
+/// is an edge: set for a surface smoothly shaded that cannot hide itself or records where it
+/// does ([`OVER_ITSELF`]), whose colour changes fast only with its shading, and in
+/// [`NO_PART`](crate::framebuffer::NO_PART), the background's, which is one colour.
 pub const NO_INNER_EDGES: u16 = 1 << 15;
+
+/// The bit of a number in the surface plane that says the surface covers itself at that pixel:
+/// a pixel of a surface that may fold over itself ([`SelfOverlap::AtFolds`]) that its own
+/// front faces cover more than once, whichever is drawn first. Where a fold of the surface
+/// hides another layer of it, the pixels of the layer in front carry it and those of the layer
+/// behind, beside the fold's edge, do not: the edge is one between two surface numbers, found
+/// without reading colours. (It also rings what the front layer hides, where nothing shows an
+/// edge: those pixels are multisampled and keep their colour.)
+///
+/// [`SelfOverlap::AtFolds`]: crate::render::SelfOverlap::AtFolds
+pub const OVER_ITSELF: u16 = 1 << 14;
+
+/// Both bits a surface number carries beside its drawable's index.
+pub const SURFACE_CLASS: u16 = NO_INNER_EDGES | OVER_ITSELF;
 
 /// Colour channels (sRGB levels) by which two pixels of the same surface must differ for the edge
 /// between them to be multisampled: a surface's shading changes by a level or two from pixel to

@@ -8,6 +8,7 @@ use glam::{Mat3, Vec3};
 
 use crate::detail::{reach, LevelErrors, Levels};
 use crate::mesh::{enclosed_volume, Mesh};
+use crate::render::SelfOverlap;
 
 /// What a part of the scene is; the renderer colours and the page describes parts by it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,11 +80,18 @@ pub struct PosedPart {
 }
 
 impl PosedPart {
-    /// Whether the part as posed is convex: a linear image of the unit-sphere template (an
-    /// ellipsoidal belly, a straight tendon, or a blend of two such images of one template),
-    /// which is what its level errors being relative to its size say ([`LevelErrors`]).
-    pub fn convex(&self) -> bool {
-        matches!(self.errors, LevelErrors::Relative(_))
+    /// Where the part as posed may hide itself, which its level errors say ([`LevelErrors`]):
+    /// nowhere for a linear image of the unit-sphere template (an ellipsoidal belly, a straight
+    /// tendon, or a blend of two such images of one template), whose errors are relative to
+    /// its size; where it folds for a tube (a bone, a cylinder's belly), which is closed and
+    /// does not pass through itself; anywhere for the rest (a tendon bent along its path, a
+    /// mesh from a file, a morph between two meshes).
+    pub fn self_overlap(&self) -> SelfOverlap {
+        match self.errors {
+            LevelErrors::Relative(_) => SelfOverlap::Never,
+            LevelErrors::Absolute(_) => SelfOverlap::AtFolds,
+            LevelErrors::Unknown => SelfOverlap::Anywhere,
+        }
     }
 
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.

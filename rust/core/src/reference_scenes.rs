@@ -60,7 +60,7 @@ impl ReferenceScene {
     pub fn drawables(&self) -> impl Iterator<Item = Drawable<'_>> + Clone {
         let parts = self.parts.iter().map(|part| Drawable {
             fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
-            convex: part.convex(),
+            self_overlap: part.self_overlap(),
             ..Drawable::from_triangles(&part.positions, &part.triangles, part.colour)
         });
         let open = self.open_meshes.iter().map(|(mesh, colour)| Drawable {

@@ -218,7 +218,7 @@ fn part_drawable<'a>(
         fibre_axis: (part.fibre_axis != Vec3::ZERO).then_some(part.fibre_axis),
         closed: true,
         part: parts::drawable_part(number),
-        convex: part.convex(),
+        self_overlap: part.self_overlap(),
     }
 }
 

@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3};
 use myomorph_core::BellyShape;
 use myomorph_core::Mesh;
 use myomorph_core::{Camera, Projection};
-use myomorph_core::{Drawable, GeometryKey, RenderSettings, Renderer};
+use myomorph_core::{Drawable, GeometryKey, RenderSettings, Renderer, SelfOverlap};
 use myomorph_core::{Light, Material, Shading};
 
 const BACKGROUND: [u8; 4] = [0, 0, 0, 255];
@@ -650,7 +650,7 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
         distance: 0.16,
         ..Camera::default()
     };
-    let frame = |renderer: &mut Renderer, convex: bool, with_band: bool, antialias: bool| {
+    let frame = |renderer: &mut Renderer, overlap, with_band: bool, antialias: bool| {
         let settings = RenderSettings {
             antialias,
             model: Mat4::from_rotation_z(0.3),
@@ -658,7 +658,7 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
         };
         let surface = |mesh, colour| Drawable {
             part: 3,
-            convex,
+            self_overlap: overlap,
             ..Drawable::from_mesh(mesh, colour)
         };
         let belly = surface(&belly, Vec3::new(0.58, 0.08, 0.07));
@@ -676,8 +676,12 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
 
     // Where the band and the belly meet, as where either meets the background: close to the
     // supersampled frame, as `multisampled_frames_resolve_what_supersampling_would` asks.
-    let multisampled = frame(&mut small, true, true, true);
-    let supersampled = averaged(&frame(&mut large, true, true, false), width, height);
+    let multisampled = frame(&mut small, SelfOverlap::Never, true, true);
+    let supersampled = averaged(
+        &frame(&mut large, SelfOverlap::Never, true, false),
+        width,
+        height,
+    );
     let (mut worst, mut differing) = (0, 0);
     for (a, b) in multisampled.iter().zip(&supersampled) {
         worst = worst.max(a.abs_diff(*b));
@@ -697,12 +701,17 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
         "the band and belly pick as their part"
     );
 
-    // The belly alone: as convex, its still differs from its preview only beside the
-    // background; as a surface that may fold over itself, inside too (its shading's fast
-    // changes are then multisampled, at other points of the pixels).
-    for convex in [true, false] {
-        let preview = frame(&mut small, convex, false, false);
-        let still = frame(&mut small, convex, false, true);
+    // The belly alone: as convex, or as a surface that records where it folds (it has no
+    // fold), its still differs from its preview only beside the background; as one that may
+    // pass through itself, inside too (its shading's fast changes are then multisampled, at
+    // other points of the pixels).
+    for overlap in [
+        SelfOverlap::Never,
+        SelfOverlap::AtFolds,
+        SelfOverlap::Anywhere,
+    ] {
+        let preview = frame(&mut small, overlap, false, false);
+        let still = frame(&mut small, overlap, false, true);
         let background = |x: usize, y: usize| preview[(y * width + x) * 4..][..4] == BACKGROUND;
         let inside_changed = (1..height - 1)
             .flat_map(|y| (1..width - 1).map(move |x| (x, y)))
@@ -717,17 +726,93 @@ fn convex_surfaces_are_multisampled_at_their_silhouettes_and_where_they_meet() {
                 !beside_background && preview[p..p + 4] != still[p..p + 4]
             })
             .count();
-        match convex {
-            true => assert_eq!(
-                inside_changed, 0,
-                "the convex belly's inside was multisampled"
-            ),
-            false => assert!(
+        match overlap {
+            SelfOverlap::Anywhere => assert!(
                 inside_changed > 20,
                 "only {inside_changed} inside pixels change"
             ),
+            _ => assert_eq!(
+                inside_changed, 0,
+                "the belly's inside was multisampled, {overlap:?}"
+            ),
         }
     }
+}
+
+/// A surface that folds over itself: two spheres of one closed mesh, the nearer hiding part of
+/// the farther, each rim dark against the other's lit face (the light is at the eye). Claimed
+/// to fold ([`SelfOverlap::AtFolds`]), the preview records where the surface covers itself,
+/// whichever sphere is drawn first, so the still smooths the nearer rim over the farther
+/// sphere as supersampling does; claimed convex, that rim stays as jagged as the preview's.
+#[test]
+fn a_surface_folding_over_itself_is_multisampled_at_the_fold() {
+    let (width, height) = (160usize, 120usize);
+    let sphere = |at: Vec3| {
+        let mut mesh = Mesh::ellipsoid(4, 0.02, 0.02, 0.02);
+        mesh.positions.iter_mut().for_each(|p| *p += at);
+        mesh
+    };
+    let (near, far) = (
+        sphere(Vec3::new(-0.008, 0.002, 0.025)),
+        sphere(Vec3::new(0.012, -0.003, -0.025)),
+    );
+    let joined = |first: &Mesh, second: &Mesh| {
+        let n = first.positions.len() as u32;
+        let mut mesh = first.clone();
+        mesh.positions.extend(&second.positions);
+        let shifted = second.triangles.iter().map(|t| t.map(|i| i + n));
+        mesh.triangles.extend(shifted);
+        mesh
+    };
+    let camera = Camera {
+        distance: 0.2,
+        ..Camera::default()
+    };
+    let frame = |renderer: &mut Renderer, mesh: &Mesh, overlap, antialias: bool| {
+        let settings = RenderSettings {
+            antialias,
+            lights: vec![Light::white(Vec3::new(0.0, 0.0, 0.2), 1.0)],
+            ..settings(Shading::Phong)
+        };
+        let drawable = Drawable {
+            part: 2,
+            self_overlap: overlap,
+            ..Drawable::from_mesh(mesh, Vec3::new(0.7, 0.68, 0.6))
+        };
+        renderer.render([drawable], &camera, &settings);
+        renderer.framebuffer().color().to_vec()
+    };
+    let mut small = Renderer::new(width as u32, height as u32);
+    let mut large = Renderer::new(2 * width as u32, 2 * height as u32);
+    let near_first = joined(&near, &far);
+    let supersampled = averaged(
+        &frame(&mut large, &near_first, SelfOverlap::Anywhere, false),
+        width,
+        height,
+    );
+    // How far a still is from supersampling: its worst channel, and how many differ by more
+    // than a level.
+    let apart = |still: &[u8]| {
+        let worst = still.iter().zip(&supersampled).map(|(a, b)| a.abs_diff(*b));
+        let differing = worst.clone().filter(|&d| d > 1).count();
+        (worst.max().unwrap_or(0), differing)
+    };
+    for mesh in [&near_first, &joined(&far, &near)] {
+        let (worst, differing) = apart(&frame(&mut small, mesh, SelfOverlap::AtFolds, true));
+        assert!(
+            worst <= 16,
+            "a channel differs by {worst} from supersampling"
+        );
+        assert!(
+            differing * 100 <= width * height * 4,
+            "{differing} channels differ by more than a level"
+        );
+    }
+    let (worst, _) = apart(&frame(&mut small, &near_first, SelfOverlap::Never, true));
+    assert!(
+        worst > 48,
+        "claimed convex, the fold is within {worst} of supersampling: no fold in view"
+    );
 }
 
 /// A light's marker picks as nothing, and its rim is smoothed in an antialiased frame as a

@@ -18,7 +18,7 @@ use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::{FreshRows, Rect, Span, SPAN_ROWS};
 #[cfg(test)]
 use crate::marks::EdgeMarks;
-use crate::marks::Marked;
+use crate::marks::{Marked, OVER_ITSELF};
 use crate::simd::{F32x4, I32x4, Mask4};
 
 /// A vertex after the perspective divide and viewport transform.
@@ -71,7 +71,10 @@ pub struct Target<'a> {
     /// Which surface covers each sample ([`NO_PART`](crate::framebuffer::NO_PART) where none
     /// does): written with the depth, so picking is exact wherever the image is.
     pub surfaces: &'a mut [u16],
-    /// The surface the triangles now being drawn belong to.
+    /// The surface the triangles now being drawn belong to. Where it has
+    /// [`OVER_ITSELF`](crate::marks::OVER_ITSELF), the samples a frame without antialiasing
+    /// writes have it only where the surface covered them before (or, hidden, comes to cover
+    /// them after), so that they say where it covers itself ([`walk`]).
     pub surface: u16,
     /// For each [`SPAN_ROWS`](crate::framebuffer::SPAN_ROWS) rows of pixels, grows to cover
     /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
@@ -604,6 +607,10 @@ fn walk<E: Edges, S: Shade>(
     let Rect { x0, y0, x1, y1 } = bounds;
     let width = target.width as usize;
     let surface = target.surface;
+    // The surface alone, where a sample it is the first to cover is written, and what tells
+    // whether it covered a sample before: only where `surface` asks for its layers.
+    let layer = surface & OVER_ITSELF;
+    let (first_cover, same) = (surface & !layer, |s: u16| s | layer == surface);
     let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
@@ -658,9 +665,16 @@ fn walk<E: Edges, S: Shade>(
                     edge_distance,
                 };
                 *depth = z;
-                *covering = surface;
+                *covering = if same(*covering) {
+                    surface
+                } else {
+                    first_cover
+                };
                 shade.sample(&fragment, color);
                 written += 1;
+            } else if layer != 0 && same(*covering) {
+                // Hidden behind itself: the layer in front covers it.
+                *covering = surface;
             }
             e = e.step(step_x);
         }

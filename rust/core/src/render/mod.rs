@@ -32,7 +32,7 @@ use crate::framebuffer::{
     span_count, Framebuffer, FreshRows, MarkedSamples, Rect, Span, SrgbTables, NO_PART,
 };
 use crate::limits::MAX_DIMENSION;
-use crate::marks::{EdgeMarks, NO_INNER_EDGES};
+use crate::marks::{EdgeMarks, NO_INNER_EDGES, OVER_ITSELF, SURFACE_CLASS};
 use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
@@ -119,11 +119,9 @@ pub struct Drawable<'a> {
     pub closed: bool,
     /// The part a pick finds where this drawable shows ([`NO_PART`] for nothing).
     pub part: u16,
-    /// Whether no part of it can hide another, seen from anywhere outside: an ellipsoid. An
-    /// antialiased frame then multisamples it at its silhouette only, since inside it the colour
-    /// changes with its shading alone, where multisampling shades as the preview does. Claiming
-    /// it of a surface that does fold over itself leaves those folds' edges unsmoothed.
-    pub convex: bool,
+    /// Where one part of it may hide another, which tells an antialiased frame where it may
+    /// have edges inside ([`SelfOverlap`]).
+    pub self_overlap: SelfOverlap,
     /// Names the positions and triangles, so that their vertex normals are computed once for
     /// all the frames that draw them ([`GeometryKey`]); `None`: computed in every frame.
     pub geometry: Option<GeometryKey>,
@@ -149,10 +147,30 @@ impl<'a> Drawable<'a> {
             fibre_axis: None,
             closed: true,
             part: NO_PART,
-            convex: false,
+            self_overlap: SelfOverlap::Anywhere,
             geometry: None,
         }
     }
+}
+
+/// Where one part of a drawable's surface may hide another of it, seen from outside it. Where
+/// it cannot, a smoothly shaded surface has no edges inside: its colour changes there with its
+/// shading alone, fast only near its silhouette and at its highlights, where multisampling
+/// shades as the preview does, once a pixel. So an antialiased frame multisamples it at its
+/// silhouette only, and where it hides itself, at the edge of what it hides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SelfOverlap {
+    /// Nowhere: a convex surface (an ellipsoid). Claiming it of a surface that does fold over
+    /// itself leaves the edges of those folds unsmoothed.
+    Never,
+    /// Where it folds over itself: a closed surface that does not pass through itself (a
+    /// bone). The preview finds those pixels as it draws: each covered twice by its own
+    /// front faces. Claiming it of a surface that does pass through itself leaves the lines
+    /// where it does unsmoothed; for an open one (drawn from both sides) it is `Anywhere`.
+    AtFolds,
+    /// Anywhere: a mesh that may pass through itself (from a file, or a blend of two meshes).
+    /// Every clear step of colour inside it is taken for an edge.
+    Anywhere,
 }
 
 /// Triangle counts of the last frame drawn.
@@ -209,12 +227,12 @@ impl Scratch {
 
 /// What the surface plane records where a light's marker shows: no drawable's number, and
 /// colour changes inside it (its rim) are edges.
-pub(crate) const MARKER_SURFACE: u16 = NO_PART & !NO_INNER_EDGES;
+pub(crate) const MARKER_SURFACE: u16 = NO_PART & !SURFACE_CLASS;
 
 /// The number the surface plane records for the drawable at `index` of a frame's drawables:
 /// the index, with [`NO_INNER_EDGES`] where no change of colour inside it is an edge
-/// (`smooth_inside`); or [`NO_PART`] for those past the plane's range (32,767 drawables), which
-/// count as the background.
+/// (`smooth_inside`); or [`NO_PART`] for those past the plane's range (16,383 drawables), which
+/// count as the background. Where the surface covers itself, its pixels add [`OVER_ITSELF`].
 fn surface_number(index: usize, smooth_inside: bool) -> u16 {
     match u16::try_from(index) {
         Ok(n) if n < MARKER_SURFACE => n | if smooth_inside { NO_INNER_EDGES } else { 0 },
@@ -226,7 +244,7 @@ fn surface_number(index: usize, smooth_inside: bool) -> u16 {
 pub struct Renderer {
     framebuffer: Framebuffer,
     /// The part ([`Drawable::part`]) of each surface number of the last frame
-    /// ([`surface_number`], without [`NO_INNER_EDGES`]).
+    /// ([`surface_number`], without its [`SURFACE_CLASS`] bits).
     surface_parts: Vec<u16>,
     /// The marked pixels' samples; empty until a frame asks for antialiasing.
     samples: MarkedSamples,
@@ -263,7 +281,7 @@ impl Renderer {
     /// The part ([`Drawable::part`]) drawn at pixel (`x`, `y`) of the last frame; `None` over
     /// the background, a light marker or a drawable that names no part, or outside the frame.
     pub fn part_at(&self, x: u32, y: u32) -> Option<u16> {
-        let surface = self.framebuffer.surface_at(x, y)? & !NO_INNER_EDGES;
+        let surface = self.framebuffer.surface_at(x, y)? & !SURFACE_CLASS;
         let part = *self.surface_parts.get(usize::from(surface))?;
         (part != NO_PART).then_some(part)
     }
@@ -456,10 +474,21 @@ impl Renderer {
         if !multisample {
             surface_parts.clear();
         }
-        // Flat shading gives each facet its own colour, and the wireframe lays lines over them.
+        // Flat shading gives each facet its own colour, and the wireframe lays lines over them:
+        // there every clear step of colour is an edge.
         let smooth = settings.shading != Shading::Flat && !settings.wireframe;
         for (index, d) in drawables.into_iter().enumerate() {
-            target.surface = surface_number(index, smooth && d.convex);
+            let overlap = match d.self_overlap {
+                SelfOverlap::AtFolds if !d.closed => SelfOverlap::Anywhere,
+                o => o,
+            };
+            let number = surface_number(index, smooth && overlap != SelfOverlap::Anywhere);
+            // The preview records where the surface covers itself ([`Target::surface`]); the
+            // multisampled pass draws the marks it left.
+            target.surface = match overlap == SelfOverlap::AtFolds && number != NO_PART {
+                true if smooth && !multisample => number | OVER_ITSELF,
+                _ => number,
+            };
             if !multisample && target.surface != NO_PART {
                 surface_parts.push(d.part);
             }
