@@ -485,9 +485,10 @@ impl Renderer {
             let number = surface_number(index, smooth && overlap != SelfOverlap::Anywhere);
             // The preview records where the surface covers itself ([`Target::surface`]); the
             // multisampled pass draws the marks it left.
-            target.surface = match overlap == SelfOverlap::AtFolds && number != NO_PART {
-                true if smooth && !multisample => number | OVER_ITSELF,
-                _ => number,
+            let folds = smooth && overlap == SelfOverlap::AtFolds && number != NO_PART;
+            target.surface = match folds && !multisample {
+                true => number | OVER_ITSELF,
+                false => number,
             };
             if !multisample && target.surface != NO_PART {
                 surface_parts.push(d.part);
