@@ -808,6 +808,12 @@ fn a_surface_folding_over_itself_is_multisampled_at_the_fold() {
             "{differing} channels differ by more than a level"
         );
     }
+    // Where the nearer sphere hides the farther, the pick finds their part.
+    assert_eq!(
+        small.part_at(82, 60),
+        Some(2),
+        "a pick where the surface covers itself"
+    );
     let (worst, _) = apart(&frame(&mut small, &near_first, SelfOverlap::Never, true));
     assert!(
         worst > 48,

@@ -686,3 +686,25 @@ fn draw(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn surface_numbers_keep_their_class_bits_apart_and_run_out_into_the_background() {
+        assert_eq!(surface_number(0, false), 0);
+        assert_eq!(surface_number(5, true), 5 | NO_INNER_EDGES);
+        assert_eq!(MARKER_SURFACE & SURFACE_CLASS, 0);
+        // The last drawable with a number of its own: its index is whole beside either bit,
+        // and it is neither the marker's nor the background's.
+        let last = usize::from(MARKER_SURFACE) - 1;
+        for smooth in [false, true] {
+            let n = surface_number(last, smooth) | OVER_ITSELF;
+            assert_eq!(usize::from(n & !SURFACE_CLASS), last);
+            assert!(n != NO_PART && n & !SURFACE_CLASS != MARKER_SURFACE);
+        }
+        assert_eq!(surface_number(last + 1, false), NO_PART);
+        assert_eq!(surface_number(70_000, true), NO_PART);
+    }
+}
