@@ -338,6 +338,12 @@ impl Curve {
         self.wrap.is_some()
     }
 
+    /// The radius of the cylinder the path wraps in this frame, if it wraps one: round it the
+    /// path bends no tighter than that (a helix on a cylinder curves at most as its circle).
+    pub fn wrap_radius(&self) -> Option<f64> {
+        self.wrap.map(|w| w.cylinder.radius)
+    }
+
     /// Arc length from origin to insertion, wrap included.
     pub fn length(&self) -> f64 {
         self.arc[ARC_SAMPLES]

@@ -77,20 +77,26 @@ pub struct PosedPart {
     /// For a part posed as a linear image of the unit-sphere template, the centre and linear
     /// map it was placed by: the same part can be meshed again more coarsely.
     pub(crate) template_map: Option<(Vec3, Mat3)>,
+    /// For a tendon bent along its path: whether it bends tighter somewhere than its own
+    /// radius, so that its rings may cut each other on the inside of the bend.
+    pub(crate) bent_tightly: bool,
 }
 
 impl PosedPart {
-    /// Where the part as posed may hide itself, which its level errors say ([`LevelErrors`]):
-    /// nowhere for a linear image of the unit-sphere template (an ellipsoidal belly, a straight
-    /// tendon, or a blend of two such images of one template), whose errors are relative to
-    /// its size; where it folds for a tube (a bone, a cylinder's belly), which is closed and
-    /// does not pass through itself; anywhere for the rest (a tendon bent along its path, a
-    /// mesh from a file, a morph between two meshes).
+    /// Where the part as posed may hide itself, which its level errors and kind say
+    /// ([`LevelErrors`]): nowhere for a linear image of the unit-sphere template (an ellipsoidal
+    /// belly, a straight tendon, or a blend of two such images of one template), whose errors
+    /// are relative to its size; where it folds for a tube (a bone, a cylinder's belly) and for
+    /// a tendon bent along its wrapping path no tighter than its radius (its rings, square to
+    /// the path, never cut each other), which are closed and do not pass through themselves;
+    /// anywhere for the rest (a tendon bent tighter, a mesh from a file, a morph between two
+    /// meshes).
     pub fn self_overlap(&self) -> SelfOverlap {
-        match self.errors {
-            LevelErrors::Relative(_) => SelfOverlap::Never,
-            LevelErrors::Absolute(_) => SelfOverlap::AtFolds,
-            LevelErrors::Unknown => SelfOverlap::Anywhere,
+        match (&self.errors, self.kind) {
+            (LevelErrors::Relative(_), _) => SelfOverlap::Never,
+            (LevelErrors::Absolute(_), _) => SelfOverlap::AtFolds,
+            (LevelErrors::Unknown, PartKind::Tendon) if !self.bent_tightly => SelfOverlap::AtFolds,
+            (LevelErrors::Unknown, _) => SelfOverlap::Anywhere,
         }
     }
 
@@ -113,6 +119,7 @@ impl PosedPart {
             owner,
             offsets: vec![Vec3::ZERO; spec.vertices],
             template_map: None,
+            bent_tightly: false,
         }
     }
 

@@ -303,9 +303,11 @@ pub(crate) fn pose_tendons(
             continue;
         }
         let Some(part) = parts.next() else { return };
+        part.bent_tightly = false;
         if path.wraps() {
             // Bent along the path, no linear image of the sphere: its levels go by their edges.
             part.errors = LevelErrors::Unknown;
+            part.bent_tightly = bends_tighter_than(path, (from, to), tendons.radius);
             pose_bent_tendon(
                 &templates.tendon.positions,
                 path,
@@ -334,6 +336,36 @@ pub(crate) fn pose_tendons(
         );
         part.fibre_axis = axis.as_vec3();
     }
+}
+
+/// Stations along a tendon at which [`bends_tighter_than`] measures its path's bend.
+const BEND_STATIONS: usize = 32;
+
+/// Whether `path` may bend somewhere from arc length `span.0` to `span.1` with a radius of
+/// curvature no larger than `radius` (to within a tenth): where it does, a tube of that radius
+/// around it, its rings square to it, has rings that cut each other on the inside of the bend.
+/// Round its wrap cylinder it bends as tightly as the cylinder's radius (wherever the wrap lies);
+/// elsewhere, a Bézier, its bend is measured from the turn of its tangent between
+/// [`BEND_STATIONS`] stations.
+fn bends_tighter_than(path: &Curve, (from, to): (f64, f64), radius: f64) -> bool {
+    if path.wrap_radius().is_some_and(|wrap| wrap <= radius / 0.9) {
+        return true;
+    }
+    let step = (to - from) / BEND_STATIONS as f64;
+    if step.is_nan() || step <= 0.0 {
+        return false;
+    }
+    let tangents = (0..=BEND_STATIONS).map(|i| path.tangent_at(from + step * i as f64));
+    let mut tangents = tangents.peekable();
+    while let Some(t) = tangents.next() {
+        let Some(&next) = tangents.peek() else { break };
+        let turn = t.angle_between(next);
+        // Curvature: the turn over the arc between the stations.
+        if turn * radius >= 0.9 * step {
+            return true;
+        }
+    }
+    false
 }
 
 /// A tendon along a path that wraps its cylinder, from arc length `span.0` to `span.1`: the
@@ -503,5 +535,41 @@ pub(crate) mod testing {
                 .map(PosedPart::volume)
                 .sum()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::WrapCylinder;
+
+    #[test]
+    fn a_path_bends_tighter_than_a_tendon_wider_than_its_wrap_cylinder_or_its_bend() {
+        let wrap = WrapCylinder {
+            centre: DVec3::ZERO,
+            axis: DVec3::Z,
+            radius: 0.02,
+        };
+        // A straight path 1 cm below the axis of a cylinder of 2 cm: it wraps round it.
+        let (a, b) = (DVec3::new(-0.1, -0.01, 0.0), DVec3::new(0.1, -0.01, 0.0));
+        let points = [a, a + (b - a) / 3.0, a + (b - a) * (2.0 / 3.0), b];
+        let wrapped = Curve::wrapping(points, Some(wrap));
+        assert!(wrapped.wraps());
+        let whole = (0.0, wrapped.length());
+        assert!(!bends_tighter_than(&wrapped, whole, 0.01));
+        assert!(bends_tighter_than(&wrapped, whole, 0.03));
+        // Unwrapped, the path runs straight: no radius is too large.
+        assert!(!bends_tighter_than(&Curve::new(points), (0.0, 0.2), 0.5));
+        // A Bézier close to a quarter of a circle of 2 cm: its bend is measured.
+        let k = 0.552_284_75 * 0.02;
+        let quarter = Curve::new([
+            DVec3::new(0.02, 0.0, 0.0),
+            DVec3::new(0.02, k, 0.0),
+            DVec3::new(k, 0.02, 0.0),
+            DVec3::new(0.0, 0.02, 0.0),
+        ]);
+        let whole = (0.0, quarter.length());
+        assert!(!bends_tighter_than(&quarter, whole, 0.015));
+        assert!(bends_tighter_than(&quarter, whole, 0.025));
     }
 }
