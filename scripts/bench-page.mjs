@@ -8,7 +8,9 @@
 // (detail=fixed, as the native scenarios draw). Then the first frame a new visitor sees (`arm-retina-first`): a fresh
 // browser context per visit, timed by the page itself from the wasm module being ready to the
 // first image on the canvas (the stats line's tooltip, `data-first-frame-ms`). Prints JSON rows in
-// the shape of `myomorph bench` (engine "page").
+// the shape of `myomorph bench` (engine "page"); an antialiased row adds `still_over_preview`,
+// the median over the changes timed of each still's figure over its own preview's
+// (`data-preview-ms`), both of the same change.
 //
 //   node scripts/bench-page.mjs            (after `npm run setup`; builds the site into dist/)
 
@@ -76,12 +78,20 @@ async function time(browser, origin, query, step) {
     page.waitForFunction((n) => Number(document.body.dataset.frames ?? 0) > n && !('drawPending' in document.body.dataset), after, { timeout: 60_000 });
   await settled(0);
   const times = [];
+  // For a still that refined a preview, the still's figure over that preview's, both of the
+  // same change: a ratio the VM's swings between pages opened minutes apart do not reach.
+  const ratios = [];
   for (let i = 0; i < WARM_UP + STEPS; i++) {
     const frames = await page.evaluate(() => Number(document.body.dataset.frames));
+    const previews = await page.evaluate(() => Number(document.body.dataset.previews ?? 0));
     await step(page, i);
     await settled(frames);
     const stats = await page.locator('#stats').textContent();
-    if (i >= WARM_UP) times.push(Number(/([\d.]+) ms per frame/.exec(stats)[1]));
+    if (i < WARM_UP) continue;
+    const ms = Number(/([\d.]+) ms per frame/.exec(stats)[1]);
+    times.push(ms);
+    const previewed = await page.evaluate(() => ({ n: Number(document.body.dataset.previews ?? 0), ms: Number(document.body.dataset.previewMs) }));
+    if (previewed.n > previews && previewed.ms > 0) ratios.push(ms / previewed.ms);
   }
   const size = await page.evaluate(() => {
     const canvas = document.getElementById('view');
@@ -91,8 +101,9 @@ async function time(browser, origin, query, step) {
   const drew = /· (\d+) workers? ·/.exec(await page.locator('#stats').textContent());
   const workers = drew ? Number(drew[1]) : 1;
   await context.close();
-  times.sort((a, b) => a - b);
-  return { ms: times[Math.floor(times.length / 2)], size, workers };
+  const median = (values) => values.sort((a, b) => a - b)[Math.floor(values.length / 2)];
+  const ratio = ratios.length ? Number(median(ratios).toFixed(2)) : null;
+  return { ms: median(times), size, workers, ratio };
 }
 
 /**
@@ -128,7 +139,7 @@ try {
   );
   for (const { change, step, workers, detail, aa } of configurations) {
     const query = `v=1&preset=arm&shading=phong&depth=5&detail=${detail}&frames=30&aa=${aa}&lights=${LIGHTS}&workers=${workers}`;
-    const { ms, size, workers: drew } = await time(browser, server.origin, query, step);
+    const { ms, size, workers: drew, ratio } = await time(browser, server.origin, query, step);
     rows.push({
       scenario: aa ? 'arm-retina-still' : 'arm-retina',
       change,
@@ -140,6 +151,8 @@ try {
       workers: drew,
       ms_per_frame: ms,
       frames_timed: STEPS,
+      // A still's figure over its own preview's (the median of the changes timed).
+      ...(ratio === null ? {} : { still_over_preview: ratio }),
     });
   }
   for (const workers of new Set([1, Math.min(cores, 8)])) {

@@ -301,7 +301,11 @@ describe('drawing with several workers', () => {
     const body = await marks();
     // Where a full frame is fast enough, nothing is previewed: the stills are drawn whole, and
     // must still be the fresh page's.
-    if (Number(body.previews ?? 0) > 0) expect(Number(body.refined ?? 0), 'stills that refined their preview').toBeGreaterThan(0);
+    if (Number(body.previews ?? 0) > 0) {
+      expect(Number(body.refined ?? 0), 'stills that refined their preview').toBeGreaterThan(0);
+      // What the last preview took, which the benchmark measures its still against.
+      expect(body.previewMs, "the last preview's time").toMatch(/^\d+\.\d$/);
+    }
     await page.clock.resume();
     const fresh = await openApp(browser, inject('baseUrl'), await settledLink(page), retina);
     expect(await differingChannels(page, fresh.page), "channels that differ between the refined still and a fresh page's").toBe(0);

@@ -371,7 +371,11 @@ export class Drawing {
         this.request();
       }, wait);
     }
-    if (preview) document.body.dataset.previews = String(++this.#previews);
+    if (preview) {
+      document.body.dataset.previews = String(++this.#previews);
+      // The renderer's time for the preview, which a still refining it is measured against.
+      document.body.dataset.previewMs = frame.ms.toFixed(1);
+    }
     if (!preview) this.#markFull(frame, requests, previewed);
     for (const listener of this.#listeners) listener(state.frame, preview, frame);
   }
