@@ -355,17 +355,9 @@ fn bends_tighter_than(path: &Curve, (from, to): (f64, f64), radius: f64) -> bool
     if step.is_nan() || step <= 0.0 {
         return false;
     }
-    let tangents = (0..=BEND_STATIONS).map(|i| path.tangent_at(from + step * i as f64));
-    let mut tangents = tangents.peekable();
-    while let Some(t) = tangents.next() {
-        let Some(&next) = tangents.peek() else { break };
-        let turn = t.angle_between(next);
-        // Curvature: the turn over the arc between the stations.
-        if turn * radius >= 0.9 * step {
-            return true;
-        }
-    }
-    false
+    let tangent = |i: usize| path.tangent_at(from + step * i as f64);
+    // Curvature: the turn of the tangent over the arc between two stations.
+    (0..BEND_STATIONS).any(|i| tangent(i).angle_between(tangent(i + 1)) * radius >= 0.9 * step)
 }
 
 /// A tendon along a path that wraps its cylinder, from arc length `span.0` to `span.1`: the
