@@ -356,9 +356,9 @@ impl Framebuffer {
         (&mut self.color, &mut self.depth, &mut self.surfaces, fresh)
     }
 
-    /// Clears up to `budget` groups of [`SPAN_ROWS`] rows (taking those it clears from it)
+    /// Clears up to `budget` groups of `SPAN_ROWS` rows (taking those it clears from it)
     /// among the fresh rows that the next frame would otherwise clear whole (those the first
-    /// frame since they became fresh did not reach; see [`Framebuffer::buffers_mut`]), and says
+    /// frame since they became fresh did not reach; see `Framebuffer::buffers_mut`), and says
     /// whether any are left. The first writes to a new buffer's pages are where the system
     /// maps them, which would make the second frame at a new size slower than the frames
     /// after it; a caller with time to spare between frames spends it here instead. The frames are

@@ -84,7 +84,7 @@ pub struct PosedPart {
 
 impl PosedPart {
     /// Where the part as posed may hide itself, which its level errors and kind say
-    /// ([`LevelErrors`]): nowhere for a linear image of the unit-sphere template (an ellipsoidal
+    /// (`LevelErrors`): nowhere for a linear image of the unit-sphere template (an ellipsoidal
     /// belly, a straight tendon, or a blend of two such images of one template), whose errors
     /// are relative to its size; where it folds for a tube (a bone, a cylinder's belly) and for
     /// a tendon bent along its wrapping path no tighter than its radius (its rings, square to

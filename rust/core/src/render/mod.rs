@@ -310,7 +310,7 @@ impl Renderer {
         self.stats
     }
 
-    /// Clears ahead, up to `groups` groups of [`crate::framebuffer::SPAN_ROWS`] rows in all, what
+    /// Clears ahead, up to `groups` groups of `SPAN_ROWS` (8) rows in all, what
     /// the next frame would otherwise clear of the rows its buffers' first frames did not reach
     /// ([`Framebuffer::settle`]). Says whether any are left. The frames are the same with or
     /// without it.
@@ -385,7 +385,7 @@ impl Renderer {
 
     /// Antialiases the frame in the framebuffer, which must be the last one drawn and the
     /// preview (`settings` without antialiasing) of the same `drawables`, `camera`, `settings`
-    /// and `rows`: marks the pixels where it shows an edge ([`EdgeMarks`]), multisamples those
+    /// and `rows`: marks the pixels where it shows an edge (`marks::EdgeMarks`), multisamples those
     /// alone and resolves them over it. After a drag, the preview of its last view is already
     /// drawn, and the still costs this only.
     pub fn refine_rows<'a>(
