@@ -71,6 +71,9 @@ async function openRetina(browser, origin, query) {
   return { context, page };
 }
 
+/** The middle of `values` (sorted in place), or its upper middle for an even count. */
+const median = (values) => values.sort((a, b) => a - b)[Math.floor(values.length / 2)];
+
 /** The median of the stats line's figure over `STEPS` changes of the view, at full quality. */
 async function time(browser, origin, query, step) {
   const { context, page } = await openRetina(browser, origin, query);
@@ -82,8 +85,7 @@ async function time(browser, origin, query, step) {
   // same change: a ratio the VM's swings between pages opened minutes apart do not reach.
   const ratios = [];
   for (let i = 0; i < WARM_UP + STEPS; i++) {
-    const frames = await page.evaluate(() => Number(document.body.dataset.frames));
-    const previews = await page.evaluate(() => Number(document.body.dataset.previews ?? 0));
+    const [frames, previews] = await page.evaluate(() => [Number(document.body.dataset.frames), Number(document.body.dataset.previews ?? 0)]);
     await step(page, i);
     await settled(frames);
     const stats = await page.locator('#stats').textContent();
@@ -101,7 +103,6 @@ async function time(browser, origin, query, step) {
   const drew = /· (\d+) workers? ·/.exec(await page.locator('#stats').textContent());
   const workers = drew ? Number(drew[1]) : 1;
   await context.close();
-  const median = (values) => values.sort((a, b) => a - b)[Math.floor(values.length / 2)];
   const ratio = ratios.length ? Number(median(ratios).toFixed(2)) : null;
   return { ms: median(times), size, workers, ratio };
 }
@@ -118,8 +119,7 @@ async function firstFrame(browser, origin, query) {
     times.push(Number(await page.evaluate(() => document.body.dataset.firstFrameMs)));
     await context.close();
   }
-  times.sort((a, b) => a - b);
-  return times[Math.floor(times.length / 2)];
+  return median(times);
 }
 
 const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });

@@ -9,10 +9,10 @@
 //! their own colour, a pixel of a clearly other colour. A convex surface smoothly shaded (an
 //! ellipsoidal belly or tendon) has no such edges inside: its colour changes fast only with its
 //! shading, near its silhouette and at its highlights, where multisampling would shade as the
-//! preview does; nor has a bone, but where its layers meet. So an antialiased frame draws its preview,
-//! marks each pixel that differs from one of its four neighbours, and both of them
+//! preview does; nor has a bone, but where its layers meet. So an antialiased frame draws its
+//! preview, marks each pixel that differs from one of its four neighbours, and both of them
 //! ([`EdgeMarks::mark_edges`]), multisamples the marked pixels alone and resolves them over the
-//! preview: about a seventh of the arm's covered pixels.
+//! preview: about a tenth of the arm's covered pixels.
 //!
 //! A straight edge between two surfaces crosses a pixel's square only within half a diagonal of
 //! its centre, so one of its four neighbours' centres lies across it; the pixels whose samples

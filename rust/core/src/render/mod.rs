@@ -163,12 +163,13 @@ pub enum SelfOverlap {
     /// Nowhere: a convex surface (an ellipsoid). Claiming it of a surface that does fold over
     /// itself leaves the edges of those folds unsmoothed.
     Never,
-    /// Where it folds over itself: a closed surface that does not pass through itself (a
-    /// bone). The preview finds those pixels as it draws: each covered twice by its own
-    /// front faces. Claiming it of a surface that does pass through itself leaves the lines
+    /// Where it folds over itself: a closed surface that does not pass through itself (a bone,
+    /// a tube, a tendon bent round its wrap cylinder no tighter than its radius). The preview
+    /// finds those pixels as it draws: each covered twice by its own front faces. Claiming it of a surface that does pass through itself leaves the lines
     /// where it does unsmoothed; for an open one (drawn from both sides) it is `Anywhere`.
     AtFolds,
-    /// Anywhere: a mesh that may pass through itself (from a file, or a blend of two meshes).
+    /// Anywhere: a mesh that may pass through itself (from a file, a blend of two meshes, a
+    /// tendon bent tighter than its radius).
     /// Every clear step of colour inside it is taken for an edge.
     Anywhere,
 }
@@ -484,12 +485,10 @@ impl Renderer {
             };
             let number = surface_number(index, smooth && overlap != SelfOverlap::Anywhere);
             // The preview records where the surface covers itself ([`Target::surface`]); the
-            // multisampled pass draws the marks it left.
-            let folds = smooth && overlap == SelfOverlap::AtFolds && number != NO_PART;
-            target.surface = match folds && !multisample {
-                true => number | OVER_ITSELF,
-                false => number,
-            };
+            // multisampled pass draws the marks it left. A drawable past the plane's range
+            // counts as the background, whose number has the bit already.
+            let folds = smooth && overlap == SelfOverlap::AtFolds && !multisample;
+            target.surface = if folds { number | OVER_ITSELF } else { number };
             if !multisample && target.surface != NO_PART {
                 surface_parts.push(d.part);
             }
@@ -705,6 +704,11 @@ mod tests {
             assert!(n != NO_PART && n & !SURFACE_CLASS != MARKER_SURFACE);
         }
         assert_eq!(surface_number(last + 1, false), NO_PART);
+        assert_eq!(
+            NO_PART | OVER_ITSELF,
+            NO_PART,
+            "the background takes no layer"
+        );
         assert_eq!(surface_number(70_000, true), NO_PART);
     }
 }
