@@ -15,6 +15,7 @@ const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 
 /** A frame of the opened model, framed by its camera. */
 const FRAME: FrameReport = {
   ms: 1,
+  poseMs: 0,
   workers: 1,
   startupMs: null,
   triangles: 12,

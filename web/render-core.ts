@@ -106,6 +106,11 @@ export class RenderCore implements Renderer {
   /** The parameters of the state, held back while the first frame is drawn shallower. */
   #deferred: string | null = null;
   /**
+   * Milliseconds spent taking parameters since the last frame was drawn: posing a new frame of
+   * the contraction, most of it. The next frame counts them (FrameReport.poseMs).
+   */
+  #poseMs = 0;
+  /**
    * Which worker drew which rows of the frame the canvas shows ([drewRows]); empty when the
    * canvas may show something else (it was resized, or its context lost and restored blank).
    */
@@ -156,10 +161,15 @@ export class RenderCore implements Renderer {
   }
 
   #setParams(json: string): void {
-    // Sent first, so that the band workers pose the new frame while this one does, not after it.
-    // A value this viewer refuses, theirs refuse too, and all keep the parameters they had.
-    this.#bands?.mirror({ op: 'params', json });
-    this.#viewer.setParams(json);
+    const began = performance.now();
+    try {
+      // Sent first, so that the band workers pose the new frame while this one does, not after
+      // it. A value this viewer refuses, theirs refuse too, and all keep the parameters they had.
+      this.#bands?.mirror({ op: 'params', json });
+      this.#viewer.setParams(json);
+    } finally {
+      this.#poseMs += performance.now() - began;
+    }
   }
 
   /**
@@ -249,6 +259,9 @@ export class RenderCore implements Renderer {
       this.#deferred = null;
       this.#setParams(json);
     }
+    // The frame shows the parameters taken since the last: what posing them took is its time too.
+    const poseMs = this.#poseMs;
+    this.#poseMs = 0;
     const started = performance.now();
     this.#sizeViewer();
     const viewer = this.#viewer;
@@ -306,7 +319,8 @@ export class RenderCore implements Renderer {
       viewer.measureVolumes();
     }
     return {
-      ms: done - started,
+      ms: poseMs + done - started,
+      poseMs,
       workers: bands ? bands.others.length + 1 : 1,
       startupMs,
       triangles: this.#viewer.trianglesInFrame(),

@@ -142,10 +142,16 @@ export interface FrameView {
 /** What drawing one frame reports back. */
 export interface FrameReport {
   /**
-   * How long the frame took, in milliseconds: from the call to every band on the canvas, with the
-   * band workers' hand-over, not counting the reply to the page.
+   * How long the frame took, in milliseconds: `poseMs`, then from the call to every band on the
+   * canvas, with the band workers' hand-over, not counting the reply to the page.
    */
   ms: number;
+  /**
+   * Of `ms`, what the render worker spent taking the parameters the frame shows, since the frame
+   * before it: posing a new frame of the contraction (the band workers pose it meanwhile), next
+   * to nothing for a change of the camera.
+   */
+  poseMs: number;
   /** How many workers drew the frame: the render worker and its band workers, or 1. */
   workers: number;
   /**

@@ -645,6 +645,18 @@ describe('lights, playback and export', () => {
     await expectEveryVolumeMeasured(page, 1);
     await page.context().close();
   });
+
+  it('counts posing a new frame of the contraction in the figure of the frame that shows it', async () => {
+    // Without antialiasing every frame is drawn whole, at once: its figure is its own.
+    const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&aa=0');
+    await redrawAfter(page, () => page.locator('#scrub').fill('6'));
+    const posed = Number(await page.evaluate(() => document.body.dataset.poseMs));
+    expect(posed, 'milliseconds the new frame took to pose').toBeGreaterThan(0);
+    const figure = Number(/([\d.]+) ms per frame/.exec((await page.locator('#stats').textContent()) ?? '')?.[1]);
+    expect(figure, "the stats line's figure, its posing counted").toBeGreaterThanOrEqual(posed);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
 });
 
 describe('controls', () => {

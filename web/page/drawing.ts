@@ -66,7 +66,11 @@ function describe(state: Readonly<ViewState>, modelName: string, parts: ModelPar
   return selected ? `${described} ${t('describeSelected', { part: parts.text(selected).name })}` : described;
 }
 
-/** A preview drawn: how long the renderer took, and when the page asked for it and had it shown. */
+/**
+ * A preview drawn: how long the renderer took (its posing counted), when its work began (its state
+ * sent, which the renderer poses as it comes, or the frame asked for, whichever came first) and
+ * when the page had it shown.
+ */
 export interface PreviewTimes {
   ms: number;
   began: number;
@@ -214,6 +218,8 @@ export class Drawing {
    * released or a key let go (settle).
    */
   #inputStopped = 0;
+  /** When the engine was last sent a state, which it poses as it comes, before the frame showing it. */
+  #stateSent = 0;
   #lastFullMs = 0;
   /**
    * The state the last frame previewed, how long that took, and when it began and was shown;
@@ -265,10 +271,12 @@ export class Drawing {
    */
   start(firstFrame?: Promise<FrameReport>): void {
     this.#firstFrame = firstFrame ?? null;
+    this.#stateSent = performance.now();
     this.#engine.setState(this.#store.state);
     this.#store.subscribe((state) => {
       this.#lastChange = performance.now();
       this.#inputStopped = this.#lastChange;
+      this.#stateSent = this.#lastChange;
       this.#engine.setState(state);
       if (!this.#suspended) this.request();
     });
@@ -349,7 +357,7 @@ export class Drawing {
     this.#firstFrame = null;
     const marks = document.body.dataset;
     marks.drawing = '';
-    const began = performance.now();
+    const began = Math.min(performance.now(), this.#stateSent);
     const frame = await (primed ?? this.#engine.draw(preview)).finally(() => delete marks.drawing);
     // A full frame of the state just previewed refined the preview: from scratch it would have
     // cost both (markFull), and the stats line counts what of the preview came after the input
@@ -371,6 +379,9 @@ export class Drawing {
         this.request();
       }, wait);
     }
+    // What taking the last parameters cost (posing a new frame of the contraction), which the
+    // figure of the frame that took them counts; a still refining its preview took none.
+    if (frame.poseMs > 0) document.body.dataset.poseMs = frame.poseMs.toFixed(1);
     if (preview) {
       document.body.dataset.previews = String(++this.#previews);
       // The renderer's time for the preview, which a still refining it is measured against.
