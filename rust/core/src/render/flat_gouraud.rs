@@ -36,13 +36,7 @@ where
     type Face = (Varyings, FaceData);
 
     #[inline]
-    fn mesh_face(
-        &mut self,
-        t: [usize; 3],
-        swapped: bool,
-        back: bool,
-        _: &[ScreenVertex; 3],
-    ) -> Self::Face {
+    fn mesh_face(&mut self, t: [usize; 3], swapped: bool, back: bool) -> Self::Face {
         let mut vs: Varyings = [[0.0; MAX_VARYINGS]; 3];
         let order = if swapped { [t[0], t[2], t[1]] } else { t };
         for k in 0..3 {
@@ -52,13 +46,7 @@ where
     }
 
     #[inline]
-    fn clipped_face(
-        &mut self,
-        t: [usize; 3],
-        fan: [&ClipVertex; 3],
-        back: bool,
-        _: &[ScreenVertex; 3],
-    ) -> Self::Face {
+    fn clipped_face(&mut self, t: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> Self::Face {
         (fan.map(|v| v.varyings), (self.face)(t, back))
     }
 

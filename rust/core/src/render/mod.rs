@@ -37,7 +37,7 @@ use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
 
-use phong::{PendingSample, PhongFaceData, FACE_ROOM, PHONG_BATCH};
+use phong::{ClippedVertex, PendingSample, CLIPPED_ROOM, PHONG_BATCH};
 use triangles::{Geometry, Stage};
 use vertex::{frame_constants, FrameConstants, NormalCache};
 
@@ -197,8 +197,7 @@ struct Scratch {
     screen: Vec<ScreenVertex>,
     vertex_light: Vec<Irradiance>,
     pending: Vec<PendingSample>,
-    /// The faces of a Phong batch's samples.
-    faces: Vec<PhongFaceData>,
+    clipped: Vec<ClippedVertex>,
     clipper: Clipper,
     normal_cache: NormalCache,
     /// The columns of each row of pixels the frame drew in.
@@ -221,7 +220,7 @@ impl Scratch {
             + self.pending.capacity() * std::mem::size_of::<PendingSample>()
             + self.drawn.capacity() * std::mem::size_of::<Span>()
             + self.row_triangles.capacity() * 4
-            + self.faces.capacity() * std::mem::size_of::<PhongFaceData>()
+            + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
             + self.normal_cache.bytes()
             + self.marks.bytes()
     }
@@ -445,10 +444,7 @@ impl Renderer {
         // Room for a full batch of Phong samples plus the longest row, reserved whatever the
         // shading so that switching modes allocates nothing either.
         scratch.pending.reserve(PHONG_BATCH + width as usize);
-        // A face a sample waiting, the face being rasterized, and the clipped ones.
-        scratch
-            .faces
-            .reserve(PHONG_BATCH + width as usize + 1 + FACE_ROOM);
+        scratch.clipped.reserve(CLIPPED_ROOM);
         // Out of the scratch while the target holds it (its buffer is kept).
         let mut drawn = std::mem::take(&mut scratch.drawn);
         drawn.clear();
@@ -648,7 +644,7 @@ fn draw(
         screen,
         vertex_light,
         pending,
-        faces,
+        clipped,
         clipper,
         normal_cache,
         ..
@@ -685,7 +681,7 @@ fn draw(
             flat_gouraud::draw_gouraud(stage, geometry, normals, vertex_light, target, stats)
         }
         Shading::Phong => {
-            phong::draw_phong(stage, geometry, normals, pending, faces, target, stats)
+            phong::draw_phong(stage, geometry, normals, pending, clipped, target, stats)
         }
     }
 }

@@ -106,24 +106,12 @@ pub(super) trait SampleSink {
     type Face;
 
     /// The data of mesh triangle `t` (as stored, before orientation), rasterized with vertices
-    /// 1 and 2 `swapped` as `sv`, seen from behind when `back`.
-    fn mesh_face(
-        &mut self,
-        t: [usize; 3],
-        swapped: bool,
-        back: bool,
-        sv: &[ScreenVertex; 3],
-    ) -> Self::Face;
+    /// 1 and 2 `swapped`, seen from behind when `back`.
+    fn mesh_face(&mut self, t: [usize; 3], swapped: bool, back: bool) -> Self::Face;
 
     /// The data of one triangle of the clipped polygon of mesh triangle `t`, its vertices in
-    /// rasterized order (as `sv`).
-    fn clipped_face(
-        &mut self,
-        t: [usize; 3],
-        fan: [&ClipVertex; 3],
-        back: bool,
-        sv: &[ScreenVertex; 3],
-    ) -> Self::Face;
+    /// rasterized order.
+    fn clipped_face(&mut self, t: [usize; 3], fan: [&ClipVertex; 3], back: bool) -> Self::Face;
 
     fn sample(&mut self, face: &Self::Face, f: &Fragment, sv: &[ScreenVertex; 3], color: &mut [u8]);
 
@@ -172,7 +160,7 @@ impl<K: SampleSink> Shade for Lazy<'_, K> {
     #[inline]
     fn sample(&mut self, f: &Fragment, color: &mut [u8]) {
         if let Pending::Mesh { t, swapped, back } = self.face {
-            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back, self.sv));
+            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back));
         }
         if let Pending::Made(face) = &self.face {
             self.sink.sample(face, f, self.sv, color);
@@ -182,7 +170,7 @@ impl<K: SampleSink> Shade for Lazy<'_, K> {
     #[inline]
     fn pixel(&mut self, f: &Fragment, first: usize, mask: u8, color: &mut [u8]) {
         if let Pending::Mesh { t, swapped, back } = self.face {
-            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back, self.sv));
+            self.face = Pending::Made(self.sink.mesh_face(t, swapped, back));
         }
         if let Pending::Made(face) = &self.face {
             self.sink.pixel(face, f, self.sv, first, mask, color);
@@ -339,7 +327,7 @@ where
             fan
         };
         let back = *back.get_or_insert(o.back);
-        let face = Pending::Made(sink.clipped_face(t, order, back, &o.sv));
+        let face = Pending::Made(sink.clipped_face(t, order, back));
         fill_lazy::<MS, K>(target, &o, wire, sink, face);
     }
     back.is_some()
