@@ -102,11 +102,6 @@ impl PhongBatch<'_> {
     /// Lights and writes the queue; object positions are fetched only for `STRIPES`, and
     /// samples' masks read only for `MULTISAMPLE` (a test per sample measured 3% of the arm).
     fn flush_with<const STRIPES: bool, const MULTISAMPLE: bool>(&mut self, color: &mut [u8]) {
-        // The last triangle's vertices, and its attributes at its first vertex with their steps
-        // to the other two: a triangle's samples come one after another, so on a large one most
-        // samples take these rather than gathering its vertices again. (A flush never sees the
-        // table of clipped vertices change: it is emptied only after one.)
-        let mut last: Option<([u32; 3], [[Vec3A; 3]; 3])> = None;
         for chunk in self.queue.chunks(4) {
             // A short last chunk repeats its first sample in the spare lanes.
             let pick = |i: usize| chunk[if i < chunk.len() { i } else { 0 }];
@@ -115,19 +110,10 @@ impl PhongBatch<'_> {
             let mut position = [Vec3A::ZERO; 4];
             let mut stripe = [1.0; 4];
             for (k, s) in lane.iter().enumerate() {
-                let [a, to_b, to_c] = match last {
-                    Some((vertices, face)) if vertices == s.vertices => face,
-                    _ => {
-                        let [a, b, c] = s.vertices.map(|i| self.vertex::<STRIPES>(i));
-                        let steps = |to: [Vec3A; 3]| [0, 1, 2].map(|j| to[j] - a[j]);
-                        let face = [a, steps(b), steps(c)];
-                        last = Some((s.vertices, face));
-                        face
-                    }
-                };
+                let [a, b, c] = s.vertices.map(|i| self.vertex::<STRIPES>(i));
                 let (b1, b2) = s.weights;
                 // The same operations in the same order as `interpolate` on varyings.
-                let at = |j: usize| a[j] + to_b[j] * b1 + to_c[j] * b2;
+                let at = |j: usize| a[j] + (b[j] - a[j]) * b1 + (c[j] - a[j]) * b2;
                 normal[k] = at(0);
                 position[k] = at(1);
                 if let (true, Some(st)) = (STRIPES, &self.striation) {
