@@ -449,7 +449,8 @@ fn settling_between_frames_changes_no_frame() {
 /// Drawables that name their geometry have their vertex normals computed once for all the
 /// frames that draw it: every frame of a sequence (the view orbiting, the model turned, the
 /// geometry moved under a new key, an old key again, a key reused for a coarser mesh, as a
-/// caller might by mistake; and throughout a part numbered beyond what the cache keeps) is the frame a fresh renderer draws from the same drawables unnamed.
+/// caller might by mistake; and throughout a part numbered beyond what the cache keeps) is the
+/// frame a fresh renderer draws from the same drawables unnamed.
 #[test]
 fn frames_of_named_geometry_are_those_of_unnamed() {
     let belly = belly_mesh(4);

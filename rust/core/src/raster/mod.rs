@@ -1139,9 +1139,9 @@ mod tests {
     }
 
     /// The pixel walk of a triangle too large for the lanes (the i64 edges, each marked pixel's
-    /// edge values computed from its row's) leaves what testing each sample alone does: every sample the
-    /// sample walk covers holds the depth and surface it gives, and each pixel is shaded once, at
-    /// the fragment of its first covered sample, for each of its covered samples.
+    /// edge values computed from its row's) leaves what testing each sample alone does: every
+    /// sample the sample walk covers holds the depth and surface it gives, and each pixel is
+    /// shaded once, at the fragment of its first covered sample, for each of its covered samples.
     #[test]
     fn large_triangles_pixel_walk_matches_the_sample_walk() {
         let size = 160u32;
