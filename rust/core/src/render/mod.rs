@@ -165,8 +165,9 @@ pub enum SelfOverlap {
     Never,
     /// Where it folds over itself: a closed surface that does not pass through itself (a bone,
     /// a tube, a tendon bent round its wrap cylinder no tighter than its radius). The preview
-    /// finds those pixels as it draws: each covered twice by its own front faces. Claiming it of a surface that does pass through itself leaves the lines
-    /// where it does unsmoothed; for an open one (drawn from both sides) it is `Anywhere`.
+    /// finds those pixels as it draws: each covered twice by its own front faces. Claiming it
+    /// of a surface that does pass through itself leaves the lines where it does unsmoothed;
+    /// for an open one (drawn from both sides) it is `Anywhere`.
     AtFolds,
     /// Anywhere: a mesh that may pass through itself (from a file, a blend of two meshes, a
     /// tendon bent tighter than its radius).
