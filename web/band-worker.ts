@@ -108,7 +108,8 @@ scope.addEventListener(
           const viewer = new wasm.glue.Viewer(data.width, data.height);
           // The render worker reports the readouts; here measuring volumes would only cost.
           viewer.setVolumes(false);
-          settle = () => viewer.settle(SETTLE_GROUPS);
+          // Between messages, the work ahead of need that the render worker's viewer does too.
+          settle = () => viewer.settle(SETTLE_GROUPS) || viewer.poseAhead();
           return new Band(wasm, viewer, port);
         });
         band.then(

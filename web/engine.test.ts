@@ -16,6 +16,7 @@ const IDENTITY = Float64Array.from({ length: 16 }, (_, i) => (i % 5 === 0 ? 1 : 
 const FRAME: FrameReport = {
   ms: 1,
   poseMs: 0,
+  posedAhead: false,
   workers: 1,
   startupMs: null,
   triangles: 12,

@@ -110,6 +110,11 @@ export class RenderCore implements Renderer {
    * the contraction, most of it. The next frame counts them (FrameReport.poseMs).
    */
   #poseMs = 0;
+  /** Whether parameters taken since the last frame took a frame posed ahead (FrameReport.posedAhead). */
+  #posedAhead = false;
+  /** The frame of the contraction the last state showed, and whether a state since the last frame showed another. */
+  #frame: number | null = null;
+  #stepped = false;
   /**
    * Which worker drew which rows of the frame the canvas shows ([drewRows]); empty when the
    * canvas may show something else (it was resized, or its context lost and restored blank).
@@ -151,6 +156,8 @@ export class RenderCore implements Renderer {
   }
 
   setState(state: Readonly<ViewState>): void {
+    this.#stepped ||= this.#frame !== null && this.#frame !== state.frame;
+    this.#frame = state.frame;
     const hidden = effectiveHidden(state, this.#parts);
     const json = toViewParams(state, this.#fit, hidden);
     const draft = this.#readyAt !== null && state.depth > FIRST_FRAME_DEPTH;
@@ -167,6 +174,7 @@ export class RenderCore implements Renderer {
       // it. A value this viewer refuses, theirs refuse too, and all keep the parameters they had.
       this.#bands?.mirror({ op: 'params', json });
       this.#viewer.setParams(json);
+      this.#posedAhead ||= this.#viewer.tookPoseAhead();
     } finally {
       this.#poseMs += performance.now() - began;
     }
@@ -260,8 +268,10 @@ export class RenderCore implements Renderer {
       this.#setParams(json);
     }
     // The frame shows the parameters taken since the last: what posing them took is its time too.
-    const poseMs = this.#poseMs;
+    const [poseMs, posedAhead, stepped] = [this.#poseMs, this.#posedAhead, this.#stepped];
     this.#poseMs = 0;
+    this.#posedAhead = false;
+    this.#stepped = false;
     const started = performance.now();
     this.#sizeViewer();
     const viewer = this.#viewer;
@@ -314,13 +324,19 @@ export class RenderCore implements Renderer {
     // For the first frame, most of what posing it cost was that code's first run; for the
     // others, 4–13 ms of posing a new frame of the arm in the page on two cores, against 2–3
     // without. An orbit poses nothing, and waits for nothing.
-    if (startupMs !== null || viewer.volumesDue()) {
+    // After a step, the frame the next one is likely to ask for (the same step again) is posed
+    // ahead then too, in the same task, so that a step taken as soon as the page has this report
+    // finds it posed (its volumes are measured between calls, the CallQueue's idle work).
+    const due = startupMs !== null || viewer.volumesDue();
+    if (due || stepped) {
       await nextTask();
-      viewer.measureVolumes();
+      if (due) viewer.measureVolumes();
+      if (stepped) viewer.poseAhead();
     }
     return {
       ms: poseMs + done - started,
       poseMs,
+      posedAhead,
       workers: bands ? bands.others.length + 1 : 1,
       startupMs,
       triangles: this.#viewer.trianglesInFrame(),
@@ -397,11 +413,12 @@ export class RenderCore implements Renderer {
   }
 
   /**
-   * One slice of the clearing ahead that the viewer can do between frames (`Viewer.settle`);
-   * says whether any is left. For the CallQueue's idle work.
+   * One slice of the work ahead of need that the viewer can do between frames: the clearing
+   * ahead (`Viewer.settle`), then the frame of the contraction the next step is likely to ask
+   * for posed ahead (`Viewer.poseAhead`); says whether any is left. For the CallQueue's idle work.
    */
   settle(): boolean {
-    return this.#viewer.settle(SETTLE_GROUPS);
+    return this.#viewer.settle(SETTLE_GROUPS) || this.#viewer.poseAhead();
   }
 
   #frameImage(): ImageData {

@@ -152,6 +152,11 @@ export interface FrameReport {
    * to nothing for a change of the camera.
    */
   poseMs: number;
+  /**
+   * Whether the frame of the contraction it shows was posed ahead of it, between frames, when
+   * the last step taken was taken again (Viewer.poseAhead): then `poseMs` is next to nothing.
+   */
+  posedAhead: boolean;
   /** How many workers drew the frame: the render worker and its band workers, or 1. */
   workers: number;
   /**

@@ -646,6 +646,25 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
+  it('poses ahead the frame that the step just taken, taken again, asks for, and shows it as its link does', async () => {
+    const query = '?v=1&preset=arm&degree=1&frames=8';
+    const { page, errors } = await openApp(browser, inject('baseUrl'), `${query}&frame=1`, { beforeLoad: recordVolumes });
+    // Frame 1 to 3: once frame 3 is drawn, 5 is posed; the step to 5 takes it.
+    await redrawAfter(page, () => page.locator('#scrub').fill('3'));
+    expect(await page.evaluate(() => document.body.dataset.posesAhead)).toBeUndefined();
+    await redrawAfter(page, () => page.locator('#scrub').fill('5'));
+    expect(await page.evaluate(() => document.body.dataset.posesAhead), 'frames posed ahead of them').toBe('1');
+    const table = (p: Page) => p.locator('#readouts tbody').evaluate((body) => body.textContent);
+    const direct = await openApp(browser, inject('baseUrl'), `${query}&frame=5`);
+    expect(await table(page)).toBe(await table(direct.page));
+    expect(differing(await canvasPixels(page), await canvasPixels(direct.page)), 'pixels that differ').toBe(0);
+    await expectEveryVolumeMeasured(page, 1);
+    expect(errors).toEqual([]);
+    expect(direct.errors).toEqual([]);
+    await page.context().close();
+    await direct.page.context().close();
+  });
+
   it('counts posing a new frame of the contraction in the figure of the frame that shows it', async () => {
     // Without antialiasing every frame is drawn whole, at once: its figure is its own.
     const { page, errors } = await openApp(browser, inject('baseUrl'), '?v=1&preset=arm&degree=1&frames=8&aa=0');

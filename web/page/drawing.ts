@@ -14,8 +14,9 @@
 //
 // For browser tests the body says what has been drawn: `data-frames` counts full-quality frames,
 // `data-models` is the serial of the model the last of them showed (it grows with every model
-// opened), and `data-draw-pending` is present while a full-quality frame of the latest state is
-// still to come.
+// opened), `data-draw-pending` is present while a full-quality frame of the latest state is
+// still to come, and `data-poses-ahead` counts the frames whose frame of the contraction was
+// posed ahead of them.
 
 import type { Engine } from '../engine';
 import { FrameScheduler } from '../frame-scheduler';
@@ -234,6 +235,8 @@ export class Drawing {
   #refinedFrames = 0;
   /** Previews drawn. */
   #previews = 0;
+  /** Frames whose frame of the contraction was posed ahead of them (FrameReport.posedAhead). */
+  #posesAhead = 0;
   /** Frames of any kind asked of the engine. */
   #frames = 0;
   /** The last frame described, to show its readouts again when curves come. */
@@ -382,6 +385,7 @@ export class Drawing {
     // What taking the last parameters cost (posing a new frame of the contraction), which the
     // figure of the frame that took them counts; a still refining its preview took none.
     if (frame.poseMs > 0) document.body.dataset.poseMs = frame.poseMs.toFixed(1);
+    if (frame.posedAhead) document.body.dataset.posesAhead = String(++this.#posesAhead);
     if (preview) {
       document.body.dataset.previews = String(++this.#previews);
       // The renderer's time for the preview, which a still refining it is measured against.

@@ -302,6 +302,36 @@ struct Posing {
     /// The number of the pose `posed` holds: every pose, of every session, has its own, which
     /// the parts' [`crate::GeometryKey`]s carry.
     pose: u64,
+    /// A frame posed ahead of need ([`Session::pose_ahead`]).
+    ahead: Ahead,
+    /// Whether the last pose took the frame posed ahead.
+    taken: bool,
+}
+
+/// A frame of the animation posed between frames, before a step asks for it: taken for the
+/// frame posed when the step comes ([`Posing::pose`]), in place of posing it then. Its scene's
+/// buffers are kept, once made, for the next frame posed ahead.
+#[derive(Default)]
+struct Ahead {
+    /// What `posed` was last posed for, and whether that pose succeeded: `posed` holds a frame
+    /// to take only then. A frame that failed is not tried again.
+    tried: Option<(AheadKey, bool)>,
+    /// Whether measuring the volumes of the frame posed has been tried.
+    measured: bool,
+    posed: PosedScene,
+    pose: u64,
+}
+
+/// What a frame posed ahead was posed for: the frame, the animation's settings, whether the
+/// animation measured volumes, and whether the frame's were left for later. A pose asked for
+/// with the same, of the same animation, is the same pose bit for bit ([`Animation::pose`]
+/// reads nothing but them).
+#[derive(Clone, Copy, PartialEq)]
+struct AheadKey {
+    frame: u32,
+    settings: Settings,
+    measures: bool,
+    later: bool,
 }
 
 /// Numbers the poses ([`Posing::pose`]); 0 is that of a [`Posing`] that has posed nothing.
@@ -330,6 +360,24 @@ impl Posing {
                 (a, Some(view))
             }
         };
+        let key = AheadKey {
+            frame,
+            settings,
+            measures: volumes,
+            later,
+        };
+        self.taken = rebuilt.is_none() && self.ahead.tried == Some((key, true));
+        self.taken &= *animation.settings() == settings;
+        if rebuilt.is_some() {
+            // Posed by the animation that was.
+            self.ahead.tried = None;
+        } else if self.taken {
+            std::mem::swap(&mut self.posed, &mut self.ahead.posed);
+            self.pose = self.ahead.pose;
+            self.ahead.tried = None;
+            self.animation = Some(animation);
+            return Ok(None);
+        }
         // A new number even for a pose that fails, which may have moved some parts.
         self.pose = POSES.fetch_add(1, Ordering::Relaxed);
         let result = animation.set_settings(settings).and_then(|()| match later {
@@ -338,6 +386,48 @@ impl Posing {
         });
         self.animation = Some(animation);
         result.map(|()| rebuilt)
+    }
+
+    /// Poses `frame` ahead ([`Ahead`]) as [`Posing::pose`] would with the animation as it is,
+    /// which measures `volumes` (`later`: leaving them for later) unless it is to be built
+    /// anew; then measures the volumes left, in a second call. Returns whether it did either,
+    /// so that a call that did nothing says nothing is left.
+    fn pose_ahead(&mut self, frame: u32, (volumes, later): (bool, bool)) -> bool {
+        let Posing {
+            animation: Some(animation),
+            ahead,
+            ..
+        } = self
+        else {
+            return false;
+        };
+        if animation.measures_volumes() != volumes {
+            return false;
+        }
+        let key = AheadKey {
+            frame,
+            settings: *animation.settings(),
+            measures: volumes,
+            later,
+        };
+        if let Some((_, posed)) = ahead.tried.filter(|&(tried, _)| tried == key) {
+            // Its volumes too, where they were left: the frame that takes it then has none
+            // to measure. Where measuring fails they stay due, as posed when asked for.
+            if !posed || ahead.measured || !(volumes && ahead.posed.volumes_due()) {
+                return false;
+            }
+            ahead.measured = true;
+            let _ = animation.measure_volumes(&mut ahead.posed);
+            return true;
+        }
+        let posed = match later {
+            true => animation.pose_leaving_volumes(frame as usize, &mut ahead.posed),
+            false => animation.pose(frame as usize, &mut ahead.posed),
+        };
+        ahead.tried = Some((key, posed.is_ok()));
+        ahead.measured = false;
+        ahead.pose = POSES.fetch_add(1, Ordering::Relaxed);
+        true
     }
 }
 
@@ -374,6 +464,11 @@ pub struct Session {
     /// Whether the framebuffer holds a preview of the current parameters, model and band, the
     /// last frame drawn: an antialiased frame then refines it rather than drawing it again.
     previewed: bool,
+    /// The last step from one frame of the contraction to another, as the parameters took it
+    /// (the frame after minus the frame before); 0 until one is taken.
+    step: i64,
+    /// Whether the last parameters taken posed their frame by taking the one posed ahead.
+    took_ahead: bool,
 }
 
 impl Session {
@@ -410,6 +505,8 @@ impl Session {
             volumes: true,
             volumes_later: false,
             previewed: false,
+            step: 0,
+            took_ahead: false,
         }
     }
 
@@ -666,6 +763,7 @@ impl Session {
             }
             _ => true,
         };
+        self.took_ahead = false;
         if repose {
             let Opened {
                 model, surfaces, ..
@@ -679,11 +777,42 @@ impl Session {
             )? {
                 self.fit = fit;
             }
+            self.took_ahead = self.view.taken;
+        }
+        if let Some(old) = self.params.as_ref().filter(|old| old.frame != params.frame) {
+            self.step = i64::from(params.frame) - i64::from(old.frame);
         }
         self.settings = params.render_settings(self.light_markers);
         self.params = Some(params);
         self.looks = looks;
         Ok(())
+    }
+
+    /// Between frames: poses ahead the frame of the contraction that the next step is likely
+    /// to ask for, the last step taken again from the current frame (from the other end past
+    /// either end, as playback loops), so that [`Session::set_params`] asking for it takes it
+    /// rather than posing it; then, in a second call, measures its volumes, where the readouts
+    /// measure them after the frame ([`Session::set_volumes_later`]). Returns whether it did
+    /// either: the page calls it while it waits for input until it says nothing is left. A
+    /// step to another frame, or a frame asked for with other settings, poses as before, and
+    /// every frame is the same as posed when asked for. Nothing is posed before a first step.
+    pub fn pose_ahead(&mut self) -> bool {
+        let Some(params) = &self.params else {
+            return false;
+        };
+        let frames = i64::from(params.frames.max(1));
+        let next = (i64::from(params.frame) + self.step).rem_euclid(frames) as u32;
+        if self.step == 0 || next == params.frame {
+            return false;
+        }
+        self.view
+            .pose_ahead(next, (self.volumes, self.volumes_later))
+    }
+
+    /// Whether the last parameters taken ([`Session::set_params`]) took their frame of the
+    /// contraction from one posed ahead ([`Session::pose_ahead`]) rather than posing it.
+    pub fn took_pose_ahead(&self) -> bool {
+        self.took_ahead
     }
 
     /// Renders the current frame at full quality. Antialiased, right after a preview of the

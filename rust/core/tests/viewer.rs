@@ -1103,3 +1103,137 @@ fn a_model_too_small_to_frame_opens_and_says_how_small_it_is() {
         "a preset is not small"
     );
 }
+
+/// The arm, as the page's render worker holds it (`later`: volumes measured after the frame) or
+/// a band worker's (`volumes` off), at frame `frame` of twelve, seen from `cam`.
+fn arm_session((volumes, later): (bool, bool)) -> (Session, [f32; 6]) {
+    let (mut viewer, cam) = arm_measuring(volumes);
+    viewer.set_volumes_later(later);
+    (viewer, cam)
+}
+
+fn arm_frame(cam: [f32; 6], frame: u32, degree: f64) -> ViewParams {
+    ViewParams {
+        cam,
+        frame,
+        degree,
+        frames: 12,
+        depth: 3,
+        ..params()
+    }
+}
+
+/// The frame, parts, readouts, joints and moment of `travelled`, at `params`, are those of a
+/// session asked for them straight away; after the volumes were measured where they were due.
+fn assert_same_as_fresh(travelled: &mut Session, flags: (bool, bool), params: &ViewParams) {
+    let what = format!("frame {} at degree {}", params.frame, params.degree);
+    let (mut fresh, _) = arm_session(flags);
+    fresh.set_params(params.clone()).unwrap();
+    for v in [&mut fresh, &mut *travelled] {
+        v.render();
+        if v.volumes_due() {
+            v.measure_volumes().unwrap();
+        }
+    }
+    assert_same_frame_and_parts(&fresh, travelled, &what);
+    // As printed: without volumes, both read NaN.
+    let readouts = |v: &Session| format!("{:?}", v.readouts());
+    assert_eq!(readouts(&fresh), readouts(travelled), "{what}: readouts");
+    assert_eq!(fresh.joints(), travelled.joints(), "{what}: joints");
+    assert_eq!(fresh.net_moment(), travelled.net_moment(), "{what}: moment");
+}
+
+#[test]
+fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
+    // The render worker's session, whose volumes wait for the frame, and a band worker's.
+    for flags in [(true, true), (false, false), (true, false)] {
+        let (mut viewer, cam) = arm_session(flags);
+        viewer.set_params(arm_frame(cam, 3, 1.0)).unwrap();
+        assert!(
+            !viewer.pose_ahead(),
+            "{flags:?}: no step taken yet, nothing to guess"
+        );
+        viewer.set_params(arm_frame(cam, 5, 1.0)).unwrap();
+        // Two frames on: frame 7 posed, then its volumes measured where they wait for the frame.
+        let calls = std::iter::from_fn(|| Some(viewer.pose_ahead()))
+            .take_while(|&worked| worked)
+            .take(10)
+            .count();
+        assert_eq!(
+            calls,
+            if flags == (true, true) { 2 } else { 1 },
+            "{flags:?}: calls"
+        );
+        viewer.set_params(arm_frame(cam, 7, 1.0)).unwrap();
+        assert!(viewer.took_pose_ahead(), "{flags:?}: frame 7 taken");
+        // Taken, not posed again: posed now, its volumes would be due.
+        assert!(!viewer.volumes_due(), "{flags:?}: volumes measured ahead");
+        assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, 7, 1.0));
+        // Past the last frame, the step goes on from the first, as playback loops: 7 + 2 + 2 + 2
+        // is 13, frame 1 of 12.
+        for frame in [9, 11] {
+            viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
+        }
+        while viewer.pose_ahead() {}
+        viewer.set_params(arm_frame(cam, 1, 1.0)).unwrap();
+        assert!(
+            viewer.took_pose_ahead(),
+            "{flags:?}: the frame after the last taken"
+        );
+        assert!(
+            !viewer.volumes_due(),
+            "{flags:?}: its volumes measured ahead"
+        );
+        assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, 1, 1.0));
+    }
+}
+
+#[test]
+fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
+    let flags = (true, true);
+    let (mut viewer, cam) = arm_session(flags);
+    for frame in [2, 3] {
+        viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
+    }
+    // Frame 4 posed ahead, and another frame asked for; then frame 9 posed ahead (the step was
+    // 3) and asked for with another degree; then frame 0 (9 + 3 is 12, frame 0 of 12) asked for
+    // from elsewhere, which takes the frame posed ahead.
+    let mut orbited = cam;
+    orbited[0] += 30.0;
+    for (params, taken) in [
+        (arm_frame(cam, 6, 1.0), false),
+        (arm_frame(cam, 9, 0.4), false),
+        (arm_frame(orbited, 0, 0.4), true),
+    ] {
+        while viewer.pose_ahead() {}
+        viewer.set_params(params.clone()).unwrap();
+        assert_eq!(
+            viewer.took_pose_ahead(),
+            taken,
+            "frame {}: taken",
+            params.frame
+        );
+        assert_eq!(
+            !viewer.volumes_due(),
+            taken,
+            "frame {}: measured",
+            params.frame
+        );
+        assert_same_as_fresh(&mut viewer, flags, &params);
+    }
+    // A model opened meanwhile poses its own frames: nothing of the arm's is taken.
+    while viewer.pose_ahead() {}
+    viewer.use_preset("fusiform").unwrap();
+    viewer.set_params(arm_frame(cam, 1, 0.4)).unwrap();
+    assert!(
+        !viewer.took_pose_ahead(),
+        "the fusiform's frame 1 is its own"
+    );
+    viewer.render();
+    let mut fusiform = Session::new(160, 120);
+    fusiform.set_volumes_later(true);
+    fusiform.set_params(arm_frame(cam, 1, 0.4)).unwrap();
+    fusiform.use_preset("fusiform").unwrap();
+    fusiform.render();
+    assert_same_frame(&fusiform, &viewer);
+}

@@ -79,6 +79,23 @@ impl Viewer {
         self.session.settle(groups as usize)
     }
 
+    /// Poses ahead the frame of the contraction the next step is likely to ask for (the last
+    /// step taken again), then measures its volumes where they are measured after the frame,
+    /// one of the two a call; `setParams` asking for that frame then takes it rather than
+    /// posing it. Returns whether it did either. The frames are the same with or without it;
+    /// the page calls it while it waits for input.
+    #[wasm_bindgen(js_name = poseAhead)]
+    pub fn pose_ahead(&mut self) -> bool {
+        self.session.pose_ahead()
+    }
+
+    /// Whether the last parameters taken took their frame of the contraction from one posed
+    /// ahead (`poseAhead`) rather than posing it.
+    #[wasm_bindgen(js_name = tookPoseAhead)]
+    pub fn took_pose_ahead(&self) -> bool {
+        self.session.took_pose_ahead()
+    }
+
     /// The image's width in pixels.
     pub fn width(&self) -> u32 {
         self.session.image_size().0
