@@ -34,6 +34,8 @@ export type ToBand =
   | { op: 'begin' }
   | { op: 'resize'; width: number; height: number }
   | { op: 'params'; json: string }
+  /** After a step, pose ahead the frame the next is likely to ask for, as the render worker does (`Viewer.poseAhead`). */
+  | { op: 'poseAhead' }
   | { op: 'preset'; preset: string }
   | { op: 'file'; name: string; bytes: Uint8Array; units: MeshUnits }
   | { op: 'contracted'; name: string; bytes: Uint8Array }

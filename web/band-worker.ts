@@ -52,6 +52,9 @@ class Band {
       case 'contracted':
         viewer.loadContracted(message.name, message.bytes);
         return;
+      case 'poseAhead':
+        viewer.poseAhead();
+        return;
       case 'draw':
         return this.#draw(message);
       case 'pick':
@@ -108,8 +111,7 @@ scope.addEventListener(
           const viewer = new wasm.glue.Viewer(data.width, data.height);
           // The render worker reports the readouts; here measuring volumes would only cost.
           viewer.setVolumes(false);
-          // Between messages, the work ahead of need that the render worker's viewer does too.
-          settle = () => viewer.settle(SETTLE_GROUPS) || viewer.poseAhead();
+          settle = () => viewer.settle(SETTLE_GROUPS);
           return new Band(wasm, viewer, port);
         });
         band.then(

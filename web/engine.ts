@@ -219,9 +219,12 @@ export class Engine {
     return opened && this.#open(Promise.resolve(opened));
   }
 
-  /** Renders the latest state and shows it. A preview skips antialiasing. */
-  async draw(preview: boolean): Promise<FrameReport> {
-    const report = await this.#call('draw', [preview]);
+  /**
+   * Renders the latest state and shows it. A preview skips antialiasing. With `poseAhead`, after
+   * a step, the frame the same step taken again would show is posed before the report comes.
+   */
+  async draw(preview: boolean, poseAhead = false): Promise<FrameReport> {
+    const report = await this.#call('draw', [preview, poseAhead]);
     if (report.view) this.#shown = { projection: new Projection(report.view), fit: report.view.fit };
     return report;
   }

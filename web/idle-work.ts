@@ -1,8 +1,8 @@
 // Work a thread does a slice at a time while nothing else is asked of it: each slice in a task of
 // its own, none while a call is being handled, so a call that comes waits at most for the slice
 // in progress. The viewers use it to clear ahead what their next frame would otherwise clear
-// (`Viewer.settle`), and then to pose ahead the frame of the contraction the next step is likely
-// to ask for (`Viewer.poseAhead`: a slice posing it, another measuring its volumes).
+// (`Viewer.settle`), and the render worker's then to measure the volumes of the frame of the
+// contraction it posed ahead (`Viewer.measureAhead`).
 
 /**
  * Groups of eight rows a slice of clearing ahead (`Viewer.settle`) clears between frames: at

@@ -260,7 +260,7 @@ export class RenderCore implements Renderer {
     }
   }
 
-  async draw(preview: boolean): Promise<FrameReport> {
+  async draw(preview: boolean, poseAhead = false): Promise<FrameReport> {
     if (this.#deferred !== null && this.#readyAt === null) {
       // The frame after the first, in a task of its own, so that the first is on screen meanwhile.
       const json = this.#deferred;
@@ -268,10 +268,9 @@ export class RenderCore implements Renderer {
       this.#setParams(json);
     }
     // The frame shows the parameters taken since the last: what posing them took is its time too.
-    const [poseMs, posedAhead, stepped] = [this.#poseMs, this.#posedAhead, this.#stepped];
+    const [poseMs, posedAhead] = [this.#poseMs, this.#posedAhead];
     this.#poseMs = 0;
     this.#posedAhead = false;
-    this.#stepped = false;
     const started = performance.now();
     this.#sizeViewer();
     const viewer = this.#viewer;
@@ -324,14 +323,20 @@ export class RenderCore implements Renderer {
     // For the first frame, most of what posing it cost was that code's first run; for the
     // others, 4–13 ms of posing a new frame of the arm in the page on two cores, against 2–3
     // without. An orbit poses nothing, and waits for nothing.
-    // After a step, the frame the next one is likely to ask for (the same step again) is posed
-    // ahead then too, in the same task, so that a step taken as soon as the page has this report
-    // finds it posed (its volumes are measured between calls, the CallQueue's idle work).
+    // Where the page asks, after a step, the frame the next one is likely to ask for (the same
+    // step again) is posed ahead then too, by every worker at once, so that a step taken as soon
+    // as the page has this report finds it posed (its volumes are measured between calls, the
+    // CallQueue's idle work).
     const due = startupMs !== null || viewer.volumesDue();
-    if (due || stepped) {
+    const ahead = poseAhead && this.#stepped;
+    if (due || ahead) {
       await nextTask();
       if (due) viewer.measureVolumes();
-      if (stepped) viewer.poseAhead();
+      if (ahead) {
+        this.#stepped = false;
+        this.#bands?.mirror({ op: 'poseAhead' });
+        viewer.poseAhead();
+      }
     }
     return {
       ms: poseMs + done - started,
@@ -414,11 +419,11 @@ export class RenderCore implements Renderer {
 
   /**
    * One slice of the work ahead of need that the viewer can do between frames: the clearing
-   * ahead (`Viewer.settle`), then the frame of the contraction the next step is likely to ask
-   * for posed ahead (`Viewer.poseAhead`); says whether any is left. For the CallQueue's idle work.
+   * ahead (`Viewer.settle`), then measuring the volumes of the frame posed ahead
+   * (`Viewer.measureAhead`); says whether any is left. For the CallQueue's idle work.
    */
   settle(): boolean {
-    return this.#viewer.settle(SETTLE_GROUPS) || this.#viewer.poseAhead();
+    return this.#viewer.settle(SETTLE_GROUPS) || this.#viewer.measureAhead();
   }
 
   #frameImage(): ImageData {

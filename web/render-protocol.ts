@@ -218,8 +218,11 @@ export interface Renderer {
   /**
    * Renders the current state and draws it on the canvas. A preview skips antialiasing. The
    * first frame is a draft, its bellies at most 3 deep (the page previews it and asks again).
+   * With `poseAhead`, a frame that shows another frame of the contraction than the last (or
+   * follows previews that did) then has every worker pose the frame the same step taken again
+   * would show, before the report comes (FrameReport.posedAhead says when a frame took it).
    */
-  draw(preview: boolean): Promise<FrameReport>;
+  draw(preview: boolean, poseAhead?: boolean): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;
   /**

@@ -389,36 +389,22 @@ impl Posing {
     }
 
     /// Poses `frame` ahead ([`Ahead`]) as [`Posing::pose`] would with the animation as it is,
-    /// which measures `volumes` (`later`: leaving them for later) unless it is to be built
-    /// anew; then measures the volumes left, in a second call. Returns whether it did either,
-    /// so that a call that did nothing says nothing is left.
+    /// which measures `volumes` (`later`: leaving them for [`Posing::measure_ahead`]) unless it
+    /// is to be built anew. Returns whether it posed, which it does once for each frame and
+    /// settings, whether the pose succeeds or not.
     fn pose_ahead(&mut self, frame: u32, (volumes, later): (bool, bool)) -> bool {
-        let Posing {
-            animation: Some(animation),
-            ahead,
-            ..
-        } = self
-        else {
+        let Some(animation) = &self.animation else {
             return false;
         };
-        if animation.measures_volumes() != volumes {
-            return false;
-        }
         let key = AheadKey {
             frame,
             settings: *animation.settings(),
             measures: volumes,
             later,
         };
-        if let Some((_, posed)) = ahead.tried.filter(|&(tried, _)| tried == key) {
-            // Its volumes too, where they were left: the frame that takes it then has none
-            // to measure. Where measuring fails they stay due, as posed when asked for.
-            if !posed || ahead.measured || !(volumes && ahead.posed.volumes_due()) {
-                return false;
-            }
-            ahead.measured = true;
-            let _ = animation.measure_volumes(&mut ahead.posed);
-            return true;
+        let ahead = &mut self.ahead;
+        if animation.measures_volumes() != volumes || ahead.tried.is_some_and(|(k, _)| k == key) {
+            return false;
         }
         let posed = match later {
             true => animation.pose_leaving_volumes(frame as usize, &mut ahead.posed),
@@ -427,6 +413,27 @@ impl Posing {
         ahead.tried = Some((key, posed.is_ok()));
         ahead.measured = false;
         ahead.pose = POSES.fetch_add(1, Ordering::Relaxed);
+        true
+    }
+
+    /// Measures the volumes of the frame posed ahead where they were left, so that the frame
+    /// that takes it has none to measure; where measuring fails they stay due, as posed when
+    /// asked for. Returns whether it measured, which it does once for each frame posed ahead.
+    fn measure_ahead(&mut self) -> bool {
+        let Posing {
+            animation: Some(animation),
+            ahead,
+            ..
+        } = self
+        else {
+            return false;
+        };
+        let posed = ahead.tried.is_some_and(|(_, posed)| posed);
+        if !posed || ahead.measured || !ahead.posed.volumes_due() {
+            return false;
+        }
+        ahead.measured = true;
+        let _ = animation.measure_volumes(&mut ahead.posed);
         true
     }
 }
@@ -788,14 +795,13 @@ impl Session {
         Ok(())
     }
 
-    /// Between frames: poses ahead the frame of the contraction that the next step is likely
-    /// to ask for, the last step taken again from the current frame (from the other end past
+    /// After a step: poses ahead the frame of the contraction that the next step is likely to
+    /// ask for, the last step taken again from the current frame (from the other end past
     /// either end, as playback loops), so that [`Session::set_params`] asking for it takes it
-    /// rather than posing it; then, in a second call, measures its volumes, where the readouts
-    /// measure them after the frame ([`Session::set_volumes_later`]). Returns whether it did
-    /// either: the page calls it while it waits for input until it says nothing is left. A
-    /// step to another frame, or a frame asked for with other settings, poses as before, and
-    /// every frame is the same as posed when asked for. Nothing is posed before a first step.
+    /// rather than posing it. Returns whether it posed, which it does once for each frame and
+    /// settings; nothing is posed before a first step. A step to another frame, or a frame
+    /// asked for with other settings, poses as before, and every frame is the same as posed
+    /// when asked for.
     pub fn pose_ahead(&mut self) -> bool {
         let Some(params) = &self.params else {
             return false;
@@ -807,6 +813,14 @@ impl Session {
         }
         self.view
             .pose_ahead(next, (self.volumes, self.volumes_later))
+    }
+
+    /// Measures the volumes of the frame posed ahead ([`Session::pose_ahead`]) where the
+    /// readouts measure them after the frame ([`Session::set_volumes_later`]), so that the frame
+    /// that takes it has none due. Returns whether it measured, which it does once for each
+    /// frame posed ahead: the page calls it while it waits for input.
+    pub fn measure_ahead(&mut self) -> bool {
+        self.view.measure_ahead()
     }
 
     /// Whether the last parameters taken ([`Session::set_params`]) took their frame of the

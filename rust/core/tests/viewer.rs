@@ -1154,16 +1154,16 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
             "{flags:?}: no step taken yet, nothing to guess"
         );
         viewer.set_params(arm_frame(cam, 5, 1.0)).unwrap();
-        // Two frames on: frame 7 posed, then its volumes measured where they wait for the frame.
-        let calls = std::iter::from_fn(|| Some(viewer.pose_ahead()))
-            .take_while(|&worked| worked)
-            .take(10)
-            .count();
+        // Two frames on: frame 7 posed, once, then its volumes measured where they wait for
+        // the frame, once.
+        assert!(viewer.pose_ahead(), "{flags:?}: posed");
+        assert!(!viewer.pose_ahead(), "{flags:?}: posed again");
         assert_eq!(
-            calls,
-            if flags == (true, true) { 2 } else { 1 },
-            "{flags:?}: calls"
+            viewer.measure_ahead(),
+            flags == (true, true),
+            "{flags:?}: measured"
         );
+        assert!(!viewer.measure_ahead(), "{flags:?}: measured again");
         viewer.set_params(arm_frame(cam, 7, 1.0)).unwrap();
         assert!(viewer.took_pose_ahead(), "{flags:?}: frame 7 taken");
         // Taken, not posed again: posed now, its volumes would be due.
@@ -1174,7 +1174,8 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
         for frame in [9, 11] {
             viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
         }
-        while viewer.pose_ahead() {}
+        viewer.pose_ahead();
+        viewer.measure_ahead();
         viewer.set_params(arm_frame(cam, 1, 1.0)).unwrap();
         assert!(
             viewer.took_pose_ahead(),
@@ -1205,7 +1206,8 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
         (arm_frame(cam, 9, 0.4), false),
         (arm_frame(orbited, 0, 0.4), true),
     ] {
-        while viewer.pose_ahead() {}
+        viewer.pose_ahead();
+        viewer.measure_ahead();
         viewer.set_params(params.clone()).unwrap();
         assert_eq!(
             viewer.took_pose_ahead(),
@@ -1222,7 +1224,7 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
         assert_same_as_fresh(&mut viewer, flags, &params);
     }
     // A model opened meanwhile poses its own frames: nothing of the arm's is taken.
-    while viewer.pose_ahead() {}
+    viewer.pose_ahead();
     viewer.use_preset("fusiform").unwrap();
     viewer.set_params(arm_frame(cam, 1, 0.4)).unwrap();
     assert!(

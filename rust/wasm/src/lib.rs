@@ -79,14 +79,19 @@ impl Viewer {
         self.session.settle(groups as usize)
     }
 
-    /// Poses ahead the frame of the contraction the next step is likely to ask for (the last
-    /// step taken again), then measures its volumes where they are measured after the frame,
-    /// one of the two a call; `setParams` asking for that frame then takes it rather than
-    /// posing it. Returns whether it did either. The frames are the same with or without it;
-    /// the page calls it while it waits for input.
+    /// After a step, poses ahead the frame of the contraction the next step is likely to ask
+    /// for (the last step taken again); `setParams` asking for that frame then takes it rather
+    /// than posing it. Returns whether it posed. The frames are the same with or without it.
     #[wasm_bindgen(js_name = poseAhead)]
     pub fn pose_ahead(&mut self) -> bool {
         self.session.pose_ahead()
+    }
+
+    /// Measures the volumes of the frame posed ahead, where they are measured after the frame;
+    /// returns whether it did. The page calls it while it waits for input.
+    #[wasm_bindgen(js_name = measureAhead)]
+    pub fn measure_ahead(&mut self) -> bool {
+        self.session.measure_ahead()
     }
 
     /// Whether the last parameters taken took their frame of the contraction from one posed
