@@ -104,7 +104,7 @@ pub use render::{
 pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{
     draft_factor, fit_view, force_length_samples, ModelSummary, Session, DRAFT_PIXELS,
-    SMALLEST_FRAMED,
+    POSE_AHEAD_MAX_TRIANGLES, SMALLEST_FRAMED,
 };
 pub use shade::{Light, Material, Shading};
 

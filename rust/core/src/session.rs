@@ -72,6 +72,12 @@ const HIGHLIGHT: Vec3 = Vec3::new(1.0, 0.62, 0.08);
 /// Thumbnails are small: subdivision beyond this depth adds nothing visible to them.
 const THUMBNAIL_MAX_DEPTH: u32 = 4;
 
+/// The most triangles a frame posed ahead ([`Session::pose_ahead`]) may have: its scene holds
+/// a copy of every part's triangles and vertices, about 24 bytes a triangle, which in every
+/// worker would make a million-triangle scan's hundreds of megabytes. The arm at depth 5 has
+/// 214,272; at depth 6, four times as many, it is posed when asked for.
+pub const POSE_AHEAD_MAX_TRIANGLES: usize = 1 << 19;
+
 /// The model a session shows, as the page describes it.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ModelSummary {
@@ -396,6 +402,9 @@ impl Posing {
         let Some(animation) = &self.animation else {
             return false;
         };
+        if self.posed.triangle_count() > POSE_AHEAD_MAX_TRIANGLES {
+            return false;
+        }
         let key = AheadKey {
             frame,
             settings: *animation.settings(),
@@ -799,7 +808,8 @@ impl Session {
     /// ask for, the last step taken again from the current frame (from the other end past
     /// either end, as playback loops), so that [`Session::set_params`] asking for it takes it
     /// rather than posing it. Returns whether it posed, which it does once for each frame and
-    /// settings; nothing is posed before a first step. A step to another frame, or a frame
+    /// settings; nothing is posed before a first step, nor for a scene of more than
+    /// [`POSE_AHEAD_MAX_TRIANGLES`]. A step to another frame, or a frame
     /// asked for with other settings, poses as before, and every frame is the same as posed
     /// when asked for.
     pub fn pose_ahead(&mut self) -> bool {

@@ -1239,3 +1239,27 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
     fusiform.render();
     assert_same_frame(&fusiform, &viewer);
 }
+
+#[test]
+fn a_scene_too_large_to_hold_twice_is_posed_only_when_asked_for() {
+    // The arm at depth 6 is over the bound, at depth 5 under it.
+    for (depth, ahead) in [(6, false), (5, true)] {
+        let (mut viewer, cam) = arm_session((false, false));
+        let at = |frame| ViewParams {
+            depth,
+            ..arm_frame(cam, frame, 1.0)
+        };
+        for frame in [3, 5] {
+            viewer.set_params(at(frame)).unwrap();
+        }
+        let triangles = viewer.triangle_count();
+        assert_eq!(
+            triangles <= myomorph_core::POSE_AHEAD_MAX_TRIANGLES,
+            ahead,
+            "depth {depth}: {triangles} triangles"
+        );
+        assert_eq!(viewer.pose_ahead(), ahead, "depth {depth}: posed ahead");
+        viewer.set_params(at(7)).unwrap();
+        assert_eq!(viewer.took_pose_ahead(), ahead, "depth {depth}: taken");
+    }
+}
