@@ -153,8 +153,9 @@ export interface FrameReport {
    */
   poseMs: number;
   /**
-   * Whether the frame of the contraction it shows was posed ahead of it, between frames, when
-   * the last step taken was taken again (Viewer.poseAhead): then `poseMs` is next to nothing.
+   * Whether the frame of the contraction it shows was posed ahead of it, after the last step's
+   * last frame, and this step was that step again (Viewer.poseAhead): then `poseMs` is next to
+   * nothing.
    */
   posedAhead: boolean;
   /** How many workers drew the frame: the render worker and its band workers, or 1. */

@@ -646,7 +646,7 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
-  it('poses ahead the frame that the step just taken, taken again, asks for, and shows it as its link does', async () => {
+  it('poses ahead the frame a repeated step asks for, and shows it as its link does', async () => {
     const query = '?v=1&preset=arm&degree=1&frames=8';
     const { page, errors } = await openApp(browser, inject('baseUrl'), `${query}&frame=1`, { beforeLoad: recordVolumes });
     // Frame 1 to 3: once frame 3 is drawn, 5 is posed; the step to 5 takes it.

@@ -310,7 +310,8 @@ struct Posing {
     pose: u64,
     /// A frame posed ahead of need ([`Session::pose_ahead`]).
     ahead: Ahead,
-    /// Whether the last pose took the frame posed ahead.
+    /// Whether the last parameters taken took their frame from the one posed ahead: set by
+    /// every pose, and cleared by parameters that pose nothing.
     taken: bool,
 }
 
@@ -372,8 +373,9 @@ impl Posing {
             measures: volumes,
             later,
         };
-        self.taken = rebuilt.is_none() && self.ahead.tried == Some((key, true));
-        self.taken &= *animation.settings() == settings;
+        self.taken = rebuilt.is_none()
+            && self.ahead.tried == Some((key, true))
+            && *animation.settings() == settings;
         if rebuilt.is_some() {
             // Posed by the animation that was.
             self.ahead.tried = None;
@@ -483,8 +485,6 @@ pub struct Session {
     /// The last step from one frame of the contraction to another, as the parameters took it
     /// (the frame after minus the frame before); 0 until one is taken.
     step: i64,
-    /// Whether the last parameters taken posed their frame by taking the one posed ahead.
-    took_ahead: bool,
 }
 
 impl Session {
@@ -522,7 +522,6 @@ impl Session {
             volumes_later: false,
             previewed: false,
             step: 0,
-            took_ahead: false,
         }
     }
 
@@ -779,7 +778,7 @@ impl Session {
             }
             _ => true,
         };
-        self.took_ahead = false;
+        self.view.taken = false;
         if repose {
             let Opened {
                 model, surfaces, ..
@@ -793,7 +792,6 @@ impl Session {
             )? {
                 self.fit = fit;
             }
-            self.took_ahead = self.view.taken;
         }
         if let Some(old) = self.params.as_ref().filter(|old| old.frame != params.frame) {
             self.step = i64::from(params.frame) - i64::from(old.frame);
@@ -809,9 +807,8 @@ impl Session {
     /// either end, as playback loops), so that [`Session::set_params`] asking for it takes it
     /// rather than posing it. Returns whether it posed, which it does once for each frame and
     /// settings; nothing is posed before a first step, nor for a scene of more than
-    /// [`POSE_AHEAD_MAX_TRIANGLES`]. A step to another frame, or a frame
-    /// asked for with other settings, poses as before, and every frame is the same as posed
-    /// when asked for.
+    /// [`POSE_AHEAD_MAX_TRIANGLES`]. A step to another frame, or a frame asked for with other
+    /// settings, poses as before, and every frame is the same as posed when asked for.
     pub fn pose_ahead(&mut self) -> bool {
         let Some(params) = &self.params else {
             return false;
@@ -836,7 +833,7 @@ impl Session {
     /// Whether the last parameters taken ([`Session::set_params`]) took their frame of the
     /// contraction from one posed ahead ([`Session::pose_ahead`]) rather than posing it.
     pub fn took_pose_ahead(&self) -> bool {
-        self.took_ahead
+        self.view.taken
     }
 
     /// Renders the current frame at full quality. Antialiased, right after a preview of the

@@ -1105,13 +1105,14 @@ fn a_model_too_small_to_frame_opens_and_says_how_small_it_is() {
 }
 
 /// The arm, as the page's render worker holds it (`later`: volumes measured after the frame) or
-/// a band worker's (`volumes` off), at frame `frame` of twelve, seen from `cam`.
+/// a band worker's (`volumes` off), and the camera that frames it.
 fn arm_session((volumes, later): (bool, bool)) -> (Session, [f32; 6]) {
     let (mut viewer, cam) = arm_measuring(volumes);
     viewer.set_volumes_later(later);
     (viewer, cam)
 }
 
+/// Frame `frame` of twelve of the arm contracted to `degree`, at depth 3, seen from `cam`.
 fn arm_frame(cam: [f32; 6], frame: u32, degree: f64) -> ViewParams {
     ViewParams {
         cam,
