@@ -213,11 +213,6 @@ impl Framebuffer {
         &self.color
     }
 
-    /// The depth plane, the margins' rows included, as it is in the rows a frame has reached.
-    pub(crate) fn planes_depth(&self) -> &[f32] {
-        &self.depth
-    }
-
     /// The surface plane, the margins' rows included, as it is in the rows a frame has reached.
     pub(crate) fn planes_surfaces(&self) -> &[u16] {
         &self.surfaces

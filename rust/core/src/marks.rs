@@ -16,12 +16,8 @@
 //!
 //! A straight edge between two surfaces crosses a pixel's square only within half a diagonal of
 //! its centre, so one of its four neighbours' centres lies across it; the pixels whose samples
-//! it divides are marked. What no pixel centre sees is not in the preview at all: a surface
-//! thinner than a pixel that falls between the centres. So the preview also keeps the triangles
-//! that covered no pixel centre ([`MissedTriangles`]), and each pixel one of them reaches is
-//! marked where another surface shows there and the triangle may lie in front of it
-//! ([`EdgeMarks::mark_missed`]): multisampled, it shows there faintly, as multisampling
-//! everywhere would.
+//! it divides are marked. What no pixel centre sees is missed: a surface thinner than a pixel that
+//! falls between the centres is not drawn, where multisampling everywhere would show it faintly.
 
 use std::ops::Range;
 
@@ -113,35 +109,7 @@ impl EdgeMarks {
     /// them is looked at too), or `None` where the frame has not even cleared the row (it
     /// stands for background, whatever the planes hold there; nothing drawn lies beside it, as a
     /// frame clears a row beyond each drawing's).
-    #[cfg(test)]
     pub fn mark_edges(
-        &mut self,
-        planes: (&[u8], &[u16]),
-        size: (u32, u32),
-        columns: impl Fn(usize) -> Option<Range<usize>>,
-    ) {
-        self.set_edges(planes, size, columns);
-        self.rank();
-    }
-
-    /// Marks the pixels of a frame drawn without antialiasing that its refinement multisamples:
-    /// its edges ([`EdgeMarks::mark_edges`]) and where the triangles it drew covering no pixel
-    /// centre may show ([`EdgeMarks::mark_missed`]). `planes` are its colour, depth and surface
-    /// planes, `columns` as for both.
-    pub fn mark(
-        &mut self,
-        (color, depth, surfaces): (&[u8], &[f32], &[u16]),
-        (width, height): (u32, u32),
-        columns: impl Fn(usize) -> Option<Range<usize>> + Copy,
-        missed: &MissedTriangles,
-    ) {
-        self.set_edges((color, surfaces), (width, height), columns);
-        self.set_missed(missed, (depth, surfaces), width, columns);
-        self.rank();
-    }
-
-    /// [`EdgeMarks::mark_edges`] without ranking the marks.
-    fn set_edges(
         &mut self,
         (color, surfaces): (&[u8], &[u16]),
         (width, height): (u32, u32),
@@ -182,61 +150,7 @@ impl EdgeMarks {
                 });
             }
         }
-    }
-
-    /// Marks, beside the edges ([`EdgeMarks::mark_edges`], which must come first), the pixels
-    /// of a frame without antialiasing where a triangle it drew covering no pixel centre
-    /// ([`MissedTriangles`]) may show: each pixel whose square the triangle overlaps, where the
-    /// frame shows another surface (or none) and the triangle's nearest vertex is not behind
-    /// what the frame shows there. `depth` and `surfaces` are the frame's planes, `width`
-    /// pixels wide; `columns(y)` as for [`EdgeMarks::mark_edges`] (the frame records the pixels
-    /// a kept triangle reaches among them). Ranks the marks anew.
-    #[cfg(test)]
-    pub fn mark_missed(
-        &mut self,
-        missed: &MissedTriangles,
-        planes: (&[f32], &[u16]),
-        width: u32,
-        columns: impl Fn(usize) -> Option<Range<usize>>,
-    ) {
-        self.set_missed(missed, planes, width, columns);
         self.rank();
-    }
-
-    /// [`EdgeMarks::mark_missed`] without ranking the marks.
-    fn set_missed(
-        &mut self,
-        missed: &MissedTriangles,
-        (depth, surfaces): (&[f32], &[u16]),
-        width: u32,
-        columns: impl Fn(usize) -> Option<Range<usize>>,
-    ) {
-        let w = width as usize;
-        let h = surfaces.len() / w.max(1);
-        for m in &missed.list {
-            let (xs, ys) = (m.v.map(|(x, _)| x >> 8), m.v.map(|(_, y)| y >> 8));
-            let row = |c: i32| c.clamp(0, h as i32 - 1) as usize;
-            let (left, right) = (xs[0].min(xs[1]).min(xs[2]), xs[0].max(xs[1]).max(xs[2]));
-            for y in row(ys[0].min(ys[1]).min(ys[2]))..=row(ys[0].max(ys[1]).max(ys[2])) {
-                // The frame records every pixel a kept triangle reaches as drawn.
-                let Some(drawn) = columns(y) else { continue };
-                // A box two pixels wide or less is looked at whole; a wider one (a sliver
-                // lying aslant), in each row where the triangle reaches.
-                let strip = match right - left < 2 {
-                    true => Some((left, right)),
-                    false => strip_columns(&m.v, y as i32),
-                };
-                let Some((x0, x1)) = strip else { continue };
-                let x0 = x0.max(drawn.start as i32) as usize;
-                let x1 = (x1 + 1).min(drawn.end as i32).max(0) as usize;
-                for x in x0..x1 {
-                    let p = y * w + x;
-                    if (surfaces[p] ^ m.surface) & !OVER_ITSELF != 0 && m.z <= depth[p] {
-                        set(&mut self.bits, y * self.words, x);
-                    }
-                }
-            }
-        }
     }
 
     /// How many pixels are marked.
@@ -260,95 +174,6 @@ impl EdgeMarks {
             words: self.words,
         }
     }
-}
-
-/// A triangle that a frame without antialiasing drew and that covered no pixel centre: its
-/// vertices (in [`FDot8`](crate::fixed::FDot8) units), its surface's number and its nearest
-/// vertex's depth.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Missed {
-    v: [(i32, i32); 3],
-    z: f32,
-    surface: u16,
-}
-
-/// The triangles a frame without antialiasing drew that covered no pixel centre (a fifth of
-/// the arm's on a laptop's screen, most of them inside their surface), where an antialiased
-/// frame is to refine it ([`EdgeMarks::mark_missed`]). Room for one a triangle drawn (and
-/// [`MissedTriangles::SLACK`] more, for the pieces clipping cuts triangles into) is made before
-/// each drawable is drawn, so that keeping them allocates nothing once a frame has drawn as
-/// many; past it, the rest are not kept.
-#[derive(Clone, Debug, Default)]
-pub struct MissedTriangles {
-    list: Vec<Missed>,
-}
-
-impl MissedTriangles {
-    /// Room kept beyond a triangle a triangle drawn.
-    pub const SLACK: usize = 1024;
-
-    /// None kept, for a new frame.
-    pub(crate) fn clear(&mut self) {
-        self.list.clear();
-    }
-
-    /// Makes room for one a triangle of the first `triangles` of the frame (and the slack),
-    /// before they are drawn: a frame allocates only where it draws more than any before.
-    #[inline]
-    pub(crate) fn room_for(&mut self, triangles: usize) {
-        let room = triangles + Self::SLACK;
-        if self.list.capacity() < room {
-            self.list.reserve(room - self.list.len());
-        }
-    }
-
-    /// Keeps a triangle of surface `surface` with vertices `v` ([`FDot8`](crate::fixed::FDot8)
-    /// units) and its nearest vertex at depth `z`; says whether there was room.
-    #[inline]
-    pub(crate) fn keep(&mut self, v: [(i32, i32); 3], surface: u16, z: f32) -> bool {
-        if self.list.len() == self.list.capacity() {
-            return false;
-        }
-        self.list.push(Missed { v, z, surface });
-        true
-    }
-
-    /// Bytes held (capacity, not length).
-    pub fn bytes(&self) -> usize {
-        self.list.capacity() * std::mem::size_of::<Missed>()
-    }
-}
-
-/// The columns of pixels in row `y` whose squares triangle `v` ([`FDot8`](crate::fixed::FDot8)
-/// units) reaches, first and last (not clamped to the frame); `None` where it does not reach
-/// the row. The triangle's part in the row's strip is the convex polygon of its edges' parts in
-/// it, so its extent is theirs: each edge's x where it enters and leaves the strip.
-#[inline]
-fn strip_columns(v: &[(i32, i32); 3], y: i32) -> Option<(i32, i32)> {
-    let (top, bottom) = (i64::from(y) << 8, (i64::from(y) + 1) << 8);
-    let (mut x0, mut x1) = (i64::MAX, i64::MIN);
-    for (a, b) in [(v[0], v[1]), (v[1], v[2]), (v[2], v[0])] {
-        let (ax, ay, bx, by) = (
-            i64::from(a.0),
-            i64::from(a.1),
-            i64::from(b.0),
-            i64::from(b.1),
-        );
-        let (lo, hi) = (ay.min(by).max(top), ay.max(by).min(bottom));
-        if lo > hi {
-            continue;
-        }
-        let (xa, xb) = match ay == by {
-            true => (ax, bx),
-            false => {
-                let at = |y: i64| ax + (y - ay) * (bx - ax) / (by - ay);
-                (at(lo), at(hi))
-            }
-        };
-        (x0, x1) = (x0.min(xa).min(xb), x1.max(xa).max(xb));
-    }
-    // The division rounds towards zero: a unit more each way keeps every column it reaches.
-    (x0 <= x1).then(|| (((x0 - 1) >> 8) as i32, ((x1 + 1) >> 8) as i32))
 }
 
 /// Sets the bit of pixel `x` of the row whose words start at `row`.
@@ -536,94 +361,6 @@ mod tests {
             let expected = (x0..=x1).any(|x| view.has(x, 1));
             assert_eq!(view.any(1, x0, x1), expected, "{x0}..={x1}");
         }
-    }
-
-    #[test]
-    fn a_triangle_between_pixel_centres_marks_the_pixels_it_may_show_in() {
-        // A 6×3 frame: surface 1 in columns 3 to 5, the background elsewhere; surface 1 lies at
-        // depth 0.5. A sliver of surface 2 along row 1, between the centres of rows 0 and 1
-        // from column 0.6 to 4.9, reaches rows 0 and 1 (FDot8: 256 a pixel).
-        let (w, h) = (6usize, 3usize);
-        let surfaces: Vec<u16> = (0..w * h)
-            .map(|p| if p % w >= 3 { 1 } else { u16::MAX })
-            .collect();
-        let depth: Vec<f32> = surfaces
-            .iter()
-            .map(|&s| if s == 1 { 0.5 } else { f32::INFINITY })
-            .collect();
-        let sliver = [(154, 240), (1254, 250), (1254, 270)];
-        let all = |_| Some(0..w);
-        let marked = |marks: &EdgeMarks| -> Vec<(usize, usize)> {
-            let view = marks.view();
-            (0..h)
-                .flat_map(|y| (0..w).map(move |x| (x, y)))
-                .filter(|&(x, y)| view.has(x, y))
-                .collect()
-        };
-        let mut missed = MissedTriangles::default();
-        missed.room_for(2);
-        let mut marks = EdgeMarks::default();
-        // In front of surface 1: every pixel it reaches, in row 0 from its tip in column 0, in
-        // row 1 from column 2, where it crosses into that row.
-        assert!(missed.keep(sliver, 2, 0.25));
-        marks.reset(w as u32, h as u32);
-        marks.mark_missed(&missed, (&depth, &surfaces), w as u32, all);
-        let mut reached = vec![
-            (0, 0),
-            (1, 0),
-            (2, 0),
-            (3, 0),
-            (4, 0),
-            (2, 1),
-            (3, 1),
-            (4, 1),
-        ];
-        assert_eq!(marked(&marks), reached);
-        assert_eq!(marks.count(), 8);
-        // Behind surface 1, it shows only over the background.
-        missed.clear();
-        assert!(missed.keep(sliver, 2, 0.75));
-        marks.reset(w as u32, h as u32);
-        marks.mark_missed(&missed, (&depth, &surfaces), w as u32, all);
-        reached.retain(|&(x, _)| x < 3);
-        assert_eq!(marked(&marks), reached);
-        // Of surface 1 itself, it shows where surface 1 does not, and beyond the drawn columns
-        // not at all.
-        missed.clear();
-        assert!(missed.keep(sliver, 1, 0.25));
-        marks.reset(w as u32, h as u32);
-        marks.mark_missed(&missed, (&depth, &surfaces), w as u32, |_| Some(1..w));
-        reached.retain(|&(x, _)| x >= 1);
-        assert_eq!(marked(&marks), reached);
-        // Aslant across the frame, a third of a pixel wide: the pixels it reaches, found by
-        // sampling it densely, and not its whole box.
-        let aslant = [(51, 26), (1510, 742), (1510, 660)];
-        missed.clear();
-        assert!(missed.keep(aslant, 2, 0.25));
-        marks.reset(w as u32, h as u32);
-        marks.mark_missed(&missed, (&depth, &surfaces), w as u32, all);
-        let mut sampled = std::collections::BTreeSet::new();
-        for i in 0..=400 {
-            for j in 0..=400 - i {
-                let (a, b) = (i as f64 / 400.0, j as f64 / 400.0);
-                let x = f64::from(aslant[0].0) * (1.0 - a - b)
-                    + f64::from(aslant[1].0) * a
-                    + f64::from(aslant[2].0) * b;
-                let y = f64::from(aslant[0].1) * (1.0 - a - b)
-                    + f64::from(aslant[1].1) * a
-                    + f64::from(aslant[2].1) * b;
-                sampled.insert(((y / 256.0) as usize, (x / 256.0) as usize));
-            }
-        }
-        let sampled: Vec<(usize, usize)> = sampled.into_iter().map(|(y, x)| (x, y)).collect();
-        assert_eq!(marked(&marks), sampled);
-        assert!(
-            sampled.len() < 12,
-            "the sliver's box is not marked whole: {sampled:?}"
-        );
-        // No room: not kept.
-        let mut none = MissedTriangles::default();
-        assert!(!none.keep(sliver, 2, 0.25));
     }
 
     #[test]

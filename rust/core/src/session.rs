@@ -840,18 +840,6 @@ impl Session {
     /// same frame ([`Session::render_preview`]), it refines that preview
     /// ([`Renderer::refine_rows`]), for the same pixels at about half the cost.
     pub fn render(&mut self) {
-        self.draw(false);
-    }
-
-    /// Renders without antialiasing whatever the parameters say: the page shows such a preview
-    /// while the user drags or plays, when a full frame would take too long, then refines.
-    pub fn render_preview(&mut self) {
-        self.draw(true);
-        self.previewed = self.params.is_some();
-    }
-
-    /// Draws the current frame: its preview ([`Renderer::preview_rows`]), or at full quality.
-    fn draw(&mut self, preview: bool) {
         let refine = std::mem::take(&mut self.previewed) && self.settings.antialias;
         let Some(params) = &self.params else { return };
         let bones = self.opened.model.bones.len();
@@ -863,13 +851,20 @@ impl Session {
             screen_scale(params, self.image.1),
         );
         let camera = params.camera();
-        let (renderer, settings, band) = (&mut self.renderer, &self.settings, self.band);
-        match (preview, refine) {
-            (true, _) => renderer.preview_rows(drawables, &camera, settings, band),
-            (false, true) => renderer.refine_rows(drawables, &camera, settings, band),
-            (false, false) => renderer.render_rows(drawables, &camera, settings, band),
+        match refine {
+            true => (self.renderer).refine_rows(drawables, &camera, &self.settings, self.band),
+            false => (self.renderer).render_rows(drawables, &camera, &self.settings, self.band),
         }
         self.place_anchors();
+    }
+
+    /// Renders without antialiasing whatever the parameters say: the page shows such a preview
+    /// while the user drags or plays, when a full frame would take too long, then refines.
+    pub fn render_preview(&mut self) {
+        let antialias = std::mem::replace(&mut self.settings.antialias, false);
+        self.render();
+        self.settings.antialias = antialias;
+        self.previewed = self.params.is_some();
     }
 
     /// Clears ahead, up to `groups` groups of rows, what the next frame would otherwise clear

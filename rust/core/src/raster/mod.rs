@@ -18,7 +18,7 @@ use crate::fixed::{FDot8, SUBPIXEL_ONE};
 use crate::framebuffer::{FreshRows, Rect, Span, SPAN_ROWS};
 #[cfg(test)]
 use crate::marks::EdgeMarks;
-use crate::marks::{Marked, MissedTriangles, OVER_ITSELF};
+use crate::marks::{Marked, OVER_ITSELF};
 use crate::simd::{F32x4, I32x4, Mask4};
 
 /// A vertex after the perspective divide and viewport transform.
@@ -88,9 +88,6 @@ pub struct Target<'a> {
     /// and no triangle that touches none of them is set up. Without, the planes are rows of
     /// samples and every sample is shaded.
     pub marks: Option<Marked<'a>>,
-    /// Where a frame without antialiasing keeps the triangles it draws that cover no pixel
-    /// centre ([`Target::missed`]), for an antialiased frame refining it; `None` keeps none.
-    pub missed: Option<&'a mut MissedTriangles>,
 }
 
 /// Twice the signed area in [`FDot8`]² units; positive for triangles that run counter-clockwise
@@ -284,30 +281,6 @@ impl Target<'_> {
         }
     }
 
-    /// Keeps triangle `v`, drawn without covering a sample centre, where the target keeps such
-    /// triangles ([`Target::missed`]), and records the pixels its box reaches as drawn, so that
-    /// an antialiased frame may multisample them.
-    #[inline(never)]
-    pub fn missed(&mut self, v: &[ScreenVertex; 3]) {
-        let Some(missed) = self.missed.as_mut() else {
-            return;
-        };
-        let (xs, ys) = (v.map(|v| v.x.0 >> 8), v.map(|v| v.y.0 >> 8));
-        let pixels = Rect {
-            x0: xs[0].min(xs[1]).min(xs[2]).max(0),
-            y0: ys[0].min(ys[1]).min(ys[2]).max(0),
-            x1: xs[0].max(xs[1]).max(xs[2]).min(self.width as i32 - 1),
-            y1: ys[0].max(ys[1]).max(ys[2]).min(self.height as i32 - 1),
-        };
-        if pixels.x0 > pixels.x1 || pixels.y0 > pixels.y1 {
-            return;
-        }
-        let z = v[0].z.min(v[1].z).min(v[2].z);
-        if missed.keep(v.map(|v| (v.x.0, v.y.0)), self.surface, z) {
-            self.mark(pixels);
-        }
-    }
-
     /// Records that samples in `rect` (clamped to the target) may be written.
     #[inline]
     pub fn mark(&mut self, rect: Rect) {
@@ -364,12 +337,7 @@ pub fn fill_triangle<S: Shade>(
         Some(bounds) => {
             fill_bounded::<false, S>(target, v, area, bounds, want_edge_distance, shade)
         }
-        None => {
-            if !target.multisample() {
-                target.missed(v);
-            }
-            0
-        }
+        None => 0,
     }
 }
 
@@ -424,15 +392,11 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
     }
     target.mark(bounds);
     let (edges, plane) = set_up(v, area, bounds, want_edge_distance);
-    let (written, covered) = if fits_i32_lanes(v) {
+    if fits_i32_lanes(v) {
         walk(target, bounds, edges.map(lanes), &plane, wire, &mut shade)
     } else {
         walk(target, bounds, edges, &plane, wire, &mut shade)
-    };
-    if !covered {
-        target.missed(v);
     }
-    written
 }
 
 /// A triangle's edge values at its box's top-left sample, and their steps along a row and down
@@ -630,8 +594,7 @@ impl Edges for EdgeLanes {
     }
 }
 
-/// Walks a triangle's sample box row by row from its edge values and steps; returns the
-/// samples written and whether it covered any (written or hidden).
+/// Walks a triangle's sample box row by row from its edge values and steps.
 #[inline(always)]
 fn walk<E: Edges, S: Shade>(
     target: &mut Target,
@@ -640,7 +603,7 @@ fn walk<E: Edges, S: Shade>(
     plane: &Plane,
     want_edge_distance: bool,
     shade: &mut S,
-) -> (u32, bool) {
+) -> u32 {
     let Rect { x0, y0, x1, y1 } = bounds;
     let width = target.width as usize;
     let surface = target.surface;
@@ -648,7 +611,7 @@ fn walk<E: Edges, S: Shade>(
     // whether it covered a sample before: only where `surface` asks for its layers.
     let layer = surface & OVER_ITSELF;
     let (first_cover, same) = (surface & !layer, |s: u16| s | layer == surface);
-    let (mut written, mut covered) = (0, false);
+    let mut written = 0;
     // Exclusive ranges and per-row slices: `..=` loops and indexed stores measured slower.
     let (x0u, x1u) = (x0 as usize, x1 as usize + 1);
     let EdgeSteps {
@@ -666,7 +629,6 @@ fn walk<E: Edges, S: Shade>(
             e = e.step(step_x);
             start += 1;
         }
-        covered |= start < x1u;
         let base = y as usize * width;
         let depth_row = &mut target.depth[base + start..base + x1u];
         let surface_row = &mut target.surfaces[base + start..base + x1u];
@@ -719,7 +681,7 @@ fn walk<E: Edges, S: Shade>(
         shade.row_done(target.color);
         row = row.step(step_y);
     }
-    (written, covered)
+    written
 }
 
 /// Walks the marked pixels of a multisampled triangle's box: the edge values at each are
@@ -925,7 +887,6 @@ mod tests {
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
-            missed: None,
         };
         let (edges, plane) = set_up(v, area, bounds, true);
         let mut out = Vec::new();
@@ -1086,7 +1047,6 @@ mod tests {
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: Some(marks.view()),
-            missed: None,
         };
         let mut out = Vec::new();
         if let Some(b) = sample_bounds(v, 2 * size, 2 * size) {
@@ -1280,7 +1240,6 @@ mod tests {
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
-            missed: None,
         };
         for t in triangles {
             fill_triangle(&mut target, t, false, |f: &Fragment| {
@@ -1325,7 +1284,6 @@ mod tests {
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
-            missed: None,
         };
         assert_eq!(
             fill_triangle(&mut target, &[a, b, c], false, |_: &Fragment| [1; 4]),
@@ -1375,7 +1333,6 @@ mod tests {
             rows: &mut [],
             fresh: FreshRows::none(),
             marks: None,
-            missed: None,
         };
         fill_triangle(&mut target, &sv, false, |frag: &Fragment| {
             let (b1, b2) = frag.perspective(&sv);

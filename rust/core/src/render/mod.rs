@@ -32,7 +32,7 @@ use crate::framebuffer::{
     span_count, Framebuffer, FreshRows, MarkedSamples, Rect, Span, SrgbTables, NO_PART,
 };
 use crate::limits::MAX_DIMENSION;
-use crate::marks::{EdgeMarks, MissedTriangles, NO_INNER_EDGES, OVER_ITSELF, SURFACE_CLASS};
+use crate::marks::{EdgeMarks, NO_INNER_EDGES, OVER_ITSELF, SURFACE_CLASS};
 use crate::mesh::{bounds_of, Mesh};
 use crate::raster::{ScreenVertex, Target};
 use crate::shade::{Irradiance, Light, Material, Shading, Striation, SurfaceModel};
@@ -208,8 +208,6 @@ struct Scratch {
     row_triangles: Vec<f32>,
     /// The pixels an antialiased frame multisamples.
     marks: EdgeMarks,
-    /// The triangles the last frame without antialiasing drew that covered no pixel centre.
-    missed: MissedTriangles,
 }
 
 impl Scratch {
@@ -226,7 +224,6 @@ impl Scratch {
             + self.clipped.capacity() * std::mem::size_of::<ClippedVertex>()
             + self.normal_cache.bytes()
             + self.marks.bytes()
-            + self.missed.bytes()
     }
 }
 
@@ -375,29 +372,17 @@ impl Renderer {
         D::IntoIter: Clone,
     {
         let drawables = drawables.into_iter();
-        self.preview_rows(drawables.clone(), camera, settings, rows);
-        if settings.antialias {
-            self.refine_rows(drawables, camera, settings, rows);
-        }
-    }
-
-    /// Draws the preview of the frame [`Renderer::render_rows`] draws: the frame a sample a
-    /// pixel, without antialiasing. With `settings.antialias` it keeps what refining it then
-    /// takes ([`Renderer::refine_rows`]), which its pixels do not show: the triangles that
-    /// covered no pixel centre.
-    pub fn preview_rows<'a>(
-        &mut self,
-        drawables: impl IntoIterator<Item = Drawable<'a>>,
-        camera: &Camera,
-        settings: &RenderSettings,
-        rows: Rows,
-    ) {
         let shown = self.framebuffer.height();
         self.framebuffer.set_margins(
             u32::from(rows.first > 0),
             u32::from(rows.first + shown < rows.of),
         );
-        self.pass(drawables, camera, settings, rows, false, settings.antialias);
+        if settings.antialias {
+            self.pass(drawables.clone(), camera, settings, rows, false);
+            self.refine_rows(drawables, camera, settings, rows);
+        } else {
+            self.pass(drawables, camera, settings, rows, false);
+        }
     }
 
     /// Antialiases the frame in the framebuffer, which must be the last one drawn and the
@@ -415,16 +400,13 @@ impl Renderer {
         let fb = &self.framebuffer;
         let (width, height) = (fb.width(), fb.planes_height());
         let columns = |y: usize| fb.drawn_columns(y);
-        let planes = (fb.planes_color(), fb.planes_depth(), fb.planes_surfaces());
-        let missed = &self.scratch.missed;
-        (self.scratch.marks).mark(planes, (width, height), columns, missed);
-        self.pass(drawables, camera, settings, rows, true, false);
+        let planes = (fb.planes_color(), fb.planes_surfaces());
+        (self.scratch.marks).mark_edges(planes, (width, height), columns);
+        self.pass(drawables, camera, settings, rows, true);
     }
 
     /// Draws one pass of a frame into the framebuffer, or with `multisample` the marked pixels
     /// alone into their samples ([`MarkedSamples`]), and resolves them over the framebuffer.
-    /// With `keep_missed`, keeps the triangles that cover no pixel centre in the missed list
-    /// (cleared first), which has room for one a triangle.
     fn pass<'a>(
         &mut self,
         drawables: impl IntoIterator<Item = Drawable<'a>>,
@@ -432,7 +414,6 @@ impl Renderer {
         settings: &RenderSettings,
         rows: Rows,
         multisample: bool,
-        keep_missed: bool,
     ) {
         let Renderer {
             framebuffer,
@@ -453,10 +434,6 @@ impl Renderer {
         };
         let (width, height) = (framebuffer.width() * factor, pixel_rows * factor);
         let marks = std::mem::take(&mut scratch.marks);
-        let mut missed = std::mem::take(&mut scratch.missed);
-        if keep_missed {
-            missed.clear();
-        }
         if multisample {
             let pixels = framebuffer.width() as usize * pixel_rows as usize;
             samples.clear(marks.count(), pixels, settings.background);
@@ -494,7 +471,6 @@ impl Renderer {
             rows: &mut drawn,
             fresh,
             marks: multisample.then(|| marks.view()),
-            missed: keep_missed.then_some(&mut missed),
         };
         // The multisampled pass draws the preview's drawables: its table stands.
         if !multisample {
@@ -503,7 +479,6 @@ impl Renderer {
         // Flat shading gives each facet its own colour, and the wireframe lays lines over them:
         // there every clear step of colour is an edge.
         let smooth = settings.shading != Shading::Flat && !settings.wireframe;
-        let mut drawn_so_far = 0;
         for (index, d) in drawables.into_iter().enumerate() {
             let overlap = match d.self_overlap {
                 SelfOverlap::AtFolds if !d.closed => SelfOverlap::Anywhere,
@@ -515,10 +490,6 @@ impl Renderer {
             // counts as the background, whose number has the bit already.
             let folds = smooth && overlap == SelfOverlap::AtFolds && !multisample;
             target.surface = if folds { number | OVER_ITSELF } else { number };
-            if let Some(missed) = target.missed.as_mut() {
-                drawn_so_far += d.triangles.len();
-                missed.room_for(drawn_so_far);
-            }
             if !multisample && target.surface != NO_PART {
                 surface_parts.push(d.part);
             }
@@ -542,7 +513,6 @@ impl Renderer {
         }
         scratch.drawn = drawn;
         scratch.marks = marks;
-        scratch.missed = missed;
     }
 }
 
@@ -720,82 +690,6 @@ fn draw(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::marks::EDGE_LEVELS;
-
-    /// A needle 0.4 pixels across lying aslant over a belly and the background, at 96×96.
-    fn needle_scene() -> (Mesh, Vec<Vec3>, Mesh, Camera, RenderSettings) {
-        let needle = Mesh::ellipsoid(4, 0.07, 0.00025, 0.00025);
-        let slant = glam::Quat::from_rotation_z(0.35);
-        let positions = needle.positions.iter().map(|&p| slant * p).collect();
-        let belly = Mesh::ellipsoid(4, 0.03, 0.02, 0.02);
-        let belly_behind = belly
-            .positions
-            .iter()
-            .map(|&p| p - Vec3::Z * 0.03)
-            .collect();
-        let belly = Mesh {
-            positions: belly_behind,
-            ..belly
-        };
-        let settings = RenderSettings {
-            antialias: true,
-            background: [0, 0, 0, 255],
-            ..RenderSettings::default()
-        };
-        (needle, positions, belly, Camera::default(), settings)
-    }
-
-    #[test]
-    fn a_part_thinner_than_a_pixel_is_multisampled_where_multisampling_everywhere_shows_it() {
-        let (needle, slanted, belly, camera, settings) = needle_scene();
-        let colour = Vec3::new(0.9, 0.9, 0.2);
-        let drawables = [
-            Drawable::from_mesh(&belly, Vec3::new(0.6, 0.1, 0.1)),
-            Drawable::from_triangles(&slanted, &needle.triangles, colour),
-        ];
-        let rows = Rows { first: 0, of: 96 };
-        let mut still = Renderer::new(96, 96);
-        still.render(drawables, &camera, &settings);
-        // The same preview, every pixel of it multisampled.
-        let mut everywhere = Renderer::new(96, 96);
-        let preview = RenderSettings {
-            antialias: false,
-            ..settings.clone()
-        };
-        everywhere.render(drawables, &camera, &preview);
-        let previewed = everywhere.framebuffer().color().to_vec();
-        everywhere.scratch.marks = EdgeMarks::all(96, 96);
-        everywhere.pass(drawables, &camera, &settings, rows, true, false);
-        let (a, b) = (
-            still.framebuffer().color(),
-            everywhere.framebuffer().color(),
-        );
-        let pixels = |c: &[u8]| c.chunks(4).map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>();
-        let (previewed, a, b) = (pixels(&previewed), pixels(a), pixels(b));
-        // The needle lies between pixel centres for much of its length: the preview misses it
-        // there, over the belly and over the background, where multisampling finds it.
-        let faint = (0..a.len()).filter(|&p| previewed[p] != b[p]).filter(|&p| {
-            let apart = (0..3).map(|c| previewed[p][c].abs_diff(b[p][c])).max();
-            apart > Some(8)
-        });
-        let faint: Vec<usize> = faint.collect();
-        let over_belly = faint.iter().filter(|&&p| previewed[p] != [0, 0, 0]).count();
-        assert!(
-            faint.len() > 30 && over_belly > 5,
-            "the scene has too little the preview misses: {} pixels, {over_belly} over the belly",
-            faint.len()
-        );
-        // The still shows it wherever multisampling everywhere does, the same.
-        let differ: Vec<(usize, usize)> = (0..a.len())
-            .filter(|&p| (0..3).any(|c| a[p][c].abs_diff(b[p][c]) > EDGE_LEVELS))
-            .map(|p| (p % 96, p / 96))
-            .collect();
-        assert!(
-            differ.is_empty(),
-            "{} pixels differ from multisampling everywhere: {differ:?}",
-            differ.len()
-        );
-    }
 
     #[test]
     fn surface_numbers_keep_their_class_bits_apart_and_run_out_into_the_background() {

@@ -184,7 +184,7 @@ impl<K: SampleSink> Shade for Lazy<'_, K> {
 }
 
 /// Rasterizes one oriented triangle into `sink` (see [`Lazy`]); `MS`: the target multisamples.
-#[inline(always)]
+#[inline]
 fn fill_lazy<const MS: bool, K: SampleSink>(
     target: &mut Target,
     o: &Oriented,
@@ -193,10 +193,6 @@ fn fill_lazy<const MS: bool, K: SampleSink>(
     face: Pending<K::Face>,
 ) {
     let Some(bounds) = o.bounds else {
-        // No sample centre in its box: an antialiased frame refining this one may find it.
-        if !MS {
-            target.missed(&o.sv);
-        }
         return;
     };
     let lazy = Lazy {
