@@ -373,6 +373,9 @@ impl Posing {
             measures: volumes,
             later,
         };
+        // Taken, the frame is not posed, so the animation is not set to `settings`: it must
+        // have them already (the frame was posed ahead at them, but other settings may have
+        // posed a frame since).
         self.taken = rebuilt.is_none()
             && self.ahead.tried == Some((key, true))
             && *animation.settings() == settings;
