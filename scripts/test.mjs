@@ -9,15 +9,18 @@ import { fileURLToPath } from 'node:url';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const suites = [
   ['Rust workspace (cargo test)', 'cargo', ['test', '--workspace']],
+  // The doc comments' links, private items' too, checked as rustdoc resolves them: a link to a
+  // renamed or test-only item is an error, not a silently plain word.
+  ['Rust documentation (cargo doc)', 'cargo', ['doc', '--no-deps', '--workspace', '--document-private-items'], { RUSTDOCFLAGS: '-D warnings' }],
   ['TypeScript types (tsc)', 'tsc', ['--noEmit']],
   ['unit and browser tests (vitest)', 'vitest', ['run']],
 ];
 
 const results = [];
-for (const [name, command, args] of suites) {
+for (const [name, command, args, env = {}] of suites) {
   console.log(`\n[test] ${name}…`);
   const started = Date.now();
-  const result = spawnSync(command, args, { cwd: root, stdio: 'inherit' });
+  const result = spawnSync(command, args, { cwd: root, stdio: 'inherit', env: { ...process.env, ...env } });
   const ok = result.status === 0;
   results.push({ name, ok, seconds: (Date.now() - started) / 1000 });
   if (result.error) console.error(`[test] could not run ${command}: ${result.error.message}`);

@@ -72,11 +72,11 @@ pub struct Target<'a> {
     /// does): written with the depth, so picking is exact wherever the image is.
     pub surfaces: &'a mut [u16],
     /// The surface the triangles now being drawn belong to. Where it has
-    /// [`OVER_ITSELF`](crate::marks::OVER_ITSELF), the samples a frame without antialiasing
+    /// [`OVER_ITSELF`], the samples a frame without antialiasing
     /// writes have it only where the surface covered them before (or, hidden, comes to cover
     /// them after), so that they say where it covers itself ([`walk`]).
     pub surface: u16,
-    /// For each [`SPAN_ROWS`](crate::framebuffer::SPAN_ROWS) rows of pixels, grows to cover
+    /// For each [`SPAN_ROWS`] rows of pixels, grows to cover
     /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
     /// have are not recorded.
     pub rows: &'a mut [Span],
@@ -341,7 +341,7 @@ pub fn fill_triangle<S: Shade>(
     }
 }
 
-/// [`fill_triangle`] for a caller that has already computed the triangle's positive `area`
+/// `fill_triangle` (the tests') for a caller that has already computed the triangle's positive `area`
 /// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
 /// with them; computing them twice measured a tenth of the per-triangle cost.
 ///
