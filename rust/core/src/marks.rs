@@ -49,8 +49,8 @@ pub const SURFACE_CLASS: u16 = NO_INNER_EDGES | OVER_ITSELF;
 pub const EDGE_LEVELS: u8 = 8;
 
 /// A bit for each pixel of a frame: whether it is multisampled; and each marked pixel's rank,
-/// its place among the marked pixels in reading order, where [`MarkedSamples`](crate::framebuffer::MarkedSamples) keeps its
-/// samples.
+/// its place among the marked pixels in reading order, where
+/// [`MarkedSamples`](crate::framebuffer::MarkedSamples) keeps its samples.
 #[derive(Clone, Debug, Default)]
 pub struct EdgeMarks {
     bits: Vec<u64>,
@@ -246,8 +246,8 @@ impl Marked<'_> {
         self.rank(x, y).is_some()
     }
 
-    /// The rank of pixel (`x`, `y`) where it is marked: where [`MarkedSamples`](crate::framebuffer::MarkedSamples) keeps its
-    /// samples.
+    /// The rank of pixel (`x`, `y`) where it is marked: where
+    /// [`MarkedSamples`](crate::framebuffer::MarkedSamples) keeps its samples.
     #[inline(always)]
     pub fn rank(&self, x: usize, y: usize) -> Option<usize> {
         let word = y * self.words + x / 64;

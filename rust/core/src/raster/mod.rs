@@ -71,14 +71,13 @@ pub struct Target<'a> {
     /// Which surface covers each sample ([`NO_PART`](crate::framebuffer::NO_PART) where none
     /// does): written with the depth, so picking is exact wherever the image is.
     pub surfaces: &'a mut [u16],
-    /// The surface the triangles now being drawn belong to. Where it has
-    /// [`OVER_ITSELF`], the samples a frame without antialiasing
-    /// writes have it only where the surface covered them before (or, hidden, comes to cover
-    /// them after), so that they say where it covers itself ([`walk`]).
+    /// The surface the triangles now being drawn belong to. Where it has [`OVER_ITSELF`], the
+    /// samples a frame without antialiasing writes have it only where the surface covered them
+    /// before (or, hidden, comes to cover them after), so that they say where it covers itself
+    /// ([`walk`]).
     pub surface: u16,
-    /// For each [`SPAN_ROWS`] rows of pixels, grows to cover
-    /// every pixel a triangle may have written there (see [`Target::mark`]); rows it does not
-    /// have are not recorded.
+    /// For each [`SPAN_ROWS`] rows of pixels, grows to cover every pixel a triangle may have
+    /// written there (see [`Target::mark`]); rows it does not have are not recorded.
     pub rows: &'a mut [Span],
     /// The planes' rows not cleared yet, which [`Target::reach_rows`] clears before a drawable
     /// is drawn there.
@@ -341,9 +340,9 @@ pub fn fill_triangle<S: Shade>(
     }
 }
 
-/// `fill_triangle` (the tests') for a caller that has already computed the triangle's positive `area`
-/// ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and reject
-/// with them; computing them twice measured a tenth of the per-triangle cost.
+/// `fill_triangle` (the tests') for a caller that has already computed the triangle's positive
+/// `area` ([`doubled_area`]) and its [`sample_bounds`], as the triangle loop does to cull and
+/// reject with them; computing them twice measured a tenth of the per-triangle cost.
 ///
 /// `MULTISAMPLE` must be the target's [`Target::multisample`]: a constant, so that the triangle
 /// loops of frames without antialiasing carry none of the pixel walk (inlined beside the sample
