@@ -55,8 +55,9 @@ pub struct PosedPart {
     pub colour: Vec3,
     /// World-space vertex positions (m), overwritten by every pose.
     pub positions: Vec<Vec3>,
-    /// Counter-clockwise seen from outside; fixed for the animation's life.
-    pub triangles: Vec<[u32; 3]>,
+    /// Counter-clockwise seen from outside; fixed for the animation's life, and shared by every
+    /// scene it poses (a frame posed ahead holds no copy of its own).
+    pub triangles: Arc<[[u32; 3]]>,
     /// Unit direction of the muscle fibres, for striation; zero for bones.
     pub fibre_axis: Vec3,
     /// The muscle or bone it belongs to.
@@ -100,8 +101,10 @@ impl PosedPart {
         }
     }
 
-    /// A part of `spec`'s topology with every vertex at the origin, ready to be posed.
-    pub(crate) fn new(spec: PartSpec, owner: Owner) -> PosedPart {
+    /// A part of `spec`'s topology with every vertex at the origin, ready to be posed: its
+    /// triangles `shared`'s where given (which must be `spec`'s), else its own.
+    pub(crate) fn new(spec: PartSpec, owner: Owner, shared: Option<Arc<[[u32; 3]]>>) -> PosedPart {
+        debug_assert!(shared.as_ref().map_or(true, |t| **t == spec.triangles[..]));
         let level_vertices = (spec.coarser.reaches().iter().copied())
             .chain([reach(&spec.triangles)])
             .map(|n| n.min(spec.vertices))
@@ -111,7 +114,7 @@ impl PosedPart {
             name: spec.name,
             colour: spec.colour,
             positions: vec![Vec3::ZERO; spec.vertices],
-            triangles: spec.triangles,
+            triangles: shared.unwrap_or_else(|| spec.triangles.into()),
             coarser: spec.coarser,
             level_vertices,
             errors: spec.errors,
@@ -174,7 +177,7 @@ impl PosedPart {
     pub fn to_mesh(&self) -> Mesh {
         Mesh {
             positions: self.positions.clone(),
-            triangles: self.triangles.clone(),
+            triangles: self.triangles.to_vec(),
         }
     }
 }

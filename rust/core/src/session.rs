@@ -73,9 +73,9 @@ const HIGHLIGHT: Vec3 = Vec3::new(1.0, 0.62, 0.08);
 const THUMBNAIL_MAX_DEPTH: u32 = 4;
 
 /// The most triangles a frame posed ahead ([`Session::pose_ahead`]) may have: its scene holds
-/// a copy of every part's triangles and vertices, about 24 bytes a triangle, which in every
-/// worker would make a million-triangle scan's hundreds of megabytes. The arm at depth 5 has
-/// 214,272; at depth 6, four times as many, it is posed when asked for.
+/// every part's vertices and their offsets, about 12 bytes a triangle (the triangles are the
+/// shown scene's), which in every worker would make a million-triangle scan's 100 MB. The arm at
+/// depth 5 has 214,272; at depth 6, four times as many, it is posed when asked for.
 pub const POSE_AHEAD_MAX_TRIANGLES: usize = 1 << 19;
 
 /// The model a session shows, as the page describes it.

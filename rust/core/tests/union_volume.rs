@@ -40,7 +40,7 @@ fn halton(i: u64) -> DVec3 {
 fn inside(part: &PosedPart, p: DVec3) -> bool {
     let dir = DVec3::new(1.0, 0.001_3, 0.002_9).normalize();
     let mut crossings = 0;
-    for t in &part.triangles {
+    for t in part.triangles.iter() {
         let [a, b, c] = t.map(|i| part.positions[i as usize].as_dvec3());
         let (e1, e2) = (b - a, c - a);
         let h = dir.cross(e2);

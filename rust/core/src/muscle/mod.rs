@@ -484,7 +484,7 @@ pub(crate) mod testing {
                 parts.extend(
                     rig.parts(muscle, &templates)
                         .into_iter()
-                        .map(|spec| PosedPart::new(spec, Owner::Muscle(i))),
+                        .map(|spec| PosedPart::new(spec, Owner::Muscle(i), None)),
                 );
                 ranges.push(start..parts.len());
             }

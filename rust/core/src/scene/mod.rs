@@ -324,6 +324,10 @@ pub struct Animation {
     /// The box (least and greatest corners) frame 0 lies in; empty (least above greatest)
     /// where it has no vertex.
     relaxed_bounds: (Vec3, Vec3),
+    /// Each part's triangles, in scene order, as the first scene made them: every scene made
+    /// after shares them, so that a frame posed ahead beside the one shown (`Session`) holds
+    /// its vertices only, about half of what a scene holds.
+    triangles: Vec<Arc<[[u32; 3]]>>,
 }
 
 impl Animation {
@@ -431,6 +435,7 @@ impl Animation {
             ray_axes: Vec::new(),
             volumes: true,
             relaxed_bounds: (Vec3::MAX, Vec3::MIN),
+            triangles: Vec::new(),
         };
         let specs = animation.part_specs();
         animation.triangle_count = specs.iter().map(|(s, _)| s.triangles.len()).sum();
@@ -445,6 +450,7 @@ impl Animation {
             start = end;
         }
         let mut relaxed = animation.scene_from(specs);
+        animation.triangles = relaxed.parts.iter().map(|p| p.triangles.clone()).collect();
         animation.pose_at(0.0, &mut relaxed.parts, &mut relaxed.lengths)?;
         let positions = relaxed.parts.iter().flat_map(|p| p.positions.iter());
         animation.relaxed_bounds = positions.fold((Vec3::MAX, Vec3::MIN), |(lo, hi), &p| {
@@ -492,8 +498,9 @@ impl Animation {
         self.relaxed_bounds
     }
 
-    /// Every part in scene order (bones, then each muscle's parts) and its owner. Made afresh
-    /// for each new [`PosedScene`], so that the triangles live in the scenes only.
+    /// Every part in scene order (bones, then each muscle's parts) and its owner, made afresh
+    /// for each new [`PosedScene`]; the scene keeps the triangles the first scene made
+    /// ([`Animation::scene_from`]).
     fn part_specs(&self) -> Vec<(PartSpec, Owner)> {
         let bones = self.model.bones.iter().zip(&self.bones).enumerate();
         let bones = bones.map(|(j, (bone, rig))| {
@@ -561,10 +568,14 @@ impl Animation {
         self.scene_from(self.part_specs())
     }
 
+    /// A scene of `specs`' parts, each sharing the triangles the first scene made where they
+    /// are the same (always, but for that first scene, which has none to share).
     fn scene_from(&self, specs: Vec<(PartSpec, Owner)>) -> PosedScene {
-        let parts = specs
-            .into_iter()
-            .map(|(spec, muscle)| PosedPart::new(spec, muscle))
+        let parts = (specs.into_iter().enumerate())
+            .map(|(i, (spec, muscle))| {
+                let shared = (self.triangles.get(i)).filter(|t| ***t == spec.triangles[..]);
+                PosedPart::new(spec, muscle, shared.cloned())
+            })
             .collect();
         let muscles = self.model.muscles.iter().map(MuscleReadout::new).collect();
         let lengths = self.rigs.iter().map(Rig::relaxed_lengths).collect();

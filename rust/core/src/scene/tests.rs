@@ -276,6 +276,42 @@ fn posing_again_reuses_every_buffer() {
     assert!(buffers == again, "posing moved a part's buffers");
 }
 
+#[test]
+fn every_scene_an_animation_poses_shares_its_parts_triangles() {
+    let model = preset("arm");
+    let animation = Animation::new(
+        &model,
+        settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
+    )
+    .unwrap();
+    // The frame shown and one posed ahead beside it, as a session holds them.
+    let (mut shown, mut ahead) = (PosedScene::default(), PosedScene::default());
+    animation.pose(0, &mut shown).unwrap();
+    animation.pose(5, &mut ahead).unwrap();
+    assert_eq!(shown.parts.len(), ahead.parts.len());
+    for (a, b) in shown.parts.iter().zip(&ahead.parts) {
+        assert!(
+            std::sync::Arc::ptr_eq(&a.triangles, &b.triangles),
+            "{}: each scene holds its own triangles",
+            a.name
+        );
+        assert_ne!(a.positions.as_ptr(), b.positions.as_ptr());
+    }
+    // Another animation of the same model has triangles of its own.
+    let other = Animation::new(
+        &model,
+        settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
+    )
+    .unwrap();
+    let mut third = PosedScene::default();
+    other.pose(0, &mut third).unwrap();
+    assert!(!std::sync::Arc::ptr_eq(
+        &shown.parts[0].triangles,
+        &third.parts[0].triangles
+    ));
+    assert_eq!(shown.parts[0].triangles, third.parts[0].triangles);
+}
+
 /// Arc length of a Bézier by fine sampling, independent of the path's own table.
 fn bezier_length(p: [glam::DVec3; 4]) -> f64 {
     (1..=4000)
