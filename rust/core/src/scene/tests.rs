@@ -279,11 +279,11 @@ fn posing_again_reuses_every_buffer() {
 #[test]
 fn every_scene_an_animation_poses_shares_its_parts_triangles() {
     let model = preset("arm");
-    let animation = Animation::new(
-        &model,
-        settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
-    )
-    .unwrap();
+    let animate = || {
+        let s = settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10);
+        Animation::new(&model, s).unwrap()
+    };
+    let animation = animate();
     // The frame shown and one posed ahead beside it, as a session holds them.
     let (mut shown, mut ahead) = (PosedScene::default(), PosedScene::default());
     animation.pose(0, &mut shown).unwrap();
@@ -298,13 +298,8 @@ fn every_scene_an_animation_poses_shares_its_parts_triangles() {
         assert_ne!(a.positions.as_ptr(), b.positions.as_ptr());
     }
     // Another animation of the same model has triangles of its own.
-    let other = Animation::new(
-        &model,
-        settings(ContractionKind::Isotonic, FrameMode::Exact, 3, 10),
-    )
-    .unwrap();
     let mut third = PosedScene::default();
-    other.pose(0, &mut third).unwrap();
+    animate().pose(0, &mut third).unwrap();
     assert!(!std::sync::Arc::ptr_eq(
         &shown.parts[0].triangles,
         &third.parts[0].triangles
