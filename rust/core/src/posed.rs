@@ -102,9 +102,8 @@ impl PosedPart {
     }
 
     /// A part of `spec`'s topology with every vertex at the origin, ready to be posed: its
-    /// triangles `shared`'s where given (which must be `spec`'s), else its own.
+    /// triangles `shared`'s where given (the caller checks they are `spec`'s), else its own.
     pub(crate) fn new(spec: PartSpec, owner: Owner, shared: Option<Arc<[[u32; 3]]>>) -> PosedPart {
-        debug_assert!(shared.as_ref().map_or(true, |t| **t == spec.triangles[..]));
         let level_vertices = (spec.coarser.reaches().iter().copied())
             .chain([reach(&spec.triangles)])
             .map(|n| n.min(spec.vertices))

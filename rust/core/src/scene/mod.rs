@@ -499,8 +499,8 @@ impl Animation {
     }
 
     /// Every part in scene order (bones, then each muscle's parts) and its owner, made afresh
-    /// for each new [`PosedScene`]; the scene keeps the triangles the first scene made
-    /// ([`Animation::scene_from`]).
+    /// for each new [`PosedScene`], which shares the triangles the first scene made instead of
+    /// keeping these ([`Animation::scene_from`]).
     fn part_specs(&self) -> Vec<(PartSpec, Owner)> {
         let bones = self.model.bones.iter().zip(&self.bones).enumerate();
         let bones = bones.map(|(j, (bone, rig))| {
