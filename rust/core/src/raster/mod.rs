@@ -384,9 +384,9 @@ pub fn fill_bounded<const MULTISAMPLE: bool, S: Shade>(
         let (edges, plane) = set_up(v, area, pixels, want_edge_distance);
         // Only the marked pixels are visited: in lanes where the edge values fit them.
         return if fits_i32_lanes(v) {
-            walk_marked_lanes(target, pixels, edges, &plane, wire, &mut shade)
+            walk_marked::<PixelLanes, _>(target, pixels, edges, &plane, wire, &mut shade)
         } else {
-            walk_marked_pixels(target, pixels, edges, &plane, wire, &mut shade)
+            walk_marked::<PixelWide, _>(target, pixels, edges, &plane, wire, &mut shade)
         };
     }
     target.mark(bounds);
@@ -683,13 +683,92 @@ fn walk<E: Edges, S: Shade>(
     written
 }
 
+/// A pixel's edge values at its four samples ([`PIXEL_SAMPLES`]), as [`walk_marked`] makes
+/// them from its row's: exact `i64` values for any triangle within the guard band
+/// ([`PixelWide`]), or, for a triangle that [`fits_i32_lanes`], each edge's four values in the
+/// lanes of a vector ([`PixelLanes`]). Both give the same values and the same f32 conversions.
+trait PixelEdges: Copy {
+    /// The edge values of the pixel `dx` samples along a row whose top-left sample has `row`,
+    /// from their steps a sample along the row (`step_x`) and down a column (`step_y`).
+    fn at(row: [i64; 3], step_x: [i64; 3], step_y: [i64; 3], dx: i64) -> Self;
+    /// Which of the four samples are covered: bit k for sample k.
+    fn covered(&self) -> u32;
+    /// Edges 1 and 2 at the four samples, as f32, in lanes.
+    fn weight_lanes(&self) -> (F32x4, F32x4);
+    /// The three edge values of sample `k`, as f32.
+    fn floats(&self, k: usize) -> [f32; 3];
+}
+
+/// A pixel's three edge values at each of its four samples, exact for any triangle within the
+/// guard band.
+type PixelWide = [[i64; 3]; 4];
+
+impl PixelEdges for PixelWide {
+    #[inline(always)]
+    fn at(row: [i64; 3], step_x: [i64; 3], step_y: [i64; 3], dx: i64) -> Self {
+        let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
+        let bottom = top.step(step_y);
+        [top, top.step(step_x), bottom, bottom.step(step_x)]
+    }
+
+    #[inline(always)]
+    fn covered(&self) -> u32 {
+        (0..4)
+            .filter(|&k| self[k].covers())
+            .fold(0, |m, k| m | 1 << k)
+    }
+
+    #[inline(always)]
+    fn weight_lanes(&self) -> (F32x4, F32x4) {
+        let f = self.map(Edges::floats);
+        (
+            F32x4::from_array(f.map(|f| f[1])),
+            F32x4::from_array(f.map(|f| f[2])),
+        )
+    }
+
+    #[inline(always)]
+    fn floats(&self, k: usize) -> [f32; 3] {
+        self[k].floats()
+    }
+}
+
+/// Each edge's values at a pixel's four samples in the lanes of a vector, made at once from the
+/// row's, for a triangle that [`fits_i32_lanes`]: their signs give the pixel's coverage.
+#[derive(Clone, Copy)]
+struct PixelLanes([I32x4; 3]);
+
+impl PixelEdges for PixelLanes {
+    #[inline(always)]
+    fn at(row: [i64; 3], step_x: [i64; 3], step_y: [i64; 3], dx: i64) -> Self {
+        PixelLanes([0, 1, 2].map(|k| pixel_lanes(row[k] + step_x[k] * dx, step_x[k], step_y[k])))
+    }
+
+    #[inline(always)]
+    fn covered(&self) -> u32 {
+        let e = &self.0;
+        !(e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask()) & 0b1111
+    }
+
+    #[inline(always)]
+    fn weight_lanes(&self) -> (F32x4, F32x4) {
+        (self.0[1].to_f32(), self.0[2].to_f32())
+    }
+
+    #[inline(always)]
+    fn floats(&self, k: usize) -> [f32; 3] {
+        self.0.map(|v| v.to_f32().to_array()[k])
+    }
+}
+
 /// Walks the marked pixels of a multisampled triangle's box: the edge values at each are
-/// computed from those at the box's row start, exactly, its covered samples depth-tested in
-/// lanes and written with the values [`walk`] would give them, and the pixel shaded once, at
-/// the first sample that passed, for all of them ([`Shade::pixel`]). `bounds` starts and ends
-/// on whole pixels.
+/// computed from those at the box's row start, exactly (as `P` makes them), its covered
+/// samples depth-tested in lanes and written with the values [`walk`] would give them, and the
+/// pixel shaded once, at the first sample that passed, for all of them ([`Shade::pixel`]). Only
+/// the marked pixels of the run a row may cover ([`row_pixels`]) are visited. `bounds` starts
+/// and ends on whole pixels.
 #[inline(always)]
-fn walk_marked_pixels<S: Shade>(
+fn walk_marked<P: PixelEdges, S: Shade>(
     target: &mut Target,
     bounds: Rect,
     edges: EdgeSteps<[i64; 3]>,
@@ -714,26 +793,23 @@ fn walk_marked_pixels<S: Shade>(
     while y < y1 as usize {
         if let Some((c0, c1)) = row_pixels(row, step_x, step_y, last) {
             for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
-                let px = p * 2;
-                let dx = (px - x0 as usize) as i64;
-                let top = [0, 1, 2].map(|k| row[k] + step_x[k] * dx);
-                let bottom = top.step(step_y);
-                let samples = [top, top.step(step_x), bottom, bottom.step(step_x)];
-                let covered = (0..4)
-                    .filter(|&k| samples[k].covers())
-                    .fold(0, |m, k| m | 1 << k);
+                let e = P::at(row, step_x, step_y, 2 * (p - first) as i64);
+                let covered = e.covered();
                 if covered == 0 {
                     continue;
                 }
-                let f = samples.map(|e| e.floats());
-                let w1 = F32x4::from_array(f.map(|f| f[1])) * inv_area;
-                let w2 = F32x4::from_array(f.map(|f| f[2])) * inv_area;
+                let (e1, e2) = e.weight_lanes();
+                let (w1, w2) = (e1 * inv_area, e2 * inv_area);
                 let z = z0 + w1 * dz1 + w2 * dz2;
+                let edges = |k: usize| match want_edge_distance {
+                    true => e.floats(k),
+                    false => [0.0; 3],
+                };
                 written += depth_test_pixel(
                     (&mut *target.depth, &mut *target.surfaces, surface),
                     (z, w1, w2, covered),
-                    |k| f[k],
-                    (px, y, rank * 4),
+                    edges,
+                    (p * 2, y, rank * 4),
                     (plane, want_edge_distance),
                     (&mut *shade, &mut *target.color),
                 );
@@ -780,69 +856,6 @@ fn row_pixels(
 fn pixel_lanes(at: i64, step_x: i64, step_y: i64) -> I32x4 {
     let (at, sx, sy) = (at as i32, step_x as i32, step_y as i32);
     I32x4::from_array([at, at + sx, at + sy, at + sx + sy])
-}
-
-/// [`walk_marked_pixels`] for a triangle that [`fits_i32_lanes`], a pixel's four samples in the
-/// lanes of a vector: each edge's values at the four are made at once from the row's, their
-/// signs give the pixel's coverage, and the four depths are interpolated and tested together,
-/// lane by lane with the operations [`walk`] does one sample at a time, so the samples get the
-/// same values. Only the marked pixels of the run a row may cover ([`row_pixels`]) are visited.
-#[inline(always)]
-fn walk_marked_lanes<S: Shade>(
-    target: &mut Target,
-    bounds: Rect,
-    edges: EdgeSteps<[i64; 3]>,
-    plane: &Plane,
-    want_edge_distance: bool,
-    shade: &mut S,
-) -> u32 {
-    let Rect { x0, y0, x1, y1 } = bounds;
-    let marks = target.marks.expect("a multisampled target has its marks");
-    let surface = target.surface;
-    let mut written = 0;
-    let EdgeSteps {
-        top_left: mut row,
-        step_x,
-        step_y,
-    } = edges;
-    let step_2y = step_y.step(step_y);
-    let [inv_area, z0, dz1, dz2] = plane.depth_lanes();
-    let first = x0 as usize / 2;
-    let last = (x1 - x0) as usize / 2;
-    let mut y = y0 as usize;
-    while y < y1 as usize {
-        if let Some((c0, c1)) = row_pixels(row, step_x, step_y, last) {
-            for (p, rank) in marks.columns(y / 2, first + c0, first + c1) {
-                let dx = 2 * (p - first) as i64;
-                let e =
-                    [0, 1, 2].map(|k| pixel_lanes(row[k] + step_x[k] * dx, step_x[k], step_y[k]));
-                let outside = e[0].sign_mask() | e[1].sign_mask() | e[2].sign_mask();
-                if outside == 0b1111 {
-                    continue;
-                }
-                let covered = !outside & 0b1111;
-                let w1 = e[1].to_f32() * inv_area;
-                let w2 = e[2].to_f32() * inv_area;
-                let z = z0 + w1 * dz1 + w2 * dz2;
-                let edges = |k: usize| match want_edge_distance {
-                    true => e.map(|v| v.to_f32().to_array()[k]),
-                    false => [0.0; 3],
-                };
-                written += depth_test_pixel(
-                    (&mut *target.depth, &mut *target.surfaces, surface),
-                    (z, w1, w2, covered),
-                    edges,
-                    (p * 2, y, rank * 4),
-                    (plane, want_edge_distance),
-                    (&mut *shade, &mut *target.color),
-                );
-            }
-        }
-        shade.row_done(target.color);
-        row = row.step(step_2y);
-        y += 2;
-    }
-    written
 }
 
 #[cfg(test)]
@@ -1062,9 +1075,9 @@ mod tests {
                 [0; 4]
             };
             if lanes_walk {
-                walk_marked_lanes(&mut target, pixels, edges, &plane, true, &mut record);
+                walk_marked::<PixelLanes, _>(&mut target, pixels, edges, &plane, true, &mut record);
             } else {
-                walk_marked_pixels(&mut target, pixels, edges, &plane, true, &mut record);
+                walk_marked::<PixelWide, _>(&mut target, pixels, edges, &plane, true, &mut record);
             }
         }
         let view = marks.view();
