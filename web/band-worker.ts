@@ -53,7 +53,7 @@ class Band {
         viewer.loadContracted(message.name, message.bytes);
         return;
       case 'poseAhead':
-        viewer.poseAhead();
+        viewer.poseAhead(message.ends);
         return;
       case 'draw':
         return this.#draw(message);

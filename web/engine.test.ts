@@ -58,7 +58,7 @@ describe('engine', () => {
     expect(sent[1]!.args).toEqual([states[2]]);
     await engine.draw(true);
     expect(methods().slice(3), 'an unchanged state is not sent again').toEqual(['draw']);
-    expect(sent[3]!.args).toEqual([true, false]);
+    expect(sent[3]!.args).toEqual([true, null]);
   });
 
   it('sends the state again after opening a model, and moves the camera framing the model drawn', async () => {

@@ -32,7 +32,7 @@ import { readMomentCurves } from './moment-curves';
 import { BandWorkers } from './bands';
 import { takeChanged, type Changed } from './band-protocol';
 import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSummary, MomentCurves, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
-import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
+import { toViewParams, type Camera, type LoopMode, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 import { EVERY_LOOK, warmUp, type FirstLook } from './warm-up';
 import { IdleWork, SETTLE_GROUPS, type Schedule } from './idle-work';
@@ -260,7 +260,7 @@ export class RenderCore implements Renderer {
     }
   }
 
-  async draw(preview: boolean, poseAhead = false): Promise<FrameReport> {
+  async draw(preview: boolean, poseAhead: LoopMode | null = null): Promise<FrameReport> {
     if (this.#deferred !== null && this.#readyAt === null) {
       // The frame after the first, in a task of its own, so that the first is on screen meanwhile.
       const json = this.#deferred;
@@ -324,18 +324,18 @@ export class RenderCore implements Renderer {
     // others, 4–13 ms of posing a new frame of the arm in the page on two cores, against 2–3
     // without. An orbit poses nothing, and waits for nothing.
     // Where the page asks, after a step, the frame the next one is likely to ask for (the same
-    // step again) is posed ahead then too, by every worker at once, so that a step taken as soon
-    // as the page has this report finds it posed (its volumes are measured between calls, the
-    // CallQueue's idle work).
+    // step again, past an end as the page's playback goes on there) is posed ahead then too, by
+    // every worker at once, so that a step taken as soon as the page has this report finds it
+    // posed (its volumes are measured between calls, the CallQueue's idle work).
     const due = startupMs !== null || viewer.volumesDue();
-    const ahead = poseAhead && this.#stepped;
+    const ahead = poseAhead !== null && this.#stepped;
     if (due || ahead) {
       await nextTask();
       if (due) viewer.measureVolumes();
       if (ahead) {
         this.#stepped = false;
-        this.#bands?.mirror({ op: 'poseAhead' });
-        viewer.poseAhead();
+        this.#bands?.mirror({ op: 'poseAhead', ends: poseAhead });
+        viewer.poseAhead(poseAhead);
       }
     }
     return {

@@ -646,6 +646,20 @@ describe('lights, playback and export', () => {
     await page.context().close();
   });
 
+  it('poses ahead past the last frame the frame playback goes on to: back in pingpong, round in loop', async () => {
+    for (const [loop, after] of [['pingpong', '5'], ['loop', '1']] as const) {
+      const { page, errors } = await openApp(browser, inject('baseUrl'), `?v=1&preset=arm&degree=1&frames=8&frame=3&loop=${loop}`);
+      const posesAhead = () => page.evaluate(() => document.body.dataset.posesAhead);
+      // Frame 3 to 5 to 7, the last: 7 was posed ahead; then 7 + 2 is past the end.
+      for (const frame of ['5', '7']) await redrawAfter(page, () => page.locator('#scrub').fill(frame));
+      expect(await posesAhead(), `${loop}: frame 7 posed ahead`).toBe('1');
+      await redrawAfter(page, () => page.locator('#scrub').fill(after));
+      expect(await posesAhead(), `${loop}: frame ${after} posed ahead`).toBe('2');
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }
+  });
+
   it('poses ahead the frame a repeated step asks for, and shows it as its link does', async () => {
     const query = '?v=1&preset=arm&degree=1&frames=8';
     const { page, errors } = await openApp(browser, inject('baseUrl'), `${query}&frame=1`, { beforeLoad: recordVolumes });

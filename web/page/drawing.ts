@@ -361,9 +361,11 @@ export class Drawing {
     const marks = document.body.dataset;
     marks.drawing = '';
     const began = Math.min(performance.now(), this.#stateSent);
-    // The frame the same step again would show is posed ahead once the step's last frame is
-    // drawn: while playing, every frame is; otherwise a still follows its preview.
-    const frame = await (primed ?? this.#engine.draw(preview, !preview || state.play)).finally(() => delete marks.drawing);
+    // The frame the same step again would show (past an end as playback goes on there) is posed
+    // ahead once the step's last frame is drawn: while playing, every frame is; otherwise a still
+    // follows its preview.
+    const ahead = !preview || state.play ? state.loop : null;
+    const frame = await (primed ?? this.#engine.draw(preview, ahead)).finally(() => delete marks.drawing);
     // A full frame of the state just previewed refined the preview: from scratch it would have
     // cost both (markFull), and the stats line counts what of the preview came after the input
     // stopped (stillMs).

@@ -2,7 +2,7 @@
 //! without losing what was shown.
 
 use myomorph_core::MeshUnits;
-use myomorph_core::{ContractionKindParam, Session, ViewParams};
+use myomorph_core::{ContractionKindParam, Ends, Session, ViewParams};
 
 mod common;
 
@@ -1151,14 +1151,14 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
         let (mut viewer, cam) = arm_session(flags);
         viewer.set_params(arm_frame(cam, 3, 1.0)).unwrap();
         assert!(
-            !viewer.pose_ahead(),
+            !viewer.pose_ahead(Ends::Wrap),
             "{flags:?}: no step taken yet, nothing to guess"
         );
         viewer.set_params(arm_frame(cam, 5, 1.0)).unwrap();
         // Two frames on: frame 7 posed, once, then its volumes measured where they wait for
         // the frame, once.
-        assert!(viewer.pose_ahead(), "{flags:?}: posed");
-        assert!(!viewer.pose_ahead(), "{flags:?}: posed again");
+        assert!(viewer.pose_ahead(Ends::Wrap), "{flags:?}: posed");
+        assert!(!viewer.pose_ahead(Ends::Wrap), "{flags:?}: posed again");
         assert_eq!(
             viewer.measure_ahead(),
             flags == (true, true),
@@ -1175,7 +1175,7 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
         for frame in [9, 11] {
             viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
         }
-        viewer.pose_ahead();
+        viewer.pose_ahead(Ends::Wrap);
         viewer.measure_ahead();
         viewer.set_params(arm_frame(cam, 1, 1.0)).unwrap();
         assert!(
@@ -1187,6 +1187,28 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
             "{flags:?}: its volumes measured ahead"
         );
         assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, 1, 1.0));
+    }
+}
+
+#[test]
+fn past_an_end_the_frame_posed_ahead_is_where_playback_goes_on() {
+    let flags = (true, true);
+    // Frames 9 and 11 of 12, two at a time: the next step passes the last frame.
+    for (ends, next) in [
+        (Ends::Wrap, Some(1)),
+        (Ends::Bounce, Some(9)),
+        (Ends::Stop, None),
+    ] {
+        let (mut viewer, cam) = arm_session(flags);
+        for frame in [9, 11] {
+            viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
+        }
+        assert_eq!(viewer.pose_ahead(ends), next.is_some(), "{ends:?}: posed");
+        viewer.measure_ahead();
+        let Some(next) = next else { continue };
+        viewer.set_params(arm_frame(cam, next, 1.0)).unwrap();
+        assert!(viewer.took_pose_ahead(), "{ends:?}: frame {next} taken");
+        assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, next, 1.0));
     }
 }
 
@@ -1207,7 +1229,7 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
         (arm_frame(cam, 9, 0.4), false),
         (arm_frame(orbited, 0, 0.4), true),
     ] {
-        viewer.pose_ahead();
+        viewer.pose_ahead(Ends::Wrap);
         viewer.measure_ahead();
         viewer.set_params(params.clone()).unwrap();
         assert_eq!(
@@ -1225,7 +1247,7 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
         assert_same_as_fresh(&mut viewer, flags, &params);
     }
     // A model opened meanwhile poses its own frames: nothing of the arm's is taken.
-    viewer.pose_ahead();
+    viewer.pose_ahead(Ends::Wrap);
     viewer.use_preset("fusiform").unwrap();
     viewer.set_params(arm_frame(cam, 1, 0.4)).unwrap();
     assert!(
@@ -1259,7 +1281,11 @@ fn a_scene_too_large_to_hold_twice_is_posed_only_when_asked_for() {
             ahead,
             "depth {depth}: {triangles} triangles"
         );
-        assert_eq!(viewer.pose_ahead(), ahead, "depth {depth}: posed ahead");
+        assert_eq!(
+            viewer.pose_ahead(Ends::Wrap),
+            ahead,
+            "depth {depth}: posed ahead"
+        );
         viewer.set_params(at(7)).unwrap();
         assert_eq!(viewer.took_pose_ahead(), ahead, "depth {depth}: taken");
     }

@@ -10,7 +10,7 @@
 //! shipped builds leave out.
 
 use myomorph_core::glam::Vec3;
-use myomorph_core::{MeshUnits, Session, ViewParams, MAX_DIMENSION};
+use myomorph_core::{Ends, MeshUnits, Session, ViewParams, MAX_DIMENSION};
 use wasm_bindgen::prelude::*;
 
 #[cfg(target_arch = "wasm32")]
@@ -80,11 +80,13 @@ impl Viewer {
     }
 
     /// After a step, poses ahead the frame of the contraction the next step is likely to ask
-    /// for (the last step taken again); `setParams` asking for that frame then takes it rather
-    /// than posing it. Returns whether it posed. The frames are the same with or without it.
+    /// for (the last step taken again, past an end as the playback mode `ends` goes on there:
+    /// `loop`, `pingpong` or `once`); `setParams` asking for that frame then takes it rather
+    /// than posing it. Returns whether it posed: not for a mode of another name. The frames are
+    /// the same with or without it.
     #[wasm_bindgen(js_name = poseAhead)]
-    pub fn pose_ahead(&mut self) -> bool {
-        self.session.pose_ahead()
+    pub fn pose_ahead(&mut self, ends: &str) -> bool {
+        Ends::from_name(ends).is_some_and(|ends| self.session.pose_ahead(ends))
     }
 
     /// Measures the volumes of the frame posed ahead, where they are measured after the frame;
