@@ -74,7 +74,7 @@ async function openRetina(browser, origin, query) {
 /** The middle of `values` (sorted in place), or its upper middle for an even count. */
 const median = (values) => values.sort((a, b) => a - b)[Math.floor(values.length / 2)];
 
-/** The median of the stats line's figure over `STEPS` changes of the view, at full quality. */
+/** The median and the least of the stats line's figure over `STEPS` changes of the view, at full quality. */
 async function time(browser, origin, query, step) {
   const { context, page } = await openRetina(browser, origin, query);
   const settled = (after) =>
@@ -104,11 +104,12 @@ async function time(browser, origin, query, step) {
   const workers = drew ? Number(drew[1]) : 1;
   await context.close();
   const ratio = ratios.length ? Number(median(ratios).toFixed(2)) : null;
-  return { ms: median(times), size, workers, ratio };
+  return { ms: median(times), best: Math.min(...times), size, workers, ratio };
 }
 
 /**
- * The median over `VISITS` fresh contexts of the first frame's time after the module was ready.
+ * The median and the least over `VISITS` fresh contexts of the first frame's time after the module
+ * was ready.
  * The render worker draws that frame alone, a draft; the band workers join for the next.
  */
 async function firstFrame(browser, origin, query) {
@@ -119,7 +120,7 @@ async function firstFrame(browser, origin, query) {
     times.push(Number(await page.evaluate(() => document.body.dataset.firstFrameMs)));
     await context.close();
   }
-  return median(times);
+  return { ms: median(times), best: Math.min(...times) };
 }
 
 const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { cwd: root, stdio: 'inherit' });
@@ -139,7 +140,7 @@ try {
   );
   for (const { change, step, workers, detail, aa } of configurations) {
     const query = `v=1&preset=arm&shading=phong&depth=5&detail=${detail}&frames=30&aa=${aa}&lights=${LIGHTS}&workers=${workers}`;
-    const { ms, size, workers: drew, ratio } = await time(browser, server.origin, query, step);
+    const { ms, best, size, workers: drew, ratio } = await time(browser, server.origin, query, step);
     rows.push({
       scenario: aa ? 'arm-retina-still' : 'arm-retina',
       change,
@@ -150,6 +151,7 @@ try {
       detail,
       workers: drew,
       ms_per_frame: ms,
+      best_ms_per_frame: best,
       frames_timed: STEPS,
       // A still's figure over its own preview's (the median of the changes timed).
       ...(ratio === null ? {} : { still_over_preview: ratio }),
@@ -157,9 +159,9 @@ try {
   }
   for (const workers of new Set([1, Math.min(cores, 8)])) {
     const query = `v=1&preset=arm&shading=phong&depth=5&frames=30&aa=1&lights=${LIGHTS}&workers=${workers}`;
-    const ms = await firstFrame(browser, server.origin, query);
+    const { ms, best } = await firstFrame(browser, server.origin, query);
     const { width, height } = rows[0];
-    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', detail: 'auto', workers, ms_per_frame: ms, frames_timed: VISITS });
+    rows.push({ scenario: 'arm-retina-first', change: 'open', engine: 'page', width, height, shading: 'phong', detail: 'auto', workers, ms_per_frame: ms, best_ms_per_frame: best, frames_timed: VISITS });
   }
   console.log(JSON.stringify(rows, null, 2));
 } finally {

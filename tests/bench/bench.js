@@ -41,6 +41,8 @@ async function run() {
       height: scene.height(),
       shading: scene.shading(),
       ms_per_frame: Number(median(times).toFixed(3)),
+      // The fastest frame, which moves less than the median on a busy machine (as natively).
+      best_ms_per_frame: Number(Math.min(...times).toFixed(3)),
       frames_timed: times.length,
       build,
     });

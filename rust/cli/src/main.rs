@@ -220,7 +220,18 @@ struct BenchResult {
     shading: &'static str,
     /// Median over the timed frames.
     ms_per_frame: f64,
+    /// The fastest timed frame: on a busy or shared machine it moves less from run to run than
+    /// the median, so it tells two builds apart sooner.
+    best_ms_per_frame: f64,
     frames_timed: u32,
+}
+
+/// The median (the upper middle of an even count) and the least of frame times `times`, in
+/// milliseconds rounded to microseconds; `None` for no times.
+fn median_and_best(times: &mut [f64]) -> Option<(f64, f64)> {
+    times.sort_by(f64::total_cmp);
+    let round = |ms: f64| (ms * 1000.0).round() / 1000.0;
+    Some((round(*times.get(times.len() / 2)?), round(times[0])))
 }
 
 fn bench(b: &BenchArgs) -> Result<(), CliError> {
@@ -245,8 +256,8 @@ fn bench(b: &BenchArgs) -> Result<(), CliError> {
                 start.elapsed().as_secs_f64() * 1e3
             })
             .collect();
-        times.sort_by(f64::total_cmp);
-        let median = times[times.len() / 2];
+        let (median, best) =
+            median_and_best(&mut times).expect("the parser takes --frames of 1 or more");
         results.push(BenchResult {
             scenario: scene.name.clone(),
             engine: "native",
@@ -254,7 +265,8 @@ fn bench(b: &BenchArgs) -> Result<(), CliError> {
             width: scene.width,
             height: scene.height,
             shading: scene.shading_name(),
-            ms_per_frame: (median * 1000.0).round() / 1000.0,
+            ms_per_frame: median,
+            best_ms_per_frame: best,
             frames_timed: b.frames,
         });
     }
@@ -281,6 +293,14 @@ mod tests {
             "1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6",
         ];
         corners.chain(faces.map(|f| format!("f {f}\n"))).collect()
+    }
+
+    #[test]
+    fn a_benchmark_reports_its_median_and_its_fastest_frame() {
+        let mut times = [3.0004, 1.25, 9.0, 2.0];
+        assert_eq!(median_and_best(&mut times), Some((3.0, 1.25)));
+        assert_eq!(median_and_best(&mut [4.5]), Some((4.5, 4.5)));
+        assert_eq!(median_and_best(&mut []), None);
     }
 
     #[test]
