@@ -5,7 +5,7 @@
 // own. The same wasm viewer given the same inputs draws the same pixels, so the stitched image is
 // the one a single worker would draw.
 
-import type { LoopMode, MeshUnits } from './state';
+import type { MeshUnits } from './state';
 // The type only: the build that runs is loaded by wasm-build.ts.
 import type { Viewer } from './pkg-simd128/myomorph_simd128.js';
 import type { WasmBuild } from './wasm-build';
@@ -34,8 +34,8 @@ export type ToBand =
   | { op: 'begin' }
   | { op: 'resize'; width: number; height: number }
   | { op: 'params'; json: string }
-  /** After a step, pose ahead the frame the next is likely to ask for, past an end as `ends` goes on, as the render worker does (`Viewer.poseAhead`). */
-  | { op: 'poseAhead'; ends: LoopMode }
+  /** After a step, pose ahead frame `frame`, the one the next step is likely to ask for, as the render worker does (`Viewer.poseAhead`). */
+  | { op: 'poseAhead'; frame: number }
   | { op: 'preset'; preset: string }
   | { op: 'file'; name: string; bytes: Uint8Array; units: MeshUnits }
   | { op: 'contracted'; name: string; bytes: Uint8Array }

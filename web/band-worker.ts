@@ -53,7 +53,7 @@ class Band {
         viewer.loadContracted(message.name, message.bytes);
         return;
       case 'poseAhead':
-        viewer.poseAhead(message.ends);
+        viewer.poseAhead(message.frame);
         return;
       case 'draw':
         return this.#draw(message);

@@ -11,7 +11,7 @@ import type { FirstLook } from './warm-up';
 import { Projection } from './projection';
 import { errorMessage } from './errors';
 import type { Args, ForceCurve, FrameReport, FromWorker, Method, MomentCurves, OpenedModel, Result, ToWorker } from './render-protocol';
-import type { Camera, LoopMode, MeshUnits, ViewState } from './state';
+import type { Camera, MeshUnits, ViewState } from './state';
 import { chooseWasmBuild, type WasmBuild } from './wasm-build';
 
 /** An error from the viewer, carrying its message as the page shows it. */
@@ -220,11 +220,10 @@ export class Engine {
   }
 
   /**
-   * Renders the latest state and shows it. A preview skips antialiasing. With `poseAhead`, the
-   * playback mode, after a step, the frame the same step taken again would show (past an end
-   * as the mode goes on there) is posed before the report comes.
+   * Renders the latest state and shows it. A preview skips antialiasing. With `poseAhead`, a
+   * frame of the contraction, after a step that frame is posed before the report comes.
    */
-  async draw(preview: boolean, poseAhead: LoopMode | null = null): Promise<FrameReport> {
+  async draw(preview: boolean, poseAhead: number | null = null): Promise<FrameReport> {
     const report = await this.#call('draw', [preview, poseAhead]);
     if (report.view) this.#shown = { projection: new Projection(report.view), fit: report.view.fit };
     return report;

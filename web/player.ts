@@ -5,6 +5,28 @@ import type { LoopMode, Store, ViewState } from './state';
 
 export const BASE_FPS = 30;
 
+/**
+ * The frame an unbounded frame number `at` stands for, of `frames`, past an end as `loop` goes on
+ * there: round from the other end in `loop`, back and forth in `pingpong` (a period of twice the
+ * last frame), nowhere in `once` (null).
+ */
+function within(at: number, frames: number, loop: LoopMode): number | null {
+  const last = frames - 1;
+  if (at >= 0 && at <= last) return at;
+  const mod = (a: number, n: number) => ((a % n) + n) % n;
+  switch (loop) {
+    case 'loop':
+      return mod(at, frames);
+    case 'pingpong': {
+      if (last <= 0) return 0;
+      const phase = mod(at, 2 * last);
+      return phase > last ? 2 * last - phase : phase;
+    }
+    case 'once':
+      return null;
+  }
+}
+
 /** The frame after `frame` when stepping in `direction`, and the direction after that step. */
 export function advance(
   frame: number,
@@ -12,19 +34,22 @@ export function advance(
   direction: 1 | -1,
   loop: LoopMode,
 ): { frame: number; direction: 1 | -1; finished: boolean } {
-  const last = frames - 1;
-  const next = frame + direction;
-  if (next >= 0 && next <= last) return { frame: next, direction, finished: false };
-  switch (loop) {
-    case 'loop':
-      return { frame: direction === 1 ? 0 : last, direction, finished: false };
-    case 'pingpong': {
-      const turned = direction === 1 ? -1 : 1;
-      return { frame: Math.min(last, Math.max(0, frame + turned)), direction: turned, finished: false };
-    }
-    case 'once':
-      return { frame, direction, finished: true };
-  }
+  const at = frame + direction;
+  const next = within(at, frames, loop);
+  if (next === null) return { frame, direction, finished: true };
+  const turned = loop === 'pingpong' && (at < 0 || at > frames - 1);
+  return { frame: next, direction: turned ? (direction === 1 ? -1 : 1) : direction, finished: false };
+}
+
+/**
+ * The frame `step` frames on from `frame`, of `frames`, past an end as playback in mode `loop`
+ * goes on there (round in `loop`, back in `pingpong`, nowhere in `once`): the frame the same
+ * step taken again shows, which the page poses ahead (Engine.draw). Null past an end that stops,
+ * and where it is `frame` itself (no step, or a step round to the same frame).
+ */
+export function frameAfter(frame: number, step: number, frames: number, loop: LoopMode): number | null {
+  const next = within(frame + step, frames, loop);
+  return next === frame ? null : next;
 }
 
 /**

@@ -32,7 +32,7 @@ import { readMomentCurves } from './moment-curves';
 import { BandWorkers } from './bands';
 import { takeChanged, type Changed } from './band-protocol';
 import type { Args, ForceCurve, FrameReport, FrameView, Joint, Method, ModelSummary, MomentCurves, MuscleReadout, OpenedModel, Renderer, Result, Thumbnail } from './render-protocol';
-import { toViewParams, type Camera, type LoopMode, type MeshUnits, type ViewState } from './state';
+import { toViewParams, type Camera, type MeshUnits, type ViewState } from './state';
 import { loadWasm, type LoadedWasm, type WasmBuild } from './wasm-build';
 import { EVERY_LOOK, warmUp, type FirstLook } from './warm-up';
 import { IdleWork, SETTLE_GROUPS, type Schedule } from './idle-work';
@@ -260,7 +260,7 @@ export class RenderCore implements Renderer {
     }
   }
 
-  async draw(preview: boolean, poseAhead: LoopMode | null = null): Promise<FrameReport> {
+  async draw(preview: boolean, poseAhead: number | null = null): Promise<FrameReport> {
     if (this.#deferred !== null && this.#readyAt === null) {
       // The frame after the first, in a task of its own, so that the first is on screen meanwhile.
       const json = this.#deferred;
@@ -334,7 +334,7 @@ export class RenderCore implements Renderer {
       if (due) viewer.measureVolumes();
       if (ahead) {
         this.#stepped = false;
-        this.#bands?.mirror({ op: 'poseAhead', ends: poseAhead });
+        this.#bands?.mirror({ op: 'poseAhead', frame: poseAhead });
         viewer.poseAhead(poseAhead);
       }
     }

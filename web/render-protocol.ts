@@ -6,7 +6,7 @@
 
 import type { FirstLook } from './warm-up';
 import type { PartInfo } from './parts';
-import type { Camera, LoopMode, MeshUnits, ViewState } from './state';
+import type { Camera, MeshUnits, ViewState } from './state';
 import type { WasmBuild } from './wasm-build';
 
 /** One muscle in the frame drawn (`MuscleReadout` in the core's scene/readout.rs), in SI units. */
@@ -219,13 +219,13 @@ export interface Renderer {
   /**
    * Renders the current state and draws it on the canvas. A preview skips antialiasing. The
    * first frame is a draft, its bellies at most 3 deep (the page previews it and asks again).
-   * With `poseAhead`, the playback mode, a frame that shows another frame of the contraction
-   * than the last (or follows previews that did) then has every worker pose the frame the same
-   * step taken again would show, past an end where the mode goes on there (back from the last
-   * frame in `pingpong`, round to the first in `loop`, nowhere in `once`), before the report
-   * comes (FrameReport.posedAhead says when a frame took it).
+   * With `poseAhead`, a frame of the contraction (the one the page's next step is likely to ask
+   * for: the same step taken again, past an end as playback goes on there, frameAfter), a frame
+   * that shows another frame of the contraction than the last (or follows previews that did)
+   * then has every worker pose that frame before the report comes (FrameReport.posedAhead says
+   * when a frame took it).
    */
-  draw(preview: boolean, poseAhead?: LoopMode | null): Promise<FrameReport>;
+  draw(preview: boolean, poseAhead?: number | null): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */
   thumbnail(frame: number, width: number, height: number): Thumbnail;
   /**

@@ -20,6 +20,7 @@
 
 import type { Engine } from '../engine';
 import { FrameScheduler } from '../frame-scheduler';
+import { frameAfter } from '../player';
 import type { Translate } from '../i18n';
 import type { FrameReport, MomentCurves, OpenedModel } from '../render-protocol';
 import { LIMITS, type Store, type ViewState } from '../state';
@@ -237,6 +238,11 @@ export class Drawing {
   #previews = 0;
   /** Frames whose frame of the contraction was posed ahead of them (FrameReport.posedAhead). */
   #posesAhead = 0;
+  /**
+   * The frame of the contraction the last frame drawn showed (null before the first), and the
+   * last step from one such frame to another (0 before one).
+   */
+  #contraction: { frame: number | null; step: number } = { frame: null, step: 0 };
   /** Frames of any kind asked of the engine. */
   #frames = 0;
   /** The last frame described, to show its readouts again when curves come. */
@@ -364,7 +370,10 @@ export class Drawing {
     // The frame the same step again would show (past an end as playback goes on there) is posed
     // ahead once the step's last frame is drawn: while playing, every frame is; otherwise a still
     // follows its preview.
-    const ahead = !preview || state.play ? state.loop : null;
+    const shown = this.#contraction;
+    if (shown.frame !== null && shown.frame !== state.frame) shown.step = state.frame - shown.frame;
+    shown.frame = state.frame;
+    const ahead = !preview || state.play ? frameAfter(state.frame, shown.step, state.frames, state.loop) : null;
     const frame = await (primed ?? this.#engine.draw(preview, ahead)).finally(() => delete marks.drawing);
     // A full frame of the state just previewed refined the preview: from scratch it would have
     // cost both (markFull), and the stats line counts what of the preview came after the input

@@ -103,7 +103,7 @@ pub use render::{
 };
 pub use scene::{Animation, FrameMode, Joint, MuscleReadout, PosedScene, SceneError, Settings};
 pub use session::{
-    draft_factor, fit_view, force_length_samples, Ends, ModelSummary, Session, DRAFT_PIXELS,
+    draft_factor, fit_view, force_length_samples, ModelSummary, Session, DRAFT_PIXELS,
     POSE_AHEAD_MAX_TRIANGLES, SMALLEST_FRAMED,
 };
 pub use shade::{Light, Material, Shading};

@@ -300,49 +300,6 @@ fn framing((lo, hi): (Vec3, Vec3), surfaces: &[Surface]) -> Fit {
     }
 }
 
-/// What playback does at either end of the contraction: where the frame after a step past an
-/// end is ([`Session::pose_ahead`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ends {
-    /// Goes on from the other end (the page's "loop").
-    Wrap,
-    /// Turns back (its "pingpong"): one past the last frame is the one before it.
-    Bounce,
-    /// Stops (its "once"): past an end there is no frame.
-    Stop,
-}
-
-impl Ends {
-    /// The ends the page's playback mode of that name (`loop`, `pingpong` or `once`) has.
-    pub fn from_name(name: &str) -> Option<Ends> {
-        match name {
-            "loop" => Some(Ends::Wrap),
-            "pingpong" => Some(Ends::Bounce),
-            "once" => Some(Ends::Stop),
-            _ => None,
-        }
-    }
-
-    /// The frame `step` frames on from `frame`, of `frames`; `None` where that is no frame
-    /// (past an end that stops, or no step) or `frame` itself.
-    pub fn after(self, frame: u32, step: i64, frames: u32) -> Option<u32> {
-        let (frames, at) = (i64::from(frames.max(1)), i64::from(frame));
-        let last = frames - 1;
-        let next = at + step;
-        let next = match self {
-            Ends::Wrap => next.rem_euclid(frames),
-            // Back and forth over the frames: a period of twice the last frame.
-            Ends::Bounce if last > 0 => match next.rem_euclid(2 * last) {
-                past if past > last => 2 * last - past,
-                within => within,
-            },
-            Ends::Bounce => 0,
-            Ends::Stop => next,
-        };
-        ((0..frames).contains(&next) && next != at).then_some(next as u32)
-    }
-}
-
 /// An animation of the session's model and the frame it last posed.
 #[derive(Default)]
 struct Posing {
@@ -528,9 +485,6 @@ pub struct Session {
     /// Whether the framebuffer holds a preview of the current parameters, model and band, the
     /// last frame drawn: an antialiased frame then refines it rather than drawing it again.
     previewed: bool,
-    /// The last step from one frame of the contraction to another, as the parameters took it
-    /// (the frame after minus the frame before); 0 until one is taken.
-    step: i64,
 }
 
 impl Session {
@@ -567,7 +521,6 @@ impl Session {
             volumes: true,
             volumes_later: false,
             previewed: false,
-            step: 0,
         }
     }
 
@@ -839,32 +792,28 @@ impl Session {
                 self.fit = fit;
             }
         }
-        if let Some(old) = self.params.as_ref().filter(|old| old.frame != params.frame) {
-            self.step = i64::from(params.frame) - i64::from(old.frame);
-        }
         self.settings = params.render_settings(self.light_markers);
         self.params = Some(params);
         self.looks = looks;
         Ok(())
     }
 
-    /// After a step: poses ahead the frame of the contraction that the next step is likely to
-    /// ask for, the last step taken again from the current frame, past an end as playback goes
-    /// on there (`ends`), so that [`Session::set_params`] asking for it takes it rather than
-    /// posing it. Returns whether it posed, which it does once for each frame and settings;
-    /// nothing is posed before a first step, past an end that playback stops at, nor for a
-    /// scene of more than [`POSE_AHEAD_MAX_TRIANGLES`]. A step to another frame, or a frame
-    /// asked for with other settings, poses as before, and every frame is the same as posed
-    /// when asked for.
-    pub fn pose_ahead(&mut self, ends: Ends) -> bool {
+    /// Poses `frame` of the contraction ahead of need, with the parameters as they are, so that
+    /// [`Session::set_params`] asking for it takes it rather than posing it: the page names the
+    /// frame its next step is likely to ask for (its playback's rules are its own). Returns
+    /// whether it posed, which it does once for each frame and settings; nothing is posed for
+    /// the current frame, one past the last, before any parameters, nor for a scene of more
+    /// than [`POSE_AHEAD_MAX_TRIANGLES`]. A step to another frame, or a frame asked for with
+    /// other settings, poses as before, and every frame is the same as posed when asked for.
+    pub fn pose_ahead(&mut self, frame: u32) -> bool {
         let Some(params) = &self.params else {
             return false;
         };
-        let Some(next) = ends.after(params.frame, self.step, params.frames) else {
+        if frame == params.frame || frame >= params.frames {
             return false;
-        };
+        }
         self.view
-            .pose_ahead(next, (self.volumes, self.volumes_later))
+            .pose_ahead(frame, (self.volumes, self.volumes_later))
     }
 
     /// Measures the volumes of the frame posed ahead ([`Session::pose_ahead`]) where the
@@ -1098,42 +1047,6 @@ fn anchor_on<'a>(bellies: impl Iterator<Item = &'a PosedPart> + Clone) -> Option
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_frame_after_a_step_goes_on_past_the_ends_as_playback_does() {
-        // (frame, step, frames) → (loop, pingpong, once)
-        let cases = [
-            ((3, 1, 8), [Some(4), Some(4), Some(4)]),
-            ((7, 1, 8), [Some(0), Some(6), None]),
-            ((0, -1, 8), [Some(7), Some(1), None]),
-            // The step after the turn, and after the wrap (from the last frame to the first).
-            ((6, -1, 8), [Some(5), Some(5), Some(5)]),
-            ((0, -7, 8), [Some(1), Some(7), None]),
-            ((6, 2, 8), [Some(0), None, None]),
-            ((7, 2, 8), [Some(1), Some(5), None]),
-            // Several times round.
-            ((2, 19, 8), [Some(5), Some(7), None]),
-            // No step, or one back to the same frame.
-            ((3, 0, 8), [None, None, None]),
-            ((3, 8, 8), [None, None, None]),
-            ((0, 1, 1), [None, None, None]),
-            ((0, 1, 2), [Some(1), Some(1), Some(1)]),
-            ((1, 1, 2), [Some(0), Some(0), None]),
-        ];
-        for ((frame, step, frames), want) in cases {
-            for (ends, want) in [Ends::Wrap, Ends::Bounce, Ends::Stop].into_iter().zip(want) {
-                assert_eq!(
-                    ends.after(frame, step, frames),
-                    want,
-                    "{ends:?}: {step} on from frame {frame} of {frames}"
-                );
-            }
-        }
-        assert_eq!(Ends::from_name("pingpong"), Some(Ends::Bounce));
-        assert_eq!(Ends::from_name("loop"), Some(Ends::Wrap));
-        assert_eq!(Ends::from_name("once"), Some(Ends::Stop));
-        assert_eq!(Ends::from_name("sideways"), None);
-    }
 
     #[test]
     fn a_flat_box_is_looked_at_along_its_thinnest_side() {

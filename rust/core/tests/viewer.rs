@@ -2,7 +2,7 @@
 //! without losing what was shown.
 
 use myomorph_core::MeshUnits;
-use myomorph_core::{ContractionKindParam, Ends, Session, ViewParams};
+use myomorph_core::{ContractionKindParam, Session, ViewParams};
 
 mod common;
 
@@ -1149,16 +1149,18 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
     // The render worker's session, whose volumes wait for the frame, and a band worker's.
     for flags in [(true, true), (false, false), (true, false)] {
         let (mut viewer, cam) = arm_session(flags);
-        viewer.set_params(arm_frame(cam, 3, 1.0)).unwrap();
         assert!(
-            !viewer.pose_ahead(Ends::Wrap),
-            "{flags:?}: no step taken yet, nothing to guess"
+            !viewer.pose_ahead(3),
+            "{flags:?}: no parameters yet, nothing to pose"
         );
+        viewer.set_params(arm_frame(cam, 3, 1.0)).unwrap();
+        assert!(!viewer.pose_ahead(3), "{flags:?}: the frame shown");
+        assert!(!viewer.pose_ahead(12), "{flags:?}: one past the last of 12");
         viewer.set_params(arm_frame(cam, 5, 1.0)).unwrap();
         // Two frames on: frame 7 posed, once, then its volumes measured where they wait for
         // the frame, once.
-        assert!(viewer.pose_ahead(Ends::Wrap), "{flags:?}: posed");
-        assert!(!viewer.pose_ahead(Ends::Wrap), "{flags:?}: posed again");
+        assert!(viewer.pose_ahead(7), "{flags:?}: posed");
+        assert!(!viewer.pose_ahead(7), "{flags:?}: posed again");
         assert_eq!(
             viewer.measure_ahead(),
             flags == (true, true),
@@ -1170,12 +1172,15 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
         // Taken, not posed again: posed now, its volumes would be due.
         assert!(!viewer.volumes_due(), "{flags:?}: volumes measured ahead");
         assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, 7, 1.0));
-        // Past the last frame, the step goes on from the first, as playback loops: 7 + 2 + 2 + 2
+        // Past the last frame, the step goes on from the first where playback loops: 7 + 2 + 2 + 2
         // is 13, frame 1 of 12.
         for frame in [9, 11] {
             viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
         }
-        viewer.pose_ahead(Ends::Wrap);
+        assert!(
+            viewer.pose_ahead(1),
+            "{flags:?}: the first frame after the last"
+        );
         viewer.measure_ahead();
         viewer.set_params(arm_frame(cam, 1, 1.0)).unwrap();
         assert!(
@@ -1191,23 +1196,19 @@ fn a_frame_posed_ahead_is_the_frame_posed_when_asked_for() {
 }
 
 #[test]
-fn past_an_end_the_frame_posed_ahead_is_where_playback_goes_on() {
+fn any_frame_named_is_posed_ahead_before_or_after_the_one_shown() {
     let flags = (true, true);
-    // Frames 9 and 11 of 12, two at a time: the next step passes the last frame.
-    for (ends, next) in [
-        (Ends::Wrap, Some(1)),
-        (Ends::Bounce, Some(9)),
-        (Ends::Stop, None),
-    ] {
+    // At frame 11, the last of 12: back to 9 (playback turning in ping-pong), round to 1 (in a
+    // loop), or a scrub's jump back to 4.
+    for next in [9, 1, 4] {
         let (mut viewer, cam) = arm_session(flags);
         for frame in [9, 11] {
             viewer.set_params(arm_frame(cam, frame, 1.0)).unwrap();
         }
-        assert_eq!(viewer.pose_ahead(ends), next.is_some(), "{ends:?}: posed");
+        assert!(viewer.pose_ahead(next), "frame {next}: posed");
         viewer.measure_ahead();
-        let Some(next) = next else { continue };
         viewer.set_params(arm_frame(cam, next, 1.0)).unwrap();
-        assert!(viewer.took_pose_ahead(), "{ends:?}: frame {next} taken");
+        assert!(viewer.took_pose_ahead(), "frame {next} taken");
         assert_same_as_fresh(&mut viewer, flags, &arm_frame(cam, next, 1.0));
     }
 }
@@ -1224,12 +1225,12 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
     // from elsewhere, which takes the frame posed ahead.
     let mut orbited = cam;
     orbited[0] += 30.0;
-    for (params, taken) in [
-        (arm_frame(cam, 6, 1.0), false),
-        (arm_frame(cam, 9, 0.4), false),
-        (arm_frame(orbited, 0, 0.4), true),
+    for (ahead, params, taken) in [
+        (4, arm_frame(cam, 6, 1.0), false),
+        (9, arm_frame(cam, 9, 0.4), false),
+        (0, arm_frame(orbited, 0, 0.4), true),
     ] {
-        viewer.pose_ahead(Ends::Wrap);
+        assert!(viewer.pose_ahead(ahead), "frame {ahead}: posed");
         viewer.measure_ahead();
         viewer.set_params(params.clone()).unwrap();
         assert_eq!(
@@ -1247,7 +1248,7 @@ fn a_step_other_than_the_one_guessed_poses_its_own_frame() {
         assert_same_as_fresh(&mut viewer, flags, &params);
     }
     // A model opened meanwhile poses its own frames: nothing of the arm's is taken.
-    viewer.pose_ahead(Ends::Wrap);
+    assert!(viewer.pose_ahead(1), "the arm's frame 1: posed");
     viewer.use_preset("fusiform").unwrap();
     viewer.set_params(arm_frame(cam, 1, 0.4)).unwrap();
     assert!(
@@ -1281,11 +1282,7 @@ fn a_scene_too_large_to_hold_twice_is_posed_only_when_asked_for() {
             ahead,
             "depth {depth}: {triangles} triangles"
         );
-        assert_eq!(
-            viewer.pose_ahead(Ends::Wrap),
-            ahead,
-            "depth {depth}: posed ahead"
-        );
+        assert_eq!(viewer.pose_ahead(7), ahead, "depth {depth}: posed ahead");
         viewer.set_params(at(7)).unwrap();
         assert_eq!(viewer.took_pose_ahead(), ahead, "depth {depth}: taken");
     }

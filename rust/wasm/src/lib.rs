@@ -10,7 +10,7 @@
 //! shipped builds leave out.
 
 use myomorph_core::glam::Vec3;
-use myomorph_core::{Ends, MeshUnits, Session, ViewParams, MAX_DIMENSION};
+use myomorph_core::{MeshUnits, Session, ViewParams, MAX_DIMENSION};
 use wasm_bindgen::prelude::*;
 
 #[cfg(target_arch = "wasm32")]
@@ -79,14 +79,13 @@ impl Viewer {
         self.session.settle(groups as usize)
     }
 
-    /// After a step, poses ahead the frame of the contraction the next step is likely to ask
-    /// for (the last step taken again, past an end as the playback mode `ends` goes on there:
-    /// `loop`, `pingpong` or `once`); `setParams` asking for that frame then takes it rather
-    /// than posing it. Returns whether it posed: not for a mode of another name. The frames are
-    /// the same with or without it.
+    /// Poses `frame` of the contraction ahead of need (the frame the page's next step is
+    /// likely to ask for), with the parameters as they are; `setParams` asking for that frame
+    /// then takes it rather than posing it. Returns whether it posed: not for the current frame
+    /// or one past the last. The frames are the same with or without it.
     #[wasm_bindgen(js_name = poseAhead)]
-    pub fn pose_ahead(&mut self, ends: &str) -> bool {
-        Ends::from_name(ends).is_some_and(|ends| self.session.pose_ahead(ends))
+    pub fn pose_ahead(&mut self, frame: u32) -> bool {
+        self.session.pose_ahead(frame)
     }
 
     /// Measures the volumes of the frame posed ahead, where they are measured after the frame;
