@@ -11,10 +11,10 @@ use glam::DVec3;
 use crate::contraction::BellyShape;
 use crate::curve::{belly_frame, Curve};
 use crate::model::{Bellies, Muscle};
-use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
+use crate::posed::{MuscleLengths, PartSpec, PosedPart};
 
 use super::{
-    fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons, profile_at,
+    belly_part, fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons, profile_at,
     tendon_parts, Pose, PoseResult, Templates,
 };
 
@@ -75,14 +75,12 @@ impl Rig {
 
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
         let mut parts: Vec<PartSpec> = (0..self.shape.count)
-            .map(|i| PartSpec {
-                kind: PartKind::Belly,
-                name: format!("{} (belly {})", muscle.name, i + 1),
-                colour: muscle.colour,
-                vertices: templates.belly.positions.len(),
-                triangles: templates.belly.triangles.clone(),
-                coarser: templates.belly_coarser.clone(),
-                errors: templates.belly_errors.clone(),
+            .map(|i| {
+                belly_part(
+                    format!("{} (belly {})", muscle.name, i + 1),
+                    muscle,
+                    templates,
+                )
             })
             .collect();
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));

@@ -11,11 +11,11 @@ use glam::DVec3;
 use crate::contraction::BellyShape;
 use crate::curve::belly_frame;
 use crate::model::{Ellipsoid, Muscle};
-use crate::posed::{MuscleLengths, PartKind, PartSpec, PosedPart};
+use crate::posed::{MuscleLengths, PartSpec, PosedPart};
 
 use super::{
-    fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons, tendon_parts, Pose,
-    PoseResult, Templates,
+    belly_part, fibre_direction, path_lengths, pose_ellipsoid, pose_path, pose_tendons,
+    tendon_parts, Pose, PoseResult, Templates,
 };
 
 pub(crate) struct Rig {
@@ -50,15 +50,7 @@ impl Rig {
     }
 
     pub fn parts(&self, muscle: &Muscle, templates: &Templates) -> Vec<PartSpec> {
-        let mut parts = vec![PartSpec {
-            kind: PartKind::Belly,
-            name: muscle.name.clone(),
-            colour: muscle.colour,
-            vertices: templates.belly.positions.len(),
-            triangles: templates.belly.triangles.clone(),
-            coarser: templates.belly_coarser.clone(),
-            errors: templates.belly_errors.clone(),
-        }];
+        let mut parts = vec![belly_part(muscle.name.clone(), muscle, templates)];
         parts.extend(tendon_parts(muscle, &self.shape.path.tendons, templates));
         parts
     }

@@ -254,6 +254,20 @@ pub(crate) fn fibre_direction(frame: DMat3, pennation: f64) -> Vec3 {
     (frame.z_axis * cos + frame.x_axis * sin).as_vec3()
 }
 
+/// An ellipsoid belly of `muscle`, named `name`: the templates' unit sphere, which the rig
+/// scales and places as it poses it.
+pub(crate) fn belly_part(name: String, muscle: &Muscle, templates: &Templates) -> PartSpec {
+    PartSpec {
+        kind: PartKind::Belly,
+        name,
+        colour: muscle.colour,
+        vertices: templates.belly.positions.len(),
+        triangles: templates.belly.triangles.clone(),
+        coarser: templates.belly_coarser.clone(),
+        errors: templates.belly_errors.clone(),
+    }
+}
+
 /// The tendon parts a path-based muscle has: one per end whose tendon has length.
 pub(crate) fn tendon_parts(
     muscle: &Muscle,
