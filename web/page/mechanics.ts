@@ -10,7 +10,7 @@
 
 import type { MessageKey, Translate } from '../i18n';
 import type { Joint, MuscleReadout } from '../render-protocol';
-import { h, partRowAttributes } from '../ui/dom';
+import { fillMuscleTable, h } from '../ui/dom';
 
 /** One column: its header, the field it shows (the embedding API's name for it), and how. */
 export interface MechanicsColumn {
@@ -69,25 +69,12 @@ export function netMomentText(joints: readonly Joint[], netMoment: number | null
 }
 
 function renderTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], selected: string | null, t: Translate): void {
-  const columns = columnsFor(muscles);
-  const head = h(
-    'thead',
-    {},
-    h('tr', {}, h('th', { scope: 'col' }, t('muscle')), ...columns.map((c) => h('th', { scope: 'col', 'data-field': c.field }, t(c.header)))),
-  );
-  const body = h(
-    'tbody',
-    {},
-    ...muscles.map((m) =>
-      h(
-        'tr',
-        partRowAttributes(m.name, selected),
-        h('th', { scope: 'row' }, m.name),
-        ...columns.map((c) => h('td', { 'data-field': c.field }, formatReading(c.value(m), c.digits))),
-      ),
-    ),
-  );
-  table.replaceChildren(head, body);
+  const columns = columnsFor(muscles).map((c) => ({
+    header: t(c.header),
+    attributes: { 'data-field': c.field },
+    cell: (m: MuscleReadout) => [formatReading(c.value(m), c.digits)],
+  }));
+  fillMuscleTable(table, muscles, selected, t('muscle'), columns);
 }
 
 /** The mechanics table and the net moment under it, showing the frame last drawn. */

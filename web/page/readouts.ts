@@ -8,7 +8,7 @@
 
 import type { Translate } from '../i18n';
 import type { ForceCurve, FrameReport, Joint, MomentCurves, MuscleReadout } from '../render-protocol';
-import { h, partRowAttributes } from '../ui/dom';
+import { fillMuscleTable, h, type MuscleColumn } from '../ui/dom';
 import { MechanicsView } from './mechanics';
 import { MomentPlot } from './moment-plot';
 
@@ -19,27 +19,15 @@ function signedPercent(now: number, relaxed: number): string {
   return `${rounded > 0 ? '+' : rounded < 0 ? '−' : '±'}${Math.abs(rounded).toFixed(1)}%`;
 }
 
+/** The readouts' columns: length and volume with their change from relaxed under them, and force. */
+const readoutColumns = (t: Translate): MuscleColumn<MuscleReadout>[] => [
+  { header: t('length'), cell: (m) => [`${(m.length * 100).toFixed(2)} cm`, h('br'), h('small', {}, signedPercent(m.length, m.relaxedLength))] },
+  { header: t('volume'), cell: (m) => [`${(m.volume * 1e6).toFixed(2)} cm³`, h('br'), h('small', {}, signedPercent(m.volume, m.relaxedVolume))] },
+  { header: t('force'), cell: (m) => [`${m.force.toFixed(1)} N`] },
+];
+
 function renderReadoutTable(table: HTMLTableElement, muscles: readonly MuscleReadout[], selected: string | null, t: Translate): void {
-  const head = h(
-    'thead',
-    {},
-    h('tr', {}, ...[t('muscle'), t('length'), t('volume'), t('force')].map((label) => h('th', { scope: 'col' }, label))),
-  );
-  const body = h(
-    'tbody',
-    {},
-    ...muscles.map((m) =>
-      h(
-        'tr',
-        partRowAttributes(m.name, selected),
-        h('th', { scope: 'row' }, m.name),
-        h('td', {}, `${(m.length * 100).toFixed(2)} cm`, h('br'), h('small', {}, signedPercent(m.length, m.relaxedLength))),
-        h('td', {}, `${(m.volume * 1e6).toFixed(2)} cm³`, h('br'), h('small', {}, signedPercent(m.volume, m.relaxedVolume))),
-        h('td', {}, `${m.force.toFixed(1)} N`),
-      ),
-    ),
-  );
-  table.replaceChildren(head, body);
+  fillMuscleTable(table, muscles, selected, t('muscle'), readoutColumns(t));
 }
 
 /** Draws the normalised active and passive force-length curves and each muscle's operating point. */

@@ -199,6 +199,36 @@ export function icon(name: keyof typeof ICONS): SVGSVGElement {
   return svg;
 }
 
+/** A column of a table with a row a muscle: its header, its cells' attributes, and a cell's content. */
+export interface MuscleColumn<M> {
+  header: string;
+  attributes?: Record<string, string>;
+  cell(muscle: M): (Node | string)[];
+}
+
+/**
+ * Fills `table` with a row for each of `muscles`, its name as the row's header and then
+ * `columns`' cells; the row of the muscle named `selected` is marked (partRowAttributes).
+ */
+export function fillMuscleTable<M extends { name: string }>(
+  table: HTMLTableElement,
+  muscles: readonly M[],
+  selected: string | null,
+  nameHeader: string,
+  columns: readonly MuscleColumn<M>[],
+): void {
+  const header = (c: MuscleColumn<M>) => h('th', { scope: 'col', ...c.attributes }, c.header);
+  const head = h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, nameHeader), ...columns.map(header)));
+  const row = (m: M) =>
+    h(
+      'tr',
+      partRowAttributes(m.name, selected),
+      h('th', { scope: 'row' }, m.name),
+      ...columns.map((c) => h('td', c.attributes ?? {}, ...c.cell(m))),
+    );
+  table.replaceChildren(head, h('tbody', {}, ...muscles.map(row)));
+}
+
 /**
  * Attributes of a row or list item that stands for one part: `data-part` names it, and the
  * selected part's row is marked for styling and, where `current`, for assistive technology.
