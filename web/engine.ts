@@ -221,7 +221,8 @@ export class Engine {
 
   /**
    * Renders the latest state and shows it. A preview skips antialiasing. With `poseAhead`, a
-   * frame of the contraction, after a step that frame is posed before the report comes.
+   * frame of the contraction, every worker poses that frame once this one is drawn, before the
+   * report comes.
    */
   async draw(preview: boolean, poseAhead: number | null = null): Promise<FrameReport> {
     const report = await this.#call('draw', [preview, poseAhead]);

@@ -112,9 +112,6 @@ export class RenderCore implements Renderer {
   #poseMs = 0;
   /** Whether parameters taken since the last frame took a frame posed ahead (FrameReport.posedAhead). */
   #posedAhead = false;
-  /** The frame of the contraction the last state showed, and whether a state since the last frame showed another. */
-  #frame: number | null = null;
-  #stepped = false;
   /**
    * Which worker drew which rows of the frame the canvas shows ([drewRows]); empty when the
    * canvas may show something else (it was resized, or its context lost and restored blank).
@@ -156,8 +153,6 @@ export class RenderCore implements Renderer {
   }
 
   setState(state: Readonly<ViewState>): void {
-    this.#stepped ||= this.#frame !== null && this.#frame !== state.frame;
-    this.#frame = state.frame;
     const hidden = effectiveHidden(state, this.#parts);
     const json = toViewParams(state, this.#fit, hidden);
     const draft = this.#readyAt !== null && state.depth > FIRST_FRAME_DEPTH;
@@ -328,12 +323,10 @@ export class RenderCore implements Renderer {
     // every worker at once, so that a step taken as soon as the page has this report finds it
     // posed (its volumes are measured between calls, the CallQueue's idle work).
     const due = startupMs !== null || viewer.volumesDue();
-    const ahead = poseAhead !== null && this.#stepped;
-    if (due || ahead) {
+    if (due || poseAhead !== null) {
       await nextTask();
       if (due) viewer.measureVolumes();
-      if (ahead) {
-        this.#stepped = false;
+      if (poseAhead !== null) {
         this.#bands?.mirror({ op: 'poseAhead', frame: poseAhead });
         viewer.poseAhead(poseAhead);
       }

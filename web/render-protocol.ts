@@ -220,10 +220,9 @@ export interface Renderer {
    * Renders the current state and draws it on the canvas. A preview skips antialiasing. The
    * first frame is a draft, its bellies at most 3 deep (the page previews it and asks again).
    * With `poseAhead`, a frame of the contraction (the one the page's next step is likely to ask
-   * for: the same step taken again, past an end as playback goes on there, frameAfter), a frame
-   * that shows another frame of the contraction than the last (or follows previews that did)
-   * then has every worker pose that frame before the report comes (FrameReport.posedAhead says
-   * when a frame took it).
+   * for: the same step taken again, past an end as playback goes on there, frameAfter), every
+   * worker poses that frame once this one is drawn, before the report comes
+   * (FrameReport.posedAhead says when a later frame took it). The page asks once a step.
    */
   draw(preview: boolean, poseAhead?: number | null): Promise<FrameReport>;
   /** Renders frame `frame` of the current contraction at a small size, into a buffer of its own. */

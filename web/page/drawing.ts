@@ -239,10 +239,11 @@ export class Drawing {
   /** Frames whose frame of the contraction was posed ahead of them (FrameReport.posedAhead). */
   #posesAhead = 0;
   /**
-   * The frame of the contraction the last frame drawn showed (null before the first), and the
-   * last step from one such frame to another (0 before one).
+   * The frame of the contraction the last frame drawn showed (null before the first), the last
+   * step from one such frame to another (0 before one), and whether the frame that step taken
+   * again shows is still to be posed ahead (once a step, not again after an orbit).
    */
-  #contraction: { frame: number | null; step: number } = { frame: null, step: 0 };
+  #contraction: { frame: number | null; step: number; due: boolean } = { frame: null, step: 0, due: false };
   /** Frames of any kind asked of the engine. */
   #frames = 0;
   /** The last frame described, to show its readouts again when curves come. */
@@ -371,9 +372,10 @@ export class Drawing {
     // ahead once the step's last frame is drawn: while playing, every frame is; otherwise a still
     // follows its preview.
     const shown = this.#contraction;
-    if (shown.frame !== null && shown.frame !== state.frame) shown.step = state.frame - shown.frame;
+    if (shown.frame !== null && shown.frame !== state.frame) [shown.step, shown.due] = [state.frame - shown.frame, true];
     shown.frame = state.frame;
-    const ahead = !preview || state.play ? frameAfter(state.frame, shown.step, state.frames, state.loop) : null;
+    const ahead = shown.due && (!preview || state.play) ? frameAfter(state.frame, shown.step, state.frames, state.loop) : null;
+    if (ahead !== null) shown.due = false;
     const frame = await (primed ?? this.#engine.draw(preview, ahead)).finally(() => delete marks.drawing);
     // A full frame of the state just previewed refined the preview: from scratch it would have
     // cost both (markFull), and the stats line counts what of the preview came after the input
